@@ -1,0 +1,88 @@
+#pragma once
+
+#include "subdivkit/core/mesh.h"
+
+#include <cmath>
+#include <string_view>
+#include <vector>
+
+namespace subdivkit::normals {
+
+using Vec3 = OpenMesh::Vec3d;
+
+/// How adjacent faces are weighted when their normals are averaged at a vertex.
+enum class Weighting {
+    uniform,  ///< every face's unit normal counts once
+    area,     ///< unit normal × face area (the plain sum of corner cross products)
+    angle,    ///< unit normal × the face's interior angle at the vertex (Thürmer & Wüthrich 1998)
+    max,      ///< e₁×e₂ / (‖e₁‖²‖e₂‖²) per corner (Max 1999): exact when the neighbours lie on a
+              ///< common sphere through the vertex
+};
+
+std::string_view to_string(Weighting w);
+/// \throw core::InvalidInput naming the accepted names.
+Weighting parse_weighting(std::string_view name);
+
+/// Unit normal of each face, normalize((B − A) × (C − A)) in double precision; (0, 0, 0) for a
+/// face of zero area. Indexed by face.
+template <core::OpenMeshMesh Mesh>
+std::vector<Vec3> face_normals(const Mesh& mesh) {
+    std::vector<Vec3> out(mesh.n_faces(), Vec3(0.0));
+    for (auto f : mesh.faces()) {
+        auto h = mesh.halfedge_handle(f);
+        const Vec3 a = core::to_vec3d(mesh.point(mesh.from_vertex_handle(h)));
+        const Vec3 b = core::to_vec3d(mesh.point(mesh.to_vertex_handle(h)));
+        const Vec3 c = core::to_vec3d(mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))));
+        const Vec3 n = OpenMesh::cross(b - a, c - a);
+        const double len = n.norm();
+        if (len > 0.0) out[f.idx()] = n / len;
+    }
+    return out;
+}
+
+/// Vertex normals by weighted averaging of the adjacent faces' normals, in double precision,
+/// normalised. Cost: one pass over the faces' corners. Faces of zero area contribute nothing;
+/// a vertex with no face of non-zero area (or no face at all) gets (0, 0, 0), never NaN.
+/// Indexed by vertex. Faces must be triangles.
+template <core::OpenMeshMesh Mesh>
+std::vector<Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
+    std::vector<Vec3> sum(mesh.n_vertices(), Vec3(0.0));
+    for (auto f : mesh.faces()) {
+        int idx[3];
+        Vec3 p[3];
+        int k = 0;
+        for (auto v : mesh.fv_range(f)) {
+            if (k == 3) break;
+            idx[k] = v.idx();
+            p[k++] = core::to_vec3d(mesh.point(v));
+        }
+        const Vec3 face_cross = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
+        const double twice_area = face_cross.norm();
+        if (!(twice_area > 0.0)) continue;
+        const Vec3 unit = face_cross / twice_area;
+        for (int c = 0; c < 3; ++c) {
+            const Vec3 e1 = p[(c + 1) % 3] - p[c], e2 = p[(c + 2) % 3] - p[c];
+            switch (weighting) {
+                case Weighting::uniform: sum[idx[c]] += unit; break;
+                case Weighting::area: sum[idx[c]] += face_cross; break;
+                case Weighting::angle: {
+                    const Vec3 x = OpenMesh::cross(e1, e2);
+                    sum[idx[c]] += std::atan2(x.norm(), OpenMesh::dot(e1, e2)) * unit;
+                    break;
+                }
+                case Weighting::max: {
+                    const double l = e1.sqrnorm() * e2.sqrnorm();
+                    if (l > 0.0) sum[idx[c]] += OpenMesh::cross(e1, e2) / l;
+                    break;
+                }
+            }
+        }
+    }
+    for (auto& n : sum) {
+        const double len = n.norm();
+        n = len > 0.0 && std::isfinite(len) ? n / len : Vec3(0.0);
+    }
+    return sum;
+}
+
+}  // namespace subdivkit::normals

@@ -1,0 +1,69 @@
+#pragma once
+
+#include "subdivkit/core/error.h"
+#include "subdivkit/core/mesh.h"
+
+#include <OpenMesh/Core/Geometry/VectorT.hh>
+
+#include <cmath>
+#include <concepts>
+
+namespace subdivkit::subdiv {
+
+/// Moves a new vertex from where its rule put it to where it belongs (double precision).
+/// Any callable `Vec3d(const Vec3d&)` is a projector; a user's own may throw to reject a point.
+template <class P>
+concept Projector = requires(const P& project, const OpenMesh::Vec3d& p) {
+    { project(p) } -> std::convertible_to<OpenMesh::Vec3d>;
+};
+
+/// A projector that also knows the unit normal of its surface (for analytic vertex normals).
+template <class P>
+concept SurfaceProjector = Projector<P> && requires(const P& project, const OpenMesh::Vec3d& p) {
+    { project.normal(p) } -> std::convertible_to<OpenMesh::Vec3d>;
+};
+
+/// Leaves new vertices where the rule put them (plain, flat subdivision).
+struct NoProjection {
+    OpenMesh::Vec3d operator()(const OpenMesh::Vec3d& p) const { return p; }
+};
+
+/// Moves a point radially onto a sphere, computed relative to its centre:
+/// c + r·(p − c)/‖p − c‖. The centre-relative form keeps a small sphere far from the origin
+/// as accurate as its own coordinates allow.
+struct SphereProjection {
+    core::Sphere sphere;
+
+    SphereProjection() = default;
+    explicit SphereProjection(const core::Sphere& s) : sphere(s) {
+        if (!(s.radius > 0.0) || !std::isfinite(s.radius))
+            core::fail<core::InvalidInput>("SphereProjection: radius ", s.radius,
+                                           " is not a positive finite number");
+        if (!std::isfinite(s.center[0]) || !std::isfinite(s.center[1]) ||
+            !std::isfinite(s.center[2]))
+            core::fail<core::InvalidInput>("SphereProjection: centre (", s.center,
+                                           ") is not finite");
+    }
+
+    OpenMesh::Vec3d operator()(const OpenMesh::Vec3d& p) const {
+        const OpenMesh::Vec3d d = p - sphere.center;
+        const double len = d.norm();
+        if (!(len > 0.0))
+            core::fail<core::InvalidInput>("SphereProjection: point (", p,
+                                           ") is at the projection centre; its direction is "
+                                           "undefined");
+        return sphere.center + d * (sphere.radius / len);
+    }
+
+    /// The outward unit normal at (the radial projection of) `p`: (p − c)/‖p − c‖.
+    OpenMesh::Vec3d normal(const OpenMesh::Vec3d& p) const {
+        const OpenMesh::Vec3d d = p - sphere.center;
+        const double len = d.norm();
+        if (!(len > 0.0))
+            core::fail<core::InvalidInput>("SphereProjection::normal: point (", p,
+                                           ") is at the centre");
+        return d / len;
+    }
+};
+
+}  // namespace subdivkit::subdiv

@@ -1,0 +1,56 @@
+#pragma once
+
+#include "subdivkit/core/error.h"
+
+#include <OpenMesh/Core/Geometry/VectorT.hh>
+
+#include <concepts>
+
+namespace subdivkit::subdiv {
+
+using Vec3 = OpenMesh::Vec3d;
+
+/// Places the new vertex of an edge from its two end points (double precision).
+template <class R>
+concept EdgeRule = requires(const R& rule, const Vec3& a) {
+    { rule(a, a) } -> std::convertible_to<Vec3>;
+};
+
+/// Places the new vertex of a triangle from its three corners (double precision).
+template <class R>
+concept FaceRule = requires(const R& rule, const Vec3& a) {
+    { rule(a, a, a) } -> std::convertible_to<Vec3>;
+};
+
+/// The midpoint (a + b) / 2: one rounding per component, symmetric in a and b.
+struct EdgeMidpoint {
+    Vec3 operator()(const Vec3& a, const Vec3& b) const { return 0.5 * (a + b); }
+};
+
+/// The centroid (a + b + c) / 3, formed relative to `a` so that a triangle far from the
+/// origin loses no more digits than its own size demands.
+struct Centroid {
+    Vec3 operator()(const Vec3& a, const Vec3& b, const Vec3& c) const {
+        return a + ((b - a) + (c - a)) / 3.0;
+    }
+};
+
+/// The incenter, where the three angle bisectors meet: the corners weighted by the lengths of
+/// the opposite sides, I = (|BC|·A + |CA|·B + |AB|·C) / perimeter, formed relative to `a`
+/// (I = A + (|CA|·(B − A) + |AB|·(C − A)) / perimeter). The weights are lengths, all ≥ 0, so
+/// the sum has no cancellation. A degenerate (collinear) triangle of non-zero perimeter has
+/// a well-defined point on its longest side.
+/// \throw core::InvalidInput for a zero-perimeter triangle (all three corners equal).
+struct Incenter {
+    Vec3 operator()(const Vec3& a, const Vec3& b, const Vec3& c) const {
+        const Vec3 ab = b - a, ac = c - a;
+        const double la = (c - b).norm(), lb = ac.norm(), lc = ab.norm();
+        const double perimeter = la + lb + lc;
+        if (!(perimeter > 0.0))
+            core::fail<core::InvalidInput>("incenter_1to3: triangle (", a, ") (", b, ") (", c,
+                                           ") has zero perimeter; its incenter is undefined");
+        return a + (lb * ab + lc * ac) / perimeter;
+    }
+};
+
+}  // namespace subdivkit::subdiv

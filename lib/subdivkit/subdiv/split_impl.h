@@ -1,0 +1,224 @@
+#pragma once
+// Template bodies of split_1to4 and split_1to3. Include split.h, not this file, unless you
+// instantiate the kernels for a mesh type of your own (split.h does it for you).
+//
+// Both kernels rebuild the connectivity in place by index arithmetic, in O(V + E + F) with no
+// hashing: every new element's index is a closed-form function of the old element it comes
+// from, so each old edge's midpoint is created exactly once and shared by both faces.
+//
+// Based on: the lecture's recursive subdivision of the tetrahedron (divideTriangle), and the
+// halfedge layout of OpenMesh's ArrayKernel (edge e owns halfedges 2e and 2e + 1).
+
+#include "subdivkit/core/error.h"
+#include "subdivkit/core/mesh.h"
+#include "subdivkit/core/topology.h"
+#include "subdivkit/subdiv/projectors.h"
+#include "subdivkit/subdiv/rules.h"
+
+#include <climits>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace subdivkit::subdiv::detail {
+
+/// Throws unless counts of the refined mesh fit OpenMesh's int handles.
+inline void require_int_handles(const char* who, std::uint64_t n_vertices,
+                                std::uint64_t n_edges, std::uint64_t n_faces) {
+    constexpr std::uint64_t max = INT_MAX;
+    if (n_vertices > max || 2 * n_edges > max || n_faces > max)
+        core::fail<core::InvalidInput>(who, ": the refined mesh (", n_vertices, " vertices, ",
+                                       n_faces, " faces) exceeds OpenMesh's int handles");
+}
+
+template <class Mesh>
+void set_new_point(Mesh& mesh, int v, const OpenMesh::Vec3d& p, const char* who) {
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+        core::fail<core::InvalidInput>(who, ": new vertex ", v, " is not finite (", p, ")");
+    mesh.set_point(typename Mesh::VertexHandle(v), core::from_vec3d<typename Mesh::Point>(p));
+}
+
+}  // namespace subdivkit::subdiv::detail
+
+namespace subdivkit::subdiv {
+
+template <core::OpenMeshMesh Mesh, EdgeRule Rule, Projector Project>
+void split_1to4(Mesh& mesh, const Rule& rule, const Project& project, const SplitOptions& opts) {
+    constexpr const char* who = "midpoint_1to4";
+    using VH = typename Mesh::VertexHandle;
+    using HH = typename Mesh::HalfedgeHandle;
+    using FH = typename Mesh::FaceHandle;
+    if (opts.validate) core::require_triangle_manifold(mesh, who);
+    const int nv = static_cast<int>(mesh.n_vertices());
+    const int ne = static_cast<int>(mesh.n_edges());
+    const int nf = static_cast<int>(mesh.n_faces());
+    if (nf == 0) return;
+    detail::require_int_handles(who, std::uint64_t(nv) + ne, 2ull * ne + 3ull * nf, 4ull * nf);
+
+    // What the rebuild overwrites, read first: each halfedge's target, and the next halfedge
+    // of the boundary ones (a halfedge's faces are rebuilt from the face's own triple).
+    std::vector<int> to(2 * std::size_t(ne));
+    std::vector<int> boundary_next(2 * std::size_t(ne));  // -1 where the halfedge has a face
+    for (int h = 0; h < 2 * ne; ++h) {
+        const HH hh(h);
+        to[h] = mesh.to_vertex_handle(hh).idx();
+        boundary_next[h] = mesh.is_boundary(hh) ? mesh.next_halfedge_handle(hh).idx() : -1;
+    }
+    std::vector<int> face_h(3 * std::size_t(nf));
+    for (int f = 0; f < nf; ++f) {
+        const HH h0 = mesh.halfedge_handle(FH(f));
+        const HH h1 = mesh.next_halfedge_handle(h0);
+        face_h[3 * f] = h0.idx();
+        face_h[3 * f + 1] = h1.idx();
+        face_h[3 * f + 2] = mesh.next_halfedge_handle(h1).idx();
+    }
+    std::vector<int> vertex_h(nv);
+    for (int v = 0; v < nv; ++v) vertex_h[v] = mesh.halfedge_handle(VH(v)).idx();
+
+    // New points first: a rule or projector that throws leaves the mesh as it was.
+    mesh.resize(std::size_t(nv) + ne, ne, nf);
+    try {
+        for (int e = 0; e < ne; ++e) {
+            const auto a = core::to_vec3d(mesh.point(VH(to[2 * e + 1])));
+            const auto b = core::to_vec3d(mesh.point(VH(to[2 * e])));
+            detail::set_new_point(mesh, nv + e, project(rule(a, b)), who);
+        }
+        mesh.resize(std::size_t(nv) + ne, 2 * std::size_t(ne) + 3 * std::size_t(nf),
+                    4 * std::size_t(nf));
+    } catch (...) {
+        mesh.resize(nv, ne, nf);
+        throw;
+    }
+
+    // Old halfedge h (edge e = h/2, from a to b, midpoint m) becomes two halfedges:
+    // first(h): a -> m and second(h): m -> b, both on the split halves 2e and 2e + 1.
+    const auto first = [](int h) { return HH(4 * (h >> 1) + ((h & 1) ? 3 : 0)); };
+    const auto second = [](int h) { return HH(4 * (h >> 1) + ((h & 1) ? 1 : 2)); };
+
+    for (int e = 0; e < ne; ++e) {
+        const VH a(to[2 * e + 1]), b(to[2 * e]), m(nv + e);
+        mesh.set_vertex_handle(HH(4 * e), m);
+        mesh.set_vertex_handle(HH(4 * e + 1), a);
+        mesh.set_vertex_handle(HH(4 * e + 2), b);
+        mesh.set_vertex_handle(HH(4 * e + 3), m);
+        // A vertex on the boundary must point at its outgoing boundary halfedge.
+        HH out = HH(4 * e + 2);
+        for (int h : {2 * e, 2 * e + 1}) {
+            if (boundary_next[h] < 0) continue;
+            mesh.set_face_handle(first(h), FH());
+            mesh.set_face_handle(second(h), FH());
+            mesh.set_next_halfedge_handle(first(h), second(h));
+            mesh.set_next_halfedge_handle(second(h), first(boundary_next[h]));
+            out = second(h);
+        }
+        mesh.set_halfedge_handle(m, out);
+    }
+    for (int v = 0; v < nv; ++v)
+        if (vertex_h[v] >= 0) mesh.set_halfedge_handle(VH(v), first(vertex_h[v]));
+
+    // Face f with halfedges h0 h1 h2 (h_k from v_k to v_k+1, midpoint m_k) becomes the corner
+    // triangles 4f + k = (v_k, m_k, m_k+2) and the centre triangle 4f + 3 = (m_0, m_1, m_2).
+    // Inner edge 2E + 3f + k joins m_k and m_k+2: its even halfedge (m_k -> m_k+2) bounds
+    // corner k, its odd one (m_k+2 -> m_k) the centre.
+    const int inner0 = 2 * ne;
+    for (int f = 0; f < nf; ++f) {
+        const int* h = &face_h[3 * f];
+        const int m[3] = {nv + (h[0] >> 1), nv + (h[1] >> 1), nv + (h[2] >> 1)};
+        const int inner = inner0 + 3 * f;
+        for (int k = 0; k < 3; ++k) {
+            const int k2 = (k + 2) % 3;
+            const HH even(2 * (inner + k)), odd(2 * (inner + k) + 1);
+            mesh.set_vertex_handle(even, VH(m[k2]));
+            mesh.set_vertex_handle(odd, VH(m[k]));
+            const FH corner(4 * f + k);
+            const HH in = first(h[k]), out = second(h[k2]);
+            mesh.set_next_halfedge_handle(in, even);
+            mesh.set_next_halfedge_handle(even, out);
+            mesh.set_next_halfedge_handle(out, in);
+            mesh.set_face_handle(in, corner);
+            mesh.set_face_handle(even, corner);
+            mesh.set_face_handle(out, corner);
+            mesh.set_halfedge_handle(corner, in);
+        }
+        const FH centre(4 * f + 3);
+        const HH c01(2 * (inner + 1) + 1), c12(2 * (inner + 2) + 1), c20(2 * inner + 1);
+        mesh.set_next_halfedge_handle(c01, c12);
+        mesh.set_next_halfedge_handle(c12, c20);
+        mesh.set_next_halfedge_handle(c20, c01);
+        mesh.set_face_handle(c01, centre);
+        mesh.set_face_handle(c12, centre);
+        mesh.set_face_handle(c20, centre);
+        mesh.set_halfedge_handle(centre, c01);
+    }
+}
+
+template <core::OpenMeshMesh Mesh, FaceRule Rule, Projector Project>
+void split_1to3(Mesh& mesh, const Rule& rule, const Project& project, const SplitOptions& opts) {
+    const char* who = opts.name ? opts.name : "split_1to3";
+    using VH = typename Mesh::VertexHandle;
+    using HH = typename Mesh::HalfedgeHandle;
+    using FH = typename Mesh::FaceHandle;
+    if (opts.validate) core::require_triangle_manifold(mesh, who);
+    const int nv = static_cast<int>(mesh.n_vertices());
+    const int ne = static_cast<int>(mesh.n_edges());
+    const int nf = static_cast<int>(mesh.n_faces());
+    if (nf == 0) return;
+    detail::require_int_handles(who, std::uint64_t(nv) + nf, std::uint64_t(ne) + 3ull * nf,
+                                3ull * nf);
+
+    // Old halfedges keep their index, target and (for boundary ones) their links; only the
+    // faces are renumbered, so each face's halfedge triple is all that must be read first.
+    std::vector<int> face_h(3 * std::size_t(nf));
+    for (int f = 0; f < nf; ++f) {
+        const HH h0 = mesh.halfedge_handle(FH(f));
+        const HH h1 = mesh.next_halfedge_handle(h0);
+        face_h[3 * f] = h0.idx();
+        face_h[3 * f + 1] = h1.idx();
+        face_h[3 * f + 2] = mesh.next_halfedge_handle(h1).idx();
+    }
+
+    mesh.resize(std::size_t(nv) + nf, ne, nf);
+    try {
+        for (int f = 0; f < nf; ++f) {
+            const int* h = &face_h[3 * f];
+            const auto a = core::to_vec3d(mesh.point(mesh.to_vertex_handle(HH(h[2]))));
+            const auto b = core::to_vec3d(mesh.point(mesh.to_vertex_handle(HH(h[0]))));
+            const auto c = core::to_vec3d(mesh.point(mesh.to_vertex_handle(HH(h[1]))));
+            detail::set_new_point(mesh, nv + f, project(rule(a, b, c)), who);
+        }
+        mesh.resize(std::size_t(nv) + nf, std::size_t(ne) + 3 * std::size_t(nf),
+                    3 * std::size_t(nf));
+    } catch (...) {
+        mesh.resize(nv, ne, nf);
+        throw;
+    }
+
+    // Face f (halfedges h_k from v_k to v_k+1, new centre c) becomes triangles
+    // 3f + k = (v_k, v_k+1, c). Spoke edge E + 3f + k joins v_k and c: its even halfedge runs
+    // v_k -> c, its odd one c -> v_k.
+    for (int f = 0; f < nf; ++f) {
+        const int* h = &face_h[3 * f];
+        const VH c(nv + f);
+        const int spoke = ne + 3 * f;
+        VH corner[3];
+        for (int k = 0; k < 3; ++k) corner[k] = mesh.to_vertex_handle(HH(h[(k + 2) % 3]));
+        for (int k = 0; k < 3; ++k) {
+            mesh.set_vertex_handle(HH(2 * (spoke + k)), c);
+            mesh.set_vertex_handle(HH(2 * (spoke + k) + 1), corner[k]);
+        }
+        for (int k = 0; k < 3; ++k) {
+            const FH child(3 * f + k);
+            const HH side(h[k]), up(2 * (spoke + (k + 1) % 3)), down(2 * (spoke + k) + 1);
+            mesh.set_next_halfedge_handle(side, up);
+            mesh.set_next_halfedge_handle(up, down);
+            mesh.set_next_halfedge_handle(down, side);
+            mesh.set_face_handle(side, child);
+            mesh.set_face_handle(up, child);
+            mesh.set_face_handle(down, child);
+            mesh.set_halfedge_handle(child, side);
+        }
+        mesh.set_halfedge_handle(c, HH(2 * spoke + 1));
+    }
+}
+
+}  // namespace subdivkit::subdiv

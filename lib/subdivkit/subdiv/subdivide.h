@@ -1,0 +1,50 @@
+#pragma once
+
+#include "subdivkit/core/error.h"
+#include "subdivkit/core/topology.h"
+#include "subdivkit/subdiv/split.h"
+
+#include <utility>
+
+namespace subdivkit::subdiv {
+
+/// Applies `scheme` `levels` times, placing every new vertex with `project`.
+///
+/// The input is checked once; each level is one call of the scheme's kernel. If any level
+/// fails (a projector rejects a point, memory runs out), the mesh is restored to the input:
+/// a copy of the input is kept for that, which costs 1/4^levels (1/3^levels) of the output.
+/// \throw core::InvalidInput for negative levels or a result too large for OpenMesh's int
+///        handles (checked from the closed-form counts before anything is allocated), and
+///        the kernels' errors.
+template <core::OpenMeshMesh Mesh, Projector Project = NoProjection>
+void subdivide(Mesh& mesh, Scheme scheme, int levels, const Project& project = {}) {
+    if (levels < 0)
+        core::fail<core::InvalidInput>("subdivide: level count ", levels, " is negative");
+    core::require_triangle_manifold(mesh, "subdivide");
+    const Counts c = refined_counts(
+        scheme, {mesh.n_vertices(), mesh.n_edges(), mesh.n_faces()}, levels);
+    detail::require_int_handles("subdivide", c.vertices, c.edges, c.faces);
+    if (levels == 0 || mesh.n_faces() == 0) return;
+
+    const Mesh input = mesh;
+    try {
+        for (int level = 0; level < levels; ++level) {
+            switch (scheme) {
+                case Scheme::midpoint:
+                    split_1to4(mesh, EdgeMidpoint{}, project, {.validate = false, .name = "midpoint_1to4"});
+                    break;
+                case Scheme::centroid:
+                    split_1to3(mesh, Centroid{}, project, {.validate = false, .name = "centroid_1to3"});
+                    break;
+                case Scheme::incenter:
+                    split_1to3(mesh, Incenter{}, project, {.validate = false, .name = "incenter_1to3"});
+                    break;
+            }
+        }
+    } catch (...) {
+        mesh = input;
+        throw;
+    }
+}
+
+}  // namespace subdivkit::subdiv

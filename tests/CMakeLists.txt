@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# subdivkit_test(<name> SOURCES files... DEPS targets...): one GoogleTest binary, its tests
+# registered with ctest one by one. Tests run in the build tree's tests/work folder.
+function(subdivkit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} subdivkit_test_support GTest::gtest_main)
+  subdivkit_target_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+add_library(subdivkit_test_support INTERFACE)
+target_include_directories(subdivkit_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(subdivkit_test_support INTERFACE GTest::gtest)
+
+subdivkit_test(core_test SOURCES core/topology_test.cpp core/buffers_test.cpp
+               DEPS subdivkit::core subdivkit::shapes)
+subdivkit_test(shapes_test SOURCES shapes/solids_test.cpp DEPS subdivkit::shapes)
+subdivkit_test(subdiv_test SOURCES subdiv/split_test.cpp subdiv/subdivide_test.cpp
+               DEPS subdivkit::subdiv subdivkit::shapes)
+subdivkit_test(normals_test SOURCES normals/face_average_test.cpp
+               DEPS subdivkit::normals subdivkit::shapes)
