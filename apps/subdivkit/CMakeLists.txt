@@ -1,0 +1,12 @@
+# The command-line tool: main.cpp plus one file per subcommand (the only code that prints).
+add_executable(subdivkit_cli
+  main.cpp
+  memory_budget.cpp
+  sphere_command.cpp
+)
+set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_link_libraries(subdivkit_cli PRIVATE subdivkit::shapes subdivkit::subdiv subdivkit::normals
+                      subdivkit::io vendor::cli11 vendor::fmt)
+target_compile_definitions(subdivkit_cli PRIVATE SUBDIVKIT_VERSION="${PROJECT_VERSION}")
+subdivkit_target_warnings(subdivkit_cli)
