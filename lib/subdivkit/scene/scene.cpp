@@ -1,0 +1,416 @@
+// Scene JSON reading and validation, following docs/SCENE_FORMAT.md: defaults, frames, the
+// camera, and the rule that an unknown key is an error. Camera matrices use GLM's OpenGL
+// conventions (right-handed eye space, clip depth in [−1, 1]).
+
+#include "subdivkit/scene/scene.h"
+
+#include "subdivkit/core/error.h"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
+
+namespace subdivkit::scene {
+
+namespace {
+
+using json = nlohmann::json;
+
+/// Shortest text that reads back as `x` (95, not 95.000000000000000).
+std::string num(double x) {
+    std::array<char, 64> buf{};
+    const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), x);
+    return std::string(buf.data(), r.ptr);
+}
+
+template <int N>
+std::string vec(const glm::vec<N, double>& v) {
+    std::string out(1, '[');
+    for (int k = 0; k < N; ++k) {
+        if (k > 0) out.append(", ");
+        out.append(num(v[k]));
+    }
+    out.push_back(']');
+    return out;
+}
+
+std::string key(const std::string& parent, std::string_view name) {
+    return parent.empty() ? std::string(name) : parent + "." + std::string(name);
+}
+
+template <class... Parts>
+[[noreturn]] void bad(const std::string& path, Parts&&... parts) {
+    core::fail<core::InvalidInput>(path, ": ", std::forward<Parts>(parts)...);
+}
+
+// ---- JSON → values, checking types and finiteness ---------------------------------------------
+
+std::string type_name(const json& v) {
+    if (v.is_null()) return "null";
+    if (v.is_boolean()) return "a boolean";
+    if (v.is_number()) return "a number";
+    if (v.is_string()) return "a string";
+    if (v.is_array()) return "an array";
+    return "an object";
+}
+
+void require_object(const json& v, const std::string& path) {
+    if (!v.is_object()) bad(path.empty() ? std::string("scene") : path, "expected an object, got ", type_name(v));
+}
+
+void check_keys(const json& obj, const std::string& path, std::initializer_list<std::string_view> allowed) {
+    for (const auto& [k, v] : obj.items()) {
+        if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+        std::string list;
+        for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        bad(key(path, k), "unknown key (", path.empty() ? "top level" : path,
+            " accepts: ", list, ")");
+    }
+}
+
+double number(const json& v, const std::string& path) {
+    if (!v.is_number()) bad(path, "expected a number, got ", type_name(v), " ", v.dump());
+    const double x = v.get<double>();
+    if (!std::isfinite(x)) bad(path, v.dump(), " is not a finite number");
+    return x;
+}
+
+int integer(const json& v, const std::string& path) {
+    if (!v.is_number_integer()) bad(path, "expected an integer, got ", type_name(v), " ", v.dump());
+    const auto x = v.get<long long>();
+    if (x < -1'000'000'000LL || x > 1'000'000'000LL) bad(path, x, " is out of range");
+    return static_cast<int>(x);
+}
+
+bool boolean(const json& v, const std::string& path) {
+    if (!v.is_boolean()) bad(path, "expected true or false, got ", type_name(v), " ", v.dump());
+    return v.get<bool>();
+}
+
+template <std::size_t N>
+std::array<double, N> numbers(const json& v, const std::string& path) {
+    if (!v.is_array() || v.size() != N)
+        bad(path, "expected an array of ", N, " numbers, got ", type_name(v), " ", v.dump());
+    std::array<double, N> out{};
+    for (std::size_t i = 0; i < N; ++i) out[i] = number(v[i], path + "[" + std::to_string(i) + "]");
+    return out;
+}
+
+glm::dvec3 vec3(const json& v, const std::string& path) {
+    const auto a = numbers<3>(v, path);
+    return {a[0], a[1], a[2]};
+}
+
+glm::dvec4 vec4(const json& v, const std::string& path) {
+    const auto a = numbers<4>(v, path);
+    return {a[0], a[1], a[2], a[3]};
+}
+
+std::string_view text(const json& v, const std::string& path) {
+    if (!v.is_string()) bad(path, "expected a string, got ", type_name(v), " ", v.dump());
+    return v.get_ref<const std::string&>();
+}
+
+template <class E, std::size_t N>
+E choice(const json& v, const std::string& path, const std::array<std::pair<std::string_view, E>, N>& names) {
+    const auto s = text(v, path);
+    std::string list;
+    for (const auto& [n, e] : names) {
+        if (n == s) return e;
+        list += (list.empty() ? "" : ", ") + std::string(n);
+    }
+    bad(path, "\"", s, "\" is not one of ", list);
+}
+
+constexpr std::array<std::pair<std::string_view, Shading>, 4> shading_names{
+    {{"flat", Shading::flat}, {"gouraud", Shading::gouraud}, {"phong", Shading::phong},
+     {"blinn-phong", Shading::blinn_phong}}};
+constexpr std::array<std::pair<std::string_view, SpecularModel>, 2> specular_names{
+    {{"reflect", SpecularModel::reflect}, {"halfway", SpecularModel::halfway}}};
+constexpr std::array<std::pair<std::string_view, Interpolation>, 2> interpolation_names{
+    {{"perspective", Interpolation::perspective}, {"linear", Interpolation::linear}}};
+constexpr std::array<std::pair<std::string_view, Cull>, 3> cull_names{
+    {{"back", Cull::back}, {"front", Cull::front}, {"none", Cull::none}}};
+
+void read_image(const json& j, const std::string& path, Image& out) {
+    require_object(j, path);
+    check_keys(j, path, {"width", "height", "background"});
+    if (j.contains("width")) out.width = integer(j["width"], key(path, "width"));
+    if (j.contains("height")) out.height = integer(j["height"], key(path, "height"));
+    if (j.contains("background")) out.background = vec3(j["background"], key(path, "background"));
+}
+
+void read_camera(const json& j, const std::string& path, Camera& out) {
+    require_object(j, path);
+    check_keys(j, path, {"eye", "target", "up", "fovy", "aspect", "near", "far"});
+    if (j.contains("eye")) out.eye = vec3(j["eye"], key(path, "eye"));
+    if (j.contains("target")) out.target = vec3(j["target"], key(path, "target"));
+    if (j.contains("up")) out.up = vec3(j["up"], key(path, "up"));
+    if (j.contains("fovy")) out.fovy = number(j["fovy"], key(path, "fovy"));
+    if (j.contains("aspect")) {
+        if (j["aspect"].is_null()) out.aspect.reset();
+        else out.aspect = number(j["aspect"], key(path, "aspect"));
+    }
+    if (j.contains("near")) out.near = number(j["near"], key(path, "near"));
+    if (j.contains("far")) out.far = number(j["far"], key(path, "far"));
+}
+
+void read_material(const json& j, const std::string& path, Material& out) {
+    require_object(j, path);
+    check_keys(j, path, {"ka", "kd", "ks", "shininess", "ke"});
+    if (j.contains("ka")) out.ka = vec3(j["ka"], key(path, "ka"));
+    if (j.contains("kd")) out.kd = vec3(j["kd"], key(path, "kd"));
+    if (j.contains("ks")) out.ks = vec3(j["ks"], key(path, "ks"));
+    if (j.contains("shininess")) out.shininess = number(j["shininess"], key(path, "shininess"));
+    if (j.contains("ke")) out.ke = vec3(j["ke"], key(path, "ke"));
+}
+
+Light read_light(const json& j, const std::string& path) {
+    require_object(j, path);
+    check_keys(j, path, {"position", "ambient", "diffuse", "specular", "attenuation",
+                         "spot_direction", "spot_cutoff", "spot_exponent"});
+    if (!j.contains("position")) bad(path, "a light needs a \"position\" [x, y, z, w]");
+    Light out;
+    out.position = vec4(j["position"], key(path, "position"));
+    if (j.contains("ambient")) out.ambient = vec3(j["ambient"], key(path, "ambient"));
+    if (j.contains("diffuse")) out.diffuse = vec3(j["diffuse"], key(path, "diffuse"));
+    if (j.contains("specular")) out.specular = vec3(j["specular"], key(path, "specular"));
+    if (j.contains("attenuation")) out.attenuation = vec3(j["attenuation"], key(path, "attenuation"));
+    if (j.contains("spot_direction"))
+        out.spot_direction = vec3(j["spot_direction"], key(path, "spot_direction"));
+    if (j.contains("spot_cutoff")) out.spot_cutoff = number(j["spot_cutoff"], key(path, "spot_cutoff"));
+    if (j.contains("spot_exponent"))
+        out.spot_exponent = number(j["spot_exponent"], key(path, "spot_exponent"));
+    return out;
+}
+
+// ---- value checks, shared by parse_scene and validate -----------------------------------------
+
+void check_color(const Color& c, const std::string& path) {
+    for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(c[k]) || c[k] < 0.0) bad(path, vec(c), " must be finite and >= 0");
+}
+
+void check_unit_color(const Color& c, const std::string& path) {
+    for (int k = 0; k < 3; ++k)
+        if (!(c[k] >= 0.0 && c[k] <= 1.0)) bad(path, vec(c), " has a component outside [0, 1]");
+}
+
+void check_finite(const glm::dvec3& v, const std::string& path) {
+    for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(v[k])) bad(path, vec(v), " is not finite");
+}
+
+void check_material(const Material& m, const std::string& path) {
+    check_color(m.ka, key(path, "ka"));
+    check_color(m.kd, key(path, "kd"));
+    check_color(m.ks, key(path, "ks"));
+    check_color(m.ke, key(path, "ke"));
+    if (!std::isfinite(m.shininess) || m.shininess < 0.0)
+        bad(key(path, "shininess"), num(m.shininess), " must be finite and >= 0");
+}
+
+void check_light(const Light& l, const std::string& path) {
+    const auto& p = l.position;
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !std::isfinite(p.w))
+        bad(key(path, "position"), vec(p), " is not finite");
+    if (p.w == 0.0 && p.x == 0.0 && p.y == 0.0 && p.z == 0.0)
+        bad(key(path, "position"), vec(p), ": a directional light (w = 0) needs a non-zero direction");
+    check_color(l.ambient, key(path, "ambient"));
+    check_color(l.diffuse, key(path, "diffuse"));
+    check_color(l.specular, key(path, "specular"));
+    const auto& a = l.attenuation;
+    check_color(a, key(path, "attenuation"));
+    if (a.x + a.y + a.z <= 0.0) bad(key(path, "attenuation"), vec(a), " is zero: 1 / (a + b·d + c·d²) is undefined");
+    check_finite(l.spot_direction, key(path, "spot_direction"));
+    if (glm::length(l.spot_direction) == 0.0)
+        bad(key(path, "spot_direction"), vec(l.spot_direction), " has zero length");
+    if (!(l.spot_cutoff >= 0.0 && l.spot_cutoff <= 90.0) && l.spot_cutoff != 180.0)
+        bad(key(path, "spot_cutoff"), num(l.spot_cutoff), " is outside [0, 90] or 180");
+    if (!std::isfinite(l.spot_exponent) || l.spot_exponent < 0.0)
+        bad(key(path, "spot_exponent"), num(l.spot_exponent), " must be finite and >= 0");
+}
+
+}  // namespace
+
+// ---- public -------------------------------------------------------------------------------------
+
+SpecularModel specular_model(const Scene& scene) {
+    if (scene.specular) return *scene.specular;
+    return scene.shading == Shading::phong ? SpecularModel::reflect : SpecularModel::halfway;
+}
+
+const Material& back_material(const Scene& scene) {
+    return scene.back_material ? *scene.back_material : scene.material;
+}
+
+double aspect_ratio(const Scene& scene) {
+    if (scene.camera.aspect) return *scene.camera.aspect;
+    return static_cast<double>(scene.image.width) / static_cast<double>(scene.image.height);
+}
+
+glm::dmat4 view_matrix(const Camera& camera) { return glm::lookAt(camera.eye, camera.target, camera.up); }
+
+glm::dmat4 projection_matrix(const Camera& camera, double aspect) {
+    return glm::perspective(glm::radians(camera.fovy), aspect, camera.near, camera.far);
+}
+
+glm::dmat4 projection_matrix(const Scene& scene) { return projection_matrix(scene.camera, aspect_ratio(scene)); }
+
+glm::dmat4 model_view_projection(const Scene& scene) {
+    return projection_matrix(scene) * view_matrix(scene.camera) * scene.model_matrix;
+}
+
+glm::dmat3 normal_matrix(const Scene& scene) {
+    return glm::transpose(glm::inverse(glm::dmat3(scene.model_matrix)));
+}
+
+void validate(const Scene& s) {
+    if (s.image.width < 1 || s.image.width > max_image_side)
+        bad("image.width", s.image.width, " is outside [1, ", max_image_side, "]");
+    if (s.image.height < 1 || s.image.height > max_image_side)
+        bad("image.height", s.image.height, " is outside [1, ", max_image_side, "]");
+    check_unit_color(s.image.background, "image.background");
+
+    const auto& c = s.camera;
+    check_finite(c.eye, "camera.eye");
+    check_finite(c.target, "camera.target");
+    check_finite(c.up, "camera.up");
+    const glm::dvec3 forward = c.target - c.eye;
+    if (glm::length(forward) == 0.0) bad("camera.target", vec(c.target), " equals camera.eye");
+    if (glm::length(glm::cross(forward, c.up)) <= 1e-12 * glm::length(forward) * glm::length(c.up))
+        bad("camera.up", vec(c.up), " is zero or parallel to the view direction ", vec(forward));
+    if (!(c.fovy > 0.0 && c.fovy < 180.0)) bad("camera.fovy", num(c.fovy), " is outside (0, 180)");
+    if (c.aspect && !(*c.aspect > 0.0 && std::isfinite(*c.aspect)))
+        bad("camera.aspect", num(*c.aspect), " must be > 0 (or null for width / height)");
+    if (!(c.near > 0.0 && std::isfinite(c.near))) bad("camera.near", num(c.near), " must be > 0");
+    if (!(c.far > c.near && std::isfinite(c.far)))
+        bad("camera.far", num(c.far), " must be greater than camera.near (", num(c.near), ")");
+
+    check_color(s.global_ambient, "global_ambient");
+    for (int col = 0; col < 4; ++col)
+        for (int row = 0; row < 4; ++row)
+            if (!std::isfinite(s.model_matrix[col][row]))
+                bad("model_matrix", "element ", 4 * col + row, " is not finite");
+    if (glm::determinant(glm::dmat3(s.model_matrix)) == 0.0)
+        bad("model_matrix", "its upper 3x3 is singular, so normals cannot be transformed");
+    check_material(s.material, "material");
+    if (s.back_material) check_material(*s.back_material, "back_material");
+    if (s.lights.size() > max_lights)
+        bad("lights", s.lights.size(), " lights, at most ", max_lights, " are allowed");
+    for (std::size_t i = 0; i < s.lights.size(); ++i)
+        check_light(s.lights[i], "lights[" + std::to_string(i) + "]");
+    if (s.ssaa < 1 || s.ssaa > max_ssaa) bad("ssaa", s.ssaa, " is outside [1, ", max_ssaa, "]");
+    check_unit_color(s.wireframe_color, "wireframe_color");
+}
+
+Scene parse_scene(std::string_view json_text, const Scene& base) {
+    json j;
+    try {
+        j = json::parse(json_text.begin(), json_text.end());
+    } catch (const json::parse_error& e) {
+        core::fail<core::InvalidInput>("scene JSON is malformed: ", e.what());
+    }
+    require_object(j, "");
+    check_keys(j, "", {"description", "image", "camera", "shading", "specular", "specular_gate",
+                       "local_viewer", "attenuate_ambient", "interpolation", "cull", "two_sided",
+                       "global_ambient", "model_matrix", "material", "back_material", "lights",
+                       "ssaa", "wireframe", "wireframe_color"});
+    Scene s = base;
+    if (j.contains("description")) (void)text(j["description"], "description");
+    if (j.contains("image")) read_image(j["image"], "image", s.image);
+    if (j.contains("camera")) read_camera(j["camera"], "camera", s.camera);
+    if (j.contains("shading")) s.shading = choice(j["shading"], "shading", shading_names);
+    if (j.contains("specular")) {
+        if (j["specular"].is_null()) s.specular.reset();
+        else s.specular = choice(j["specular"], "specular", specular_names);
+    }
+    if (j.contains("specular_gate")) s.specular_gate = boolean(j["specular_gate"], "specular_gate");
+    if (j.contains("local_viewer")) s.local_viewer = boolean(j["local_viewer"], "local_viewer");
+    if (j.contains("attenuate_ambient"))
+        s.attenuate_ambient = boolean(j["attenuate_ambient"], "attenuate_ambient");
+    if (j.contains("interpolation"))
+        s.interpolation = choice(j["interpolation"], "interpolation", interpolation_names);
+    if (j.contains("cull")) s.cull = choice(j["cull"], "cull", cull_names);
+    if (j.contains("two_sided")) s.two_sided = boolean(j["two_sided"], "two_sided");
+    if (j.contains("global_ambient")) s.global_ambient = vec3(j["global_ambient"], "global_ambient");
+    if (j.contains("model_matrix")) {
+        const auto m = numbers<16>(j["model_matrix"], "model_matrix");
+        s.model_matrix = glm::make_mat4(m.data());  // column-major, as glTF
+    }
+    if (j.contains("material")) read_material(j["material"], "material", s.material);
+    if (j.contains("back_material")) {
+        if (j["back_material"].is_null()) {
+            s.back_material.reset();
+        } else {
+            Material m = s.back_material.value_or(Material{});
+            read_material(j["back_material"], "back_material", m);
+            s.back_material = m;
+        }
+    }
+    if (j.contains("lights")) {
+        const auto& arr = j["lights"];
+        if (!arr.is_array()) bad("lights", "expected an array of lights, got ", type_name(arr));
+        if (arr.size() > max_lights)
+            bad("lights", arr.size(), " lights, at most ", max_lights, " are allowed");
+        s.lights.clear();
+        for (std::size_t i = 0; i < arr.size(); ++i)
+            s.lights.push_back(read_light(arr[i], "lights[" + std::to_string(i) + "]"));
+    }
+    if (j.contains("ssaa")) s.ssaa = integer(j["ssaa"], "ssaa");
+    if (j.contains("wireframe")) s.wireframe = boolean(j["wireframe"], "wireframe");
+    if (j.contains("wireframe_color")) s.wireframe_color = vec3(j["wireframe_color"], "wireframe_color");
+    validate(s);
+    return s;
+}
+
+Scene read_scene(const std::filesystem::path& path, const Scene& base) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) core::fail<core::IOError>(path.string(), ": cannot open the scene file");
+    std::ostringstream text_stream;
+    text_stream << in.rdbuf();
+    if (in.bad()) core::fail<core::IOError>(path.string(), ": reading the scene file failed");
+    try {
+        return parse_scene(text_stream.str(), base);
+    } catch (const core::InvalidInput& e) {
+        core::fail<core::InvalidInput>(path.string(), ": ", e.what());
+    }
+}
+
+std::string_view to_string(Shading s) {
+    for (const auto& [n, e] : shading_names)
+        if (e == s) return n;
+    return "?";
+}
+std::string_view to_string(SpecularModel s) {
+    for (const auto& [n, e] : specular_names)
+        if (e == s) return n;
+    return "?";
+}
+std::string_view to_string(Interpolation i) {
+    for (const auto& [n, e] : interpolation_names)
+        if (e == i) return n;
+    return "?";
+}
+std::string_view to_string(Cull c) {
+    for (const auto& [n, e] : cull_names)
+        if (e == c) return n;
+    return "?";
+}
+
+Shading parse_shading(std::string_view name) {
+    for (const auto& [n, e] : shading_names)
+        if (n == name) return e;
+    core::fail<core::InvalidInput>("shading \"", name, "\" is not one of flat, gouraud, phong, blinn-phong");
+}
+
+}  // namespace subdivkit::scene
