@@ -1,0 +1,805 @@
+// glTF 2.0 export and import through tinygltf (the only file of the toolkit that includes
+// tiny_gltf.h).
+//
+// Based on: the glTF 2.0 specification (Khronos, 2021), §3.6 (buffers, accessors, alignment),
+// §3.7.2 (meshes: attribute semantics, indices, primitive restart), §3.9 (materials) and
+// Appendix B (BRDF: alpha = roughness^2); KHR_materials_specular; Walter, Marschner, Li,
+// Torrance, "Microfacet Models for Refraction through Rough Surfaces", EGSR 2007, §5.2 (eq. 30:
+// Blinn-Phong exponent n and Beckmann width alpha_b are related by n = 2 / alpha_b^2 - 2).
+//
+// Layout of what we write: one buffer holding POSITION (float32 vec3), then NORMAL (float32
+// vec3, if any), then the indices (uint16 when every index is below 65535, else uint32), each
+// in its own buffer view starting on a 4-byte boundary; one mesh with one triangle primitive,
+// one node, one scene, and one material.
+//
+// Material mapping (the Phong values themselves are kept in material.extras.phong, so our own
+// reader gets them back exactly; the PBR fields are for every other viewer):
+//   baseColorFactor     = (kd, 1)
+//   metallicFactor      = 0                 a Phong material is a dielectric with a highlight
+//   roughnessFactor     = (2 / (n + 2))^(1/4)
+//                         Walter et al. give the Beckmann width alpha_b = sqrt(2 / (n + 2)) for
+//                         a Blinn-Phong exponent n; glTF squares its roughness to get alpha, so
+//                         roughness = sqrt(alpha_b). n = 0 gives 0.84, n = 32 gives 0.49,
+//                         n = 1000 gives 0.21.
+//   KHR_materials_specular.specularColorFactor = ks, specularFactor = 1
+//   emissiveFactor      = ke
+//   ka has no PBR counterpart (ambient light comes from the environment) and lives only in
+//   extras.
+
+#include "subdivkit/io/gltf.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string_view>
+#include <system_error>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
+
+#include "subdivkit/core/error.h"
+
+#ifndef SUBDIVKIT_VERSION
+#error "SUBDIVKIT_VERSION must be defined by the build (see lib/CMakeLists.txt)"
+#endif
+
+namespace subdivkit::io {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kComponentFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
+
+enum class Container { glb, gltf };
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return s;
+}
+
+Container container_for(const fs::path& path) {
+    const auto ext = lower(path.extension().string());
+    if (ext == ".glb") return Container::glb;
+    if (ext == ".gltf") return Container::gltf;
+    core::fail<core::InvalidInput>("write_gltf: ", path, ": unknown extension '",
+                                   path.extension().string(), "' (expected .glb or .gltf)");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writing
+// ---------------------------------------------------------------------------------------------
+
+void check_writable(const core::MeshBuffers& mesh, const fs::path& path) {
+    if (mesh.positions.empty() || mesh.indices.empty())
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": the mesh is empty (",
+                                       mesh.vertex_count(), " vertices, ", mesh.triangle_count(),
+                                       " triangles)");
+    if (mesh.positions.size() % 3 != 0)
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", mesh.positions.size(),
+                                       " position floats is not a multiple of 3");
+    if (mesh.indices.size() % 3 != 0)
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", mesh.indices.size(),
+                                       " indices is not a multiple of 3");
+    if (mesh.has_normals() && mesh.normals.size() != mesh.positions.size())
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", mesh.normals.size() / 3,
+                                       " normals for ", mesh.vertex_count(), " vertices");
+    // The largest index of the widest type is primitive restart, which glTF forbids.
+    if (mesh.vertex_count() > std::numeric_limits<std::uint32_t>::max())
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", mesh.vertex_count(),
+                                       " vertices is more than uint32 indices can address");
+    for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+        if (!std::isfinite(mesh.positions[i]))
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": vertex ", i / 3,
+                                           " has a non-finite coordinate");
+    for (std::size_t v = 0; v < mesh.normals.size() / 3; ++v) {
+        const float* n = &mesh.normals[3 * v];
+        const double len = std::sqrt(double{n[0]} * n[0] + double{n[1]} * n[1] +
+                                     double{n[2]} * n[2]);
+        // glTF requires unit normals; the Khronos validator allows |len - 1| up to 5e-4.
+        if (!std::isfinite(len) || std::abs(len - 1.0) > 1e-4)
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": normal ", v, " has length ",
+                                           len, ", glTF needs unit normals");
+    }
+    for (std::size_t i = 0; i < mesh.indices.size(); ++i)
+        if (mesh.indices[i] >= mesh.vertex_count())
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": index ", i, " of triangle ",
+                                           i / 3, " is ", mesh.indices[i], " but there are only ",
+                                           mesh.vertex_count(), " vertices");
+}
+
+void check_material(const PhongMaterial& m, const fs::path& path) {
+    const std::pair<const char*, const OpenMesh::Vec3d*> colours[] = {
+        {"ka", &m.ka}, {"kd", &m.kd}, {"ks", &m.ks}, {"ke", &m.ke}};
+    for (const auto& [name, c] : colours)
+        for (int k = 0; k < 3; ++k)
+            if (!((*c)[k] >= 0.0 && (*c)[k] <= 1.0))
+                core::fail<core::InvalidInput>("write_gltf: ", path, ": material ", name, "[", k,
+                                               "] = ", (*c)[k], " is outside [0, 1]");
+    if (!(m.shininess >= 0.0) || !std::isfinite(m.shininess))
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": material shininess ",
+                                       m.shininess, " is not a non-negative number");
+}
+
+void append_bytes(std::vector<unsigned char>& out, const void* data, std::size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    out.insert(out.end(), p, p + bytes);
+    while (out.size() % 4 != 0) out.push_back(0);  // keep every view 4-byte aligned
+}
+
+int add_view(tinygltf::Model& model, std::vector<unsigned char>& data, const void* bytes,
+             std::size_t size, int target) {
+    tinygltf::BufferView view;
+    view.buffer = 0;
+    view.byteOffset = data.size();
+    view.byteLength = size;
+    view.target = target;
+    append_bytes(data, bytes, size);
+    model.bufferViews.push_back(view);
+    return static_cast<int>(model.bufferViews.size() - 1);
+}
+
+// A float vec3 accessor with min/max taken from the float values themselves.
+int add_vec3_accessor(tinygltf::Model& model, std::vector<unsigned char>& data,
+                      const std::vector<float>& xyz) {
+    tinygltf::Accessor acc;
+    acc.bufferView = add_view(model, data, xyz.data(), xyz.size() * sizeof(float),
+                              TINYGLTF_TARGET_ARRAY_BUFFER);
+    acc.componentType = kComponentFloat;
+    acc.type = TINYGLTF_TYPE_VEC3;
+    acc.count = xyz.size() / 3;
+    std::array<float, 3> lo{xyz[0], xyz[1], xyz[2]}, hi = lo;
+    for (std::size_t i = 0; i < xyz.size(); ++i) {
+        lo[i % 3] = std::min(lo[i % 3], xyz[i]);
+        hi[i % 3] = std::max(hi[i % 3], xyz[i]);
+    }
+    acc.minValues.assign(lo.begin(), lo.end());
+    acc.maxValues.assign(hi.begin(), hi.end());
+    model.accessors.push_back(acc);
+    return static_cast<int>(model.accessors.size() - 1);
+}
+
+int add_index_accessor(tinygltf::Model& model, std::vector<unsigned char>& data,
+                       const std::vector<std::uint32_t>& indices) {
+    const std::uint32_t largest = *std::max_element(indices.begin(), indices.end());
+    tinygltf::Accessor acc;
+    acc.type = TINYGLTF_TYPE_SCALAR;
+    acc.count = indices.size();
+    if (largest < 0xFFFFu) {
+        std::vector<std::uint16_t> narrow(indices.begin(), indices.end());
+        acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+        acc.bufferView = add_view(model, data, narrow.data(), narrow.size() * 2,
+                                  TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    } else {
+        acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+        acc.bufferView = add_view(model, data, indices.data(), indices.size() * 4,
+                                  TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    }
+    model.accessors.push_back(acc);
+    return static_cast<int>(model.accessors.size() - 1);
+}
+
+tinygltf::Value vec3_value(const OpenMesh::Vec3d& v) {
+    return tinygltf::Value(tinygltf::Value::Array{tinygltf::Value(v[0]), tinygltf::Value(v[1]),
+                                                  tinygltf::Value(v[2])});
+}
+
+tinygltf::Material make_material(const PhongMaterial& m) {
+    tinygltf::Material mat;
+    mat.name = "phong";
+    mat.pbrMetallicRoughness.baseColorFactor = {m.kd[0], m.kd[1], m.kd[2], 1.0};
+    mat.pbrMetallicRoughness.metallicFactor = 0.0;
+    mat.pbrMetallicRoughness.roughnessFactor = phong_roughness(m.shininess);
+    mat.emissiveFactor = {m.ke[0], m.ke[1], m.ke[2]};
+    mat.extensions["KHR_materials_specular"] = tinygltf::Value(tinygltf::Value::Object{
+        {"specularFactor", tinygltf::Value(1.0)}, {"specularColorFactor", vec3_value(m.ks)}});
+    mat.extras = tinygltf::Value(tinygltf::Value::Object{
+        {"phong", tinygltf::Value(tinygltf::Value::Object{{"ka", vec3_value(m.ka)},
+                                                          {"kd", vec3_value(m.kd)},
+                                                          {"ks", vec3_value(m.ks)},
+                                                          {"shininess", tinygltf::Value(m.shininess)},
+                                                          {"ke", vec3_value(m.ke)}})}});
+    return mat;
+}
+
+tinygltf::Model make_model(const core::MeshBuffers& mesh, const GltfWriteOptions& opts) {
+    tinygltf::Model model;
+    model.asset.version = "2.0";
+    model.asset.generator = "subdivkit " SUBDIVKIT_VERSION;
+
+    std::vector<unsigned char> data;
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.attributes["POSITION"] = add_vec3_accessor(model, data, mesh.positions);
+    if (mesh.has_normals()) prim.attributes["NORMAL"] = add_vec3_accessor(model, data, mesh.normals);
+    prim.indices = add_index_accessor(model, data, mesh.indices);
+    if (opts.material) {
+        model.materials.push_back(make_material(*opts.material));
+        model.extensionsUsed.push_back("KHR_materials_specular");
+        prim.material = 0;
+    }
+
+    tinygltf::Buffer buffer;
+    buffer.data = std::move(data);
+    model.buffers.push_back(std::move(buffer));
+
+    tinygltf::Mesh m;
+    m.name = "subdivkit";
+    m.primitives.push_back(std::move(prim));
+    model.meshes.push_back(std::move(m));
+    tinygltf::Node node;
+    node.mesh = 0;
+    model.nodes.push_back(node);
+    tinygltf::Scene scene;
+    scene.nodes.push_back(0);
+    model.scenes.push_back(scene);
+    model.defaultScene = 0;
+    return model;
+}
+
+// RFC 3986 percent-encoding of a relative file name for a buffer URI.
+std::string uri_encode(const std::string& name) {
+    static constexpr char hex[] = "0123456789ABCDEF";
+    std::string out;
+    for (unsigned char c : name) {
+        if (std::isalnum(c) || c == '-' || c == '_' || c == '.' || c == '~') {
+            out.push_back(static_cast<char>(c));
+        } else {
+            out.push_back('%');
+            out.push_back(hex[c >> 4]);
+            out.push_back(hex[c & 15]);
+        }
+    }
+    return out;
+}
+
+// Temporary files beside the target; removed on destruction unless committed.
+class TempFiles {
+public:
+    TempFiles() = default;
+    TempFiles(const TempFiles&) = delete;
+    TempFiles& operator=(const TempFiles&) = delete;
+    ~TempFiles() {
+        for (const auto& [tmp, dst] : files_) {
+            std::error_code ec;
+            fs::remove(tmp, ec);
+        }
+    }
+
+    fs::path make(const fs::path& target) {
+        static std::mt19937_64 rng{std::random_device{}()};
+        std::ostringstream name;
+        name << '.' << target.filename().string() << ".tmp" << std::hex << rng();
+        auto tmp = target.parent_path() / name.str();
+        files_.emplace_back(tmp, target);
+        return tmp;
+    }
+
+    /// Renames every temporary file onto its target, in the order they were made.
+    void commit() {
+        for (const auto& [tmp, dst] : files_) {
+            std::error_code ec;
+            fs::rename(tmp, dst, ec);
+            if (ec)
+                core::fail<core::IOError>("write_gltf: ", dst, ": cannot rename the temporary file ",
+                                          tmp.filename(), " into place: ", ec.message());
+        }
+        files_.clear();
+    }
+
+private:
+    std::vector<std::pair<fs::path, fs::path>> files_;
+};
+
+void write_file(const fs::path& tmp, const fs::path& target, const char* data, std::size_t size) {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out)
+        core::fail<core::IOError>("write_gltf: ", target, ": cannot create a file in ",
+                                  target.parent_path().empty() ? fs::path(".") : target.parent_path(),
+                                  ": ", std::strerror(errno));
+    out.write(data, static_cast<std::streamsize>(size));
+    out.close();
+    if (!out)
+        core::fail<core::IOError>("write_gltf: ", target, ": writing failed: ",
+                                  std::strerror(errno));
+}
+
+}  // namespace
+
+double phong_roughness(double shininess) {
+    return std::sqrt(std::sqrt(2.0 / (std::max(shininess, 0.0) + 2.0)));
+}
+
+void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfWriteOptions& opts) {
+    const Container container = container_for(path);
+    if (path.filename().empty() || path.stem().empty())
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": not a file name");
+    check_writable(mesh, path);
+    if (opts.material) check_material(*opts.material, path);
+
+    tinygltf::Model model = make_model(mesh, opts);
+    const std::size_t data_bytes = model.buffers[0].data.size();
+    if (container == Container::glb && data_bytes > std::numeric_limits<std::uint32_t>::max() - 1024)
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", data_bytes,
+                                       " bytes of data do not fit in a GLB file (4 GiB)");
+
+    tinygltf::TinyGLTF gltf;
+    TempFiles temps;
+    if (container == Container::glb) {
+        std::ostringstream os(std::ios::binary);
+        if (!gltf.WriteGltfSceneToStream(&model, os, false, true) || !os)
+            core::fail<core::IOError>("write_gltf: ", path, ": tinygltf could not serialize the model");
+        const std::string bytes = std::move(os).str();
+        write_file(temps.make(path), path, bytes.data(), bytes.size());
+    } else if (opts.embed_buffers) {
+        std::ostringstream os;
+        if (!gltf.WriteGltfSceneToStream(&model, os, true, false) || !os)
+            core::fail<core::IOError>("write_gltf: ", path, ": tinygltf could not serialize the model");
+        const std::string text = std::move(os).str();
+        write_file(temps.make(path), path, text.data(), text.size());
+    } else {
+        // tinygltf's stream writer always embeds buffers, and its file writer writes the .bin
+        // under its final name. So serialize without the data and point the buffer at the
+        // sidecar ourselves; both files then go through temporary names.
+        std::vector<unsigned char> data = std::move(model.buffers[0].data);
+        model.buffers[0].data.clear();
+        std::ostringstream os;
+        if (!gltf.WriteGltfSceneToStream(&model, os, true, false) || !os)
+            core::fail<core::IOError>("write_gltf: ", path, ": tinygltf could not serialize the model");
+        auto doc = nlohmann::json::parse(std::move(os).str());
+        const fs::path bin = fs::path(path).replace_extension(".bin");
+        doc["buffers"][0]["uri"] = uri_encode(bin.filename().string());
+        doc["buffers"][0]["byteLength"] = data.size();
+        const std::string text = doc.dump(2) + "\n";
+        write_file(temps.make(bin), bin, reinterpret_cast<const char*>(data.data()), data.size());
+        write_file(temps.make(path), path, text.data(), text.size());
+    }
+    temps.commit();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reading
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+struct Loaded {
+    tinygltf::Model model;
+    std::size_t file_bytes = 0;
+};
+
+Loaded load(const fs::path& path, const char* who) {
+    std::error_code ec;
+    if (!fs::exists(path, ec))
+        core::fail<core::IOError>(who, ": ", path, ": no such file");
+    if (!fs::is_regular_file(path, ec))
+        core::fail<core::IOError>(who, ": ", path, ": not a regular file");
+    Loaded out;
+    out.file_bytes = static_cast<std::size_t>(fs::file_size(path, ec));
+    if (ec) core::fail<core::IOError>(who, ": ", path, ": ", ec.message());
+
+    // The container is told by the content, not the extension: GLB starts with "glTF".
+    char magic[4] = {};
+    {
+        std::ifstream in(path, std::ios::binary);
+        if (!in) core::fail<core::IOError>(who, ": ", path, ": cannot open: ", std::strerror(errno));
+        in.read(magic, 4);
+    }
+    tinygltf::TinyGLTF gltf;
+    std::string err, warn;
+    bool ok = false;
+    if (std::string_view(magic, 4) == "glTF")
+        ok = gltf.LoadBinaryFromFile(&out.model, &err, &warn, path.string());
+    else
+        ok = gltf.LoadASCIIFromFile(&out.model, &err, &warn, path.string());
+    if (!ok) {
+        while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+        for (auto& c : err)
+            if (c == '\n') c = ' ';
+        core::fail<core::IOError>(who, ": ", path, ": not a readable glTF file: ",
+                                  err.empty() ? std::string("unknown tinygltf error") : err);
+    }
+    return out;
+}
+
+const char* component_name(int type) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: return "int8";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "uint8";
+        case TINYGLTF_COMPONENT_TYPE_SHORT: return "int16";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "uint16";
+        case TINYGLTF_COMPONENT_TYPE_INT: return "int32";
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "uint32";
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return "float32";
+        default: return "unknown";
+    }
+}
+
+// Each check below throws IOError naming the file, the object and the reason.
+
+const tinygltf::Accessor& checked_accessor(const tinygltf::Model& model, int index,
+                                           const fs::path& path, const std::string& what) {
+    if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
+        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " refers to accessor ", index,
+                                  " of ", model.accessors.size());
+    const auto& acc = model.accessors[static_cast<std::size_t>(index)];
+    if (acc.sparse.isSparse)
+        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " uses a sparse accessor, "
+                                  "which is not supported");
+    if (acc.bufferView < 0 || static_cast<std::size_t>(acc.bufferView) >= model.bufferViews.size())
+        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " has no valid buffer view");
+    const auto& view = model.bufferViews[static_cast<std::size_t>(acc.bufferView)];
+    if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size())
+        core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": buffer view ",
+                                  acc.bufferView, " refers to buffer ", view.buffer, " of ",
+                                  model.buffers.size());
+    return acc;
+}
+
+// Bounds of one accessor's bytes inside its buffer: start, stride, element size.
+struct Span {
+    const unsigned char* base;
+    std::size_t stride;
+};
+
+Span checked_span(const tinygltf::Model& model, const tinygltf::Accessor& acc,
+                  std::size_t element_bytes, const fs::path& path, const std::string& what) {
+    const auto& view = model.bufferViews[static_cast<std::size_t>(acc.bufferView)];
+    const auto& buffer = model.buffers[static_cast<std::size_t>(view.buffer)];
+    const std::size_t stride = view.byteStride ? view.byteStride : element_bytes;
+    if (stride < element_bytes)
+        core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": byte stride ", stride,
+                                  " is smaller than an element (", element_bytes, " bytes)");
+    if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
+        core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": buffer view ",
+                                  acc.bufferView, " (offset ", view.byteOffset, ", length ",
+                                  view.byteLength, ") runs past its buffer of ",
+                                  buffer.data.size(), " bytes");
+    if (acc.count > 0) {
+        const std::size_t last = (acc.count - 1) * stride + element_bytes;
+        if (acc.byteOffset > view.byteLength || last > view.byteLength - acc.byteOffset)
+            core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": ", acc.count,
+                                      " elements from offset ", acc.byteOffset,
+                                      " run past buffer view ", acc.bufferView, " of ",
+                                      view.byteLength, " bytes");
+    }
+    return {buffer.data.data() + view.byteOffset + acc.byteOffset, stride};
+}
+
+std::vector<float> read_vec3(const tinygltf::Model& model, int index, const fs::path& path,
+                             const std::string& what) {
+    const auto& acc = checked_accessor(model, index, path, what);
+    if (acc.type != TINYGLTF_TYPE_VEC3 || acc.componentType != kComponentFloat)
+        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " is ",
+                                  component_name(acc.componentType), " with ",
+                                  tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type)),
+                                  " components; only float32 vec3 is supported");
+    if (acc.normalized)
+        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " is marked normalized");
+    const auto span = checked_span(model, acc, 12, path, what);
+    std::vector<float> out(3 * acc.count);
+    for (std::size_t i = 0; i < acc.count; ++i)
+        std::memcpy(&out[3 * i], span.base + i * span.stride, 12);
+    return out;
+}
+
+std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int index,
+                                        std::size_t vertices, const fs::path& path,
+                                        const std::string& what) {
+    const auto& acc = checked_accessor(model, index, path, what);
+    if (acc.type != TINYGLTF_TYPE_SCALAR)
+        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " are not scalars");
+    std::size_t bytes = 0;
+    switch (acc.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: bytes = 1; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: bytes = 2; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: bytes = 4; break;
+        default:
+            core::fail<core::IOError>("read_gltf: ", path, ": ", what, " are ",
+                                      component_name(acc.componentType),
+                                      "; indices must be uint8, uint16 or uint32");
+    }
+    const auto span = checked_span(model, acc, bytes, path, what);
+    std::vector<std::uint32_t> out(acc.count);
+    for (std::size_t i = 0; i < acc.count; ++i) {
+        const unsigned char* p = span.base + i * span.stride;
+        std::uint32_t v = 0;
+        if (bytes == 1) {
+            v = *p;
+        } else if (bytes == 2) {
+            std::uint16_t s;
+            std::memcpy(&s, p, 2);
+            v = s;
+        } else {
+            std::memcpy(&v, p, 4);
+        }
+        if (v >= vertices)
+            core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": index ", i, " is ", v,
+                                      " but the primitive has ", vertices, " vertices");
+        out[i] = v;
+    }
+    return out;
+}
+
+// Column-major 4x4, as glTF stores it.
+using Mat4 = std::array<double, 16>;
+
+constexpr Mat4 identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
+
+Mat4 multiply(const Mat4& a, const Mat4& b) {
+    Mat4 c{};
+    for (int col = 0; col < 4; ++col)
+        for (int row = 0; row < 4; ++row) {
+            double s = 0;
+            for (int k = 0; k < 4; ++k) s += a[static_cast<std::size_t>(k * 4 + row)] *
+                                             b[static_cast<std::size_t>(col * 4 + k)];
+            c[static_cast<std::size_t>(col * 4 + row)] = s;
+        }
+    return c;
+}
+
+Mat4 local_matrix(const tinygltf::Node& node, const fs::path& path, std::size_t index) {
+    if (!node.matrix.empty()) {
+        if (node.matrix.size() != 16)
+            core::fail<core::IOError>("read_gltf: ", path, ": node ", index, " has a matrix of ",
+                                      node.matrix.size(), " numbers");
+        Mat4 m;
+        std::copy(node.matrix.begin(), node.matrix.end(), m.begin());
+        return m;
+    }
+    Mat4 t = identity(), r = identity(), s = identity();
+    if (!node.translation.empty()) {
+        if (node.translation.size() != 3)
+            core::fail<core::IOError>("read_gltf: ", path, ": node ", index, " translation has ",
+                                      node.translation.size(), " numbers");
+        t[12] = node.translation[0];
+        t[13] = node.translation[1];
+        t[14] = node.translation[2];
+    }
+    if (!node.rotation.empty()) {
+        if (node.rotation.size() != 4)
+            core::fail<core::IOError>("read_gltf: ", path, ": node ", index, " rotation has ",
+                                      node.rotation.size(), " numbers");
+        double x = node.rotation[0], y = node.rotation[1], z = node.rotation[2],
+               w = node.rotation[3];
+        const double len = std::sqrt(x * x + y * y + z * z + w * w);
+        if (!(len > 0))
+            core::fail<core::IOError>("read_gltf: ", path, ": node ", index,
+                                      " rotation is not a unit quaternion");
+        x /= len, y /= len, z /= len, w /= len;
+        r = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),     0,
+             2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),     0,
+             2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y), 0,
+             0,                       0,                       0,                       1};
+    }
+    if (!node.scale.empty()) {
+        if (node.scale.size() != 3)
+            core::fail<core::IOError>("read_gltf: ", path, ": node ", index, " scale has ",
+                                      node.scale.size(), " numbers");
+        s[0] = node.scale[0];
+        s[5] = node.scale[1];
+        s[10] = node.scale[2];
+    }
+    return multiply(t, multiply(r, s));
+}
+
+// Inverse transpose of the upper 3x3 (row-major result), for normals.
+std::array<double, 9> normal_matrix(const Mat4& m, const fs::path& path) {
+    const double a = m[0], b = m[4], c = m[8];   // row 0
+    const double d = m[1], e = m[5], f = m[9];   // row 1
+    const double g = m[2], h = m[6], i = m[10];  // row 2
+    const double det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+    if (!(std::abs(det) > 0) || !std::isfinite(det))
+        core::fail<core::IOError>("read_gltf: ", path, ": a node transform is singular");
+    // inverse = adj / det; its transpose is the cofactor matrix / det.
+    return {(e * i - f * h) / det, -(d * i - f * g) / det, (d * h - e * g) / det,
+            -(b * i - c * h) / det, (a * i - c * g) / det, -(a * h - b * g) / det,
+            (b * f - c * e) / det, -(a * f - c * d) / det, (a * e - b * d) / det};
+}
+
+std::optional<OpenMesh::Vec3d> value_vec3(const tinygltf::Value& v) {
+    if (!v.IsArray() || v.ArrayLen() != 3) return std::nullopt;
+    OpenMesh::Vec3d out;
+    for (int k = 0; k < 3; ++k) {
+        const auto& e = v.Get(k);
+        if (!e.IsNumber()) return std::nullopt;
+        out[k] = e.GetNumberAsDouble();
+    }
+    return out;
+}
+
+std::optional<PhongMaterial> phong_from_extras(const tinygltf::Material& mat) {
+    if (!mat.extras.IsObject() || !mat.extras.Has("phong")) return std::nullopt;
+    const auto& p = mat.extras.Get("phong");
+    if (!p.IsObject()) return std::nullopt;
+    PhongMaterial out;
+    const std::pair<const char*, OpenMesh::Vec3d*> colours[] = {
+        {"ka", &out.ka}, {"kd", &out.kd}, {"ks", &out.ks}, {"ke", &out.ke}};
+    for (const auto& [name, dst] : colours) {
+        if (!p.Has(name)) return std::nullopt;
+        const auto v = value_vec3(p.Get(name));
+        if (!v) return std::nullopt;
+        *dst = *v;
+    }
+    if (!p.Has("shininess") || !p.Get("shininess").IsNumber()) return std::nullopt;
+    out.shininess = p.Get("shininess").GetNumberAsDouble();
+    return out;
+}
+
+struct Walk {
+    const tinygltf::Model& model;
+    const fs::path& path;
+    GltfMesh& out;
+    std::vector<char> visiting;
+    bool normals_seen = false, normals_missing = false;
+
+    void primitive(const tinygltf::Primitive& prim, const Mat4& world, const std::string& what) {
+        const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
+        if (mode != TINYGLTF_MODE_TRIANGLES) return;  // points, lines, strips: not triangles
+        const auto pos_it = prim.attributes.find("POSITION");
+        if (pos_it == prim.attributes.end())
+            core::fail<core::IOError>("read_gltf: ", path, ": ", what, " has no POSITION");
+        auto positions = read_vec3(model, pos_it->second, path, what + " POSITION");
+        const std::size_t nv = positions.size() / 3;
+        std::vector<float> normals;
+        if (const auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
+            normals = read_vec3(model, it->second, path, what + " NORMAL");
+            if (normals.size() != positions.size())
+                core::fail<core::IOError>("read_gltf: ", path, ": ", what, " has ",
+                                          normals.size() / 3, " normals for ", nv, " positions");
+        }
+        std::vector<std::uint32_t> indices;
+        if (prim.indices >= 0) {
+            indices = read_indices(model, prim.indices, nv, path, what + " indices");
+        } else {
+            indices.resize(nv);
+            for (std::size_t i = 0; i < nv; ++i) indices[i] = static_cast<std::uint32_t>(i);
+        }
+        if (indices.size() % 3 != 0)
+            core::fail<core::IOError>("read_gltf: ", path, ": ", what, " has ", indices.size(),
+                                      " indices, not a multiple of 3");
+        const std::size_t base = out.buffers.vertex_count();
+        if (base + nv > std::numeric_limits<std::uint32_t>::max())
+            core::fail<core::IOError>("read_gltf: ", path, ": more than 2^32 - 1 vertices");
+
+        (normals.empty() ? normals_missing : normals_seen) = true;
+        if (world != identity()) {
+            for (std::size_t v = 0; v < nv; ++v) {
+                float* p = &positions[3 * v];
+                const double x = p[0], y = p[1], z = p[2];
+                for (std::size_t r = 0; r < 3; ++r)
+                    p[r] = static_cast<float>(world[r] * x + world[4 + r] * y + world[8 + r] * z +
+                                              world[12 + r]);
+            }
+            if (!normals.empty()) {
+                const auto nm = normal_matrix(world, path);
+                for (std::size_t v = 0; v < nv; ++v) {
+                    float* n = &normals[3 * v];
+                    const double x = n[0], y = n[1], z = n[2];
+                    double t[3];
+                    for (std::size_t r = 0; r < 3; ++r)
+                        t[r] = nm[3 * r] * x + nm[3 * r + 1] * y + nm[3 * r + 2] * z;
+                    const double len = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+                    for (std::size_t r = 0; r < 3; ++r)
+                        n[r] = static_cast<float>(len > 0 ? t[r] / len : t[r]);
+                }
+            }
+        }
+        out.buffers.positions.insert(out.buffers.positions.end(), positions.begin(), positions.end());
+        out.buffers.normals.insert(out.buffers.normals.end(), normals.begin(), normals.end());
+        for (auto i : indices) out.buffers.indices.push_back(static_cast<std::uint32_t>(base + i));
+
+        if (!out.material && prim.material >= 0) {
+            if (static_cast<std::size_t>(prim.material) >= model.materials.size())
+                core::fail<core::IOError>("read_gltf: ", path, ": ", what, " refers to material ",
+                                          prim.material, " of ", model.materials.size());
+            out.material = phong_from_extras(model.materials[static_cast<std::size_t>(prim.material)]);
+        }
+    }
+
+    void node(int index, const Mat4& parent) {
+        if (index < 0 || static_cast<std::size_t>(index) >= model.nodes.size())
+            core::fail<core::IOError>("read_gltf: ", path, ": node ", index, " does not exist (",
+                                      model.nodes.size(), " nodes)");
+        const auto i = static_cast<std::size_t>(index);
+        if (visiting[i])
+            core::fail<core::IOError>("read_gltf: ", path, ": node ", index,
+                                      " is its own ancestor (the node graph has a cycle)");
+        visiting[i] = 1;
+        const auto& n = model.nodes[i];
+        const Mat4 world = multiply(parent, local_matrix(n, path, i));
+        if (n.mesh >= 0) {
+            if (static_cast<std::size_t>(n.mesh) >= model.meshes.size())
+                core::fail<core::IOError>("read_gltf: ", path, ": node ", index, " refers to mesh ",
+                                          n.mesh, " of ", model.meshes.size());
+            const auto& mesh = model.meshes[static_cast<std::size_t>(n.mesh)];
+            for (std::size_t p = 0; p < mesh.primitives.size(); ++p)
+                primitive(mesh.primitives[p], world,
+                          "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(p));
+        }
+        for (int child : n.children) node(child, world);
+        visiting[i] = 0;
+    }
+};
+
+}  // namespace
+
+GltfMesh read_gltf_mesh(const fs::path& path) {
+    const Loaded loaded = load(path, "read_gltf");
+    const auto& model = loaded.model;
+    GltfMesh out;
+    Walk walk{model, path, out, std::vector<char>(model.nodes.size(), 0)};
+    if (!model.scenes.empty()) {
+        const int s = model.defaultScene >= 0 ? model.defaultScene : 0;
+        if (static_cast<std::size_t>(s) >= model.scenes.size())
+            core::fail<core::IOError>("read_gltf: ", path, ": default scene ", s,
+                                      " does not exist (", model.scenes.size(), " scenes)");
+        for (int n : model.scenes[static_cast<std::size_t>(s)].nodes) walk.node(n, identity());
+    } else {
+        // No scene: every mesh as it is, untransformed.
+        for (std::size_t m = 0; m < model.meshes.size(); ++m)
+            for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p)
+                walk.primitive(model.meshes[m].primitives[p], identity(),
+                               "mesh " + std::to_string(m) + " primitive " + std::to_string(p));
+    }
+    if (out.buffers.triangle_count() == 0)
+        core::fail<core::IOError>("read_gltf: ", path, ": the file holds no triangles");
+    if (walk.normals_seen && walk.normals_missing)
+        core::fail<core::IOError>("read_gltf: ", path,
+                                  ": some triangle primitives have normals and some do not");
+    return out;
+}
+
+core::MeshBuffers read_gltf(const fs::path& path) { return read_gltf_mesh(path).buffers; }
+
+GltfSummary summarize_gltf(const fs::path& path) {
+    const Loaded loaded = load(path, "summarize_gltf");
+    const auto& model = loaded.model;
+    GltfSummary s;
+    s.generator = model.asset.generator;
+    s.version = model.asset.version;
+    s.meshes = model.meshes.size();
+    s.nodes = model.nodes.size();
+    s.materials = model.materials.size();
+    s.cameras = model.cameras.size();
+    s.lights = model.lights.size();
+    s.file_bytes = loaded.file_bytes;
+    for (const auto& m : model.meshes) s.primitives += m.primitives.size();
+
+    // Counts and bounds of what read_gltf would return (default scene, transforms applied).
+    const GltfMesh mesh = read_gltf_mesh(path);
+    s.vertices = mesh.buffers.vertex_count();
+    s.triangles = mesh.buffers.triangle_count();
+    s.has_normals = mesh.buffers.has_normals();
+    s.has_phong_material = mesh.material.has_value();
+    for (std::size_t i = 0; i < mesh.buffers.positions.size(); ++i) {
+        const double x = mesh.buffers.positions[i];
+        const int k = static_cast<int>(i % 3);
+        if (i < 3 || x < s.min[k]) s.min[k] = x;
+        if (i < 3 || x > s.max[k]) s.max[k] = x;
+    }
+    std::vector<std::string> types;
+    for (const auto& m : model.meshes)
+        for (const auto& p : m.primitives) {
+            std::string t = "none";
+            if (p.indices >= 0 && static_cast<std::size_t>(p.indices) < model.accessors.size())
+                t = component_name(model.accessors[static_cast<std::size_t>(p.indices)].componentType);
+            if (std::find(types.begin(), types.end(), t) == types.end()) types.push_back(t);
+        }
+    for (const auto& t : types) s.index_type += (s.index_type.empty() ? "" : ", ") + t;
+    if (s.index_type.empty()) s.index_type = "none";
+    return s;
+}
+
+}  // namespace subdivkit::io
