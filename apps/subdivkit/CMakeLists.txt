@@ -3,6 +3,7 @@ add_executable(subdivkit_cli
   main.cpp
   memory_budget.cpp
   sphere_command.cpp
+  info_command.cpp
 )
 set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -8,5 +8,6 @@
 namespace subdivkit::cli {
 
 void add_sphere_command(CLI::App& app);
+void add_info_command(CLI::App& app);
 
 }  // namespace subdivkit::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.set_version_flag("--version", "subdivkit " SUBDIVKIT_VERSION);
     subdivkit::cli::add_sphere_command(app);
+    subdivkit::cli::add_info_command(app);
 
     try {
         app.parse(argc, argv);

@@ -107,7 +107,8 @@ void check_writable(const core::MeshBuffers& mesh, const fs::path& path) {
         const float* n = &mesh.normals[3 * v];
         const double len = std::sqrt(double{n[0]} * n[0] + double{n[1]} * n[1] +
                                      double{n[2]} * n[2]);
-        // glTF requires unit normals; the Khronos validator allows |len - 1| up to 5e-4.
+        // glTF requires unit normals (the Khronos validator reports ACCESSOR_VECTOR3_NON_UNIT);
+        // float rounding of a unit double vector is far inside this tolerance.
         if (!std::isfinite(len) || std::abs(len - 1.0) > 1e-4)
             core::fail<core::InvalidInput>("write_gltf: ", path, ": normal ", v, " has length ",
                                            len, ", glTF needs unit normals");
