@@ -9,3 +9,6 @@ subdivkit_module(io SOURCES subdivkit/io/gltf.cpp DEPS subdivkit::core vendor::t
 target_compile_definitions(subdivkit_io PRIVATE SUBDIVKIT_VERSION="${PROJECT_VERSION}")
 subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp DEPS subdivkit::core vendor::glm vendor::json)
 
+subdivkit_module(metrics SOURCES subdivkit/metrics/sphere_error.cpp subdivkit/metrics/normal_error.cpp
+                 subdivkit/metrics/quality.cpp DEPS subdivkit::core)
+subdivkit_module(memory SOURCES subdivkit/memory/huge_pages.cpp)

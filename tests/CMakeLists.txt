@@ -23,3 +23,5 @@ subdivkit_test(subdiv_test SOURCES subdiv/split_test.cpp subdiv/subdivide_test.c
                DEPS subdivkit::subdiv subdivkit::shapes)
 subdivkit_test(normals_test SOURCES normals/face_average_test.cpp
                DEPS subdivkit::normals subdivkit::shapes)
+subdivkit_test(metrics_test SOURCES metrics/sphere_error_test.cpp metrics/normal_error_test.cpp
+               metrics/quality_test.cpp DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes)
