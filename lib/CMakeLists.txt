@@ -11,4 +11,3 @@ subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp DEPS subdivkit::core ve
 
 subdivkit_module(metrics SOURCES subdivkit/metrics/sphere_error.cpp subdivkit/metrics/normal_error.cpp
                  subdivkit/metrics/quality.cpp DEPS subdivkit::core)
-subdivkit_module(memory SOURCES subdivkit/memory/huge_pages.cpp)
