@@ -46,3 +46,13 @@ if(OSD_CPU_LIBRARY AND OSD_INCLUDE_DIR)
   target_include_directories(vendor::opensubdiv SYSTEM INTERFACE ${OSD_INCLUDE_DIR})
   target_link_libraries(vendor::opensubdiv INTERFACE ${OSD_CPU_LIBRARY})
 endif()
+
+# Mesa's OSMesa (headless OpenGL on llvmpipe), for the OpenGL reference renderer in tests/ only.
+# libOSMesa exports the whole GL API itself, so nothing else (no libGL) is linked beside it.
+find_library(OSMESA_LIBRARY OSMesa)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)
+if(OSMESA_LIBRARY AND OSMESA_INCLUDE_DIR)
+  add_library(vendor::osmesa INTERFACE IMPORTED GLOBAL)
+  target_include_directories(vendor::osmesa SYSTEM INTERFACE ${OSMESA_INCLUDE_DIR})
+  target_link_libraries(vendor::osmesa INTERFACE ${OSMESA_LIBRARY})
+endif()

@@ -23,5 +23,6 @@ subdivkit_test(subdiv_test SOURCES subdiv/split_test.cpp subdiv/subdivide_test.c
                DEPS subdivkit::subdiv subdivkit::shapes)
 subdivkit_test(normals_test SOURCES normals/face_average_test.cpp
                DEPS subdivkit::normals subdivkit::shapes)
+add_subdirectory(gl_reference)  # OpenGL (Mesa llvmpipe) reference renderer and comparisons
 subdivkit_test(metrics_test SOURCES metrics/sphere_error_test.cpp metrics/normal_error_test.cpp
                metrics/quality_test.cpp DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes)

@@ -1,0 +1,29 @@
+# The OpenGL reference renderer (Mesa's llvmpipe through OSMesa, headless) and the tests that
+# compare the bundled rasterizer against it. Test-only code: nothing in lib/ depends on it.
+if(NOT TARGET vendor::osmesa)
+  message(FATAL_ERROR "the OpenGL reference tests need Mesa's OSMesa (libosmesa6-dev); "
+                      "run tools/setup.sh")
+endif()
+
+# Embed the shaders as string literals; configuring again when a shader changes.
+set(_shader_dir ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
+file(READ ${_shader_dir}/lighting.glsl LIGHTING_GLSL)
+file(READ ${_shader_dir}/scene.vert SCENE_VERT)
+file(READ ${_shader_dir}/scene.frag SCENE_FRAG)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${_shader_dir}/lighting.glsl ${_shader_dir}/scene.vert ${_shader_dir}/scene.frag)
+configure_file(shader_sources.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp @ONLY)
+
+add_library(subdivkit_gl_reference STATIC
+  reference_renderer.cpp
+  image_compare.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp
+)
+target_include_directories(subdivkit_gl_reference PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(subdivkit_gl_reference PUBLIC subdivkit::core subdivkit::scene vendor::glm
+                      PRIVATE vendor::osmesa vendor::stb)
+subdivkit_target_warnings(subdivkit_gl_reference)
+
+subdivkit_test(gl_reference_test
+  SOURCES reference_renderer_test.cpp image_compare_test.cpp
+  DEPS subdivkit_gl_reference)

@@ -1,0 +1,415 @@
+#include "gl_reference/reference_renderer.h"
+
+// Based on: SCENE_FORMAT.md (the lighting equation and the shading modes, implemented in
+// shaders/*.glsl) and the OSMesa interface of Mesa 22 (GL/osmesa.h), which renders with the
+// gallium llvmpipe driver into client memory without any window system.
+
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <string_view>
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+#include <GL/glcorearb.h>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "gl_reference/shader_sources.h"
+#include "subdivkit/core/error.h"
+
+namespace subdivkit::gl_reference {
+
+namespace {
+
+void check_gl(const char* what) {
+    const GLenum e = glGetError();
+    if (e != GL_NO_ERROR) {
+        char code[16];
+        std::snprintf(code, sizeof code, "0x%04x", static_cast<unsigned>(e));
+        core::fail<GlError>("gl_reference: ", what, " failed with OpenGL error ", code);
+    }
+}
+
+GLuint compile_shader(GLenum stage, const std::string& source, std::string_view label) {
+    const GLuint shader = glCreateShader(stage);
+    const char* text = source.c_str();
+    glShaderSource(shader, 1, &text, nullptr);
+    glCompileShader(shader);
+    GLint ok = GL_FALSE;
+    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (ok != GL_TRUE) {
+        GLint length = 0;
+        glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+        std::string log(static_cast<std::size_t>(length > 0 ? length : 1), '\0');
+        glGetShaderInfoLog(shader, length, nullptr, log.data());
+        glDeleteShader(shader);
+        core::fail<GlError>("gl_reference: the ", label, " shader does not compile: ", log);
+    }
+    return shader;
+}
+
+struct ProgramKey {
+    scene::Shading shading;
+    scene::Interpolation interpolation;
+    auto operator<=>(const ProgramKey&) const = default;
+};
+
+std::string preamble(const ProgramKey& key) {
+    std::string s = "#version 330 core\n";
+    switch (key.shading) {
+        case scene::Shading::flat: s += "#define SHADING_FLAT 1\n"; break;
+        case scene::Shading::gouraud: s += "#define SHADING_GOURAUD 1\n"; break;
+        case scene::Shading::phong:
+        case scene::Shading::blinn_phong: s += "#define SHADING_PER_FRAGMENT 1\n"; break;
+    }
+    s += key.interpolation == scene::Interpolation::linear ? "#define INTERP noperspective\n"
+                                                           : "#define INTERP smooth\n";
+    return s;
+}
+
+GLuint link_program(const ProgramKey& key) {
+    const std::string head = preamble(key);
+    const GLuint vs = compile_shader(GL_VERTEX_SHADER,
+                                     head + std::string(lighting_glsl) + std::string(scene_vert),
+                                     "vertex");
+    GLuint fs = 0;
+    try {
+        fs = compile_shader(GL_FRAGMENT_SHADER,
+                            head + std::string(lighting_glsl) + std::string(scene_frag),
+                            "fragment");
+    } catch (...) {
+        glDeleteShader(vs);
+        throw;
+    }
+    const GLuint program = glCreateProgram();
+    glAttachShader(program, vs);
+    glAttachShader(program, fs);
+    glBindFragDataLocation(program, 0, "o_color");
+    glLinkProgram(program);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = GL_FALSE;
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (ok != GL_TRUE) {
+        GLint length = 0;
+        glGetProgramiv(program, GL_INFO_LOG_LENGTH, &length);
+        std::string log(static_cast<std::size_t>(length > 0 ? length : 1), '\0');
+        glGetProgramInfoLog(program, length, nullptr, log.data());
+        glDeleteProgram(program);
+        core::fail<GlError>("gl_reference: the shader program does not link: ", log);
+    }
+    return program;
+}
+
+std::uint8_t to_byte(double c) {
+    const double clamped = c < 0.0 ? 0.0 : (c > 1.0 ? 1.0 : c);
+    return static_cast<std::uint8_t>(std::lround(255.0 * clamped));
+}
+
+glm::vec3 to_float(const glm::dvec3& v) { return glm::vec3(v); }
+
+void validate_input(const core::MeshBuffers& mesh, const scene::Scene& scene) {
+    if (mesh.positions.size() % 3 != 0)
+        core::fail<core::InvalidInput>("gl_reference::render: ", mesh.positions.size(),
+                                       " position floats is not a multiple of 3");
+    if (mesh.indices.size() % 3 != 0)
+        core::fail<core::InvalidInput>("gl_reference::render: ", mesh.indices.size(),
+                                       " indices is not a multiple of 3");
+    if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
+        core::fail<core::InvalidInput>("gl_reference::render: ", mesh.normals.size() / 3,
+                                       " normals for ", mesh.vertex_count(), " vertices");
+    for (std::size_t i = 0; i < mesh.indices.size(); ++i)
+        if (mesh.indices[i] >= mesh.vertex_count())
+            core::fail<core::InvalidInput>("gl_reference::render: triangle ", i / 3,
+                                           " refers to vertex ", mesh.indices[i], " of ",
+                                           mesh.vertex_count());
+    if (scene.ssaa != 1)
+        core::fail<core::InvalidInput>("gl_reference::render: ssaa ", scene.ssaa,
+                                       " is not implemented by the reference (only 1)");
+    if (scene.wireframe)
+        core::fail<core::InvalidInput>(
+            "gl_reference::render: wireframe is not implemented by the reference");
+    if (scene.lights.size() > scene::max_lights)
+        core::fail<core::InvalidInput>("gl_reference::render: ", scene.lights.size(),
+                                       " lights, at most ", scene::max_lights);
+    if (scene.image.width < 1 || scene.image.height < 1)
+        core::fail<core::InvalidInput>("gl_reference::render: image ", scene.image.width, "x",
+                                       scene.image.height, " is empty");
+}
+
+glm::dvec3 position_of(const core::MeshBuffers& mesh, std::uint32_t i) {
+    return {mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2]};
+}
+
+}  // namespace
+
+struct ReferenceRenderer::Context {
+    OSMesaContext osmesa = nullptr;
+    std::array<std::uint8_t, 4> dummy_surface{};  // OSMesa needs a bound buffer; we draw to the FBO
+    GLuint framebuffer = 0, color_buffer = 0, depth_buffer = 0;
+    int fb_width = 0, fb_height = 0;
+    GLuint vertex_array = 0, position_buffer = 0, attribute_buffer = 0, index_buffer = 0;
+    std::map<ProgramKey, GLuint> programs;
+    std::vector<float> readback;
+
+    void make_current() {
+        if (OSMesaGetCurrentContext() != osmesa &&
+            !OSMesaMakeCurrent(osmesa, dummy_surface.data(), GL_UNSIGNED_BYTE, 1, 1))
+            core::fail<GlError>("gl_reference: OSMesaMakeCurrent failed");
+    }
+
+    void ensure_framebuffer(int width, int height) {
+        if (framebuffer != 0 && fb_width == width && fb_height == height) return;
+        if (framebuffer == 0) {
+            glGenFramebuffers(1, &framebuffer);
+            glGenRenderbuffers(1, &color_buffer);
+            glGenRenderbuffers(1, &depth_buffer);
+        }
+        glBindRenderbuffer(GL_RENDERBUFFER, color_buffer);
+        glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width, height);
+        glBindRenderbuffer(GL_RENDERBUFFER, depth_buffer);
+        glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT32F, width, height);
+        glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                  color_buffer);
+        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                  depth_buffer);
+        check_gl("creating the framebuffer");
+        const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+        if (status != GL_FRAMEBUFFER_COMPLETE)
+            core::fail<GlError>("gl_reference: a ", width, "x", height,
+                                " RGBA32F + DEPTH32F framebuffer is incomplete (status ",
+                                status, ")");
+        fb_width = width;
+        fb_height = height;
+    }
+
+    GLuint program(const ProgramKey& key) {
+        auto it = programs.find(key);
+        if (it == programs.end()) it = programs.emplace(key, link_program(key)).first;
+        return it->second;
+    }
+};
+
+ReferenceRenderer::ReferenceRenderer() : context_(std::make_unique<Context>()) {
+    // llvmpipe unless the caller chose otherwise (softpipe would be far slower).
+    setenv("GALLIUM_DRIVER", "llvmpipe", 0);
+    const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0,
+                              OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
+                              OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION, 3,
+                              OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    context_->osmesa = OSMesaCreateContextAttribs(attributes, nullptr);
+    if (context_->osmesa == nullptr)
+        core::fail<GlError>(
+            "gl_reference: OSMesaCreateContextAttribs could not create an OpenGL 3.3 core "
+            "context (is Mesa's libosmesa6 installed? tools/setup.sh installs it)");
+    context_->make_current();
+    glGenVertexArrays(1, &context_->vertex_array);
+    glGenBuffers(1, &context_->position_buffer);
+    glGenBuffers(1, &context_->attribute_buffer);
+    glGenBuffers(1, &context_->index_buffer);
+    check_gl("creating the vertex arrays");
+}
+
+ReferenceRenderer::~ReferenceRenderer() {
+    if (context_->osmesa == nullptr) return;
+    context_->make_current();
+    for (const auto& [key, program] : context_->programs) glDeleteProgram(program);
+    glDeleteBuffers(1, &context_->position_buffer);
+    glDeleteBuffers(1, &context_->attribute_buffer);
+    glDeleteBuffers(1, &context_->index_buffer);
+    glDeleteVertexArrays(1, &context_->vertex_array);
+    if (context_->framebuffer != 0) {
+        glDeleteFramebuffers(1, &context_->framebuffer);
+        glDeleteRenderbuffers(1, &context_->color_buffer);
+        glDeleteRenderbuffers(1, &context_->depth_buffer);
+    }
+    OSMesaDestroyContext(context_->osmesa);
+}
+
+std::string ReferenceRenderer::renderer_description() const {
+    context_->make_current();
+    const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    return std::string(renderer ? renderer : "?") + ", " + (version ? version : "?");
+}
+
+RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const scene::Scene& scene) {
+    validate_input(mesh, scene);
+    Context& ctx = *context_;
+    ctx.make_current();
+    const int width = scene.image.width, height = scene.image.height;
+    ctx.ensure_framebuffer(width, height);
+
+    const ProgramKey key{scene.shading, scene.interpolation};
+    const GLuint program = ctx.program(key);
+    glUseProgram(program);
+
+    // Vertex data. Flat shading, and smooth shading of a mesh without normals, unweld the
+    // triangles so each corner can carry its face's values (world space, double precision).
+    const bool flat = scene.shading == scene::Shading::flat;
+    const bool unweld = flat || !mesh.has_normals();
+    const glm::dmat4& model = scene.model_matrix;
+    glBindVertexArray(ctx.vertex_array);
+    GLsizei draw_count = static_cast<GLsizei>(mesh.indices.size());
+    if (unweld) {
+        // Per corner: position (object), face normal (world), centroid (world).
+        std::vector<float> corners;
+        corners.reserve(mesh.indices.size() * 9);
+        for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+            glm::dvec3 object[3], world[3];
+            for (int k = 0; k < 3; ++k) {
+                object[k] = position_of(mesh, mesh.indices[3 * t + k]);
+                world[k] = glm::dvec3(model * glm::dvec4(object[k], 1.0));
+            }
+            glm::dvec3 n = glm::cross(world[1] - world[0], world[2] - world[0]);
+            const double len = glm::length(n);
+            n = len > 0.0 ? n / len : glm::dvec3(0.0);
+            const glm::dvec3 centroid = (world[0] + world[1] + world[2]) / 3.0;
+            for (int k = 0; k < 3; ++k) {
+                for (int c = 0; c < 3; ++c) corners.push_back(static_cast<float>(object[k][c]));
+                for (int c = 0; c < 3; ++c) corners.push_back(static_cast<float>(n[c]));
+                for (int c = 0; c < 3; ++c) corners.push_back(static_cast<float>(centroid[c]));
+            }
+        }
+        glBindBuffer(GL_ARRAY_BUFFER, ctx.attribute_buffer);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(corners.size() * sizeof(float)),
+                     corners.data(), GL_STREAM_DRAW);
+        const auto stride = static_cast<GLsizei>(9 * sizeof(float));
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+        glEnableVertexAttribArray(1);
+        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                              reinterpret_cast<const void*>(3 * sizeof(float)));
+        if (flat) {
+            glEnableVertexAttribArray(2);
+            glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride,
+                                  reinterpret_cast<const void*>(6 * sizeof(float)));
+        } else {
+            glDisableVertexAttribArray(2);
+        }
+    } else {
+        glBindBuffer(GL_ARRAY_BUFFER, ctx.position_buffer);
+        glBufferData(GL_ARRAY_BUFFER,
+                     static_cast<GLsizeiptr>(mesh.positions.size() * sizeof(float)),
+                     mesh.positions.data(), GL_STREAM_DRAW);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glBindBuffer(GL_ARRAY_BUFFER, ctx.attribute_buffer);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.normals.size() * sizeof(float)),
+                     mesh.normals.data(), GL_STREAM_DRAW);
+        glEnableVertexAttribArray(1);
+        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+        glDisableVertexAttribArray(2);
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ctx.index_buffer);
+        glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                     static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
+                     mesh.indices.data(), GL_STREAM_DRAW);
+    }
+    check_gl("uploading the vertex data");
+
+    // Uniforms.
+    auto loc = [program](const std::string& name) {
+        return glGetUniformLocation(program, name.c_str());
+    };
+    const glm::mat4 mvp(scene::model_view_projection(scene));
+    const glm::mat4 model_f(model);
+    const glm::mat3 normal_matrix = unweld ? glm::mat3(1.0f) : glm::mat3(scene::normal_matrix(scene));
+    glUniformMatrix4fv(loc("u_model_view_projection"), 1, GL_FALSE, glm::value_ptr(mvp));
+    glUniformMatrix4fv(loc("u_model"), 1, GL_FALSE, glm::value_ptr(model_f));
+    glUniformMatrix3fv(loc("u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(normal_matrix));
+
+    auto set_material = [&](const std::string& name, const scene::Material& m) {
+        glUniform3fv(loc(name + ".ka"), 1, glm::value_ptr(to_float(m.ka)));
+        glUniform3fv(loc(name + ".kd"), 1, glm::value_ptr(to_float(m.kd)));
+        glUniform3fv(loc(name + ".ks"), 1, glm::value_ptr(to_float(m.ks)));
+        glUniform3fv(loc(name + ".ke"), 1, glm::value_ptr(to_float(m.ke)));
+        glUniform1f(loc(name + ".shininess"), static_cast<float>(m.shininess));
+    };
+    set_material("u_front", scene.material);
+    set_material("u_back", scene::back_material(scene));
+    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+        const scene::Light& light = scene.lights[i];
+        const std::string name = "u_lights[" + std::to_string(i) + "]";
+        glUniform4fv(loc(name + ".position"), 1, glm::value_ptr(glm::vec4(light.position)));
+        glUniform3fv(loc(name + ".ambient"), 1, glm::value_ptr(to_float(light.ambient)));
+        glUniform3fv(loc(name + ".diffuse"), 1, glm::value_ptr(to_float(light.diffuse)));
+        glUniform3fv(loc(name + ".specular"), 1, glm::value_ptr(to_float(light.specular)));
+        glUniform3fv(loc(name + ".attenuation"), 1, glm::value_ptr(to_float(light.attenuation)));
+        const glm::dvec3 direction = glm::normalize(light.spot_direction);
+        glUniform3fv(loc(name + ".spot_direction"), 1, glm::value_ptr(to_float(direction)));
+        glUniform1f(loc(name + ".spot_cos_cutoff"),
+                    static_cast<float>(std::cos(glm::radians(light.spot_cutoff))));
+        glUniform1f(loc(name + ".spot_exponent"), static_cast<float>(light.spot_exponent));
+        glUniform1i(loc(name + ".is_spot"), light.is_spot() ? 1 : 0);
+    }
+    glUniform1i(loc("u_light_count"), static_cast<GLint>(scene.lights.size()));
+    glUniform3fv(loc("u_global_ambient"), 1, glm::value_ptr(to_float(scene.global_ambient)));
+    glUniform3fv(loc("u_eye_world"), 1, glm::value_ptr(to_float(scene.camera.eye)));
+    const glm::dvec3 view_direction = -glm::normalize(scene.camera.target - scene.camera.eye);
+    glUniform3fv(loc("u_view_direction_world"), 1, glm::value_ptr(to_float(view_direction)));
+    glUniform1i(loc("u_local_viewer"), scene.local_viewer ? 1 : 0);
+    glUniform1i(loc("u_halfway"), scene::specular_model(scene) == scene::SpecularModel::halfway);
+    glUniform1i(loc("u_specular_gate"), scene.specular_gate ? 1 : 0);
+    glUniform1i(loc("u_attenuate_ambient"), scene.attenuate_ambient ? 1 : 0);
+    glUniform1i(loc("u_two_sided"), scene.two_sided ? 1 : 0);
+    check_gl("setting the uniforms");
+
+    // Fixed-function state: depth LESS on [0, 1], counter-clockwise fronts, the scene's culling.
+    glBindFramebuffer(GL_FRAMEBUFFER, ctx.framebuffer);
+    glViewport(0, 0, width, height);
+    glDisable(GL_BLEND);
+    glDisable(GL_DITHER);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_TRUE);
+    glDepthRange(0.0, 1.0);
+    glFrontFace(GL_CCW);
+    switch (scene.cull) {
+        case scene::Cull::back: glEnable(GL_CULL_FACE); glCullFace(GL_BACK); break;
+        case scene::Cull::front: glEnable(GL_CULL_FACE); glCullFace(GL_FRONT); break;
+        case scene::Cull::none: glDisable(GL_CULL_FACE); break;
+    }
+    glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    if (draw_count > 0) {
+        if (unweld)
+            glDrawArrays(GL_TRIANGLES, 0, draw_count);
+        else
+            glDrawElements(GL_TRIANGLES, draw_count, GL_UNSIGNED_INT, nullptr);
+    }
+    check_gl("drawing");
+
+    const std::size_t pixels = static_cast<std::size_t>(width) * height;
+    ctx.readback.resize(4 * pixels);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_FLOAT, ctx.readback.data());
+    check_gl("reading the pixels back");
+
+    RenderedImage image;
+    image.width = width;
+    image.height = height;
+    image.rgb.resize(3 * pixels);
+    image.covered.resize(pixels);
+    const std::array<std::uint8_t, 3> background{to_byte(scene.image.background.r),
+                                                 to_byte(scene.image.background.g),
+                                                 to_byte(scene.image.background.b)};
+    for (int gl_row = 0; gl_row < height; ++gl_row) {
+        const int y = height - 1 - gl_row;  // OpenGL's row 0 is the bottom, PNG's the top
+        for (int x = 0; x < width; ++x) {
+            const float* src = &ctx.readback[4 * (static_cast<std::size_t>(gl_row) * width + x)];
+            const std::size_t dst = static_cast<std::size_t>(y) * width + x;
+            const bool covered = src[3] > 0.5f;
+            image.covered[dst] = covered ? 1 : 0;
+            for (int c = 0; c < 3; ++c)
+                image.rgb[3 * dst + c] = covered ? to_byte(src[c]) : background[c];
+        }
+    }
+    return image;
+}
+
+}  // namespace subdivkit::gl_reference

@@ -1,0 +1,73 @@
+#pragma once
+// The OpenGL reference renderer: the same meshes and scene files as raster::render, drawn by
+// Mesa's llvmpipe through OSMesa (headless, no display), with GLSL shaders that implement
+// SCENE_FORMAT.md. It lives in tests/ because it is an instrument for checking the bundled
+// rasterizer, not part of the toolkit.
+
+#include "subdivkit/core/buffers.h"
+#include "subdivkit/scene/scene.h"
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace subdivkit::gl_reference {
+
+/// OpenGL could not be set up or reported an error; the message says which call and why.
+struct GlError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+/// An 8-bit RGB image (row 0 = top, as in PNG) and which pixels a triangle covers.
+struct RenderedImage {
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint8_t> rgb;      // 3 bytes per pixel, row-major
+    std::vector<std::uint8_t> covered;  // 1 where a triangle was drawn, 0 for background
+
+    std::uint8_t at(int x, int y, int channel) const {
+        return rgb[3 * (static_cast<std::size_t>(y) * width + x) + channel];
+    }
+    bool is_covered(int x, int y) const {
+        return covered[static_cast<std::size_t>(y) * width + x] != 0;
+    }
+};
+
+/// Draws MeshBuffers under a scene::Scene with OpenGL 3.3 core on Mesa's llvmpipe.
+///
+/// One OSMesa context per object; shader programs are compiled once per (shading,
+/// interpolation) pair and kept. Colour is rendered to an RGBA32F framebuffer (alpha = coverage)
+/// and converted on the CPU as round(255 · clamp(c, 0, 1)); background pixels get the scene's
+/// background through the same formula. Depth is a 32-bit float buffer, test LESS.
+/// Not thread-safe: one renderer per thread.
+class ReferenceRenderer {
+public:
+    /// Creates the OSMesa core-profile context. Sets GALLIUM_DRIVER=llvmpipe unless the
+    /// environment already chooses a driver; LP_NUM_THREADS is read by Mesa when the first
+    /// context of the process is created (set it before that to fix llvmpipe's thread count).
+    /// \throw GlError when OSMesa cannot create or bind a 3.3 core context.
+    ReferenceRenderer();
+    ~ReferenceRenderer();
+    ReferenceRenderer(const ReferenceRenderer&) = delete;
+    ReferenceRenderer& operator=(const ReferenceRenderer&) = delete;
+
+    /// Renders `mesh` (object space; `normals` used by gouraud/phong/blinn-phong, face normals
+    /// when absent) as SCENE_FORMAT.md defines. Vertex data is uploaded on every call.
+    /// \throw core::InvalidInput for indices out of range, a normals array of the wrong length,
+    ///        or a toolkit key the reference does not implement (ssaa > 1, wireframe);
+    ///        GlError when OpenGL reports an error.
+    RenderedImage render(const core::MeshBuffers& mesh, const scene::Scene& scene);
+
+    /// GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile)".
+    std::string renderer_description() const;
+
+private:
+    struct Context;
+    std::unique_ptr<Context> context_;
+};
+
+}  // namespace subdivkit::gl_reference

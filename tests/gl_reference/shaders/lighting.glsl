@@ -1,0 +1,75 @@
+// SCENE_FORMAT.md's lighting equation, shared by both stages (prepended to each).
+//   c = ke + global_ambient*ka + sum_i [ ka*La*(att*spot | 1) + att*spot*(kd*Ld*diffuse + ks*Ls*spec) ]
+// clamped to [0, 1]. N is the unit normal, V the unit vector towards the viewer, P the point.
+
+#define MAX_LIGHTS 8
+
+struct Material {
+    vec3 ka;
+    vec3 kd;
+    vec3 ks;
+    vec3 ke;
+    float shininess;
+};
+
+struct Light {
+    vec4 position;         // w = 0: direction towards the light; else a point at xyz / w
+    vec3 ambient;
+    vec3 diffuse;
+    vec3 specular;
+    vec3 attenuation;      // a, b, c of 1 / (a + b d + c d^2)
+    vec3 spot_direction;   // unit
+    float spot_cos_cutoff; // cos(spot_cutoff)
+    float spot_exponent;
+    bool is_spot;          // spot_cutoff < 180
+};
+
+uniform Light u_lights[MAX_LIGHTS];
+uniform int u_light_count;
+uniform Material u_front;
+uniform Material u_back;
+uniform vec3 u_global_ambient;
+uniform vec3 u_eye_world;
+uniform vec3 u_view_direction_world;  // -normalize(target - eye), used without local_viewer
+uniform bool u_local_viewer;
+uniform bool u_halfway;               // specular base max(N.H, 0) instead of max(R.V, 0)
+uniform bool u_specular_gate;
+uniform bool u_attenuate_ambient;
+uniform bool u_two_sided;
+
+vec3 shade(vec3 p, vec3 n, Material m) {
+    vec3 v = u_local_viewer ? normalize(u_eye_world - p) : u_view_direction_world;
+    vec3 c = m.ke + u_global_ambient * m.ka;
+    for (int i = 0; i < u_light_count; ++i) {
+        Light light = u_lights[i];
+        vec3 l;
+        float att = 1.0;
+        float spot = 1.0;
+        if (light.position.w == 0.0) {
+            l = normalize(light.position.xyz);
+        } else {
+            vec3 to_light = light.position.xyz / light.position.w - p;
+            float d = length(to_light);
+            l = to_light / d;
+            att = 1.0 / (light.attenuation.x + light.attenuation.y * d +
+                         light.attenuation.z * d * d);
+            if (light.is_spot) {
+                float s = dot(-l, light.spot_direction);
+                if (s < light.spot_cos_cutoff)
+                    spot = 0.0;
+                else if (light.spot_exponent != 0.0)
+                    spot = s > 0.0 ? pow(s, light.spot_exponent) : 0.0;
+            }
+        }
+        float n_dot_l = dot(n, l);
+        float diffuse = max(n_dot_l, 0.0);
+        float base = u_halfway ? max(dot(n, normalize(l + v)), 0.0)
+                               : max(dot(2.0 * n_dot_l * n - l, v), 0.0);
+        float spec = base > 0.0 ? pow(base, m.shininess) : 0.0;
+        if (u_specular_gate && n_dot_l <= 0.0) spec = 0.0;
+        float ambient_scale = u_attenuate_ambient ? att * spot : 1.0;
+        c += m.ka * light.ambient * ambient_scale +
+             att * spot * (m.kd * light.diffuse * diffuse + m.ks * light.specular * spec);
+    }
+    return clamp(c, 0.0, 1.0);
+}
