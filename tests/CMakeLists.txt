@@ -26,3 +26,4 @@ subdivkit_test(normals_test SOURCES normals/face_average_test.cpp
 add_subdirectory(gl_reference)  # OpenGL (Mesa llvmpipe) reference renderer and comparisons
 subdivkit_test(metrics_test SOURCES metrics/sphere_error_test.cpp metrics/normal_error_test.cpp
                metrics/quality_test.cpp DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes)
+subdivkit_test(sqrt3_test SOURCES subdiv/sqrt3_test.cpp DEPS subdivkit::subdiv subdivkit::shapes)
