@@ -8,6 +8,8 @@ subdivkit_module(normals SOURCES subdivkit/normals/face_average.cpp DEPS subdivk
 subdivkit_module(io SOURCES subdivkit/io/gltf.cpp DEPS subdivkit::core vendor::tinygltf vendor::json)
 target_compile_definitions(subdivkit_io PRIVATE SUBDIVKIT_VERSION="${PROJECT_VERSION}")
 subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp DEPS subdivkit::core vendor::glm vendor::json)
+subdivkit_module(raster SOURCES subdivkit/raster/image.cpp subdivkit/raster/lighting.cpp
+                 subdivkit/raster/render.cpp DEPS subdivkit::core subdivkit::scene vendor::stb Threads::Threads)
 
 subdivkit_module(metrics SOURCES subdivkit/metrics/sphere_error.cpp subdivkit/metrics/normal_error.cpp
                  subdivkit/metrics/quality.cpp DEPS subdivkit::core)

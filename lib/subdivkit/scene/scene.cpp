@@ -324,7 +324,7 @@ Scene parse_scene(std::string_view json_text, const Scene& base) {
     check_keys(j, "", {"description", "image", "camera", "shading", "specular", "specular_gate",
                        "local_viewer", "attenuate_ambient", "interpolation", "cull", "two_sided",
                        "global_ambient", "model_matrix", "material", "back_material", "lights",
-                       "ssaa", "wireframe", "wireframe_color"});
+                       "ssaa", "wireframe", "wireframe_color", "fill"});
     Scene s = base;
     if (j.contains("description")) (void)text(j["description"], "description");
     if (j.contains("image")) read_image(j["image"], "image", s.image);
@@ -369,6 +369,7 @@ Scene parse_scene(std::string_view json_text, const Scene& base) {
     if (j.contains("ssaa")) s.ssaa = integer(j["ssaa"], "ssaa");
     if (j.contains("wireframe")) s.wireframe = boolean(j["wireframe"], "wireframe");
     if (j.contains("wireframe_color")) s.wireframe_color = vec3(j["wireframe_color"], "wireframe_color");
+    if (j.contains("fill")) s.fill = boolean(j["fill"], "fill");
     validate(s);
     return s;
 }

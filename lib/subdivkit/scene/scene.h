@@ -90,6 +90,8 @@ struct Scene {
     // The toolkit's own keys; their defaults leave the image as SCENE_FORMAT.md defines it.
     int ssaa = 1;             // "ssaa": samples per pixel side (ssaa² per pixel), 1 … max_ssaa
     bool wireframe = false;   // "wireframe": draw the triangle edges over the shaded image
+    bool fill = true;         // "fill": false draws no triangles (with wireframe: the lecture's
+                              // line drawing of the mesh, hidden edges included)
     Color wireframe_color{1.0, 1.0, 1.0};  // "wireframe_color"
 };
 

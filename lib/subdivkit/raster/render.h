@@ -1,0 +1,57 @@
+#pragma once
+// The bundled software rasterizer: a triangle mesh and a scene in, an 8-bit RGB image out.
+//
+// Pipeline (docs/SCENE_FORMAT.md fixes what each stage must produce):
+//   vertex   object → world (model_matrix) → clip (projection · view); normals by the inverse
+//            transpose; Gouraud colours lit here
+//   setup    trivial rejection, facing from the homogeneous determinant, culling, clipping
+//            against the near and far planes (and a guard band in x, y), perspective divide,
+//            viewport, snapping to 1/256 pixel, binning into tiles
+//   raster   per tile and thread: fixed-point edge functions sampled at pixel centres with a
+//            top-left rule, depth test LESS, perspective-correct (or linear) interpolation,
+//            shading; each tile sees its triangles in mesh order, so the image does not
+//            depend on the thread count
+//   overlay  optional wireframe; then the SSAA resolve (render()).
+
+#include "subdivkit/core/buffers.h"
+#include "subdivkit/raster/image.h"
+#include "subdivkit/scene/scene.h"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace subdivkit::raster {
+
+/// Time per stage (milliseconds, wall clock) and what each stage saw.
+struct RenderStats {
+    double vertex_ms = 0, setup_ms = 0, raster_ms = 0, overlay_ms = 0, resolve_ms = 0;
+    std::size_t triangles = 0;        // in the mesh
+    std::size_t culled = 0;           // removed by facing
+    std::size_t rejected = 0;         // wholly outside the view volume, or of zero area
+    std::size_t clipped = 0;          // crossing the near/far plane or the guard band
+    std::size_t rasterized = 0;       // screen triangles after clipping
+    std::uint64_t fragments = 0;      // samples that passed the depth test and were shaded
+    double total_ms() const { return vertex_ms + setup_ms + raster_ms + overlay_ms + resolve_ms; }
+};
+
+struct RenderOptions {
+    int threads = 0;         // 0: std::thread::hardware_concurrency()
+    int tile_size = 64;      // samples per tile side
+    /// false: evaluate every light and every term of the equation (same image, slower).
+    bool skip_inactive_terms = true;
+    RenderStats* stats = nullptr;  // filled when set
+};
+
+/// Draws `mesh` into `fb` as `scene` says (shading, lights, culling, the wireframe overlay),
+/// without clearing it first; `fb` is the sample grid (scene.ssaa is not applied here). The
+/// camera's aspect (when null) comes from scene.image, not from `fb`.
+/// \throw core::InvalidInput for an index out of range, buffers of inconsistent length or an
+///        invalid scene (scene::validate).
+void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer& fb,
+          const RenderOptions& opts = {});
+
+/// The whole render: a framebuffer of (width·ssaa) × (height·ssaa) samples cleared to the
+/// background, draw(), then resolve() to width × height pixels.
+Image render(const core::MeshBuffers& mesh, const scene::Scene& scene, const RenderOptions& opts = {});
+
+}  // namespace subdivkit::raster
