@@ -19,7 +19,7 @@
 //   roughnessFactor     = (2 / (n + 2))^(1/4)
 //                         Walter et al. give the Beckmann width alpha_b = sqrt(2 / (n + 2)) for
 //                         a Blinn-Phong exponent n; glTF squares its roughness to get alpha, so
-//                         roughness = sqrt(alpha_b). n = 0 gives 0.84, n = 32 gives 0.49,
+//                         roughness = sqrt(alpha_b). n = 0 gives 1, n = 32 gives 0.49,
 //                         n = 1000 gives 0.21.
 //   KHR_materials_specular.specularColorFactor = ks, specularFactor = 1
 //   emissiveFactor      = ke
@@ -265,54 +265,92 @@ std::string uri_encode(const std::string& name) {
     return out;
 }
 
-// Temporary files beside the target; removed on destruction unless committed.
+// Temporary files beside their targets; removed on destruction unless committed.
 class TempFiles {
 public:
     TempFiles() = default;
     TempFiles(const TempFiles&) = delete;
     TempFiles& operator=(const TempFiles&) = delete;
     ~TempFiles() {
-        for (const auto& [tmp, dst] : files_) {
+        for (const auto& f : files_) {
             std::error_code ec;
-            fs::remove(tmp, ec);
+            fs::remove(f.tmp, ec);
+            if (!f.backup.empty()) fs::remove(f.backup, ec);
         }
     }
 
     fs::path make(const fs::path& target) {
-        static std::mt19937_64 rng{std::random_device{}()};
-        std::ostringstream name;
-        name << '.' << target.filename().string() << ".tmp" << std::hex << rng();
-        auto tmp = target.parent_path() / name.str();
-        files_.emplace_back(tmp, target);
-        return tmp;
+        files_.push_back({unique_name(target), target, {}});
+        return files_.back().tmp;
     }
 
-    /// Renames every temporary file onto its target, in the order they were made.
+    /// Renames every temporary file onto its target, in the order they were made. One file is
+    /// one atomic rename. With several, an existing target is first hard-linked (or copied) to
+    /// a backup so that a failing later rename can put every earlier target back as it was.
     void commit() {
-        for (const auto& [tmp, dst] : files_) {
-            std::error_code ec;
-            fs::rename(tmp, dst, ec);
-            if (ec)
-                core::fail<core::IOError>("write_gltf: ", dst, ": cannot rename the temporary file ",
-                                          tmp.filename(), " into place: ", ec.message());
+        std::size_t done = 0;
+        std::error_code ec;
+        const bool several = files_.size() > 1;
+        for (; done < files_.size(); ++done) {
+            auto& f = files_[done];
+            if (several && fs::exists(f.target, ec)) {
+                f.backup = unique_name(f.target);
+                fs::create_hard_link(f.target, f.backup, ec);
+                if (ec) fs::copy_file(f.target, f.backup, ec);
+                if (ec) break;
+                f.had_target = true;
+            }
+            fs::rename(f.tmp, f.target, ec);
+            if (ec) break;
         }
-        files_.clear();
+        if (done == files_.size()) {
+            for (const auto& f : files_)
+                if (!f.backup.empty()) fs::remove(f.backup, ec);
+            files_.clear();
+            return;
+        }
+        const auto failed = files_[done].target;
+        const auto why = ec.message();
+        for (std::size_t i = done; i-- > 0;) {  // undo the renames that went through
+            auto& f = files_[i];
+            std::error_code undo;
+            if (f.had_target) {
+                fs::rename(f.backup, f.target, undo);
+                if (!undo) f.backup.clear();
+            } else {
+                fs::remove(f.target, undo);
+            }
+        }
+        core::fail<core::IOError>("write_gltf: ", failed, ": cannot move the temporary file into "
+                                  "place: ", why);
     }
 
 private:
-    std::vector<std::pair<fs::path, fs::path>> files_;
+    static fs::path unique_name(const fs::path& target) {
+        thread_local std::mt19937_64 rng{std::random_device{}()};
+        std::ostringstream name;
+        name << '.' << target.filename().string() << ".tmp" << std::hex << rng();
+        return target.parent_path() / name.str();
+    }
+
+    struct File {
+        fs::path tmp, target, backup;
+        bool had_target = false;
+    };
+    std::vector<File> files_;
 };
 
-void write_file(const fs::path& tmp, const fs::path& target, const char* data, std::size_t size) {
+// Writes `tmp`; errors name `path`, the file the caller asked for.
+void write_file(const fs::path& tmp, const fs::path& path, const char* data, std::size_t size) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out)
-        core::fail<core::IOError>("write_gltf: ", target, ": cannot create a file in ",
-                                  target.parent_path().empty() ? fs::path(".") : target.parent_path(),
+        core::fail<core::IOError>("write_gltf: ", path, ": cannot create a file in ",
+                                  tmp.parent_path().empty() ? fs::path(".") : tmp.parent_path(),
                                   ": ", std::strerror(errno));
     out.write(data, static_cast<std::streamsize>(size));
     out.close();
     if (!out)
-        core::fail<core::IOError>("write_gltf: ", target, ": writing failed: ",
+        core::fail<core::IOError>("write_gltf: ", path, ": writing ", tmp.filename(), " failed: ",
                                   std::strerror(errno));
 }
 
@@ -363,7 +401,7 @@ void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfW
         doc["buffers"][0]["uri"] = uri_encode(bin.filename().string());
         doc["buffers"][0]["byteLength"] = data.size();
         const std::string text = doc.dump(2) + "\n";
-        write_file(temps.make(bin), bin, reinterpret_cast<const char*>(data.data()), data.size());
+        write_file(temps.make(bin), path, reinterpret_cast<const char*>(data.data()), data.size());
         write_file(temps.make(path), path, text.data(), text.size());
     }
     temps.commit();

@@ -1,0 +1,282 @@
+// End-to-end tests: run the subdivkit executable as a child process, check its exit status,
+// its output, and the files it writes (read back with io::read_gltf).
+
+#include "subdivkit/io/gltf.h"
+
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#ifndef SUBDIVKIT_EXE
+#error "SUBDIVKIT_EXE must name the subdivkit executable"
+#endif
+
+using namespace subdivkit;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string test_name() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(info->test_suite_name()) + "." + info->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    return name;
+}
+
+/// Validated output: the gltf_validate test checks every file here.
+fs::path out_dir() {
+    const fs::path dir = fs::path(SUBDIVKIT_GLTF_OUT) / "cli" / test_name();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+fs::path scratch_dir() {
+    const fs::path dir = fs::path(SUBDIVKIT_GLTF_OUT).parent_path() / "gltf_scratch" / "cli" / test_name();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+std::string slurp(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<std::string> entries(const fs::path& dir) {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+struct Run {
+    int status = -1;  // exit code, or -1 when the child did not exit normally
+    std::string out, err;
+};
+
+/// Runs `subdivkit args...` in `cwd`, capturing stdout and stderr through files in `io_dir`.
+Run run(const std::vector<std::string>& args, const fs::path& io_dir, const fs::path& cwd) {
+    const auto out_path = io_dir / ".stdout", err_path = io_dir / ".stderr";
+    const pid_t pid = fork();
+    if (pid == 0) {
+        const int o = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        const int e = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (o < 0 || e < 0 || dup2(o, 1) < 0 || dup2(e, 2) < 0 || chdir(cwd.c_str()) != 0) _exit(127);
+        std::vector<char*> argv;
+        std::string exe = SUBDIVKIT_EXE;
+        argv.push_back(exe.data());
+        std::vector<std::string> copy = args;
+        for (auto& a : copy) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(exe.c_str(), argv.data());
+        _exit(127);
+    }
+    Run r;
+    int status = 0;
+    if (pid > 0 && waitpid(pid, &status, 0) == pid && WIFEXITED(status)) r.status = WEXITSTATUS(status);
+    r.out = slurp(out_path);
+    r.err = slurp(err_path);
+    fs::remove(out_path);
+    fs::remove(err_path);
+    return r;
+}
+
+std::size_t base_faces(const std::string& base) {
+    return base == "tetrahedron" ? 4 : base == "octahedron" ? 8 : 20;
+}
+
+std::size_t power(std::size_t b, int e) {
+    std::size_t r = 1;
+    while (e-- > 0) r *= b;
+    return r;
+}
+
+/// One line on stderr, starting "subdivkit: error:", and nothing on stdout.
+void expect_one_line_error(const Run& r, const std::string& mentions) {
+    EXPECT_NE(r.status, 0);
+    EXPECT_NE(r.status, -1) << "crashed";
+    EXPECT_EQ(r.err.rfind("subdivkit: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.back(), '\n');
+    EXPECT_NE(r.err.find(mentions), std::string::npos) << r.err;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// sphere: every scheme and base at small levels, counts against the closed forms
+// ---------------------------------------------------------------------------------------------
+
+struct SphereCase {
+    std::string scheme, base;
+    int level;
+    std::string normals;
+};
+
+class CliSphere : public ::testing::TestWithParam<SphereCase> {};
+
+TEST_P(CliSphere, WritesTheClosedFormCountsOnTheSphere) {
+    const auto& c = GetParam();
+    const auto dir = out_dir();
+    const double radius = 2.5;
+    const std::string file = c.scheme + "_" + c.base + "_" + std::to_string(c.level) + "_" + c.normals + ".glb";
+    const auto r = run({"sphere", "--scheme", c.scheme, "--base", c.base, "--level",
+                        std::to_string(c.level), "--normals", c.normals, "--radius", "2.5", "-o", file},
+                       dir, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    EXPECT_EQ(entries(dir), std::vector<std::string>{file});
+
+    // F = F0·4^L (1→4) or F0·3^L (1→3); closed surface of genus 0: V = 2 + F/2.
+    const std::size_t faces =
+        base_faces(c.base) * power(c.scheme == "midpoint" ? 4 : 3, c.level);
+    const bool flat = c.normals == "flat";
+    const auto mesh = io::read_gltf(dir / file);
+    EXPECT_EQ(mesh.triangle_count(), faces);
+    EXPECT_EQ(mesh.vertex_count(), flat ? 3 * faces : 2 + faces / 2);
+    ASSERT_TRUE(mesh.has_normals());
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
+        const float* p = &mesh.positions[3 * v];
+        const double len = std::sqrt(double{p[0]} * p[0] + double{p[1]} * p[1] + double{p[2]} * p[2]);
+        ASSERT_NEAR(len, radius, 1e-6) << "vertex " << v;
+        if (c.normals == "analytic") {
+            // The true sphere normal is p / r (to float rounding).
+            for (int k = 0; k < 3; ++k) EXPECT_NEAR(mesh.normals[3 * v + static_cast<std::size_t>(k)], p[k] / radius, 1e-6);
+        }
+    }
+    if (!flat) {
+        const auto s = io::summarize_gltf(dir / file);
+        EXPECT_EQ(s.index_type, "uint16");
+    }
+    // The summary line on stdout reports the same counts.
+    EXPECT_NE(r.out.find(std::to_string(faces) + " triangles"), std::string::npos) << r.out;
+}
+
+std::vector<SphereCase> sphere_cases() {
+    std::vector<SphereCase> out;
+    for (const char* scheme : {"midpoint", "centroid", "incenter"})
+        for (const char* base : {"tetrahedron", "octahedron", "icosahedron"})
+            for (int level : {0, 1, 3}) out.push_back({scheme, base, level, "analytic"});
+    for (const char* normals : {"flat", "max", "angle", "area", "uniform"})
+        out.push_back({"midpoint", "icosahedron", 2, normals});
+    out.push_back({"incenter", "tetrahedron", 2, "flat"});
+    return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(SchemesAndBases, CliSphere, ::testing::ValuesIn(sphere_cases()),
+                         [](const auto& param_info) {
+                             return param_info.param.scheme + "_" + param_info.param.base + "_L" +
+                                    std::to_string(param_info.param.level) + "_" + param_info.param.normals;
+                         });
+
+TEST(CliSphere, GltfOutputGetsItsSidecar) {
+    const auto dir = out_dir();
+    const auto r = run({"sphere", "--level", "2", "-o", "s.gltf"}, dir, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(entries(dir), (std::vector<std::string>{"s.bin", "s.gltf"}));
+    EXPECT_EQ(io::read_gltf(dir / "s.gltf").triangle_count(), 4u * 16u);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad arguments: one line on stderr, non-zero exit, no file left behind
+// ---------------------------------------------------------------------------------------------
+
+struct BadCase {
+    const char* name;
+    std::vector<std::string> args;
+    std::string mentions;
+};
+
+class CliSphereRejects : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(CliSphereRejects, WithOneLineAndNoFile) {
+    const auto dir = scratch_dir();
+    const auto r = run(GetParam().args, dir, dir);
+    expect_one_line_error(r, GetParam().mentions);
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_TRUE(entries(dir).empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadArguments, CliSphereRejects,
+    ::testing::Values(
+        BadCase{"UnknownScheme", {"sphere", "--scheme", "loop", "-o", "s.glb"}, "loop"},
+        BadCase{"UnknownBase", {"sphere", "--base", "cube", "-o", "s.glb"}, "cube"},
+        BadCase{"NegativeLevel", {"sphere", "--level", "-1", "-o", "s.glb"}, "-1"},
+        BadCase{"MidpointLevel14TooLarge", {"sphere", "--scheme", "midpoint", "--level", "14", "-o", "s.glb"}, "14"},
+        BadCase{"UnwritableFolder", {"sphere", "--level", "1", "-o", "no/such/folder/s.glb"}, "no/such/folder/s.glb"},
+        BadCase{"ObjExtension", {"sphere", "--level", "1", "-o", "x.obj"}, "x.obj"},
+        BadCase{"ZeroRadius", {"sphere", "--radius", "0", "-o", "s.glb"}, "radius"}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+// ---------------------------------------------------------------------------------------------
+// help, version, info
+// ---------------------------------------------------------------------------------------------
+
+TEST(Cli, HelpListsTheCommands) {
+    const auto dir = scratch_dir();
+    const auto r = run({"--help"}, dir, dir);
+    EXPECT_EQ(r.status, 0);
+    EXPECT_NE(r.out.find("sphere"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("info"), std::string::npos) << r.out;
+    const auto s = run({"sphere", "--help"}, dir, dir);
+    EXPECT_EQ(s.status, 0);
+    for (const char* opt : {"--scheme", "--level", "--base", "--normals", "--radius", "--output"})
+        EXPECT_NE(s.out.find(opt), std::string::npos) << opt;
+    const auto i = run({"info", "--help"}, dir, dir);
+    EXPECT_EQ(i.status, 0);
+    EXPECT_NE(i.out.find("glTF"), std::string::npos) << i.out;
+    EXPECT_TRUE(entries(dir).empty());
+}
+
+TEST(Cli, VersionNamesTheProjectVersion) {
+    const auto dir = scratch_dir();
+    const auto r = run({"--version"}, dir, dir);
+    EXPECT_EQ(r.status, 0);
+    EXPECT_NE(r.out.find("subdivkit " SUBDIVKIT_VERSION), std::string::npos) << r.out;
+}
+
+TEST(CliInfo, PrintsTheCountsOfAWrittenFile) {
+    const auto dir = out_dir();
+    ASSERT_EQ(run({"sphere", "--scheme", "centroid", "--base", "octahedron", "--level", "2", "-o",
+                   "s.glb"}, dir, dir).status, 0);
+    const auto r = run({"info", "s.glb"}, dir, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    // 8·3² = 72 triangles, 2 + 36 = 38 vertices.
+    EXPECT_NE(r.out.find("triangles:  72\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("vertices:   38\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("generator:  subdivkit " SUBDIVKIT_VERSION "\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("indices:    uint16\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("normals:    yes\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("file size:  " + std::to_string(fs::file_size(dir / "s.glb")) + " bytes"),
+              std::string::npos) << r.out;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+}
+
+TEST(CliInfo, FailsCleanlyOnAMissingOrGarbageFile) {
+    const auto dir = scratch_dir();
+    expect_one_line_error(run({"info", "missing.glb"}, dir, dir), "missing.glb");
+    {
+        std::ofstream(dir / "garbage.gltf") << "{ this is not json\n";
+        std::ofstream(dir / "garbage.glb") << "glTF\x02 nonsense";
+    }
+    for (const char* f : {"garbage.gltf", "garbage.glb"}) {
+        const auto r = run({"info", f}, dir, dir);
+        expect_one_line_error(r, f);
+        EXPECT_TRUE(r.out.empty()) << r.out;
+    }
+    const auto r = run({"info"}, dir, dir);  // no file named: CLI11's own message
+    EXPECT_NE(r.status, 0);
+}

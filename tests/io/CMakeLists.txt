@@ -1,0 +1,37 @@
+# glTF io tests, and the Khronos glTF-Validator run over every file they (and the CLI tests in
+# tests/cli) write. Registered like subdivkit_test(), plus ctest fixtures:
+#   gltf_out_clean  empties ${SUBDIVKIT_GLTF_OUT} first (setup of the writers)
+#   gltf_out        the writers (io_test, cli_test); gltf_validate requires it, so it runs last
+#                   and `ctest -R gltf_validate` alone runs the writers first.
+set(SUBDIVKIT_GLTF_OUT ${PROJECT_BINARY_DIR}/tests/gltf_out CACHE INTERNAL
+    "Folder for the glTF files the tests write and the validator checks")
+
+add_test(NAME gltf_out_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${SUBDIVKIT_GLTF_OUT})
+set_tests_properties(gltf_out_clean PROPERTIES FIXTURES_SETUP gltf_out_clean)
+
+add_executable(io_test gltf_test.cpp)
+target_link_libraries(io_test PRIVATE subdivkit::io subdivkit::shapes subdivkit::subdiv
+                      subdivkit::normals vendor::json subdivkit_test_support GTest::gtest_main)
+target_compile_definitions(io_test PRIVATE SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF_OUT}"
+                           SUBDIVKIT_VERSION="${PROJECT_VERSION}")
+subdivkit_target_warnings(io_test)
+gtest_discover_tests(io_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                     PROPERTIES ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                                FIXTURES_SETUP gltf_out FIXTURES_REQUIRED gltf_out_clean)
+
+# Fails (never skips) when node or the validator is missing: tools/setup.sh installs both.
+find_program(SUBDIVKIT_NODE node)
+if(SUBDIVKIT_NODE)
+  add_test(NAME gltf_validate
+           COMMAND ${SUBDIVKIT_NODE} ${PROJECT_SOURCE_DIR}/tools/gltf_validate.mjs ${SUBDIVKIT_GLTF_OUT})
+  # The validator must catch a broken file, or a passing run would prove nothing.
+  add_test(NAME gltf_validate_catches_errors
+           COMMAND ${SUBDIVKIT_NODE} ${PROJECT_SOURCE_DIR}/tools/gltf_validate.mjs
+                   ${PROJECT_SOURCE_DIR}/tests/io/data/bad_max.gltf)
+  set_tests_properties(gltf_validate_catches_errors PROPERTIES
+                       PASS_REGULAR_EXPRESSION "FAIL .*ACCESSOR_MAX_MISMATCH")
+else()
+  add_test(NAME gltf_validate
+           COMMAND sh -c "echo 'gltf_validate: node is not installed; run tools/setup.sh (Debian package nodejs, then npm install in tools/)' >&2; exit 1")
+endif()
+set_tests_properties(gltf_validate PROPERTIES FIXTURES_REQUIRED gltf_out)
