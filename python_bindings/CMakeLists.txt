@@ -1,3 +1,69 @@
 # The pybind11 module `subdivkit`, built against Debian's /usr/bin/python3.
-find_package(Python 3 REQUIRED COMPONENTS Interpreter Development)
+#
+# The build assembles an importable package in <build>/python/subdivkit/: the pure-Python files
+# of python_bindings/subdivkit/ are copied there and the extension `_core` is linked next to
+# them, so `PYTHONPATH=<build>/python /usr/bin/python3 -c "import subdivkit"` works.
+find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
+
+set(SUBDIVKIT_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
+set(package_dir ${SUBDIVKIT_PYTHON_DIR}/subdivkit)
+
+# Library modules are bound as colleagues add them; each binding file is compiled only when its
+# module's target exists, and module.cpp learns which ones through SUBDIVKIT_PY_HAVE_<MODULE>.
+set(sources src/module.cpp src/arrays.cpp src/bind_core.cpp src/bind_shapes.cpp
+            src/bind_subdiv.cpp src/bind_normals.cpp src/bind_sphere.cpp)
+set(deps subdivkit::core subdivkit::shapes subdivkit::subdiv subdivkit::normals)
+set(have)
+foreach(module io metrics compare raster stress)
+  if(TARGET subdivkit::${module} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/bind_${module}.cpp)
+    list(APPEND sources src/bind_${module}.cpp)
+    list(APPEND deps subdivkit::${module})
+    string(TOUPPER ${module} upper)
+    list(APPEND have SUBDIVKIT_PY_HAVE_${upper}=1)
+  endif()
+endforeach()
+
+pybind11_add_module(subdivkit_python MODULE NO_EXTRAS ${sources})
+target_link_libraries(subdivkit_python PRIVATE ${deps})
+target_compile_definitions(subdivkit_python PRIVATE ${have} SUBDIVKIT_VERSION="${PROJECT_VERSION}")
+set_target_properties(subdivkit_python PROPERTIES OUTPUT_NAME _core
+                      LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+subdivkit_target_warnings(subdivkit_python)
+
+# The pure-Python part of the package, copied on every build in which it changed.
+set(package_files __init__.py _core.pyi py.typed)
+set(copied)
+foreach(file ${package_files})
+  add_custom_command(OUTPUT ${package_dir}/${file}
+                     COMMAND ${CMAKE_COMMAND} -E copy_if_different
+                             ${CMAKE_CURRENT_SOURCE_DIR}/subdivkit/${file} ${package_dir}/${file}
+                     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/subdivkit/${file}
+                     COMMENT "Copying subdivkit/${file} into ${package_dir}")
+  list(APPEND copied ${package_dir}/${file})
+endforeach()
+add_custom_target(subdivkit_python_package ALL DEPENDS ${copied})
+add_dependencies(subdivkit_python subdivkit_python_package)
+
+# pytest, one ctest entry per test file, run with Debian's interpreter against the built package.
+# ctest fails any non-zero exit status, so pytest's 5 ("no tests collected") is a failure too.
+if(SUBDIVKIT_BUILD_TESTS)
+  set(py_tests test_arrays test_sphere test_subdivide test_normals test_errors)
+  foreach(module io metrics compare raster stress)
+    if(TARGET subdivkit::${module} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${module}.py)
+      list(APPEND py_tests test_${module})
+    endif()
+  endforeach()
+  set(py_env "PYTHONPATH=${SUBDIVKIT_PYTHON_DIR}" "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+             "PYTHONDONTWRITEBYTECODE=1")
+  if(TARGET subdivkit_cli)
+    list(APPEND py_env "SUBDIVKIT_CLI=$<TARGET_FILE:subdivkit_cli>")
+  endif()
+  foreach(test ${py_tests})
+    add_test(NAME python.${test}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/tests/${test}.py
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.${test} PROPERTIES ENVIRONMENT "${py_env}")
+  endforeach()
+endif()

@@ -1,0 +1,108 @@
+// subdivkit._core: glTF 2.0 / GLB writing and reading (io::write_gltf, io::read_gltf_mesh).
+
+#include "bindings.h"
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "subdivkit/core/buffers.h"
+#include "subdivkit/core/error.h"
+#include "subdivkit/io/gltf.h"
+
+namespace subdivkit::python {
+
+namespace {
+
+py::tuple vec3_tuple(const Vec3& v) { return py::make_tuple(v[0], v[1], v[2]); }
+
+Vec3 to_vec3(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+void write_gltf(const std::filesystem::path& path, const Mesh& mesh,
+                const std::optional<io::PhongMaterial>& material, bool embed_buffers) {
+    py::gil_scoped_release release;
+    const auto buffers = core::to_indexed_buffers(mesh.mesh(), mesh.normals());
+    io::write_gltf(path, buffers, {.material = material, .embed_buffers = embed_buffers});
+}
+
+/// The file's triangles as a Mesh: positions and normals widened from float32 to double,
+/// welded as the file indexes them. \throw core::IOError as io::read_gltf_mesh does, and
+/// core::TopologyError when the triangles do not form a manifold OpenMesh can hold.
+Mesh read_gltf(const std::filesystem::path& path) {
+    py::gil_scoped_release release;
+    const auto buffers = io::read_gltf(path);
+    auto mesh = core::from_arrays<core::TriMesh>(std::span<const float>(buffers.positions),
+                                                 std::span<const std::uint32_t>(buffers.indices));
+    std::vector<Vec3> normals;
+    normals.reserve(buffers.normals.size() / 3);
+    for (std::size_t i = 0; i + 2 < buffers.normals.size(); i += 3)
+        normals.emplace_back(buffers.normals[i], buffers.normals[i + 1], buffers.normals[i + 2]);
+    return Mesh(std::move(mesh), std::move(normals));
+}
+
+py::dict gltf_info(const std::filesystem::path& path) {
+    io::GltfSummary s;
+    {
+        py::gil_scoped_release release;
+        s = io::summarize_gltf(path);
+    }
+    py::dict d;
+    d["generator"] = s.generator;
+    d["version"] = s.version;
+    d["meshes"] = s.meshes;
+    d["primitives"] = s.primitives;
+    d["nodes"] = s.nodes;
+    d["materials"] = s.materials;
+    d["lights"] = s.lights;
+    d["cameras"] = s.cameras;
+    d["vertices"] = s.vertices;
+    d["triangles"] = s.triangles;
+    d["has_normals"] = s.has_normals;
+    d["has_phong_material"] = s.has_phong_material;
+    d["index_type"] = s.index_type;
+    d["min"] = vec3_tuple(s.min);
+    d["max"] = vec3_tuple(s.max);
+    d["file_bytes"] = s.file_bytes;
+    return d;
+}
+
+}  // namespace
+
+void bind_io(py::module_& m) {
+    using Colour = std::array<double, 3>;
+    const io::PhongMaterial defaults;
+    py::class_<io::PhongMaterial>(m, "Material", "The lecture's Phong material.")
+        .def(py::init([](const Colour& ka, const Colour& kd, const Colour& ks, double shininess,
+                         const Colour& ke) {
+                 return io::PhongMaterial{to_vec3(ka), to_vec3(kd), to_vec3(ks), shininess,
+                                          to_vec3(ke)};
+             }),
+             py::arg("ka") = Colour{defaults.ka[0], defaults.ka[1], defaults.ka[2]},
+             py::arg("kd") = Colour{defaults.kd[0], defaults.kd[1], defaults.kd[2]},
+             py::arg("ks") = Colour{defaults.ks[0], defaults.ks[1], defaults.ks[2]},
+             py::arg("shininess") = defaults.shininess,
+             py::arg("ke") = Colour{defaults.ke[0], defaults.ke[1], defaults.ke[2]})
+        .def_property_readonly("ka", [](const io::PhongMaterial& p) { return vec3_tuple(p.ka); })
+        .def_property_readonly("kd", [](const io::PhongMaterial& p) { return vec3_tuple(p.kd); })
+        .def_property_readonly("ks", [](const io::PhongMaterial& p) { return vec3_tuple(p.ks); })
+        .def_property_readonly("shininess", [](const io::PhongMaterial& p) { return p.shininess; })
+        .def_property_readonly("ke", [](const io::PhongMaterial& p) { return vec3_tuple(p.ke); });
+
+    m.def("write_gltf", &write_gltf, py::arg("path"), py::arg("mesh"),
+          py::arg("material") = io::PhongMaterial{}, py::arg("embed_buffers") = false);
+    m.def("read_gltf", &read_gltf, py::arg("path"));
+    m.def("read_gltf_material",
+          [](const std::filesystem::path& path) {
+              py::gil_scoped_release release;
+              return io::read_gltf_mesh(path).material;
+          },
+          py::arg("path"));
+    m.def("gltf_info", &gltf_info, py::arg("path"));
+}
+
+}  // namespace subdivkit::python
