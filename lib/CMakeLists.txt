@@ -13,3 +13,6 @@ subdivkit_module(raster SOURCES subdivkit/raster/image.cpp subdivkit/raster/ligh
 
 subdivkit_module(metrics SOURCES subdivkit/metrics/sphere_error.cpp subdivkit/metrics/normal_error.cpp
                  subdivkit/metrics/quality.cpp DEPS subdivkit::core)
+subdivkit_module(memory SOURCES subdivkit/memory/huge_pages.cpp)
+subdivkit_module(flat SOURCES subdivkit/flat/flat_sphere.cpp
+                 DEPS subdivkit::core subdivkit::shapes subdivkit::subdiv Threads::Threads)

@@ -30,6 +30,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -133,58 +134,91 @@ void check_material(const PhongMaterial& m, const fs::path& path) {
                                        m.shininess, " is not a non-negative number");
 }
 
-void append_bytes(std::vector<unsigned char>& out, const void* data, std::size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    out.insert(out.end(), p, p + bytes);
-    while (out.size() % 4 != 0) out.push_back(0);  // keep every view 4-byte aligned
-}
+// The binary buffer as pieces laid end to end, each starting on a 4-byte boundary. The pieces
+// point into the caller's arrays, so the data is written to the file without being copied
+// (only narrowed indices get an array of their own).
+struct BinaryLayout {
+    struct Piece {
+        const void* data;
+        std::size_t bytes;
+    };
+    std::vector<Piece> pieces;
+    std::vector<std::uint16_t> narrow_indices;
+    std::size_t size = 0;  // a multiple of 4
 
-int add_view(tinygltf::Model& model, std::vector<unsigned char>& data, const void* bytes,
-             std::size_t size, int target) {
+    std::size_t add(const void* data, std::size_t bytes) {
+        const std::size_t offset = size;
+        pieces.push_back({data, bytes});
+        size = (size + bytes + 3) / 4 * 4;
+        return offset;
+    }
+
+    void write(std::ostream& out) const {
+        static constexpr char zeros[4] = {};
+        for (const auto& p : pieces) {
+            out.write(static_cast<const char*>(p.data), static_cast<std::streamsize>(p.bytes));
+            out.write(zeros, static_cast<std::streamsize>((4 - p.bytes % 4) % 4));
+        }
+    }
+
+    std::vector<unsigned char> joined() const {
+        std::vector<unsigned char> out(size, 0);
+        std::size_t at = 0;
+        for (const auto& p : pieces) {
+            std::memcpy(out.data() + at, p.data, p.bytes);
+            at = (at + p.bytes + 3) / 4 * 4;
+        }
+        return out;
+    }
+};
+
+int add_view(tinygltf::Model& model, BinaryLayout& layout, const void* bytes, std::size_t size,
+             int target) {
     tinygltf::BufferView view;
     view.buffer = 0;
-    view.byteOffset = data.size();
+    view.byteOffset = layout.add(bytes, size);
     view.byteLength = size;
     view.target = target;
-    append_bytes(data, bytes, size);
     model.bufferViews.push_back(view);
     return static_cast<int>(model.bufferViews.size() - 1);
 }
 
 // A float vec3 accessor with min/max taken from the float values themselves.
-int add_vec3_accessor(tinygltf::Model& model, std::vector<unsigned char>& data,
-                      const std::vector<float>& xyz) {
+int add_vec3_accessor(tinygltf::Model& model, BinaryLayout& layout, const std::vector<float>& xyz) {
     tinygltf::Accessor acc;
-    acc.bufferView = add_view(model, data, xyz.data(), xyz.size() * sizeof(float),
+    acc.bufferView = add_view(model, layout, xyz.data(), xyz.size() * sizeof(float),
                               TINYGLTF_TARGET_ARRAY_BUFFER);
     acc.componentType = kComponentFloat;
     acc.type = TINYGLTF_TYPE_VEC3;
     acc.count = xyz.size() / 3;
     std::array<float, 3> lo{xyz[0], xyz[1], xyz[2]}, hi = lo;
-    for (std::size_t i = 0; i < xyz.size(); ++i) {
-        lo[i % 3] = std::min(lo[i % 3], xyz[i]);
-        hi[i % 3] = std::max(hi[i % 3], xyz[i]);
-    }
+    for (std::size_t i = 0; i < xyz.size(); i += 3)
+        for (std::size_t k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], xyz[i + k]);
+            hi[k] = std::max(hi[k], xyz[i + k]);
+        }
     acc.minValues.assign(lo.begin(), lo.end());
     acc.maxValues.assign(hi.begin(), hi.end());
     model.accessors.push_back(acc);
     return static_cast<int>(model.accessors.size() - 1);
 }
 
-int add_index_accessor(tinygltf::Model& model, std::vector<unsigned char>& data,
+// uint16 when every index is below 65535 (uint16's primitive-restart value), else uint32.
+int add_index_accessor(tinygltf::Model& model, BinaryLayout& layout,
                        const std::vector<std::uint32_t>& indices) {
     const std::uint32_t largest = *std::max_element(indices.begin(), indices.end());
     tinygltf::Accessor acc;
     acc.type = TINYGLTF_TYPE_SCALAR;
     acc.count = indices.size();
     if (largest < 0xFFFFu) {
-        std::vector<std::uint16_t> narrow(indices.begin(), indices.end());
+        layout.narrow_indices.assign(indices.begin(), indices.end());
         acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-        acc.bufferView = add_view(model, data, narrow.data(), narrow.size() * 2,
+        acc.bufferView = add_view(model, layout, layout.narrow_indices.data(),
+                                  layout.narrow_indices.size() * 2,
                                   TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     } else {
         acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-        acc.bufferView = add_view(model, data, indices.data(), indices.size() * 4,
+        acc.bufferView = add_view(model, layout, indices.data(), indices.size() * 4,
                                   TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     }
     model.accessors.push_back(acc);
@@ -214,26 +248,25 @@ tinygltf::Material make_material(const PhongMaterial& m) {
     return mat;
 }
 
-tinygltf::Model make_model(const core::MeshBuffers& mesh, const GltfWriteOptions& opts) {
+// The model with an empty buffer; `layout` receives the buffer's pieces.
+tinygltf::Model make_model(const core::MeshBuffers& mesh, const GltfWriteOptions& opts,
+                           BinaryLayout& layout) {
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = "subdivkit " SUBDIVKIT_VERSION;
 
-    std::vector<unsigned char> data;
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.attributes["POSITION"] = add_vec3_accessor(model, data, mesh.positions);
-    if (mesh.has_normals()) prim.attributes["NORMAL"] = add_vec3_accessor(model, data, mesh.normals);
-    prim.indices = add_index_accessor(model, data, mesh.indices);
+    prim.attributes["POSITION"] = add_vec3_accessor(model, layout, mesh.positions);
+    if (mesh.has_normals())
+        prim.attributes["NORMAL"] = add_vec3_accessor(model, layout, mesh.normals);
+    prim.indices = add_index_accessor(model, layout, mesh.indices);
     if (opts.material) {
         model.materials.push_back(make_material(*opts.material));
         model.extensionsUsed.push_back("KHR_materials_specular");
         prim.material = 0;
     }
-
-    tinygltf::Buffer buffer;
-    buffer.data = std::move(data);
-    model.buffers.push_back(std::move(buffer));
+    model.buffers.emplace_back();
 
     tinygltf::Mesh m;
     m.name = "subdivkit";
@@ -247,6 +280,21 @@ tinygltf::Model make_model(const core::MeshBuffers& mesh, const GltfWriteOptions
     model.scenes.push_back(scene);
     model.defaultScene = 0;
     return model;
+}
+
+// tinygltf's JSON for `model`, pretty-printed or compact.
+std::string serialize(const tinygltf::Model& model, bool pretty, const fs::path& path) {
+    tinygltf::TinyGLTF gltf;
+    std::ostringstream os;
+    if (!gltf.WriteGltfSceneToStream(&model, os, pretty, false) || !os)
+        core::fail<core::IOError>("write_gltf: ", path, ": tinygltf could not serialize the model");
+    return std::move(os).str();
+}
+
+void put_le32(std::ostream& out, std::uint32_t v) {
+    const char b[4] = {static_cast<char>(v & 0xFF), static_cast<char>((v >> 8) & 0xFF),
+                       static_cast<char>((v >> 16) & 0xFF), static_cast<char>((v >> 24) & 0xFF)};
+    out.write(b, 4);
 }
 
 // RFC 3986 percent-encoding of a relative file name for a buffer URI.
@@ -340,14 +388,15 @@ private:
     std::vector<File> files_;
 };
 
-// Writes `tmp`; errors name `path`, the file the caller asked for.
-void write_file(const fs::path& tmp, const fs::path& path, const char* data, std::size_t size) {
+// Writes `tmp` through `fill`; errors name `path`, the file the caller asked for.
+template <class Fill>
+void write_file(const fs::path& tmp, const fs::path& path, const Fill& fill) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out)
         core::fail<core::IOError>("write_gltf: ", path, ": cannot create a file in ",
                                   tmp.parent_path().empty() ? fs::path(".") : tmp.parent_path(),
                                   ": ", std::strerror(errno));
-    out.write(data, static_cast<std::streamsize>(size));
+    fill(out);
     out.close();
     if (!out)
         core::fail<core::IOError>("write_gltf: ", path, ": writing ", tmp.filename(), " failed: ",
@@ -361,48 +410,57 @@ double phong_roughness(double shininess) {
 }
 
 void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfWriteOptions& opts) {
+    static_assert(std::endian::native == std::endian::little,
+                  "glTF buffers are little-endian; this writer copies memory as it is");
     const Container container = container_for(path);
     if (path.filename().empty() || path.stem().empty())
         core::fail<core::InvalidInput>("write_gltf: ", path, ": not a file name");
     check_writable(mesh, path);
     if (opts.material) check_material(*opts.material, path);
 
-    tinygltf::Model model = make_model(mesh, opts);
-    const std::size_t data_bytes = model.buffers[0].data.size();
-    if (container == Container::glb && data_bytes > std::numeric_limits<std::uint32_t>::max() - 1024)
-        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", data_bytes,
+    BinaryLayout layout;
+    tinygltf::Model model = make_model(mesh, opts, layout);
+    if (container == Container::glb && layout.size > std::numeric_limits<std::uint32_t>::max() - (1u << 20))
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", layout.size,
                                        " bytes of data do not fit in a GLB file (4 GiB)");
 
-    tinygltf::TinyGLTF gltf;
     TempFiles temps;
+    if (container == Container::gltf && opts.embed_buffers) {
+        model.buffers[0].data = layout.joined();
+        const std::string text = serialize(model, true, path);
+        write_file(temps.make(path), path, [&](std::ostream& out) { out << text; });
+        temps.commit();
+        return;
+    }
+    // Otherwise tinygltf serializes the model with the buffer left empty, and the data goes
+    // from our arrays straight into the file: this saves the three copies of it that
+    // tinygltf's writers make (and its file writer would write a sidecar under its final name,
+    // defeating the atomic rename). The buffer's byteLength and uri are set here.
+    auto doc = nlohmann::json::parse(serialize(model, false, path));
+    auto& buffer = doc.at("buffers").at(0);
+    buffer["byteLength"] = layout.size;
+    buffer.erase("uri");
     if (container == Container::glb) {
-        std::ostringstream os(std::ios::binary);
-        if (!gltf.WriteGltfSceneToStream(&model, os, false, true) || !os)
-            core::fail<core::IOError>("write_gltf: ", path, ": tinygltf could not serialize the model");
-        const std::string bytes = std::move(os).str();
-        write_file(temps.make(path), path, bytes.data(), bytes.size());
-    } else if (opts.embed_buffers) {
-        std::ostringstream os;
-        if (!gltf.WriteGltfSceneToStream(&model, os, true, false) || !os)
-            core::fail<core::IOError>("write_gltf: ", path, ": tinygltf could not serialize the model");
-        const std::string text = std::move(os).str();
-        write_file(temps.make(path), path, text.data(), text.size());
+        std::string text = doc.dump();
+        text.append((4 - text.size() % 4) % 4, ' ');  // the JSON chunk is padded with spaces
+        const std::size_t total = 12 + 8 + text.size() + 8 + layout.size;
+        write_file(temps.make(path), path, [&](std::ostream& out) {
+            out.write("glTF", 4);
+            put_le32(out, 2);
+            put_le32(out, static_cast<std::uint32_t>(total));
+            put_le32(out, static_cast<std::uint32_t>(text.size()));
+            put_le32(out, 0x4E4F534Au);  // "JSON"
+            out << text;
+            put_le32(out, static_cast<std::uint32_t>(layout.size));
+            put_le32(out, 0x004E4942u);  // "BIN\0"
+            layout.write(out);
+        });
     } else {
-        // tinygltf's stream writer always embeds buffers, and its file writer writes the .bin
-        // under its final name. So serialize without the data and point the buffer at the
-        // sidecar ourselves; both files then go through temporary names.
-        std::vector<unsigned char> data = std::move(model.buffers[0].data);
-        model.buffers[0].data.clear();
-        std::ostringstream os;
-        if (!gltf.WriteGltfSceneToStream(&model, os, true, false) || !os)
-            core::fail<core::IOError>("write_gltf: ", path, ": tinygltf could not serialize the model");
-        auto doc = nlohmann::json::parse(std::move(os).str());
         const fs::path bin = fs::path(path).replace_extension(".bin");
-        doc["buffers"][0]["uri"] = uri_encode(bin.filename().string());
-        doc["buffers"][0]["byteLength"] = data.size();
+        buffer["uri"] = uri_encode(bin.filename().string());
         const std::string text = doc.dump(2) + "\n";
-        write_file(temps.make(bin), path, reinterpret_cast<const char*>(data.data()), data.size());
-        write_file(temps.make(path), path, text.data(), text.size());
+        write_file(temps.make(bin), path, [&](std::ostream& out) { layout.write(out); });
+        write_file(temps.make(path), path, [&](std::ostream& out) { out << text; });
     }
     temps.commit();
 }
@@ -412,6 +470,16 @@ void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfW
 // ---------------------------------------------------------------------------------------------
 
 namespace {
+
+// Extensions that change how geometry is stored; a file that requires one cannot be read here.
+void check_required_extensions(const tinygltf::Model& model, const fs::path& path, const char* who) {
+    static constexpr std::string_view geometry[] = {
+        "KHR_draco_mesh_compression", "KHR_mesh_quantization", "EXT_meshopt_compression"};
+    for (const auto& ext : model.extensionsRequired)
+        if (std::find(std::begin(geometry), std::end(geometry), ext) != std::end(geometry))
+            core::fail<core::IOError>(who, ": ", path, ": requires the extension ", ext,
+                                      ", which this reader does not support");
+}
 
 struct Loaded {
     tinygltf::Model model;
@@ -436,6 +504,11 @@ Loaded load(const fs::path& path, const char* who) {
         in.read(magic, 4);
     }
     tinygltf::TinyGLTF gltf;
+    // Geometry only: images are neither decoded nor required to exist.
+    gltf.SetImageLoader(
+        [](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*,
+           int, void*) { return true; },
+        nullptr);
     std::string err, warn;
     bool ok = false;
     if (std::string_view(magic, 4) == "glTF")
@@ -449,6 +522,7 @@ Loaded load(const fs::path& path, const char* who) {
         core::fail<core::IOError>(who, ": ", path, ": not a readable glTF file: ",
                                   err.empty() ? std::string("unknown tinygltf error") : err);
     }
+    check_required_extensions(out.model, path, who);
     return out;
 }
 
@@ -506,8 +580,10 @@ Span checked_span(const tinygltf::Model& model, const tinygltf::Accessor& acc,
                                   view.byteLength, ") runs past its buffer of ",
                                   buffer.data.size(), " bytes");
     if (acc.count > 0) {
-        const std::size_t last = (acc.count - 1) * stride + element_bytes;
-        if (acc.byteOffset > view.byteLength || last > view.byteLength - acc.byteOffset)
+        // Written so that no product can overflow: (count − 1)·stride + element ≤ room.
+        const std::size_t room = acc.byteOffset > view.byteLength ? 0 : view.byteLength - acc.byteOffset;
+        if (acc.byteOffset > view.byteLength || room < element_bytes ||
+            (acc.count - 1) > (room - element_bytes) / stride)
             core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": ", acc.count,
                                       " elements from offset ", acc.byteOffset,
                                       " run past buffer view ", acc.bufferView, " of ",
@@ -774,9 +850,9 @@ struct Walk {
 
 }  // namespace
 
-GltfMesh read_gltf_mesh(const fs::path& path) {
-    const Loaded loaded = load(path, "read_gltf");
-    const auto& model = loaded.model;
+namespace {
+
+GltfMesh read_model(const tinygltf::Model& model, const fs::path& path) {
     GltfMesh out;
     Walk walk{model, path, out, std::vector<char>(model.nodes.size(), 0)};
     if (!model.scenes.empty()) {
@@ -800,6 +876,10 @@ GltfMesh read_gltf_mesh(const fs::path& path) {
     return out;
 }
 
+}  // namespace
+
+GltfMesh read_gltf_mesh(const fs::path& path) { return read_model(load(path, "read_gltf").model, path); }
+
 core::MeshBuffers read_gltf(const fs::path& path) { return read_gltf_mesh(path).buffers; }
 
 GltfSummary summarize_gltf(const fs::path& path) {
@@ -817,7 +897,7 @@ GltfSummary summarize_gltf(const fs::path& path) {
     for (const auto& m : model.meshes) s.primitives += m.primitives.size();
 
     // Counts and bounds of what read_gltf would return (default scene, transforms applied).
-    const GltfMesh mesh = read_gltf_mesh(path);
+    const GltfMesh mesh = read_model(model, path);
     s.vertices = mesh.buffers.vertex_count();
     s.triangles = mesh.buffers.triangle_count();
     s.has_normals = mesh.buffers.has_normals();

@@ -6,8 +6,21 @@
 // hashing: every new element's index is a closed-form function of the old element it comes
 // from, so each old edge's midpoint is created exactly once and shared by both faces.
 //
+// How they are fast (figures in the README's Performance section):
+// - Each new halfedge is written once, whole (face, target, next, prev: 16 bytes), by the face
+//   that owns it, instead of field by field through OpenMesh's setters, whose
+//   set_next_halfedge_handle also writes the prev field of another halfedge (a second cache
+//   miss per link).
+// - The only copy of the old connectivity is what the rewrite destroys before reading it: six
+//   ints per face for 1→4 on a closed mesh (nothing for 1→3, which walks the faces backwards so
+//   that each face is read before its slot is overwritten).
+// - `subdivide` reserves the final level's arrays once, so the levels never reallocate.
+// A mesh with boundary takes the 1→4 path that threads the boundary loops (`detail::
+// split_1to4_with_boundary`), field by field.
+//
 // Based on: the lecture's recursive subdivision of the tetrahedron (divideTriangle), and the
-// halfedge layout of OpenMesh's ArrayKernel (edge e owns halfedges 2e and 2e + 1).
+// halfedge layout of OpenMesh's ArrayKernel (edge e owns halfedges 2e and 2e + 1; a halfedge
+// stores its face, target vertex, next and prev halfedge as four ints, in that order).
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/mesh.h"
@@ -18,6 +31,8 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <vector>
 
 namespace subdivkit::subdiv::detail {
@@ -38,22 +53,41 @@ void set_new_point(Mesh& mesh, int v, const OpenMesh::Vec3d& p, const char* who)
     mesh.set_point(typename Mesh::VertexHandle(v), core::from_vec3d<typename Mesh::Point>(p));
 }
 
-}  // namespace subdivkit::subdiv::detail
+/// Writes halfedge `h` whole: its face, target vertex, next and prev halfedge.
+template <class Mesh>
+inline void put_halfedge(Mesh& mesh, int h, int face, int to, int next, int prev) {
+    auto& target = mesh.halfedge(typename Mesh::HalfedgeHandle(h));
+    using Halfedge = std::remove_reference_t<decltype(target)>;
+    static_assert(sizeof(Halfedge) == 4 * sizeof(int) && std::is_trivially_copyable_v<Halfedge>,
+                  "OpenMesh's halfedge is expected to be (face, vertex, next, prev) ints");
+    const int fields[4] = {face, to, next, prev};
+    std::memcpy(static_cast<void*>(&target), fields, sizeof fields);
+}
 
-namespace subdivkit::subdiv {
+/// The new points of a 1→4 split, vertex V + e for edge e, placed by rule(a, b) then project
+/// with a = from(2e), b = to(2e). `mesh` already holds V + E vertices.
+template <class Mesh, class Rule, class Project>
+void place_edge_points(Mesh& mesh, int nv, int ne, const Rule& rule, const Project& project,
+                       const char* who) {
+    using HH = typename Mesh::HalfedgeHandle;
+    for (int e = 0; e < ne; ++e) {
+        const auto a = core::to_vec3d(mesh.point(mesh.to_vertex_handle(HH(2 * e + 1))));
+        const auto b = core::to_vec3d(mesh.point(mesh.to_vertex_handle(HH(2 * e))));
+        set_new_point(mesh, nv + e, project(rule(a, b)), who);
+    }
+}
 
-template <core::OpenMeshMesh Mesh, EdgeRule Rule, Projector Project>
-void split_1to4(Mesh& mesh, const Rule& rule, const Project& project, const SplitOptions& opts) {
-    constexpr const char* who = "midpoint_1to4";
+/// split_1to4 for a mesh with boundary: the boundary loops are threaded through the new
+/// halves, so every halfedge is set field by field. Counts are checked by the caller.
+template <class Mesh, class Rule, class Project>
+void split_1to4_with_boundary(Mesh& mesh, const Rule& rule, const Project& project,
+                              const char* who) {
     using VH = typename Mesh::VertexHandle;
     using HH = typename Mesh::HalfedgeHandle;
     using FH = typename Mesh::FaceHandle;
-    if (opts.validate) core::require_triangle_manifold(mesh, who);
     const int nv = static_cast<int>(mesh.n_vertices());
     const int ne = static_cast<int>(mesh.n_edges());
     const int nf = static_cast<int>(mesh.n_faces());
-    if (nf == 0) return;
-    detail::require_int_handles(who, std::uint64_t(nv) + ne, 2ull * ne + 3ull * nf, 4ull * nf);
 
     // What the rebuild overwrites, read first: each halfedge's target, and the next halfedge
     // of the boundary ones (a halfedge's faces are rebuilt from the face's own triple).
@@ -78,11 +112,7 @@ void split_1to4(Mesh& mesh, const Rule& rule, const Project& project, const Spli
     // New points first: a rule or projector that throws leaves the mesh as it was.
     mesh.resize(std::size_t(nv) + ne, ne, nf);
     try {
-        for (int e = 0; e < ne; ++e) {
-            const auto a = core::to_vec3d(mesh.point(VH(to[2 * e + 1])));
-            const auto b = core::to_vec3d(mesh.point(VH(to[2 * e])));
-            detail::set_new_point(mesh, nv + e, project(rule(a, b)), who);
-        }
+        place_edge_points(mesh, nv, ne, rule, project, who);
         mesh.resize(std::size_t(nv) + ne, 2 * std::size_t(ne) + 3 * std::size_t(nf),
                     4 * std::size_t(nf));
     } catch (...) {
@@ -152,6 +182,100 @@ void split_1to4(Mesh& mesh, const Rule& rule, const Project& project, const Spli
     }
 }
 
+/// split_1to4 for a closed mesh (every halfedge has a face): each face writes its twelve new
+/// halfedges whole. Counts are checked by the caller.
+template <class Mesh, class Rule, class Project>
+void split_1to4_closed(Mesh& mesh, const Rule& rule, const Project& project, const char* who) {
+    using VH = typename Mesh::VertexHandle;
+    using HH = typename Mesh::HalfedgeHandle;
+    using FH = typename Mesh::FaceHandle;
+    const int nv = static_cast<int>(mesh.n_vertices());
+    const int ne = static_cast<int>(mesh.n_edges());
+    const int nf = static_cast<int>(mesh.n_faces());
+
+    // What the rewrite destroys before it reads it: each face's halfedges h_k (from v_k to
+    // v_k+1) and corners v_k. Everything else is read from the mesh as it is rewritten.
+    std::vector<int> face_hv(6 * std::size_t(nf));
+    for (int f = 0; f < nf; ++f) {
+        const HH h0 = mesh.halfedge_handle(FH(f));
+        const HH h1 = mesh.next_halfedge_handle(h0);
+        const HH h2 = mesh.next_halfedge_handle(h1);
+        int* out = &face_hv[6 * std::size_t(f)];
+        out[0] = h0.idx();
+        out[1] = h1.idx();
+        out[2] = h2.idx();
+        out[3] = mesh.to_vertex_handle(h2).idx();
+        out[4] = mesh.to_vertex_handle(h0).idx();
+        out[5] = mesh.to_vertex_handle(h1).idx();
+    }
+
+    // New points first: a rule or projector that throws leaves the mesh as it was.
+    mesh.resize(std::size_t(nv) + ne, ne, nf);
+    try {
+        place_edge_points(mesh, nv, ne, rule, project, who);
+        mesh.resize(std::size_t(nv) + ne, 2 * std::size_t(ne) + 3 * std::size_t(nf),
+                    4 * std::size_t(nf));
+    } catch (...) {
+        mesh.resize(nv, ne, nf);
+        throw;
+    }
+
+    // Old halfedge h = 2e + s (from a to b, midpoint m = V + e) becomes first(h): a -> m and
+    // second(h): m -> b, the halfedges of the split halves 2e and 2e + 1.
+    for (int v = 0; v < nv; ++v) {
+        const HH h = mesh.halfedge_handle(VH(v));
+        if (h.is_valid())
+            mesh.set_halfedge_handle(VH(v), HH(4 * (h.idx() >> 1) + ((h.idx() & 1) ? 3 : 0)));
+    }
+    for (int e = 0; e < ne; ++e) mesh.set_halfedge_handle(VH(nv + e), HH(4 * e + 2));
+
+    // Face f becomes the corners 4f + k = (v_k, m_k, m_k+2) and the centre 4f + 3 =
+    // (m_0, m_1, m_2). Inner edge 2E + 3f + k joins m_k and m_k+2: its even halfedge
+    // (m_k -> m_k+2) bounds corner k, its odd one (m_k+2 -> m_k) the centre.
+    const int inner0 = 2 * ne;
+    for (int f = 0; f < nf; ++f) {
+        const int* hv = &face_hv[6 * std::size_t(f)];
+        int m[3], first[3], second[3], even[3];
+        for (int k = 0; k < 3; ++k) {
+            const int e = hv[k] >> 1, s = hv[k] & 1;
+            m[k] = nv + e;
+            first[k] = 4 * e + (s ? 3 : 0);
+            second[k] = 4 * e + (s ? 1 : 2);
+            even[k] = 2 * (inner0 + 3 * f + k);
+        }
+        for (int k = 0; k < 3; ++k) {
+            const int k2 = (k + 2) % 3, corner = 4 * f + k;
+            put_halfedge(mesh, first[k], corner, m[k], even[k], second[k2]);
+            put_halfedge(mesh, even[k], corner, m[k2], second[k2], first[k]);
+            put_halfedge(mesh, second[k2], corner, hv[3 + k], first[k], even[k]);
+            mesh.set_halfedge_handle(FH(corner), HH(first[k]));
+        }
+        const int centre = 4 * f + 3;
+        put_halfedge(mesh, even[1] + 1, centre, m[1], even[2] + 1, even[0] + 1);
+        put_halfedge(mesh, even[2] + 1, centre, m[2], even[0] + 1, even[1] + 1);
+        put_halfedge(mesh, even[0] + 1, centre, m[0], even[1] + 1, even[2] + 1);
+        mesh.set_halfedge_handle(FH(centre), HH(even[1] + 1));
+    }
+}
+
+}  // namespace subdivkit::subdiv::detail
+
+namespace subdivkit::subdiv {
+
+template <core::OpenMeshMesh Mesh, EdgeRule Rule, Projector Project>
+void split_1to4(Mesh& mesh, const Rule& rule, const Project& project, const SplitOptions& opts) {
+    const char* who = opts.name ? opts.name : "midpoint_1to4";
+    if (opts.validate) core::require_triangle_manifold(mesh, who);
+    const std::uint64_t nv = mesh.n_vertices(), ne = mesh.n_edges(), nf = mesh.n_faces();
+    if (nf == 0) return;
+    detail::require_int_handles(who, nv + ne, 2 * ne + 3 * nf, 4 * nf);
+    // A triangle mesh without boundary has 3F = 2E (every halfedge in exactly one face).
+    if (3 * nf == 2 * ne)
+        detail::split_1to4_closed(mesh, rule, project, who);
+    else
+        detail::split_1to4_with_boundary(mesh, rule, project, who);
+}
+
 template <core::OpenMeshMesh Mesh, FaceRule Rule, Projector Project>
 void split_1to3(Mesh& mesh, const Rule& rule, const Project& project, const SplitOptions& opts) {
     const char* who = opts.name ? opts.name : "split_1to3";
@@ -166,24 +290,16 @@ void split_1to3(Mesh& mesh, const Rule& rule, const Project& project, const Spli
     detail::require_int_handles(who, std::uint64_t(nv) + nf, std::uint64_t(ne) + 3ull * nf,
                                 3ull * nf);
 
-    // Old halfedges keep their index, target and (for boundary ones) their links; only the
-    // faces are renumbered, so each face's halfedge triple is all that must be read first.
-    std::vector<int> face_h(3 * std::size_t(nf));
-    for (int f = 0; f < nf; ++f) {
-        const HH h0 = mesh.halfedge_handle(FH(f));
-        const HH h1 = mesh.next_halfedge_handle(h0);
-        face_h[3 * f] = h0.idx();
-        face_h[3 * f + 1] = h1.idx();
-        face_h[3 * f + 2] = mesh.next_halfedge_handle(h1).idx();
-    }
-
+    // New points first: a rule or projector that throws leaves the mesh as it was.
     mesh.resize(std::size_t(nv) + nf, ne, nf);
     try {
         for (int f = 0; f < nf; ++f) {
-            const int* h = &face_h[3 * f];
-            const auto a = core::to_vec3d(mesh.point(mesh.to_vertex_handle(HH(h[2]))));
-            const auto b = core::to_vec3d(mesh.point(mesh.to_vertex_handle(HH(h[0]))));
-            const auto c = core::to_vec3d(mesh.point(mesh.to_vertex_handle(HH(h[1]))));
+            const HH h0 = mesh.halfedge_handle(FH(f));
+            const HH h1 = mesh.next_halfedge_handle(h0);
+            const HH h2 = mesh.next_halfedge_handle(h1);
+            const auto a = core::to_vec3d(mesh.point(mesh.to_vertex_handle(h2)));
+            const auto b = core::to_vec3d(mesh.point(mesh.to_vertex_handle(h0)));
+            const auto c = core::to_vec3d(mesh.point(mesh.to_vertex_handle(h1)));
             detail::set_new_point(mesh, nv + f, project(rule(a, b, c)), who);
         }
         mesh.resize(std::size_t(nv) + nf, std::size_t(ne) + 3 * std::size_t(nf),
@@ -195,29 +311,26 @@ void split_1to3(Mesh& mesh, const Rule& rule, const Project& project, const Spli
 
     // Face f (halfedges h_k from v_k to v_k+1, new centre c) becomes triangles
     // 3f + k = (v_k, v_k+1, c). Spoke edge E + 3f + k joins v_k and c: its even halfedge runs
-    // v_k -> c, its odd one c -> v_k.
-    for (int f = 0; f < nf; ++f) {
-        const int* h = &face_h[3 * f];
-        const VH c(nv + f);
-        const int spoke = ne + 3 * f;
-        VH corner[3];
-        for (int k = 0; k < 3; ++k) corner[k] = mesh.to_vertex_handle(HH(h[(k + 2) % 3]));
+    // v_k -> c, its odd one c -> v_k. Old halfedges keep their index and target (boundary ones
+    // keep everything). Faces are visited backwards: the children of f go to slots 3f + k >= f,
+    // which only hold faces already rewritten, so face f is still intact when it is read.
+    for (int f = nf - 1; f >= 0; --f) {
+        int h[3];
+        h[0] = mesh.halfedge_handle(FH(f)).idx();
+        h[1] = mesh.next_halfedge_handle(HH(h[0])).idx();
+        h[2] = mesh.next_halfedge_handle(HH(h[1])).idx();
+        int corner[3];
+        for (int k = 0; k < 3; ++k) corner[k] = mesh.to_vertex_handle(HH(h[(k + 2) % 3])).idx();
+        const int c = nv + f, spoke = ne + 3 * f;
         for (int k = 0; k < 3; ++k) {
-            mesh.set_vertex_handle(HH(2 * (spoke + k)), c);
-            mesh.set_vertex_handle(HH(2 * (spoke + k) + 1), corner[k]);
+            const int k1 = (k + 1) % 3, child = 3 * f + k;
+            const int up = 2 * (spoke + k1), down = 2 * (spoke + k) + 1;
+            detail::put_halfedge(mesh, h[k], child, corner[k1], up, down);
+            detail::put_halfedge(mesh, up, child, c, down, h[k]);
+            detail::put_halfedge(mesh, down, child, corner[k], h[k], up);
+            mesh.set_halfedge_handle(FH(child), HH(h[k]));
         }
-        for (int k = 0; k < 3; ++k) {
-            const FH child(3 * f + k);
-            const HH side(h[k]), up(2 * (spoke + (k + 1) % 3)), down(2 * (spoke + k) + 1);
-            mesh.set_next_halfedge_handle(side, up);
-            mesh.set_next_halfedge_handle(up, down);
-            mesh.set_next_halfedge_handle(down, side);
-            mesh.set_face_handle(side, child);
-            mesh.set_face_handle(up, child);
-            mesh.set_face_handle(down, child);
-            mesh.set_halfedge_handle(child, side);
-        }
-        mesh.set_halfedge_handle(c, HH(2 * spoke + 1));
+        mesh.set_halfedge_handle(VH(c), HH(2 * spoke + 1));
     }
 }
 

@@ -28,6 +28,8 @@ void subdivide(Mesh& mesh, Scheme scheme, int levels, const Project& project = {
 
     const Mesh input = mesh;
     try {
+        // Allocate the last level's arrays once: the levels then never reallocate or copy.
+        mesh.reserve(c.vertices, c.edges, c.faces);
         for (int level = 0; level < levels; ++level) {
             switch (scheme) {
                 case Scheme::midpoint:

@@ -1,0 +1,254 @@
+// Based on: the lecture's recursive divideTriangle on the tetrahedron, unrolled level by level
+// over flat arrays, and the numbering of subdiv::split_1to4 (split_impl.h), which it replays
+// exactly: old vertices keep their ids, edge e's midpoint is vertex V + e, face f's children
+// are 4f + k (corner k) and 4f + 3 (centre), old edge e splits into 2e and 2e + 1, and face
+// f's inner edges are 2E + 3f + k.
+//
+// A face record is six uint32: its corners v_k and its halfedges h_k = 2e + s (from v_k to
+// v_k+1 along edge e, s = 1 when it runs against the edge's own direction). Level l's records
+// sit at the end of the index array, [N − 6F_l, N); expanding them to level l + 1 in place is
+// safe front to back, because the children of face f end before the record of face f + 1
+// begins (24f + 24 − 24F ≤ 6f + 6 − 6F for f < F). The last level writes index triples from
+// the front the same way (12f + 12 ≤ 6F + 6f + 6).
+
+#include "subdivkit/flat/flat_sphere.h"
+
+#include "subdivkit/core/error.h"
+#include "subdivkit/subdiv/projectors.h"
+#include "subdivkit/subdiv/rules.h"
+#include "subdivkit/subdiv/split.h"
+
+#include <algorithm>
+#include <cstring>
+#include <thread>
+#include <vector>
+
+namespace subdivkit::flat {
+
+namespace {
+
+using Vec3 = OpenMesh::Vec3d;
+
+struct LevelCounts {
+    std::uint64_t v, e, f;
+};
+
+LevelCounts counts_at(shapes::Base base, int level) {
+    const auto& d = shapes::solid_data(base);
+    const subdiv::Counts c0{d.vertices.size(), d.vertices.size() + d.triangles.size() - 2,
+                            d.triangles.size()};
+    const auto c = subdiv::refined_counts(subdiv::Scheme::midpoint, c0, level);
+    return {c.vertices, c.edges, c.faces};
+}
+
+void check(const FlatSphereOptions& opts) {
+    if (opts.level < 0)
+        core::fail<core::InvalidInput>("flat_sphere: level ", opts.level, " is negative");
+    if (opts.level > max_flat_level(opts.base))
+        core::fail<core::InvalidInput>("flat_sphere: level ", opts.level, " from the ",
+                                       shapes::to_string(opts.base), " has more vertices than "
+                                       "uint32 indices address (deepest: ",
+                                       max_flat_level(opts.base), ")");
+}
+
+/// The last level for faces [begin, end): index triples, new vertices of even halfedges.
+/// `records` points at face `begin`'s record.
+void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t end,
+                std::uint32_t nv, const Vec3* pos, const subdiv::SphereProjection& project,
+                bool normals, float* out_pos, float* out_nrm, std::uint32_t* out_idx) {
+    const subdiv::EdgeMidpoint rule;
+    for (std::uint32_t f = begin; f < end; ++f, records += 6) {
+        std::uint32_t r[6];
+        std::memcpy(r, records, sizeof r);  // before the children overwrite it
+        const std::uint32_t m[3] = {nv + (r[3] >> 1), nv + (r[4] >> 1), nv + (r[5] >> 1)};
+        for (int k = 0; k < 3; ++k) {
+            if (r[3 + k] & 1) continue;  // the edge's own halfedge places its midpoint
+            const Vec3 p = project(rule(pos[r[k]], pos[r[(k + 1) % 3]]));
+            if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+                core::fail<core::InvalidInput>("flat_sphere: new vertex ", m[k],
+                                               " is not finite");
+            float* q = out_pos + 3 * std::size_t(m[k]);
+            q[0] = static_cast<float>(p[0]);
+            q[1] = static_cast<float>(p[1]);
+            q[2] = static_cast<float>(p[2]);
+            if (normals) {
+                const Vec3 n = project.normal(p);
+                float* o = out_nrm + 3 * std::size_t(m[k]);
+                o[0] = static_cast<float>(n[0]);
+                o[1] = static_cast<float>(n[1]);
+                o[2] = static_cast<float>(n[2]);
+            }
+        }
+        // Triangles as OpenMesh's face-vertex circulator lists them: from the target of the
+        // face's halfedge. Corner k = (v_k, m_k, m_k+2) starts at v_k, the centre at m_0.
+        std::uint32_t* t = out_idx + 12 * std::size_t(f);
+        const std::uint32_t tri[12] = {m[0], m[2], r[0], m[1], m[0], r[1],
+                                       m[2], m[1], r[2], m[1], m[2], m[0]};
+        std::memcpy(t, tri, sizeof tri);
+    }
+}
+
+}  // namespace
+
+int max_flat_level(shapes::Base base) {
+    int level = 0;
+    while (counts_at(base, level + 1).v <= 0xFFFFFFFFull) ++level;
+    return level;
+}
+
+FlatSphereSize flat_sphere_size(const FlatSphereOptions& opts) {
+    if (opts.level < 0)
+        core::fail<core::InvalidInput>("flat_sphere: level ", opts.level, " is negative");
+    const auto c = counts_at(opts.base, opts.level);
+    FlatSphereSize s;
+    s.vertices = c.v;
+    s.faces = c.f;
+    s.output_bytes = c.v * 12 * (opts.normals ? 2 : 1) + c.f * 12;
+    const auto prev = counts_at(opts.base, opts.level > 0 ? opts.level - 1 : 0);
+    s.peak_bytes = s.output_bytes + prev.v * sizeof(Vec3) +
+                   (opts.threads > 1 ? prev.f / 2 * 24 : 0);
+    return s;
+}
+
+void flat_sphere(const FlatSphereOptions& opts, core::MeshBuffers& out) {
+    check(opts);
+    const subdiv::SphereProjection project(opts.sphere);
+    const subdiv::EdgeMidpoint rule;
+    const int levels = opts.level;
+    const LevelCounts last = counts_at(opts.base, levels);
+
+    // Level 0 from the OpenMesh base (four to twenty faces), so that its halfedge numbering
+    // is OpenMesh's own.
+    const auto base = shapes::make_solid<core::TriMesh>(opts.base);
+    const bool at_origin =
+        opts.sphere.center[0] == 0 && opts.sphere.center[1] == 0 && opts.sphere.center[2] == 0;
+    const auto place = [&](const Vec3& unit) {
+        const Vec3 p = unit * opts.sphere.radius;
+        return at_origin ? p : p + opts.sphere.center;
+    };
+
+    const std::size_t n_idx = 3 * std::size_t(last.f);
+    // Resized only when the size differs: a reused buffer is not cleared again.
+    if (out.positions.size() != 3 * last.v) out.positions.resize(3 * last.v);
+    if (opts.normals) {
+        if (out.normals.size() != 3 * last.v) out.normals.resize(3 * last.v);
+    } else {
+        out.normals.clear();
+    }
+    if (out.indices.size() != n_idx) out.indices.resize(n_idx);
+    float* out_pos = out.positions.data();
+    float* out_nrm = opts.normals ? out.normals.data() : nullptr;
+    std::uint32_t* idx = out.indices.data();
+
+    if (levels == 0) {
+        for (auto v : base.vertices()) {
+            const Vec3 p = place(base.point(v));
+            for (int k = 0; k < 3; ++k) out_pos[3 * v.idx() + k] = static_cast<float>(p[k]);
+            if (opts.normals) {
+                const Vec3 n = project.normal(p);
+                for (int k = 0; k < 3; ++k) out_nrm[3 * v.idx() + k] = static_cast<float>(n[k]);
+            }
+        }
+        std::size_t i = 0;
+        for (auto f : base.faces())
+            for (auto v : base.fv_range(f)) idx[i++] = static_cast<std::uint32_t>(v.idx());
+        return;
+    }
+
+    // Double positions of every level but the last (the last goes straight to float).
+    const LevelCounts before_last = counts_at(opts.base, levels - 1);
+    std::vector<Vec3> pos(before_last.v);
+    for (auto v : base.vertices()) pos[v.idx()] = place(base.point(v));
+
+    // Level 0 records at the end of the index array.
+    LevelCounts c = counts_at(opts.base, 0);
+    std::uint32_t* rec = idx + n_idx - 6 * c.f;
+    for (auto f : base.faces()) {
+        const auto h0 = base.halfedge_handle(f);
+        const auto h1 = base.next_halfedge_handle(h0);
+        const auto h2 = base.next_halfedge_handle(h1);
+        std::uint32_t* r = rec + 6 * f.idx();
+        r[0] = static_cast<std::uint32_t>(base.from_vertex_handle(h0).idx());
+        r[1] = static_cast<std::uint32_t>(base.from_vertex_handle(h1).idx());
+        r[2] = static_cast<std::uint32_t>(base.from_vertex_handle(h2).idx());
+        r[3] = static_cast<std::uint32_t>(h0.idx());
+        r[4] = static_cast<std::uint32_t>(h1.idx());
+        r[5] = static_cast<std::uint32_t>(h2.idx());
+    }
+
+    // Levels 1 .. levels − 1: new double points (vertex V + e from the face that holds edge
+    // e's own halfedge 2e, as rule(from, to)) and the children's records.
+    for (int level = 1; level < levels; ++level) {
+        const auto nv = static_cast<std::uint32_t>(c.v), ne = static_cast<std::uint32_t>(c.e);
+        const std::uint64_t nf = c.f;
+        std::uint32_t* next = idx + n_idx - 24 * nf;
+        for (std::uint64_t f = 0; f < nf; ++f) {
+            std::uint32_t r[6];
+            std::memcpy(r, rec + 6 * f, sizeof r);
+            std::uint32_t m[3], first[3], second[3], even[3];
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t e = r[3 + k] >> 1, s = r[3 + k] & 1;
+                m[k] = nv + e;
+                first[k] = 4 * e + (s ? 3 : 0);
+                second[k] = 4 * e + (s ? 1 : 2);
+                even[k] = 2 * (2 * ne + 3 * static_cast<std::uint32_t>(f) + k);
+                if (!s) {
+                    const Vec3 p = project(rule(pos[r[k]], pos[r[(k + 1) % 3]]));
+                    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+                        core::fail<core::InvalidInput>("flat_sphere: new vertex ", m[k],
+                                                       " is not finite");
+                    pos[m[k]] = p;
+                }
+            }
+            // Corner k: (v_k, m_k, m_k+2) with halfedges first_k, even_k, second_k+2; the
+            // centre: (m_0, m_1, m_2) with the inner edges' odd halfedges.
+            const std::uint32_t children[24] = {
+                r[0], m[0], m[2], first[0], even[0], second[2],
+                r[1], m[1], m[0], first[1], even[1], second[0],
+                r[2], m[2], m[1], first[2], even[2], second[1],
+                m[0], m[1], m[2], even[1] + 1, even[2] + 1, even[0] + 1};
+            std::memcpy(next + 24 * f, children, sizeof children);
+        }
+        rec = next;
+        c = counts_at(opts.base, level);
+    }
+
+    // The last level: old vertices to float, new ones straight from their double midpoints.
+    const auto nv = static_cast<std::uint32_t>(c.v);
+    for (std::uint32_t v = 0; v < nv; ++v) {
+        for (int k = 0; k < 3; ++k) out_pos[3 * std::size_t(v) + k] = static_cast<float>(pos[v][k]);
+        if (opts.normals) {
+            const Vec3 n = project.normal(pos[v]);
+            for (int k = 0; k < 3; ++k) out_nrm[3 * std::size_t(v) + k] = static_cast<float>(n[k]);
+        }
+    }
+    const auto nf = static_cast<std::uint32_t>(c.f);
+    if (opts.threads <= 1 || nf < 2) {
+        last_level(rec, 0, nf, nv, pos.data(), project, opts.normals, out_pos, out_nrm, idx);
+        return;
+    }
+    // Two threads: the first half of the faces writes the front half of the index array,
+    // which holds no records, reading a copy of its records; the second half runs in place.
+    const std::uint32_t half = nf / 2;
+    std::vector<std::uint32_t> front(rec, rec + 6 * std::size_t(half));
+    std::exception_ptr error;
+    std::thread helper([&] {
+        try {
+            last_level(front.data(), 0, half, nv, pos.data(), project, opts.normals, out_pos,
+                       out_nrm, idx);
+        } catch (...) {
+            error = std::current_exception();
+        }
+    });
+    try {
+        last_level(rec + 6 * std::size_t(half), half, nf, nv, pos.data(), project, opts.normals,
+                   out_pos, out_nrm, idx);
+    } catch (...) {
+        helper.join();
+        throw;
+    }
+    helper.join();
+    if (error) std::rethrow_exception(error);
+}
+
+}  // namespace subdivkit::flat

@@ -1,0 +1,141 @@
+#include "subdivkit/flat/flat_sphere.h"
+
+#include "subdivkit/core/buffers.h"
+#include "subdivkit/core/error.h"
+#include "subdivkit/core/topology.h"
+#include "subdivkit/normals/analytic.h"
+#include "subdivkit/shapes/solids.h"
+#include "subdivkit/subdiv/subdivide.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <span>
+
+using namespace subdivkit;
+using shapes::Base;
+
+namespace {
+
+/// The generic path the flat one replays: an OpenMesh double mesh, subdivide, analytic
+/// normals, indexed buffers.
+core::MeshBuffers generic_sphere(Base base, int level, const core::Sphere& sphere, bool normals) {
+    auto mesh = shapes::make_solid<core::TriMesh>(base);
+    const bool at_origin = sphere.center == OpenMesh::Vec3d(0, 0, 0);
+    for (auto v : mesh.vertices()) {
+        const auto p = mesh.point(v) * sphere.radius;
+        mesh.set_point(v, at_origin ? p : p + sphere.center);
+    }
+    const subdiv::SphereProjection project(sphere);
+    subdiv::subdivide(mesh, subdiv::Scheme::midpoint, level, project);
+    if (!normals) return core::to_indexed_buffers(mesh);
+    const auto n = normals::analytic_normals(mesh, project);
+    return core::to_indexed_buffers(mesh, n);
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+void expect_identical(const core::MeshBuffers& a, const core::MeshBuffers& b) {
+    EXPECT_TRUE(same_bits(a.positions, b.positions)) << "positions differ";
+    EXPECT_TRUE(same_bits(a.normals, b.normals)) << "normals differ";
+    EXPECT_TRUE(same_bits(a.indices, b.indices)) << "indices differ";
+}
+
+std::uint64_t base_faces(Base b) { return b == Base::tetrahedron ? 4 : b == Base::octahedron ? 8 : 20; }
+
+}  // namespace
+
+class FlatSphereLevels : public ::testing::TestWithParam<Base> {};
+
+TEST_P(FlatSphereLevels, BitIdenticalToTheGenericOperatorAfterFloatRounding) {
+    const Base base = GetParam();
+    for (int level = 0; level <= 6; ++level) {
+        SCOPED_TRACE(testing::Message() << shapes::to_string(base) << " level " << level);
+        const auto want = generic_sphere(base, level, core::unit_sphere(), true);
+        const auto got = flat::flat_sphere({.base = base, .level = level});
+        expect_identical(got, want);
+    }
+}
+
+TEST_P(FlatSphereLevels, TwoThreadsGiveTheSameBitsAsOne) {
+    const Base base = GetParam();
+    for (int level : {0, 1, 2, 5, 7}) {
+        SCOPED_TRACE(testing::Message() << "level " << level);
+        const auto one = flat::flat_sphere({.base = base, .level = level, .threads = 1});
+        const auto two = flat::flat_sphere({.base = base, .level = level, .threads = 2});
+        expect_identical(one, two);
+    }
+}
+
+TEST_P(FlatSphereLevels, IsAClosedManifoldSphereWithTheClosedFormCounts) {
+    const Base base = GetParam();
+    const int level = 5;
+    const auto b = flat::flat_sphere({.base = base, .level = level});
+    const std::uint64_t f = base_faces(base) << (2 * level);
+    ASSERT_EQ(b.triangle_count(), f);
+    ASSERT_EQ(b.vertex_count(), 2 + f / 2);  // Euler: V − E + F = 2 with E = 3F/2
+    // Rebuilt by OpenMesh from the index triples: every triangle must be accepted, and the
+    // result closed, outward, and on the sphere to float precision.
+    const auto mesh = core::from_arrays<core::TriMesh>(std::span<const float>(b.positions),
+                                                       std::span<const std::uint32_t>(b.indices));
+    EXPECT_TRUE(core::is_closed_manifold(mesh));
+    EXPECT_GT(core::signed_volume(mesh), 0.0);
+    for (std::size_t v = 0; v < b.vertex_count(); ++v) {
+        const OpenMesh::Vec3d p(b.positions[3 * v], b.positions[3 * v + 1], b.positions[3 * v + 2]);
+        const OpenMesh::Vec3d n(b.normals[3 * v], b.normals[3 * v + 1], b.normals[3 * v + 2]);
+        ASSERT_NEAR(p.norm(), 1.0, 2e-7) << "vertex " << v;
+        ASSERT_NEAR((p - n).norm(), 0.0, 2e-7) << "unit sphere: the normal is the point";
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBases, FlatSphereLevels,
+                         ::testing::Values(Base::tetrahedron, Base::octahedron, Base::icosahedron),
+                         [](const auto& p) { return std::string(shapes::to_string(p.param)); });
+
+TEST(FlatSphere, OffCentreSphereMatchesTheGenericOperator) {
+    const core::Sphere s{{1.5, -2.0, 0.25}, 0.75};
+    for (int level : {1, 4}) {
+        const auto want = generic_sphere(Base::icosahedron, level, s, true);
+        const auto got = flat::flat_sphere({.base = Base::icosahedron, .level = level, .sphere = s,
+                                            .threads = 2});
+        expect_identical(got, want);
+    }
+}
+
+TEST(FlatSphere, WithoutNormalsWritesNone) {
+    const auto want = generic_sphere(Base::octahedron, 4, core::unit_sphere(), false);
+    const auto got = flat::flat_sphere({.base = Base::octahedron, .level = 4, .normals = false});
+    EXPECT_TRUE(got.normals.empty());
+    expect_identical(got, want);
+}
+
+TEST(FlatSphere, ReusedBuffersGiveTheSameResultAtEveryLevel) {
+    core::MeshBuffers reused;
+    for (int level : {6, 3, 6, 0, 5}) {
+        flat::flat_sphere({.level = level}, reused);
+        expect_identical(reused, flat::flat_sphere({.level = level}));
+    }
+}
+
+TEST(FlatSphere, SizeIsTheClosedForm) {
+    const auto s = flat::flat_sphere_size({.level = 10});
+    EXPECT_EQ(s.faces, 4u << 20);
+    EXPECT_EQ(s.vertices, 2u + (2u << 20));
+    EXPECT_EQ(s.output_bytes, s.vertices * 24 + s.faces * 12);
+    EXPECT_LE(s.peak_bytes, s.output_bytes * 13 / 10);
+}
+
+TEST(FlatSphere, LimitsAreEnforced) {
+    // V = 2 + 2·4^L from the tetrahedron: 4^15 · 2 + 2 < 2³², 4^16 · 2 + 2 is not.
+    EXPECT_EQ(flat::max_flat_level(Base::tetrahedron), 15);
+    EXPECT_EQ(flat::max_flat_level(Base::octahedron), 14);   // V = 2 + 4·4^L
+    EXPECT_EQ(flat::max_flat_level(Base::icosahedron), 14);  // V = 2 + 10·4^L
+    EXPECT_THROW(flat::flat_sphere({.level = -1}), core::InvalidInput);
+    EXPECT_THROW(flat::flat_sphere({.level = 16}), core::InvalidInput);
+    EXPECT_THROW(flat::flat_sphere({.level = 2, .sphere = {{0, 0, 0}, 0.0}}), core::InvalidInput);
+    EXPECT_THROW(flat::flat_sphere({.level = 2, .sphere = {{0, NAN, 0}, 1.0}}), core::InvalidInput);
+}
