@@ -29,6 +29,9 @@ add_subdirectory(gl_reference)  # OpenGL (Mesa llvmpipe) reference renderer and 
 subdivkit_test(metrics_test SOURCES metrics/sphere_error_test.cpp metrics/normal_error_test.cpp
                metrics/quality_test.cpp DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes)
 subdivkit_test(sqrt3_test SOURCES subdiv/sqrt3_test.cpp DEPS subdivkit::subdiv subdivkit::shapes)
+subdivkit_test(scene_test SOURCES scene/scene_test.cpp DEPS subdivkit::scene)
+subdivkit_test(raster_test SOURCES raster/render_test.cpp
+               DEPS subdivkit::raster subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 subdivkit_test(flat_test SOURCES flat/flat_sphere_test.cpp
                DEPS subdivkit::flat subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 

@@ -371,7 +371,9 @@ void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer&
             t.color[k] = c[k].color;
         }
         t.area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
-        if (t.area == 0) {
+        // In y-down screen space a front face (counter-clockwise in NDC) has area < 0. A sliver
+        // whose snapped corners flipped its orientation covers no sample its neighbours do not.
+        if (t.area == 0 || (t.area < 0) == is_back) {
             ++stats.rejected;
             return;
         }

@@ -317,7 +317,7 @@ Scene parse_scene(std::string_view json_text, const Scene& base) {
     json j;
     try {
         j = json::parse(json_text.begin(), json_text.end());
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {  // syntax errors, and numbers beyond double's range
         core::fail<core::InvalidInput>("scene JSON is malformed: ", e.what());
     }
     require_object(j, "");
