@@ -27,3 +27,14 @@ subdivkit_target_warnings(subdivkit_gl_reference)
 subdivkit_test(gl_reference_test
   SOURCES reference_renderer_test.cpp image_compare_test.cpp
   DEPS subdivkit_gl_reference)
+
+# Against the bundled rasterizer (once the raster module is registered in lib/).
+if(TARGET subdivkit::raster)
+  subdivkit_test(raster_vs_gl_test
+    SOURCES raster_vs_gl_test.cpp scene_meshes.cpp
+    DEPS subdivkit_gl_reference subdivkit::raster subdivkit::normals subdivkit::shapes
+         subdivkit::subdiv)
+  target_compile_definitions(raster_vs_gl_test PRIVATE
+    SUBDIVKIT_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}"
+    SUBDIVKIT_GL_FAILURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/failures")
+endif()

@@ -4,6 +4,7 @@
 // shaders/*.glsl) and the OSMesa interface of Mesa 22 (GL/osmesa.h), which renders with the
 // gallium llvmpipe driver into client memory without any window system.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -124,9 +125,9 @@ void validate_input(const core::MeshBuffers& mesh, const scene::Scene& scene) {
             core::fail<core::InvalidInput>("gl_reference::render: triangle ", i / 3,
                                            " refers to vertex ", mesh.indices[i], " of ",
                                            mesh.vertex_count());
-    if (scene.ssaa != 1)
+    if (scene.ssaa < 1 || scene.ssaa > scene::max_ssaa)
         core::fail<core::InvalidInput>("gl_reference::render: ssaa ", scene.ssaa,
-                                       " is not implemented by the reference (only 1)");
+                                       " is outside [1, ", scene::max_ssaa, "]");
     if (scene.wireframe)
         core::fail<core::InvalidInput>(
             "gl_reference::render: wireframe is not implemented by the reference");
@@ -240,7 +241,10 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     validate_input(mesh, scene);
     Context& ctx = *context_;
     ctx.make_current();
-    const int width = scene.image.width, height = scene.image.height;
+    // ssaa: ssaa × ssaa samples per pixel, box-filtered after clamping (the projection keeps
+    // the image's aspect, so the sample grid is the pixel grid refined).
+    const int ssaa = scene.ssaa;
+    const int width = scene.image.width * ssaa, height = scene.image.height * ssaa;
     ctx.ensure_framebuffer(width, height);
 
     const ProgramKey key{scene.shading, scene.interpolation};
@@ -375,7 +379,7 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    if (draw_count > 0) {
+    if (draw_count > 0 && scene.fill) {  // fill = false (without wireframe): background only
         if (unweld)
             glDrawArrays(GL_TRIANGLES, 0, draw_count);
         else
@@ -391,24 +395,36 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     check_gl("reading the pixels back");
 
     RenderedImage image;
-    image.width = width;
-    image.height = height;
-    image.rgb.resize(3 * pixels);
-    image.covered.resize(pixels);
-    const std::array<std::uint8_t, 3> background{to_byte(scene.image.background.r),
-                                                 to_byte(scene.image.background.g),
-                                                 to_byte(scene.image.background.b)};
-    for (int gl_row = 0; gl_row < height; ++gl_row) {
-        const int y = height - 1 - gl_row;  // OpenGL's row 0 is the bottom, PNG's the top
-        for (int x = 0; x < width; ++x) {
-            const float* src = &ctx.readback[4 * (static_cast<std::size_t>(gl_row) * width + x)];
-            const std::size_t dst = static_cast<std::size_t>(y) * width + x;
-            const bool covered = src[3] > 0.5f;
+    image.width = scene.image.width;
+    image.height = scene.image.height;
+    const std::size_t out_pixels = static_cast<std::size_t>(image.width) * image.height;
+    image.rgb.resize(3 * out_pixels);
+    image.covered.resize(out_pixels);
+    const glm::dvec3 background = glm::clamp(scene.image.background, 0.0, 1.0);
+    const double samples = static_cast<double>(ssaa) * ssaa;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            glm::dvec3 sum(0.0);
+            bool covered = false;
+            for (int sy = 0; sy < ssaa; ++sy)
+                for (int sx = 0; sx < ssaa; ++sx) {
+                    // OpenGL's row 0 is the bottom, PNG's the top.
+                    const int gl_row = height - 1 - (y * ssaa + sy);
+                    const float* src =
+                        &ctx.readback[4 * (static_cast<std::size_t>(gl_row) * width +
+                                           static_cast<std::size_t>(x * ssaa + sx))];
+                    if (src[3] > 0.5f) {
+                        covered = true;
+                        for (int c = 0; c < 3; ++c)
+                            sum[c] += std::clamp(static_cast<double>(src[c]), 0.0, 1.0);
+                    } else {
+                        sum += background;
+                    }
+                }
+            const std::size_t dst = static_cast<std::size_t>(y) * image.width + x;
             image.covered[dst] = covered ? 1 : 0;
-            for (int c = 0; c < 3; ++c)
-                image.rgb[3 * dst + c] = covered ? to_byte(src[c]) : background[c];
+            for (int c = 0; c < 3; ++c) image.rgb[3 * dst + c] = to_byte(sum[c] / samples);
         }
-    }
     return image;
 }
 

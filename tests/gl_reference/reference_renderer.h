@@ -57,8 +57,11 @@ public:
 
     /// Renders `mesh` (object space; `normals` used by gouraud/phong/blinn-phong, face normals
     /// when absent) as SCENE_FORMAT.md defines. Vertex data is uploaded on every call.
+    /// The toolkit's `ssaa` key is honoured: ssaa × ssaa samples per pixel, each clamped, their
+    /// mean rounded; a pixel counts as covered when any of its samples is. `fill` = false
+    /// draws no triangles.
     /// \throw core::InvalidInput for indices out of range, a normals array of the wrong length,
-    ///        or a toolkit key the reference does not implement (ssaa > 1, wireframe);
+    ///        or the `wireframe` overlay (not implemented by the reference);
     ///        GlError when OpenGL reports an error.
     RenderedImage render(const core::MeshBuffers& mesh, const scene::Scene& scene);
 

@@ -463,7 +463,7 @@ TEST(ReferenceRenderer, RejectsBadInputWithAClearError) {
     s.shading = scene::Shading::phong;
     EXPECT_THROW(renderer().render(tri, s), core::InvalidInput);
     tri.normals.clear();
-    s.ssaa = 2;
+    s.wireframe = true;
     EXPECT_THROW(renderer().render(tri, s), core::InvalidInput);
 }
 
@@ -474,4 +474,33 @@ TEST(ReferenceRenderer, EmptyMeshGivesTheBackground) {
             EXPECT_FALSE(im.is_covered(x, y));
             EXPECT_EQ(rgb_at(im, x, y), "64,128,191");
         }
+}
+
+TEST(ReferenceRenderer, FillFalseDrawsNoTriangles) {
+    scene::Scene s = small_scene(scene::Shading::phong);
+    s.fill = false;
+    const RenderedImage im = renderer().render(square(), s);
+    for (auto c : im.covered) ASSERT_EQ(c, 0);
+    EXPECT_EQ(rgb_at(im, 48, 32), "64,128,191");
+}
+
+// ssaa = 2 on a half-covered pixel row: a vertical edge through the middle of pixel column 48
+// (x = 0 in world space for a 96-wide image) covers one of its two sample columns, so that
+// pixel is the mean of the lit colour and the background.
+TEST(ReferenceRenderer, SsaaAveragesClampedSamples) {
+    core::MeshBuffers right_half;  // x in [0, 8]: the right half of the view
+    right_half.positions = {0, -8, 0, 8, -8, 0, 8, 8, 0, 0, 8, 0};
+    right_half.indices = {0, 1, 2, 0, 2, 3};
+    scene::Scene s = small_scene(scene::Shading::flat);
+    s.material = scene::Material{.ka = {}, .kd = {}, .ks = {}, .shininess = 1, .ke = {3.0, 1.0, 0.0}};
+    s.image.background = {0.0, 0.0, 1.0};
+    s.ssaa = 2;
+    const RenderedImage im = renderer().render(right_half, s);
+    // Column 47 covers world x in [−w, 0): background. Column 48 is fully right of x = 0.
+    EXPECT_EQ(rgb_at(im, 47, 10), "0,0,255");
+    EXPECT_EQ(rgb_at(im, 48, 10), "255,255,0");  // ke clamps to (1, 1, 0)
+    s.image.width = 95;  // odd: the edge now splits pixel 47 into one background and one lit sample
+    const RenderedImage odd = renderer().render(right_half, s);
+    EXPECT_EQ(rgb_at(odd, 47, 10), "128,128,128");  // round(255 · 0.5) per channel
+    EXPECT_TRUE(odd.is_covered(47, 10));
 }
