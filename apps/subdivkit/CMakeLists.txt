@@ -4,6 +4,9 @@ add_executable(subdivkit_cli
   memory_budget.cpp
   sphere_command.cpp
   info_command.cpp
+  compare_command.cpp
+  bench_command.cpp
+  compare_support.cpp
 )
 set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
@@ -11,3 +14,6 @@ target_link_libraries(subdivkit_cli PRIVATE subdivkit::shapes subdivkit::subdiv 
                       subdivkit::io vendor::cli11 vendor::fmt)
 target_compile_definitions(subdivkit_cli PRIVATE SUBDIVKIT_VERSION="${PROJECT_VERSION}")
 subdivkit_target_warnings(subdivkit_cli)
+target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster)
+set_source_files_properties(compare_support.cpp PROPERTIES
+                            COMPILE_DEFINITIONS SUBDIVKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -9,5 +9,7 @@ namespace subdivkit::cli {
 
 void add_sphere_command(CLI::App& app);
 void add_info_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
 
 }  // namespace subdivkit::cli

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", "subdivkit " SUBDIVKIT_VERSION);
     subdivkit::cli::add_sphere_command(app);
     subdivkit::cli::add_info_command(app);
+    subdivkit::cli::add_compare_command(app);
+    subdivkit::cli::add_bench_command(app);
 
     try {
         app.parse(argc, argv);

@@ -21,3 +21,17 @@ function(subdivkit_bench name)
 endfunction()
 
 subdivkit_bench(split_bench SOURCES split_bench.cpp DEPS subdivkit::subdiv subdivkit::shapes)
+# Our rasterizer against Mesa's llvmpipe, same scene, same run, same thread count.
+subdivkit_bench(gl_reference_bench SOURCES gl_reference_bench.cpp
+                DEPS subdivkit_gl_reference subdivkit::raster subdivkit::normals subdivkit::shapes
+                     subdivkit::subdiv)
+
+# Ours against OpenSubdiv, CGAL and OpenMesh (the contestants live with the CLI's bench --peers).
+if(TARGET vendor::cgal AND TARGET vendor::opensubdiv)
+  set(_apps ${PROJECT_SOURCE_DIR}/apps/subdivkit)
+  subdivkit_bench(peers_bench SOURCES peers_bench.cpp ${_apps}/bench_peers.cpp ${_apps}/bench_peers_cgal.cpp
+                  DEPS subdivkit::flat subdivkit::normals subdivkit::subdiv subdivkit::shapes
+                       vendor::opensubdiv vendor::cgal vendor::openmesh_tools vendor::fmt)
+  target_include_directories(peers_bench PRIVATE ${_apps})
+  target_include_directories(peers_bench_small_pages PRIVATE ${_apps})
+endif()
