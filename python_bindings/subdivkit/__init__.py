@@ -160,3 +160,35 @@ if hasattr(_core, "write_gltf"):
         return _core.gltf_info(path)
 
     __all__ += ["Material", "write_gltf", "read_gltf", "read_gltf_material", "gltf_info"]
+
+
+# --- rendering (present when the library's raster module was built) ------------------------
+
+if hasattr(_core, "render"):
+    SceneLike = Union[None, dict, str, "os.PathLike[str]"]
+
+    def render(mesh_or_path: Union[Mesh, str, "os.PathLike[str]"], scene: SceneLike = None,
+               threads: int = 0) -> np.ndarray:
+        """Renders a mesh (or a glTF/GLB file) with the bundled software rasterizer, as an
+        ``(H, W, 3) uint8`` array, row 0 at the top.
+
+        ``scene`` is what a scene JSON file holds (see SCENE_FORMAT.md): ``None`` for the
+        defaults, a dict of the same keys, or the path of a scene file. When rendering a glTF
+        file that stores subdivkit's Phong material, that material is the default, and the
+        scene's ``material`` overrides it. A mesh without normals is shaded with flat face
+        normals. ``threads=0`` uses every core; the image does not depend on the thread count.
+
+        Raises :class:`ValueError` for an invalid scene (naming the key) and :class:`OSError`
+        for a file that cannot be read.
+        """
+        return _core.render(mesh_or_path, scene, threads)
+
+    def write_png(path: PathLike, image: npt.ArrayLike) -> None:
+        """Writes an ``(H, W, 3) uint8`` image as an 8-bit RGB PNG (via a temporary file)."""
+        _core.write_png(path, image)
+
+    def read_png(path: PathLike) -> np.ndarray:
+        """A PNG file as an ``(H, W, 3) uint8`` array (grey and alpha converted to RGB)."""
+        return _core.read_png(path)
+
+    __all__ += ["render", "write_png", "read_png"]

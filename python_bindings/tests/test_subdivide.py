@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import sys
 import threading
 
 import numpy as np
 import pytest
 
 import subdivkit
+from gil import releases_the_gil
 
 BIG = subdivkit.sphere(base="icosahedron", level=6, normals="none")
 
@@ -154,27 +154,6 @@ def test_callable_runs_in_threads():
         np.testing.assert_array_equal(r.positions, results[0].positions)
 
 
-def measure_main_thread_ticks(call) -> int:
-    """How often the main thread runs a loop iteration while `call` runs in a worker thread.
-
-    With a long switch interval the worker is never asked to drop the GIL during `call`, so a
-    call that holds the GIL leaves the main thread frozen (0 ticks; `sum(range(10**7))` does
-    exactly that), while a call that releases it lets the main thread spin the whole time."""
-    started, ticks = threading.Event(), 0
-    worker = threading.Thread(target=lambda: (started.set(), call()))
-    old = sys.getswitchinterval()
-    sys.setswitchinterval(0.25)
-    try:
-        worker.start()
-        started.wait()
-        while worker.is_alive():
-            ticks += 1
-        worker.join()
-    finally:
-        sys.setswitchinterval(old)
-    return ticks
-
-
 @pytest.mark.parametrize("name,call", [
     ("subdivide", lambda: subdivkit.subdivide(subdivkit.base_solid("icosahedron"), "midpoint", 5,
                                               "sphere")),
@@ -182,10 +161,10 @@ def measure_main_thread_ticks(call) -> int:
     ("vertex_normals", lambda: subdivkit.vertex_normals(BIG, "angle")),
 ])
 def test_long_calls_release_the_gil(name, call):
-    # A call that holds the GIL gives 0 ticks every time; one that releases it can still give
-    # few when the machine is so busy that the main thread is not scheduled during the call,
-    # so the best of a few attempts counts.
-    ticks = []
-    while len(ticks) < 5 and max(ticks, default=0) <= 1000:
-        ticks.append(measure_main_thread_ticks(call))
-    assert max(ticks) > 1000, f"{name} held the GIL: the main thread advanced {ticks} times"
+    assert releases_the_gil(call), f"{name} held the GIL"
+
+
+def test_the_gil_detector_sees_a_call_that_holds_the_gil():
+    # sum() over a range runs in C without ever dropping the GIL: the detector must say so,
+    # or the test above could not fail.
+    assert not releases_the_gil(lambda: sum(range(5 * 10**6)), attempts=1)

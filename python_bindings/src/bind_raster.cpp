@@ -1,0 +1,124 @@
+// subdivkit._core: render() with the bundled software rasterizer, and PNG in and out, with
+// images as (H, W, 3) uint8 arrays.
+
+#include "bindings.h"
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <variant>
+
+#include <pybind11/stl/filesystem.h>
+
+#include "subdivkit/core/buffers.h"
+#include "subdivkit/core/error.h"
+#include "subdivkit/io/gltf.h"
+#include "subdivkit/raster/image.h"
+#include "subdivkit/raster/render.h"
+#include "subdivkit/scene/scene.h"
+
+namespace subdivkit::python {
+
+namespace {
+
+/// `image` as an (H, W, 3) uint8 array that takes over its pixels (no copy).
+py::array image_array(raster::Image&& image) {
+    auto* owned = new raster::Image(std::move(image));
+    py::capsule owner(owned, [](void* p) { delete static_cast<raster::Image*>(p); });
+    const auto h = static_cast<py::ssize_t>(owned->height), w = static_cast<py::ssize_t>(owned->width);
+    return py::array(py::dtype::of<std::uint8_t>(), {h, w, py::ssize_t{3}}, {3 * w, py::ssize_t{3}, py::ssize_t{1}},
+                     owned->rgb.data(), owner);
+}
+
+/// An (H, W, 3) uint8 array as an Image (one copy). \throw py::type_error / core::InvalidInput.
+raster::Image to_image(const py::object& obj) {
+    const py::array a = py::array::ensure(obj);
+    if (!a) throw py::type_error("image must be an array");
+    if (a.dtype().kind() != 'u' || a.itemsize() != 1)
+        throw py::type_error("image must have dtype uint8, got " +
+                             py::str(a.dtype()).cast<std::string>());
+    if (a.ndim() != 3 || a.shape(2) != 3)
+        core::fail<core::InvalidInput>("image must have shape (height, width, 3), got ndim ",
+                                       a.ndim());
+    const auto c = py::array_t<std::uint8_t, py::array::c_style>::ensure(a);
+    raster::Image image(static_cast<int>(c.shape(1)), static_cast<int>(c.shape(0)));
+    if (!image.rgb.empty()) std::memcpy(image.rgb.data(), c.data(), image.rgb.size());
+    return image;
+}
+
+scene::Material scene_material(const io::PhongMaterial& m) {
+    const auto c = [](const Vec3& v) { return scene::Color(v[0], v[1], v[2]); };
+    return {c(m.ka), c(m.kd), c(m.ks), m.shininess, c(m.ke)};
+}
+
+/// The scene: the defaults, then a Phong material stored in the glTF file (when rendering one),
+/// then `scene` on top: None, a dict (the scene JSON as Python objects) or a path to a scene
+/// JSON file. Everything is checked by scene::parse_scene / read_scene, in C++.
+scene::Scene make_scene(const py::object& scene, scene::Scene base) {
+    if (scene.is_none()) return base;
+    if (py::isinstance<py::dict>(scene)) {
+        const auto json = py::module_::import("json").attr("dumps")(scene).cast<std::string>();
+        return scene::parse_scene(json, base);
+    }
+    if (py::isinstance<py::str>(scene) ||
+        py::isinstance(scene, py::module_::import("os").attr("PathLike")))
+        return scene::read_scene(scene.cast<std::filesystem::path>(), base);
+    throw py::type_error("render: scene must be None, a dict or a path to a scene JSON file, got " +
+                         py::str(py::type::of(scene).attr("__name__")).cast<std::string>());
+}
+
+py::array render(const py::object& mesh_or_path, const py::object& scene, int threads) {
+    if (threads < 0) core::fail<core::InvalidInput>("render: threads ", threads, " is negative");
+    core::MeshBuffers buffers;
+    scene::Scene base;
+    if (py::isinstance<Mesh>(mesh_or_path)) {
+        const Mesh& mesh = mesh_or_path.cast<const Mesh&>();
+        py::gil_scoped_release release;
+        buffers = core::to_indexed_buffers(mesh.mesh(), mesh.normals());
+    } else if (py::isinstance<py::str>(mesh_or_path) ||
+               py::isinstance(mesh_or_path, py::module_::import("os").attr("PathLike"))) {
+        const auto path = mesh_or_path.cast<std::filesystem::path>();
+        py::gil_scoped_release release;
+        auto file = io::read_gltf_mesh(path);
+        buffers = std::move(file.buffers);
+        if (file.material) base.material = scene_material(*file.material);
+    } else {
+        throw py::type_error("render: mesh_or_path must be a Mesh or a path to a glTF file, got " +
+                             py::str(py::type::of(mesh_or_path).attr("__name__")).cast<std::string>());
+    }
+    const scene::Scene s = make_scene(scene, std::move(base));
+    raster::Image image;
+    {
+        py::gil_scoped_release release;
+        image = raster::render(buffers, s, {.threads = threads});
+    }
+    return image_array(std::move(image));
+}
+
+}  // namespace
+
+void bind_raster(py::module_& m) {
+    m.def("render", &render, py::arg("mesh_or_path"), py::arg("scene") = py::none(),
+          py::arg("threads") = 0);
+    m.def("write_png",
+          [](const std::filesystem::path& path, const py::object& image) {
+              const raster::Image img = to_image(image);
+              py::gil_scoped_release release;
+              raster::write_png(path, img);
+          },
+          py::arg("path"), py::arg("image"));
+    m.def("read_png",
+          [](const std::filesystem::path& path) {
+              raster::Image img;
+              {
+                  py::gil_scoped_release release;
+                  img = raster::read_png(path);
+              }
+              return image_array(std::move(img));
+          },
+          py::arg("path"));
+}
+
+}  // namespace subdivkit::python

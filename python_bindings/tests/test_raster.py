@@ -1,0 +1,201 @@
+"""render(): images against a second renderer (a numpy ray caster of the exact sphere that
+evaluates SCENE_FORMAT.md's lighting equation), and against the rasterizer's own inputs."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import subdivkit
+from gil import releases_the_gil
+
+SIZE = 96
+
+
+def scene(**overrides) -> dict:
+    s = {"image": {"width": SIZE, "height": SIZE, "background": [0.2, 0.4, 0.6]},
+         "camera": {"eye": [0, 0, 3], "target": [0, 0, 0], "up": [0, 1, 0], "fovy": 45}}
+    s.update(overrides)
+    return s
+
+
+def ray_cast_unit_sphere(sc: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(colour (H, W, 3) float, hit mask, grazing measure) of the exact unit sphere seen by the
+    default camera, lit per pixel centre by the scene's material and lights."""
+    w, h = sc["image"]["width"], sc["image"]["height"]
+    eye = np.array([0.0, 0.0, 3.0])
+    t = math.tan(math.radians(sc["camera"]["fovy"]) / 2)
+    x_ndc = 2 * (np.arange(w) + 0.5) / w - 1
+    y_ndc = 1 - 2 * (np.arange(h) + 0.5) / h  # row 0 is the top
+    xx, yy = np.meshgrid(x_ndc * t * w / h, y_ndc * t)
+    d = np.stack([xx, yy, -np.ones_like(xx)], axis=-1)
+    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    b = d @ eye
+    disc = b * b - (eye @ eye - 1.0)
+    hit = disc > 0
+    dist = -b - np.sqrt(np.where(hit, disc, 0.0))
+    p = eye + dist[..., None] * d
+    n = p / np.linalg.norm(p, axis=-1, keepdims=True)
+    m = sc.get("material", {})
+    ka, kd, ks = (np.array(m.get(k, dflt)) for k, dflt in
+                  (("ka", [0.1] * 3), ("kd", [0.8] * 3), ("ks", [0.5] * 3)))
+    shininess = m.get("shininess", 32)
+    v = eye - p
+    v /= np.linalg.norm(v, axis=-1, keepdims=True)
+    c = np.zeros_like(p)
+    for light in sc["lights"]:
+        pos = np.array(light["position"], dtype=float)
+        if pos[3] == 0:
+            l = np.broadcast_to(pos[:3] / np.linalg.norm(pos[:3]), p.shape)
+        else:
+            l = pos[:3] / pos[3] - p
+            l = l / np.linalg.norm(l, axis=-1, keepdims=True)
+        ndotl = np.einsum("...k,...k->...", n, l)
+        diffuse = np.maximum(ndotl, 0.0)
+        r = 2 * ndotl[..., None] * n - l
+        base = np.maximum(np.einsum("...k,...k->...", r, v), 0.0)
+        spec = np.where(base > 0, base ** shininess, 0.0)
+        c += ka * np.array(light.get("ambient", [0, 0, 0]))
+        c += kd * np.array(light.get("diffuse", [1, 1, 1])) * diffuse[..., None]
+        c += ks * np.array(light.get("specular", [1, 1, 1])) * spec[..., None]
+    return np.clip(c, 0, 1), hit, disc
+
+
+def to_8bit(c: np.ndarray) -> np.ndarray:
+    return np.floor(255 * np.clip(c, 0, 1) + 0.5).astype(np.uint8)
+
+
+def compare_with_ray_caster(sc: dict, mesh: subdivkit.Mesh, tolerance: int) -> None:
+    image = subdivkit.render(mesh, scene=sc)
+    assert image.shape == (SIZE, SIZE, 3) and image.dtype == np.uint8
+    colour, hit, disc = ray_cast_unit_sphere(sc)
+    background = to_8bit(np.array(sc["image"]["background"]))
+    interior = disc > 0.02  # well inside the silhouette, where coverage cannot differ
+    outside = disc < -0.02
+    assert interior.sum() > 0.4 * SIZE * SIZE
+    np.testing.assert_array_equal(image[outside], np.broadcast_to(background, image[outside].shape))
+    diff = np.abs(image[interior].astype(int) - to_8bit(colour)[interior].astype(int))
+    assert diff.max() <= tolerance, f"max difference {diff.max()} at {np.argwhere(diff == diff.max())[:3]}"
+
+
+DIFFUSE = dict(material={"ka": [1, 1, 1], "kd": [0.6, 0.5, 0.4], "ks": [0, 0, 0]},
+               lights=[{"position": [0.3, 0.5, 1.0, 0.0], "ambient": [0.1, 0.1, 0.1],
+                        "diffuse": [1, 1, 1], "specular": [0, 0, 0]}])
+PHONG = dict(material={"ka": [0.1, 0.1, 0.1], "kd": [0.7, 0.3, 0.2], "ks": [0.5, 0.5, 0.5],
+                       "shininess": 16},
+             lights=[{"position": [2.0, 2.0, 3.0, 1.0], "ambient": [0.2, 0.2, 0.2]}])
+
+
+@pytest.mark.parametrize("lighting,tolerance", [(DIFFUSE, 1), (PHONG, 2)], ids=["diffuse", "phong"])
+def test_phong_shaded_sphere_equals_the_ray_cast_sphere(lighting, tolerance):
+    compare_with_ray_caster(scene(shading="phong", **lighting),
+                            subdivkit.sphere(level=6, base="icosahedron"), tolerance)
+
+
+def test_gouraud_with_analytic_normals_is_close_to_the_ray_cast_sphere():
+    compare_with_ray_caster(scene(shading="gouraud", **DIFFUSE),
+                            subdivkit.sphere(level=6, base="icosahedron"), 1)
+
+
+def test_ambient_only_fills_the_disc_with_one_colour():
+    sc = scene(material={"ka": [0.2, 0.4, 0.6], "kd": [0, 0, 0], "ks": [0, 0, 0]},
+               lights=[{"position": [0, 0, 1, 0], "ambient": [1, 1, 1], "diffuse": [0, 0, 0],
+                        "specular": [0, 0, 0]}])
+    sc["image"]["background"] = [0, 0, 0]
+    image = subdivkit.render(subdivkit.sphere(level=5), scene=sc)
+    covered = image.any(axis=-1)
+    np.testing.assert_array_equal(np.unique(image[covered], axis=0), [[51, 102, 153]])
+    # The silhouette of the unit sphere from distance 3 is a disc of angular radius asin(1/3):
+    # radius tan(asin(1/3)) / tan(22.5 deg) in NDC, i.e. 0.8536 half-widths.
+    radius = SIZE / 2 * math.tan(math.asin(1 / 3)) / math.tan(math.radians(22.5))
+    assert covered.sum() == pytest.approx(math.pi * radius ** 2, rel=0.03)
+
+
+def test_a_file_renders_as_the_mesh_it_holds(tmp_path):
+    mesh = subdivkit.sphere(level=4)
+    material = subdivkit.Material(kd=(0.9, 0.2, 0.1), ks=(0.0, 0.0, 0.0))
+    path = tmp_path / "s.glb"
+    subdivkit.write_gltf(path, mesh, material=material)
+    sc = scene(lights=[{"position": [1, 1, 1, 0]}])
+    from_file = subdivkit.render(path, scene=sc)
+    in_memory = subdivkit.render(mesh, scene=dict(sc, material={"kd": [0.9, 0.2, 0.1],
+                                                                "ks": [0, 0, 0]}))
+    np.testing.assert_array_equal(from_file, in_memory)
+    assert not np.array_equal(from_file, subdivkit.render(mesh, scene=sc))
+
+
+def test_a_scene_file_equals_the_same_dict(tmp_path):
+    sc = scene(shading="flat", **PHONG)
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(sc))
+    mesh = subdivkit.sphere(level=3)
+    np.testing.assert_array_equal(subdivkit.render(mesh, scene=str(path)),
+                                  subdivkit.render(mesh, scene=sc))
+
+
+def test_flat_shading_is_one_colour_per_triangle():
+    # Without normals a mesh is shaded flat; one triangle facing the camera is one colour.
+    v = np.array([[-1, -1, 0], [1, -1, 0], [0, 1, 0]], dtype=float)
+    mesh = subdivkit.Mesh.from_arrays(v, [[0, 1, 2]])
+    sc = scene(lights=[{"position": [0, 0, 1, 0], "specular": [0, 0, 0]}])
+    image = subdivkit.render(mesh, scene=sc)
+    covered = ~(image == to_8bit(np.array([0.2, 0.4, 0.6]))).all(axis=-1)
+    # ka*0 + kd*1*(N.L = 1) = 0.8 -> 204
+    np.testing.assert_array_equal(np.unique(image[covered], axis=0), [[204, 204, 204]])
+
+
+def test_image_does_not_depend_on_the_thread_count():
+    mesh = subdivkit.sphere(level=5)
+    sc = scene(**PHONG)
+    np.testing.assert_array_equal(subdivkit.render(mesh, sc, threads=1),
+                                  subdivkit.render(mesh, sc, threads=2))
+
+
+def test_png_round_trip(tmp_path):
+    image = np.random.default_rng(0).integers(0, 256, size=(7, 5, 3), dtype=np.uint8)
+    subdivkit.write_png(tmp_path / "x.png", image)
+    np.testing.assert_array_equal(subdivkit.read_png(tmp_path / "x.png"), image)
+    with open(tmp_path / "x.png", "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_render_releases_the_gil():
+    mesh = subdivkit.sphere(level=6)
+    assert releases_the_gil(lambda: subdivkit.render(mesh, scene={"ssaa": 2}, threads=1))
+
+
+# --- errors ---------------------------------------------------------------------------------
+
+def test_scene_errors(tmp_path):
+    mesh = subdivkit.sphere(level=1)
+    with pytest.raises(ValueError, match="bogus"):
+        subdivkit.render(mesh, scene={"bogus": 1})
+    with pytest.raises(ValueError, match="lights"):
+        subdivkit.render(mesh, scene={"lights": [{"diffuse": [1, 1, 1]}]})
+    with pytest.raises(OSError, match="nowhere.json"):
+        subdivkit.render(mesh, scene=tmp_path / "nowhere.json")
+    with pytest.raises(TypeError, match="scene must be None, a dict or a path"):
+        subdivkit.render(mesh, scene=42)
+    with pytest.raises(ValueError, match="threads"):
+        subdivkit.render(mesh, threads=-1)
+
+
+def test_mesh_errors(tmp_path):
+    with pytest.raises(OSError, match="missing.glb"):
+        subdivkit.render(tmp_path / "missing.glb")
+    with pytest.raises(TypeError, match="Mesh or a path"):
+        subdivkit.render(np.zeros((3, 3)))
+
+
+def test_png_errors(tmp_path):
+    with pytest.raises(TypeError, match="uint8"):
+        subdivkit.write_png(tmp_path / "f.png", np.zeros((4, 4, 3)))
+    with pytest.raises(ValueError, match="shape"):
+        subdivkit.write_png(tmp_path / "f.png", np.zeros((4, 4), dtype=np.uint8))
+    with pytest.raises(OSError, match="no_dir"):
+        subdivkit.write_png(tmp_path / "no_dir" / "f.png", np.zeros((4, 4, 3), dtype=np.uint8))
+    with pytest.raises(OSError, match="nothing.png"):
+        subdivkit.read_png(tmp_path / "nothing.png")
