@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <string_view>
@@ -237,7 +238,13 @@ std::string ReferenceRenderer::renderer_description() const {
     return std::string(renderer ? renderer : "?") + ", " + (version ? version : "?");
 }
 
-RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const scene::Scene& scene) {
+RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const scene::Scene& scene,
+                                        ReferenceTimings* timings) {
+    using Clock = std::chrono::steady_clock;
+    const auto ms_between = [](Clock::time_point a, Clock::time_point b) {
+        return std::chrono::duration<double, std::milli>(b - a).count();
+    };
+    const auto t_start = Clock::now();
     validate_input(mesh, scene);
     Context& ctx = *context_;
     ctx.make_current();
@@ -376,6 +383,7 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
         case scene::Cull::front: glEnable(GL_CULL_FACE); glCullFace(GL_FRONT); break;
         case scene::Cull::none: glDisable(GL_CULL_FACE); break;
     }
+    const auto t_draw = Clock::now();
     glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -385,7 +393,9 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
         else
             glDrawElements(GL_TRIANGLES, draw_count, GL_UNSIGNED_INT, nullptr);
     }
+    glFinish();
     check_gl("drawing");
+    const auto t_readback = Clock::now();
 
     const std::size_t pixels = static_cast<std::size_t>(width) * height;
     ctx.readback.resize(4 * pixels);
@@ -425,6 +435,12 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
             image.covered[dst] = covered ? 1 : 0;
             for (int c = 0; c < 3; ++c) image.rgb[3 * dst + c] = to_byte(sum[c] / samples);
         }
+    if (timings != nullptr) {
+        const auto t_end = Clock::now();
+        *timings = {.prepare_ms = ms_between(t_start, t_draw),
+                    .draw_ms = ms_between(t_draw, t_readback),
+                    .readback_ms = ms_between(t_readback, t_end)};
+    }
     return image;
 }
 

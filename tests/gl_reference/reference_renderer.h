@@ -37,6 +37,14 @@ struct RenderedImage {
     }
 };
 
+/// Where a reference render's time went (milliseconds, wall clock).
+struct ReferenceTimings {
+    double prepare_ms = 0;   // CPU: checks, unwelding for flat shading, vertex upload, uniforms
+    double draw_ms = 0;      // clear + draw, up to glFinish: llvmpipe's own work
+    double readback_ms = 0;  // glReadPixels of the float colour, row flip, rounding to 8 bits
+    double total_ms() const { return prepare_ms + draw_ms + readback_ms; }
+};
+
 /// Draws MeshBuffers under a scene::Scene with OpenGL 3.3 core on Mesa's llvmpipe.
 ///
 /// One OSMesa context per object; shader programs are compiled once per (shading,
@@ -63,7 +71,8 @@ public:
     /// \throw core::InvalidInput for indices out of range, a normals array of the wrong length,
     ///        or the `wireframe` overlay (not implemented by the reference);
     ///        GlError when OpenGL reports an error.
-    RenderedImage render(const core::MeshBuffers& mesh, const scene::Scene& scene);
+    RenderedImage render(const core::MeshBuffers& mesh, const scene::Scene& scene,
+                         ReferenceTimings* timings = nullptr);
 
     /// GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile)".
     std::string renderer_description() const;

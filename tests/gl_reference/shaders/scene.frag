@@ -3,8 +3,8 @@
 // max(N.L, 0)) and extended to the whole of SCENE_FORMAT.md's model. Alpha marks coverage.
 
 #if defined(SHADING_FLAT)
-flat in vec3 v_face_normal_world;
-flat in vec3 v_centroid_world;
+flat in vec3 v_color_front;
+flat in vec3 v_color_back;
 #elif defined(SHADING_GOURAUD)
 INTERP in vec3 v_color_front;
 INTERP in vec3 v_color_back;
@@ -16,16 +16,11 @@ INTERP in vec3 v_normal_world;
 out vec4 o_color;
 
 void main() {
-#if defined(SHADING_GOURAUD)
+#if defined(SHADING_FLAT) || defined(SHADING_GOURAUD)
     vec3 c = gl_FrontFacing ? v_color_front : v_color_back;
-#else
-#if defined(SHADING_FLAT)
-    vec3 p_world = v_centroid_world;
-    vec3 n_world = v_face_normal_world;
 #else
     vec3 p_world = v_position_world;
     vec3 n_world = normalize(v_normal_world);
-#endif
     vec3 c = (u_two_sided && !gl_FrontFacing) ? shade(p_world, -n_world, u_back)
                                               : shade(p_world, n_world, u_front);
 #endif

@@ -7,10 +7,12 @@ layout(location = 0) in vec3 a_position_object;
 #if defined(SHADING_FLAT)
 // Flat: the CPU unwelds the triangles and gives every corner its face's world-space centroid
 // and geometric normal normalize((B - A) x (C - A)), computed in double precision.
+// All three corners carry the same values, so lighting them in this stage gives the one
+// colour of the triangle whichever vertex is the provoking one.
 layout(location = 1) in vec3 a_face_normal_world;
 layout(location = 2) in vec3 a_centroid_world;
-flat out vec3 v_face_normal_world;
-flat out vec3 v_centroid_world;
+flat out vec3 v_color_front;
+flat out vec3 v_color_back;
 #else
 layout(location = 1) in vec3 a_normal_object;
 #endif
@@ -30,8 +32,10 @@ INTERP out vec3 v_normal_world;
 void main() {
     gl_Position = u_model_view_projection * vec4(a_position_object, 1.0);
 #if defined(SHADING_FLAT)
-    v_face_normal_world = a_face_normal_world;
-    v_centroid_world = a_centroid_world;
+    // Lit once per triangle at its centroid with the geometric normal.
+    v_color_front = shade(a_centroid_world, a_face_normal_world, u_front);
+    v_color_back = u_two_sided ? shade(a_centroid_world, -a_face_normal_world, u_back)
+                               : v_color_front;
 #else
     vec4 p_world = u_model * vec4(a_position_object, 1.0);
     vec3 n_world = normalize(u_normal_matrix * a_normal_object);
