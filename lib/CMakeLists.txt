@@ -20,5 +20,5 @@ subdivkit_module(compare SOURCES subdivkit/compare/schemes.cpp subdivkit/compare
                  subdivkit/compare/reference_cgal.cpp subdivkit/compare/reference_openmesh.cpp
                  DEPS subdivkit::metrics subdivkit::normals subdivkit::subdiv subdivkit::shapes
                       subdivkit::raster vendor::openmesh_tools vendor::opensubdiv vendor::cgal vendor::fmt vendor::json)
-subdivkit_module(flat SOURCES subdivkit/flat/flat_sphere.cpp
+subdivkit_module(flat SOURCES subdivkit/flat/flat_sphere.cpp subdivkit/flat/error_target.cpp
                  DEPS subdivkit::core subdivkit::shapes subdivkit::subdiv Threads::Threads)

@@ -32,7 +32,7 @@ subdivkit_test(sqrt3_test SOURCES subdiv/sqrt3_test.cpp DEPS subdivkit::subdiv s
 subdivkit_test(scene_test SOURCES scene/scene_test.cpp DEPS subdivkit::scene)
 subdivkit_test(raster_test SOURCES raster/render_test.cpp
                DEPS subdivkit::raster subdivkit::normals subdivkit::shapes subdivkit::subdiv)
-subdivkit_test(flat_test SOURCES flat/flat_sphere_test.cpp
+subdivkit_test(flat_test SOURCES flat/flat_sphere_test.cpp flat/error_target_test.cpp
                DEPS subdivkit::flat subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 
 if(SUBDIVKIT_BUILD_BENCH)
