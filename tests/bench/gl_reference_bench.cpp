@@ -12,7 +12,7 @@
 // and the ratio to llvmpipe's draw alone (clear, draw, glFinish; counter draw_ms), which leaves
 // out the reference's CPU side (flat unwelding, upload) and its float readback.
 //
-//   build/bench/gl_reference_bench --benchmark_repetitions=5
+//   build/bench/gl_reference_bench --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
 
 #include "gl_reference/reference_renderer.h"
 #include "subdivkit/core/buffers.h"
@@ -163,10 +163,13 @@ private:
 
 }  // namespace
 
-BENCHMARK(BM_Ours)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Llvmpipe)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
-
 int main(int argc, char** argv) {
+    // Ours and llvmpipe alternate mode by mode, so a change in the machine's load hits both
+    // sides of a ratio alike (--benchmark_enable_random_interleaving mixes repetitions too).
+    for (int m = 0; m < static_cast<int>(std::size(modes)); ++m) {
+        benchmark::RegisterBenchmark("BM_Ours", BM_Ours)->Arg(m)->Unit(benchmark::kMillisecond)->UseRealTime();
+        benchmark::RegisterBenchmark("BM_Llvmpipe", BM_Llvmpipe)->Arg(m)->Unit(benchmark::kMillisecond)->UseRealTime();
+    }
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     std::printf("llvmpipe: %s\n", llvmpipe().renderer_description().c_str());

@@ -54,6 +54,7 @@ GLuint compile_shader(GLenum stage, const std::string& source, std::string_view 
 struct ProgramKey {
     scene::Shading shading;
     scene::Interpolation interpolation;
+    int light_count;
     auto operator<=>(const ProgramKey&) const = default;
 };
 
@@ -67,6 +68,7 @@ std::string preamble(const ProgramKey& key) {
     }
     s += key.interpolation == scene::Interpolation::linear ? "#define INTERP noperspective\n"
                                                            : "#define INTERP smooth\n";
+    s += "#define LIGHT_COUNT " + std::to_string(key.light_count) + "\n";
     return s;
 }
 
@@ -104,9 +106,12 @@ GLuint link_program(const ProgramKey& key) {
     return program;
 }
 
+/// round(255 · clamp(c, 0, 1)). For x = 255·c in [0, 255], x + 0.5 is exact when c is a float
+/// (a float times 255 fits a double's mantissa), so truncating it equals std::lround(x); for
+/// an ssaa mean it can differ only within 1e-13 of a tie.
 std::uint8_t to_byte(double c) {
     const double clamped = c < 0.0 ? 0.0 : (c > 1.0 ? 1.0 : c);
-    return static_cast<std::uint8_t>(std::lround(255.0 * clamped));
+    return static_cast<std::uint8_t>(static_cast<int>(255.0 * clamped + 0.5));
 }
 
 glm::vec3 to_float(const glm::dvec3& v) { return glm::vec3(v); }
@@ -197,6 +202,12 @@ struct ReferenceRenderer::Context {
 ReferenceRenderer::ReferenceRenderer() : context_(std::make_unique<Context>()) {
     // llvmpipe unless the caller chose otherwise (softpipe would be far slower).
     setenv("GALLIUM_DRIVER", "llvmpipe", 0);
+    // OSMesa's software screen knows llvmpipe and softpipe; Mesa 22 crashes on any other name
+    // instead of failing, so an unusable choice is turned into an error here.
+    const std::string_view driver = std::getenv("GALLIUM_DRIVER");
+    if (driver != "llvmpipe" && driver != "softpipe")
+        core::fail<GlError>("gl_reference: GALLIUM_DRIVER=", driver,
+                            " cannot drive OSMesa; use llvmpipe (the default) or softpipe");
     const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0,
                               OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
                               OSMESA_PROFILE, OSMESA_CORE_PROFILE,
@@ -254,7 +265,8 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     const int width = scene.image.width * ssaa, height = scene.image.height * ssaa;
     ctx.ensure_framebuffer(width, height);
 
-    const ProgramKey key{scene.shading, scene.interpolation};
+    const ProgramKey key{scene.shading, scene.interpolation,
+                         static_cast<int>(scene.lights.size())};
     const GLuint program = ctx.program(key);
     glUseProgram(program);
 
@@ -356,7 +368,6 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
         glUniform1f(loc(name + ".spot_exponent"), static_cast<float>(light.spot_exponent));
         glUniform1i(loc(name + ".is_spot"), light.is_spot() ? 1 : 0);
     }
-    glUniform1i(loc("u_light_count"), static_cast<GLint>(scene.lights.size()));
     glUniform3fv(loc("u_global_ambient"), 1, glm::value_ptr(to_float(scene.global_ambient)));
     glUniform3fv(loc("u_eye_world"), 1, glm::value_ptr(to_float(scene.camera.eye)));
     const glm::dvec3 view_direction = -glm::normalize(scene.camera.target - scene.camera.eye);
@@ -412,29 +423,44 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     image.covered.resize(out_pixels);
     const glm::dvec3 background = glm::clamp(scene.image.background, 0.0, 1.0);
     const double samples = static_cast<double>(ssaa) * ssaa;
-    for (int y = 0; y < image.height; ++y)
-        for (int x = 0; x < image.width; ++x) {
-            glm::dvec3 sum(0.0);
-            bool covered = false;
-            for (int sy = 0; sy < ssaa; ++sy)
-                for (int sx = 0; sx < ssaa; ++sx) {
-                    // OpenGL's row 0 is the bottom, PNG's the top.
-                    const int gl_row = height - 1 - (y * ssaa + sy);
-                    const float* src =
-                        &ctx.readback[4 * (static_cast<std::size_t>(gl_row) * width +
-                                           static_cast<std::size_t>(x * ssaa + sx))];
-                    if (src[3] > 0.5f) {
-                        covered = true;
-                        for (int c = 0; c < 3; ++c)
-                            sum[c] += std::clamp(static_cast<double>(src[c]), 0.0, 1.0);
-                    } else {
-                        sum += background;
-                    }
-                }
-            const std::size_t dst = static_cast<std::size_t>(y) * image.width + x;
-            image.covered[dst] = covered ? 1 : 0;
-            for (int c = 0; c < 3; ++c) image.rgb[3 * dst + c] = to_byte(sum[c] / samples);
+    const std::array<std::uint8_t, 3> background_bytes{to_byte(background.r), to_byte(background.g),
+                                                       to_byte(background.b)};
+    if (ssaa == 1) {  // the common case, sample = pixel: one pass, no averaging
+        for (int y = 0; y < image.height; ++y) {  // OpenGL's row 0 is the bottom, PNG's the top
+            const float* src = &ctx.readback[4 * static_cast<std::size_t>(height - 1 - y) * width];
+            std::uint8_t* dst = &image.rgb[3 * static_cast<std::size_t>(y) * width];
+            std::uint8_t* cov = &image.covered[static_cast<std::size_t>(y) * width];
+            for (int x = 0; x < width; ++x, src += 4, dst += 3) {
+                const bool covered = src[3] > 0.5f;
+                cov[x] = covered ? 1 : 0;
+                for (int c = 0; c < 3; ++c) dst[c] = covered ? to_byte(src[c]) : background_bytes[c];
+            }
         }
+    } else {
+        for (int y = 0; y < image.height; ++y)
+            for (int x = 0; x < image.width; ++x) {
+                glm::dvec3 sum(0.0);
+                bool covered = false;
+                for (int sy = 0; sy < ssaa; ++sy)
+                    for (int sx = 0; sx < ssaa; ++sx) {
+                        // OpenGL's row 0 is the bottom, PNG's the top.
+                        const int gl_row = height - 1 - (y * ssaa + sy);
+                        const float* src =
+                            &ctx.readback[4 * (static_cast<std::size_t>(gl_row) * width +
+                                               static_cast<std::size_t>(x * ssaa + sx))];
+                        if (src[3] > 0.5f) {
+                            covered = true;
+                            for (int c = 0; c < 3; ++c)
+                                sum[c] += std::clamp(static_cast<double>(src[c]), 0.0, 1.0);
+                        } else {
+                            sum += background;
+                        }
+                    }
+                const std::size_t dst = static_cast<std::size_t>(y) * image.width + x;
+                image.covered[dst] = covered ? 1 : 0;
+                for (int c = 0; c < 3; ++c) image.rgb[3 * dst + c] = to_byte(sum[c] / samples);
+            }
+    }
     if (timings != nullptr) {
         const auto t_end = Clock::now();
         *timings = {.prepare_ms = ms_between(t_start, t_draw),

@@ -48,7 +48,7 @@ struct ReferenceTimings {
 /// Draws MeshBuffers under a scene::Scene with OpenGL 3.3 core on Mesa's llvmpipe.
 ///
 /// One OSMesa context per object; shader programs are compiled once per (shading,
-/// interpolation) pair and kept. Colour is rendered to an RGBA32F framebuffer (alpha = coverage)
+/// interpolation, light count) and kept. Colour is rendered to an RGBA32F framebuffer (alpha = coverage)
 /// and converted on the CPU as round(255 · clamp(c, 0, 1)); background pixels get the scene's
 /// background through the same formula. Depth is a 32-bit float buffer, test LESS.
 /// Not thread-safe: one renderer per thread.

@@ -24,8 +24,9 @@ struct Light {
     bool is_spot;          // spot_cutoff < 180
 };
 
+// LIGHT_COUNT (0 … MAX_LIGHTS) is a compile-time constant, prepended by the C++ side, so the
+// loop below has a fixed trip count the compiler can unroll.
 uniform Light u_lights[MAX_LIGHTS];
-uniform int u_light_count;
 uniform Material u_front;
 uniform Material u_back;
 uniform vec3 u_global_ambient;
@@ -40,7 +41,7 @@ uniform bool u_two_sided;
 vec3 shade(vec3 p, vec3 n, Material m) {
     vec3 v = u_local_viewer ? normalize(u_eye_world - p) : u_view_direction_world;
     vec3 c = m.ke + u_global_ambient * m.ka;
-    for (int i = 0; i < u_light_count; ++i) {
+    for (int i = 0; i < LIGHT_COUNT; ++i) {
         Light light = u_lights[i];
         vec3 l;
         float att = 1.0;
