@@ -29,6 +29,13 @@ add_subdirectory(gl_reference)  # OpenGL (Mesa llvmpipe) reference renderer and 
 subdivkit_test(metrics_test SOURCES metrics/sphere_error_test.cpp metrics/normal_error_test.cpp
                metrics/quality_test.cpp DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes)
 subdivkit_test(sqrt3_test SOURCES subdiv/sqrt3_test.cpp DEPS subdivkit::subdiv subdivkit::shapes)
+subdivkit_test(metrics_cgal_test SOURCES metrics/hausdorff_cgal_test.cpp
+               DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes vendor::cgal)
+subdivkit_test(compare_test SOURCES compare/schemes_test.cpp compare/report_test.cpp
+               DEPS subdivkit::compare vendor::json)
+subdivkit_test(compare_cli_test SOURCES compare/compare_cli_test.cpp DEPS subdivkit::raster vendor::json)
+target_compile_definitions(compare_cli_test PRIVATE SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
+add_dependencies(compare_cli_test subdivkit_cli)
 subdivkit_test(scene_test SOURCES scene/scene_test.cpp DEPS subdivkit::scene)
 subdivkit_test(raster_test SOURCES raster/render_test.cpp
                DEPS subdivkit::raster subdivkit::normals subdivkit::shapes subdivkit::subdiv)

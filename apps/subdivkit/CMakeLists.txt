@@ -3,6 +3,8 @@ add_executable(subdivkit_cli
   main.cpp
   memory_budget.cpp
   sphere_command.cpp
+  render_command.cpp
+  sheet_command.cpp
   info_command.cpp
   compare_command.cpp
   bench_command.cpp

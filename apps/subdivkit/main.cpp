@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     app.set_version_flag("--version", "subdivkit " SUBDIVKIT_VERSION);
     subdivkit::cli::add_sphere_command(app);
+    subdivkit::cli::add_render_command(app);
+    subdivkit::cli::add_sheet_command(app);
     subdivkit::cli::add_info_command(app);
     subdivkit::cli::add_compare_command(app);
     subdivkit::cli::add_bench_command(app);

@@ -3,6 +3,7 @@
 
 #include "commands.h"
 #include "memory_budget.h"
+#include "preview.h"
 #include "stopwatch.h"
 
 #include "subdivkit/core/buffers.h"
@@ -30,6 +31,8 @@ struct SphereArgs {
     std::string normals = "analytic";
     double radius = 1.0;
     std::string output = "sphere.glb";
+    std::string preview;        // PNG rendered from the buffers, when set
+    std::string preview_scene;  // scene JSON for it; the format's defaults when empty
 };
 
 void run_sphere(const SphereArgs& args) {
@@ -90,6 +93,10 @@ void run_sphere(const SphereArgs& args) {
     fmt::print("  time:   base {:.3f} ms, subdivide {:.3f} ms, normals {:.3f} ms, "
                "buffers {:.3f} ms, write {:.3f} ms\n",
                t_base, t_subdiv, t_normals, t_buffers, t_write);
+    if (!args.preview.empty()) {
+        const auto st = write_preview(buffers, load_scene(args.preview_scene, {}), args.preview);
+        fmt::print("  preview: {} ({:.3f} ms)\n", args.preview, st.total_ms());
+    }
 }
 
 }  // namespace
@@ -107,6 +114,8 @@ void add_sphere_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--radius", args->radius, "Sphere radius")->capture_default_str();
     cmd->add_option("-o,--output", args->output, "Output file, .glb or .gltf")->capture_default_str();
+    cmd->add_option("--preview", args->preview, "Also render the mesh to this PNG");
+    cmd->add_option("--preview-scene", args->preview_scene, "Scene JSON for --preview");
     cmd->callback([args] { run_sphere(*args); });
 }
 

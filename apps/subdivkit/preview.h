@@ -1,0 +1,30 @@
+#pragma once
+// Rendering a mesh to PNG from the command line: shared by `render`, `sphere --preview` and
+// `sheet`. Prints nothing; the commands print.
+
+#include "subdivkit/core/buffers.h"
+#include "subdivkit/raster/render.h"
+#include "subdivkit/scene/scene.h"
+
+#include <optional>
+#include <string>
+
+namespace subdivkit::cli {
+
+/// What the command line may override in a scene (empty: keep the scene's value).
+struct SceneOverrides {
+    std::optional<std::string> shading;  // flat | gouraud | phong | blinn-phong
+    std::optional<std::string> size;     // "WxH"
+    std::optional<int> ssaa;
+    bool wireframe = false;              // set: turn the overlay on
+};
+
+/// The scene file (or the format's defaults when `scene_path` is empty), then the overrides.
+/// \throw core::InvalidInput for a malformed override; core::IOError for an unreadable file.
+scene::Scene load_scene(const std::string& scene_path, const SceneOverrides& overrides);
+
+/// Renders and writes the PNG; returns the stage times.
+raster::RenderStats write_preview(const core::MeshBuffers& mesh, const scene::Scene& scene,
+                                  const std::string& png_path, int threads = 0);
+
+}  // namespace subdivkit::cli
