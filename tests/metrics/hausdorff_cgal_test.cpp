@@ -1,0 +1,91 @@
+// The sampled two-sided Hausdorff distance of metrics::hausdorff_to_sphere against an
+// independent computation: CGAL Polygon Mesh Processing's approximate_Hausdorff_distance, each
+// way, between the mesh and a fine sphere mesh (icosahedron, 6 midpoint levels projected:
+// 81920 faces, itself within 5e-5 of the sphere).
+
+#include "subdivkit/metrics/sphere_error.h"
+
+#include "subdivkit/shapes/solids.h"
+#include "subdivkit/subdiv/subdivide.h"
+#include "support/meshes.h"
+
+#include <gtest/gtest.h>
+
+#include <CGAL/Polygon_mesh_processing/distance.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <vector>
+
+using namespace subdivkit;
+
+namespace {
+
+using Kernel = CGAL::Simple_cartesian<double>;
+using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+SurfaceMesh to_cgal(const core::TriMesh& mesh) {
+    SurfaceMesh sm;
+    std::vector<SurfaceMesh::Vertex_index> vi;
+    for (auto v : mesh.vertices()) {
+        const auto& p = mesh.point(v);
+        vi.push_back(sm.add_vertex(Kernel::Point_3(p[0], p[1], p[2])));
+    }
+    for (auto f : mesh.faces()) {
+        std::vector<SurfaceMesh::Vertex_index> c;
+        for (auto v : mesh.fv_range(f)) c.push_back(vi[v.idx()]);
+        sm.add_face(c[0], c[1], c[2]);
+    }
+    return sm;
+}
+
+const SurfaceMesh& fine_sphere() {
+    static const SurfaceMesh sm = [] {
+        auto m = shapes::icosahedron();
+        subdiv::subdivide(m, subdiv::Scheme::midpoint, 6, subdiv::SphereProjection());
+        return to_cgal(m);
+    }();
+    return sm;
+}
+
+double cgal_two_sided(const core::TriMesh& mesh) {
+    const SurfaceMesh sm = to_cgal(mesh);
+    const auto np = PMP::parameters::number_of_points_per_area_unit(20000);
+    const double a = PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(sm, fine_sphere(), np);
+    const double b = PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(fine_sphere(), sm, np);
+    return std::max(a, b);
+}
+
+}  // namespace
+
+TEST(HausdorffAgainstCgal, BaseSolidsAndRefinedSpheres) {
+    std::vector<core::TriMesh> meshes;
+    for (auto b : {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron})
+        meshes.push_back(shapes::make_solid(b));
+    auto m = shapes::tetrahedron();
+    subdiv::subdivide(m, subdiv::Scheme::incenter, 3, subdiv::SphereProjection());
+    meshes.push_back(m);
+    auto n = shapes::octahedron();
+    subdiv::subdivide(n, subdiv::Scheme::midpoint, 2, subdiv::SphereProjection());
+    meshes.push_back(n);
+    for (std::size_t i = 0; i < meshes.size(); ++i) {
+        const auto tris = metrics::triangles_of(meshes[i]);
+        const double ours = metrics::hausdorff_to_sphere(tris, core::unit_sphere()).distance();
+        // CGAL samples both surfaces (a lower bound each way) and measures to the fine mesh,
+        // which is within 5e-5 of the sphere: agreement to a few thousandths.
+        EXPECT_NEAR(ours, cgal_two_sided(meshes[i]), 3e-3) << "mesh " << i;
+    }
+}
+
+// A mesh that is not a sphere output: the cube [−0.8, 0.8]³ crosses the unit sphere (its
+// corners are 1.386 out, its face centres 0.2 in), so both sides of the distance matter.
+TEST(HausdorffAgainstCgal, CubeThatCrossesTheSphere) {
+    auto cube = test::triangulated_cube<core::TriMesh>();
+    for (auto v : cube.vertices()) cube.set_point(v, 0.8 * cube.point(v));
+    const auto tris = metrics::triangles_of(cube);
+    const auto h = metrics::hausdorff_to_sphere(tris, core::unit_sphere());
+    EXPECT_NEAR(h.mesh_to_sphere, 0.8 * std::sqrt(3.0) - 1.0, 1e-15);
+    EXPECT_NEAR(h.distance(), cgal_two_sided(cube), 3e-3);
+}
