@@ -2,7 +2,8 @@
 // data/scenes/*.json, in every shading mode, with the mesh the scene is meant for, must give
 // PSNR ≥ 40 dB and at most 1 % of pixels off by more than 2/255, outside a one-pixel band
 // along the silhouettes of either image. A failure leaves ours, OpenGL's and a difference
-// image in the build tree (tests/gl_reference/failures/) and prints their paths.
+// image in the build tree (tests/gl_reference/failures/) and prints their paths; with
+// SUBDIVKIT_GL_KEEP_IMAGES set, passing cases leave theirs there too.
 
 #include "gl_reference/image_compare.h"
 #include "gl_reference/reference_renderer.h"
@@ -128,7 +129,8 @@ void compare_and_report(const std::string& name, const core::MeshBuffers& mesh,
                 c.band_pixels);
     ::testing::Test::RecordProperty("psnr_db", std::to_string(c.psnr_db));
     ::testing::Test::RecordProperty("differing_pixels", std::to_string(c.differing_pixels));
-    if (!ok) {
+    const char* keep = std::getenv("SUBDIVKIT_GL_KEEP_IMAGES");  // set: write passing images too
+    if (!ok || (keep != nullptr && *keep != '\0')) {
         const fs::path dir = fs::path(SUBDIVKIT_GL_FAILURE_DIR);
         fs::create_directories(dir);
         const fs::path stem = dir / name;
@@ -136,10 +138,11 @@ void compare_and_report(const std::string& name, const core::MeshBuffers& mesh,
         gl_reference::write_png(stem.string() + "_opengl.png", gl);
         gl_reference::write_png(stem.string() + "_diff.png",
                                 gl_reference::difference_image(ours, gl, band));
-        ADD_FAILURE() << name << ": PSNR " << c.psnr_db << " dB, " << c.differing_pixels
-                      << " differing pixels, max difference " << c.max_difference
-                      << "; images written to " << stem.string()
-                      << "_{ours,opengl,diff}.png (diff ×16, silhouette band in blue)";
+        if (!ok)
+            ADD_FAILURE() << name << ": PSNR " << c.psnr_db << " dB, " << c.differing_pixels
+                          << " differing pixels, max difference " << c.max_difference
+                          << "; images written to " << stem.string()
+                          << "_{ours,opengl,diff}.png (diff ×16, silhouette band in blue)";
     }
 }
 

@@ -4,6 +4,7 @@
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/subdivide.h"
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -21,10 +22,14 @@ core::MeshBuffers open_bowl() {
     core::MeshBuffers b = lecture_sphere(4);
     std::vector<std::uint32_t> kept;
     kept.reserve(b.indices.size());
+    const double axis[3] = {-0.48, -0.48, 0.734};
+    const double axis_len = std::sqrt(0.48 * 0.48 * 2 + 0.734 * 0.734);
     for (std::size_t t = 0; t < b.triangle_count(); ++t) {
-        double z = 0.0;
-        for (int k = 0; k < 3; ++k) z += b.positions[3 * b.indices[3 * t + k] + 2];
-        if (z / 3.0 > 0.5) continue;
+        double along = 0.0;  // the centroid's component along the cap's axis
+        for (int k = 0; k < 3; ++k)
+            for (int c = 0; c < 3; ++c)
+                along += b.positions[3 * b.indices[3 * t + k] + c] * axis[c] / axis_len;
+        if (along / 3.0 > 0.3) continue;
         for (int k = 0; k < 3; ++k) kept.push_back(b.indices[3 * t + k]);
     }
     b.indices = std::move(kept);

@@ -13,10 +13,11 @@ namespace subdivkit::gl_reference {
 /// analytic normals, indexed buffers.
 core::MeshBuffers lecture_sphere(int level = 5);
 
-/// An open mesh for two-sided lighting: a level-4 lecture sphere without the triangles whose
-/// centroid has z > 0.5 (the cap facing the default camera), so from there the outside shows
-/// as a ring of front faces and the inside, through the opening, as back faces. Normals are
-/// the sphere's outward ones.
+/// An open mesh for two-sided lighting: a level-4 lecture sphere without the cap of triangles
+/// whose centroid lies more than 0.3 along the axis (−0.48, −0.48, 0.734)/‖·‖, which leans
+/// from the default camera's +z towards the lower left; from there the inside shows through
+/// the opening as back faces and the outside, upper right (towards the default light), as
+/// front faces. Normals are the sphere's outward ones.
 core::MeshBuffers open_bowl();
 
 /// The mesh an example scene file is meant for: the open bowl for two-sided scenes and for
