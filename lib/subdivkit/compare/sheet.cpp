@@ -25,8 +25,8 @@ raster::Image contact_sheet(const std::vector<const core::TriMesh*>& meshes, int
 
     scene::Scene sc;
     sc.image = {cell, cell, {0.08, 0.08, 0.1}};
-    sc.camera.eye = {0.6, 0.5, 2.9};
-    sc.camera.fovy = 32.0;
+    sc.camera.eye = {0.9, 0.75, 3.0};
+    sc.camera.fovy = 42.0;
     sc.shading = scene::Shading::phong;
     sc.material.kd = {0.55, 0.65, 0.85};
     sc.material.ks = {0.3, 0.3, 0.3};
