@@ -19,7 +19,11 @@ void run_info(const std::string& file) {
     fmt::print("{}\n", file);
     fmt::print("  generator:  {}\n", s.generator.empty() ? "(none)" : s.generator);
     fmt::print("  version:    {}\n", s.version);
-    fmt::print("  file size:  {} bytes\n", s.file_bytes);
+    if (s.external_bytes > 0)
+        fmt::print("  file size:  {} bytes (+ {} bytes of external buffers)\n", s.file_bytes,
+                   s.external_bytes);
+    else
+        fmt::print("  file size:  {} bytes\n", s.file_bytes);
     fmt::print("  contents:   {} meshes, {} primitives, {} nodes, {} materials, {} cameras, "
                "{} lights\n",
                s.meshes, s.primitives, s.nodes, s.materials, s.cameras, s.lights);

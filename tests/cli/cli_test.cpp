@@ -187,6 +187,12 @@ TEST(CliSphere, GltfOutputGetsItsSidecar) {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(entries(dir), (std::vector<std::string>{"s.bin", "s.gltf"}));
     EXPECT_EQ(io::read_gltf(dir / "s.gltf").triangle_count(), 4u * 16u);
+    const auto info = run({"info", "s.gltf"}, dir, dir);
+    EXPECT_EQ(info.status, 0) << info.err;
+    EXPECT_NE(info.out.find("file size:  " + std::to_string(fs::file_size(dir / "s.gltf")) +
+                            " bytes (+ " + std::to_string(fs::file_size(dir / "s.bin")) +
+                            " bytes of external buffers)"),
+              std::string::npos) << info.out;
 }
 
 // ---------------------------------------------------------------------------------------------

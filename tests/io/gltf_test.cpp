@@ -820,6 +820,10 @@ TEST(GltfSummary, DescribesWhatWasWritten) {
     EXPECT_TRUE(s.has_normals);
     EXPECT_TRUE(s.has_phong_material);
     EXPECT_EQ(s.file_bytes, fs::file_size(path));
+    EXPECT_EQ(s.external_bytes, 0u);
+    const fs::path text = out_dir() / "summary.gltf";
+    io::write_gltf(text, mesh);
+    EXPECT_EQ(io::summarize_gltf(text).external_bytes, fs::file_size(fs::path(text).replace_extension(".bin")));
     // The icosahedron (0, ±1, ±φ) and its cyclic permutations has the edge from (0, 1, φ) to
     // (0, −1, φ), whose midpoint projects onto the pole (0, 0, r); likewise in every axis and
     // both directions, so the level-2 bounding box is [−r, r]³ with r = 2.

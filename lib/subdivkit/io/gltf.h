@@ -77,7 +77,8 @@ struct GltfSummary {
     bool has_phong_material = false;  // read_gltf_mesh finds our Phong extras
     std::string index_type;  // "uint16", "uint32", … or "none"
     OpenMesh::Vec3d min{0.0}, max{0.0};
-    std::size_t file_bytes = 0;
+    std::size_t file_bytes = 0;      // the .gltf or .glb itself
+    std::size_t external_bytes = 0;  // buffers in other files (a .gltf's sidecar .bin)
 };
 /// Counts come from the file; vertices, triangles, normals and the bounding box are those of
 /// `read_gltf_mesh` (default scene, transforms applied).
