@@ -124,9 +124,9 @@ void compare_and_report(const std::string& name, const core::MeshBuffers& mesh,
     EXPECT_LE(c.differing_fraction(), max_differing_fraction)
         << name << ": " << c.differing_pixels << " of " << c.compared_pixels
         << " pixels differ by more than " << tolerance << "/255 (max " << c.max_difference << ")";
-    std::printf("[ compare  ] %-44s PSNR %7.2f dB  >2/255: %6.3f %%  max %3d  band %zu px\n",
-                name.c_str(), c.psnr_db, 100.0 * c.differing_fraction(), c.max_difference,
-                c.band_pixels);
+    std::printf("[ compare  ] %-44s PSNR %7.2f dB  >2/255: %zu px (%.3f %%)  max %3d  band %zu px\n",
+                name.c_str(), c.psnr_db, c.differing_pixels, 100.0 * c.differing_fraction(),
+                c.max_difference, c.band_pixels);
     ::testing::Test::RecordProperty("psnr_db", std::to_string(c.psnr_db));
     ::testing::Test::RecordProperty("differing_pixels", std::to_string(c.differing_pixels));
     const char* keep = std::getenv("SUBDIVKIT_GL_KEEP_IMAGES");  // set: write passing images too
