@@ -21,6 +21,7 @@ function(subdivkit_bench name)
 endfunction()
 
 subdivkit_bench(split_bench SOURCES split_bench.cpp DEPS subdivkit::subdiv subdivkit::shapes)
+subdivkit_bench(io_bench SOURCES io_bench.cpp DEPS subdivkit::io subdivkit::normals subdivkit::subdiv subdivkit::shapes)
 subdivkit_bench(raster_bench SOURCES raster_bench.cpp
                 DEPS subdivkit::raster subdivkit::normals subdivkit::subdiv subdivkit::shapes)
 # Our rasterizer against Mesa's llvmpipe, same scene, same run, same thread count.
