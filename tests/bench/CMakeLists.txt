@@ -24,6 +24,7 @@ subdivkit_bench(split_bench SOURCES split_bench.cpp DEPS subdivkit::subdiv subdi
 subdivkit_bench(io_bench SOURCES io_bench.cpp DEPS subdivkit::io subdivkit::normals subdivkit::subdiv subdivkit::shapes)
 subdivkit_bench(raster_bench SOURCES raster_bench.cpp
                 DEPS subdivkit::raster subdivkit::normals subdivkit::subdiv subdivkit::shapes)
+subdivkit_bench(metrics_bench SOURCES metrics_bench.cpp DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes)
 # Our rasterizer against Mesa's llvmpipe, same scene, same run, same thread count.
 subdivkit_bench(gl_reference_bench SOURCES gl_reference_bench.cpp
                 DEPS subdivkit_gl_reference subdivkit::raster subdivkit::normals subdivkit::shapes
