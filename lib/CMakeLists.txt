@@ -5,7 +5,8 @@ subdivkit_module(core INTERFACE DEPS vendor::openmesh)
 subdivkit_module(shapes SOURCES subdivkit/shapes/solids.cpp DEPS subdivkit::core)
 subdivkit_module(subdiv SOURCES subdivkit/subdiv/split.cpp DEPS subdivkit::core)
 subdivkit_module(normals SOURCES subdivkit/normals/face_average.cpp DEPS subdivkit::core subdivkit::subdiv)
-subdivkit_module(io SOURCES subdivkit/io/gltf.cpp DEPS subdivkit::core vendor::tinygltf vendor::json)
+subdivkit_module(io SOURCES subdivkit/io/gltf.cpp subdivkit/io/gltf_scene.cpp
+                 DEPS subdivkit::core subdivkit::scene vendor::tinygltf vendor::json vendor::glm)
 target_compile_definitions(subdivkit_io PRIVATE SUBDIVKIT_VERSION="${PROJECT_VERSION}")
 subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp DEPS subdivkit::core vendor::glm vendor::json)
 subdivkit_module(raster SOURCES subdivkit/raster/image.cpp subdivkit/raster/lighting.cpp

@@ -19,9 +19,11 @@ struct SceneOverrides {
     bool wireframe = false;              // set: turn the overlay on
 };
 
-/// The scene file (or the format's defaults when `scene_path` is empty), then the overrides.
+/// `base` (e.g. the scene a glTF file describes), then the scene file's keys (none when
+/// `scene_path` is empty), then the overrides.
 /// \throw core::InvalidInput for a malformed override; core::IOError for an unreadable file.
-scene::Scene load_scene(const std::string& scene_path, const SceneOverrides& overrides);
+scene::Scene load_scene(const std::string& scene_path, const SceneOverrides& overrides,
+                        const scene::Scene& base = {});
 
 /// Renders and writes the PNG; returns the stage times.
 raster::RenderStats write_preview(const core::MeshBuffers& mesh, const scene::Scene& scene,

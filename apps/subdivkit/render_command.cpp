@@ -6,6 +6,7 @@
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
+#include "subdivkit/io/gltf_scene.h"
 #include "subdivkit/raster/image.h"
 
 #include <CLI/CLI.hpp>
@@ -29,8 +30,8 @@ int parse_int(std::string_view text, std::string_view what) {
 
 }  // namespace
 
-scene::Scene load_scene(const std::string& scene_path, const SceneOverrides& o) {
-    scene::Scene s = scene_path.empty() ? scene::Scene{} : scene::read_scene(scene_path);
+scene::Scene load_scene(const std::string& scene_path, const SceneOverrides& o, const scene::Scene& base) {
+    scene::Scene s = scene_path.empty() ? base : scene::read_scene(scene_path, base);
     if (o.shading) s.shading = scene::parse_shading(*o.shading);
     if (o.size) {
         const auto x = o.size->find('x');
@@ -74,7 +75,8 @@ void run_render(RenderArgs& args) {
     if (!args.size.empty()) args.overrides.size = args.size;
     if (args.ssaa != 0) args.overrides.ssaa = args.ssaa;
     if (args.threads < 0) core::fail<core::InvalidInput>("--threads ", args.threads, " is negative");
-    const auto s = load_scene(args.scene, args.overrides);
+    // The glTF file's lights, camera and material first; the scene file overrides them.
+    const auto s = load_scene(args.scene, args.overrides, io::read_gltf_scene(args.model));
     const auto mesh = io::read_gltf(args.model);
     const auto st = write_preview(mesh, s, args.output, args.threads);
     fmt::print("wrote {}: {}x{}, {} shading, ssaa {}, {} triangles ({} culled, {} clipped, {} drawn)\n",
@@ -92,7 +94,7 @@ void add_render_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("render", "Render a glTF/GLB mesh to PNG with the software rasterizer");
     cmd->add_option("model", args->model, "Input mesh, .glb or .gltf")->required();
     cmd->add_option("--scene", args->scene,
-                    "Scene JSON (docs/SCENE_FORMAT.md); the format's defaults when omitted");
+                    "Scene JSON (docs/SCENE_FORMAT.md), on top of the glTF file's own lights, camera and material");
     cmd->add_option("--shading", args->shading, "Override: flat, gouraud, phong or blinn-phong");
     cmd->add_option("--size", args->size, "Override the image size, WIDTHxHEIGHT");
     cmd->add_option("--ssaa", args->ssaa, "Override: supersampling, N x N samples per pixel (1-8)");

@@ -30,9 +30,9 @@ Image::Image(int w, int h, glm::u8vec3 fill) : width(w), height(h) {
 }
 
 std::uint8_t to_8bit(double c) {
-    const double clamped = std::clamp(c, 0.0, 1.0);  // NaN stays NaN: treated as 0 below
-    if (!(clamped >= 0.0)) return 0;
-    return static_cast<std::uint8_t>(std::lround(255.0 * clamped));
+    if (!(c > 0.0)) return 0;  // also NaN
+    if (c >= 1.0) return 255;
+    return static_cast<std::uint8_t>(std::lround(255.0 * c));
 }
 
 Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height) {
@@ -54,6 +54,17 @@ Image resolve(const Framebuffer& fb, int factor) {
         core::fail<core::InvalidInput>("resolve: framebuffer ", fb.width(), "x", fb.height(),
                                        " is not a multiple of the factor ", factor);
     Image out(fb.width() / factor, fb.height() / factor);
+    if (factor == 1) {
+        std::uint8_t* dst = out.rgb.data();
+        for (int y = 0; y < fb.height(); ++y)
+            for (int x = 0; x < fb.width(); ++x, dst += 3) {
+                const glm::vec3& c = fb.color(x, y);
+                dst[0] = to_8bit(c.r);
+                dst[1] = to_8bit(c.g);
+                dst[2] = to_8bit(c.b);
+            }
+        return out;
+    }
     const double inv = 1.0 / (static_cast<double>(factor) * factor);
     for (int y = 0; y < out.height; ++y)
         for (int x = 0; x < out.width; ++x) {
@@ -61,7 +72,7 @@ Image resolve(const Framebuffer& fb, int factor) {
             for (int j = 0; j < factor; ++j)
                 for (int i = 0; i < factor; ++i)
                     sum += glm::clamp(glm::dvec3(fb.color(factor * x + i, factor * y + j)), 0.0, 1.0);
-            const glm::dvec3 c = factor == 1 ? sum : sum * inv;
+            const glm::dvec3 c = sum * inv;
             auto* p = out.at(x, y);
             for (int k = 0; k < 3; ++k) p[k] = to_8bit(c[k]);
         }
