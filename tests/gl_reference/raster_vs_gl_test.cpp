@@ -270,3 +270,44 @@ INSTANTIATE_TEST_SUITE_P(
         return std::string(std::get<0>(test_info.param).name) + "_" +
                mode_name(std::get<1>(test_info.param));
     });
+
+// The criterion has teeth: small mistakes a renderer could make must fail it. Each case
+// renders OpenGL with one scene and ours with a slightly wrong copy of it.
+struct Mistake {
+    const char* name;
+    void (*wrong)(scene::Scene&);
+};
+
+void PrintTo(const Mistake& m, std::ostream* os) { *os << m.name; }
+
+class ComparisonCatches : public ::testing::TestWithParam<Mistake> {};
+
+TEST_P(ComparisonCatches, ASmallMistake) {
+    scene::Scene right;
+    right.image.width = 256;
+    right.image.height = 192;
+    scene::Scene wrong = right;
+    GetParam().wrong(wrong);
+    const core::MeshBuffers mesh = gl_reference::lecture_sphere(5);
+    const auto gl = opengl().render(mesh, right);
+    const auto ours = render_ours(mesh, wrong);
+    const auto c = gl_reference::compare_images(ours, gl, gl_reference::silhouette_band(ours, gl),
+                                                tolerance);
+    EXPECT_TRUE(c.psnr_db < min_psnr_db || c.differing_fraction() > max_differing_fraction)
+        << GetParam().name << ": PSNR " << c.psnr_db << " dB, " << c.differing_pixels
+        << " differing pixels pass a comparison they should fail";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Mistakes, ComparisonCatches,
+    ::testing::Values(
+        Mistake{"shininess_32_as_40", [](scene::Scene& s) { s.material.shininess = 40.0; }},
+        Mistake{"halfway_for_reflect",
+                [](scene::Scene& s) { s.specular = scene::SpecularModel::halfway; }},
+        Mistake{"viewer_at_infinity",
+                [](scene::Scene& s) { s.local_viewer = false; }},
+        Mistake{"light_moved_by_5_percent",
+                [](scene::Scene& s) { s.lights[0].position = {1.05, 2.0, 3.0, 1.0}; }},
+        Mistake{"kd_off_by_three_percent", [](scene::Scene& s) { s.material.kd *= 1.03; }},
+        Mistake{"gouraud_for_phong", [](scene::Scene& s) { s.shading = scene::Shading::gouraud; }}),
+    [](const auto& test_info) { return std::string(test_info.param.name); });
