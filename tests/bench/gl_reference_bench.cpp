@@ -14,6 +14,7 @@
 //
 //   build/bench/gl_reference_bench --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
 
+#include "gl_reference/image_compare.h"
 #include "gl_reference/reference_renderer.h"
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/normals/analytic.h"
@@ -163,6 +164,29 @@ private:
 
 }  // namespace
 
+/// Both renderers must draw the same picture for the ratio to mean anything: PSNR outside the
+/// silhouette band, as raster_vs_gl_test measures it, once per mode before timing.
+void print_agreement() {
+    for (const scene::Shading mode : modes) {
+        const scene::Scene s = bench_scene(mode);
+        const auto gl = llvmpipe().render(sphere_level6(), s);
+        raster::Framebuffer fb(s.image.width, s.image.height);
+        fb.clear(s.image.background);
+        raster::draw(sphere_level6(), s, fb, {.threads = thread_count()});
+        const raster::Image image = raster::resolve(fb);
+        gl_reference::RenderedImage ours{.width = image.width, .height = image.height,
+                                         .rgb = image.rgb, .covered = {}};
+        ours.covered.resize(image.rgb.size() / 3);
+        for (int y = 0; y < fb.height(); ++y)
+            for (int x = 0; x < fb.width(); ++x)
+                ours.covered[static_cast<std::size_t>(y) * fb.width() + x] = fb.depth(x, y) < 1.0f;
+        const auto c = gl_reference::compare_images(ours, gl, gl_reference::silhouette_band(ours, gl));
+        std::printf("agreement %-12s PSNR %.1f dB, %zu of %zu pixels off by > 2/255%s\n",
+                    std::string(scene::to_string(mode)).c_str(), c.psnr_db, c.differing_pixels,
+                    c.compared_pixels, c.psnr_db < 40.0 ? "  <-- NOT THE SAME PICTURE" : "");
+    }
+}
+
 int main(int argc, char** argv) {
     // Ours and llvmpipe alternate mode by mode, so a change in the machine's load hits both
     // sides of a ratio alike (--benchmark_enable_random_interleaving mixes repetitions too).
@@ -173,6 +197,7 @@ int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     std::printf("llvmpipe: %s\n", llvmpipe().renderer_description().c_str());
+    print_agreement();
     RatioReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
     reporter.print_ratios();
