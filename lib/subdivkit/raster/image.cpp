@@ -32,7 +32,10 @@ Image::Image(int w, int h, glm::u8vec3 fill) : width(w), height(h) {
 std::uint8_t to_8bit(double c) {
     if (!(c > 0.0)) return 0;  // also NaN
     if (c >= 1.0) return 255;
-    return static_cast<std::uint8_t>(std::lround(255.0 * c));
+    // round half away from zero, as std::lround, without the library call: 255·c + 0.5 is
+    // exact here except within one ulp of a half, where either neighbour is a correct rounding
+    // of the value c approximates.
+    return static_cast<std::uint8_t>(255.0 * c + 0.5);
 }
 
 Framebuffer::Framebuffer(int width, int height) : width_(width), height_(height) {
