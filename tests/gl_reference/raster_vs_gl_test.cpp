@@ -260,6 +260,25 @@ const FeatureCase feature_cases[] = {
      true},
     {"open_bowl_one_sided_no_cull", [](scene::Scene& s) { s.cull = scene::Cull::none; }, true},
     {"ssaa_3", [](scene::Scene& s) { s.ssaa = 3; }},
+    {"near_plane_cuts_the_sphere",
+     [](scene::Scene& s) {
+         // The eye 0.097 from the surface with near = 0.1: the near plane cuts a cap of radius
+         // 0.077 off the sphere, a hole of ±38° in the ±45° view, showing the inside.
+         s.camera.eye = {0.3096, 0.2064, 1.032};
+         s.camera.target = {0.0, 0.0, 0.0};
+         s.camera.fovy = 90.0;
+         s.cull = scene::Cull::none;
+         s.two_sided = true;
+         s.back_material = scene::Material{.ka = {0.3, 0.1, 0.1}, .kd = {0.7, 0.2, 0.2},
+                                           .ks = {0.2, 0.2, 0.2}, .shininess = 8.0, .ke = {}};
+         s.lights[0].position = {0.5, 0.5, 0.8, 1.0};
+     }},
+    {"far_plane_cuts_the_sphere",
+     [](scene::Scene& s) {
+         s.camera.far = 3.3;
+         s.cull = scene::Cull::front;  // draw the far half, which the far plane trims
+         s.lights[0].position = {0.0, 0.0, -3.0, 1.0};
+     }},
 };
 }  // namespace
 
