@@ -93,7 +93,7 @@ TEST(CompareImages, DifferentSizesAreAnError) {
                  core::InvalidInput);
 }
 
-TEST(WritePng, WritesAFileAndLeavesNoTemporary) {
+TEST(ComparisonPng, WritesAFileAndLeavesNoTemporary) {
     const auto dir = std::filesystem::temp_directory_path() / "subdivkit_write_png_test";
     std::filesystem::create_directories(dir);
     const auto path = dir / "img.png";
