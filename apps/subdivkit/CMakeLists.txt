@@ -6,6 +6,8 @@ add_executable(subdivkit_cli
   render_command.cpp
   sheet_command.cpp
   info_command.cpp
+  stress_command.cpp
+  interrupt.cpp
   compare_command.cpp
   bench_command.cpp
   compare_support.cpp
@@ -16,6 +18,7 @@ target_link_libraries(subdivkit_cli PRIVATE subdivkit::shapes subdivkit::subdiv 
                       subdivkit::io vendor::cli11 vendor::fmt)
 target_compile_definitions(subdivkit_cli PRIVATE SUBDIVKIT_VERSION="${PROJECT_VERSION}")
 subdivkit_target_warnings(subdivkit_cli)
+target_link_libraries(subdivkit_cli PRIVATE subdivkit::stress)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster)
 set_source_files_properties(compare_support.cpp PROPERTIES
                             COMPILE_DEFINITIONS SUBDIVKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

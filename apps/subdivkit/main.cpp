@@ -1,6 +1,7 @@
 // subdivkit: sphere meshes by recursive subdivision, normals, glTF export, previews.
 
 #include "commands.h"
+#include "interrupt.h"
 
 #include "subdivkit/core/error.h"
 
@@ -14,6 +15,8 @@
 #include <new>
 
 int main(int argc, char** argv) {
+    // Before any thread starts: an interruption removes temporary output files (interrupt.h).
+    subdivkit::cli::install_interrupt_cleanup();
     // OpenMesh reports some problems on its own error stream; ours are exceptions.
     omerr().disable();
     omlog().disable();
@@ -26,6 +29,7 @@ int main(int argc, char** argv) {
     subdivkit::cli::add_render_command(app);
     subdivkit::cli::add_sheet_command(app);
     subdivkit::cli::add_info_command(app);
+    subdivkit::cli::add_stress_command(app);
     subdivkit::cli::add_compare_command(app);
     subdivkit::cli::add_bench_command(app);
 

@@ -2,6 +2,7 @@
 // sphere, with vertex normals, written as glTF.
 
 #include "commands.h"
+#include "interrupt.h"
 #include "memory_budget.h"
 #include "preview.h"
 #include "stopwatch.h"
@@ -81,6 +82,7 @@ void run_sphere(const SphereArgs& args) {
         buffers = core::to_indexed_buffers(mesh, vn);
     }
     const double t_buffers = clock.lap();
+    const PendingOutput pending(args.output);  // an interruption removes the temporary file
     io::write_gltf(args.output, buffers);
     const double t_write = clock.lap();
 

@@ -1,0 +1,140 @@
+#include "interrupt.h"
+
+#include "subdivkit/core/error.h"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <thread>
+#include <vector>
+
+namespace subdivkit::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::mutex registry_mutex;
+std::vector<fs::path>& registry() {
+    static std::vector<fs::path> targets;
+    return targets;
+}
+
+sigset_t handled_signals() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    return set;
+}
+
+// Removes ".<name>.tmp*" beside `target`.
+void remove_temporaries(const fs::path& target) {
+    std::string prefix(1, '.');  // (not "." + name: GCC 12 warns falsely, -Wrestrict)
+    prefix += target.filename().string();
+    prefix += ".tmp";
+    const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+    std::error_code ec;
+    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.compare(0, prefix.size(), prefix) == 0) {
+            std::error_code rm;
+            fs::remove(it->path(), rm);
+        }
+    }
+}
+
+[[noreturn]] void handle_signals() {
+    const sigset_t set = handled_signals();
+    int sig = 0;
+    while (sigwait(&set, &sig) != 0) {
+    }
+    {
+        // Held until the process ends, so no target is (un)registered meanwhile.
+        registry_mutex.lock();
+        for (const auto& t : registry()) {
+            remove_temporaries(t);
+            remove_temporaries(fs::path(t).replace_extension(".bin"));
+        }
+    }
+    // End the way the signal would have: default action, delivered to this thread.
+    signal(sig, SIG_DFL);
+    sigset_t one;
+    sigemptyset(&one);
+    sigaddset(&one, sig);
+    pthread_sigmask(SIG_UNBLOCK, &one, nullptr);
+    raise(sig);
+    std::_Exit(128 + sig);
+}
+
+}  // namespace
+
+void install_interrupt_cleanup() {
+    const sigset_t set = handled_signals();
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    std::thread(handle_signals).detach();
+}
+
+fs::path temporary_name(const fs::path& target) {
+    thread_local std::mt19937_64 rng{std::random_device{}()};
+    std::ostringstream name;
+    name << '.' << target.filename().string() << ".tmp" << std::hex << rng();
+    return target.parent_path() / name.str();
+}
+
+PendingOutput::PendingOutput(fs::path target) : target_(std::move(target)) {
+    std::lock_guard lock(registry_mutex);
+    registry().push_back(target_);
+}
+
+PendingOutput::~PendingOutput() {
+    std::lock_guard lock(registry_mutex);
+    auto& r = registry();
+    for (auto it = r.begin(); it != r.end(); ++it)
+        if (*it == target_) {
+            r.erase(it);
+            break;
+        }
+}
+
+void write_file_atomically(const fs::path& target, const std::string& bytes) {
+    if (target.filename().empty())
+        core::fail<core::IOError>(target, ": not a file name");
+    const PendingOutput pending(target);
+    const fs::path tmp = temporary_name(target);
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out)
+            core::fail<core::IOError>(target, ": cannot create a file in ",
+                                      target.parent_path().empty() ? fs::path(".")
+                                                                   : target.parent_path(),
+                                      ": ", std::strerror(errno));
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+        out.close();
+        if (!out) {
+            const int err = errno;
+            std::error_code ec;
+            fs::remove(tmp, ec);
+            core::fail<core::IOError>(target, ": writing failed: ", std::strerror(err));
+        }
+    }
+    std::error_code ec;
+    fs::rename(tmp, target, ec);
+    if (ec) {
+        std::error_code rm;
+        fs::remove(tmp, rm);
+        core::fail<core::IOError>(target, ": cannot move the temporary file into place: ",
+                                  ec.message());
+    }
+}
+
+}  // namespace subdivkit::cli
