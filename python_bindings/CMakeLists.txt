@@ -16,9 +16,12 @@ set(sources src/module.cpp src/arrays.cpp src/bind_core.cpp src/bind_shapes.cpp
 set(deps subdivkit::core subdivkit::shapes subdivkit::subdiv subdivkit::normals)
 set(have)
 set(bound)
-foreach(module io metrics compare raster stress)
-  if(module STREQUAL "raster" AND NOT TARGET subdivkit::io)
+foreach(module io metrics raster compare stress)
+  if(module STREQUAL "raster" AND NOT "io" IN_LIST bound)
     continue()  # render() also reads glTF files
+  endif()
+  if(module STREQUAL "compare" AND NOT "raster" IN_LIST bound)
+    continue()  # contact sheets are images
   endif()
   if(TARGET subdivkit::${module} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/bind_${module}.cpp)
     list(APPEND sources src/bind_${module}.cpp)
@@ -54,7 +57,7 @@ add_dependencies(subdivkit_python subdivkit_python_package)
 # ctest fails any non-zero exit status, so pytest's 5 ("no tests collected") is a failure too.
 if(SUBDIVKIT_BUILD_TESTS)
   set(py_tests test_arrays test_sphere test_subdivide test_normals test_errors)
-  foreach(module io metrics compare raster stress)
+  foreach(module io metrics raster compare stress)
     if(module IN_LIST bound AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${module}.py)
       list(APPEND py_tests test_${module})
     endif()

@@ -21,9 +21,6 @@
 
 namespace subdivkit::python {
 
-namespace {
-
-/// `image` as an (H, W, 3) uint8 array that takes over its pixels (no copy).
 py::array image_array(raster::Image&& image) {
     auto* owned = new raster::Image(std::move(image));
     py::capsule owner(owned, [](void* p) { delete static_cast<raster::Image*>(p); });
@@ -31,6 +28,8 @@ py::array image_array(raster::Image&& image) {
     return py::array(py::dtype::of<std::uint8_t>(), {h, w, py::ssize_t{3}}, {3 * w, py::ssize_t{3}, py::ssize_t{1}},
                      owned->rgb.data(), owner);
 }
+
+namespace {
 
 /// An (H, W, 3) uint8 array as an Image (one copy). \throw py::type_error / core::InvalidInput.
 raster::Image to_image(const py::object& obj) {
@@ -48,15 +47,12 @@ raster::Image to_image(const py::object& obj) {
     return image;
 }
 
-scene::Material scene_material(const io::PhongMaterial& m) {
-    const auto c = [](const Vec3& v) { return scene::Color(v[0], v[1], v[2]); };
-    return {c(m.ka), c(m.kd), c(m.ks), m.shininess, c(m.ke)};
-}
-
-/// The scene: the defaults, then a Phong material stored in the glTF file (when rendering one),
-/// then `scene` on top: None, a dict (the scene JSON as Python objects) or a path to a scene
-/// JSON file. Everything is checked by scene::parse_scene / read_scene, in C++.
-scene::Scene make_scene(const py::object& scene, scene::Scene base) {
+/// The scene, as `subdivkit render` builds it: the format's defaults, with `scene` on top: None,
+/// a dict (the scene JSON as Python objects) or a path to a scene JSON file. Everything is
+/// checked by scene::parse_scene / read_scene, in C++. Like the CLI, a glTF file's own
+/// material is not used: the scene's material is.
+scene::Scene make_scene(const py::object& scene) {
+    const scene::Scene base;
     if (scene.is_none()) return base;
     if (py::isinstance<py::dict>(scene)) {
         const auto json = py::module_::import("json").attr("dumps")(scene).cast<std::string>();
@@ -71,8 +67,8 @@ scene::Scene make_scene(const py::object& scene, scene::Scene base) {
 
 py::array render(const py::object& mesh_or_path, const py::object& scene, int threads) {
     if (threads < 0) core::fail<core::InvalidInput>("render: threads ", threads, " is negative");
+    const scene::Scene s = make_scene(scene);
     core::MeshBuffers buffers;
-    scene::Scene base;
     if (py::isinstance<Mesh>(mesh_or_path)) {
         const Mesh& mesh = mesh_or_path.cast<const Mesh&>();
         py::gil_scoped_release release;
@@ -81,14 +77,11 @@ py::array render(const py::object& mesh_or_path, const py::object& scene, int th
                py::isinstance(mesh_or_path, py::module_::import("os").attr("PathLike"))) {
         const auto path = mesh_or_path.cast<std::filesystem::path>();
         py::gil_scoped_release release;
-        auto file = io::read_gltf_mesh(path);
-        buffers = std::move(file.buffers);
-        if (file.material) base.material = scene_material(*file.material);
+        buffers = io::read_gltf(path);
     } else {
         throw py::type_error("render: mesh_or_path must be a Mesh or a path to a glTF file, got " +
                              py::str(py::type::of(mesh_or_path).attr("__name__")).cast<std::string>());
     }
-    const scene::Scene s = make_scene(scene, std::move(base));
     raster::Image image;
     {
         py::gil_scoped_release release;

@@ -10,6 +10,10 @@
 #include <cstdint>
 #include <vector>
 
+namespace subdivkit::raster {
+struct Image;
+}
+
 namespace subdivkit::python {
 
 namespace py = pybind11;
@@ -60,6 +64,10 @@ py::array_t<std::int64_t, py::array::c_style> as_triangles(const py::object& arr
 
 /// `array` as n packed Vec3s (one copy), checked as by `as_points` and to have `n` rows.
 std::vector<Vec3> as_vec3s(const py::object& array, std::size_t n, const char* what);
+
+/// `image` as an (H, W, 3) uint8 array that takes over its pixels (no copy). In
+/// bind_raster.cpp, so only with the raster module.
+py::array image_array(raster::Image&& image);
 
 void bind_core(py::module_& m);
 void bind_shapes(py::module_& m);

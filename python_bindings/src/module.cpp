@@ -29,11 +29,11 @@ PYBIND11_MODULE(_core, m) {
 #ifdef SUBDIVKIT_PY_HAVE_METRICS
     bind_metrics(m);
 #endif
-#ifdef SUBDIVKIT_PY_HAVE_COMPARE
-    bind_compare(m);
-#endif
 #ifdef SUBDIVKIT_PY_HAVE_RASTER
     bind_raster(m);
+#endif
+#ifdef SUBDIVKIT_PY_HAVE_COMPARE
+    bind_compare(m);
 #endif
 #ifdef SUBDIVKIT_PY_HAVE_STRESS
     bind_stress(m);

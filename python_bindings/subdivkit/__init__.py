@@ -173,10 +173,9 @@ if hasattr(_core, "render"):
         ``(H, W, 3) uint8`` array, row 0 at the top.
 
         ``scene`` is what a scene JSON file holds (see SCENE_FORMAT.md): ``None`` for the
-        defaults, a dict of the same keys, or the path of a scene file. When rendering a glTF
-        file that stores subdivkit's Phong material, that material is the default, and the
-        scene's ``material`` overrides it. A mesh without normals is shaded with flat face
-        normals. ``threads=0`` uses every core; the image does not depend on the thread count.
+        defaults, a dict of the same keys, or the path of a scene file. As with
+        ``subdivkit render``, the material is the scene's (a glTF file's own material is not
+        used), and a mesh without normals is shaded with flat face normals. ``threads=0`` uses every core; the image does not depend on the thread count.
 
         Raises :class:`ValueError` for an invalid scene (naming the key) and :class:`OSError`
         for a file that cannot be read.
@@ -192,3 +191,117 @@ if hasattr(_core, "render"):
         return _core.read_png(path)
 
     __all__ += ["render", "write_png", "read_png"]
+
+
+# --- metrics (present when the library's metrics module was built) -------------------------
+
+if hasattr(_core, "sphere_error"):
+
+    def sphere_error(mesh: Mesh, sphere: Sphere = Sphere(), quadrature_splits: int = 2,
+                     hausdorff_samples: int = 4096) -> dict[str, float]:
+        """Every geometric error of ``mesh`` against ``sphere``, in the mesh's length units:
+
+        ``max_vertex_deviation`` (largest | |v - c| - r | over the vertices), ``max_deviation``
+        (the same over every point of every triangle, exact), ``mean_deviation`` and
+        ``rms_deviation`` (integrated over the surface, divided by its area), ``hausdorff``
+        with its two one-sided parts (``hausdorff_sphere_to_mesh`` is a sampled lower bound),
+        ``area``, ``volume`` and their relative errors against 4 pi r^2 and 4/3 pi r^3.
+        """
+        return _core.sphere_error(mesh, sphere, quadrature_splits, hausdorff_samples)
+
+    def vertex_normal_error(mesh: Mesh, normals: Optional[npt.ArrayLike] = None,
+                            sphere: Sphere = Sphere()) -> dict[str, float]:
+        """Angle (radians) between each vertex normal (``normals``, else the mesh's own) and the
+        sphere's true normal in that vertex's direction: ``max``, ``mean``, ``rms``,
+        ``samples`` and ``undefined`` (zero normals skipped)."""
+        return _core.vertex_normal_error(mesh, normals, sphere)
+
+    def interpolated_normal_error(mesh: Mesh, normals: Optional[npt.ArrayLike] = None,
+                                  sphere: Sphere = Sphere(), density: int = 4) -> dict[str, float]:
+        """Angle (radians) between the interpolated, re-normalised vertex normal (what Phong
+        shading uses) and the true normal, sampled at density^2 points inside each triangle;
+        mean and RMS weighted by area."""
+        return _core.interpolated_normal_error(mesh, normals, sphere, density)
+
+    def triangle_quality(mesh: Mesh) -> dict:
+        """Interior angles (degrees), aspect ratios (circumradius / twice the inradius, 1 when
+        equilateral), edge ratios, the count of degenerate triangles and the vertex valence
+        histogram ``{valence: count}``."""
+        return _core.triangle_quality(mesh)
+
+    __all__ += ["sphere_error", "vertex_normal_error", "interpolated_normal_error",
+                "triangle_quality"]
+
+
+# --- compare (present when the library's compare module was built) -------------------------
+
+if hasattr(_core, "compare"):
+    import csv as _csv
+    import io as _io
+
+    Names = Union[str, "list[str]", "tuple[str, ...]"]
+    Levels = Union[int, "tuple[int, int]", str]
+    _TEXT_COLUMNS = {"scheme", "family", "base", "valence"}
+    _INT_COLUMNS = {"level", "vertices", "faces"}
+
+    def schemes() -> list[dict]:
+        """Every scheme ``compare`` and ``refine`` know, ours first, then the reference schemes
+        of OpenSubdiv, CGAL and OpenMesh: ``name``, ``family``, ``description``,
+        ``face_factor`` (faces multiply by it per step) and ``interpolating``."""
+        return _core.schemes()
+
+    def refine(scheme: str, base: Base = "tetrahedron", levels: int = 1,
+               sphere: Sphere = Sphere()) -> Mesh:
+        """The base solid scaled onto ``sphere`` and refined ``levels`` times by any scheme of
+        :func:`schemes` (reference schemes then project every vertex onto the sphere)."""
+        return _core.refine(scheme, base, levels, sphere)
+
+    def compare_report(schemes: Names = "ours", bases: Names = "tetrahedron",
+                       levels: Levels = (0, 5), normals: Names = "all", repeats: int = 1,
+                       quadrature_splits: int = 2, hausdorff_samples: int = 4096,
+                       normal_density: int = 4, format: Literal["csv", "json", "table"] = "csv") -> str:
+        """The report ``subdivkit compare`` prints, as text (``csv``, ``json`` or ``table``).
+        Arguments as for :func:`compare`."""
+        return _core.compare(schemes, bases, levels, normals, repeats, quadrature_splits,
+                             hausdorff_samples, normal_density, format)
+
+    def compare(schemes: Names = "ours", bases: Names = "tetrahedron", levels: Levels = (0, 5),
+                normals: Names = "all", repeats: int = 1, quadrature_splits: int = 2,
+                hausdorff_samples: int = 4096, normal_density: int = 4) -> list[dict]:
+        """Runs every scheme on every base at every level and measures it: one dict per row,
+        keyed by the columns of ``subdivkit compare --format csv`` (the same values: the
+        rows come from the same C++ code, whose CSV numbers round-trip exactly).
+
+        ``schemes``: names from :func:`schemes`, ``"ours"``, ``"reference"`` or ``"all"``;
+        ``bases``: base solid names or ``"all"``; ``levels``: ``N``, ``(min, max)`` or
+        ``"A-B"``; ``normals``: ``uniform``, ``area``, ``angle``, ``max``, ``analytic``,
+        ``"all"`` or ``"none"``. Lists may be Python lists or comma-separated strings. Angles
+        are in degrees, times (``t_*_ms``, the median of ``repeats`` runs) in milliseconds.
+        Use :func:`compare_array` for a numpy structured array.
+        """
+        text = compare_report(schemes, bases, levels, normals, repeats, quadrature_splits,
+                              hausdorff_samples, normal_density, "csv")
+        rows = []
+        for raw in _csv.DictReader(_io.StringIO(text)):
+            rows.append({k: (v if k in _TEXT_COLUMNS else int(v) if k in _INT_COLUMNS else float(v))
+                         for k, v in raw.items()})
+        return rows
+
+    def compare_array(rows: list[dict]) -> np.ndarray:
+        """``compare()`` rows as a numpy structured array (one field per column; text columns
+        as unicode strings, counts as int64, measurements as float64)."""
+        if not rows:
+            return np.zeros(0, dtype=[("scheme", "U1")])
+        columns = list(rows[0])
+        width = {c: max(1, max(len(r[c]) for r in rows)) for c in columns if c in _TEXT_COLUMNS}
+        dtype = [(c, f"U{width[c]}" if c in _TEXT_COLUMNS else np.int64 if c in _INT_COLUMNS
+                  else np.float64) for c in columns]
+        return np.array([tuple(r[c] for c in columns) for r in rows], dtype=dtype)
+
+    def contact_sheet(meshes: "list[Mesh]", columns: int = 4, cell: int = 160) -> np.ndarray:
+        """One ``cell`` x ``cell`` wireframe-over-Phong render per mesh, ``columns`` per row, as
+        an ``(H, W, 3) uint8`` image."""
+        return _core.contact_sheet(meshes, columns, cell)
+
+    __all__ += ["schemes", "refine", "compare", "compare_report", "compare_array",
+                "contact_sheet"]

@@ -116,15 +116,22 @@ def test_ambient_only_fills_the_disc_with_one_colour():
 
 def test_a_file_renders_as_the_mesh_it_holds(tmp_path):
     mesh = subdivkit.sphere(level=4)
-    material = subdivkit.Material(kd=(0.9, 0.2, 0.1), ks=(0.0, 0.0, 0.0))
     path = tmp_path / "s.glb"
-    subdivkit.write_gltf(path, mesh, material=material)
+    # The file's own material is not used (as with `subdivkit render`): the scene's is.
+    subdivkit.write_gltf(path, mesh, material=subdivkit.Material(kd=(0.9, 0.2, 0.1)))
     sc = scene(lights=[{"position": [1, 1, 1, 0]}])
-    from_file = subdivkit.render(path, scene=sc)
-    in_memory = subdivkit.render(mesh, scene=dict(sc, material={"kd": [0.9, 0.2, 0.1],
-                                                                "ks": [0, 0, 0]}))
-    np.testing.assert_array_equal(from_file, in_memory)
-    assert not np.array_equal(from_file, subdivkit.render(mesh, scene=sc))
+    np.testing.assert_array_equal(subdivkit.render(path, scene=sc), subdivkit.render(mesh, scene=sc))
+
+
+def test_equals_the_cli_render(run_cli, tmp_path):
+    mesh_path, scene_path, png = tmp_path / "s.glb", tmp_path / "scene.json", tmp_path / "cli.png"
+    subdivkit.write_gltf(mesh_path, subdivkit.sphere(level=4, base="octahedron", normals="max"))
+    sc = scene(shading="blinn-phong", ssaa=2, wireframe=True, **PHONG)
+    scene_path.write_text(json.dumps(sc))
+    run_cli("render", str(mesh_path), "--scene", str(scene_path), "-o", str(png))
+    cli = subdivkit.read_png(png)
+    np.testing.assert_array_equal(subdivkit.render(mesh_path, scene=scene_path), cli)
+    assert len(np.unique(cli.reshape(-1, 3), axis=0)) > 50  # a shaded sphere, not a blank image
 
 
 def test_a_scene_file_equals_the_same_dict(tmp_path):
