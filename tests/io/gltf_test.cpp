@@ -803,6 +803,23 @@ TEST(GltfRead, RejectsWhatItCannotRead) {
     expect_read_error(dir / "some_normals.gltf", "some triangle primitives have normals");
 }
 
+TEST(GltfSummary, AFileWithoutTrianglesIsEmptyNotAnError) {
+    HandGltf g;
+    const int line = g.vec3({0, 0, 0, 1, 2, 3});
+    g.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", line}}}, {"mode", 1}}})}}});
+    g.doc["nodes"] = json::array({{{"mesh", 0}}});
+    g.doc["scenes"] = json::array({{{"nodes", {0}}}});
+    const fs::path path = out_dir() / "lines.gltf";
+    g.save(path);
+    const auto s = io::summarize_gltf(path);
+    EXPECT_EQ(s.meshes, 1u);
+    EXPECT_EQ(s.primitives, 1u);
+    EXPECT_EQ(s.triangles, 0u);
+    EXPECT_EQ(s.vertices, 0u);
+    EXPECT_EQ(s.index_type, "none");
+    EXPECT_THROW(io::read_gltf(path), core::IOError);
+}
+
 TEST(GltfSummary, DescribesWhatWasWritten) {
     const auto mesh = sphere(shapes::Base::icosahedron, subdiv::Scheme::midpoint, 2, false, 2.0);
     const fs::path path = out_dir() / "summary.glb";

@@ -1276,7 +1276,8 @@ struct Walk {
 
 namespace {
 
-GltfMesh read_model(const tinygltf::Model& model, const fs::path& path) {
+// `require_triangles`: a file without any is an error (read_gltf) or just empty (summaries).
+GltfMesh read_model(const tinygltf::Model& model, const fs::path& path, bool require_triangles) {
     GltfMesh out;
     Walk walk{model, path, out, std::vector<char>(model.nodes.size(), 0)};
     if (!model.scenes.empty()) {
@@ -1292,7 +1293,7 @@ GltfMesh read_model(const tinygltf::Model& model, const fs::path& path) {
                 walk.primitive(model.meshes[m].primitives[p], identity(),
                                "mesh " + std::to_string(m) + " primitive " + std::to_string(p));
     }
-    if (out.buffers.triangle_count() == 0)
+    if (require_triangles && out.buffers.triangle_count() == 0)
         core::fail<core::IOError>("read_gltf: ", path, ": the file holds no triangles");
     if (walk.normals_seen && walk.normals_missing)
         core::fail<core::IOError>("read_gltf: ", path,
@@ -1302,7 +1303,9 @@ GltfMesh read_model(const tinygltf::Model& model, const fs::path& path) {
 
 }  // namespace
 
-GltfMesh read_gltf_mesh(const fs::path& path) { return read_model(load(path, "read_gltf").model, path); }
+GltfMesh read_gltf_mesh(const fs::path& path) {
+    return read_model(load(path, "read_gltf").model, path, true);
+}
 
 core::MeshBuffers read_gltf(const fs::path& path) { return read_gltf_mesh(path).buffers; }
 
@@ -1323,7 +1326,7 @@ GltfSummary summarize_gltf(const fs::path& path) {
         if (!b.uri.empty() && b.uri.rfind("data:", 0) != 0) s.external_bytes += b.data.size();
 
     // Counts and bounds of what read_gltf would return (default scene, transforms applied).
-    const GltfMesh mesh = read_model(model, path);
+    const GltfMesh mesh = read_model(model, path, false);
     s.vertices = mesh.buffers.vertex_count();
     s.triangles = mesh.buffers.triangle_count();
     s.has_normals = mesh.buffers.has_normals();

@@ -81,8 +81,9 @@ struct GltfSummary {
     std::size_t external_bytes = 0;  // buffers in other files (a .gltf's sidecar .bin)
 };
 /// Counts come from the file; vertices, triangles, normals and the bounding box are those of
-/// `read_gltf_mesh` (default scene, transforms applied).
-/// \throw core::IOError as read_gltf_mesh does.
+/// `read_gltf_mesh` (default scene, transforms applied). A valid file without triangles (only
+/// points or lines, or no meshes) gives zero vertices and triangles and a zero box.
+/// \throw core::IOError as read_gltf_mesh does, except for having no triangles.
 GltfSummary summarize_gltf(const std::filesystem::path& path);
 
 }  // namespace subdivkit::io
