@@ -59,10 +59,12 @@ struct GltfMesh {
 /// scene (scene 0 when none is named; all meshes untransformed when there is no scene), with
 /// node transforms applied to positions and the normal matrix to normals (renormalized).
 /// Accepts `.glb` and `.gltf` (told apart by content), indexed or not, uint8/16/32 indices,
-/// float32 POSITION and NORMAL; other primitive modes are skipped.
+/// float32 POSITION and NORMAL; points and lines are skipped. The file is checked against the
+/// glTF 2.0 structure before tinygltf parses it (see gltf.cpp).
 /// \throw core::IOError naming the file and the problem: missing or unparsable file, no
-///        triangles, an attribute of another type, an index out of range, a reference to a
-///        missing object, a node cycle, a singular transform, normals on some primitives only.
+///        triangles, triangle strips or fans, an attribute of another type, a non-finite
+///        coordinate, an index out of range, a reference to a missing object, a node cycle, a
+///        singular transform, normals on some primitives only.
 GltfMesh read_gltf_mesh(const std::filesystem::path& path);
 
 /// `read_gltf_mesh(path).buffers`.
