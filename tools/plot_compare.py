@@ -22,6 +22,12 @@ def read_rows(path):
         return list(csv.DictReader(f))
 
 
+# The third panel: the angle-weighted normals (Thürmer & Wüthrich). Max's weights and the
+# analytic normals are exact on meshes whose vertices lie on the sphere, so they plot only
+# rounding noise.
+NORMAL_COL = "normal_angle_interior_max_deg"
+
+
 def positive(x):
     """Log axes need x > 0; exact zeros (level 0 of an exact quantity) are left out."""
     return x > 0.0
@@ -36,7 +42,9 @@ def plot_compare(rows, out):
               ("rms_dev", "RMS deviation (surface integral)")]
     normal_cols = [c for c in rows[0].keys() if c.startswith("normal_") and c.endswith("_interior_max_deg")]
     fig, axes = plt.subplots(1, 3, figsize=(17, 5.5))
-    for (scheme, base), rs in sorted(series.items()):
+    markers = "osD^vP*Xph"
+    for index, ((scheme, base), rs) in enumerate(sorted(series.items())):
+        marker = markers[index % len(markers)]
         rs.sort(key=lambda r: int(r["level"]))
         label = scheme if len(bases) == 1 else f"{scheme} ({base})"
         faces = [float(r["faces"]) for r in rs]
@@ -44,16 +52,19 @@ def plot_compare(rows, out):
         rms = [float(r["rms_dev"]) for r in rs]
         t = [float(r["t_subdivide_ms"]) for r in rs]
         style = "-" if rs[0]["family"] == "ours" else "--"
-        line, = axes[0].loglog(faces, err, style, marker="o", ms=3, label=label)
+        line, = axes[0].loglog(faces, err, style, marker=marker, ms=4, mfc="none", label=label)
         axes[0].loglog(faces, rms, ":", color=line.get_color(), lw=0.8)
         pts = [(ti, e) for ti, e in zip(t, err) if positive(ti) and positive(e)]
         if pts:
-            axes[1].loglog(*zip(*pts), style, marker="o", ms=3, color=line.get_color(), label=label)
+            axes[1].loglog(*zip(*pts), style, marker=marker, ms=4, mfc="none", color=line.get_color(),
+                           label=label)
         if normal_cols:
-            col = "normal_max_interior_max_deg" if "normal_max_interior_max_deg" in rs[0] else normal_cols[0]
-            ang = [(f, float(r[col])) for f, r in zip(faces, rs) if positive(float(r[col]))]
+            col = NORMAL_COL if NORMAL_COL in rs[0] else normal_cols[0]
+            # Below 1e-9 degrees is rounding (levels 0-1 are symmetric, hence exact): left out.
+            ang = [(f, float(r[col])) for f, r in zip(faces, rs) if float(r[col]) > 1e-9]
             if ang:
-                axes[2].loglog(*zip(*ang), style, marker="o", ms=3, color=line.get_color(), label=label)
+                axes[2].loglog(*zip(*ang), style, marker=marker, ms=4, mfc="none", color=line.get_color(),
+                               label=label)
     # A reference slope: error ∝ 1/faces is h² for a uniform refinement (h² ∝ 1/faces).
     f_all = sorted(float(r["faces"]) for r in rows)
     if f_all:
@@ -64,7 +75,7 @@ def plot_compare(rows, out):
                 title="Error against face count (solid: max, dotted: RMS)")
     axes[1].set(xlabel="subdivide time, ms (cumulative from the base)", ylabel="max deviation",
                 title="Error against time")
-    col_name = "max" if "normal_max_interior_max_deg" in rows[0] else (normal_cols[0][7:-17] if normal_cols else "")
+    col_name = (NORMAL_COL if NORMAL_COL in rows[0] else (normal_cols[0] if normal_cols else ""))[7:-17]
     axes[2].set(xlabel="faces", ylabel="degrees",
                 title=f"Worst interpolated-normal angle ({col_name} weights)")
     for ax in axes:

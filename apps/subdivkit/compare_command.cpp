@@ -35,6 +35,7 @@ struct CompareArgs {
     int hausdorff_samples = 4096;
     int quadrature_splits = 2;
     int normal_density = 4;
+    int repeats = 1;
 };
 
 void run_compare(const CompareArgs& args) {
@@ -48,6 +49,7 @@ void run_compare(const CompareArgs& args) {
     opts.error.hausdorff_samples = args.hausdorff_samples;
     opts.error.quadrature_splits = args.quadrature_splits;
     opts.normal_density = args.normal_density;
+    opts.repeats = args.repeats;
     const auto format = compare::parse_format(args.format);
     if (!args.plot.empty() && opts.normals.empty())
         core::fail<core::InvalidInput>("--plot needs at least one normal method");
@@ -121,6 +123,9 @@ void add_compare_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_option("--normal-density", args->normal_density,
                     "Interpolated-normal samples: N^2 per triangle")
+        ->capture_default_str();
+    cmd->add_option("--repeats", args->repeats,
+                    "Timed runs of each chain and normal computation; the median is reported")
         ->capture_default_str();
     cmd->callback([args] { run_compare(*args); });
 }

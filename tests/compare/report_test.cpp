@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 #include <string>
@@ -94,6 +97,21 @@ TEST(Report, TableHasAHeaderAndALinePerRow) {
     EXPECT_EQ(lines.size(), rows.size() + 1);
     EXPECT_NE(lines[0].find("max dev"), std::string::npos);
     EXPECT_THROW(compare::parse_format("xml"), core::InvalidInput);
+}
+
+TEST(WriteTextFile, ReplacesFilesWholeAndWritesDevicesInPlace) {
+    const auto dir = std::filesystem::current_path() / "write_text_file";
+    std::filesystem::create_directories(dir);
+    compare::write_text_file(dir / "a.txt", "first");
+    compare::write_text_file(dir / "a.txt", "second");
+    std::ifstream in(dir / "a.txt");
+    std::string text;
+    std::getline(in, text);
+    EXPECT_EQ(text, "second");
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);  // no temporaries
+    compare::write_text_file("/dev/null", "discarded");
+    EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+    EXPECT_THROW(compare::write_text_file(dir / "missing" / "a.txt", "x"), core::IOError);
 }
 
 TEST(Sweep, RejectsBadOptions) {

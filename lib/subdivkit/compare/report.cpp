@@ -164,6 +164,17 @@ std::vector<std::string> csv_columns(std::span<const NormalMethod> methods) {
 }
 
 void write_text_file(const std::filesystem::path& path, std::string_view text) {
+    // A device or pipe (/dev/null, /dev/stdout, a FIFO) is written in place: renaming a file
+    // over it would replace the device node.
+    std::error_code status_ec;
+    const auto status = std::filesystem::status(path, status_ec);
+    if (!status_ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+        std::ofstream out(path, std::ios::binary);
+        if (out) out.write(text.data(), static_cast<std::streamsize>(text.size()));
+        out.flush();
+        if (!out) core::fail<core::IOError>("cannot write '", path.string(), "'");
+        return;
+    }
     auto tmp = path;
     tmp += fmt::format(".tmp{}", ::getpid());
     {

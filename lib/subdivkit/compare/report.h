@@ -26,7 +26,9 @@ std::string format_rows(std::span<const Row> rows, Format format);
 /// The CSV header names for rows measured with these normal methods.
 std::vector<std::string> csv_columns(std::span<const NormalMethod> methods);
 
-/// Writes `text` to `path` via a temporary file in the same folder renamed into place.
+/// Writes `text` to `path` via a temporary file in the same folder renamed into place; an
+/// existing path that is not a regular file (a device such as /dev/null, a pipe) is written
+/// in place instead.
 /// \throw core::IOError naming the path.
 void write_text_file(const std::filesystem::path& path, std::string_view text);
 
