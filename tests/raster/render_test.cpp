@@ -391,6 +391,24 @@ TEST(Render, SkippingInactiveTermsGivesTheIdenticalImage) {
     }
 }
 
+TEST(Render, CulledBackFacesCostNoVertexLighting) {
+    // Gouraud lights only the vertices of drawn triangles: from distance 3 less than half of a
+    // sphere's vertices are on front faces; without culling every vertex is used.
+    const auto sphere = sphere_buffers(4);
+    scene::Scene s;
+    s.image.width = s.image.height = 64;
+    s.shading = scene::Shading::gouraud;
+    raster::RenderStats stats;
+    (void)raster::render(sphere, s, {.stats = &stats});
+    EXPECT_GT(stats.lit_vertices, 0u);
+    EXPECT_LT(stats.lit_vertices, sphere.vertex_count() / 2 + sphere.vertex_count() / 10);
+    EXPECT_EQ(stats.culled + stats.rasterized + stats.rejected, sphere.triangle_count());
+    s.cull = scene::Cull::none;
+    (void)raster::render(sphere, s, {.stats = &stats});
+    EXPECT_EQ(stats.lit_vertices, sphere.vertex_count());
+    EXPECT_EQ(stats.culled, 0u);
+}
+
 TEST(Render, OutputDoesNotDependOnThreadsOrTiles) {
     const auto sphere = sphere_buffers(4);
     scene::Scene s;

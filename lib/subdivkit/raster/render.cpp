@@ -84,6 +84,12 @@ unsigned outcode(const dvec4& p, double guard) {
     return code;
 }
 
+/// det[x y w] of the three corners: its sign is the sign of the window-space area of the
+/// (clipped) triangle, counter-clockwise positive, even for corners behind the eye.
+double facing_determinant(const dvec4& c0, const dvec4& c1, const dvec4& c2) {
+    return glm::dot(dvec3(c0.x, c0.y, c0.w), glm::cross(dvec3(c1.x, c1.y, c1.w), dvec3(c2.x, c2.y, c2.w)));
+}
+
 /// A small polygon for Sutherland–Hodgman: a triangle clipped by six planes has at most nine
 /// vertices.
 struct Polygon {
@@ -331,19 +337,41 @@ void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer&
             if (has_normals) {
                 const dvec3 n_object(mesh.normals[3 * i], mesh.normals[3 * i + 1], mesh.normals[3 * i + 2]);
                 n_world[i] = safe_normalize(normal_matrix * n_object);
-                if (vertex_colors) {
-                    const dvec3 v = viewer(p_world[i]);
-                    if (!color_front.empty()) color_front[i] = front.shade(p_world[i], n_world[i], v);
-                    if (!color_back.empty()) color_back[i] = back.shade(p_world[i], -n_world[i], v);
-                }
             }
         }
     });
+    const std::size_t nt = mesh.triangle_count();
+    if (vertex_colors) {
+        // Gouraud: light only the vertices of triangles that will be drawn, on the side they
+        // are drawn with (bit 0: front colour, bit 1: back colour); culled back faces and
+        // triangles outside the view cost no lighting.
+        std::vector<std::uint8_t> need(nv, 0);
+        for (std::size_t f = 0; f < nt; ++f) {
+            const std::uint32_t* idx = &mesh.indices[3 * f];
+            const double det = facing_determinant(p_clip[idx[0]], p_clip[idx[1]], p_clip[idx[2]]);
+            if (det == 0.0) continue;
+            const bool is_back = det < 0.0;
+            if (is_back ? !draw_back : !draw_front) continue;
+            if (outcode(p_clip[idx[0]], 1.0) & outcode(p_clip[idx[1]], 1.0) & outcode(p_clip[idx[2]], 1.0)) continue;
+            const std::uint8_t side = is_back && scene.two_sided ? 2 : 1;
+            need[idx[0]] |= side;
+            need[idx[1]] |= side;
+            need[idx[2]] |= side;
+        }
+        for (const auto n : need) stats.lit_vertices += n != 0;
+        parallel_chunks(nv, threads, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t i = begin; i < end; ++i) {
+                if (!need[i]) continue;
+                const dvec3 v = viewer(p_world[i]);
+                if (need[i] & 1) color_front[i] = front.shade(p_world[i], n_world[i], v);
+                if (need[i] & 2) color_back[i] = back.shade(p_world[i], -n_world[i], v);
+            }
+        });
+    }
     stats.vertex_ms = ms_since(t0);
 
     // ---- setup: cull, clip, project, snap, bin -------------------------------------------
     t0 = Clock::now();
-    const std::size_t nt = mesh.triangle_count();
     stats.triangles = nt;
     // Guard band: keeps fixed-point coordinates below 2^28, so edge products fit in 63 bits.
     const double guard = std::clamp(std::ldexp(1.0, 21) / std::max(width, height) - 1.0, 1.0, 16.0);
@@ -414,7 +442,7 @@ void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer&
         const dvec4& c2 = p_clip[idx[2]];
         // Facing: the sign of det[x y w] equals the sign of the window-space area of the
         // (clipped) triangle, counter-clockwise positive, even for corners behind the eye.
-        const double det = glm::dot(dvec3(c0.x, c0.y, c0.w), glm::cross(dvec3(c1.x, c1.y, c1.w), dvec3(c2.x, c2.y, c2.w)));
+        const double det = facing_determinant(c0, c1, c2);
         if (det == 0.0) {
             ++stats.rejected;
             continue;
