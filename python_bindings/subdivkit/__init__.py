@@ -305,3 +305,58 @@ if hasattr(_core, "compare"):
 
     __all__ += ["schemes", "refine", "compare", "compare_report", "compare_array",
                 "contact_sheet"]
+
+
+# --- stress (present when the library's stress module was built) ---------------------------
+
+if hasattr(_core, "stress"):
+    import json as _json
+
+    def stress(schemes: "list[Scheme]" = ["midpoint", "centroid", "incenter"],
+               bases: "list[Base]" = ["tetrahedron", "octahedron", "icosahedron"],
+               precisions: "list[str]" = ["float", "double"],
+               radii: "list[float]" = [1e-6, 1.0, 1e6],
+               centres: list = ["origin", "far"], rotations: int = 1, seed: int = 20240613,
+               max_faces: int = 4_194_304, max_memory: int = 0,
+               self_intersection_faces: int = 20_000, threads: int = 0,
+               tolerance: float = 4.0) -> dict:
+        """The numerical stress test of ``subdivkit stress``: every scheme x base x precision
+        (``"float"``, ``"double"``) x placement (radius, centre, random rotation) refined level by
+        level up to ``max_faces``, every invariant checked at every level (exact radial error,
+        CGAL-exact degenerate and inverted faces, closed manifold, orientation, Euler
+        characteristic, self-intersections up to ``self_intersection_faces``, float/double
+        divergence, old vertices kept, determinism across thread counts).
+
+        ``centres``: ``"origin"``, ``"far"`` (1e6, 1e6, 1e6) or ``(x, y, z)``; ``max_memory`` in
+        bytes per configuration (0: a share of what is available); ``threads=0``: every core.
+        Returns the report ``subdivkit stress --format json`` prints, parsed: ``options``,
+        ``configs`` (each with ``deepest_stable`` and per-level ``levels``) and totals.
+        """
+        return _json.loads(stress_report(schemes, bases, precisions, radii, centres, rotations,
+                                         seed, max_faces, max_memory, self_intersection_faces,
+                                         threads, tolerance, "json"))
+
+    def stress_report(schemes=["midpoint", "centroid", "incenter"],
+                      bases=["tetrahedron", "octahedron", "icosahedron"],
+                      precisions=["float", "double"], radii=[1e-6, 1.0, 1e6],
+                      centres=["origin", "far"], rotations: int = 1, seed: int = 20240613,
+                      max_faces: int = 4_194_304, max_memory: int = 0,
+                      self_intersection_faces: int = 20_000, threads: int = 0,
+                      tolerance: float = 4.0,
+                      format: Literal["json", "csv", "table"] = "table") -> str:
+        """:func:`stress` as the CLI's text report (``table`` with one line per level, ``csv``
+        or ``json``)."""
+        return _core.stress(list(schemes), list(bases), list(precisions), list(radii),
+                            list(centres), rotations, seed, max_faces, max_memory,
+                            self_intersection_faces, threads, tolerance, format)
+
+    def check_mesh(mesh: Mesh, sphere: Sphere = Sphere(), self_intersections: bool = False) -> dict:
+        """The stress test's invariant checks on any mesh, from its points and corner triples
+        alone: ``closed_manifold``, ``oriented``, ``euler``, ``problem`` (the first problem
+        found), exactly ``degenerate`` and ``inverted`` faces (CGAL predicates, relative to the
+        sphere's centre), ``max_relative_radial_error`` (long double), ``min_angle_deg``,
+        ``hash`` (FNV-1a of the bytes) and, when asked, the number of self-intersecting face
+        pairs (CGAL PMP; slow on large meshes)."""
+        return _core.check_mesh(mesh, sphere, self_intersections)
+
+    __all__ += ["stress", "stress_report", "check_mesh"]
