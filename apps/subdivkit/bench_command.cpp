@@ -4,6 +4,7 @@
 // configuration that meets a target error.
 
 #include "commands.h"
+#include "bench_peers.h"
 #include "compare_support.h"
 
 #include "subdivkit/compare/report.h"
@@ -269,7 +270,11 @@ void add_bench_command(CLI::App& app) {
                     "Render stage image side in pixels (0: no render stage)")
         ->capture_default_str();
     cmd->add_flag("--no-export", args->no_export, "Leave out the glTF export stage");
-    cmd->callback([args] { run_bench(*args); });
+    auto peers = std::make_shared<peers::PeersCliArgs>();  // --peers: bench_peers.cpp
+    peers::add_peers_options(cmd, *peers);
+    cmd->callback([args, peers] {
+        if (!peers::run_peers_command(*peers)) run_bench(*args);
+    });
 }
 
 }  // namespace subdivkit::cli

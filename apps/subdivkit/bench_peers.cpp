@@ -30,6 +30,7 @@
 #include <sstream>
 
 #include <sys/resource.h>
+#include <time.h>
 #include <unistd.h>
 
 namespace subdivkit::cli::peers {
@@ -42,6 +43,13 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+/// CPU time of the whole process (all threads, user + system), milliseconds.
+double process_cpu_ms() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
 }
 
 /// Resident bytes now (VmRSS) and at most so far (VmHWM), from /proc/self/status.
@@ -334,12 +342,13 @@ int run_cold_child(const std::string& key, int level) {
     const Contestant& c = find(all, key);
     if (c.prepare) c.prepare(level);
     const std::uint64_t rss0 = status_kb("VmRSS:");
+    const double cpu0 = process_cpu_ms();
     const auto t0 = Clock::now();
     c.run(level);
-    const double ms = ms_since(t0);
+    const double ms = ms_since(t0), cpu = process_cpu_ms() - cpu0;
     const std::uint64_t hwm = status_kb("VmHWM:");
     const Check k = c.check(level);
-    std::printf("peer-cold %.4f %llu %llu %d\n", ms,
+    std::printf("peer-cold %.4f %.4f %llu %llu %d\n", ms, cpu,
                 static_cast<unsigned long long>((hwm > rss0 ? hwm - rss0 : 0) * 1024),
                 static_cast<unsigned long long>(k.faces), k.ok ? 1 : 0);
     return k.ok ? 0 : 1;
@@ -367,26 +376,32 @@ std::vector<Measurement> run_peers(const PeerOptions& opts) {
             m.name = c->name;
             m.scheme = c->scheme;
             m.level = level;
-            std::vector<double> times;
+            std::vector<double> times, cpu_times;
             for (int r = 0; r < opts.repeats; ++r) {
                 if (c->prepare) c->prepare(level);
+                const double cpu0 = process_cpu_ms();
                 const auto t0 = Clock::now();
                 c->run(level);
                 times.push_back(ms_since(t0));
+                cpu_times.push_back(process_cpu_ms() - cpu0);
                 if (r == 0) m.check = c->check(level);
                 if (r + 1 < opts.repeats) c->release();
             }
             c->release();
             std::sort(times.begin(), times.end());
             m.warm_ms = times[times.size() / 2];
+            std::sort(cpu_times.begin(), cpu_times.end());
+            m.warm_cpu_ms = cpu_times[cpu_times.size() / 2];
             m.faces = m.check.faces;
             if (opts.cold && opts.cold_command) {
                 const std::string line = capture(opts.cold_command(c->key, level));
                 unsigned long long peak = 0, faces = 0;
                 int ok = 0;
-                double ms = 0;
-                if (std::sscanf(line.c_str(), "peer-cold %lf %llu %llu %d", &ms, &peak, &faces, &ok) == 4) {
+                double ms = 0, cpu = 0;
+                if (std::sscanf(line.c_str(), "peer-cold %lf %lf %llu %llu %d", &ms, &cpu, &peak,
+                                &faces, &ok) == 5) {
                     m.cold_ms = ms;
+                    m.cold_cpu_ms = cpu;
                     m.peak_bytes = peak;
                     if (!ok) {
                         m.check.ok = false;
@@ -397,9 +412,10 @@ std::vector<Measurement> run_peers(const PeerOptions& opts) {
                 }
             }
             if (opts.progress)
-                opts.progress(fmt::format("{:<14} level {:>2}: warm {:9.3f} ms, cold {:9.3f} ms, "
-                                          "peak {:7.1f} MB, {}",
-                                          m.key, level, m.warm_ms, m.cold_ms, double(m.peak_bytes) / 1e6,
+                opts.progress(fmt::format("{:<14} level {:>2}: warm {:9.3f} ms ({:9.3f} cpu), cold "
+                                          "{:9.3f} ms ({:9.3f} cpu), peak {:7.1f} MB, {}",
+                                          m.key, level, m.warm_ms, m.warm_cpu_ms, m.cold_ms,
+                                          m.cold_cpu_ms, double(m.peak_bytes) / 1e6,
                                           m.check.ok ? "ok" : "FAILED " + m.check.note));
             rows.push_back(std::move(m));
         }
@@ -408,12 +424,14 @@ std::vector<Measurement> run_peers(const PeerOptions& opts) {
 
 std::string format_table(const std::vector<Measurement>& rows) {
     std::string out;
-    out += "| level | contestant | faces | warm ms | cold ms | ns/face (warm) | peak MB | check |\n";
-    out += "|---:|---|---:|---:|---:|---:|---:|---|\n";
+    out += "| level | contestant | faces | warm CPU ms | warm wall ms | cold CPU ms | cold wall ms "
+           "| ns/face (warm CPU) | peak MB | check |\n";
+    out += "|---:|---|---:|---:|---:|---:|---:|---:|---:|---|\n";
     for (const auto& m : rows)
-        out += fmt::format("| {} | {} | {} | {:.3f} | {:.3f} | {:.2f} | {:.1f} | {} |\n", m.level,
-                           m.name, m.faces, m.warm_ms, m.cold_ms,
-                           m.faces ? 1e6 * m.warm_ms / double(m.faces) : 0.0, double(m.peak_bytes) / 1e6,
+        out += fmt::format("| {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.2f} | {:.1f} | {} |\n",
+                           m.level, m.name, m.faces, m.warm_cpu_ms, m.warm_ms, m.cold_cpu_ms,
+                           m.cold_ms, m.faces ? 1e6 * m.warm_cpu_ms / double(m.faces) : 0.0,
+                           double(m.peak_bytes) / 1e6,
                            m.check.ok ? "ok" : "FAILED: " + m.check.note);
     // Ratios of the targets, from the same run.
     const auto at = [&rows](const std::string& key, int level) -> const Measurement* {
@@ -453,8 +471,13 @@ std::string format_table(const std::vector<Measurement>& rows) {
         out += fmt::format("| {} | {} |", r.what, r.target > 0 ? fmt::format("≤ {}", r.target) : "—");
         for (int l : levels) {
             const Measurement *a = at(r.ours, l), *b = at(r.peer, l);
-            const double ta = a ? (r.cold ? a->cold_ms : a->warm_ms) : 0.0;
-            const double tb = b ? (r.cold ? b->cold_ms : b->warm_ms) : 0.0;
+            // CPU time, except where threads are compared (wall time).
+            const bool wall = std::string(r.ours) == "flat-2t";
+            const auto time_of = [&](const Measurement* m) {
+                return wall ? (r.cold ? m->cold_ms : m->warm_ms) : (r.cold ? m->cold_cpu_ms : m->warm_cpu_ms);
+            };
+            const double ta = a ? time_of(a) : 0.0;
+            const double tb = b ? time_of(b) : 0.0;
             if (!a || !b || ta <= 0 || tb <= 0 || (r.per_face && (!a->faces || !b->faces))) {
                 out += " — |";
                 continue;
@@ -482,6 +505,54 @@ std::string format_table(const std::vector<Measurement>& rows) {
     }
     out += "\n";
     return out;
+}
+
+void add_peers_options(CLI::App* bench, PeersCliArgs& args) {
+    bench->add_flag("--peers", args.peers,
+                    "Time ours against OpenSubdiv, CGAL, OpenMesh and memcpy (README, "
+                    "Performance); prints a Markdown table");
+    bench->add_option("--peers-levels", args.levels, "Levels for --peers, comma-separated")
+        ->capture_default_str();
+    bench->add_option("--peers-repeats", args.repeats, "Warm repeats for --peers (median)")
+        ->capture_default_str();
+    bench->add_option("--peers-only", args.only, "Contestant keys for --peers, comma-separated");
+    bench->add_flag("--no-cold", args.no_cold, "Skip the fresh-process (cold) runs of --peers");
+    bench->add_option("--peers-cold", args.cold, "Internal: one cold run, KEY:LEVEL")
+        ->group("");
+}
+
+bool run_peers_command(const PeersCliArgs& args) {
+    if (!args.cold.empty()) {
+        const auto colon = args.cold.rfind(':');
+        if (colon == std::string::npos)
+            core::fail<core::InvalidInput>("--peers-cold ", args.cold, " is not KEY:LEVEL");
+        const int status = run_cold_child(args.cold.substr(0, colon),
+                                          std::stoi(args.cold.substr(colon + 1)));
+        if (status != 0) core::fail<core::InvalidInput>("--peers-cold ", args.cold, ": check failed");
+        return true;
+    }
+    if (!args.peers) return false;
+    PeerOptions opts;
+    opts.levels.clear();
+    for (const auto& l : split_list(args.levels)) opts.levels.push_back(std::stoi(l));
+    opts.repeats = args.repeats;
+    opts.only = args.only;
+    opts.cold = !args.no_cold;
+    char self[4096];
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    const std::string exe = n > 0 ? std::string(self, static_cast<std::size_t>(n)) : "subdivkit";
+    opts.cold_command = [exe](const std::string& key, int level) {
+        return std::vector<std::string>{exe, "bench", "--peers-cold",
+                                        key + ":" + std::to_string(level)};
+    };
+    opts.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
+    const auto rows = run_peers(opts);
+    fmt::print("{}", format_table(rows));
+    for (const auto& r : rows)
+        if (!r.check.ok)
+            core::fail<core::InvalidInput>("bench --peers: ", r.key, " at level ", r.level,
+                                           " failed its check: ", r.check.note);
+    return true;
 }
 
 }  // namespace subdivkit::cli::peers

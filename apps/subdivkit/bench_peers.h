@@ -3,6 +3,8 @@
 // sphere, in one run on one machine (README, Performance). Also driven by the Google Benchmark
 // suite tests/bench/peers_bench.cpp.
 
+#include <CLI/CLI.hpp>
+
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -37,8 +39,12 @@ struct Measurement {
     std::string key, name, scheme;
     int level = 0;
     std::uint64_t faces = 0;
-    double warm_ms = 0.0;  ///< median over the repeats in this process (memory reused)
-    double cold_ms = 0.0;  ///< one run in a fresh process (0 when not measured)
+    double warm_ms = 0.0;  ///< median wall time over the repeats in this process (memory reused)
+    double cold_ms = 0.0;  ///< wall time of one run in a fresh process (0 when not measured)
+    /// The same as process CPU time (user + system, so page faults count): what the ratios
+    /// use, since it does not grow when other work shares the machine. Two-thread runs are
+    /// compared by wall time.
+    double warm_cpu_ms = 0.0, cold_cpu_ms = 0.0;
     std::uint64_t peak_bytes = 0;  ///< resident memory the run added, fresh process
     Check check;
 };
@@ -58,10 +64,26 @@ struct PeerOptions {
 std::vector<Measurement> run_peers(const PeerOptions& opts);
 
 /// The child side of a cold measurement: prepare, run once, check; prints one line
-/// "peer-cold <ms> <peak bytes> <faces> <ok>". Returns the exit status.
+/// "peer-cold <ms> <cpu ms> <peak bytes> <faces> <ok>". Returns the exit status.
 int run_cold_child(const std::string& key, int level);
 
 /// Markdown: the measurements, then the targets' ratios (ours / peer) per level.
 std::string format_table(const std::vector<Measurement>& rows);
+
+/// The options `subdivkit bench` gains: --peers (run the table), --peers-levels,
+/// --peers-repeats, --peers-only, --no-cold, and the internal --peers-cold KEY:LEVEL.
+struct PeersCliArgs {
+    bool peers = false;
+    std::string levels = "6,8,9,10";
+    int repeats = 5;
+    std::string only;
+    bool no_cold = false;
+    std::string cold;  ///< "key:level": the fresh-process side of a cold measurement
+};
+void add_peers_options(CLI::App* bench, PeersCliArgs& args);
+
+/// Runs the peer table (or one cold child) when the options ask for it; false otherwise.
+/// \throw core::InvalidInput when a check fails or an option is bad.
+bool run_peers_command(const PeersCliArgs& args);
 
 }  // namespace subdivkit::cli::peers

@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "interrupt.h"
 #include "memory_budget.h"
+#include "sphere_target.h"
 #include "preview.h"
 #include "stopwatch.h"
 
@@ -32,11 +33,23 @@ struct SphereArgs {
     std::string normals = "analytic";
     double radius = 1.0;
     std::string output = "sphere.glb";
+    SphereTargetArgs target;  // error targets and the flat path (sphere_target.h)
     std::string preview;        // PNG rendered from the buffers, when set
     std::string preview_scene;  // scene JSON for it; the format's defaults when empty
 };
 
-void run_sphere(const SphereArgs& args) {
+void run_sphere(const SphereArgs& request, const CLI::App* cmd) {
+    SphereArgs args = request;
+    // Error targets choose base, scheme and level; midpoint spheres with analytic or no
+    // normals skip the OpenMesh connectivity (the flat path).
+    if (!(args.radius > 0.0) || !std::isfinite(args.radius))
+        core::fail<core::InvalidInput>("--radius ", args.radius, " is not a positive number");
+    if (args.level < 0) core::fail<core::InvalidInput>("--level ", args.level, " is negative");
+    apply_sphere_target(cmd, args.target, args.radius, args.scheme, args.base, args.level);
+    if (flat_path_applies(args.target, args.scheme, args.normals) && args.preview.empty()) {
+        run_flat_sphere(args.target, args.base, args.level, args.radius, args.normals, args.output);
+        return;
+    }
     const auto scheme = subdiv::parse_scheme(args.scheme);
     const auto base = shapes::parse_base(args.base);
     if (args.level < 0) core::fail<core::InvalidInput>("--level ", args.level, " is negative");
@@ -44,7 +57,8 @@ void run_sphere(const SphereArgs& args) {
         core::fail<core::InvalidInput>("--radius ", args.radius, " is not a positive number");
     const bool flat = args.normals == "flat";
     const bool analytic = args.normals == "analytic";
-    const auto weighting = flat || analytic ? normals::Weighting::uniform
+    const bool none = args.normals == "none";
+    const auto weighting = flat || analytic || none ? normals::Weighting::uniform
                                             : normals::parse_weighting(args.normals);
 
     // Check the size before allocating anything.
@@ -75,6 +89,8 @@ void run_sphere(const SphereArgs& args) {
         const auto fn = normals::face_normals(mesh);
         t_normals = clock.lap();
         buffers = core::to_unwelded_buffers(mesh, fn);
+    } else if (none) {
+        buffers = core::to_indexed_buffers(mesh);
     } else {
         const auto vn = analytic ? normals::analytic_normals(mesh, sphere)
                                  : normals::vertex_normals(mesh, weighting);
@@ -112,13 +128,14 @@ void add_sphere_command(CLI::App& app) {
     cmd->add_option("--base", args->base, "tetrahedron, octahedron or icosahedron")
         ->capture_default_str();
     cmd->add_option("--normals", args->normals,
-                    "analytic (true sphere normals), max, angle, area, uniform, or flat")
+                    "analytic (true sphere normals), max, angle, area, uniform, flat, or none")
         ->capture_default_str();
     cmd->add_option("--radius", args->radius, "Sphere radius")->capture_default_str();
     cmd->add_option("-o,--output", args->output, "Output file, .glb or .gltf")->capture_default_str();
     cmd->add_option("--preview", args->preview, "Also render the mesh to this PNG");
     cmd->add_option("--preview-scene", args->preview_scene, "Scene JSON for --preview");
-    cmd->callback([args] { run_sphere(*args); });
+    add_sphere_target_options(cmd, args->target);
+    cmd->callback([args, cmd] { run_sphere(*args, cmd); });
 }
 
 }  // namespace subdivkit::cli

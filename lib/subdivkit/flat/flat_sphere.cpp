@@ -23,6 +23,10 @@
 #include <thread>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace subdivkit::flat {
 
 namespace {
@@ -51,33 +55,111 @@ void check(const FlatSphereOptions& opts) {
                                        max_flat_level(opts.base), ")");
 }
 
+/// One new vertex of the last level: the midpoint of pos[a] and pos[b] becomes vertex m.
+struct NewVertex {
+    std::uint32_t a, b, m;
+};
+
+/// project(rule(pos[a], pos[b])) and, when asked, project.normal(of that), rounded to float,
+/// for one new vertex: the reference the paired version below must match bit for bit.
+void place_one(const NewVertex& v, const Vec3* pos, const subdiv::SphereProjection& project,
+               float* out_pos, float* out_nrm) {
+    const Vec3 p = project(subdiv::EdgeMidpoint{}(pos[v.a], pos[v.b]));
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+        core::fail<core::InvalidInput>("flat_sphere: new vertex ", v.m, " is not finite");
+    float* q = out_pos + 3 * std::size_t(v.m);
+    for (int k = 0; k < 3; ++k) q[k] = static_cast<float>(p[k]);
+    if (out_nrm) {
+        const Vec3 n = project.normal(p);
+        float* o = out_nrm + 3 * std::size_t(v.m);
+        for (int k = 0; k < 3; ++k) o[k] = static_cast<float>(n[k]);
+    }
+}
+
+#if defined(__SSE2__)
+/// Two new vertices at once with SSE2: the very operations of EdgeMidpoint, SphereProjection
+/// and SphereProjection::normal, in their order (OpenMesh's norm() is sqrt((x² + y²) + z²),
+/// a vector times a scalar multiplies each component), one lane per vertex. IEEE arithmetic
+/// is exact per lane, so the bits equal place_one's. A pair that would throw (a point at the
+/// centre, a non-finite result) is redone by place_one, which throws the same error.
+void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
+               const subdiv::SphereProjection& project, float* out_pos, float* out_nrm) {
+    const Vec3 &a0 = pos[v0.a], &b0 = pos[v0.b], &a1 = pos[v1.a], &b1 = pos[v1.b];
+    const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd();
+    const __m128d r = _mm_set1_pd(project.sphere.radius);
+    __m128d c[3], d[3];
+    for (int k = 0; k < 3; ++k) {
+        c[k] = _mm_set1_pd(project.sphere.center[k]);
+        const __m128d mid = _mm_mul_pd(_mm_add_pd(_mm_set_pd(a1[k], a0[k]), _mm_set_pd(b1[k], b0[k])), half);
+        d[k] = _mm_sub_pd(mid, c[k]);
+    }
+    __m128d sq = _mm_mul_pd(d[0], d[0]);
+    sq = _mm_add_pd(sq, _mm_mul_pd(d[1], d[1]));
+    sq = _mm_add_pd(sq, _mm_mul_pd(d[2], d[2]));
+    const __m128d len = _mm_sqrt_pd(sq);
+    const __m128d s = _mm_div_pd(r, len);
+    __m128d p[3], e[3];
+    __m128d finite = _mm_cmpgt_pd(len, zero);
+    for (int k = 0; k < 3; ++k) {
+        p[k] = _mm_add_pd(c[k], _mm_mul_pd(d[k], s));
+        finite = _mm_and_pd(finite, _mm_cmpeq_pd(_mm_sub_pd(p[k], p[k]), zero));
+        e[k] = _mm_sub_pd(p[k], c[k]);
+    }
+    __m128d sq2 = _mm_mul_pd(e[0], e[0]);
+    sq2 = _mm_add_pd(sq2, _mm_mul_pd(e[1], e[1]));
+    sq2 = _mm_add_pd(sq2, _mm_mul_pd(e[2], e[2]));
+    const __m128d len2 = _mm_sqrt_pd(sq2);
+    if (out_nrm) finite = _mm_and_pd(finite, _mm_cmpgt_pd(len2, zero));
+    if (_mm_movemask_pd(finite) != 3) {
+        place_one(v0, pos, project, out_pos, out_nrm);
+        place_one(v1, pos, project, out_pos, out_nrm);
+        return;
+    }
+    alignas(16) double pv[3][2], nv[3][2];
+    for (int k = 0; k < 3; ++k) {
+        _mm_store_pd(pv[k], p[k]);
+        if (out_nrm) _mm_store_pd(nv[k], _mm_div_pd(e[k], len2));
+    }
+    float* q0 = out_pos + 3 * std::size_t(v0.m);
+    float* q1 = out_pos + 3 * std::size_t(v1.m);
+    for (int k = 0; k < 3; ++k) {
+        q0[k] = static_cast<float>(pv[k][0]);
+        q1[k] = static_cast<float>(pv[k][1]);
+    }
+    if (out_nrm) {
+        float* o0 = out_nrm + 3 * std::size_t(v0.m);
+        float* o1 = out_nrm + 3 * std::size_t(v1.m);
+        for (int k = 0; k < 3; ++k) {
+            o0[k] = static_cast<float>(nv[k][0]);
+            o1[k] = static_cast<float>(nv[k][1]);
+        }
+    }
+}
+#endif
+
 /// The last level for faces [begin, end): index triples, new vertices of even halfedges.
 /// `records` points at face `begin`'s record.
 void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t end,
                 std::uint32_t nv, const Vec3* pos, const subdiv::SphereProjection& project,
-                bool normals, float* out_pos, float* out_nrm, std::uint32_t* out_idx) {
-    const subdiv::EdgeMidpoint rule;
+                float* out_pos, float* out_nrm, std::uint32_t* out_idx) {
+    NewVertex pending[2];
+    int n_pending = 0;
     for (std::uint32_t f = begin; f < end; ++f, records += 6) {
         std::uint32_t r[6];
         std::memcpy(r, records, sizeof r);  // before the children overwrite it
         const std::uint32_t m[3] = {nv + (r[3] >> 1), nv + (r[4] >> 1), nv + (r[5] >> 1)};
         for (int k = 0; k < 3; ++k) {
             if (r[3 + k] & 1) continue;  // the edge's own halfedge places its midpoint
-            const Vec3 p = project(rule(pos[r[k]], pos[r[(k + 1) % 3]]));
-            if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-                core::fail<core::InvalidInput>("flat_sphere: new vertex ", m[k],
-                                               " is not finite");
-            float* q = out_pos + 3 * std::size_t(m[k]);
-            q[0] = static_cast<float>(p[0]);
-            q[1] = static_cast<float>(p[1]);
-            q[2] = static_cast<float>(p[2]);
-            if (normals) {
-                const Vec3 n = project.normal(p);
-                float* o = out_nrm + 3 * std::size_t(m[k]);
-                o[0] = static_cast<float>(n[0]);
-                o[1] = static_cast<float>(n[1]);
-                o[2] = static_cast<float>(n[2]);
+            pending[n_pending++] = {r[k], r[(k + 1) % 3], m[k]};
+#if defined(__SSE2__)
+            if (n_pending == 2) {
+                place_two(pending[0], pending[1], pos, project, out_pos, out_nrm);
+                n_pending = 0;
             }
+#else
+            place_one(pending[0], pos, project, out_pos, out_nrm);
+            n_pending = 0;
+#endif
         }
         // Triangles as OpenMesh's face-vertex circulator lists them: from the target of the
         // face's halfedge. Corner k = (v_k, m_k, m_k+2) starts at v_k, the centre at m_0.
@@ -86,6 +168,7 @@ void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t
                                        m[2], m[1], r[2], m[1], m[2], m[0]};
         std::memcpy(t, tri, sizeof tri);
     }
+    if (n_pending == 1) place_one(pending[0], pos, project, out_pos, out_nrm);
 }
 
 }  // namespace
@@ -224,7 +307,7 @@ void flat_sphere(const FlatSphereOptions& opts, core::MeshBuffers& out) {
     }
     const auto nf = static_cast<std::uint32_t>(c.f);
     if (opts.threads <= 1 || nf < 2) {
-        last_level(rec, 0, nf, nv, pos.data(), project, opts.normals, out_pos, out_nrm, idx);
+        last_level(rec, 0, nf, nv, pos.data(), project, out_pos, out_nrm, idx);
         return;
     }
     // Two threads: the first half of the faces writes the front half of the index array,
@@ -234,15 +317,14 @@ void flat_sphere(const FlatSphereOptions& opts, core::MeshBuffers& out) {
     std::exception_ptr error;
     std::thread helper([&] {
         try {
-            last_level(front.data(), 0, half, nv, pos.data(), project, opts.normals, out_pos,
-                       out_nrm, idx);
+            last_level(front.data(), 0, half, nv, pos.data(), project, out_pos, out_nrm, idx);
         } catch (...) {
             error = std::current_exception();
         }
     });
     try {
-        last_level(rec + 6 * std::size_t(half), half, nf, nv, pos.data(), project, opts.normals,
-                   out_pos, out_nrm, idx);
+        last_level(rec + 6 * std::size_t(half), half, nf, nv, pos.data(), project, out_pos,
+                   out_nrm, idx);
     } catch (...) {
         helper.join();
         throw;
