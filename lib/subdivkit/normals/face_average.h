@@ -48,8 +48,8 @@ template <core::OpenMeshMesh Mesh>
 std::vector<Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
     std::vector<Vec3> sum(mesh.n_vertices(), Vec3(0.0));
     for (auto f : mesh.faces()) {
-        int idx[3];
-        Vec3 p[3];
+        int idx[3] = {0, 0, 0};
+        Vec3 p[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};
         int k = 0;
         for (auto v : mesh.fv_range(f)) {
             if (k == 3) break;
