@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -15,6 +16,7 @@
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
+#include "subdivkit/io/gltf_scene.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/raster/render.h"
 #include "subdivkit/scene/scene.h"
@@ -47,12 +49,11 @@ raster::Image to_image(const py::object& obj) {
     return image;
 }
 
-/// The scene, as `subdivkit render` builds it: the format's defaults, with `scene` on top: None,
-/// a dict (the scene JSON as Python objects) or a path to a scene JSON file. Everything is
-/// checked by scene::parse_scene / read_scene, in C++. Like the CLI, a glTF file's own
-/// material is not used: the scene's material is.
-scene::Scene make_scene(const py::object& scene) {
-    const scene::Scene base;
+/// The scene, as `subdivkit render` builds it: `base` (the format's defaults, or what a glTF
+/// file defines: its lights, camera and material), with `scene` on top: None, a dict (the scene
+/// JSON as Python objects) or a path to a scene JSON file. Everything is checked by
+/// scene::parse_scene / read_scene, in C++.
+scene::Scene make_scene(const py::object& scene, const scene::Scene& base) {
     if (scene.is_none()) return base;
     if (py::isinstance<py::dict>(scene)) {
         const auto json = py::module_::import("json").attr("dumps")(scene).cast<std::string>();
@@ -67,21 +68,26 @@ scene::Scene make_scene(const py::object& scene) {
 
 py::array render(const py::object& mesh_or_path, const py::object& scene, int threads) {
     if (threads < 0) core::fail<core::InvalidInput>("render: threads ", threads, " is negative");
-    const scene::Scene s = make_scene(scene);
     core::MeshBuffers buffers;
+    std::optional<std::filesystem::path> path;
     if (py::isinstance<Mesh>(mesh_or_path)) {
         const Mesh& mesh = mesh_or_path.cast<const Mesh&>();
         py::gil_scoped_release release;
         buffers = core::to_indexed_buffers(mesh.mesh(), mesh.normals());
     } else if (py::isinstance<py::str>(mesh_or_path) ||
                py::isinstance(mesh_or_path, py::module_::import("os").attr("PathLike"))) {
-        const auto path = mesh_or_path.cast<std::filesystem::path>();
-        py::gil_scoped_release release;
-        buffers = io::read_gltf(path);
+        path = mesh_or_path.cast<std::filesystem::path>();
     } else {
         throw py::type_error("render: mesh_or_path must be a Mesh or a path to a glTF file, got " +
                              py::str(py::type::of(mesh_or_path).attr("__name__")).cast<std::string>());
     }
+    scene::Scene base;
+    if (path) {
+        py::gil_scoped_release release;
+        buffers = io::read_gltf(*path);
+        base = io::read_gltf_scene(*path);
+    }
+    const scene::Scene s = make_scene(scene, base);
     raster::Image image;
     {
         py::gil_scoped_release release;

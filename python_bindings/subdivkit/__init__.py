@@ -174,8 +174,10 @@ if hasattr(_core, "render"):
 
         ``scene`` is what a scene JSON file holds (see SCENE_FORMAT.md): ``None`` for the
         defaults, a dict of the same keys, or the path of a scene file. As with
-        ``subdivkit render``, the material is the scene's (a glTF file's own material is not
-        used), and a mesh without normals is shaded with flat face normals. ``threads=0`` uses every core; the image does not depend on the thread count.
+        ``subdivkit render``, a glTF file's own lights, camera and material (KHR_lights_punctual,
+        its first perspective camera, subdivkit's Phong extras or the PBR values) replace the
+        defaults, and ``scene`` overrides any of them. A mesh without normals is shaded with
+        flat face normals. ``threads=0`` uses every core; the image does not depend on the thread count.
 
         Raises :class:`ValueError` for an invalid scene (naming the key) and :class:`OSError`
         for a file that cannot be read.

@@ -114,13 +114,19 @@ def test_ambient_only_fills_the_disc_with_one_colour():
     assert covered.sum() == pytest.approx(math.pi * radius ** 2, rel=0.03)
 
 
-def test_a_file_renders_as_the_mesh_it_holds(tmp_path):
+def test_a_file_renders_as_the_mesh_it_holds_with_its_material(tmp_path):
     mesh = subdivkit.sphere(level=4)
     path = tmp_path / "s.glb"
-    # The file's own material is not used (as with `subdivkit render`): the scene's is.
-    subdivkit.write_gltf(path, mesh, material=subdivkit.Material(kd=(0.9, 0.2, 0.1)))
+    subdivkit.write_gltf(path, mesh, material=subdivkit.Material(kd=(0.9, 0.2, 0.1), shininess=8))
     sc = scene(lights=[{"position": [1, 1, 1, 0]}])
-    np.testing.assert_array_equal(subdivkit.render(path, scene=sc), subdivkit.render(mesh, scene=sc))
+    own = dict(sc, material={"ka": [0.1] * 3, "kd": [0.9, 0.2, 0.1], "ks": [0.5] * 3, "shininess": 8})
+    from_file = subdivkit.render(path, scene=sc)
+    np.testing.assert_array_equal(from_file, subdivkit.render(mesh, scene=own))
+    assert not np.array_equal(from_file, subdivkit.render(mesh, scene=sc))
+    # a scene's material overrides the file's
+    default = {"ka": [0.1] * 3, "kd": [0.8] * 3, "ks": [0.5] * 3, "shininess": 32, "ke": [0] * 3}
+    np.testing.assert_array_equal(subdivkit.render(path, scene=dict(sc, material=default)),
+                                  subdivkit.render(mesh, scene=sc))
 
 
 def test_equals_the_cli_render(run_cli, tmp_path):
