@@ -30,8 +30,9 @@ def main(argv: list[str]) -> int:
                         help="comma-separated scheme names, 'ours', 'reference' or 'all'")
     parser.add_argument("--base", default="tetrahedron", help="base solid")
     parser.add_argument("--levels", default="0-5", help="N or A-B")
-    parser.add_argument("--normals", default="analytic",
-                        help="normal method whose interpolated error is plotted")
+    parser.add_argument("--normals", default="angle",
+                        help="vertex-normal method whose interpolated error is plotted "
+                             "(uniform, area, angle, max or analytic)")
     parser.add_argument("-o", "--output", default="compare_schemes.png", help="PNG to write")
     parser.add_argument("--csv", help="also write the rows as CSV here")
     args = parser.parse_args(argv)
@@ -46,10 +47,14 @@ def main(argv: list[str]) -> int:
     normal_column = f"normal_{args.normals}_interior_max_deg"
 
     fig, (ax_dev, ax_normal) = plt.subplots(1, 2, figsize=(11, 4.5), constrained_layout=True)
-    for scheme in dict.fromkeys(table["scheme"]):
+    markers = "os^vDP*X"
+    for k, scheme in enumerate(dict.fromkeys(table["scheme"])):
         r = table[(table["scheme"] == scheme) & (table["level"] > 0)]
-        ax_dev.loglog(r["faces"], r["max_dev"], "o-", label=scheme)
-        ax_normal.loglog(r["faces"], r[normal_column], "o-", label=scheme)
+        # reference schemes dashed; markers differ so that coinciding curves stay visible
+        style = dict(marker=markers[k % len(markers)], label=scheme,
+                     linestyle="-" if r["family"][0] == "ours" else "--")
+        ax_dev.loglog(r["faces"], r["max_dev"], **style)
+        ax_normal.loglog(r["faces"], r[normal_column], **style)
         print(f"{scheme:>12}: " + ", ".join(
             f"{f} faces -> {d:.2e}" for f, d in zip(r["faces"], r["max_dev"])))
     ax_dev.set(xlabel="faces", ylabel="max distance to the sphere (radius 1)",
