@@ -43,6 +43,8 @@ subdivkit_test(raster_test SOURCES raster/render_test.cpp raster/golden_test.cpp
                DEPS subdivkit::raster subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 subdivkit_test(flat_test SOURCES flat/flat_sphere_test.cpp flat/error_target_test.cpp
                DEPS subdivkit::flat subdivkit::normals subdivkit::shapes subdivkit::subdiv)
+subdivkit_test(memory_test SOURCES memory/large_pages_test.cpp
+               ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp DEPS subdivkit::memory)
 
 if(SUBDIVKIT_BUILD_BENCH)
   add_subdirectory(bench)
