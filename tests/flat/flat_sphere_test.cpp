@@ -63,7 +63,7 @@ TEST_P(FlatSphereLevels, BitIdenticalToTheGenericOperatorAfterFloatRounding) {
 
 TEST_P(FlatSphereLevels, TwoThreadsGiveTheSameBitsAsOne) {
     const Base base = GetParam();
-    for (int level : {0, 1, 2, 5, 7}) {
+    for (int level : {0, 1, 2, 5, 9}) {  // 2 threads are used from 2^17 faces before the last level
         SCOPED_TRACE(testing::Message() << "level " << level);
         const auto one = flat::flat_sphere({.base = base, .level = level, .threads = 1});
         const auto two = flat::flat_sphere({.base = base, .level = level, .threads = 2});

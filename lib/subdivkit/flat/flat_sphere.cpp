@@ -306,7 +306,9 @@ void flat_sphere(const FlatSphereOptions& opts, core::MeshBuffers& out) {
         }
     }
     const auto nf = static_cast<std::uint32_t>(c.f);
-    if (opts.threads <= 1 || nf < 2) {
+    // A second thread pays for its start and for copying half the records only on large
+    // levels (measured: slower up to level 8 from the tetrahedron, 65536 faces before the last).
+    if (opts.threads <= 1 || nf < (1u << 17)) {
         last_level(rec, 0, nf, nv, pos.data(), project, out_pos, out_nrm, idx);
         return;
     }

@@ -14,7 +14,8 @@ struct FlatSphereOptions {
     int level = 5;                     ///< times the 1→4 split is applied
     core::Sphere sphere{};             ///< base vertices are centre + radius·(unit vertex)
     bool normals = true;               ///< analytic (true sphere) normals; none when false
-    int threads = 1;                   ///< 1 or 2 (more are treated as 2); output is the same
+    int threads = 1;                   ///< 1 or 2 (more are treated as 2; levels under 2¹⁹
+                                       ///< output faces use 1); output is the same
 };
 
 /// Element counts and bytes of a flat sphere, from the closed-form counts.
