@@ -903,7 +903,16 @@ Loaded load(const fs::path& path, const char* who) {
     else chunks.json = bytes;
     Json doc;
     try {
-        doc = Json::parse(chunks.json.begin(), chunks.json.end());
+        // Nesting is bounded before anything recurses over the document (tinygltf's extras
+        // parser, error messages): deep brackets must be an error, not a stack overflow.
+        constexpr int max_depth = 64;
+        doc = Json::parse(chunks.json.begin(), chunks.json.end(),
+                          [&](int depth, Json::parse_event_t, Json&) {
+                              if (depth > max_depth)
+                                  unreadable(who, path, "the JSON nests deeper than ", max_depth,
+                                             " levels");
+                              return true;
+                          });
     } catch (const Json::exception& e) {
         unreadable(who, path, "invalid JSON: ", e.what());
     }

@@ -316,7 +316,14 @@ void validate(const Scene& s) {
 Scene parse_scene(std::string_view json_text, const Scene& base) {
     json j;
     try {
-        j = json::parse(json_text.begin(), json_text.end());
+        // Nesting is bounded before anything recurses over the document (dump, destruction):
+        // 100 000 nested brackets must be an error, not a stack overflow.
+        static constexpr int max_depth = 64;
+        j = json::parse(json_text.begin(), json_text.end(), [](int depth, json::parse_event_t, json&) {
+            if (depth > max_depth)
+                core::fail<core::InvalidInput>("scene JSON nests deeper than ", max_depth, " levels");
+            return true;
+        });
     } catch (const json::exception& e) {  // syntax errors, and numbers beyond double's range
         core::fail<core::InvalidInput>("scene JSON is malformed: ", e.what());
     }
