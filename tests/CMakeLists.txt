@@ -27,6 +27,9 @@ add_subdirectory(io)   # glTF io tests and the Khronos glTF-Validator over their
 add_subdirectory(cli)  # end-to-end tests of the subdivkit executable (after io: shares its folder)
 add_subdirectory(gl_reference)  # OpenGL (Mesa llvmpipe) reference renderer and comparisons
 add_subdirectory(stress)  # numerical stress, interruption, bad-input corpus
+if(SUBDIVKIT_FUZZ)
+  add_subdirectory(fuzz)  # libFuzzer targets (clang), run by tools/fuzz.sh
+endif()
 subdivkit_test(metrics_test SOURCES metrics/sphere_error_test.cpp metrics/normal_error_test.cpp
                metrics/quality_test.cpp DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes)
 subdivkit_test(sqrt3_test SOURCES subdiv/sqrt3_test.cpp DEPS subdivkit::subdiv subdivkit::shapes)

@@ -40,6 +40,8 @@ struct SphereArgs {
 
 void run_sphere(const SphereArgs& request, const CLI::App* cmd) {
     SphereArgs args = request;
+    // On SIGINT/SIGTERM the temporary file of the output (either path below) is removed.
+    const PendingOutput pending(args.output);
     // Error targets choose base, scheme and level; midpoint spheres with analytic or no
     // normals skip the OpenMesh connectivity (the flat path).
     if (!(args.radius > 0.0) || !std::isfinite(args.radius))
@@ -98,7 +100,6 @@ void run_sphere(const SphereArgs& request, const CLI::App* cmd) {
         buffers = core::to_indexed_buffers(mesh, vn);
     }
     const double t_buffers = clock.lap();
-    const PendingOutput pending(args.output);  // an interruption removes the temporary file
     io::write_gltf(args.output, buffers);
     const double t_write = clock.lap();
 

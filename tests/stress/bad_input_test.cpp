@@ -1,0 +1,174 @@
+// The malformed-input corpus (tests/data/bad/, made by tools/make_bad_corpus.py) fed to the glTF
+// importer, the scene reader and the CLI (`subdivkit info`, `subdivkit render`): every file
+// must give a clear error naming the file and its defect, no crash, and no output file.
+
+#include "process.h"
+
+#include "subdivkit/core/error.h"
+#include "subdivkit/io/gltf.h"
+#include "subdivkit/scene/scene.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#ifndef SUBDIVKIT_EXE
+#error "SUBDIVKIT_EXE must name the subdivkit executable"
+#endif
+
+using namespace subdivkit;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path corpus() {
+    const char* src = std::getenv("SUBDIVKIT_SOURCE_DIR");
+    return fs::path(src ? src : ".") / "tests" / "data" / "bad";
+}
+
+const nlohmann::json& manifest() {
+    static const nlohmann::json m = nlohmann::json::parse(test::slurp(corpus() / "expected.json"));
+    return m;
+}
+
+template <class E, class F>
+std::string error_of(F&& f) {
+    try {
+        f();
+    } catch (const E& e) {
+        return e.what();
+    } catch (const std::exception& e) {
+        return std::string("wrong exception type: ") + e.what();
+    }
+    return "(no error)";
+}
+
+}  // namespace
+
+TEST(BadGltf, CorpusIsLargeAndUpToDate) {
+    EXPECT_GE(manifest()["gltf"].size(), 90u);
+    EXPECT_GE(manifest()["scene"].size(), 25u);
+    for (const auto& [name, expected] : manifest()["gltf"].items())
+        EXPECT_TRUE(fs::exists(corpus() / name)) << name;
+    RecordProperty("malformed_gltf_files", static_cast<int>(manifest()["gltf"].size()));
+    RecordProperty("malformed_scene_files", static_cast<int>(manifest()["scene"].size()));
+}
+
+TEST(BadGltf, ValidFilesReadAsTheTetrahedron) {
+    // The lecture's tetrahedron, rounded to float: the corpus' base files are correct.
+    const double s2 = std::sqrt(2.0), s6 = std::sqrt(6.0);
+    const double expected[4][3] = {{0, 0, -1}, {0, 2 * s2 / 3, 1.0 / 3}, {-s6 / 3, -s2 / 3, 1.0 / 3},
+                                   {s6 / 3, -s2 / 3, 1.0 / 3}};
+    for (const auto& name : manifest()["valid"]) {
+        const auto file = corpus() / name.get<std::string>();
+        if (file.extension() == ".json") {
+            EXPECT_NO_THROW(scene::read_scene(file)) << file;
+            continue;
+        }
+        core::MeshBuffers mesh;
+        ASSERT_NO_THROW(mesh = io::read_gltf(file)) << file;
+        ASSERT_EQ(mesh.vertex_count(), 4u) << file;
+        EXPECT_EQ(mesh.triangle_count(), 4u) << file;
+        EXPECT_TRUE(mesh.has_normals());
+        for (int v = 0; v < 4; ++v)
+            for (int k = 0; k < 3; ++k)
+                EXPECT_EQ(mesh.positions[static_cast<std::size_t>(3 * v + k)],
+                          static_cast<float>(expected[v][k]));
+    }
+}
+
+TEST(BadGltf, EveryFileIsRejectedWithItsReason) {
+    for (const auto& [name, expected] : manifest()["gltf"].items()) {
+        const auto file = corpus() / name;
+        const auto want = expected.get<std::string>();
+        const auto msg = error_of<core::IOError>([&] { io::read_gltf(file); });
+        EXPECT_NE(msg.find(want), std::string::npos) << name << ": expected '" << want << "', got: " << msg;
+        EXPECT_NE(msg.find(file.filename().string()), std::string::npos) << name << ": " << msg;
+        // summarize_gltf reads the file through the same checks; it may describe a well-formed
+        // file whose geometry read_gltf cannot take (geometry/), but never crash on it.
+        const auto summary = error_of<core::IOError>([&] { io::summarize_gltf(file); });
+        if (name.rfind("geometry/", 0) != 0 || summary != "(no error)") {
+            EXPECT_NE(summary.find(want), std::string::npos) << name << ": " << summary;
+        }
+    }
+    // The URI "$(touch${IFS}pwned).bin" was opened as a name, never run through a shell.
+    EXPECT_FALSE(fs::exists(corpus() / "uri" / "pwned"));
+    EXPECT_FALSE(fs::exists(fs::current_path() / "pwned"));
+}
+
+TEST(BadScene, EveryFileIsRejectedWithItsKeyPath) {
+    for (const auto& [name, expected] : manifest()["scene"].items()) {
+        const auto file = corpus() / name;
+        const auto want = expected.get<std::string>();
+        const auto msg = error_of<core::InvalidInput>([&] { scene::read_scene(file); });
+        EXPECT_NE(msg.find(want), std::string::npos) << name << ": expected '" << want << "', got: " << msg;
+        EXPECT_NE(msg.find(file.filename().string()), std::string::npos) << name << ": " << msg;
+    }
+}
+
+TEST(BadInputCli, InfoAndRenderRejectEveryGltfCleanly) {
+    const auto dir = test::test_dir("bad_input");
+    for (const auto& [name, expected] : manifest()["gltf"].items()) {
+        const auto file = (corpus() / name).string();
+        const auto want = expected.get<std::string>();
+        const auto info = test::run(SUBDIVKIT_EXE, {"info", file}, dir, dir);
+        EXPECT_EQ(info.signal, 0) << name << " crashed `subdivkit info`";
+        // `info` may describe a well-formed file whose geometry cannot be read (geometry/).
+        if (name.rfind("geometry/", 0) != 0 || info.status != 0) {
+            EXPECT_EQ(info.status, 3) << name << ": " << info.err;
+            EXPECT_NE(info.err.find(want), std::string::npos) << name << ": " << info.err;
+        }
+        const auto render = test::run(SUBDIVKIT_EXE, {"render", file, "-o", "out.png"}, dir, dir);
+        EXPECT_EQ(render.signal, 0) << name << " crashed `subdivkit render`";
+        EXPECT_EQ(render.status, 3) << name << ": " << render.err;
+        EXPECT_NE(render.err.find(want), std::string::npos) << name << ": " << render.err;
+        EXPECT_TRUE(test::entries(dir).empty()) << name << " left a file behind";
+    }
+}
+
+TEST(BadInputCli, RenderRejectsEveryBadSceneCleanly) {
+    const auto dir = test::test_dir("bad_input");
+    const auto model = (corpus() / "valid" / "tetra.glb").string();
+    for (const auto& [name, expected] : manifest()["scene"].items()) {
+        const auto want = expected.get<std::string>();
+        const auto r = test::run(SUBDIVKIT_EXE,
+                                 {"render", model, "--scene", (corpus() / name).string(), "-o", "out.png"},
+                                 dir, dir);
+        EXPECT_EQ(r.signal, 0) << name << " crashed `subdivkit render`";
+        EXPECT_EQ(r.status, 2) << name << ": " << r.err;
+        EXPECT_NE(r.err.find(want), std::string::npos) << name << ": " << r.err;
+        EXPECT_TRUE(test::entries(dir).empty()) << name << " left a file behind";
+    }
+    // The valid scene renders: the rejections above are the defects, not the command.
+    const auto ok = test::run(SUBDIVKIT_EXE,
+                              {"render", model, "--scene", (corpus() / "valid" / "scene.json").string(),
+                               "-o", "out.png"},
+                              dir, dir);
+    EXPECT_EQ(ok.status, 0) << ok.err;
+    EXPECT_TRUE(fs::exists(dir / "out.png"));
+}
+
+TEST(BadGltf, FuzzFindingsStayFixed) {
+    // Inputs the fuzzers found (tests/data/bad/fuzz/): each must give its recorded error, or be
+    // read without error when the manifest says "".
+    for (const auto& [name, expected] : manifest()["fuzz"].items()) {
+        const auto file = corpus() / name;
+        const auto want = expected.get<std::string>();
+        const bool scene_file = file.extension() == ".json";
+        if (want.empty()) {
+            if (scene_file) {
+                EXPECT_NO_THROW(scene::read_scene(file)) << name;
+            } else {
+                EXPECT_NO_THROW(io::read_gltf(file)) << name;
+            }
+            continue;
+        }
+        const auto msg = scene_file ? error_of<core::InvalidInput>([&] { scene::read_scene(file); })
+                                    : error_of<core::IOError>([&] { io::read_gltf(file); });
+        EXPECT_NE(msg.find(want), std::string::npos) << name << ": " << msg;
+    }
+}
