@@ -19,6 +19,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(SubdivkitDependencies)   # every vendor target, aliased once
 include(SubdivkitWarnings)       # subdivkit_target_warnings(<target>)
 include(SubdivkitModule)         # subdivkit_module(<name> ...)
+include(SubdivkitSanitize)       # SUBDIVKIT_SANITIZE (ASan+UBSan), SUBDIVKIT_FUZZ (libFuzzer)
 
 add_subdirectory(lib)
 add_subdirectory(apps)

@@ -1,0 +1,30 @@
+# Sanitizer and fuzzing builds (see tools/run-tests.sh, which runs both).
+#
+# SUBDIVKIT_SANITIZE=ON: everything built in this tree (our libraries, the CLI, the tests) with
+#   AddressSanitizer and UndefinedBehaviorSanitizer at -O1, every UB report fatal. Vendor
+#   libraries come from Debian and stay uninstrumented.
+# SUBDIVKIT_FUZZ=ON: the libFuzzer targets in tests/fuzz (clang only): our code is compiled with
+#   -fsanitize=fuzzer-no-link,address,undefined, the targets link -fsanitize=fuzzer.
+option(SUBDIVKIT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SUBDIVKIT_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+if(SUBDIVKIT_SANITIZE AND SUBDIVKIT_FUZZ)
+  message(FATAL_ERROR "SUBDIVKIT_SANITIZE and SUBDIVKIT_FUZZ are separate builds; pick one")
+endif()
+
+if(SUBDIVKIT_SANITIZE)
+  set(_subdivkit_san -fsanitize=address,undefined -fno-sanitize-recover=all
+                     -fno-omit-frame-pointer)
+  # Later flags win: -O1 -g replace the build type's optimisation level.
+  add_compile_options(${_subdivkit_san} -O1 -g)
+  add_link_options(${_subdivkit_san})
+endif()
+
+if(SUBDIVKIT_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SUBDIVKIT_FUZZ needs clang (configure with -DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -O1 -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
