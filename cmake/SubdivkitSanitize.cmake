@@ -15,8 +15,13 @@ endif()
 if(SUBDIVKIT_SANITIZE)
   set(_subdivkit_san -fsanitize=address,undefined -fno-sanitize-recover=all
                      -fno-omit-frame-pointer)
-  # Later flags win: -O1 -g replace the build type's optimisation level.
+  # Later flags win: -O1 -g replace the build type's optimisation level. GCC's flow analysis
+  # reports false maybe-uninitialized warnings in instrumented code (inside OpenMesh's property
+  # vectors, for one), so that warning alone is off in this build.
   add_compile_options(${_subdivkit_san} -O1 -g)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(${_subdivkit_san})
 endif()
 
