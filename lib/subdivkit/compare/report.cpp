@@ -2,6 +2,7 @@
 
 #include "subdivkit/compare/report.h"
 
+#include "subdivkit/core/atomic_file.h"
 #include "subdivkit/core/error.h"
 
 #include <fmt/core.h>
@@ -164,36 +165,7 @@ std::vector<std::string> csv_columns(std::span<const NormalMethod> methods) {
 }
 
 void write_text_file(const std::filesystem::path& path, std::string_view text) {
-    // A device or pipe (/dev/null, /dev/stdout, a FIFO) is written in place: renaming a file
-    // over it would replace the device node.
-    std::error_code status_ec;
-    const auto status = std::filesystem::status(path, status_ec);
-    if (!status_ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
-        std::ofstream out(path, std::ios::binary);
-        if (out) out.write(text.data(), static_cast<std::streamsize>(text.size()));
-        out.flush();
-        if (!out) core::fail<core::IOError>("cannot write '", path.string(), "'");
-        return;
-    }
-    auto tmp = path;
-    tmp += fmt::format(".tmp{}", ::getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (out) out.write(text.data(), static_cast<std::streamsize>(text.size()));
-        out.flush();
-        if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(tmp, ignored);
-            core::fail<core::IOError>("cannot write '", path.string(), "'");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::error_code ignored;
-        std::filesystem::remove(tmp, ignored);
-        core::fail<core::IOError>("cannot write '", path.string(), "': ", ec.message());
-    }
+    core::write_file_atomically(path, text);
 }
 
 std::string format_rows(std::span<const Row> rows, Format format) {

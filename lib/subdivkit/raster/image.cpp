@@ -3,6 +3,7 @@
 
 #include "subdivkit/raster/image.h"
 
+#include "subdivkit/core/atomic_file.h"
 #include "subdivkit/core/error.h"
 
 #include <algorithm>
@@ -89,12 +90,6 @@ void append_bytes(void* context, void* data, int size) {
     out->append(static_cast<const char*>(data), static_cast<std::size_t>(size));
 }
 
-std::filesystem::path temporary_beside(const std::filesystem::path& path) {
-    std::random_device rd;
-    auto name = path.filename().string() + ".tmp" + std::to_string(rd() % 1000000u);
-    return path.parent_path() / name;
-}
-
 }  // namespace
 
 void write_png(const std::filesystem::path& path, const Image& image) {
@@ -106,26 +101,7 @@ void write_png(const std::filesystem::path& path, const Image& image) {
     if (!stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 3, image.rgb.data(),
                                 3 * image.width))
         core::fail<core::IOError>(path.string(), ": PNG encoding failed");
-    const auto tmp = temporary_beside(path);
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) core::fail<core::IOError>(path.string(), ": cannot create ", tmp.string());
-        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        out.close();
-        if (!out) {
-            std::error_code ignored;
-            std::filesystem::remove(tmp, ignored);
-            core::fail<core::IOError>(path.string(), ": writing ", tmp.string(), " failed");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::error_code ignored;
-        std::filesystem::remove(tmp, ignored);
-        core::fail<core::IOError>(path.string(), ": cannot rename the temporary file into place: ",
-                                  ec.message());
-    }
+    core::write_file_atomically(path, bytes);
 }
 
 Image read_png(const std::filesystem::path& path) {
