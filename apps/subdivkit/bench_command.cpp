@@ -4,6 +4,7 @@
 // configuration that meets a target error.
 
 #include "commands.h"
+#include "interrupt.h"
 #include "bench_peers.h"
 #include "compare_support.h"
 
@@ -201,6 +202,7 @@ void run_bench(const BenchArgs& args) {
     std::filesystem::remove(glb, ignored);
 
     mark_pareto(configs, args.metric);
+    const PendingOutput pending(args.output);
     compare::write_text_file(args.output, to_csv(configs, args.metric));
     fmt::print("wrote {} ({} configurations, median of {} runs per stage)\n", args.output,
                configs.size(), args.repeats);

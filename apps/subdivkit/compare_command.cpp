@@ -2,6 +2,7 @@
 // or JSON, with optional plots (matplotlib) and a contact sheet (our rasterizer).
 
 #include "commands.h"
+#include "interrupt.h"
 #include "compare_support.h"
 
 #include "subdivkit/compare/report.h"
@@ -67,11 +68,13 @@ void run_compare(const CompareArgs& args) {
     if (args.output.empty()) {
         std::fwrite(text.data(), 1, text.size(), stdout);
     } else {
+        const PendingOutput pending(args.output);
         compare::write_text_file(args.output, text);
         fmt::print("wrote {} ({} rows)\n", args.output, rows.size());
     }
     if (!args.plot.empty()) {
         const auto csv = temporary_path(args.plot, ".csv");
+        const PendingOutput pending(csv);
         compare::write_text_file(csv, compare::format_rows(rows, compare::Format::csv));
         try {
             run_plot("compare", csv, args.plot);
@@ -86,6 +89,7 @@ void run_compare(const CompareArgs& args) {
         std::vector<const core::TriMesh*> cells;
         for (const auto& m : kept) cells.push_back(&m);
         const auto image = compare::contact_sheet(cells, levels.max - levels.min + 1);
+        const PendingOutput pending(args.sheet);
         raster::write_png(args.sheet, image);
         fmt::print("wrote {} ({} x {} cells: rows scheme x base in order, columns levels {}-{})\n",
                    args.sheet, opts.schemes.size() * opts.bases.size(), levels.max - levels.min + 1,

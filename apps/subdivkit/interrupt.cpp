@@ -1,16 +1,12 @@
 #include "interrupt.h"
 
+#include "subdivkit/core/atomic_file.h"
 #include "subdivkit/core/error.h"
 
 #include <pthread.h>
 #include <signal.h>
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <mutex>
-#include <random>
-#include <sstream>
 #include <string>
 #include <system_error>
 #include <thread>
@@ -84,13 +80,6 @@ void install_interrupt_cleanup() {
     std::thread(handle_signals).detach();
 }
 
-fs::path temporary_name(const fs::path& target) {
-    thread_local std::mt19937_64 rng{std::random_device{}()};
-    std::ostringstream name;
-    name << '.' << target.filename().string() << ".tmp" << std::hex << rng();
-    return target.parent_path() / name.str();
-}
-
 PendingOutput::PendingOutput(fs::path target) : target_(std::move(target)) {
     std::lock_guard lock(registry_mutex);
     registry().push_back(target_);
@@ -107,34 +96,8 @@ PendingOutput::~PendingOutput() {
 }
 
 void write_file_atomically(const fs::path& target, const std::string& bytes) {
-    if (target.filename().empty())
-        core::fail<core::IOError>(target, ": not a file name");
     const PendingOutput pending(target);
-    const fs::path tmp = temporary_name(target);
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out)
-            core::fail<core::IOError>(target, ": cannot create a file in ",
-                                      target.parent_path().empty() ? fs::path(".")
-                                                                   : target.parent_path(),
-                                      ": ", std::strerror(errno));
-        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        out.close();
-        if (!out) {
-            const int err = errno;
-            std::error_code ec;
-            fs::remove(tmp, ec);
-            core::fail<core::IOError>(target, ": writing failed: ", std::strerror(err));
-        }
-    }
-    std::error_code ec;
-    fs::rename(tmp, target, ec);
-    if (ec) {
-        std::error_code rm;
-        fs::remove(tmp, rm);
-        core::fail<core::IOError>(target, ": cannot move the temporary file into place: ",
-                                  ec.message());
-    }
+    core::write_file_atomically(target, bytes);
 }
 
 }  // namespace subdivkit::cli

@@ -17,9 +17,6 @@ namespace subdivkit::cli {
 /// and starts the thread that handles them. Call first thing in main.
 void install_interrupt_cleanup();
 
-/// The name of a temporary file for `target`, beside it, in the convention above.
-std::filesystem::path temporary_name(const std::filesystem::path& target);
-
 /// Registers `target` (and its glTF sidecar `<stem>.bin`) for cleanup on interruption while
 /// in scope.
 class PendingOutput {
@@ -33,8 +30,7 @@ private:
     std::filesystem::path target_;
 };
 
-/// Writes `bytes` to `target` through a temporary file renamed into place (registered with
-/// PendingOutput meanwhile): an existing file is replaced whole or not at all.
+/// core::write_file_atomically, with `target` registered with PendingOutput meanwhile.
 /// \throw core::IOError naming the path.
 void write_file_atomically(const std::filesystem::path& target, const std::string& bytes);
 

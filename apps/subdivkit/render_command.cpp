@@ -2,6 +2,7 @@
 // the bundled software rasterizer (lib/subdivkit/raster).
 
 #include "commands.h"
+#include "interrupt.h"
 #include "preview.h"
 
 #include "subdivkit/core/error.h"
@@ -54,6 +55,7 @@ raster::RenderStats write_preview(const core::MeshBuffers& mesh, const scene::Sc
                                   const std::string& png_path, int threads) {
     raster::RenderStats stats;
     const auto image = raster::render(mesh, scene, {.threads = threads, .stats = &stats});
+    const PendingOutput pending(png_path);
     raster::write_png(png_path, image);
     return stats;
 }

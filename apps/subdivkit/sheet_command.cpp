@@ -3,6 +3,7 @@
 //   subdivkit sheet --rows shading=flat,gouraud,phong --cols level=0,1,2,3,4,5 -o levels.png
 
 #include "commands.h"
+#include "interrupt.h"
 #include "preview.h"
 
 #include "subdivkit/core/buffers.h"
@@ -202,6 +203,7 @@ void run_sheet(const SheetArgs& args) {
                 std::copy_n(tile.at(0, y), 3 * args.tile,
                             sheet.at(static_cast<int>(c) * args.tile, static_cast<int>(r) * args.tile + y));
         }
+    const PendingOutput pending(args.output);
     raster::write_png(args.output, sheet);
     fmt::print("wrote {}: {} x {} tiles of {} px, rendered in {:.1f} ms\n", args.output, rows.values.size(),
                cols.values.size(), args.tile, total_ms);

@@ -33,9 +33,11 @@ namespace {
 void write_all(const fs::path& file, std::string_view bytes, std::ios::openmode mode,
                const fs::path& target) {
     std::ofstream out(file, std::ios::binary | mode);
-    if (!out)
-        fail<IOError>(target.string(), ": cannot create ", file.string(), ": ",
+    if (!out) {
+        const fs::path dir = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+        fail<IOError>(target.string(), ": cannot create a file in ", dir.string(), ": ",
                       std::strerror(errno));
+    }
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.close();
     if (!out) fail<IOError>(target.string(), ": writing failed: ", std::strerror(errno));
