@@ -36,7 +36,9 @@ core::MeshBuffers generic_sphere(Base base, int level, const core::Sphere& spher
 
 template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+    // memcmp must not see the null data() of an empty vector (UBSan: nonnull argument).
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
 
 void expect_identical(const core::MeshBuffers& a, const core::MeshBuffers& b) {
