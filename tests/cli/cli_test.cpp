@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_dirs.h"
+
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -27,26 +29,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string test_name() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "." + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');
-    return name;
-}
-
 /// Validated output: the gltf_validate test checks every file here.
-fs::path out_dir() {
-    const fs::path dir = fs::path(SUBDIVKIT_GLTF_OUT) / "cli" / test_name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path out_dir() { return test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "cli"); }
 
 fs::path scratch_dir() {
-    const fs::path dir = fs::path(SUBDIVKIT_GLTF_OUT).parent_path() / "gltf_scratch" / "cli" / test_name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
+    return test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT).parent_path() / "gltf_scratch" / "cli");
 }
 
 std::string slurp(const fs::path& path) {

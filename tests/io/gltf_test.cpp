@@ -8,6 +8,8 @@
 #include "subdivkit/subdiv/subdivide.h"
 
 #include <gtest/gtest.h>
+
+#include "support/test_dirs.h"
 #include <nlohmann/json.hpp>
 
 #include <sys/stat.h>
@@ -37,24 +39,12 @@ using json = nlohmann::json;
 
 namespace {
 
-std::string test_name() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "." + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');
-    return name;
-}
-
 /// A fresh folder for this test's validated files.
-fs::path out_dir() {
-    const fs::path dir = fs::path(SUBDIVKIT_GLTF_OUT) / "io" / test_name();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+fs::path out_dir() { return test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "io"); }
 
 /// A fresh folder for this test's files that are not meant to be valid glTF.
 fs::path scratch_dir() {
-    const fs::path dir = fs::path(SUBDIVKIT_GLTF_OUT).parent_path() / "gltf_scratch" / "io" / test_name();
+    const fs::path dir = fs::path(SUBDIVKIT_GLTF_OUT).parent_path() / "gltf_scratch" / "io" / test::current_test_name();
     std::error_code ec;
     fs::permissions(dir, fs::perms::owner_all, fs::perm_options::add, ec);
     fs::remove_all(dir);

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/test_dirs.h"
+
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -30,13 +32,7 @@ inline std::string slurp(const std::filesystem::path& path) {
 
 /// A fresh folder for the current test under the build's tests/work.
 inline std::filesystem::path test_dir(const std::string& area) {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "." + info->name();
-    std::replace(name.begin(), name.end(), '/', '_');
-    const auto dir = std::filesystem::current_path() / "work" / area / name;
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    return dir;
+    return fresh_test_dir(std::filesystem::current_path() / "work" / area);
 }
 
 /// Starts `exe args...` in `cwd` with stdout/stderr going to files in `io_dir`; returns the pid.
