@@ -5,7 +5,8 @@ subdivkit_module(core SOURCES subdivkit/core/atomic_file.cpp DEPS vendor::openme
 subdivkit_module(shapes SOURCES subdivkit/shapes/solids.cpp DEPS subdivkit::core)
 subdivkit_module(subdiv SOURCES subdivkit/subdiv/split.cpp DEPS subdivkit::core)
 subdivkit_module(normals SOURCES subdivkit/normals/face_average.cpp DEPS subdivkit::core subdivkit::subdiv)
-subdivkit_module(io SOURCES subdivkit/io/gltf.cpp subdivkit/io/gltf_scene.cpp
+subdivkit_module(io SOURCES subdivkit/io/gltf_write.cpp subdivkit/io/gltf_validate.cpp
+                 subdivkit/io/gltf_read.cpp subdivkit/io/gltf_material.cpp subdivkit/io/gltf_scene.cpp
                  DEPS subdivkit::core subdivkit::scene vendor::tinygltf vendor::json vendor::glm)
 target_compile_definitions(subdivkit_io PRIVATE SUBDIVKIT_VERSION="${PROJECT_VERSION}")
 subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp DEPS subdivkit::core vendor::glm vendor::json)

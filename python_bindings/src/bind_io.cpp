@@ -14,17 +14,21 @@
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
+#include "subdivkit/scene/scene.h"
 
 namespace subdivkit::python {
 
 namespace {
 
-py::tuple vec3_tuple(const Vec3& v) { return py::make_tuple(v[0], v[1], v[2]); }
+template <class V>
+py::tuple vec3_tuple(const V& v) {
+    return py::make_tuple(v[0], v[1], v[2]);
+}
 
-Vec3 to_vec3(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+scene::Color to_color(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
 void write_gltf(const std::filesystem::path& path, const Mesh& mesh,
-                const std::optional<io::PhongMaterial>& material, bool embed_buffers) {
+                const std::optional<scene::Material>& material, bool embed_buffers) {
     py::gil_scoped_release release;
     const auto buffers = core::to_indexed_buffers(mesh.mesh(), mesh.normals());
     io::write_gltf(path, buffers, {.material = material, .embed_buffers = embed_buffers});
@@ -75,26 +79,26 @@ py::dict gltf_info(const std::filesystem::path& path) {
 
 void bind_io(py::module_& m) {
     using Colour = std::array<double, 3>;
-    const io::PhongMaterial defaults;
-    py::class_<io::PhongMaterial>(m, "Material", "The lecture's Phong material.")
+    const scene::Material defaults;
+    py::class_<scene::Material>(m, "Material", "The lecture's Phong material.")
         .def(py::init([](const Colour& ka, const Colour& kd, const Colour& ks, double shininess,
                          const Colour& ke) {
-                 return io::PhongMaterial{to_vec3(ka), to_vec3(kd), to_vec3(ks), shininess,
-                                          to_vec3(ke)};
+                 return scene::Material{to_color(ka), to_color(kd), to_color(ks), shininess,
+                                        to_color(ke)};
              }),
              py::arg("ka") = Colour{defaults.ka[0], defaults.ka[1], defaults.ka[2]},
              py::arg("kd") = Colour{defaults.kd[0], defaults.kd[1], defaults.kd[2]},
              py::arg("ks") = Colour{defaults.ks[0], defaults.ks[1], defaults.ks[2]},
              py::arg("shininess") = defaults.shininess,
              py::arg("ke") = Colour{defaults.ke[0], defaults.ke[1], defaults.ke[2]})
-        .def_property_readonly("ka", [](const io::PhongMaterial& p) { return vec3_tuple(p.ka); })
-        .def_property_readonly("kd", [](const io::PhongMaterial& p) { return vec3_tuple(p.kd); })
-        .def_property_readonly("ks", [](const io::PhongMaterial& p) { return vec3_tuple(p.ks); })
-        .def_property_readonly("shininess", [](const io::PhongMaterial& p) { return p.shininess; })
-        .def_property_readonly("ke", [](const io::PhongMaterial& p) { return vec3_tuple(p.ke); });
+        .def_property_readonly("ka", [](const scene::Material& p) { return vec3_tuple(p.ka); })
+        .def_property_readonly("kd", [](const scene::Material& p) { return vec3_tuple(p.kd); })
+        .def_property_readonly("ks", [](const scene::Material& p) { return vec3_tuple(p.ks); })
+        .def_property_readonly("shininess", [](const scene::Material& p) { return p.shininess; })
+        .def_property_readonly("ke", [](const scene::Material& p) { return vec3_tuple(p.ke); });
 
     m.def("write_gltf", &write_gltf, py::arg("path"), py::arg("mesh"),
-          py::arg("material") = io::PhongMaterial{}, py::arg("embed_buffers") = false);
+          py::arg("material") = scene::Material{}, py::arg("embed_buffers") = false);
     m.def("read_gltf", &read_gltf, py::arg("path"));
     m.def("read_gltf_material",
           [](const std::filesystem::path& path) {

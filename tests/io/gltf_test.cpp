@@ -334,11 +334,11 @@ INSTANTIATE_TEST_SUITE_P(Boundary, GltfIndexWidth,
 // ---------------------------------------------------------------------------------------------
 
 TEST(GltfMaterial, PhongRoundTripsExactlyThroughExtras) {
-    const io::PhongMaterial m{.ka = {0.2, 0.1, 0.3},
-                              .kd = {1.0, 0.8, 0.0},
-                              .ks = {1.0 / 3.0, 0.8, 0.0},
-                              .shininess = 57.5,
-                              .ke = {0.0, 0.05, 0.1}};
+    const scene::Material m{.ka = {0.2, 0.1, 0.3},
+                            .kd = {1.0, 0.8, 0.0},
+                            .ks = {1.0 / 3.0, 0.8, 0.0},
+                            .shininess = 57.5,
+                            .ke = {0.0, 0.05, 0.1}};
     for (const char* name : {"phong.glb", "phong.gltf"}) {
         const fs::path path = out_dir() / name;
         io::write_gltf(path, sphere(shapes::Base::octahedron, subdiv::Scheme::midpoint, 2),
@@ -356,11 +356,11 @@ TEST(GltfMaterial, PhongRoundTripsExactlyThroughExtras) {
 }
 
 TEST(GltfMaterial, PbrFieldsFollowTheDocumentedMapping) {
-    const io::PhongMaterial m{.ka = {0.1, 0.1, 0.1},
-                              .kd = {0.25, 0.5, 0.75},
-                              .ks = {0.9, 0.6, 0.3},
-                              .shininess = 30.0,
-                              .ke = {0.1, 0.2, 0.0}};
+    const scene::Material m{.ka = {0.1, 0.1, 0.1},
+                            .kd = {0.25, 0.5, 0.75},
+                            .ks = {0.9, 0.6, 0.3},
+                            .shininess = 30.0,
+                            .ke = {0.1, 0.2, 0.0}};
     const fs::path path = out_dir() / "pbr.gltf";
     io::write_gltf(path, sphere(shapes::Base::tetrahedron, subdiv::Scheme::midpoint, 1), {.material = m});
     const auto doc = parse_file(path).doc;
@@ -401,11 +401,11 @@ TEST(GltfMaterial, NoMaterialWhenNoneAsked) {
 TEST(GltfMaterial, OutOfRangeValuesAreRejected) {
     const auto dir = scratch_dir();
     const auto mesh = sphere(shapes::Base::tetrahedron, subdiv::Scheme::midpoint, 0);
-    io::PhongMaterial bright;
+    scene::Material bright;
     bright.kd = {1.5, 0.0, 0.0};
-    io::PhongMaterial negative;
+    scene::Material negative;
     negative.shininess = -1.0;
-    io::PhongMaterial nan;
+    scene::Material nan;
     nan.ke = {0.0, std::nan(""), 0.0};
     for (const auto& m : {bright, negative, nan})
         EXPECT_THROW(io::write_gltf(dir / "m.glb", mesh, {.material = m}), core::InvalidInput);

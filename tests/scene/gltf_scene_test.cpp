@@ -53,7 +53,7 @@ fs::path gltf_with(const std::string& name, const nlohmann::json& nodes, const n
 
 TEST(ReadGltfScene, PhongExtrasComeBackAsTheMaterial) {
     const auto path = temp_dir("m.glb");
-    io::PhongMaterial m;
+    scene::Material m;
     m.kd = {0.25, 0.5, 0.75};
     m.ks = {0.1, 0.2, 0.3};
     m.shininess = 77;
@@ -113,6 +113,37 @@ TEST(ReadGltfScene, TheSceneFileOverridesWhatTheGltfSays) {
     const auto s = scene::parse_scene(R"({"camera": {"eye": [0, 1, 9]}})", from_gltf);
     EXPECT_EQ(s.camera.eye, glm::dvec3(0, 1, 9));
     EXPECT_NEAR(s.camera.fovy, glm::degrees(0.5), 1e-12);  // not in the scene file: the glTF's
+}
+
+TEST(ReadGltfScene, NodeTransformsComposeFromParentToChild) {
+    // Parent: a matrix scaling by 2 and moving by (1, 0, 0); child (node 2): translated by
+    // (0, 0, 3), holding the camera. World = parent · child, so by hand the eye is
+    // (2·0 + 1, 0, 2·3) = (1, 0, 6), −Z stays −Z (normalized), +Y becomes (0, 2, 0).
+    const nlohmann::json nodes = {
+        {{"matrix", {2, 0, 0, 0, 0, 2, 0, 0, 0, 0, 2, 0, 1, 0, 0, 1}}, {"children", {2}}}};
+    const nlohmann::json top = {
+        {"cameras", {{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}}}}};
+    const auto path = gltf_with("t.gltf", nodes, top);
+    nlohmann::json doc;
+    std::ifstream(path) >> doc;
+    doc["nodes"].push_back({{"translation", {0, 0, 3}}, {"camera", 0}});
+    std::ofstream(path) << doc.dump();
+    const auto s = io::read_gltf_scene(path);
+    EXPECT_EQ(s.camera.eye, glm::dvec3(1, 0, 6));
+    EXPECT_EQ(s.camera.target, glm::dvec3(1, 0, 5));
+    EXPECT_EQ(s.camera.up, glm::dvec3(0, 2, 0));
+}
+
+TEST(ReadGltfScene, ANodeCycleIsAnIOError) {
+    // Nodes 1 and 2 are each other's child: the one node walk must refuse, not recurse.
+    const nlohmann::json nodes = {{{"children", {2}}}, {{"children", {1}}}};
+    const auto path = gltf_with("cycle.gltf", nodes, nlohmann::json::object());
+    try {
+        (void)io::read_gltf_scene(path);
+        FAIL() << "no error for a node cycle";
+    } catch (const core::IOError& e) {
+        EXPECT_NE(std::string(e.what()).find("cycle"), std::string::npos) << e.what();
+    }
 }
 
 TEST(ReadGltfScene, AMissingFileIsAnIOError) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "subdivkit/core/buffers.h"
+#include "subdivkit/scene/scene.h"
 
 #include <OpenMesh/Core/Geometry/VectorT.hh>
 
@@ -11,26 +12,18 @@
 
 namespace subdivkit::io {
 
-/// The lecture's material model: ambient, diffuse, specular reflectivity, shininess, emission.
-struct PhongMaterial {
-    OpenMesh::Vec3d ka{0.1, 0.1, 0.1};
-    OpenMesh::Vec3d kd{0.8, 0.8, 0.8};
-    OpenMesh::Vec3d ks{0.5, 0.5, 0.5};
-    double shininess = 32.0;
-    OpenMesh::Vec3d ke{0.0, 0.0, 0.0};
-};
-
 struct GltfWriteOptions {
-    /// Written as a glTF material (mapping documented in gltf.cpp and the README), with the
-    /// Phong values kept in `extras`. No material when empty.
-    std::optional<PhongMaterial> material = PhongMaterial{};
+    /// The lecture's Phong material, written as a glTF material (mapping documented in
+    /// gltf_material.cpp and the README) with the Phong values kept in `extras`. No material
+    /// when empty.
+    std::optional<scene::Material> material = scene::Material{};
     /// For `.gltf` only: embed the buffer as a data URI instead of a sidecar `<stem>.bin`.
     bool embed_buffers = false;
 };
 
 /// The glTF roughness written for a Phong/Blinn-Phong `shininess` n: (2 / (n + 2))^(1/4),
 /// i.e. the square root of Walter et al.'s Beckmann width sqrt(2 / (n + 2)), since glTF's
-/// BRDF uses alpha = roughness^2. See gltf.cpp for the whole material mapping.
+/// BRDF uses alpha = roughness^2. See gltf_material.cpp for the whole material mapping.
 double phong_roughness(double shininess);
 
 /// Writes `mesh` as glTF 2.0: `.glb` (binary) or `.gltf` (JSON), chosen by the extension
@@ -52,7 +45,7 @@ struct GltfMesh {
     core::MeshBuffers buffers;
     /// From `extras.phong` of the first triangle primitive's material that has a material;
     /// empty when that material has no (complete) Phong extras.
-    std::optional<PhongMaterial> material;
+    std::optional<scene::Material> material;
 };
 
 /// Reads every triangle primitive (mode 4 or absent) of the meshes reachable from the default
@@ -60,7 +53,7 @@ struct GltfMesh {
 /// node transforms applied to positions and the normal matrix to normals (renormalized).
 /// Accepts `.glb` and `.gltf` (told apart by content), indexed or not, uint8/16/32 indices,
 /// float32 POSITION and NORMAL; points and lines are skipped. The file is checked against the
-/// glTF 2.0 structure before tinygltf parses it (see gltf.cpp).
+/// glTF 2.0 structure before tinygltf parses it (see gltf_validate.cpp).
 /// \throw core::IOError naming the file and the problem: missing or unparsable file, no
 ///        triangles, triangle strips or fans, an attribute of another type, a non-finite
 ///        coordinate, an index out of range, a reference to a missing object, a node cycle, a
