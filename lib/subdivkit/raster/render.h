@@ -1,17 +1,19 @@
 #pragma once
 // The bundled software rasterizer: a triangle mesh and a scene in, an 8-bit RGB image out.
 //
-// Pipeline (docs/SCENE_FORMAT.md fixes what each stage must produce):
-//   vertex   object → world (model_matrix) → clip (projection · view); normals by the inverse
-//            transpose; Gouraud colours lit here
-//   setup    trivial rejection, facing from the homogeneous determinant, culling, clipping
-//            against the near and far planes (and a guard band in x, y), perspective divide,
-//            viewport, snapping to 1/256 pixel, binning into tiles
-//   raster   per tile and thread: fixed-point edge functions sampled at pixel centres with a
-//            top-left rule, depth test LESS, perspective-correct (or linear) interpolation,
-//            shading; each tile sees its triangles in mesh order, so the image does not
-//            depend on the thread count
-//   overlay  optional wireframe; then the SSAA resolve (render()).
+// Pipeline (docs/SCENE_FORMAT.md fixes what each stage must produce; one file a stage):
+//   vertex     render.cpp: object → world (model_matrix) → clip (projection · view); normals
+//              by the inverse transpose; Gouraud colours lit here
+//   clip       clip.cpp: facing from the homogeneous determinant, outcodes, Sutherland–Hodgman
+//              against the near and far planes (and a guard band in x, y)
+//   setup      setup.cpp: culling, trivial rejection, clipping, perspective divide, viewport,
+//              snapping to 1/256 pixel, binning into tiles
+//   fill       fill.cpp: per tile and thread: fixed-point edge functions sampled at pixel
+//              centres with a top-left rule, depth test LESS, perspective-correct (or linear)
+//              interpolation, shading; each tile sees its triangles in mesh order, so the image
+//              does not depend on the thread count
+//   wireframe  wireframe.cpp: optional overlay, through the same near/far clip and viewport
+//   resolve    resolve.cpp: the SSAA box filter to 8 bits (render()).
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/raster/image.h"

@@ -1,0 +1,146 @@
+// The fill stage: each tile's triangles in mesh order, tiles across threads. Based on: Pineda,
+// "A Parallel Algorithm for Polygon Rasterization" (SIGGRAPH 1988) for edge functions; the
+// OpenGL 4.6 specification §14.6 (polygon rasterization, perspective-correct interpolation)
+// and Direct3D's top-left fill rule. A tile is written by one thread only and sees its
+// triangles in mesh order, so the image does not depend on the thread count.
+
+#include "subdivkit/raster/pipeline.h"
+
+#include <algorithm>
+#include <atomic>
+#include <thread>
+
+namespace subdivkit::raster::detail {
+
+namespace {
+
+struct Tile {
+    int x0, y0, x1, y1;  // samples [x0, x1) × [y0, y1)
+};
+
+/// Fills one triangle's samples inside one tile. The three edge functions are exact integers;
+/// a sample on an edge belongs to the triangle only when that edge is a top or a left edge.
+template <Mode M, bool Perspective, bool LocalViewer>
+std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const DrawContext& ctx,
+                            Framebuffer& fb) {
+    const int x0 = std::max(t.x0, tile.x0), x1 = std::min(t.x1, tile.x1 - 1);
+    const int y0 = std::max(t.y0, tile.y0), y1 = std::min(t.y1, tile.y1 - 1);
+    if (x0 > x1 || y0 > y1) return 0;
+
+    // Edge k runs from corner k+1 to corner k+2; its function is the weight of corner k.
+    std::array<std::int64_t, 3> step_x, step_y, row, bias;
+    const std::int64_t sx = std::int64_t{x0} * subpixel + half_subpixel;
+    const std::int64_t sy = std::int64_t{y0} * subpixel + half_subpixel;
+    for (int k = 0; k < 3; ++k) {
+        const int a = (k + 1) % 3, b = (k + 2) % 3;
+        const std::int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
+        // E(p) = dx·(p.y − a.y) − dy·(p.x − a.x), positive inside (area > 0).
+        step_x[k] = -dy * subpixel;
+        step_y[k] = dx * subpixel;
+        row[k] = dx * (sy - t.y[a]) - dy * (sx - t.x[a]);
+        // With area > 0 in y-down screen space the corners run clockwise on screen: a top
+        // edge runs left to right (dy = 0, dx > 0), a left edge runs upwards (dy < 0).
+        const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+        bias[k] = top_left ? 0 : -1;
+    }
+    const double inv_area = 1.0 / static_cast<double>(t.area);
+    std::uint64_t fragments = 0;
+    for (int y = y0; y <= y1; ++y) {
+        std::array<std::int64_t, 3> e = row;
+        for (int x = x0; x <= x1; ++x) {
+            if (((e[0] + bias[0]) | (e[1] + bias[1]) | (e[2] + bias[2])) >= 0) {
+                const double l0 = static_cast<double>(e[0]) * inv_area;
+                const double l1 = static_cast<double>(e[1]) * inv_area;
+                const double l2 = static_cast<double>(e[2]) * inv_area;
+                const float depth = static_cast<float>(l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2]);
+                float& stored = fb.depth(x, y);
+                if (depth < stored) {
+                    stored = depth;
+                    ++fragments;
+                    if constexpr (M == Mode::flat) {
+                        fb.color(x, y) = glm::vec3(t.flat_color);
+                    } else {
+                        double b0 = l0, b1 = l1, b2 = l2;
+                        if constexpr (Perspective) {
+                            b0 *= t.inv_w[0];
+                            b1 *= t.inv_w[1];
+                            b2 *= t.inv_w[2];
+                            const double s = 1.0 / (b0 + b1 + b2);
+                            b0 *= s;
+                            b1 *= s;
+                            b2 *= s;
+                        }
+                        if constexpr (M == Mode::gouraud) {
+                            fb.color(x, y) = glm::vec3(b0 * t.color[0] + b1 * t.color[1] + b2 * t.color[2]);
+                        } else {
+                            const dvec3 p = b0 * t.p_world[0] + b1 * t.p_world[1] + b2 * t.p_world[2];
+                            const dvec3 n =
+                                safe_normalize(b0 * t.n_world[0] + b1 * t.n_world[1] + b2 * t.n_world[2]);
+                            dvec3 v;
+                            if constexpr (LocalViewer) v = safe_normalize(ctx.eye - p);
+                            else v = ctx.v_infinite;
+                            fb.color(x, y) = glm::vec3(t.program->shade(p, n, v));
+                        }
+                    }
+                }
+            }
+            for (int k = 0; k < 3; ++k) e[k] += step_x[k];
+        }
+        for (int k = 0; k < 3; ++k) row[k] += step_y[k];
+    }
+    return fragments;
+}
+
+using FillFunction = std::uint64_t (*)(const ScreenTriangle&, const Tile&, const DrawContext&, Framebuffer&);
+
+FillFunction choose_fill(const DrawContext& c) {
+    switch (c.mode) {
+        case Mode::flat: return &fill_triangle<Mode::flat, false, false>;
+        case Mode::gouraud:
+            return c.perspective ? &fill_triangle<Mode::gouraud, true, false>
+                                 : &fill_triangle<Mode::gouraud, false, false>;
+        case Mode::phong:
+            if (c.perspective)
+                return c.local_viewer ? &fill_triangle<Mode::phong, true, true>
+                                      : &fill_triangle<Mode::phong, true, false>;
+            return c.local_viewer ? &fill_triangle<Mode::phong, false, true>
+                                  : &fill_triangle<Mode::phong, false, false>;
+    }
+    return nullptr;
+}
+
+}  // namespace
+
+std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const DrawContext& ctx,
+                         int threads, Framebuffer& fb) {
+    const FillFunction fill = choose_fill(ctx);
+    const int tile_count = grid.count();
+    std::vector<std::uint64_t> tile_fragments(static_cast<std::size_t>(tile_count), 0);
+    std::atomic<int> next_tile{0};
+    auto worker = [&] {
+        for (int i = next_tile.fetch_add(1); i < tile_count; i = next_tile.fetch_add(1)) {
+            const int tx = i % grid.tiles_x, ty = i / grid.tiles_x;
+            const Tile tile{tx * grid.tile_size, ty * grid.tile_size,
+                            std::min(grid.width, (tx + 1) * grid.tile_size),
+                            std::min(grid.height, (ty + 1) * grid.tile_size)};
+            std::uint64_t count = 0;
+            for (const std::uint32_t t : setup.bins[static_cast<std::size_t>(i)])
+                count += fill(setup.screen[t], tile, ctx, fb);
+            tile_fragments[static_cast<std::size_t>(i)] = count;
+        }
+    };
+    const int workers = std::min(threads, tile_count);
+    if (workers <= 1 || setup.screen.empty()) {
+        worker();
+    } else {
+        std::vector<std::thread> pool;
+        for (int i = 1; i < workers; ++i) pool.emplace_back(worker);
+        worker();
+        for (auto& t : pool) t.join();
+    }
+    std::uint64_t fragments = 0;
+    for (const auto c : tile_fragments) fragments += c;
+    return fragments;
+}
+
+}  // namespace subdivkit::raster::detail

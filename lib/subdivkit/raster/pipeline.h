@@ -1,0 +1,151 @@
+#pragma once
+// Private to the raster module: what the stages of draw() hand each other. One file a stage:
+//   render.cpp     draw(): per-draw choices and the vertex stage, then the stages below; render()
+//   clip.cpp       facing, outcodes, Sutherland–Hodgman against near/far and the guard band,
+//                  and the near/far clip of a wireframe segment
+//   setup.cpp      culling, clipping, perspective divide, viewport, snapping, binning
+//   fill.cpp       the tiles across threads: edge functions, depth test, interpolation, shading
+//   wireframe.cpp  the depth-tested wireframe overlay
+//   resolve.cpp    the SSAA box filter to 8 bits
+// Spaces are named in the variables: p_object, p_world, p_clip, p_ndc, p_screen (samples,
+// y down, row 0 at the top) and the fixed-point screen position (1/256 sample).
+
+#include "subdivkit/core/buffers.h"
+#include "subdivkit/raster/image.h"
+#include "subdivkit/raster/lighting.h"
+#include "subdivkit/raster/render.h"
+#include "subdivkit/scene/scene.h"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace subdivkit::raster::detail {
+
+using glm::dvec3;
+using glm::dvec4;
+
+constexpr int subpixel_bits = 8;
+constexpr std::int64_t subpixel = std::int64_t{1} << subpixel_bits;  // fixed-point units per sample
+constexpr std::int64_t half_subpixel = subpixel / 2;                 // the sample centre
+
+enum class Mode { flat, gouraud, phong };
+
+/// The shading choices made once per draw.
+struct DrawContext {
+    Mode mode = Mode::phong;
+    bool perspective = true;
+    bool local_viewer = true;
+    dvec3 eye{0.0};
+    dvec3 v_infinite{0.0};
+};
+
+inline dvec3 safe_normalize(const dvec3& v) {
+    const double len = glm::length(v);
+    return len > 0.0 ? v / len : dvec3(0.0);
+}
+
+/// The unit vector towards the viewer from world point `p`.
+inline dvec3 viewer(const DrawContext& ctx, const dvec3& p) {
+    return ctx.local_viewer ? safe_normalize(ctx.eye - p) : ctx.v_infinite;
+}
+
+/// The vertex stage's output, one entry per mesh vertex (colours: Gouraud only).
+struct Vertices {
+    std::vector<dvec3> p_world, n_world;
+    std::vector<dvec4> p_clip;
+    std::vector<dvec3> color_front, color_back;
+};
+
+// ---- clip.cpp ---------------------------------------------------------------------------------
+
+/// A vertex between the vertex stage and the screen: clipping interpolates all of it linearly.
+struct ClipVertex {
+    dvec4 p_clip;
+    dvec3 p_world;
+    dvec3 n_world;
+    dvec3 color;  // Gouraud colour
+};
+
+/// Bit i set: outside plane i (near, far, then the guard band in x and y; guard = 1 gives the
+/// view frustum itself).
+unsigned outcode(const dvec4& p_clip, double guard);
+
+/// det[x y w] of the three corners: its sign is the sign of the window-space area of the
+/// (clipped) triangle, counter-clockwise positive, even for corners behind the eye.
+double facing_determinant(const dvec4& c0, const dvec4& c1, const dvec4& c2);
+
+/// A small polygon for Sutherland–Hodgman: a triangle clipped by six planes has at most nine
+/// vertices.
+struct Polygon {
+    std::array<ClipVertex, 12> v;
+    int n = 0;
+};
+
+/// Clips `poly` against the planes whose bits are set in `planes`.
+void clip_polygon(Polygon& poly, unsigned planes, double guard);
+
+/// Clips segment a–b against the near and far planes; false when nothing of it is left.
+bool clip_segment_near_far(dvec4& a, dvec4& b);
+
+// ---- setup.cpp --------------------------------------------------------------------------------
+
+/// The viewport transform: NDC to screen samples (y down) and window depth in [0, 1].
+inline dvec3 ndc_to_screen(const dvec3& p_ndc, int width, int height) {
+    return {(p_ndc.x * 0.5 + 0.5) * width, (0.5 - p_ndc.y * 0.5) * height, p_ndc.z * 0.5 + 0.5};
+}
+
+/// A triangle ready for the tiles: snapped corners ordered so that `area` > 0, depth, 1/w and
+/// the attributes the shading mode reads.
+struct ScreenTriangle {
+    std::array<std::int64_t, 3> x, y;  // fixed point, 1/256 sample
+    std::array<double, 3> z;           // window depth in [0, 1]
+    std::array<double, 3> inv_w;
+    std::array<dvec3, 3> p_world, n_world, color;
+    std::int64_t area = 0;              // twice the signed area, fixed point squared, > 0
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // samples covered by the bounding box, inclusive
+    const LightingProgram* program = nullptr;
+    dvec3 flat_color{0.0};
+};
+
+/// The sample grid cut into tiles of `tile_size` samples, row-major.
+struct TileGrid {
+    int width = 0, height = 0, tile_size = 64;
+    int tiles_x = 0, tiles_y = 0;
+    TileGrid(int w, int h, int size)
+        : width(w), height(h), tile_size(size), tiles_x((w + size - 1) / size),
+          tiles_y((h + size - 1) / size) {}
+    int count() const { return tiles_x * tiles_y; }
+};
+
+/// What setup hands the fill stage (and the wireframe).
+struct SetupResult {
+    std::vector<ScreenTriangle> screen;
+    std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into `screen`, mesh order
+    std::vector<std::uint32_t> drawn_faces;        // wireframe: faces that survived culling
+};
+
+/// Culls, clips and projects every face, snaps the corners and bins the screen triangles
+/// (stats: triangles, culled, rejected, clipped, rasterized).
+SetupResult setup_triangles(const core::MeshBuffers& mesh, const Vertices& vertices,
+                            const scene::Scene& scene, const DrawContext& ctx,
+                            const LightingProgram& front, const LightingProgram& back,
+                            const TileGrid& grid, RenderStats& stats);
+
+// ---- fill.cpp ---------------------------------------------------------------------------------
+
+/// Fills every tile's triangles in mesh order, tiles across `threads`; returns the fragments.
+std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const DrawContext& ctx,
+                         int threads, Framebuffer& fb);
+
+// ---- wireframe.cpp ----------------------------------------------------------------------------
+
+/// The edges of `faces`, depth-tested against what `fb` holds.
+void draw_wireframe(const core::MeshBuffers& mesh, const std::vector<dvec4>& p_clip,
+                    const std::vector<std::uint32_t>& faces, const scene::Scene& scene,
+                    Framebuffer& fb);
+
+}  // namespace subdivkit::raster::detail

@@ -1,0 +1,162 @@
+// Triangle setup: facing from the homogeneous determinant, culling, trivial rejection,
+// clipping against the near and far planes and a guard band in x and y (clip.cpp), the
+// perspective divide, the viewport, snapping to 1/256 sample and binning into tiles.
+// Based on: Olano & Greer, "Triangle Scan Conversion using 2D Homogeneous Coordinates"
+// (Graphics Hardware 1997) for facing before the divide; the OpenGL 4.6 specification §14.6.
+
+#include "subdivkit/raster/pipeline.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace subdivkit::raster::detail {
+
+namespace {
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+    const std::int64_t q = a / b;
+    return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
+}
+std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
+
+/// Projects, snaps and bins one (clipped) triangle; slivers and triangles covering no sample
+/// are rejected.
+void emit(const std::array<ClipVertex, 3>& c, bool is_back, bool two_sided,
+          const LightingProgram* program, const dvec3& flat_color, const TileGrid& grid,
+          SetupResult& out, RenderStats& stats) {
+    const int width = grid.width, height = grid.height;
+    ScreenTriangle t;
+    for (int k = 0; k < 3; ++k) {
+        const double inv_w = 1.0 / c[k].p_clip.w;
+        const dvec3 p_screen = ndc_to_screen(dvec3(c[k].p_clip) * inv_w, width, height);
+        t.x[k] = std::llround(p_screen.x * static_cast<double>(subpixel));
+        t.y[k] = std::llround(p_screen.y * static_cast<double>(subpixel));
+        t.z[k] = p_screen.z;
+        t.inv_w[k] = inv_w;
+        t.p_world[k] = c[k].p_world;
+        t.n_world[k] = is_back && two_sided ? -c[k].n_world : c[k].n_world;
+        t.color[k] = c[k].color;
+    }
+    t.area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
+    // In y-down screen space a front face (counter-clockwise in NDC) has area < 0. A sliver
+    // whose snapped corners flipped its orientation covers no sample its neighbours do not.
+    if (t.area == 0 || (t.area < 0) == is_back) {
+        ++stats.rejected;
+        return;
+    }
+    if (t.area < 0) {  // order the corners so that the edge functions are positive inside
+        std::swap(t.x[1], t.x[2]);
+        std::swap(t.y[1], t.y[2]);
+        std::swap(t.z[1], t.z[2]);
+        std::swap(t.inv_w[1], t.inv_w[2]);
+        std::swap(t.p_world[1], t.p_world[2]);
+        std::swap(t.n_world[1], t.n_world[2]);
+        std::swap(t.color[1], t.color[2]);
+        t.area = -t.area;
+    }
+    const std::int64_t min_x = std::min({t.x[0], t.x[1], t.x[2]}), max_x = std::max({t.x[0], t.x[1], t.x[2]});
+    const std::int64_t min_y = std::min({t.y[0], t.y[1], t.y[2]}), max_y = std::max({t.y[0], t.y[1], t.y[2]});
+    t.x0 = static_cast<int>(std::max<std::int64_t>(ceil_div(min_x - half_subpixel, subpixel), 0));
+    t.x1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_x - half_subpixel, subpixel), width - 1));
+    t.y0 = static_cast<int>(std::max<std::int64_t>(ceil_div(min_y - half_subpixel, subpixel), 0));
+    t.y1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_y - half_subpixel, subpixel), height - 1));
+    if (t.x0 > t.x1 || t.y0 > t.y1) {
+        ++stats.rejected;
+        return;
+    }
+    t.program = program;
+    t.flat_color = flat_color;
+    const auto index = static_cast<std::uint32_t>(out.screen.size());
+    out.screen.push_back(t);
+    ++stats.rasterized;
+    for (int ty = t.y0 / grid.tile_size; ty <= t.y1 / grid.tile_size; ++ty)
+        for (int tx = t.x0 / grid.tile_size; tx <= t.x1 / grid.tile_size; ++tx)
+            out.bins[static_cast<std::size_t>(ty) * grid.tiles_x + tx].push_back(index);
+}
+
+}  // namespace
+
+SetupResult setup_triangles(const core::MeshBuffers& mesh, const Vertices& vertices,
+                            const scene::Scene& scene, const DrawContext& ctx,
+                            const LightingProgram& front, const LightingProgram& back,
+                            const TileGrid& grid, RenderStats& stats) {
+    const std::size_t nt = mesh.triangle_count();
+    const bool draw_front = scene.cull != scene::Cull::front;
+    const bool draw_back = scene.cull != scene::Cull::back;
+    const bool has_normals = mesh.has_normals();
+    const auto& p_clip = vertices.p_clip;
+    const auto& p_world = vertices.p_world;
+    stats.triangles = nt;
+    // Guard band: keeps fixed-point coordinates below 2^28, so edge products fit in 63 bits.
+    const double guard = std::clamp(std::ldexp(1.0, 21) / std::max(grid.width, grid.height) - 1.0, 1.0, 16.0);
+    SetupResult out;
+    out.screen.reserve(scene.fill ? nt : 0);
+    out.bins.resize(static_cast<std::size_t>(grid.count()));
+
+    for (std::size_t f = 0; f < nt; ++f) {
+        const std::uint32_t idx[3] = {mesh.indices[3 * f], mesh.indices[3 * f + 1], mesh.indices[3 * f + 2]};
+        const dvec4& c0 = p_clip[idx[0]];
+        const dvec4& c1 = p_clip[idx[1]];
+        const dvec4& c2 = p_clip[idx[2]];
+        // Facing: the sign of det[x y w] equals the sign of the window-space area of the
+        // (clipped) triangle, counter-clockwise positive, even for corners behind the eye.
+        const double det = facing_determinant(c0, c1, c2);
+        if (det == 0.0) {
+            ++stats.rejected;
+            continue;
+        }
+        const bool is_back = det < 0.0;
+        if (is_back ? !draw_back : !draw_front) {
+            ++stats.culled;
+            continue;
+        }
+        const unsigned o0 = outcode(c0, 1.0), o1 = outcode(c1, 1.0), o2 = outcode(c2, 1.0);
+        if (o0 & o1 & o2) {
+            ++stats.rejected;
+            continue;
+        }
+        if (scene.wireframe) out.drawn_faces.push_back(static_cast<std::uint32_t>(f));
+        if (!scene.fill) continue;
+
+        const bool use_back = is_back && scene.two_sided;
+        const LightingProgram* program = use_back ? &back : &front;
+        std::array<ClipVertex, 3> corner;
+        dvec3 face_normal(0.0);
+        if (!has_normals || ctx.mode == Mode::flat)
+            face_normal = safe_normalize(glm::cross(p_world[idx[1]] - p_world[idx[0]], p_world[idx[2]] - p_world[idx[0]]));
+        for (int k = 0; k < 3; ++k) {
+            corner[k].p_clip = p_clip[idx[k]];
+            corner[k].p_world = p_world[idx[k]];
+            corner[k].n_world = has_normals ? vertices.n_world[idx[k]] : face_normal;
+            if (ctx.mode == Mode::gouraud) {
+                if (has_normals) {
+                    corner[k].color = use_back ? vertices.color_back[idx[k]] : vertices.color_front[idx[k]];
+                } else {  // no NORMAL: the corners are lit with the face normal
+                    const dvec3 n = use_back ? -face_normal : face_normal;
+                    corner[k].color = program->shade(corner[k].p_world, n, viewer(ctx, corner[k].p_world));
+                }
+            }
+        }
+        dvec3 flat_color(0.0);
+        if (ctx.mode == Mode::flat) {
+            const dvec3 centroid = (p_world[idx[0]] + p_world[idx[1]] + p_world[idx[2]]) / 3.0;
+            flat_color = program->shade(centroid, use_back ? -face_normal : face_normal, viewer(ctx, centroid));
+        }
+        const unsigned needs_clip = outcode(c0, guard) | outcode(c1, guard) | outcode(c2, guard);
+        if (!needs_clip) {
+            emit(corner, is_back, scene.two_sided, program, flat_color, grid, out, stats);
+            continue;
+        }
+        ++stats.clipped;
+        Polygon poly;
+        poly.n = 3;
+        for (int k = 0; k < 3; ++k) poly.v[k] = corner[k];
+        clip_polygon(poly, needs_clip, guard);
+        for (int i = 1; i + 1 < poly.n; ++i)
+            emit({poly.v[0], poly.v[i], poly.v[i + 1]}, is_back, scene.two_sided, program, flat_color, grid, out,
+                 stats);
+    }
+    return out;
+}
+
+}  // namespace subdivkit::raster::detail
