@@ -12,8 +12,6 @@ add_executable(subdivkit_cli
   bench_command.cpp
   compare_support.cpp
   sphere_target.cpp
-  bench_peers.cpp
-  bench_peers_cgal.cpp
   ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp  # huge-page operator new
 )
 set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
@@ -22,8 +20,7 @@ target_link_libraries(subdivkit_cli PRIVATE subdivkit::shapes subdivkit::subdiv 
                       subdivkit::io vendor::cli11 vendor::fmt)
 target_compile_definitions(subdivkit_cli PRIVATE SUBDIVKIT_VERSION="${PROJECT_VERSION}")
 subdivkit_target_warnings(subdivkit_cli)
-target_link_libraries(subdivkit_cli PRIVATE subdivkit::flat subdivkit::memory vendor::opensubdiv
-                      vendor::cgal vendor::openmesh_tools)
+target_link_libraries(subdivkit_cli PRIVATE subdivkit::flat subdivkit::memory)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::stress)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster)
 set_source_files_properties(compare_support.cpp PROPERTIES

@@ -5,7 +5,6 @@
 
 #include "commands.h"
 #include "interrupt.h"
-#include "bench_peers.h"
 #include "compare_support.h"
 
 #include "subdivkit/compare/report.h"
@@ -272,11 +271,7 @@ void add_bench_command(CLI::App& app) {
                     "Render stage image side in pixels (0: no render stage)")
         ->capture_default_str();
     cmd->add_flag("--no-export", args->no_export, "Leave out the glTF export stage");
-    auto peers = std::make_shared<peers::PeersCliArgs>();  // --peers: bench_peers.cpp
-    peers::add_peers_options(cmd, *peers);
-    cmd->callback([args, peers] {
-        if (!peers::run_peers_command(*peers)) run_bench(*args);
-    });
+    cmd->callback([args] { run_bench(*args); });
 }
 
 }  // namespace subdivkit::cli

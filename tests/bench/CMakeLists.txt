@@ -30,12 +30,13 @@ subdivkit_bench(gl_reference_bench SOURCES gl_reference_bench.cpp
                 DEPS subdivkit_gl_reference subdivkit::raster subdivkit::normals subdivkit::shapes
                      subdivkit::subdiv)
 
-# Ours against OpenSubdiv, CGAL and OpenMesh (the contestants live with the CLI's bench --peers).
+# Ours against OpenSubdiv, CGAL and OpenMesh: the contestants (peers*.cpp, compiled once; the
+# OpenSubdiv and OpenMesh ones run compare/references.h), driven by peers_bench (--table: the
+# README's table).
 if(TARGET vendor::cgal AND TARGET vendor::opensubdiv)
-  set(_apps ${PROJECT_SOURCE_DIR}/apps/subdivkit)
-  subdivkit_bench(peers_bench SOURCES peers_bench.cpp ${_apps}/bench_peers.cpp ${_apps}/bench_peers_cgal.cpp
-                  DEPS subdivkit::flat subdivkit::normals subdivkit::subdiv subdivkit::shapes
-                       vendor::opensubdiv vendor::cgal vendor::openmesh_tools vendor::fmt)
-  target_include_directories(peers_bench PRIVATE ${_apps})
-  target_include_directories(peers_bench_small_pages PRIVATE ${_apps})
+  add_library(subdivkit_peers STATIC peers.cpp peers_cgal.cpp)
+  target_link_libraries(subdivkit_peers PUBLIC subdivkit::compare subdivkit::flat subdivkit::normals
+                        subdivkit::subdiv subdivkit::shapes vendor::cgal vendor::fmt)
+  subdivkit_target_warnings(subdivkit_peers)
+  subdivkit_bench(peers_bench SOURCES peers_bench.cpp DEPS subdivkit_peers)
 endif()

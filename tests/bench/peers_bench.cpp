@@ -1,11 +1,11 @@
-// Driver of the peer comparison (apps/subdivkit/bench_peers.cpp), three ways:
+// Driver of the peer comparison (peers.cpp), three ways:
 //   peers_bench                         Google Benchmark, warm, every contestant × level
 //   peers_bench --table [--levels 6,8,9,10] [--repeats 5] [--no-cold] [--only k1,k2]
 //                                       the README's table: warm medians here, cold runs in
 //                                       fresh processes, ratios against the targets
 //   peers_bench --cold KEY LEVEL        one cold run (what --table spawns)
 
-#include "bench_peers.h"
+#include "peers.h"
 
 #include <benchmark/benchmark.h>
 
@@ -18,7 +18,7 @@
 
 #include <unistd.h>
 
-using namespace subdivkit::cli;
+using namespace subdivkit::bench;
 
 namespace {
 

@@ -1,16 +1,15 @@
 #pragma once
-// subdivkit bench --peers: our operators against OpenSubdiv, CGAL and OpenMesh on the same
-// sphere, in one run on one machine (README, Performance). Also driven by the Google Benchmark
-// suite tests/bench/peers_bench.cpp.
-
-#include <CLI/CLI.hpp>
+// The peer comparison: our operators against OpenSubdiv, CGAL and OpenMesh on the same sphere,
+// in one run on one machine (README, Performance), driven by tests/bench/peers_bench.cpp (its
+// Google Benchmark suite and the --table the README quotes). The OpenSubdiv and OpenMesh
+// contestants run the compare module's wrappers (compare/references.h).
 
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
-namespace subdivkit::cli::peers {
+namespace subdivkit::bench::peers {
 
 /// What a contestant's output was checked against.
 struct Check {
@@ -70,20 +69,4 @@ int run_cold_child(const std::string& key, int level);
 /// Markdown: the measurements, then the targets' ratios (ours / peer) per level.
 std::string format_table(const std::vector<Measurement>& rows);
 
-/// The options `subdivkit bench` gains: --peers (run the table), --peers-levels,
-/// --peers-repeats, --peers-only, --no-cold, and the internal --peers-cold KEY:LEVEL.
-struct PeersCliArgs {
-    bool peers = false;
-    std::string levels = "6,8,9,10";
-    int repeats = 5;
-    std::string only;
-    bool no_cold = false;
-    std::string cold;  ///< "key:level": the fresh-process side of a cold measurement
-};
-void add_peers_options(CLI::App* bench, PeersCliArgs& args);
-
-/// Runs the peer table (or one cold child) when the options ask for it; false otherwise.
-/// \throw core::InvalidInput when a check fails or an option is bad.
-bool run_peers_command(const PeersCliArgs& args);
-
-}  // namespace subdivkit::cli::peers
+}  // namespace subdivkit::bench::peers

@@ -1,9 +1,9 @@
-// The CGAL contestant of bench --peers (CGAL is kept to this one file: it is slow to compile):
+// The CGAL contestant of the peer comparison (CGAL is kept to this one file: it is slow to compile):
 // Surface_mesh refined by Subdivision_method_3::PTQ with a mask that places each edge point at
 // the normalised midpoint and keeps the old vertices, i.e. our midpoint 1→4 on the sphere.
 
-#include "bench_peers.h"
-#include "bench_peers_check.h"
+#include "peers.h"
+#include "peers_check.h"
 
 #include "subdivkit/shapes/solids.h"
 
@@ -15,7 +15,7 @@
 #include <cmath>
 #include <memory>
 
-namespace subdivkit::cli::peers {
+namespace subdivkit::bench::peers {
 
 namespace {
 
@@ -76,4 +76,4 @@ Contestant cgal_ptq_contestant() {
     return c;
 }
 
-}  // namespace subdivkit::cli::peers
+}  // namespace subdivkit::bench::peers

@@ -1,14 +1,14 @@
 #pragma once
-// Output checks shared by the peer contestants (bench_peers.cpp, bench_peers_cgal.cpp).
+// Output checks shared by the peer contestants (peers.cpp, peers_cgal.cpp).
 
-#include "bench_peers.h"
+#include "peers.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
-namespace subdivkit::cli::peers {
+namespace subdivkit::bench::peers {
 
 /// Faces the tetrahedron has after `level` splits of 1→`factor`.
 inline std::uint64_t expected_faces(int level, int factor) {
@@ -52,4 +52,4 @@ Check check_indexed(std::uint64_t n_vertices, const std::vector<std::uint32_t>& 
     return c;
 }
 
-}  // namespace subdivkit::cli::peers
+}  // namespace subdivkit::bench::peers

@@ -1,11 +1,12 @@
-// subdivkit bench --peers: the contestants, the runner and the table. Every contestant builds
+// The peer comparison: the contestants, the runner and the table. Every contestant builds
 // the level-L sphere from the lecture's tetrahedron, single-threaded unless its name says
 // otherwise; every output is checked (face count, closed manifold, vertices on the sphere)
 // outside the timed region.
 
-#include "bench_peers.h"
-#include "bench_peers_check.h"
+#include "peers.h"
+#include "peers_check.h"
 
+#include "subdivkit/compare/references.h"
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/topology.h"
@@ -16,10 +17,6 @@
 
 #include <fmt/core.h>
 
-#include <OpenMesh/Tools/Subdivider/Uniform/LoopT.hh>
-#include <opensubdiv/far/primvarRefiner.h>
-#include <opensubdiv/far/topologyDescriptor.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -27,13 +24,14 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <span>
 #include <sstream>
+#include <vector>
 
 #include <sys/resource.h>
 #include <time.h>
-#include <unistd.h>
 
-namespace subdivkit::cli::peers {
+namespace subdivkit::bench::peers {
 
 Contestant cgal_ptq_contestant();  // bench_peers_cgal.cpp
 
@@ -154,80 +152,35 @@ Contestant face_average_normals() {
 
 // OpenSubdiv: Far Loop topology refined uniformly, varying (linear) interpolation of the
 // points level by level, every level's points normalised: the same midpoint 1→4 sphere.
-struct OsdPoint {
-    double p[3];
-    void Clear() { p[0] = p[1] = p[2] = 0.0; }
-    void AddWithWeight(const OsdPoint& src, float w) {
-        p[0] += w * src.p[0];
-        p[1] += w * src.p[1];
-        p[2] += w * src.p[2];
-    }
-};
-
-struct OsdState {
-    std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> refiner;
-    std::vector<OsdPoint> points;
-    int level = 0;
-};
-
 Contestant opensubdiv() {
-    namespace Far = OpenSubdiv::Far;
-    namespace Sdc = OpenSubdiv::Sdc;
-    auto st = std::make_shared<OsdState>();
+    auto st = std::make_shared<compare::OsdRefinement>();
     Contestant c;
     c.key = "osd";
     c.name = "OpenSubdiv Far: Loop topology + varying interpolation + normalise";
     c.scheme = "1to4";
     c.run = [st](int level) {
         const auto& d = shapes::tetrahedron_data();
-        std::vector<int> verts_per_face(d.triangles.size(), 3), indices;
-        for (const auto& t : d.triangles) indices.insert(indices.end(), t.begin(), t.end());
-        Far::TopologyDescriptor desc;
-        desc.numVertices = static_cast<int>(d.vertices.size());
-        desc.numFaces = static_cast<int>(d.triangles.size());
-        desc.numVertsPerFace = verts_per_face.data();
-        desc.vertIndicesPerFace = indices.data();
-        using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-        Sdc::Options options;
-        options.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
-        st->refiner.reset(Factory::Create(desc, Factory::Options(Sdc::SCHEME_LOOP, options)));
-        Far::TopologyRefiner::UniformOptions uniform(level);
-        st->refiner->RefineUniform(uniform);
-        st->points.resize(static_cast<std::size_t>(st->refiner->GetNumVerticesTotal()));
-        for (std::size_t i = 0; i < d.vertices.size(); ++i)
-            for (int k = 0; k < 3; ++k) st->points[i].p[k] = d.vertices[i][k];
-        Far::PrimvarRefiner primvar(*st->refiner);
-        OsdPoint* src = st->points.data();
-        for (int l = 1; l <= level; ++l) {
-            OsdPoint* dst = src + st->refiner->GetLevel(l - 1).GetNumVertices();
-            primvar.InterpolateVarying(l, src, dst);
-            const int n = st->refiner->GetLevel(l).GetNumVertices();
-            for (int i = 0; i < n; ++i) {
-                double* p = dst[i].p;
-                const double s = 1.0 / std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-                p[0] *= s;
-                p[1] *= s;
-                p[2] *= s;
-            }
-            src = dst;
-        }
-        st->level = level;
+        std::vector<std::array<double, 3>> points;
+        for (const auto& p : d.vertices) points.push_back({p[0], p[1], p[2]});
+        *st = compare::osd_refine(points, d.triangles, level, compare::OsdWeights::linear,
+                                  [](std::span<compare::OsdPoint> level_points) {
+                                      for (auto& p : level_points) {
+                                          const double s = 1.0 / std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+                                          p.x *= s;
+                                          p.y *= s;
+                                          p.z *= s;
+                                      }
+                                  });
     };
     c.check = [st](int level) {
-        const auto& last = st->refiner->GetLevel(level);
-        std::vector<std::uint32_t> tris;
-        tris.reserve(3 * static_cast<std::size_t>(last.GetNumFaces()));
-        for (int f = 0; f < last.GetNumFaces(); ++f)
-            for (int v : last.GetFaceVertices(f)) tris.push_back(static_cast<std::uint32_t>(v));
-        const OsdPoint* first = st->points.data() + st->points.size() - last.GetNumVertices();
-        const auto point = [first](std::uint64_t i) { return first[i].p; };
-        return check_indexed(static_cast<std::uint64_t>(last.GetNumVertices()), tris, point,
-                             expected_faces(level, 4));
+        const auto fine = st->finest();
+        const auto point = [fine](std::uint64_t i) {
+            const auto& p = fine[i];
+            return std::array<double, 3>{p.x, p.y, p.z};
+        };
+        return check_indexed(fine.size(), st->finest_triangles(), point, expected_faces(level, 4));
     };
-    c.release = [st] {
-        st->refiner.reset();
-        st->points = {};
-    };
+    c.release = [st] { *st = compare::OsdRefinement(); };
     return c;
 }
 
@@ -239,10 +192,7 @@ Contestant openmesh_loop() {
     c.scheme = "1to4";
     c.run = [mesh](int level) {
         *mesh = shapes::tetrahedron<core::TriMesh>();
-        OpenMesh::Subdivider::Uniform::LoopT<core::TriMesh, double> loop;
-        loop.attach(*mesh);
-        loop(static_cast<std::size_t>(level));
-        loop.detach();
+        compare::om_loop(*mesh, level);
         for (auto v : mesh->vertices()) mesh->set_point(v, mesh->point(v).normalized());
     };
     c.check = [mesh](int level) { return check_openmesh(*mesh, expected_faces(level, 4)); };
@@ -289,7 +239,7 @@ const Contestant& find(const std::vector<Contestant>& all, const std::string& ke
         if (c.key == key) return c;
     std::string keys;
     for (const auto& c : all) keys += (keys.empty() ? "" : ", ") + c.key;
-    core::fail<core::InvalidInput>("bench --peers: unknown contestant '", key, "' (expected ",
+    core::fail<core::InvalidInput>("peers: unknown contestant '", key, "' (expected ",
                                    keys, ")");
 }
 
@@ -307,7 +257,7 @@ std::string capture(const std::vector<std::string>& argv) {
     std::string cmd;
     for (const auto& a : argv) cmd += "'" + a + "' ";
     std::FILE* p = popen(cmd.c_str(), "r");
-    if (!p) core::fail<core::IOError>("bench --peers: cannot start ", argv.front());
+    if (!p) core::fail<core::IOError>("peers: cannot start ", argv.front());
     std::string out;
     char buf[512];
     while (std::fgets(buf, sizeof buf, p)) out += buf;
@@ -363,8 +313,8 @@ std::vector<Measurement> run_peers(const PeerOptions& opts) {
         for (const auto& key : split_list(opts.only)) chosen.push_back(&find(all, key));
     for (int level : opts.levels)
         if (level < 0 || level > 11)
-            core::fail<core::InvalidInput>("bench --peers: level ", level, " is outside 0..11");
-    if (opts.repeats < 1) core::fail<core::InvalidInput>("bench --peers: --repeats must be >= 1");
+            core::fail<core::InvalidInput>("peers: level ", level, " is outside 0..11");
+    if (opts.repeats < 1) core::fail<core::InvalidInput>("peers: --repeats must be >= 1");
 
     std::vector<Measurement> rows;
     for (int level : opts.levels)
@@ -507,52 +457,4 @@ std::string format_table(const std::vector<Measurement>& rows) {
     return out;
 }
 
-void add_peers_options(CLI::App* bench, PeersCliArgs& args) {
-    bench->add_flag("--peers", args.peers,
-                    "Time ours against OpenSubdiv, CGAL, OpenMesh and memcpy (README, "
-                    "Performance); prints a Markdown table");
-    bench->add_option("--peers-levels", args.levels, "Levels for --peers, comma-separated")
-        ->capture_default_str();
-    bench->add_option("--peers-repeats", args.repeats, "Warm repeats for --peers (median)")
-        ->capture_default_str();
-    bench->add_option("--peers-only", args.only, "Contestant keys for --peers, comma-separated");
-    bench->add_flag("--no-cold", args.no_cold, "Skip the fresh-process (cold) runs of --peers");
-    bench->add_option("--peers-cold", args.cold, "Internal: one cold run, KEY:LEVEL")
-        ->group("");
-}
-
-bool run_peers_command(const PeersCliArgs& args) {
-    if (!args.cold.empty()) {
-        const auto colon = args.cold.rfind(':');
-        if (colon == std::string::npos)
-            core::fail<core::InvalidInput>("--peers-cold ", args.cold, " is not KEY:LEVEL");
-        const int status = run_cold_child(args.cold.substr(0, colon),
-                                          std::stoi(args.cold.substr(colon + 1)));
-        if (status != 0) core::fail<core::InvalidInput>("--peers-cold ", args.cold, ": check failed");
-        return true;
-    }
-    if (!args.peers) return false;
-    PeerOptions opts;
-    opts.levels.clear();
-    for (const auto& l : split_list(args.levels)) opts.levels.push_back(std::stoi(l));
-    opts.repeats = args.repeats;
-    opts.only = args.only;
-    opts.cold = !args.no_cold;
-    char self[4096];
-    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-    const std::string exe = n > 0 ? std::string(self, static_cast<std::size_t>(n)) : "subdivkit";
-    opts.cold_command = [exe](const std::string& key, int level) {
-        return std::vector<std::string>{exe, "bench", "--peers-cold",
-                                        key + ":" + std::to_string(level)};
-    };
-    opts.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
-    const auto rows = run_peers(opts);
-    fmt::print("{}", format_table(rows));
-    for (const auto& r : rows)
-        if (!r.check.ok)
-            core::fail<core::InvalidInput>("bench --peers: ", r.key, " at level ", r.level,
-                                           " failed its check: ", r.check.note);
-    return true;
-}
-
-}  // namespace subdivkit::cli::peers
+}  // namespace subdivkit::bench::peers
