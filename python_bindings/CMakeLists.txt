@@ -2,7 +2,9 @@
 #
 # The build assembles an importable package in <build>/python/subdivkit/: the pure-Python files
 # of python_bindings/subdivkit/ are copied there and the extension `_core` is linked next to
-# them, so `PYTHONPATH=<build>/python /usr/bin/python3 -c "import subdivkit"` works.
+# them, so `PYTHONPATH=<build>/python /usr/bin/python3 -c "import subdivkit"` works. Installed
+# (component python) into <prefix>/${SUBDIVKIT_PYTHON_INSTALL_DIR}/subdivkit, Debian's layout;
+# `pip install --no-build-isolation .` at the top of the tree installs it through setup.py.
 find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 
@@ -34,7 +36,7 @@ endforeach()
 
 pybind11_add_module(subdivkit_python MODULE NO_EXTRAS ${sources})
 target_link_libraries(subdivkit_python PRIVATE ${deps})
-target_compile_definitions(subdivkit_python PRIVATE ${have} SUBDIVKIT_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(subdivkit_python PRIVATE ${have})
 set_target_properties(subdivkit_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 subdivkit_target_warnings(subdivkit_python)
@@ -53,9 +55,17 @@ endforeach()
 add_custom_target(subdivkit_python_package ALL DEPENDS ${copied})
 add_dependencies(subdivkit_python subdivkit_python_package)
 
+set(SUBDIVKIT_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Where the Python package is installed, relative to the prefix (Debian's layout)")
+install(TARGETS subdivkit_python LIBRARY DESTINATION ${SUBDIVKIT_PYTHON_INSTALL_DIR}/subdivkit
+        COMPONENT python)
+list(TRANSFORM package_files PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/subdivkit/ OUTPUT_VARIABLE _py_sources)
+install(FILES ${_py_sources} DESTINATION ${SUBDIVKIT_PYTHON_INSTALL_DIR}/subdivkit COMPONENT python)
+
 # pytest, one ctest entry per test file, run with Debian's interpreter against the built package.
 # ctest fails any non-zero exit status, so pytest's 5 ("no tests collected") is a failure too.
-if(SUBDIVKIT_BUILD_TESTS)
+option(SUBDIVKIT_PYTHON_TESTS "Register the pytest suites with ctest" ON)
+if(SUBDIVKIT_PYTHON_TESTS)
   set(py_tests test_arrays test_sphere test_subdivide test_normals test_errors)
   foreach(module io metrics raster compare stress)
     if(module IN_LIST bound AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${module}.py)
@@ -72,6 +82,6 @@ if(SUBDIVKIT_BUILD_TESTS)
              COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/tests/${test}.py
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    set_tests_properties(python.${test} PROPERTIES ENVIRONMENT "${py_env}")
+    set_tests_properties(python.${test} PROPERTIES ENVIRONMENT "${py_env}" TIMEOUT 300)
   endforeach()
 endif()

@@ -9,7 +9,7 @@ function(subdivkit_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} subdivkit_test_support GTest::gtest_main)
   subdivkit_target_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
 add_library(subdivkit_test_support INTERFACE)
@@ -49,6 +49,3 @@ subdivkit_test(flat_test SOURCES flat/flat_sphere_test.cpp flat/error_target_tes
 subdivkit_test(memory_test SOURCES memory/large_pages_test.cpp
                ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp DEPS subdivkit::memory)
 
-if(SUBDIVKIT_BUILD_BENCH)
-  add_subdirectory(bench)
-endif()

@@ -1,5 +1,6 @@
 #include "compare_support.h"
 
+#include "data_dir.h"
 #include "memory_budget.h"
 
 #include "subdivkit/core/error.h"
@@ -39,7 +40,7 @@ void require_sweep_memory(const compare::SweepOptions& opts) {
 
 std::filesystem::path plot_script_path() {
     if (const char* env = std::getenv("SUBDIVKIT_PLOT_SCRIPT"); env && *env) return env;
-    return std::filesystem::path(SUBDIVKIT_SOURCE_DIR) / "tools" / "plot_compare.py";
+    return data_dir() / "plot_compare.py";
 }
 
 std::filesystem::path temporary_path(const std::filesystem::path& near, const std::string& suffix) {

@@ -13,8 +13,8 @@ namespace subdivkit::cli {
 /// would have more than 2³⁰ faces or not fit in the available memory.
 void require_sweep_memory(const compare::SweepOptions& opts);
 
-/// The plotting script: $SUBDIVKIT_PLOT_SCRIPT if set, else tools/plot_compare.py of the
-/// source tree this binary was built from.
+/// The plotting script: $SUBDIVKIT_PLOT_SCRIPT if set, else plot_compare.py in data_dir()
+/// (installed from tools/plot_compare.py).
 std::filesystem::path plot_script_path();
 
 /// `/usr/bin/python3 plot_compare.py <mode> <csv> <png>` with mode "compare" or "pareto".

@@ -4,6 +4,7 @@
 #include "interrupt.h"
 
 #include "subdivkit/core/error.h"
+#include "subdivkit/version.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>

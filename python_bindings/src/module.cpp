@@ -4,6 +4,8 @@
 
 #include "bindings.h"
 
+#include "subdivkit/version.h"
+
 #include <OpenMesh/Core/System/omstream.hh>
 
 namespace py = pybind11;
