@@ -1,51 +1,78 @@
 #!/usr/bin/env bash
-# Installs what subdivkit needs on Debian 12 (only what is missing), then configures and builds
-# it in ./build (Release, warnings as errors). Safe to run again: each step is skipped when done.
-#   tools/setup.sh            # install + build
+# Installs what subdivkit needs on Debian 12 (only what is missing; sudo only when not root),
+# then configures and builds it in ./build (Release, warnings as errors, unity build).
+#   tools/setup.sh            # the main job: the CLI and the Python module, nothing else
+#   tools/setup.sh --tests    # also what the tests need, and the benchmarks and packaging tests
+#                             # in build/ (tools/run-tests.sh calls this)
 #   BUILD_DIR=out tools/setup.sh
+# Safe to run again: installed packages are skipped, and the build is incremental.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
+tests=0
+[ "${1:-}" = "--tests" ] && tests=1
 
-# Debian packages. One list, grouped by what needs them.
-packages=(
+# Debian packages, grouped by what needs them.
+main_packages=(
   # toolchain
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config ccache
   # libraries the toolkit links
   libopenmesh-dev libcgal-dev libosd-dev libtinygltf-dev libglm-dev
-  libcli11-dev libfmt-dev nlohmann-json3-dev libstb-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
-  # Python bindings, their tests and the plotting scripts (Debian's /usr/bin/python3)
-  python3 python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
-  # the OpenGL reference renderer used by the tests (Mesa llvmpipe, headless)
-  libosmesa6-dev libgl-dev
-  # sanitizer and fuzzing builds
-  clang libclang-rt-14-dev
+  libcli11-dev libfmt-dev nlohmann-json3-dev libstb-dev libembree-dev
+  # the Python module (Debian's /usr/bin/python3)
+  python3 python3-dev pybind11-dev python3-numpy
 )
+test_packages=(
+  # C++ tests and benchmarks, sanitizer and fuzzing builds
+  libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
+  # the OpenGL reference renderer (Mesa llvmpipe, headless) and the POV-Ray reference
+  libosmesa6-dev libgl-dev povray
+  # Python tests, plots, sweeps on Dask, and installing the module with pip
+  python3-pytest python3-matplotlib python3-dask python3-distributed
+  python3-venv python3-pip python3-setuptools python3-wheel
+  # the .deb package (dpkg-shlibdeps) and its test
+  dpkg-dev file
+)
+packages=("${main_packages[@]}")
+((tests)) && packages+=("${test_packages[@]}")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-# JavaScript tooling (the Khronos glTF-Validator) needs node and npm; keep an existing install.
-command -v node >/dev/null 2>&1 || missing+=(nodejs)
-command -v npm >/dev/null 2>&1 || missing+=(npm)
+# The tests' Khronos glTF-Validator needs node and npm; keep an existing install of either.
+if ((tests)); then
+  command -v node >/dev/null 2>&1 || missing+=(nodejs)
+  command -v npm >/dev/null 2>&1 || missing+=(npm)
+fi
 
 if ((${#missing[@]})); then
   SUDO=""
   [ "$(id -u)" -eq 0 ] || SUDO="sudo"
   echo "setup: installing ${missing[*]}"
   $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  # --force-unsafe-io: dpkg skips its fsync per file (a fresh install; a crash means reinstall).
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends \
+    -o Dpkg::Options::=--force-unsafe-io "${missing[@]}" >/dev/null
 fi
 
 # The glTF-Validator from the npm registry, pinned, into tools/node_modules.
-if [ ! -f tools/node_modules/gltf-validator/package.json ]; then
+if ((tests)) && [ ! -f tools/node_modules/gltf-validator/package.json ]; then
   echo "setup: installing gltf-validator"
   (cd tools && npm install --silent --no-audit --no-fund)
 fi
 
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSUBDIVKIT_WERROR=ON \
-      -DSUBDIVKIT_BUILD_PYTHON=ON -DPython_EXECUTABLE=/usr/bin/python3 >/dev/null
+config=(-DCMAKE_BUILD_TYPE=Release -DSUBDIVKIT_WERROR=ON -DCMAKE_UNITY_BUILD=ON
+        -DSUBDIVKIT_BUILD_PYTHON=ON -DPython_EXECUTABLE=/usr/bin/python3)
+command -v ccache >/dev/null && config+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+if ((tests)); then
+  # The C++ suites run in the sanitizer tree (tools/sanitize.sh); this tree adds the Python,
+  # packaging and benchmark-smoke tests of the very binaries command 1 builds.
+  config+=(-DSUBDIVKIT_BUILD_TESTS=OFF -DSUBDIVKIT_BUILD_BENCH=ON -DSUBDIVKIT_PYTHON_TESTS=ON
+           -DSUBDIVKIT_PACKAGE_TESTS=ON)
+elif [ ! -f "$BUILD_DIR/CMakeCache.txt" ]; then
+  config+=(-DSUBDIVKIT_BUILD_TESTS=OFF -DSUBDIVKIT_BUILD_BENCH=OFF -DSUBDIVKIT_PYTHON_TESTS=OFF
+           -DSUBDIVKIT_PACKAGE_TESTS=OFF)
+fi
+cmake -S . -B "$BUILD_DIR" -G Ninja "${config[@]}" >/dev/null
 cmake --build "$BUILD_DIR" -j"$(nproc)"
-echo "setup: built $BUILD_DIR/bin/subdivkit"
+echo "setup: built $BUILD_DIR/bin/subdivkit and the Python module in $BUILD_DIR/python"

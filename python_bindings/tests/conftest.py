@@ -11,6 +11,20 @@ import numpy as np
 import pytest
 
 
+def pytest_sessionfinish(session, exitstatus):
+    """With SUBDIVKIT_NO_SKIPS=1 (tools/run-tests.sh sets it) a skipped test fails the run:
+    there every dependency is supposed to be installed, so a skip hides a missing one."""
+    if os.environ.get("SUBDIVKIT_NO_SKIPS") != "1" or exitstatus != 0:
+        return
+    reporter = session.config.pluginmanager.get_plugin("terminalreporter")
+    skipped = reporter.stats.get("skipped", []) if reporter else []
+    if skipped:
+        for report in skipped:
+            print(f"\nskipped (counted as a failure, SUBDIVKIT_NO_SKIPS=1): {report.nodeid}: "
+                  f"{report.longrepr[-1] if isinstance(report.longrepr, tuple) else report.longrepr}")
+        session.exitstatus = 1
+
+
 @pytest.fixture(scope="session")
 def cli() -> Path:
     path = os.environ.get("SUBDIVKIT_CLI")

@@ -9,5 +9,5 @@ target_compile_definitions(cli_test PRIVATE SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF
 add_dependencies(cli_test subdivkit_cli)
 subdivkit_target_warnings(cli_test)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                     PROPERTIES ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
                                 FIXTURES_SETUP gltf_out FIXTURES_REQUIRED gltf_out_clean)

@@ -16,7 +16,7 @@ target_compile_definitions(io_test PRIVATE SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF_
                            SUBDIVKIT_VERSION="${PROJECT_VERSION}")
 subdivkit_target_warnings(io_test)
 gtest_discover_tests(io_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                     PROPERTIES ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
                                 FIXTURES_SETUP gltf_out FIXTURES_REQUIRED gltf_out_clean)
 
 # Fails (never skips) when node or the validator is missing: tools/setup.sh installs both.

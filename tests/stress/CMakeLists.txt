@@ -16,7 +16,7 @@ endif()
 add_dependencies(stress_cli_test subdivkit_cli)
 subdivkit_target_warnings(stress_cli_test)
 gtest_discover_tests(stress_cli_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                     PROPERTIES ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
 add_executable(bad_input_test bad_input_test.cpp)
 target_link_libraries(bad_input_test PRIVATE subdivkit::io subdivkit::scene vendor::json
@@ -25,4 +25,4 @@ target_compile_definitions(bad_input_test PRIVATE SUBDIVKIT_EXE="$<TARGET_FILE:s
 add_dependencies(bad_input_test subdivkit_cli)
 subdivkit_target_warnings(bad_input_test)
 gtest_discover_tests(bad_input_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                     PROPERTIES ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
