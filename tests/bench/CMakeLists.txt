@@ -2,22 +2,27 @@
 # subdivkit_bench(<name> SOURCES files... DEPS targets...) builds bench/<name> with the CLI's
 # huge-page operator new (lib/subdivkit/memory/large_pages_new.cpp), so that ours and the peers
 # allocate alike, and bench/<name>_small_pages without it, to measure what huge pages buy.
+# Each also gets a ctest entry, bench.<name>, that runs every benchmark once (one iteration, no
+# figures): a benchmark that no longer builds or runs fails the tests instead of rotting.
 find_package(benchmark REQUIRED)
 
 function(subdivkit_bench name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
-  foreach(variant IN ITEMS "" "_small_pages")
-    set(target ${name}${variant})
-    if(variant STREQUAL "")
-      add_executable(${target} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp)
-    else()
-      add_executable(${target} ${ARG_SOURCES})
-    endif()
-    target_link_libraries(${target} PRIVATE ${ARG_DEPS} subdivkit::memory benchmark::benchmark)
-    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  # The sources are compiled once; the two executables differ only in the operator new linked.
+  add_library(${name}_objects OBJECT ${ARG_SOURCES})
+  target_link_libraries(${name}_objects PUBLIC ${ARG_DEPS} subdivkit::memory benchmark::benchmark)
+  target_include_directories(${name}_objects PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+  subdivkit_target_warnings(${name}_objects)
+  add_executable(${name} ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp)
+  add_executable(${name}_small_pages)
+  foreach(target ${name} ${name}_small_pages)
+    target_link_libraries(${target} PRIVATE ${name}_objects)
     subdivkit_target_warnings(${target})
     set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
   endforeach()
+  add_test(NAME bench.${name} COMMAND ${name} --benchmark_min_time=0 --benchmark_format=console)
+  set_tests_properties(bench.${name} PROPERTIES TIMEOUT 300 RUN_SERIAL ON
+                       ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
 subdivkit_bench(split_bench SOURCES split_bench.cpp DEPS subdivkit::subdiv subdivkit::shapes)

@@ -23,9 +23,6 @@ target_include_directories(subdivkit_gl_reference PUBLIC ${PROJECT_SOURCE_DIR}/t
 target_link_libraries(subdivkit_gl_reference PUBLIC subdivkit::core subdivkit::scene vendor::glm
                       PRIVATE vendor::osmesa vendor::stb)
 subdivkit_target_warnings(subdivkit_gl_reference)
-# Its Context holds types from reference_renderer.cpp's anonymous namespace; in a unity file
-# that is no longer the main file, and GCC's -Wsubobject-linkage objects.
-set_target_properties(subdivkit_gl_reference PROPERTIES UNITY_BUILD OFF)
 
 if(NOT SUBDIVKIT_BUILD_TESTS)
   return()  # built for the benchmarks only
