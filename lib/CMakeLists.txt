@@ -8,7 +8,6 @@ subdivkit_module(normals SOURCES subdivkit/normals/face_average.cpp DEPS subdivk
 subdivkit_module(io SOURCES subdivkit/io/gltf_write.cpp subdivkit/io/gltf_validate.cpp
                  subdivkit/io/gltf_read.cpp subdivkit/io/gltf_material.cpp subdivkit/io/gltf_scene.cpp
                  DEPS subdivkit::core subdivkit::scene vendor::tinygltf vendor::json vendor::glm)
-target_compile_definitions(subdivkit_io PRIVATE SUBDIVKIT_VERSION="${PROJECT_VERSION}")
 subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp DEPS subdivkit::core vendor::glm vendor::json)
 subdivkit_module(raster SOURCES subdivkit/raster/image.cpp subdivkit/raster/lighting.cpp
                  subdivkit/raster/render.cpp subdivkit/raster/clip.cpp subdivkit/raster/setup.cpp

@@ -29,10 +29,7 @@
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf_model.h"
-
-#ifndef SUBDIVKIT_VERSION
-#error "SUBDIVKIT_VERSION must be defined by the build (see lib/CMakeLists.txt)"
-#endif
+#include "subdivkit/version.h"
 
 namespace subdivkit::io {
 
