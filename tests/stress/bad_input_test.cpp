@@ -153,8 +153,10 @@ TEST(BadInputCli, RenderRejectsEveryBadSceneCleanly) {
 }
 
 TEST(BadGltf, FuzzFindingsStayFixed) {
-    // Inputs the fuzzers found (tests/data/bad/fuzz/): each must give its recorded error, or be
-    // read without error when the manifest says "".
+    // Inputs that crashed or fooled a reader once (tests/data/bad/fuzz/): each must give its
+    // recorded error, or be read without error when the manifest says "". Past findings are
+    // recorded there, so an empty list means the regression corpus went missing.
+    ASSERT_FALSE(manifest()["fuzz"].empty()) << "no findings in expected.json's fuzz section";
     for (const auto& [name, expected] : manifest()["fuzz"].items()) {
         const auto file = corpus() / name;
         const auto want = expected.get<std::string>();
