@@ -58,7 +58,8 @@ fi
 # The glTF-Validator from the npm registry, pinned, into tools/node_modules.
 if ((tests)) && [ ! -f tools/node_modules/gltf-validator/package.json ]; then
   echo "setup: installing gltf-validator"
-  (cd tools && npm install --silent --no-audit --no-fund)
+  (cd tools && npm install --loglevel=error --no-audit --no-fund >/dev/null) ||
+    { echo "setup: npm could not install gltf-validator (see the error above)" >&2; exit 1; }
 fi
 
 config=(-DCMAKE_BUILD_TYPE=Release -DSUBDIVKIT_WERROR=ON -DCMAKE_UNITY_BUILD=ON
