@@ -15,7 +15,7 @@ set(package_dir ${SUBDIVKIT_PYTHON_DIR}/subdivkit)
 # module's target exists, and module.cpp learns which ones through SUBDIVKIT_PY_HAVE_<MODULE>.
 set(sources src/module.cpp src/arrays.cpp src/bind_core.cpp src/bind_shapes.cpp
             src/bind_subdiv.cpp src/bind_normals.cpp src/bind_sphere.cpp)
-set(deps subdivkit::core subdivkit::shapes subdivkit::subdiv subdivkit::normals)
+set(deps subdivkit::core subdivkit::shapes subdivkit::subdiv subdivkit::normals subdivkit::sphere)
 set(have)
 set(bound)
 foreach(module io metrics raster compare stress)

@@ -44,8 +44,9 @@ subdivkit_test(scene_test SOURCES scene/scene_test.cpp scene/gltf_scene_test.cpp
                DEPS subdivkit::scene subdivkit::io)
 subdivkit_test(raster_test SOURCES raster/render_test.cpp raster/golden_test.cpp
                DEPS subdivkit::raster subdivkit::normals subdivkit::shapes subdivkit::subdiv)
-subdivkit_test(flat_test SOURCES flat/flat_sphere_test.cpp flat/error_target_test.cpp
-               DEPS subdivkit::flat subdivkit::normals subdivkit::shapes subdivkit::subdiv)
+subdivkit_test(sphere_test SOURCES sphere/direct_test.cpp sphere/error_table_test.cpp
+               sphere/pipeline_test.cpp sphere/projection_accuracy_test.cpp
+               DEPS subdivkit::sphere subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 subdivkit_test(memory_test SOURCES memory/large_pages_test.cpp
                ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp DEPS subdivkit::memory)
 

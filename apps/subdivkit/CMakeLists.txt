@@ -2,7 +2,6 @@
 add_executable(subdivkit_cli
   main.cpp
   data_dir.cpp
-  memory_budget.cpp
   sphere_command.cpp
   render_command.cpp
   sheet_command.cpp
@@ -12,7 +11,6 @@ add_executable(subdivkit_cli
   compare_command.cpp
   bench_command.cpp
   compare_support.cpp
-  sphere_target.cpp
   ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp  # huge-page operator new
 )
 set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
@@ -20,7 +18,7 @@ set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::shapes subdivkit::subdiv subdivkit::normals
                       subdivkit::io vendor::cli11 vendor::fmt vendor::stb vendor::json)
 subdivkit_target_warnings(subdivkit_cli)
-target_link_libraries(subdivkit_cli PRIVATE subdivkit::flat subdivkit::memory)
+target_link_libraries(subdivkit_cli PRIVATE subdivkit::sphere subdivkit::memory)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::stress)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster)
 install(TARGETS subdivkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

@@ -1,7 +1,7 @@
 #include "compare_support.h"
 
 #include "data_dir.h"
-#include "memory_budget.h"
+#include "subdivkit/memory/budget.h"
 
 #include "subdivkit/core/error.h"
 
@@ -35,7 +35,7 @@ void require_sweep_memory(const compare::SweepOptions& opts) {
                                        " faces, too many to measure");
     // Mesh (~200 B/face with its connectivity), the metrics' triangle copies (72 B/face), the
     // normals and points (about 50 B/face), export and render buffers: about 400 B per face.
-    require_memory(worst * 400, fmt::format("level {} ({} faces)", opts.max_level, worst));
+    memory::require_available(worst * 400, fmt::format("level {} ({} faces)", opts.max_level, worst));
 }
 
 std::filesystem::path plot_script_path() {

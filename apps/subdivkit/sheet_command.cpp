@@ -8,12 +8,10 @@
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
-#include "subdivkit/normals/analytic.h"
-#include "subdivkit/normals/face_average.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/raster/render.h"
 #include "subdivkit/shapes/solids.h"
-#include "subdivkit/subdiv/subdivide.h"
+#include "subdivkit/sphere/pipeline.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -92,32 +90,34 @@ int parse_level(const std::string& text) {
     return level;
 }
 
+/// The tile's sphere through the library's pipeline (the same request `subdivkit sphere`
+/// runs); opened spheres take the generic path, since the cut needs the mesh.
 core::MeshBuffers build_mesh(const TileParams& p) {
-    const auto scheme = subdiv::parse_scheme(p.scheme);
-    const auto base = shapes::parse_base(p.base);
-    const subdiv::SphereProjection sphere(core::Sphere{{0, 0, 0}, 1.0});
-    auto mesh = shapes::make_solid(base);
-    subdiv::subdivide(mesh, scheme, parse_level(p.level), sphere);
-    if (!p.open.empty()) {
-        double cut = 0;
-        try {
-            cut = std::stod(p.open);
-        } catch (const std::exception&) {
-            core::fail<core::InvalidInput>("sheet: open \"", p.open, "\" is not a number");
-        }
-        mesh.request_face_status();
-        mesh.request_edge_status();
-        mesh.request_vertex_status();
-        for (auto f : mesh.faces()) {
-            OpenMesh::Vec3d c(0.0);
-            for (auto v : mesh.fv_range(f)) c += mesh.point(v);
-            if (c[2] / 3.0 > cut) mesh.delete_face(f, true);
-        }
-        mesh.garbage_collection();
+    sphere::Request request;
+    request.scheme = subdiv::parse_scheme(p.scheme);
+    request.base = shapes::parse_base(p.base);
+    request.level = parse_level(p.level);
+    request.normals = sphere::parse_normals(p.normals);
+    if (p.open.empty()) return sphere::run(request).buffers;
+    double cut = 0;
+    try {
+        cut = std::stod(p.open);
+    } catch (const std::exception&) {
+        core::fail<core::InvalidInput>("sheet: open \"", p.open, "\" is not a number");
     }
-    if (p.normals == "flat") return core::to_unwelded_buffers(mesh, normals::face_normals(mesh));
-    if (p.normals == "analytic") return core::to_indexed_buffers(mesh, normals::analytic_normals(mesh, sphere));
-    return core::to_indexed_buffers(mesh, normals::vertex_normals(mesh, normals::parse_weighting(p.normals)));
+    request.force_generic = true;
+    const auto plan = sphere::plan(request);
+    auto mesh = sphere::refined_mesh(plan);
+    mesh.request_face_status();
+    mesh.request_edge_status();
+    mesh.request_vertex_status();
+    for (auto f : mesh.faces()) {
+        OpenMesh::Vec3d c(0.0);
+        for (auto v : mesh.fv_range(f)) c += mesh.point(v);
+        if (c[2] / 3.0 > cut) mesh.delete_face(f, true);
+    }
+    mesh.garbage_collection();
+    return sphere::to_buffers(mesh, plan.normals, plan.sphere());
 }
 
 /// Text in the stb_easy_font bitmap font, `scale` pixels per font unit, with a dark shadow.
@@ -219,7 +219,7 @@ void add_sheet_command(CLI::App& app) {
     cmd->add_option("--scheme", args->defaults.scheme, "Default scheme")->capture_default_str();
     cmd->add_option("--base", args->defaults.base, "Default base solid")->capture_default_str();
     cmd->add_option("--level", args->defaults.level, "Default level")->capture_default_str();
-    cmd->add_option("--normals", args->defaults.normals, "Default normals: analytic, flat, uniform, area, angle, max")
+    cmd->add_option("--normals", args->defaults.normals, "Default normals: analytic, uniform, area, angle, max, flat, none")
         ->capture_default_str();
     cmd->add_option("--shading", args->defaults.shading, "Default shading (the scene's when omitted)");
     cmd->add_option("--scene", args->defaults.scene, "Default scene JSON");

@@ -1,25 +1,22 @@
 // subdivkit sphere: a base solid refined by one of the lecture's schemes, projected onto a
-// sphere, with vertex normals, written as glTF.
+// sphere, with vertex normals, written as glTF. The request is parsed here, once, and run by
+// the library's sphere pipeline (lib/subdivkit/sphere/pipeline.h).
 
 #include "commands.h"
 #include "interrupt.h"
-#include "memory_budget.h"
-#include "sphere_target.h"
 #include "preview.h"
-#include "stopwatch.h"
 
-#include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
+#include "subdivkit/core/stopwatch.h"
 #include "subdivkit/io/gltf.h"
-#include "subdivkit/normals/analytic.h"
-#include "subdivkit/normals/face_average.h"
 #include "subdivkit/shapes/solids.h"
-#include "subdivkit/subdiv/subdivide.h"
+#include "subdivkit/sphere/pipeline.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace subdivkit::cli {
@@ -27,93 +24,71 @@ namespace subdivkit::cli {
 namespace {
 
 struct SphereArgs {
-    std::string scheme = "midpoint";
-    int level = 5;
-    std::string base = "tetrahedron";
+    std::string scheme{subdiv::to_string(sphere::kDefaultScheme)};
+    int level = sphere::kDefaultLevel;
+    std::string base{shapes::to_string(sphere::kDefaultBase)};
     std::string normals = "analytic";
     double radius = 1.0;
+    std::optional<double> max_error, max_normal_angle, pixels;
+    int threads = 1;
+    bool generic = false;
     std::string output = "sphere.glb";
-    SphereTargetArgs target;  // error targets and the flat path (sphere_target.h)
     std::string preview;        // PNG rendered from the buffers, when set
     std::string preview_scene;  // scene JSON for it; the format's defaults when empty
 };
 
-void run_sphere(const SphereArgs& request, const CLI::App* cmd) {
-    SphereArgs args = request;
-    // On SIGINT/SIGTERM the temporary file of the output (either path below) is removed.
+/// The command line as a typed request: every name is parsed here and nowhere else.
+sphere::Request to_request(const SphereArgs& args, const CLI::App* cmd) {
+    sphere::Request r;
+    if (cmd->count("--scheme")) r.scheme = subdiv::parse_scheme(args.scheme);
+    if (cmd->count("--base")) r.base = shapes::parse_base(args.base);
+    if (cmd->count("--level")) r.level = args.level;
+    r.normals = sphere::parse_normals(args.normals);
+    r.max_error = args.max_error;
+    r.max_normal_angle = args.max_normal_angle;
+    r.pixels = args.pixels;
+    r.radius = args.radius;
+    r.threads = args.threads;
+    r.force_generic = args.generic;
+    return r;
+}
+
+void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
+    // On SIGINT/SIGTERM the temporary file of the output is removed.
     const PendingOutput pending(args.output);
-    // Error targets choose base, scheme and level; midpoint spheres with analytic or no
-    // normals skip the OpenMesh connectivity (the flat path).
-    if (!(args.radius > 0.0) || !std::isfinite(args.radius))
-        core::fail<core::InvalidInput>("--radius ", args.radius, " is not a positive number");
-    if (args.level < 0) core::fail<core::InvalidInput>("--level ", args.level, " is negative");
-    apply_sphere_target(cmd, args.target, args.radius, args.scheme, args.base, args.level);
-    if (flat_path_applies(args.target, args.scheme, args.normals) && args.preview.empty()) {
-        run_flat_sphere(args.target, args.base, args.level, args.radius, args.normals, args.output);
-        return;
-    }
-    const auto scheme = subdiv::parse_scheme(args.scheme);
-    const auto base = shapes::parse_base(args.base);
-    if (args.level < 0) core::fail<core::InvalidInput>("--level ", args.level, " is negative");
-    if (!(args.radius > 0.0) || !std::isfinite(args.radius))
-        core::fail<core::InvalidInput>("--radius ", args.radius, " is not a positive number");
-    const bool flat = args.normals == "flat";
-    const bool analytic = args.normals == "analytic";
-    const bool none = args.normals == "none";
-    const auto weighting = flat || analytic || none ? normals::Weighting::uniform
-                                            : normals::parse_weighting(args.normals);
+    const sphere::Plan plan = sphere::plan(to_request(args, cmd));
+    const std::string scheme{subdiv::to_string(plan.scheme)}, base{shapes::to_string(plan.base)};
+    if (plan.target)
+        fmt::print("target: chose {} {} level {} ({} faces): radial error {:.3g} ({:.3g} of the "
+                   "radius), facet angle {:.3g} degrees{}\n",
+                   base, scheme, plan.level, plan.target->faces,
+                   plan.target->error.radial * plan.radius, plan.target->error.radial,
+                   plan.target->error.normal_deg, plan.target->error.estimated ? " (extrapolated)" : "");
 
-    // Check the size before allocating anything.
-    const auto& solid = shapes::solid_data(base);
-    const subdiv::Counts c0{solid.vertices.size(), solid.vertices.size() + solid.triangles.size() - 2,
-                            solid.triangles.size()};
-    const auto counts = subdiv::refined_counts(scheme, c0, args.level);
-    const std::uint64_t buffer_vertices = flat ? 3 * counts.faces : counts.vertices;
-    const std::uint64_t need = subdiv::estimated_mesh_bytes(counts, sizeof(core::TriMesh::Point)) +
-                               buffer_vertices * 24 + counts.faces * 12 +
-                               counts.vertices * sizeof(OpenMesh::Vec3d);
-    require_memory(need, fmt::format("{} level {} ({} faces)", args.scheme, args.level, counts.faces));
-    if (buffer_vertices > UINT32_MAX)
-        core::fail<core::InvalidInput>("level ", args.level, " has ", buffer_vertices,
-                                       " vertices, more than glTF's uint32 indices can address");
-
-    const subdiv::SphereProjection sphere(core::Sphere{{0, 0, 0}, args.radius});
-    Stopwatch clock;
-    auto mesh = shapes::make_solid(base);
-    for (auto v : mesh.vertices()) mesh.set_point(v, mesh.point(v) * args.radius);
-    const double t_base = clock.lap();
-    subdiv::subdivide(mesh, scheme, args.level, sphere);
-    const double t_subdiv = clock.lap();
-
-    core::MeshBuffers buffers;
-    double t_normals = 0;
-    if (flat) {
-        const auto fn = normals::face_normals(mesh);
-        t_normals = clock.lap();
-        buffers = core::to_unwelded_buffers(mesh, fn);
-    } else if (none) {
-        buffers = core::to_indexed_buffers(mesh);
-    } else {
-        const auto vn = analytic ? normals::analytic_normals(mesh, sphere)
-                                 : normals::vertex_normals(mesh, weighting);
-        t_normals = clock.lap();
-        buffers = core::to_indexed_buffers(mesh, vn);
-    }
-    const double t_buffers = clock.lap();
-    io::write_gltf(args.output, buffers);
+    const auto result = sphere::build(plan);
+    core::Stopwatch clock;
+    io::write_gltf(args.output, result.buffers);
     const double t_write = clock.lap();
 
+    const auto& b = result.buffers;
     fmt::print("wrote {}: {} scheme, level {}, base {}, {} normals, radius {}\n", args.output,
-               args.scheme, args.level, args.base, args.normals, args.radius);
-    fmt::print("  mesh:   {} vertices, {} faces, {} edges\n", mesh.n_vertices(), mesh.n_faces(),
-               mesh.n_edges());
-    fmt::print("  buffer: {} vertices, {} triangles\n", buffers.vertex_count(),
-               buffers.triangle_count());
-    fmt::print("  time:   base {:.3f} ms, subdivide {:.3f} ms, normals {:.3f} ms, "
-               "buffers {:.3f} ms, write {:.3f} ms\n",
-               t_base, t_subdiv, t_normals, t_buffers, t_write);
+               scheme, plan.level, base, sphere::to_string(plan.normals), plan.radius);
+    if (plan.path == sphere::Path::direct) {
+        fmt::print("  buffer: {} vertices, {} triangles (direct path, {} thread{})\n",
+                   b.vertex_count(), b.triangle_count(), plan.threads, plan.threads == 1 ? "" : "s");
+        fmt::print("  time:   buffers {:.3f} ms, write {:.3f} ms\n", result.ms.buffers, t_write);
+    } else {
+        fmt::print("  mesh:   {} vertices, {} faces, {} edges\n", result.mesh_counts.vertices,
+                   result.mesh_counts.faces, result.mesh_counts.edges);
+        fmt::print("  buffer: {} vertices, {} triangles (generic path)\n", b.vertex_count(),
+                   b.triangle_count());
+        fmt::print("  time:   base {:.3f} ms, subdivide {:.3f} ms, normals {:.3f} ms, "
+                   "buffers {:.3f} ms, write {:.3f} ms\n",
+                   result.ms.base, result.ms.subdivide, result.ms.normals, result.ms.buffers,
+                   t_write);
+    }
     if (!args.preview.empty()) {
-        const auto st = write_preview(buffers, load_scene(args.preview_scene, {}), args.preview);
+        const auto st = write_preview(b, load_scene(args.preview_scene, {}), args.preview);
         fmt::print("  preview: {} ({:.3f} ms)\n", args.preview, st.total_ms());
     }
 }
@@ -129,13 +104,24 @@ void add_sphere_command(CLI::App& app) {
     cmd->add_option("--base", args->base, "tetrahedron, octahedron or icosahedron")
         ->capture_default_str();
     cmd->add_option("--normals", args->normals,
-                    "analytic (true sphere normals), max, angle, area, uniform, flat, or none")
+                    "analytic (true sphere normals), uniform, area, angle, max, flat, or none")
         ->capture_default_str();
     cmd->add_option("--radius", args->radius, "Sphere radius")->capture_default_str();
+    cmd->add_option("--max-error", args->max_error,
+                    "Choose base, scheme and the smallest level whose radial deviation from the "
+                    "sphere is under this (model units)");
+    cmd->add_option("--max-normal-angle", args->max_normal_angle,
+                    "... whose facets' normals are off the sphere's by less than this (degrees)");
+    cmd->add_option("--pixels", args->pixels,
+                    "... whose silhouette deviates by under half a pixel when the sphere is this "
+                    "many pixels across on screen");
+    cmd->add_option("--threads", args->threads, "Threads for the direct path (1 or 2; same output)")
+        ->capture_default_str();
+    cmd->add_flag("--generic", args->generic,
+                  "Build through the OpenMesh operators even where the direct path applies");
     cmd->add_option("-o,--output", args->output, "Output file, .glb or .gltf")->capture_default_str();
     cmd->add_option("--preview", args->preview, "Also render the mesh to this PNG");
     cmd->add_option("--preview-scene", args->preview_scene, "Scene JSON for --preview");
-    add_sphere_target_options(cmd, args->target);
     cmd->callback([args, cmd] { run_sphere(*args, cmd); });
 }
 

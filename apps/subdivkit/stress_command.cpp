@@ -3,7 +3,7 @@
 
 #include "commands.h"
 #include "interrupt.h"
-#include "memory_budget.h"
+#include "subdivkit/memory/budget.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/stress/stress.h"
@@ -79,7 +79,7 @@ void run_stress_command(const StressArgs& args) {
     // Each worker holds one configuration: by default they share half the available memory.
     o.max_memory = args.max_memory_mib > 0
                        ? static_cast<std::uint64_t>(args.max_memory_mib * 1024 * 1024)
-                       : available_memory_bytes() / 2 / static_cast<std::uint64_t>(o.threads);
+                       : memory::available_bytes() / 2 / static_cast<std::uint64_t>(o.threads);
     if (args.format != "table" && args.format != "csv" && args.format != "json")
         core::fail<core::InvalidInput>("--format '", args.format, "' is not table, csv or json");
 

@@ -34,6 +34,13 @@ void write_gltf(const std::filesystem::path& path, const Mesh& mesh,
     io::write_gltf(path, buffers, {.material = material, .embed_buffers = embed_buffers});
 }
 
+/// The sphere pipeline's buffers as they are: the same bytes `subdivkit sphere` writes.
+void write_sphere_gltf(const std::filesystem::path& path, const SphereBuffers& sphere,
+                       const std::optional<scene::Material>& material, bool embed_buffers) {
+    py::gil_scoped_release release;
+    io::write_gltf(path, sphere.result.buffers, {.material = material, .embed_buffers = embed_buffers});
+}
+
 /// The file's triangles as a Mesh: positions and normals widened from float32 to double,
 /// welded as the file indexes them. \throw core::IOError as io::read_gltf_mesh does, and
 /// core::TopologyError when the triangles do not form a manifold OpenMesh can hold.
@@ -98,6 +105,8 @@ void bind_io(py::module_& m) {
         .def_property_readonly("ke", [](const scene::Material& p) { return vec3_tuple(p.ke); });
 
     m.def("write_gltf", &write_gltf, py::arg("path"), py::arg("mesh"),
+          py::arg("material") = scene::Material{}, py::arg("embed_buffers") = false);
+    m.def("write_gltf", &write_sphere_gltf, py::arg("path"), py::arg("mesh"),
           py::arg("material") = scene::Material{}, py::arg("embed_buffers") = false);
     m.def("read_gltf", &read_gltf, py::arg("path"));
     m.def("read_gltf_material",

@@ -3,6 +3,7 @@
 // functions module.cpp calls.
 
 #include "subdivkit/core/mesh.h"
+#include "subdivkit/sphere/pipeline.h"
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -43,6 +44,12 @@ private:
     core::TriMesh mesh_;
     std::vector<Vec3> normals_;
     std::vector<std::int32_t> faces_;
+};
+
+/// What sphere_buffers() returns: the sphere pipeline's result (float32 positions and normals,
+/// uint32 indices, what was chosen and how long each stage took), shown to Python as views.
+struct SphereBuffers {
+    sphere::Result result;
 };
 
 /// A read-only (n, 3) float64 view of `n` packed Vec3s owned by `owner`.

@@ -26,7 +26,7 @@ import numpy as np
 import numpy.typing as npt
 
 from . import _core
-from ._core import Mesh, Sphere, TopologyError
+from ._core import Mesh, Sphere, SphereBuffers, TopologyError
 
 __version__: str = _core.__version__
 
@@ -42,29 +42,57 @@ Projector = Union[None, Literal["none", "sphere"], Sphere,
 onto a :class:`Sphere`, or wherever a callable ``f(p) -> (x, y, z)`` puts them."""
 
 __all__ = [
-    "Mesh", "Sphere", "TopologyError", "Scheme", "Base", "Weighting", "Projector",
-    "sphere", "base_solid", "subdivide", "refined_counts", "face_normals", "vertex_normals",
+    "Mesh", "Sphere", "SphereBuffers", "TopologyError", "Scheme", "Base", "Weighting",
+    "Normals", "Projector", "sphere", "sphere_buffers", "base_solid", "subdivide", "refined_counts", "face_normals", "vertex_normals",
     "analytic_normals",
 ]
 
 
-def sphere(scheme: Scheme = "midpoint", level: int = 5, base: Base = "tetrahedron",
-           radius: float = 1.0,
-           normals: Union[Weighting, Literal["analytic", "flat", "none"]] = "analytic") -> Mesh:
+Normals = Union[Weighting, Literal["analytic", "flat", "none"]]
+"""Vertex normals of a sphere: ``"analytic"`` (the true sphere normal at each vertex), a face
+weighting, ``"flat"`` (three unshared vertices per face, each with its face's normal, as the CLI
+writes for flat shading) or ``"none"``."""
+
+
+def sphere(scheme: Optional[Scheme] = None, level: Optional[int] = None,
+           base: Optional[Base] = None, radius: float = 1.0, normals: Normals = "analytic", *,
+           max_error: Optional[float] = None, max_normal_angle: Optional[float] = None,
+           pixels: Optional[float] = None) -> Mesh:
     """A sphere mesh: ``base`` scaled to ``radius``, refined ``level`` times by ``scheme`` with
     every new vertex projected onto the sphere, with vertex normals.
 
-    The same pipeline as ``subdivkit sphere`` (the CLI), with the same defaults, so the arrays
-    equal the CLI's glTF output up to its float32 rounding.
+    The request of ``subdivkit sphere`` (the CLI), run by the same library pipeline with the
+    same defaults (midpoint, level 5, tetrahedron), on its generic path (a mesh needs the
+    connectivity), so the arrays equal the CLI's glTF output up to its float32 rounding. An
+    error target (``max_error`` in model units, ``max_normal_angle`` in degrees, ``pixels``
+    across on screen) chooses base, scheme and level as the CLI's options of the same names
+    do, among ``base`` and ``scheme`` when given; it cannot be combined with ``level``.
 
-    ``normals``: ``"analytic"`` (the true sphere normal at each vertex), a face weighting
-    (``"max"``, ``"angle"``, ``"area"``, ``"uniform"``), ``"flat"`` (three unshared vertices per
-    face, each with its face's normal, as the CLI writes for flat shading) or ``"none"``.
-
-    Raises :class:`ValueError` for an unknown name, a negative level, a non-positive radius or
-    a level whose mesh would not fit OpenMesh's int handles.
+    Raises :class:`ValueError` for an unknown name, a negative level, a non-positive radius, a
+    bad or unreachable target, a level whose mesh would not fit OpenMesh's int handles, or one
+    needing more memory than is available.
     """
-    return _core.sphere(scheme=scheme, level=level, base=base, radius=radius, normals=normals)
+    return _core.sphere(scheme=scheme, level=level, base=base, radius=radius, normals=normals,
+                        max_error=max_error, max_normal_angle=max_normal_angle, pixels=pixels)
+
+
+def sphere_buffers(scheme: Optional[Scheme] = None, level: Optional[int] = None,
+                   base: Optional[Base] = None, radius: float = 1.0,
+                   normals: Normals = "analytic", *, max_error: Optional[float] = None,
+                   max_normal_angle: Optional[float] = None, pixels: Optional[float] = None,
+                   threads: int = 1, force_generic: bool = False) -> SphereBuffers:
+    """The sphere ``subdivkit sphere`` writes, as its float32 positions and normals and uint32
+    indices (read-only ``(n, 3)`` arrays), built exactly as the CLI builds it: midpoint spheres
+    with analytic or no normals take the direct path (no connectivity, ``threads`` 1 or 2,
+    same output), everything else (or ``force_generic``) the OpenMesh operators. The result
+    says which (``.path``: ``"direct"`` or ``"generic"``), what was chosen (``.scheme``,
+    ``.base``, ``.level``) and the time per stage in ms (``.timings``); ``write_gltf`` writes
+    the same bytes as the CLI for the same request. Arguments and errors as :func:`sphere`.
+    """
+    return _core.sphere_buffers(scheme=scheme, level=level, base=base, radius=radius,
+                                normals=normals, max_error=max_error,
+                                max_normal_angle=max_normal_angle, pixels=pixels,
+                                threads=threads, force_generic=force_generic)
 
 
 def base_solid(name: Base) -> Mesh:
@@ -126,9 +154,10 @@ if hasattr(_core, "write_gltf"):
 
     PathLike = Union[str, "os.PathLike[str]"]
 
-    def write_gltf(path: PathLike, mesh: Mesh, material: Optional[Material] = Material(),
-                   embed_buffers: bool = False) -> None:
-        """Writes ``mesh`` as glTF 2.0: binary ``.glb`` or JSON ``.gltf`` (with a sidecar
+    def write_gltf(path: PathLike, mesh: Union[Mesh, SphereBuffers],
+                   material: Optional[Material] = Material(), embed_buffers: bool = False) -> None:
+        """Writes ``mesh`` (a :class:`Mesh`, or :func:`sphere_buffers`' result as it is, the
+        CLI's bytes) as glTF 2.0: binary ``.glb`` or JSON ``.gltf`` (with a sidecar
         ``<stem>.bin`` unless ``embed_buffers``), chosen by the extension.
 
         Positions (and the mesh's normals, if it has any) are stored as float32; indices as

@@ -93,3 +93,72 @@ def test_equals_the_cli_for_the_same_arguments(args, run_cli, tmp_path):
     np.testing.assert_array_equal(cli["POSITION"], mesh.positions.astype(np.float32))
     np.testing.assert_array_equal(cli["NORMAL"], mesh.normals.astype(np.float32))
     np.testing.assert_array_equal(cli["indices"], mesh.faces)
+
+
+# --- sphere_buffers(): the CLI's pipeline, its path and its bytes -----------------------------
+
+BUFFER_CASES = [
+    (dict(level=4), "direct"),
+    (dict(level=3, base="octahedron", normals="none", radius=2.5), "direct"),
+    (dict(pixels=512.0), "direct"),  # the target chooses icosahedron midpoint level 4
+    (dict(level=6, threads=2), "direct"),
+    (dict(level=3, force_generic=True), "generic"),
+    (dict(scheme="centroid", level=2, base="icosahedron", normals="area"), "generic"),
+    (dict(level=2, normals="flat", radius=0.5), "generic"),
+]
+
+
+def _cli_args(args: dict) -> list[str]:
+    out = []
+    for k, v in args.items():
+        if k == "force_generic":
+            if v:
+                out.append("--generic")
+        else:
+            out.append(f"--{k.replace('_', '-')}={v}")
+    return out
+
+
+@pytest.mark.parametrize("args,path", BUFFER_CASES, ids=lambda a: str(a))
+def test_sphere_buffers_write_the_clis_bytes_on_the_clis_path(args, path, run_cli, tmp_path):
+    if not hasattr(subdivkit, "write_gltf"):
+        pytest.skip("the io module is not built")
+    cli_file, py_file = tmp_path / "cli.glb", tmp_path / "py.glb"
+    out = run_cli("sphere", *_cli_args(args), "-o", str(cli_file)).stdout
+    buffers = subdivkit.sphere_buffers(**args)
+    assert buffers.path == path
+    assert f"({path} path" in out, out  # the CLI took the same path
+    subdivkit.write_gltf(py_file, buffers)
+    assert py_file.read_bytes() == cli_file.read_bytes()
+    assert buffers.timings["buffers"] > 0
+
+
+def test_byte_comparison_can_fail(run_cli, tmp_path):
+    """Negative control: another level gives other bytes."""
+    if not hasattr(subdivkit, "write_gltf"):
+        pytest.skip("the io module is not built")
+    run_cli("sphere", "--level=4", "-o", str(tmp_path / "cli.glb"))
+    subdivkit.write_gltf(tmp_path / "py.glb", subdivkit.sphere_buffers(level=3))
+    assert (tmp_path / "py.glb").read_bytes() != (tmp_path / "cli.glb").read_bytes()
+
+
+def test_direct_buffers_are_the_generic_mesh_in_float32():
+    """The direct path (no connectivity) against sphere()'s double mesh, an independent build."""
+    fast = subdivkit.sphere_buffers(level=5, base="icosahedron", radius=3.0)
+    mesh = subdivkit.sphere(level=5, base="icosahedron", radius=3.0)
+    assert fast.path == "direct" and (fast.scheme, fast.base, fast.level) == ("midpoint", "icosahedron", 5)
+    assert fast.positions.dtype == np.float32 and fast.indices.dtype == np.uint32
+    np.testing.assert_array_equal(fast.positions, mesh.positions.astype(np.float32))
+    np.testing.assert_array_equal(fast.normals, mesh.normals.astype(np.float32))
+    np.testing.assert_array_equal(fast.indices, mesh.faces)
+    assert not fast.positions.flags.writeable
+    assert subdivkit.sphere_buffers(level=2, normals="none").normals is None
+
+
+def test_sphere_accepts_the_clis_error_targets():
+    mesh = subdivkit.sphere(pixels=1080.0)
+    assert mesh.n_faces == 20480  # icosahedron level 5, as the README's target table says
+    with pytest.raises(ValueError, match="cannot be combined"):
+        subdivkit.sphere(level=3, pixels=1080.0)
+    with pytest.raises(ValueError, match="threads 0"):
+        subdivkit.sphere_buffers(threads=0)

@@ -40,7 +40,7 @@ subdivkit_bench(gl_reference_bench SOURCES gl_reference_bench.cpp
 # README's table).
 if(TARGET vendor::cgal AND TARGET vendor::opensubdiv)
   add_library(subdivkit_peers STATIC peers.cpp peers_cgal.cpp)
-  target_link_libraries(subdivkit_peers PUBLIC subdivkit::compare subdivkit::flat subdivkit::normals
+  target_link_libraries(subdivkit_peers PUBLIC subdivkit::compare subdivkit::sphere subdivkit::normals
                         subdivkit::subdiv subdivkit::shapes vendor::cgal vendor::fmt)
   subdivkit_target_warnings(subdivkit_peers)
   subdivkit_bench(peers_bench SOURCES peers_bench.cpp DEPS subdivkit_peers)

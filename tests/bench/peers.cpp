@@ -10,7 +10,7 @@
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/topology.h"
-#include "subdivkit/flat/flat_sphere.h"
+#include "subdivkit/sphere/direct.h"
 #include "subdivkit/normals/face_average.h"
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/subdivide.h"
@@ -105,7 +105,7 @@ Contestant flat(int threads) {
                           : "ours: flat sphere path, 2 threads";
     c.scheme = "1to4";
     c.run = [out, threads](int level) {
-        flat::flat_sphere({.level = level, .threads = threads}, *out);
+        sphere::direct_sphere({.level = level, .threads = threads}, *out);
     };
     c.check = [out](int level) {
         const float* p = out->positions.data();
@@ -213,7 +213,7 @@ Contestant copy_output() {
     c.name = "memcpy of the flat output's bytes";
     c.scheme = "copy";
     c.prepare = [st](int level) {
-        const std::size_t bytes = flat::flat_sphere_size({.level = level}).output_bytes;
+        const std::size_t bytes = sphere::direct_size({.level = level}).output_bytes;
         if (bytes != st->bytes) {
             st->src.reset(new char[bytes]);
             st->dst.reset(new char[bytes]);  // left untouched: a fresh process faults it in
@@ -450,7 +450,7 @@ std::string format_table(const std::vector<Measurement>& rows) {
     out += "\n| flat path / its output bytes | ≤ 1.3 |";
     for (int l : levels) {
         const Measurement* a = at("flat", l);
-        const double bytes = double(flat::flat_sphere_size({.level = l}).output_bytes);
+        const double bytes = double(sphere::direct_size({.level = l}).output_bytes);
         out += a && a->peak_bytes ? fmt::format(" {:.2f} |", double(a->peak_bytes) / bytes) : " — |";
     }
     out += "\n";

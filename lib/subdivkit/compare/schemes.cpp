@@ -5,6 +5,7 @@
 #include "subdivkit/compare/schemes.h"
 
 #include "subdivkit/core/error.h"
+#include "subdivkit/sphere/base.h"
 #include "subdivkit/subdiv/split.h"
 #include "subdivkit/subdiv/sqrt3.h"
 
@@ -158,8 +159,7 @@ void project_all(core::TriMesh& mesh, const core::Sphere& sphere) {
 core::TriMesh refine(const SchemeInfo& scheme, shapes::Base base, int levels,
                      const core::Sphere& sphere) {
     if (levels < 0) core::fail<core::InvalidInput>("refine: level ", levels, " is negative");
-    auto mesh = shapes::make_solid(base);
-    for (auto v : mesh.vertices()) mesh.set_point(v, sphere.center + sphere.radius * mesh.point(v));
+    auto mesh = sphere::base_mesh(base, sphere);
     for (int i = 0; i < levels; ++i) scheme.step(mesh, sphere);
     return mesh;
 }

@@ -17,6 +17,12 @@ long long euler_characteristic(const Mesh& mesh) {
            static_cast<long long>(mesh.n_faces());
 }
 
+/// Edges of a closed genus-0 triangle surface (a refined sphere, a base solid) with
+/// `vertices` vertices and `faces` faces: E = V + F − 2, from Euler's V − E + F = 2.
+constexpr std::uint64_t genus0_edges(std::uint64_t vertices, std::uint64_t faces) {
+    return vertices + faces - 2;
+}
+
 /// Number of halfedges that have no face.
 template <OpenMeshMesh Mesh>
 std::size_t count_boundary_halfedges(const Mesh& mesh) {

@@ -47,7 +47,7 @@ struct Job {
 subdiv::Counts base_counts(shapes::Base base) {
     const auto& d = shapes::solid_data(base);
     const std::uint64_t v = d.vertices.size(), f = d.triangles.size();
-    return {v, v + f - 2, f};  // a closed genus-0 solid: E = V + F − 2
+    return {v, core::genus0_edges(v, f), f};
 }
 
 /// Bytes one level of a job holds: its meshes and the checks' arrays (geometry copy, corner

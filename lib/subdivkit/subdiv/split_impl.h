@@ -27,6 +27,7 @@
 #include "subdivkit/core/topology.h"
 #include "subdivkit/subdiv/projectors.h"
 #include "subdivkit/subdiv/rules.h"
+#include "subdivkit/subdiv/split_numbering.h"
 
 #include <climits>
 #include <cmath>
@@ -122,8 +123,8 @@ void split_1to4_with_boundary(Mesh& mesh, const Rule& rule, const Project& proje
 
     // Old halfedge h (edge e = h/2, from a to b, midpoint m) becomes two halfedges:
     // first(h): a -> m and second(h): m -> b, both on the split halves 2e and 2e + 1.
-    const auto first = [](int h) { return HH(4 * (h >> 1) + ((h & 1) ? 3 : 0)); };
-    const auto second = [](int h) { return HH(4 * (h >> 1) + ((h & 1) ? 1 : 2)); };
+    const auto first = [](int h) { return HH(split_numbering::first_half(h)); };
+    const auto second = [](int h) { return HH(split_numbering::second_half(h)); };
 
     for (int e = 0; e < ne; ++e) {
         const VH a(to[2 * e + 1]), b(to[2 * e]), m(nv + e);
@@ -150,14 +151,14 @@ void split_1to4_with_boundary(Mesh& mesh, const Rule& rule, const Project& proje
     // triangles 4f + k = (v_k, m_k, m_k+2) and the centre triangle 4f + 3 = (m_0, m_1, m_2).
     // Inner edge 2E + 3f + k joins m_k and m_k+2: its even halfedge (m_k -> m_k+2) bounds
     // corner k, its odd one (m_k+2 -> m_k) the centre.
-    const int inner0 = 2 * ne;
     for (int f = 0; f < nf; ++f) {
         const int* h = &face_h[3 * f];
-        const int m[3] = {nv + (h[0] >> 1), nv + (h[1] >> 1), nv + (h[2] >> 1)};
-        const int inner = inner0 + 3 * f;
+        const int m[3] = {split_numbering::midpoint(nv, h[0]), split_numbering::midpoint(nv, h[1]),
+                          split_numbering::midpoint(nv, h[2])};
         for (int k = 0; k < 3; ++k) {
             const int k2 = (k + 2) % 3;
-            const HH even(2 * (inner + k)), odd(2 * (inner + k) + 1);
+            const int even_h = split_numbering::inner_even(ne, f, k);
+            const HH even(even_h), odd(even_h + 1);
             mesh.set_vertex_handle(even, VH(m[k2]));
             mesh.set_vertex_handle(odd, VH(m[k]));
             const FH corner(4 * f + k);
@@ -171,7 +172,8 @@ void split_1to4_with_boundary(Mesh& mesh, const Rule& rule, const Project& proje
             mesh.set_halfedge_handle(corner, in);
         }
         const FH centre(4 * f + 3);
-        const HH c01(2 * (inner + 1) + 1), c12(2 * (inner + 2) + 1), c20(2 * inner + 1);
+        const HH c01(split_numbering::inner_even(ne, f, 1) + 1),
+            c12(split_numbering::inner_even(ne, f, 2) + 1), c20(split_numbering::inner_even(ne, f, 0) + 1);
         mesh.set_next_halfedge_handle(c01, c12);
         mesh.set_next_halfedge_handle(c12, c20);
         mesh.set_next_halfedge_handle(c20, c01);
@@ -225,23 +227,22 @@ void split_1to4_closed(Mesh& mesh, const Rule& rule, const Project& project, con
     for (int v = 0; v < nv; ++v) {
         const HH h = mesh.halfedge_handle(VH(v));
         if (h.is_valid())
-            mesh.set_halfedge_handle(VH(v), HH(4 * (h.idx() >> 1) + ((h.idx() & 1) ? 3 : 0)));
+            mesh.set_halfedge_handle(VH(v), HH(split_numbering::first_half(h.idx())));
     }
     for (int e = 0; e < ne; ++e) mesh.set_halfedge_handle(VH(nv + e), HH(4 * e + 2));
 
     // Face f becomes the corners 4f + k = (v_k, m_k, m_k+2) and the centre 4f + 3 =
     // (m_0, m_1, m_2). Inner edge 2E + 3f + k joins m_k and m_k+2: its even halfedge
     // (m_k -> m_k+2) bounds corner k, its odd one (m_k+2 -> m_k) the centre.
-    const int inner0 = 2 * ne;
     for (int f = 0; f < nf; ++f) {
         const int* hv = &face_hv[6 * std::size_t(f)];
         int m[3], first[3], second[3], even[3];
         for (int k = 0; k < 3; ++k) {
-            const int e = hv[k] >> 1, s = hv[k] & 1;
-            m[k] = nv + e;
-            first[k] = 4 * e + (s ? 3 : 0);
-            second[k] = 4 * e + (s ? 1 : 2);
-            even[k] = 2 * (inner0 + 3 * f + k);
+            const auto side = split_numbering::side(nv, ne, f, k, hv[k]);
+            m[k] = side.m;
+            first[k] = side.first;
+            second[k] = side.second;
+            even[k] = side.even;
         }
         for (int k = 0; k < 3; ++k) {
             const int k2 = (k + 2) % 3, corner = 4 * f + k;

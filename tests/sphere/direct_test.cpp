@@ -1,4 +1,4 @@
-#include "subdivkit/flat/flat_sphere.h"
+#include "subdivkit/sphere/direct.h"
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
@@ -18,7 +18,7 @@ using shapes::Base;
 
 namespace {
 
-/// The generic path the flat one replays: an OpenMesh double mesh, subdivide, analytic
+/// The generic path the direct one replays: an OpenMesh double mesh, subdivide, analytic
 /// normals, indexed buffers.
 core::MeshBuffers generic_sphere(Base base, int level, const core::Sphere& sphere, bool normals) {
     auto mesh = shapes::make_solid<core::TriMesh>(base);
@@ -51,32 +51,32 @@ std::uint64_t base_faces(Base b) { return b == Base::tetrahedron ? 4 : b == Base
 
 }  // namespace
 
-class FlatSphereLevels : public ::testing::TestWithParam<Base> {};
+class DirectSphereLevels : public ::testing::TestWithParam<Base> {};
 
-TEST_P(FlatSphereLevels, BitIdenticalToTheGenericOperatorAfterFloatRounding) {
+TEST_P(DirectSphereLevels, BitIdenticalToTheGenericOperatorAfterFloatRounding) {
     const Base base = GetParam();
     for (int level = 0; level <= 6; ++level) {
         SCOPED_TRACE(testing::Message() << shapes::to_string(base) << " level " << level);
         const auto want = generic_sphere(base, level, core::unit_sphere(), true);
-        const auto got = flat::flat_sphere({.base = base, .level = level});
+        const auto got = sphere::direct_sphere({.base = base, .level = level});
         expect_identical(got, want);
     }
 }
 
-TEST_P(FlatSphereLevels, TwoThreadsGiveTheSameBitsAsOne) {
+TEST_P(DirectSphereLevels, TwoThreadsGiveTheSameBitsAsOne) {
     const Base base = GetParam();
     for (int level : {0, 1, 2, 5, 9}) {  // 2 threads are used from 2^17 faces before the last level
         SCOPED_TRACE(testing::Message() << "level " << level);
-        const auto one = flat::flat_sphere({.base = base, .level = level, .threads = 1});
-        const auto two = flat::flat_sphere({.base = base, .level = level, .threads = 2});
+        const auto one = sphere::direct_sphere({.base = base, .level = level, .threads = 1});
+        const auto two = sphere::direct_sphere({.base = base, .level = level, .threads = 2});
         expect_identical(one, two);
     }
 }
 
-TEST_P(FlatSphereLevels, IsAClosedManifoldSphereWithTheClosedFormCounts) {
+TEST_P(DirectSphereLevels, IsAClosedManifoldSphereWithTheClosedFormCounts) {
     const Base base = GetParam();
     const int level = 5;
-    const auto b = flat::flat_sphere({.base = base, .level = level});
+    const auto b = sphere::direct_sphere({.base = base, .level = level});
     const std::uint64_t f = base_faces(base) << (2 * level);
     ASSERT_EQ(b.triangle_count(), f);
     ASSERT_EQ(b.vertex_count(), 2 + f / 2);  // Euler: V − E + F = 2 with E = 3F/2
@@ -94,50 +94,50 @@ TEST_P(FlatSphereLevels, IsAClosedManifoldSphereWithTheClosedFormCounts) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllBases, FlatSphereLevels,
+INSTANTIATE_TEST_SUITE_P(AllBases, DirectSphereLevels,
                          ::testing::Values(Base::tetrahedron, Base::octahedron, Base::icosahedron),
                          [](const auto& p) { return std::string(shapes::to_string(p.param)); });
 
-TEST(FlatSphere, OffCentreSphereMatchesTheGenericOperator) {
+TEST(DirectSphere, OffCentreSphereMatchesTheGenericOperator) {
     const core::Sphere s{{1.5, -2.0, 0.25}, 0.75};
     for (int level : {1, 4}) {
         const auto want = generic_sphere(Base::icosahedron, level, s, true);
-        const auto got = flat::flat_sphere({.base = Base::icosahedron, .level = level, .sphere = s,
+        const auto got = sphere::direct_sphere({.base = Base::icosahedron, .level = level, .sphere = s,
                                             .threads = 2});
         expect_identical(got, want);
     }
 }
 
-TEST(FlatSphere, WithoutNormalsWritesNone) {
+TEST(DirectSphere, WithoutNormalsWritesNone) {
     const auto want = generic_sphere(Base::octahedron, 4, core::unit_sphere(), false);
-    const auto got = flat::flat_sphere({.base = Base::octahedron, .level = 4, .normals = false});
+    const auto got = sphere::direct_sphere({.base = Base::octahedron, .level = 4, .normals = false});
     EXPECT_TRUE(got.normals.empty());
     expect_identical(got, want);
 }
 
-TEST(FlatSphere, ReusedBuffersGiveTheSameResultAtEveryLevel) {
+TEST(DirectSphere, ReusedBuffersGiveTheSameResultAtEveryLevel) {
     core::MeshBuffers reused;
     for (int level : {6, 3, 6, 0, 5}) {
-        flat::flat_sphere({.level = level}, reused);
-        expect_identical(reused, flat::flat_sphere({.level = level}));
+        sphere::direct_sphere({.level = level}, reused);
+        expect_identical(reused, sphere::direct_sphere({.level = level}));
     }
 }
 
-TEST(FlatSphere, SizeIsTheClosedForm) {
-    const auto s = flat::flat_sphere_size({.level = 10});
+TEST(DirectSphere, SizeIsTheClosedForm) {
+    const auto s = sphere::direct_size({.level = 10});
     EXPECT_EQ(s.faces, 4u << 20);
     EXPECT_EQ(s.vertices, 2u + (2u << 20));
     EXPECT_EQ(s.output_bytes, s.vertices * 24 + s.faces * 12);
     EXPECT_LE(s.peak_bytes, s.output_bytes * 13 / 10);
 }
 
-TEST(FlatSphere, LimitsAreEnforced) {
+TEST(DirectSphere, LimitsAreEnforced) {
     // V = 2 + 2·4^L from the tetrahedron: 4^15 · 2 + 2 < 2³², 4^16 · 2 + 2 is not.
-    EXPECT_EQ(flat::max_flat_level(Base::tetrahedron), 15);
-    EXPECT_EQ(flat::max_flat_level(Base::octahedron), 14);   // V = 2 + 4·4^L
-    EXPECT_EQ(flat::max_flat_level(Base::icosahedron), 14);  // V = 2 + 10·4^L
-    EXPECT_THROW(flat::flat_sphere({.level = -1}), core::InvalidInput);
-    EXPECT_THROW(flat::flat_sphere({.level = 16}), core::InvalidInput);
-    EXPECT_THROW(flat::flat_sphere({.level = 2, .sphere = {{0, 0, 0}, 0.0}}), core::InvalidInput);
-    EXPECT_THROW(flat::flat_sphere({.level = 2, .sphere = {{0, NAN, 0}, 1.0}}), core::InvalidInput);
+    EXPECT_EQ(sphere::max_direct_level(Base::tetrahedron), 15);
+    EXPECT_EQ(sphere::max_direct_level(Base::octahedron), 14);   // V = 2 + 4·4^L
+    EXPECT_EQ(sphere::max_direct_level(Base::icosahedron), 14);  // V = 2 + 10·4^L
+    EXPECT_THROW(sphere::direct_sphere({.level = -1}), core::InvalidInput);
+    EXPECT_THROW(sphere::direct_sphere({.level = 16}), core::InvalidInput);
+    EXPECT_THROW(sphere::direct_sphere({.level = 2, .sphere = {{0, 0, 0}, 0.0}}), core::InvalidInput);
+    EXPECT_THROW(sphere::direct_sphere({.level = 2, .sphere = {{0, NAN, 0}, 1.0}}), core::InvalidInput);
 }

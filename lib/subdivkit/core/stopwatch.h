@@ -2,7 +2,7 @@
 
 #include <chrono>
 
-namespace subdivkit::cli {
+namespace subdivkit::core {
 
 /// Milliseconds between laps, on the steady clock.
 class Stopwatch {
@@ -18,4 +18,4 @@ private:
     std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-}  // namespace subdivkit::cli
+}  // namespace subdivkit::core

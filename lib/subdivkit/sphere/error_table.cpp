@@ -3,7 +3,9 @@
 // Real-Time Collision Detection, 5.1.5). Level 0 is closed form: 1 − inradius of the solid
 // (tetrahedron 1/3, octahedron 1/√3, icosahedron 0.7946544722917661).
 
-#include "subdivkit/flat/error_target.h"
+#include "subdivkit/sphere/error_table.h"
+
+#include "subdivkit/sphere/base.h"
 
 #include "subdivkit/core/error.h"
 
@@ -11,7 +13,7 @@
 #include <cmath>
 #include <limits>
 
-namespace subdivkit::flat {
+namespace subdivkit::sphere {
 
 namespace {
 
@@ -100,8 +102,8 @@ const std::array<std::array<std::vector<Row>, 3>, 3> kTable = {{
 
 }  // namespace
 
-LevelError sphere_error(subdiv::Scheme scheme, shapes::Base base, int level) {
-    if (level < 0) core::fail<core::InvalidInput>("sphere_error: level ", level, " is negative");
+LevelError level_error(subdiv::Scheme scheme, shapes::Base base, int level) {
+    if (level < 0) core::fail<core::InvalidInput>("level_error: level ", level, " is negative");
     const auto& rows = kTable[static_cast<int>(scheme)][static_cast<int>(base)];
     const int last = static_cast<int>(rows.size()) - 1;
     if (level <= last) return {rows[level].radial, rows[level].normal_deg, false};
@@ -113,7 +115,7 @@ LevelError sphere_error(subdiv::Scheme scheme, shapes::Base base, int level) {
     return {rows[last].radial, 90.0, true};
 }
 
-SphereChoice choose_sphere(const ErrorTarget& target, const std::vector<shapes::Base>& bases,
+Choice choose_refinement(const ErrorTarget& target, const std::vector<shapes::Base>& bases,
                            const std::vector<subdiv::Scheme>& schemes, int max_level) {
     const auto positive = [](const std::optional<double>& v, const char* what) {
         if (v && !(*v > 0.0 && std::isfinite(*v)))
@@ -123,29 +125,26 @@ SphereChoice choose_sphere(const ErrorTarget& target, const std::vector<shapes::
     positive(target.max_normal_deg, "max normal angle");
     positive(target.pixels, "pixel size");
     if (bases.empty() || schemes.empty())
-        core::fail<core::InvalidInput>("choose_sphere: no base or no scheme to choose from");
+        core::fail<core::InvalidInput>("choose_refinement: no base or no scheme to choose from");
     double radial = std::numeric_limits<double>::infinity();
     if (target.max_radial) radial = *target.max_radial;
     if (target.pixels) radial = std::min(radial, 1.0 / *target.pixels);
     const double angle = target.max_normal_deg ? *target.max_normal_deg
                                                : std::numeric_limits<double>::infinity();
 
-    std::optional<SphereChoice> best;
+    std::optional<Choice> best;
     double closest_radial = std::numeric_limits<double>::infinity();
     double closest_angle = std::numeric_limits<double>::infinity();
     for (auto base : bases)
         for (auto scheme : schemes) {
-            const auto& d = shapes::solid_data(base);
-            const subdiv::Counts c0{d.vertices.size(), d.vertices.size() + d.triangles.size() - 2,
-                                    d.triangles.size()};
             for (int level = 0; level <= max_level; ++level) {
-                const LevelError e = sphere_error(scheme, base, level);
+                const LevelError e = level_error(scheme, base, level);
                 closest_radial = std::min(closest_radial, e.radial);
                 closest_angle = std::min(closest_angle, e.normal_deg);
                 // Strictly under the target (half a pixel must not be reached).
                 if (!(e.radial < radial && e.normal_deg < angle)) continue;
-                const std::uint64_t faces = subdiv::refined_counts(scheme, c0, level).faces;
-                if (!best || faces < best->faces) best = SphereChoice{base, scheme, level, faces, e};
+                const std::uint64_t faces = level_counts(scheme, base, level).faces;
+                if (!best || faces < best->faces) best = Choice{base, scheme, level, faces, e};
                 break;  // deeper levels of this base and scheme only cost more
             }
         }
@@ -157,4 +156,4 @@ SphereChoice choose_sphere(const ErrorTarget& target, const std::vector<shapes::
     return *best;
 }
 
-}  // namespace subdivkit::flat
+}  // namespace subdivkit::sphere

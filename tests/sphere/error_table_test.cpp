@@ -1,6 +1,7 @@
-#include "subdivkit/flat/error_target.h"
+#include "subdivkit/sphere/error_table.h"
 
 #include "subdivkit/core/error.h"
+#include "subdivkit/core/topology.h"
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/subdivide.h"
 
@@ -42,10 +43,10 @@ double least_distance(const V& a, const V& b, const V& c) {
     return best;
 }
 
-flat::LevelError measured(Scheme scheme, Base base, int level) {
+sphere::LevelError measured(Scheme scheme, Base base, int level) {
     auto m = shapes::make_solid<core::TriMesh>(base);
     subdiv::subdivide(m, scheme, level, subdiv::SphereProjection(core::unit_sphere()));
-    flat::LevelError e;
+    sphere::LevelError e;
     for (auto f : m.faces()) {
         V p[3];
         int k = 0;
@@ -61,7 +62,7 @@ flat::LevelError measured(Scheme scheme, Base base, int level) {
 
 }  // namespace
 
-TEST(SphereError, LevelZeroIsOneMinusTheInradius) {
+TEST(LevelErrorTable, LevelZeroIsOneMinusTheInradius) {
     // Inradius / circumradius: tetrahedron 1/3, octahedron 1/√3, icosahedron
     // √((5 + 2√5)/15). The facet angle at a corner is the angle between the face's normal and
     // the corner: cos θ = inradius.
@@ -69,46 +70,46 @@ TEST(SphereError, LevelZeroIsOneMinusTheInradius) {
     const std::pair<Base, double> cases[] = {
         {Base::tetrahedron, 1.0 / 3}, {Base::octahedron, 1 / std::sqrt(3.0)}, {Base::icosahedron, ico}};
     for (const auto& [base, inradius] : cases) {
-        const auto e = flat::sphere_error(Scheme::midpoint, base, 0);
+        const auto e = sphere::level_error(Scheme::midpoint, base, 0);
         EXPECT_NEAR(e.radial, 1 - inradius, 1e-15) << shapes::to_string(base);
         EXPECT_NEAR(e.normal_deg, std::acos(inradius) * 180 / std::numbers::pi, 1e-12);
         EXPECT_FALSE(e.estimated);
     }
 }
 
-TEST(SphereError, TableMatchesTheGeneratedMeshes) {
+TEST(LevelErrorTable, TableMatchesTheGeneratedMeshes) {
     for (Scheme scheme : {Scheme::midpoint, Scheme::centroid, Scheme::incenter})
         for (Base base : {Base::tetrahedron, Base::octahedron, Base::icosahedron})
             for (int level = 0; level <= (scheme == Scheme::midpoint ? 4 : 5); ++level) {
                 SCOPED_TRACE(testing::Message() << subdiv::to_string(scheme) << " "
                                                 << shapes::to_string(base) << " " << level);
                 const auto want = measured(scheme, base, level);
-                const auto got = flat::sphere_error(scheme, base, level);
+                const auto got = sphere::level_error(scheme, base, level);
                 EXPECT_NEAR(got.radial, want.radial, 1e-9 * want.radial);
                 EXPECT_NEAR(got.normal_deg, want.normal_deg, 1e-7);
             }
 }
 
-TEST(SphereError, MidpointExtrapolationFollowsTheMeasuredAsymptote) {
+TEST(LevelErrorTable, MidpointExtrapolationFollowsTheMeasuredAsymptote) {
     for (Base base : {Base::tetrahedron, Base::octahedron, Base::icosahedron}) {
-        const auto e8 = flat::sphere_error(Scheme::midpoint, base, 8);
-        const auto e9 = flat::sphere_error(Scheme::midpoint, base, 9);
+        const auto e8 = sphere::level_error(Scheme::midpoint, base, 8);
+        const auto e9 = sphere::level_error(Scheme::midpoint, base, 9);
         EXPECT_NEAR(e8.radial / e9.radial, 4.0, 4e-3);
         EXPECT_NEAR(e8.normal_deg / e9.normal_deg, 2.0, 2e-3);
-        const auto e12 = flat::sphere_error(Scheme::midpoint, base, 12);
+        const auto e12 = sphere::level_error(Scheme::midpoint, base, 12);
         EXPECT_TRUE(e12.estimated);
         EXPECT_DOUBLE_EQ(e12.radial, e9.radial / 64);
     }
     // The 1→3 schemes never split the base's edges: the error stops falling after level 1.
-    EXPECT_EQ(flat::sphere_error(Scheme::centroid, Base::octahedron, 30).radial,
-              flat::sphere_error(Scheme::centroid, Base::octahedron, 1).radial);
+    EXPECT_EQ(sphere::level_error(Scheme::centroid, Base::octahedron, 30).radial,
+              sphere::level_error(Scheme::centroid, Base::octahedron, 1).radial);
 }
 
-TEST(ChooseSphere, PicksTheFewestFacesThatMeetThePixelTarget) {
+TEST(ChooseRefinement, PicksTheFewestFacesThatMeetThePixelTarget) {
     const std::vector<Base> bases{Base::tetrahedron, Base::octahedron, Base::icosahedron};
     const std::vector<Scheme> schemes{Scheme::midpoint, Scheme::centroid, Scheme::incenter};
     for (double pixels : {64.0, 256.0, 1080.0, 4096.0}) {
-        const auto c = flat::choose_sphere({.max_radial = {}, .max_normal_deg = {}, .pixels = pixels}, bases, schemes, 15);
+        const auto c = sphere::choose_refinement({.max_radial = {}, .max_normal_deg = {}, .pixels = pixels}, bases, schemes, 15);
         SCOPED_TRACE(testing::Message() << pixels << " px: " << shapes::to_string(c.base) << " "
                                         << c.level);
         // Half a pixel: the silhouette error r·radial·(pixels / 2r) must be under 0.5.
@@ -119,31 +120,31 @@ TEST(ChooseSphere, PicksTheFewestFacesThatMeetThePixelTarget) {
                 for (int level = 0; level <= 15; ++level) {
                     const auto& d = shapes::solid_data(b);
                     const auto f = subdiv::refined_counts(
-                        s, {d.vertices.size(), d.vertices.size() + d.triangles.size() - 2, d.triangles.size()},
+                        s, {d.vertices.size(), core::genus0_edges(d.vertices.size(), d.triangles.size()), d.triangles.size()},
                         level).faces;
                     if (f < c.faces) {
-                        EXPECT_GE(flat::sphere_error(s, b, level).radial * pixels, 1.0);
+                        EXPECT_GE(sphere::level_error(s, b, level).radial * pixels, 1.0);
                     }
                 }
     }
 }
 
-TEST(ChooseSphere, MeetsEveryConstraintAtOnce) {
-    const auto c = flat::choose_sphere({.max_radial = 1e-2, .max_normal_deg = 1.0, .pixels = {}},
+TEST(ChooseRefinement, MeetsEveryConstraintAtOnce) {
+    const auto c = sphere::choose_refinement({.max_radial = 1e-2, .max_normal_deg = 1.0, .pixels = {}},
                                        {Base::octahedron}, {Scheme::midpoint}, 15);
     EXPECT_LT(c.error.radial, 1e-2);
     EXPECT_LT(c.error.normal_deg, 1.0);
-    EXPECT_GE(flat::sphere_error(Scheme::midpoint, Base::octahedron, c.level - 1).normal_deg, 1.0);
+    EXPECT_GE(sphere::level_error(Scheme::midpoint, Base::octahedron, c.level - 1).normal_deg, 1.0);
 }
 
-TEST(ChooseSphere, RejectsBadOrUnreachableTargets) {
-    EXPECT_THROW(flat::choose_sphere({.max_radial = 0.0, .max_normal_deg = {}, .pixels = {}}, {Base::octahedron}, {Scheme::midpoint}, 10),
+TEST(ChooseRefinement, RejectsBadOrUnreachableTargets) {
+    EXPECT_THROW(sphere::choose_refinement({.max_radial = 0.0, .max_normal_deg = {}, .pixels = {}}, {Base::octahedron}, {Scheme::midpoint}, 10),
                  core::InvalidInput);
-    EXPECT_THROW(flat::choose_sphere({.max_radial = {}, .max_normal_deg = {}, .pixels = -3}, {Base::octahedron}, {Scheme::midpoint}, 10),
+    EXPECT_THROW(sphere::choose_refinement({.max_radial = {}, .max_normal_deg = {}, .pixels = -3}, {Base::octahedron}, {Scheme::midpoint}, 10),
                  core::InvalidInput);
     // The 1→3 schemes cannot get under 0.29 from the octahedron at any level.
-    EXPECT_THROW(flat::choose_sphere({.max_radial = 0.1, .max_normal_deg = {}, .pixels = {}}, {Base::octahedron}, {Scheme::centroid}, 15),
+    EXPECT_THROW(sphere::choose_refinement({.max_radial = 0.1, .max_normal_deg = {}, .pixels = {}}, {Base::octahedron}, {Scheme::centroid}, 15),
                  core::InvalidInput);
-    EXPECT_THROW(flat::choose_sphere({.max_radial = 1e-9, .max_normal_deg = {}, .pixels = {}}, {Base::octahedron}, {Scheme::midpoint}, 5),
+    EXPECT_THROW(sphere::choose_refinement({.max_radial = 1e-9, .max_normal_deg = {}, .pixels = {}}, {Base::octahedron}, {Scheme::midpoint}, 5),
                  core::InvalidInput);
 }

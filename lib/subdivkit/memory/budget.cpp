@@ -1,4 +1,4 @@
-#include "memory_budget.h"
+#include "subdivkit/memory/budget.h"
 
 #include "subdivkit/core/error.h"
 
@@ -8,9 +8,9 @@
 #include <limits>
 #include <string>
 
-namespace subdivkit::cli {
+namespace subdivkit::memory {
 
-std::uint64_t available_memory_bytes() {
+std::uint64_t available_bytes() {
     std::uint64_t bytes = std::numeric_limits<std::uint64_t>::max();
     std::ifstream meminfo("/proc/meminfo");
     std::string key;
@@ -28,11 +28,11 @@ std::uint64_t available_memory_bytes() {
     return bytes;
 }
 
-void require_memory(std::uint64_t bytes, const std::string& what) {
-    const std::uint64_t have = available_memory_bytes();
+void require_available(std::uint64_t bytes, std::string_view what) {
+    const std::uint64_t have = available_bytes();
     if (bytes > have)
         core::fail<core::InvalidInput>(what, " needs about ", bytes / (1 << 20), " MiB, but only ",
                                        have / (1 << 20), " MiB are available");
 }
 
-}  // namespace subdivkit::cli
+}  // namespace subdivkit::memory

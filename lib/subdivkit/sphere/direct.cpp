@@ -1,8 +1,8 @@
 // Based on: the lecture's recursive divideTriangle on the tetrahedron, unrolled level by level
-// over flat arrays, and the numbering of subdiv::split_1to4 (split_impl.h), which it replays
-// exactly: old vertices keep their ids, edge e's midpoint is vertex V + e, face f's children
-// are 4f + k (corner k) and 4f + 3 (centre), old edge e splits into 2e and 2e + 1, and face
-// f's inner edges are 2E + 3f + k.
+// over flat arrays, and the numbering of subdiv::split_1to4 (subdiv/split_numbering.h), which
+// it replays exactly: old vertices keep their ids, edge e's midpoint is vertex V + e, face f's
+// children are 4f + k (corner k) and 4f + 3 (centre), old edge e splits into 2e and 2e + 1,
+// and face f's inner edges are 2E + 3f + k.
 //
 // A face record is six uint32: its corners v_k and its halfedges h_k = 2e + s (from v_k to
 // v_k+1 along edge e, s = 1 when it runs against the edge's own direction). Level l's records
@@ -11,12 +11,15 @@
 // begins (24f + 24 − 24F ≤ 6f + 6 − 6F for f < F). The last level writes index triples from
 // the front the same way (12f + 12 ≤ 6F + 6f + 6).
 
-#include "subdivkit/flat/flat_sphere.h"
+#include "subdivkit/sphere/direct.h"
+
+#include "subdivkit/sphere/base.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/subdiv/projectors.h"
 #include "subdivkit/subdiv/rules.h"
 #include "subdivkit/subdiv/split.h"
+#include "subdivkit/subdiv/split_numbering.h"
 
 #include <algorithm>
 #include <cstring>
@@ -27,7 +30,7 @@
 #include <emmintrin.h>
 #endif
 
-namespace subdivkit::flat {
+namespace subdivkit::sphere {
 
 namespace {
 
@@ -38,21 +41,18 @@ struct LevelCounts {
 };
 
 LevelCounts counts_at(shapes::Base base, int level) {
-    const auto& d = shapes::solid_data(base);
-    const subdiv::Counts c0{d.vertices.size(), d.vertices.size() + d.triangles.size() - 2,
-                            d.triangles.size()};
-    const auto c = subdiv::refined_counts(subdiv::Scheme::midpoint, c0, level);
+    const auto c = level_counts(subdiv::Scheme::midpoint, base, level);
     return {c.vertices, c.edges, c.faces};
 }
 
-void check(const FlatSphereOptions& opts) {
+void check(const DirectOptions& opts) {
     if (opts.level < 0)
-        core::fail<core::InvalidInput>("flat_sphere: level ", opts.level, " is negative");
-    if (opts.level > max_flat_level(opts.base))
-        core::fail<core::InvalidInput>("flat_sphere: level ", opts.level, " from the ",
+        core::fail<core::InvalidInput>("direct_sphere: level ", opts.level, " is negative");
+    if (opts.level > max_direct_level(opts.base))
+        core::fail<core::InvalidInput>("direct_sphere: level ", opts.level, " from the ",
                                        shapes::to_string(opts.base), " has more vertices than "
                                        "uint32 indices address (deepest: ",
-                                       max_flat_level(opts.base), ")");
+                                       max_direct_level(opts.base), ")");
 }
 
 /// One new vertex of the last level: the midpoint of pos[a] and pos[b] becomes vertex m.
@@ -66,7 +66,7 @@ void place_one(const NewVertex& v, const Vec3* pos, const subdiv::SphereProjecti
                float* out_pos, float* out_nrm) {
     const Vec3 p = project(subdiv::EdgeMidpoint{}(pos[v.a], pos[v.b]));
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-        core::fail<core::InvalidInput>("flat_sphere: new vertex ", v.m, " is not finite");
+        core::fail<core::InvalidInput>("direct_sphere: new vertex ", v.m, " is not finite");
     float* q = out_pos + 3 * std::size_t(v.m);
     for (int k = 0; k < 3; ++k) q[k] = static_cast<float>(p[k]);
     if (out_nrm) {
@@ -147,7 +147,9 @@ void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t
     for (std::uint32_t f = begin; f < end; ++f, records += 6) {
         std::uint32_t r[6];
         std::memcpy(r, records, sizeof r);  // before the children overwrite it
-        const std::uint32_t m[3] = {nv + (r[3] >> 1), nv + (r[4] >> 1), nv + (r[5] >> 1)};
+        const std::uint32_t m[3] = {subdiv::split_numbering::midpoint(nv, r[3]),
+                                    subdiv::split_numbering::midpoint(nv, r[4]),
+                                    subdiv::split_numbering::midpoint(nv, r[5])};
         for (int k = 0; k < 3; ++k) {
             if (r[3 + k] & 1) continue;  // the edge's own halfedge places its midpoint
             pending[n_pending++] = {r[k], r[(k + 1) % 3], m[k]};
@@ -173,17 +175,17 @@ void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t
 
 }  // namespace
 
-int max_flat_level(shapes::Base base) {
+int max_direct_level(shapes::Base base) {
     int level = 0;
     while (counts_at(base, level + 1).v <= 0xFFFFFFFFull) ++level;
     return level;
 }
 
-FlatSphereSize flat_sphere_size(const FlatSphereOptions& opts) {
+DirectSize direct_size(const DirectOptions& opts) {
     if (opts.level < 0)
-        core::fail<core::InvalidInput>("flat_sphere: level ", opts.level, " is negative");
+        core::fail<core::InvalidInput>("direct_sphere: level ", opts.level, " is negative");
     const auto c = counts_at(opts.base, opts.level);
-    FlatSphereSize s;
+    DirectSize s;
     s.vertices = c.v;
     s.faces = c.f;
     s.output_bytes = c.v * 12 * (opts.normals ? 2 : 1) + c.f * 12;
@@ -193,7 +195,7 @@ FlatSphereSize flat_sphere_size(const FlatSphereOptions& opts) {
     return s;
 }
 
-void flat_sphere(const FlatSphereOptions& opts, core::MeshBuffers& out) {
+void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
     check(opts);
     const subdiv::SphereProjection project(opts.sphere);
     const subdiv::EdgeMidpoint rule;
@@ -202,13 +204,7 @@ void flat_sphere(const FlatSphereOptions& opts, core::MeshBuffers& out) {
 
     // Level 0 from the OpenMesh base (four to twenty faces), so that its halfedge numbering
     // is OpenMesh's own.
-    const auto base = shapes::make_solid<core::TriMesh>(opts.base);
-    const bool at_origin =
-        opts.sphere.center[0] == 0 && opts.sphere.center[1] == 0 && opts.sphere.center[2] == 0;
-    const auto place = [&](const Vec3& unit) {
-        const Vec3 p = unit * opts.sphere.radius;
-        return at_origin ? p : p + opts.sphere.center;
-    };
+    const auto base = base_mesh(opts.base, opts.sphere);
 
     const std::size_t n_idx = 3 * std::size_t(last.f);
     // Resized only when the size differs: a reused buffer is not cleared again.
@@ -225,7 +221,7 @@ void flat_sphere(const FlatSphereOptions& opts, core::MeshBuffers& out) {
 
     if (levels == 0) {
         for (auto v : base.vertices()) {
-            const Vec3 p = place(base.point(v));
+            const Vec3& p = base.point(v);
             for (int k = 0; k < 3; ++k) out_pos[3 * v.idx() + k] = static_cast<float>(p[k]);
             if (opts.normals) {
                 const Vec3 n = project.normal(p);
@@ -241,7 +237,7 @@ void flat_sphere(const FlatSphereOptions& opts, core::MeshBuffers& out) {
     // Double positions of every level but the last (the last goes straight to float).
     const LevelCounts before_last = counts_at(opts.base, levels - 1);
     std::vector<Vec3> pos(before_last.v);
-    for (auto v : base.vertices()) pos[v.idx()] = place(base.point(v));
+    for (auto v : base.vertices()) pos[v.idx()] = base.point(v);
 
     // Level 0 records at the end of the index array.
     LevelCounts c = counts_at(opts.base, 0);
@@ -270,15 +266,15 @@ void flat_sphere(const FlatSphereOptions& opts, core::MeshBuffers& out) {
             std::memcpy(r, rec + 6 * f, sizeof r);
             std::uint32_t m[3], first[3], second[3], even[3];
             for (int k = 0; k < 3; ++k) {
-                const std::uint32_t e = r[3 + k] >> 1, s = r[3 + k] & 1;
-                m[k] = nv + e;
-                first[k] = 4 * e + (s ? 3 : 0);
-                second[k] = 4 * e + (s ? 1 : 2);
-                even[k] = 2 * (2 * ne + 3 * static_cast<std::uint32_t>(f) + k);
-                if (!s) {
+                const auto side = subdiv::split_numbering::side(nv, ne, static_cast<std::uint32_t>(f), k, r[3 + k]);
+                m[k] = side.m;
+                first[k] = side.first;
+                second[k] = side.second;
+                even[k] = side.even;
+                if (!(r[3 + k] & 1)) {
                     const Vec3 p = project(rule(pos[r[k]], pos[r[(k + 1) % 3]]));
                     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-                        core::fail<core::InvalidInput>("flat_sphere: new vertex ", m[k],
+                        core::fail<core::InvalidInput>("direct_sphere: new vertex ", m[k],
                                                        " is not finite");
                     pos[m[k]] = p;
                 }
@@ -335,4 +331,4 @@ void flat_sphere(const FlatSphereOptions& opts, core::MeshBuffers& out) {
     if (error) std::rethrow_exception(error);
 }
 
-}  // namespace subdivkit::flat
+}  // namespace subdivkit::sphere

@@ -6,10 +6,10 @@
 
 #include <cstdint>
 
-namespace subdivkit::flat {
+namespace subdivkit::sphere {
 
-/// What `flat_sphere` builds. Only the midpoint 1→4 scheme has a flat path.
-struct FlatSphereOptions {
+/// What `direct_sphere` builds. Only the midpoint 1→4 scheme has a direct path.
+struct DirectOptions {
     shapes::Base base = shapes::Base::tetrahedron;
     int level = 5;                     ///< times the 1→4 split is applied
     core::Sphere sphere{};             ///< base vertices are centre + radius·(unit vertex)
@@ -18,19 +18,19 @@ struct FlatSphereOptions {
                                        ///< output faces use 1); output is the same
 };
 
-/// Element counts and bytes of a flat sphere, from the closed-form counts.
-struct FlatSphereSize {
+/// Element counts and bytes of a direct sphere, from the closed-form counts.
+struct DirectSize {
     std::uint64_t vertices = 0, faces = 0;
     std::uint64_t output_bytes = 0;  ///< float32 positions (+ normals) and uint32 indices
     std::uint64_t peak_bytes = 0;    ///< output plus working memory, for a budget check
 };
 
 /// \throw core::InvalidInput for a negative level.
-FlatSphereSize flat_sphere_size(const FlatSphereOptions& opts);
+DirectSize direct_size(const DirectOptions& opts);
 
 /// Deepest level whose output uint32 indices can address (V ≤ 2³² − 1): 15 from the
 /// tetrahedron, 14 from the octahedron and the icosahedron.
-int max_flat_level(shapes::Base base);
+int max_direct_level(shapes::Base base);
 
 /// The sphere of `subdiv::subdivide(base, Scheme::midpoint, level, SphereProjection(sphere))`
 /// followed by `analytic_normals` and `core::to_indexed_buffers`, written straight into
@@ -46,14 +46,14 @@ int max_flat_level(shapes::Base base);
 /// positions of level − 1 (¼ of the vertices), and the level-by-level face records live in the
 /// unused tail of the index array itself. With 2 threads, a copy of half the last level's
 /// face records is added (peak ≈ 1.25 × output with normals).
-/// \throw core::InvalidInput for a negative level, a level over `max_flat_level`, or a sphere
+/// \throw core::InvalidInput for a negative level, a level over `max_direct_level`, or a sphere
 ///        that is not finite with a positive radius.
-void flat_sphere(const FlatSphereOptions& opts, core::MeshBuffers& out);
+void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out);
 
-inline core::MeshBuffers flat_sphere(const FlatSphereOptions& opts) {
+inline core::MeshBuffers direct_sphere(const DirectOptions& opts) {
     core::MeshBuffers out;
-    flat_sphere(opts, out);
+    direct_sphere(opts, out);
     return out;
 }
 
-}  // namespace subdivkit::flat
+}  // namespace subdivkit::sphere

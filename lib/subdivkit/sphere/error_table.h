@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-namespace subdivkit::flat {
+namespace subdivkit::sphere {
 
 /// The error a refined sphere has, in units of its radius.
 struct LevelError {
@@ -15,19 +15,20 @@ struct LevelError {
                               ///< a triangle), over every triangle, divided by r
     double normal_deg = 0.0;  ///< max angle between a triangle's plane normal and the sphere's
                               ///< normal at its corners: how far a flat facet is off (degrees)
-    bool estimated = false;   ///< beyond the table: extrapolated (see `sphere_error`)
+    bool estimated = false;   ///< beyond the table: extrapolated (see `level_error`)
 };
 
-/// Error of `scheme` from `base` at `level`, without generating anything.
+/// Error of `scheme` from `base` at `level`, from the table, without generating anything.
+/// (The error of a mesh at hand is measured by metrics::sphere_error.)
 ///
 /// Exact values (computed once from the generated meshes, closest point on each triangle in
-/// double precision; tests/flat/error_target_test.cpp recomputes them) up to level 9 for the
+/// double precision; tests/sphere/error_table_test.cpp recomputes them) up to level 9 for the
 /// midpoint scheme and 11 for the 1→3 schemes. Beyond, the midpoint error is extrapolated by
 /// its measured asymptote (radial ÷ 4 and angle ÷ 2 per level, both within 0.1 % by level 9);
 /// the 1→3 schemes never split the base's edges, so their radial error stays at the value
 /// reached at level 1 and their facet angle tends to 90° (reported as 90°).
 /// \throw core::InvalidInput for a negative level.
-LevelError sphere_error(subdiv::Scheme scheme, shapes::Base base, int level);
+LevelError level_error(subdiv::Scheme scheme, shapes::Base base, int level);
 
 /// What a scene needs from a sphere; unset fields are no constraint.
 struct ErrorTarget {
@@ -38,7 +39,7 @@ struct ErrorTarget {
     std::optional<double> pixels;
 };
 
-struct SphereChoice {
+struct Choice {
     shapes::Base base = shapes::Base::tetrahedron;
     subdiv::Scheme scheme = subdiv::Scheme::midpoint;
     int level = 0;
@@ -51,7 +52,7 @@ struct SphereChoice {
 /// \throw core::InvalidInput for a target that is not a positive number, an empty choice, or
 ///        when no allowed combination up to `max_level` meets it (the message names the best
 ///        error reachable).
-SphereChoice choose_sphere(const ErrorTarget& target, const std::vector<shapes::Base>& bases,
+Choice choose_refinement(const ErrorTarget& target, const std::vector<shapes::Base>& bases,
                            const std::vector<subdiv::Scheme>& schemes, int max_level);
 
-}  // namespace subdivkit::flat
+}  // namespace subdivkit::sphere
