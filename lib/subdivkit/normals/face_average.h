@@ -40,43 +40,61 @@ std::vector<Vec3> face_normals(const Mesh& mesh) {
     return out;
 }
 
-/// Vertex normals by weighted averaging of the adjacent faces' normals, in double precision,
-/// normalised. Cost: one pass over the faces' corners. Faces of zero area contribute nothing;
-/// a vertex with no face of non-zero area (or no face at all) gets (0, 0, 0), never NaN.
-/// Indexed by vertex. Faces must be triangles.
-template <core::OpenMeshMesh Mesh>
-std::vector<Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
-    std::vector<Vec3> sum(mesh.n_vertices(), Vec3(0.0));
+namespace detail {
+
+/// The face loop of `vertex_normals` for one weighting (chosen once, outside the loop). Each
+/// face's corners are read through its halfedges in the face-vertex circulator's order
+/// (from the target of `halfedge_handle(f)`), without the circulator.
+template <Weighting W, core::OpenMeshMesh Mesh>
+void accumulate_vertex_normals(const Mesh& mesh, std::vector<Vec3>& sum) {
     for (auto f : mesh.faces()) {
-        int idx[3] = {0, 0, 0};
-        Vec3 p[3] = {Vec3(0.0), Vec3(0.0), Vec3(0.0)};
-        int k = 0;
-        for (auto v : mesh.fv_range(f)) {
-            if (k == 3) break;
+        int idx[3];
+        Vec3 p[3];
+        auto h = mesh.halfedge_handle(f);
+        for (int k = 0; k < 3; ++k) {
+            const auto v = mesh.to_vertex_handle(h);
             idx[k] = v.idx();
-            p[k++] = core::to_vec3d(mesh.point(v));
+            p[k] = core::to_vec3d(mesh.point(v));
+            h = mesh.next_halfedge_handle(h);
         }
         const Vec3 face_cross = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
         const double twice_area = face_cross.norm();
         if (!(twice_area > 0.0)) continue;
-        const Vec3 unit = face_cross / twice_area;
-        for (int c = 0; c < 3; ++c) {
-            const Vec3 e1 = p[(c + 1) % 3] - p[c], e2 = p[(c + 2) % 3] - p[c];
-            switch (weighting) {
-                case Weighting::uniform: sum[idx[c]] += unit; break;
-                case Weighting::area: sum[idx[c]] += face_cross; break;
-                case Weighting::angle: {
+        if constexpr (W == Weighting::uniform) {
+            const Vec3 unit = face_cross / twice_area;
+            for (int c = 0; c < 3; ++c) sum[idx[c]] += unit;
+        } else if constexpr (W == Weighting::area) {
+            for (int c = 0; c < 3; ++c) sum[idx[c]] += face_cross;
+        } else {
+            const Vec3 unit = face_cross / twice_area;
+            for (int c = 0; c < 3; ++c) {
+                const Vec3 e1 = p[(c + 1) % 3] - p[c], e2 = p[(c + 2) % 3] - p[c];
+                if constexpr (W == Weighting::angle) {
                     const Vec3 x = OpenMesh::cross(e1, e2);
                     sum[idx[c]] += std::atan2(x.norm(), OpenMesh::dot(e1, e2)) * unit;
-                    break;
-                }
-                case Weighting::max: {
+                } else {
                     const double l = e1.sqrnorm() * e2.sqrnorm();
                     if (l > 0.0) sum[idx[c]] += OpenMesh::cross(e1, e2) / l;
-                    break;
                 }
             }
         }
+    }
+}
+
+}  // namespace detail
+
+/// Vertex normals by weighted averaging of the adjacent faces' normals, in double precision,
+/// normalised. Cost: one pass over the faces' corners. Faces of zero area contribute nothing;
+/// a vertex with no face of non-zero area (or no face at all) gets (0, 0, 0), never NaN.
+/// Indexed by vertex. Faces must be triangles (of a polygon, the first three corners count).
+template <core::OpenMeshMesh Mesh>
+std::vector<Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
+    std::vector<Vec3> sum(mesh.n_vertices(), Vec3(0.0));
+    switch (weighting) {
+        case Weighting::uniform: detail::accumulate_vertex_normals<Weighting::uniform>(mesh, sum); break;
+        case Weighting::area: detail::accumulate_vertex_normals<Weighting::area>(mesh, sum); break;
+        case Weighting::angle: detail::accumulate_vertex_normals<Weighting::angle>(mesh, sum); break;
+        case Weighting::max: detail::accumulate_vertex_normals<Weighting::max>(mesh, sum); break;
     }
     for (auto& n : sum) {
         const double len = n.norm();

@@ -85,7 +85,7 @@ void place_one(const NewVertex& v, const Vec3* pos, const subdiv::SphereProjecti
 void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
                const subdiv::SphereProjection& project, float* out_pos, float* out_nrm) {
     const Vec3 &a0 = pos[v0.a], &b0 = pos[v0.b], &a1 = pos[v1.a], &b1 = pos[v1.b];
-    const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd();
+    const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
     const __m128d r = _mm_set1_pd(project.sphere.radius);
     __m128d c[3], d[3];
     for (int k = 0; k < 3; ++k) {
@@ -116,9 +116,10 @@ void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
         return;
     }
     alignas(16) double pv[3][2], nv[3][2];
+    const __m128d inv2 = _mm_div_pd(one, len2);
     for (int k = 0; k < 3; ++k) {
         _mm_store_pd(pv[k], p[k]);
-        if (out_nrm) _mm_store_pd(nv[k], _mm_div_pd(e[k], len2));
+        if (out_nrm) _mm_store_pd(nv[k], _mm_mul_pd(e[k], inv2));
     }
     float* q0 = out_pos + 3 * std::size_t(v0.m);
     float* q1 = out_pos + 3 * std::size_t(v1.m);

@@ -55,14 +55,16 @@ struct SphereProjection {
         return sphere.center + d * (sphere.radius / len);
     }
 
-    /// The outward unit normal at (the radial projection of) `p`: (p − c)/‖p − c‖.
+    /// The outward unit normal at (the radial projection of) `p`: (p − c)·(1/‖p − c‖), one
+    /// square root and one division (a reciprocal and three products instead of three
+    /// quotients: within 2 ulp of the exact unit normal, tests/sphere/projection_accuracy_test).
     OpenMesh::Vec3d normal(const OpenMesh::Vec3d& p) const {
         const OpenMesh::Vec3d d = p - sphere.center;
         const double len = d.norm();
         if (!(len > 0.0))
             core::fail<core::InvalidInput>("SphereProjection::normal: point (", p,
                                            ") is at the centre");
-        return d / len;
+        return d * (1.0 / len);
     }
 };
 
