@@ -1,14 +1,15 @@
 // The fill stage: each tile's triangles in mesh order, tiles across threads. Based on: Pineda,
 // "A Parallel Algorithm for Polygon Rasterization" (SIGGRAPH 1988) for edge functions; the
 // OpenGL 4.6 specification §14.6 (polygon rasterization, perspective-correct interpolation)
-// and Direct3D's top-left fill rule. A tile is written by one thread only and sees its
-// triangles in mesh order, so the image does not depend on the thread count.
+// and Direct3D's top-left fill rule. A tile is written by one thread only (core::parallel_for,
+// one tile a chunk) and sees its triangles in mesh order, so the image does not depend on the
+// thread count.
 
 #include "subdivkit/raster/pipeline.h"
 
 #include <algorithm>
-#include <atomic>
-#include <thread>
+
+#include "subdivkit/core/parallel.h"
 
 namespace subdivkit::raster::detail {
 
@@ -116,28 +117,21 @@ std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const D
     const FillFunction fill = choose_fill(ctx);
     const int tile_count = grid.count();
     std::vector<std::uint64_t> tile_fragments(static_cast<std::size_t>(tile_count), 0);
-    std::atomic<int> next_tile{0};
-    auto worker = [&] {
-        for (int i = next_tile.fetch_add(1); i < tile_count; i = next_tile.fetch_add(1)) {
-            const int tx = i % grid.tiles_x, ty = i / grid.tiles_x;
-            const Tile tile{tx * grid.tile_size, ty * grid.tile_size,
-                            std::min(grid.width, (tx + 1) * grid.tile_size),
-                            std::min(grid.height, (ty + 1) * grid.tile_size)};
-            std::uint64_t count = 0;
-            for (const std::uint32_t t : setup.bins[static_cast<std::size_t>(i)])
-                count += fill(setup.screen[t], tile, ctx, fb);
-            tile_fragments[static_cast<std::size_t>(i)] = count;
-        }
+    auto fill_tile = [&](int i) {
+        const int tx = i % grid.tiles_x, ty = i / grid.tiles_x;
+        const Tile tile{tx * grid.tile_size, ty * grid.tile_size,
+                        std::min(grid.width, (tx + 1) * grid.tile_size),
+                        std::min(grid.height, (ty + 1) * grid.tile_size)};
+        std::uint64_t count = 0;
+        for (const std::uint32_t t : setup.bins[static_cast<std::size_t>(i)])
+            count += fill(setup.screen[t], tile, ctx, fb);
+        tile_fragments[static_cast<std::size_t>(i)] = count;
     };
-    const int workers = std::min(threads, tile_count);
-    if (workers <= 1 || setup.screen.empty()) {
-        worker();
-    } else {
-        std::vector<std::thread> pool;
-        for (int i = 1; i < workers; ++i) pool.emplace_back(worker);
-        worker();
-        for (auto& t : pool) t.join();
-    }
+    // One tile a chunk: a tile is written by one thread only.
+    core::parallel_for(static_cast<std::size_t>(tile_count), 1, setup.screen.empty() ? 1 : threads,
+                       [&](std::size_t begin, std::size_t end) {
+                           for (std::size_t i = begin; i < end; ++i) fill_tile(static_cast<int>(i));
+                       });
     std::uint64_t fragments = 0;
     for (const auto c : tile_fragments) fragments += c;
     return fragments;

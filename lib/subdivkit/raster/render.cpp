@@ -4,6 +4,7 @@
 #include "subdivkit/raster/render.h"
 
 #include "subdivkit/core/error.h"
+#include "subdivkit/core/parallel.h"
 #include "subdivkit/raster/lighting.h"
 #include "subdivkit/raster/pipeline.h"
 
@@ -23,21 +24,8 @@ double ms_since(Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-/// Runs fn(begin, end) over [0, n) in `threads` contiguous chunks.
-template <class F>
-void parallel_chunks(std::size_t n, int threads, F&& fn) {
-    const std::size_t chunks = std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)),
-                                                     std::max<std::size_t>(n / 4096, 1));
-    if (chunks <= 1) {
-        fn(std::size_t{0}, n);
-        return;
-    }
-    std::vector<std::thread> pool;
-    for (std::size_t c = 1; c < chunks; ++c)
-        pool.emplace_back([&, c] { fn(n * c / chunks, n * (c + 1) / chunks); });
-    fn(std::size_t{0}, n / chunks);
-    for (auto& t : pool) t.join();
-}
+/// Vertices per chunk of the vertex stage's parallel loops.
+constexpr std::size_t vertex_grain = 4096;
 
 void check_buffers(const core::MeshBuffers& mesh) {
     if (mesh.positions.size() % 3 != 0)
@@ -80,7 +68,7 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
     const bool need_front_colors = vertex_colors && (draw_front || !scene.two_sided);
     out.color_front.resize(need_front_colors ? nv : 0);
     out.color_back.resize(vertex_colors && lit_back ? nv : 0);
-    parallel_chunks(nv, threads, [&](std::size_t begin, std::size_t end) {
+    core::parallel_for(nv, vertex_grain, threads, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             const dvec4 p_object(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2], 1.0);
             const dvec4 pw = model * p_object;
@@ -111,7 +99,7 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
             need[idx[2]] |= side;
         }
         for (const auto n : need) stats.lit_vertices += n != 0;
-        parallel_chunks(nv, threads, [&](std::size_t begin, std::size_t end) {
+        core::parallel_for(nv, vertex_grain, threads, [&](std::size_t begin, std::size_t end) {
             for (std::size_t i = begin; i < end; ++i) {
                 if (!need[i]) continue;
                 const dvec3 v = viewer(ctx, p_world[i]);

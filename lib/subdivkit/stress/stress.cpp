@@ -8,22 +8,20 @@
 #include "subdivkit/stress/stress.h"
 
 #include "subdivkit/core/error.h"
+#include "subdivkit/core/parallel.h"
 #include "subdivkit/core/topology.h"
 #include "subdivkit/stress/checks.h"
 #include "subdivkit/subdiv/projectors.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <exception>
 #include <limits>
-#include <mutex>
 #include <new>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 namespace subdivkit::stress {
 
@@ -317,27 +315,12 @@ void summarize(ConfigResult& cr) {
     }
 }
 
+/// body(j) for every job j, on `threads` threads (core::parallel_for, one job a chunk).
 template <class F>
-void parallel_for(std::size_t n, int threads, F&& body) {
-    std::atomic<std::size_t> next{0};
-    std::mutex error_mutex;
-    std::exception_ptr error;
-    auto worker = [&] {
-        for (std::size_t i; (i = next.fetch_add(1)) < n;) {
-            try {
-                body(i);
-            } catch (...) {
-                std::lock_guard lock(error_mutex);
-                if (!error) error = std::current_exception();
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    const int extra = std::max(0, std::min<int>(threads, static_cast<int>(n)) - 1);
-    for (int t = 0; t < extra; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
+void for_each_job(std::size_t n, int threads, F&& body) {
+    core::parallel_for(n, 1, threads, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t j = begin; j < end; ++j) body(j);
+    });
 }
 
 void validate(const StressOptions& o) {
@@ -417,7 +400,7 @@ StressReport run_stress(const StressOptions& opts) {
     report.threads_first = opts.threads;
     report.threads_second = opts.threads == 1 ? 2 : 1;
     report.configs.resize(jobs.size() * np);
-    parallel_for(jobs.size(), report.threads_first, [&](std::size_t j) {
+    for_each_job(jobs.size(), report.threads_first, [&](std::size_t j) {
         std::vector<ConfigResult> out(np);
         run_job(jobs[j], opts, report.max_memory, true, out);
         for (std::size_t p = 0; p < np; ++p) report.configs[j * np + p] = std::move(out[p]);
@@ -425,7 +408,7 @@ StressReport run_stress(const StressOptions& opts) {
 
     // The second run: the same refinements on another number of workers, hashes only.
     std::vector<ConfigResult> again(jobs.size() * np);
-    parallel_for(jobs.size(), report.threads_second, [&](std::size_t j) {
+    for_each_job(jobs.size(), report.threads_second, [&](std::size_t j) {
         std::vector<ConfigResult> out(np);
         run_job(jobs[j], opts, report.max_memory, false, out);
         for (std::size_t p = 0; p < np; ++p) again[j * np + p] = std::move(out[p]);
