@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
 
 namespace subdivkit::python {
@@ -48,15 +49,9 @@ Mesh::Mesh(core::TriMesh mesh, std::vector<Vec3> normals)
         core::fail<core::InvalidInput>("Mesh: ", normals_.size(), " normals for ",
                                        mesh_.n_vertices(), " vertices");
     faces_.reserve(3 * mesh_.n_faces());
-    for (auto f : mesh_.faces()) {
-        std::size_t valence = 0;
-        for (auto v : mesh_.fv_range(f)) {
-            faces_.push_back(static_cast<std::int32_t>(v.idx()));
-            ++valence;
-        }
-        if (valence != 3)
-            core::fail<core::TopologyError>("Mesh: face ", f.idx(), " has ", valence, " sides");
-    }
+    core::for_each_triangle(mesh_, "Mesh", [&](auto, const auto& corners) {
+        for (auto v : corners) faces_.push_back(static_cast<std::int32_t>(v.idx()));
+    });
 }
 
 py::array vec3_view(const Vec3* data, std::size_t n, py::handle owner) {

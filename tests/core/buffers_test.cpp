@@ -44,3 +44,35 @@ TEST(Buffers, FromArraysRejectsBadInput) {
     EXPECT_THROW(core::from_arrays(std::span<const double>(bad), std::span<const int>(std::vector<int>{0, 1, 2})),
                  core::InvalidInput);
 }
+
+TEST(Buffers, EveryFlatArrayWalkSeesTheSameCornersAndRefusesAQuad) {
+    // One walk (for_each_triangle) feeds to_indexed_buffers, corner_indices_of and points_of:
+    // their outputs must agree corner for corner.
+    const auto cube = test::triangulated_cube<core::TriMesh>();
+    const auto buf = core::to_indexed_buffers(cube);
+    const auto corners = core::corner_indices_of(cube, "test");
+    const auto points = core::points_of(cube);
+    ASSERT_EQ(corners.size(), buf.triangle_count());
+    for (std::size_t f = 0; f < corners.size(); ++f)
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_EQ(static_cast<std::uint32_t>(corners[f][k]), buf.indices[3 * f + k]);
+            for (int c = 0; c < 3; ++c)
+                EXPECT_EQ(static_cast<float>(points[corners[f][k]][c]),
+                          buf.positions[3 * buf.indices[3 * f + k] + c]);
+        }
+
+    // A quad, named in the error by the caller's name.
+    OpenMesh::PolyMesh_ArrayKernelT<core::DoubleTraits> quad;
+    std::vector<decltype(quad)::VertexHandle> v;
+    for (const auto& p : {OpenMesh::Vec3d(0, 0, 0), OpenMesh::Vec3d(1, 0, 0),
+                          OpenMesh::Vec3d(1, 1, 0), OpenMesh::Vec3d(0, 1, 0)})
+        v.push_back(quad.add_vertex(p));
+    quad.add_face(v);
+    try {
+        (void)core::corner_indices_of(quad, "who");
+        FAIL() << "a quad was accepted";
+    } catch (const core::TopologyError& e) {
+        EXPECT_STREQ(e.what(), "who: face 0 is not a triangle");
+    }
+    EXPECT_THROW((void)core::to_indexed_buffers(quad), core::TopologyError);
+}

@@ -3,8 +3,8 @@
 
 #include "subdivkit/compare/schemes.h"
 
+#include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
-#include "subdivkit/metrics/triangles.h"
 #include "subdivkit/subdiv/projectors.h"
 
 #include <CGAL/Simple_cartesian.h>
@@ -31,7 +31,7 @@ SurfaceMesh to_surface_mesh(const core::TriMesh& mesh) {
         const auto& p = mesh.point(v);
         vi.push_back(sm.add_vertex(Kernel::Point_3(p[0], p[1], p[2])));
     }
-    for (const auto& c : metrics::corner_indices_of(mesh))
+    for (const auto& c : core::corner_indices_of(mesh, "cgal"))
         if (sm.add_face(vi[c[0]], vi[c[1]], vi[c[2]]) == SurfaceMesh::null_face())
             core::fail<core::TopologyError>("CGAL: the mesh cannot be a Surface_mesh");
     return sm;

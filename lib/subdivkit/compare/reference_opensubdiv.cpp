@@ -8,7 +8,7 @@
 
 #include "subdivkit/compare/schemes.h"
 #include "subdivkit/core/error.h"
-#include "subdivkit/metrics/triangles.h"
+#include "subdivkit/core/buffers.h"
 #include "subdivkit/subdiv/projectors.h"
 
 #include <opensubdiv/far/primvarRefiner.h>
@@ -92,7 +92,7 @@ OsdRefinement osd_refine(std::span<const std::array<double, 3>> vertices,
 namespace detail {
 
 void osd_loop_step(core::TriMesh& mesh, const core::Sphere& sphere) {
-    const auto corners = metrics::corner_indices_of(mesh);
+    const auto corners = core::corner_indices_of(mesh, "osd-loop");
     if (corners.empty()) return;
     std::vector<std::array<double, 3>> points(mesh.n_vertices());
     for (auto v : mesh.vertices()) {

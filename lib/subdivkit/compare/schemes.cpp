@@ -17,23 +17,22 @@ namespace subdivkit::compare {
 
 namespace {
 
-void midpoint_step(core::TriMesh& m, const core::Sphere& s) {
-    subdiv::midpoint_1to4(m, subdiv::SphereProjection(s));
-}
-void centroid_step(core::TriMesh& m, const core::Sphere& s) {
-    subdiv::centroid_1to3(m, subdiv::SphereProjection(s));
-}
-void incenter_step(core::TriMesh& m, const core::Sphere& s) {
-    subdiv::incenter_1to3(m, subdiv::SphereProjection(s));
+/// One of the lecture's operators (checked input, as midpoint_1to4 and the others).
+template <subdiv::Scheme S>
+void ours_step(core::TriMesh& m, const core::Sphere& s) {
+    subdiv::refine_once(m, S, subdiv::SphereProjection(s));
 }
 void sqrt3_step(core::TriMesh& m, const core::Sphere& s) {
     subdiv::sqrt3_refine(m, subdiv::SphereProjection(s));
 }
 
 constexpr std::array<SchemeInfo, 10> kSchemes{{
-    {"midpoint", "ours", "lecture: edge midpoints, 1->4", 4, true, midpoint_step},
-    {"centroid", "ours", "lecture: face centroid, 1->3", 3, true, centroid_step},
-    {"incenter", "ours", "lecture: face incenter, 1->3", 3, true, incenter_step},
+    {"midpoint", "ours", "lecture: edge midpoints, 1->4", 4, true,
+     ours_step<subdiv::Scheme::midpoint>},
+    {"centroid", "ours", "lecture: face centroid, 1->3", 3, true,
+     ours_step<subdiv::Scheme::centroid>},
+    {"incenter", "ours", "lecture: face incenter, 1->3", 3, true,
+     ours_step<subdiv::Scheme::incenter>},
     {"sqrt3", "ours", "centroid 1->3 then flip old edges (Kobbelt topology, no smoothing)", 3,
      true, sqrt3_step},
     {"osd-loop", "opensubdiv", "Loop, OpenSubdiv Far TopologyRefiner + PrimvarRefiner", 4,

@@ -3,6 +3,7 @@
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/mesh.h"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cmath>
@@ -27,6 +28,44 @@ struct MeshBuffers {
     bool has_normals() const { return !normals.empty(); }
 };
 
+/// The one walk from a mesh's faces to flat arrays: calls `visit(face, corners)` for every face
+/// in face order, `corners` its three vertex handles from `halfedge_handle(face)`'s source
+/// (counter-clockwise seen from the front).
+/// \throw TopologyError "<who>: face <i> is not a triangle" for any other face.
+template <OpenMeshMesh Mesh, class Visit>
+void for_each_triangle(const Mesh& mesh, const char* who, Visit&& visit) {
+    for (auto f : mesh.faces()) {
+        std::array<typename Mesh::VertexHandle, 3> corners;
+        std::size_t k = 0;
+        for (auto v : mesh.fv_range(f)) {
+            if (k == 3) fail<TopologyError>(who, ": face ", f.idx(), " is not a triangle");
+            corners[k++] = v;
+        }
+        if (k != 3) fail<TopologyError>(who, ": face ", f.idx(), " is not a triangle");
+        visit(f, corners);
+    }
+}
+
+/// The mesh's vertex positions converted exactly to double, in vertex order.
+template <OpenMeshMesh Mesh>
+std::vector<OpenMesh::Vec3d> points_of(const Mesh& mesh) {
+    std::vector<OpenMesh::Vec3d> out;
+    out.reserve(mesh.n_vertices());
+    for (auto v : mesh.vertices()) out.push_back(to_vec3d(mesh.point(v)));
+    return out;
+}
+
+/// Each face's three vertex indices, in face order (for_each_triangle's corners).
+template <OpenMeshMesh Mesh>
+std::vector<std::array<int, 3>> corner_indices_of(const Mesh& mesh, const char* who) {
+    std::vector<std::array<int, 3>> out;
+    out.reserve(mesh.n_faces());
+    for_each_triangle(mesh, who, [&](auto, const auto& c) {
+        out.push_back({c[0].idx(), c[1].idx(), c[2].idx()});
+    });
+    return out;
+}
+
 /// Indexed buffers: one buffer vertex per mesh vertex, in mesh order, faces in mesh order.
 /// `vertex_normals` (optional) is indexed by vertex and copied, rounded to float.
 template <OpenMeshMesh Mesh>
@@ -45,14 +84,9 @@ MeshBuffers to_indexed_buffers(const Mesh& mesh,
     for (const auto& n : vertex_normals)
         for (int k = 0; k < 3; ++k) out.normals.push_back(static_cast<float>(n[k]));
     out.indices.reserve(3 * mesh.n_faces());
-    for (auto f : mesh.faces()) {
-        std::size_t valence = 0;
-        for (auto v : mesh.fv_range(f)) {
-            out.indices.push_back(static_cast<std::uint32_t>(v.idx()));
-            ++valence;
-        }
-        if (valence != 3) fail<TopologyError>("to_indexed_buffers: face ", f.idx(), " is not a triangle");
-    }
+    for_each_triangle(mesh, "to_indexed_buffers", [&](auto, const auto& corners) {
+        for (auto v : corners) out.indices.push_back(static_cast<std::uint32_t>(v.idx()));
+    });
     return out;
 }
 
@@ -68,19 +102,16 @@ MeshBuffers to_unwelded_buffers(const Mesh& mesh,
     out.positions.reserve(9 * mesh.n_faces());
     out.normals.reserve(face_normals.empty() ? 0 : 9 * mesh.n_faces());
     out.indices.reserve(3 * mesh.n_faces());
-    for (auto f : mesh.faces()) {
-        std::size_t valence = 0;
-        for (auto v : mesh.fv_range(f)) {
+    for_each_triangle(mesh, "to_unwelded_buffers", [&](auto f, const auto& corners) {
+        for (auto v : corners) {
             const auto& p = mesh.point(v);
             for (int k = 0; k < 3; ++k) out.positions.push_back(static_cast<float>(p[k]));
             if (!face_normals.empty())
                 for (int k = 0; k < 3; ++k)
                     out.normals.push_back(static_cast<float>(face_normals[f.idx()][k]));
             out.indices.push_back(static_cast<std::uint32_t>(out.indices.size()));
-            ++valence;
         }
-        if (valence != 3) fail<TopologyError>("to_unwelded_buffers: face ", f.idx(), " is not a triangle");
-    }
+    });
     return out;
 }
 

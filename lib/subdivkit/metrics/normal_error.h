@@ -38,15 +38,15 @@ AngleStats interpolated_normal_error(std::span<const Vec3> points,
 template <core::OpenMeshMesh Mesh>
 AngleStats vertex_normal_error(const Mesh& mesh, std::span<const Vec3> normals,
                                const core::Sphere& sphere) {
-    const auto points = points_of(mesh);
+    const auto points = core::points_of(mesh);
     return vertex_normal_error(points, normals, sphere);
 }
 
 template <core::OpenMeshMesh Mesh>
 AngleStats interpolated_normal_error(const Mesh& mesh, std::span<const Vec3> normals,
                                      const core::Sphere& sphere, int density = 4) {
-    const auto points = points_of(mesh);
-    const auto faces = corner_indices_of(mesh);
+    const auto points = core::points_of(mesh);
+    const auto faces = core::corner_indices_of(mesh, "metrics");
     return interpolated_normal_error(points, faces, normals, sphere, density);
 }
 

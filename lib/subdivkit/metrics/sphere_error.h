@@ -96,7 +96,7 @@ SphereError sphere_error(std::span<const Vec3> points, std::span<const Triangle>
 template <core::OpenMeshMesh Mesh>
 SphereError sphere_error(const Mesh& mesh, const core::Sphere& sphere,
                          const SphereErrorOptions& opts = {}) {
-    const auto points = points_of(mesh);
+    const auto points = core::points_of(mesh);
     const auto triangles = triangles_of(mesh);
     return sphere_error(points, triangles, sphere, opts);
 }

@@ -3,6 +3,7 @@
 // read a plain copy of the points and the faces' corner triples (`Geometry`), never OpenMesh's
 // halfedges, and the geometric predicates are CGAL's exact ones.
 
+#include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/mesh.h"
 
@@ -70,21 +71,7 @@ std::uint64_t mesh_hash(const Mesh& mesh);
 
 template <core::OpenMeshMesh Mesh>
 Geometry geometry_of(const Mesh& mesh) {
-    Geometry g;
-    g.points.reserve(mesh.n_vertices());
-    for (auto v : mesh.vertices()) g.points.push_back(core::to_vec3d(mesh.point(v)));
-    g.faces.reserve(mesh.n_faces());
-    for (auto f : mesh.faces()) {
-        Face t{};
-        int k = 0;
-        for (auto v : mesh.fv_range(f)) {
-            if (k == 3) core::fail<core::TopologyError>("stress: face ", f.idx(), " is not a triangle");
-            t[static_cast<std::size_t>(k++)] = v.idx();
-        }
-        if (k != 3) core::fail<core::TopologyError>("stress: face ", f.idx(), " is not a triangle");
-        g.faces.push_back(t);
-    }
-    return g;
+    return {core::points_of(mesh), core::corner_indices_of(mesh, "stress")};
 }
 
 namespace detail {

@@ -92,24 +92,6 @@ Mesh placed_solid(shapes::Base base, const Placement& pl, std::uint64_t seed,
 }
 
 template <class Mesh>
-void refine_once(Mesh& mesh, subdiv::Scheme scheme, const subdiv::SphereProjection& project) {
-    switch (scheme) {
-        case subdiv::Scheme::midpoint:
-            subdiv::split_1to4(mesh, subdiv::EdgeMidpoint{}, project,
-                               {.validate = false, .name = "midpoint_1to4"});
-            break;
-        case subdiv::Scheme::centroid:
-            subdiv::split_1to3(mesh, subdiv::Centroid{}, project,
-                               {.validate = false, .name = "centroid_1to3"});
-            break;
-        case subdiv::Scheme::incenter:
-            subdiv::split_1to3(mesh, subdiv::Incenter{}, project,
-                               {.validate = false, .name = "incenter_1to3"});
-            break;
-    }
-}
-
-template <class Mesh>
 std::vector<typename Mesh::Point> copy_points(const Mesh& mesh) {
     return {mesh.points(), mesh.points() + mesh.n_vertices()};
 }
@@ -261,7 +243,7 @@ void run_job(const Job& job, const StressOptions& opts, std::uint64_t max_memory
             if (level > 0) {
                 if (measure_levels) old = copy_points(track.mesh);
                 try {
-                    refine_once(track.mesh, job.scheme, project);
+                    subdiv::refine_once(track.mesh, job.scheme, project, {.validate = false});
                 } catch (const std::bad_alloc&) {
                     track.alive = false;
                     track.error = "level " + std::to_string(level) + ": out of memory";

@@ -75,6 +75,28 @@ std::string_view to_string(Scheme scheme);
 /// \throw core::InvalidInput naming the accepted names.
 Scheme parse_scheme(std::string_view name);
 
+/// One level of `scheme`: midpoint is split_1to4 with EdgeMidpoint, centroid and incenter are
+/// split_1to3 with Centroid and Incenter; errors name the operator (midpoint_1to4, …) unless
+/// `opts.name` does. The one place a Scheme picks its kernel and rule (subdivide, stress and
+/// compare go through it). Guarantees and errors as the kernel's.
+template <core::OpenMeshMesh Mesh, Projector Project = NoProjection>
+void refine_once(Mesh& mesh, Scheme scheme, const Project& project = {}, SplitOptions opts = {}) {
+    switch (scheme) {
+        case Scheme::midpoint:
+            if (!opts.name) opts.name = "midpoint_1to4";
+            split_1to4(mesh, EdgeMidpoint{}, project, opts);
+            return;
+        case Scheme::centroid:
+            if (!opts.name) opts.name = "centroid_1to3";
+            split_1to3(mesh, Centroid{}, project, opts);
+            return;
+        case Scheme::incenter:
+            if (!opts.name) opts.name = "incenter_1to3";
+            split_1to3(mesh, Incenter{}, project, opts);
+            return;
+    }
+}
+
 /// Element counts of a mesh, as 64-bit numbers so that deep levels can be estimated safely.
 struct Counts {
     std::uint64_t vertices = 0, edges = 0, faces = 0;

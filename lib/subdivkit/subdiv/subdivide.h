@@ -30,19 +30,8 @@ void subdivide(Mesh& mesh, Scheme scheme, int levels, const Project& project = {
     try {
         // Allocate the last level's arrays once: the levels then never reallocate or copy.
         mesh.reserve(c.vertices, c.edges, c.faces);
-        for (int level = 0; level < levels; ++level) {
-            switch (scheme) {
-                case Scheme::midpoint:
-                    split_1to4(mesh, EdgeMidpoint{}, project, {.validate = false, .name = "midpoint_1to4"});
-                    break;
-                case Scheme::centroid:
-                    split_1to3(mesh, Centroid{}, project, {.validate = false, .name = "centroid_1to3"});
-                    break;
-                case Scheme::incenter:
-                    split_1to3(mesh, Incenter{}, project, {.validate = false, .name = "incenter_1to3"});
-                    break;
-            }
-        }
+        for (int level = 0; level < levels; ++level)
+            refine_once(mesh, scheme, project, {.validate = false});
     } catch (...) {
         mesh = input;
         throw;
