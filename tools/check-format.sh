@@ -1,0 +1,43 @@
+#!/bin/sh
+# Checks C++ layout against .clang-format (clang-format-14): lists every file whose layout
+# differs and how many lines clang-format would change in it, then the totals. Exit 0 when
+# every file is formatted, 1 when some are not, 2 when clang-format-14 is missing.
+#   tools/check-format.sh              every tracked .cpp/.h/.cpp.in under lib, apps, tests,
+#                                      python_bindings
+#   tools/check-format.sh FILE...      only these
+#   tools/check-format.sh --fix [FILE...]  rewrite them in place instead (the lead's one-off)
+set -eu
+cd "$(dirname "$0")/.."
+FORMAT=${CLANG_FORMAT:-clang-format-14}
+if ! command -v "$FORMAT" >/dev/null 2>&1; then
+    echo "check-format: $FORMAT not found (Debian package clang-format-14)" >&2
+    exit 2
+fi
+fix=0
+if [ "${1:-}" = "--fix" ]; then
+    fix=1
+    shift
+fi
+if [ "$#" -eq 0 ]; then
+    set -- $(git ls-files 'lib/*.cpp' 'lib/*.h' 'apps/*.cpp' 'apps/*.h' 'tests/*.cpp' 'tests/*.h' \
+                          'tests/*.cpp.in' 'python_bindings/*.cpp' 'python_bindings/*.h')
+fi
+if [ "$fix" -eq 1 ]; then
+    "$FORMAT" -i --style=file "$@"
+    exit 0
+fi
+files=0
+lines=0
+for f in "$@"; do
+    n=$("$FORMAT" --style=file --assume-filename="${f%.in}" < "$f" | diff "$f" - | grep -c '^>' || true)
+    if [ "$n" -gt 0 ]; then
+        echo "$f: $n lines"
+        files=$((files + 1))
+        lines=$((lines + n))
+    fi
+done
+if [ "$files" -gt 0 ]; then
+    echo "check-format: $files of $# files need formatting ($lines lines would change)"
+    exit 1
+fi
+echo "check-format: all $# files formatted"
