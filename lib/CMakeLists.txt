@@ -17,6 +17,12 @@ subdivkit_module(raster SOURCES subdivkit/raster/image.cpp subdivkit/raster/ligh
 subdivkit_module(metrics SOURCES subdivkit/metrics/sphere_error.cpp subdivkit/metrics/normal_error.cpp
                  subdivkit/metrics/quality.cpp DEPS subdivkit::core)
 subdivkit_module(memory SOURCES subdivkit/memory/huge_pages.cpp)
+# The huge-page operator new (large_pages_new.cpp), compiled once: link it into executables only
+# (the CLI, memory_test, the benchmarks), never into a library, since a program has one.
+add_library(subdivkit_large_pages_new OBJECT subdivkit/memory/large_pages_new.cpp)
+target_link_libraries(subdivkit_large_pages_new PUBLIC subdivkit::memory)
+subdivkit_target_warnings(subdivkit_large_pages_new)
+add_library(subdivkit::large_pages_new ALIAS subdivkit_large_pages_new)
 subdivkit_module(compare SOURCES subdivkit/compare/schemes.cpp subdivkit/compare/sweep.cpp
                  subdivkit/compare/report.cpp subdivkit/compare/sheet.cpp
                  subdivkit/compare/reference_opensubdiv.cpp

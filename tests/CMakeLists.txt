@@ -41,12 +41,11 @@ subdivkit_test(compare_test SOURCES compare/schemes_test.cpp compare/report_test
 subdivkit_test(compare_cli_test SOURCES compare/compare_cli_test.cpp DEPS subdivkit::raster vendor::json)
 target_compile_definitions(compare_cli_test PRIVATE SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
 add_dependencies(compare_cli_test subdivkit_cli)
-subdivkit_test(scene_test SOURCES scene/scene_test.cpp scene/gltf_scene_test.cpp
-               DEPS subdivkit::scene subdivkit::io)
+subdivkit_test(scene_test SOURCES scene/scene_test.cpp DEPS subdivkit::scene)
 subdivkit_test(raster_test SOURCES raster/render_test.cpp raster/golden_test.cpp
                DEPS subdivkit::raster subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 subdivkit_test(flat_test SOURCES flat/flat_sphere_test.cpp flat/error_target_test.cpp
                DEPS subdivkit::flat subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 subdivkit_test(memory_test SOURCES memory/large_pages_test.cpp
-               ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp DEPS subdivkit::memory)
+               DEPS subdivkit::memory subdivkit::large_pages_new)
 

@@ -13,14 +13,14 @@ add_executable(subdivkit_cli
   bench_command.cpp
   compare_support.cpp
   sphere_target.cpp
-  ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp  # huge-page operator new
 )
 set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::shapes subdivkit::subdiv subdivkit::normals
                       subdivkit::io vendor::cli11 vendor::fmt vendor::stb vendor::json)
 subdivkit_target_warnings(subdivkit_cli)
-target_link_libraries(subdivkit_cli PRIVATE subdivkit::flat subdivkit::memory)
+target_link_libraries(subdivkit_cli PRIVATE subdivkit::flat subdivkit::memory
+                      subdivkit::large_pages_new)  # huge-page operator new
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::stress)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster)
 install(TARGETS subdivkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

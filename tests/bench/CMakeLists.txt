@@ -1,7 +1,7 @@
 # Google Benchmark suites: one binary per file, Release builds only give meaningful figures.
 # subdivkit_bench(<name> SOURCES files... DEPS targets...) builds bench/<name> with the CLI's
-# huge-page operator new (lib/subdivkit/memory/large_pages_new.cpp), so that ours and the peers
-# allocate alike, and bench/<name>_small_pages without it, to measure what huge pages buy.
+# huge-page operator new (subdivkit::large_pages_new), so that ours and the peers allocate
+# alike, and bench/<name>_small_pages without it, to measure what huge pages buy.
 # Each also gets a ctest entry, bench.<name>, that runs every benchmark once (one iteration, no
 # figures): a benchmark that no longer builds or runs fails the tests instead of rotting.
 find_package(benchmark REQUIRED)
@@ -13,7 +13,8 @@ function(subdivkit_bench name)
   target_link_libraries(${name}_objects PUBLIC ${ARG_DEPS} subdivkit::memory benchmark::benchmark)
   target_include_directories(${name}_objects PUBLIC ${PROJECT_SOURCE_DIR}/tests)
   subdivkit_target_warnings(${name}_objects)
-  add_executable(${name} ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp)
+  add_executable(${name})
+  target_link_libraries(${name} PRIVATE subdivkit::large_pages_new)
   add_executable(${name}_small_pages)
   foreach(target ${name} ${name}_small_pages)
     target_link_libraries(${target} PRIVATE ${name}_objects)

@@ -5,11 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/process.h"
 #include "support/test_dirs.h"
-
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -36,47 +33,16 @@ fs::path scratch_dir() {
     return test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT).parent_path() / "gltf_scratch" / "cli");
 }
 
-std::string slurp(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using test::entries;
+using test::Run;
+using test::slurp;
 
-std::vector<std::string> entries(const fs::path& dir) {
-    std::vector<std::string> out;
-    for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
-    std::sort(out.begin(), out.end());
-    return out;
-}
-
-struct Run {
-    int status = -1;  // exit code, or -1 when the child did not exit normally
-    std::string out, err;
-};
-
-/// Runs `subdivkit args...` in `cwd`, capturing stdout and stderr through files in `io_dir`.
+/// Runs `subdivkit args...` in `cwd`, capturing stdout and stderr through files in `io_dir`
+/// (support/process.h), which are removed afterwards.
 Run run(const std::vector<std::string>& args, const fs::path& io_dir, const fs::path& cwd) {
-    const auto out_path = io_dir / ".stdout", err_path = io_dir / ".stderr";
-    const pid_t pid = fork();
-    if (pid == 0) {
-        const int o = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        const int e = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (o < 0 || e < 0 || dup2(o, 1) < 0 || dup2(e, 2) < 0 || chdir(cwd.c_str()) != 0) _exit(127);
-        std::vector<char*> argv;
-        std::string exe = SUBDIVKIT_EXE;
-        argv.push_back(exe.data());
-        std::vector<std::string> copy = args;
-        for (auto& a : copy) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(exe.c_str(), argv.data());
-        _exit(127);
-    }
-    Run r;
-    int status = 0;
-    if (pid > 0 && waitpid(pid, &status, 0) == pid && WIFEXITED(status)) r.status = WEXITSTATUS(status);
-    r.out = slurp(out_path);
-    r.err = slurp(err_path);
-    fs::remove(out_path);
-    fs::remove(err_path);
+    Run r = test::run(SUBDIVKIT_EXE, args, io_dir, cwd);
+    fs::remove(io_dir / ".stdout");
+    fs::remove(io_dir / ".stderr");
     return r;
 }
 

@@ -9,7 +9,7 @@ set(SUBDIVKIT_GLTF_OUT ${PROJECT_BINARY_DIR}/tests/gltf_out CACHE INTERNAL
 add_test(NAME gltf_out_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${SUBDIVKIT_GLTF_OUT})
 set_tests_properties(gltf_out_clean PROPERTIES FIXTURES_SETUP gltf_out_clean)
 
-add_executable(io_test gltf_test.cpp)
+add_executable(io_test gltf_test.cpp gltf_scene_test.cpp)
 target_link_libraries(io_test PRIVATE subdivkit::io subdivkit::shapes subdivkit::subdiv
                       subdivkit::normals vendor::json subdivkit_test_support GTest::gtest_main)
 target_compile_definitions(io_test PRIVATE SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF_OUT}"
@@ -35,3 +35,13 @@ else()
            COMMAND sh -c "echo 'gltf_validate: node is not installed; run tools/setup.sh (Debian package nodejs, then npm install in tools/)' >&2; exit 1")
 endif()
 set_tests_properties(gltf_validate PROPERTIES FIXTURES_REQUIRED gltf_out)
+
+# The bad-input corpus (tests/data/bad) fed to the importer, the scene reader and the CLI.
+add_executable(bad_input_test bad_input_test.cpp)
+target_link_libraries(bad_input_test PRIVATE subdivkit::io subdivkit::scene vendor::json
+                      subdivkit_test_support GTest::gtest_main)
+target_compile_definitions(bad_input_test PRIVATE SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
+add_dependencies(bad_input_test subdivkit_cli)
+subdivkit_target_warnings(bad_input_test)
+gtest_discover_tests(bad_input_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -2,7 +2,7 @@
 // temporary or partial file behind, and an existing output must survive an interrupted
 // overwrite.
 
-#include "process.h"
+#include "support/process.h"
 
 #include "subdivkit/io/gltf.h"
 

@@ -1,6 +1,6 @@
 #pragma once
-// Running the subdivkit executable as a child process (stdout and stderr captured), for the
-// stress and bad-input tests.
+// Running an executable as a child process (stdout and stderr captured): the one fork/exec
+// helper of the test suites (tests/cli, tests/io bad-input corpus).
 
 #include <gtest/gtest.h>
 

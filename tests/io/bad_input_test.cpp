@@ -2,7 +2,7 @@
 // importer, the scene reader and the CLI (`subdivkit info`, `subdivkit render`): every file
 // must give a clear error naming the file and its defect, no crash, and no output file.
 
-#include "process.h"
+#include "support/process.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
