@@ -1,7 +1,7 @@
 # One target per module, named subdivkit::<module>; headers and sources side by side, included
 # as "subdivkit/<module>/<file>.h" from this folder.
 
-subdivkit_module(core SOURCES subdivkit/core/atomic_file.cpp DEPS vendor::openmesh)
+subdivkit_module(core SOURCES subdivkit/core/atomic_file.cpp DEPS vendor::openmesh Threads::Threads)
 subdivkit_module(shapes SOURCES subdivkit/shapes/solids.cpp DEPS subdivkit::core)
 subdivkit_module(subdiv SOURCES subdivkit/subdiv/split.cpp DEPS subdivkit::core)
 subdivkit_module(normals SOURCES subdivkit/normals/face_average.cpp DEPS subdivkit::core subdivkit::subdiv)
@@ -18,6 +18,12 @@ subdivkit_module(metrics SOURCES subdivkit/metrics/sphere_error.cpp subdivkit/me
                  subdivkit/metrics/quality.cpp DEPS subdivkit::core)
 subdivkit_module(memory SOURCES subdivkit/memory/huge_pages.cpp subdivkit/memory/budget.cpp
                  DEPS subdivkit::core)
+# The huge-page operator new (large_pages_new.cpp), compiled once: link it into executables only
+# (the CLI, memory_test, the benchmarks), never into a library, since a program has one.
+add_library(subdivkit_large_pages_new OBJECT subdivkit/memory/large_pages_new.cpp)
+target_link_libraries(subdivkit_large_pages_new PUBLIC subdivkit::memory)
+subdivkit_target_warnings(subdivkit_large_pages_new)
+add_library(subdivkit::large_pages_new ALIAS subdivkit_large_pages_new)
 subdivkit_module(sphere SOURCES subdivkit/sphere/pipeline.cpp subdivkit/sphere/direct.cpp
                  subdivkit/sphere/error_table.cpp
                  DEPS subdivkit::core subdivkit::shapes subdivkit::subdiv subdivkit::normals

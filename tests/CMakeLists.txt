@@ -17,6 +17,7 @@ target_include_directories(subdivkit_test_support INTERFACE ${CMAKE_CURRENT_SOUR
 target_link_libraries(subdivkit_test_support INTERFACE GTest::gtest)
 
 subdivkit_test(core_test SOURCES core/topology_test.cpp core/buffers_test.cpp core/atomic_file_test.cpp
+               core/parallel_test.cpp
                DEPS subdivkit::core subdivkit::shapes)
 subdivkit_test(shapes_test SOURCES shapes/solids_test.cpp DEPS subdivkit::shapes)
 subdivkit_test(subdiv_test SOURCES subdiv/split_test.cpp subdiv/subdivide_test.cpp
@@ -40,13 +41,12 @@ subdivkit_test(compare_test SOURCES compare/schemes_test.cpp compare/report_test
 subdivkit_test(compare_cli_test SOURCES compare/compare_cli_test.cpp DEPS subdivkit::raster vendor::json)
 target_compile_definitions(compare_cli_test PRIVATE SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
 add_dependencies(compare_cli_test subdivkit_cli)
-subdivkit_test(scene_test SOURCES scene/scene_test.cpp scene/gltf_scene_test.cpp
-               DEPS subdivkit::scene subdivkit::io)
+subdivkit_test(scene_test SOURCES scene/scene_test.cpp DEPS subdivkit::scene)
 subdivkit_test(raster_test SOURCES raster/render_test.cpp raster/golden_test.cpp
                DEPS subdivkit::raster subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 subdivkit_test(sphere_test SOURCES sphere/direct_test.cpp sphere/error_table_test.cpp
                sphere/pipeline_test.cpp sphere/projection_accuracy_test.cpp
                DEPS subdivkit::sphere subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 subdivkit_test(memory_test SOURCES memory/large_pages_test.cpp
-               ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp DEPS subdivkit::memory)
+               DEPS subdivkit::memory subdivkit::large_pages_new)
 
