@@ -18,15 +18,18 @@ subdivkit_module(raster SOURCES subdivkit/raster/image.cpp subdivkit/raster/ligh
 subdivkit_module(metrics SOURCES subdivkit/metrics/sphere_error.cpp subdivkit/metrics/normal_error.cpp
                  subdivkit/metrics/quality.cpp DEPS subdivkit::core)
 subdivkit_module(memory SOURCES subdivkit/memory/huge_pages.cpp)
+subdivkit_module(sweep SOURCES subdivkit/sweep/plan.cpp subdivkit/sweep/journal.cpp
+                 subdivkit/sweep/run.cpp DEPS subdivkit::core vendor::fmt Threads::Threads)
 subdivkit_module(compare SOURCES subdivkit/compare/schemes.cpp subdivkit/compare/sweep.cpp
                  subdivkit/compare/report.cpp subdivkit/compare/sheet.cpp
+                 subdivkit/compare/sweep_plan.cpp subdivkit/compare/bench.cpp
                  subdivkit/compare/reference_opensubdiv.cpp
                  subdivkit/compare/reference_cgal.cpp subdivkit/compare/reference_openmesh.cpp
                  DEPS subdivkit::metrics subdivkit::normals subdivkit::subdiv subdivkit::shapes
-                      subdivkit::raster vendor::openmesh_tools vendor::opensubdiv vendor::cgal vendor::fmt vendor::json)
+                      subdivkit::raster subdivkit::io subdivkit::sweep vendor::openmesh_tools vendor::opensubdiv vendor::cgal vendor::fmt vendor::json)
 subdivkit_module(flat SOURCES subdivkit/flat/flat_sphere.cpp subdivkit/flat/error_target.cpp
                  DEPS subdivkit::core subdivkit::shapes subdivkit::subdiv Threads::Threads)
 subdivkit_module(stress SOURCES subdivkit/stress/checks.cpp subdivkit/stress/stress.cpp
                  subdivkit/stress/report.cpp
-                 DEPS subdivkit::subdiv subdivkit::shapes subdivkit::metrics vendor::cgal vendor::fmt
+                 DEPS subdivkit::subdiv subdivkit::shapes subdivkit::metrics subdivkit::sweep vendor::cgal vendor::fmt
                       vendor::json Threads::Threads)

@@ -18,7 +18,7 @@ set(sources src/module.cpp src/arrays.cpp src/bind_core.cpp src/bind_shapes.cpp
 set(deps subdivkit::core subdivkit::shapes subdivkit::subdiv subdivkit::normals)
 set(have)
 set(bound)
-foreach(module io metrics raster compare stress)
+foreach(module io metrics raster sweep compare stress)
   if(module STREQUAL "raster" AND NOT "io" IN_LIST bound)
     continue()  # render() also reads glTF files
   endif()
@@ -42,7 +42,7 @@ set_target_properties(subdivkit_python PROPERTIES OUTPUT_NAME _core
 subdivkit_target_warnings(subdivkit_python)
 
 # The pure-Python part of the package, copied on every build in which it changed.
-set(package_files __init__.py _core.pyi py.typed)
+set(package_files __init__.py _core.pyi py.typed sweep.py)
 set(copied)
 foreach(file ${package_files})
   add_custom_command(OUTPUT ${package_dir}/${file}

@@ -4,11 +4,13 @@
 #include "commands.h"
 #include "interrupt.h"
 #include "compare_support.h"
+#include "resumable.h"
 
 #include "subdivkit/compare/report.h"
 #include "subdivkit/compare/schemes.h"
 #include "subdivkit/compare/sheet.h"
 #include "subdivkit/compare/sweep.h"
+#include "subdivkit/compare/sweep_plan.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/raster/image.h"
 
@@ -37,6 +39,8 @@ struct CompareArgs {
     int quadrature_splits = 2;
     int normal_density = 4;
     int repeats = 1;
+    bool resume = false;
+    int threads = 0;
 };
 
 void run_compare(const CompareArgs& args) {
@@ -55,6 +59,14 @@ void run_compare(const CompareArgs& args) {
     if (!args.plot.empty() && opts.normals.empty())
         core::fail<core::InvalidInput>("--plot needs at least one normal method");
     require_sweep_memory(opts);
+    if (args.resume) {
+        if (format != compare::Format::csv)
+            core::fail<core::InvalidInput>("--resume writes CSV rows: give --format csv");
+        if (!args.plot.empty() || !args.sheet.empty())
+            core::fail<core::InvalidInput>("--resume writes rows only: leave out --plot and --sheet");
+        run_resumable(compare::sweep_plan(opts), args.output, args.threads);
+        return;
+    }
 
     // The contact sheet keeps one mesh per row: schemes × bases down, levels across.
     std::vector<core::TriMesh> kept;
@@ -131,6 +143,7 @@ void add_compare_command(CLI::App& app) {
     cmd->add_option("--repeats", args->repeats,
                     "Timed runs of each chain and normal computation; the median is reported")
         ->capture_default_str();
+    add_resume_options(cmd, args->resume, &args->threads);
     cmd->callback([args] { run_compare(*args); });
 }
 

@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "interrupt.h"
 #include "memory_budget.h"
+#include "resumable.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/stress/stress.h"
@@ -39,6 +40,7 @@ struct StressArgs {
     std::string format = "table";
     bool levels = false;
     std::string output;
+    bool resume = false;
 };
 
 OpenMesh::Vec3d parse_centre(const std::string& s) {
@@ -83,6 +85,12 @@ void run_stress_command(const StressArgs& args) {
     if (args.format != "table" && args.format != "csv" && args.format != "json")
         core::fail<core::InvalidInput>("--format '", args.format, "' is not table, csv or json");
 
+    if (args.resume) {
+        if (args.format != "csv")
+            core::fail<core::InvalidInput>("--resume writes CSV rows: give --format csv");
+        run_resumable(stress::sweep_plan(o), args.output, o.threads);
+        return;
+    }
     const auto report = stress::run_stress(o);
     const std::string text = args.format == "json"  ? stress::to_json(report)
                              : args.format == "csv" ? stress::to_csv(report)
@@ -135,6 +143,7 @@ void add_stress_command(CLI::App& app) {
     cmd->add_option("--format", a->format, "table, csv or json")->capture_default_str();
     cmd->add_flag("--levels", a->levels, "Table: one line per level as well");
     cmd->add_option("-o,--output", a->output, "Write the report to this file (atomically)");
+    add_resume_options(cmd, a->resume, nullptr);
     cmd->callback([a] { run_stress_command(*a); });
 }
 

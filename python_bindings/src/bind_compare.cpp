@@ -8,10 +8,12 @@
 
 #include <pybind11/stl.h>
 
+#include "subdivkit/compare/bench.h"
 #include "subdivkit/compare/report.h"
 #include "subdivkit/compare/schemes.h"
 #include "subdivkit/compare/sheet.h"
 #include "subdivkit/compare/sweep.h"
+#include "subdivkit/compare/sweep_plan.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/shapes/solids.h"
@@ -56,9 +58,11 @@ compare::LevelRange level_range(const py::object& levels) {
     throw py::type_error("compare: levels must be an int, a (min, max) pair or a str 'A-B'");
 }
 
-std::string run_compare(const py::object& schemes, const py::object& bases, const py::object& levels,
-                        const py::object& normals, int repeats, int quadrature_splits,
-                        int hausdorff_samples, int normal_density, const std::string& format) {
+/// The options of compare() and compare_plan(), as the CLI parses them.
+compare::SweepOptions compare_options(const py::object& schemes, const py::object& bases,
+                                      const py::object& levels, const py::object& normals,
+                                      int repeats, int quadrature_splits, int hausdorff_samples,
+                                      int normal_density) {
     compare::SweepOptions opts;
     opts.schemes = compare::parse_scheme_list(name_list(schemes, "schemes"));
     opts.bases = compare::parse_base_list(name_list(bases, "bases"));
@@ -69,6 +73,14 @@ std::string run_compare(const py::object& schemes, const py::object& bases, cons
     opts.repeats = repeats;
     opts.error = {.quadrature_splits = quadrature_splits, .hausdorff_samples = hausdorff_samples};
     opts.normal_density = normal_density;
+    return opts;
+}
+
+std::string run_compare(const py::object& schemes, const py::object& bases, const py::object& levels,
+                        const py::object& normals, int repeats, int quadrature_splits,
+                        int hausdorff_samples, int normal_density, const std::string& format) {
+    const auto opts = compare_options(schemes, bases, levels, normals, repeats, quadrature_splits,
+                                      hausdorff_samples, normal_density);
     const auto fmt = compare::parse_format(format);
     py::gil_scoped_release release;
     const auto rows = compare::run_sweep(opts);
@@ -108,6 +120,33 @@ void bind_compare(py::module_& m) {
           py::arg("levels") = "0-5", py::arg("normals") = "all", py::arg("repeats") = 1,
           py::arg("quadrature_splits") = 2, py::arg("hausdorff_samples") = 4096,
           py::arg("normal_density") = 4, py::arg("format") = "csv");
+    m.def(
+        "compare_plan",
+        [](const py::object& schemes, const py::object& bases, const py::object& levels,
+           const py::object& normals, int repeats, int quadrature_splits, int hausdorff_samples,
+           int normal_density) {
+            return compare::sweep_plan(compare_options(schemes, bases, levels, normals, repeats,
+                                                       quadrature_splits, hausdorff_samples,
+                                                       normal_density));
+        },
+        py::arg("schemes") = "ours", py::arg("bases") = "tetrahedron", py::arg("levels") = "0-5",
+        py::arg("normals") = "all", py::arg("repeats") = 1, py::arg("quadrature_splits") = 2,
+        py::arg("hausdorff_samples") = 4096, py::arg("normal_density") = 4);
+    m.def(
+        "bench_plan",
+        [](const py::object& schemes, const py::object& bases, const py::object& levels,
+           const py::object& normals, int repeats, const std::string& metric, int render_size,
+           bool export_gltf) {
+            compare::BenchOptions bench;
+            bench.sweep = compare_options(schemes, bases, levels, normals, repeats, 2, 4096, 4);
+            bench.metric = metric;
+            bench.render_size = render_size;
+            bench.export_gltf = export_gltf;
+            return compare::bench_plan(bench);
+        },
+        py::arg("schemes") = "all", py::arg("bases") = "tetrahedron", py::arg("levels") = "0-5",
+        py::arg("normals") = "all", py::arg("repeats") = 5, py::arg("metric") = "max_dev",
+        py::arg("render_size") = 256, py::arg("export") = true);
     m.def("contact_sheet",
           [](const std::vector<const Mesh*>& meshes, int columns, int cell) {
               std::vector<const core::TriMesh*> ptrs;

@@ -36,12 +36,14 @@ Vec3 to_centre(const py::handle& c) {
     return {xyz[0], xyz[1], xyz[2]};
 }
 
-std::string run_stress(const std::vector<std::string>& schemes, const std::vector<std::string>& bases,
-                       const std::vector<std::string>& precisions, const std::vector<double>& radii,
-                       const py::sequence& centres, int rotations, std::uint64_t seed,
-                       std::uint64_t max_faces, std::uint64_t max_memory,
-                       std::uint64_t self_intersection_faces, int threads, double tolerance,
-                       const std::string& format) {
+/// The options of stress() and stress_plan(), checked.
+stress::StressOptions stress_options(const std::vector<std::string>& schemes,
+                                     const std::vector<std::string>& bases,
+                                     const std::vector<std::string>& precisions,
+                                     const std::vector<double>& radii, const py::sequence& centres,
+                                     int rotations, std::uint64_t seed, std::uint64_t max_faces,
+                                     std::uint64_t max_memory,
+                                     std::uint64_t self_intersection_faces, double tolerance) {
     stress::StressOptions o;
     o.schemes.clear();
     for (const auto& s : schemes) o.schemes.push_back(subdiv::parse_scheme(s));
@@ -59,6 +61,17 @@ std::string run_stress(const std::vector<std::string>& schemes, const std::vecto
     o.max_memory = max_memory;
     o.self_intersection_faces = self_intersection_faces;
     o.radial_tolerance = tolerance;
+    return o;
+}
+
+std::string run_stress(const std::vector<std::string>& schemes, const std::vector<std::string>& bases,
+                       const std::vector<std::string>& precisions, const std::vector<double>& radii,
+                       const py::sequence& centres, int rotations, std::uint64_t seed,
+                       std::uint64_t max_faces, std::uint64_t max_memory,
+                       std::uint64_t self_intersection_faces, int threads, double tolerance,
+                       const std::string& format) {
+    auto o = stress_options(schemes, bases, precisions, radii, centres, rotations, seed, max_faces,
+                            max_memory, self_intersection_faces, tolerance);
     if (threads < 0) core::fail<core::InvalidInput>("stress: threads ", threads, " is negative");
     o.threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (format != "table" && format != "csv" && format != "json")
@@ -114,6 +127,19 @@ void bind_stress(py::module_& m) {
           py::arg("radii"), py::arg("centres"), py::arg("rotations"), py::arg("seed"),
           py::arg("max_faces"), py::arg("max_memory"), py::arg("self_intersection_faces"),
           py::arg("threads"), py::arg("tolerance"), py::arg("format"));
+    m.def(
+        "stress_plan",
+        [](const std::vector<std::string>& schemes, const std::vector<std::string>& bases,
+           const std::vector<std::string>& precisions, const std::vector<double>& radii,
+           const py::sequence& centres, int rotations, std::uint64_t seed, std::uint64_t max_faces,
+           std::uint64_t max_memory, std::uint64_t self_intersection_faces, double tolerance) {
+            return stress::sweep_plan(stress_options(schemes, bases, precisions, radii, centres,
+                                                     rotations, seed, max_faces, max_memory,
+                                                     self_intersection_faces, tolerance));
+        },
+        py::arg("schemes"), py::arg("bases"), py::arg("precisions"), py::arg("radii"),
+        py::arg("centres"), py::arg("rotations"), py::arg("seed"), py::arg("max_faces"),
+        py::arg("max_memory"), py::arg("self_intersection_faces"), py::arg("tolerance"));
     m.def("check_mesh", &check_mesh, py::arg("mesh"), py::arg("sphere") = core::Sphere{},
           py::arg("self_intersections") = false);
 }

@@ -76,6 +76,7 @@ void bind_normals(py::module_& m);
 void bind_sphere(py::module_& m);
 void bind_io(py::module_& m);
 void bind_metrics(py::module_& m);
+void bind_sweep(py::module_& m);
 void bind_compare(py::module_& m);
 void bind_raster(py::module_& m);
 void bind_stress(py::module_& m);

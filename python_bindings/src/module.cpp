@@ -34,6 +34,9 @@ PYBIND11_MODULE(_core, m) {
 #ifdef SUBDIVKIT_PY_HAVE_RASTER
     bind_raster(m);
 #endif
+#ifdef SUBDIVKIT_PY_HAVE_SWEEP
+    bind_sweep(m);
+#endif
 #ifdef SUBDIVKIT_PY_HAVE_COMPARE
     bind_compare(m);
 #endif

@@ -50,29 +50,39 @@ std::string to_csv(std::span<const Row> rows) {
     for (const Row& r : rows) {
         if (r.normals.size() != methods.size())
             core::fail<core::InvalidInput>("format_rows: rows measured with different normal methods");
-        const auto& e = r.error;
-        const auto& q = r.quality;
-        std::vector<std::string> c{r.scheme, r.family, r.base, std::to_string(r.level),
-                                   std::to_string(r.vertices), std::to_string(r.faces),
-                                   num(e.max_vertex_deviation), num(e.max_deviation),
-                                   num(e.surface.mean), num(e.surface.rms),
-                                   num(e.hausdorff.distance()), num(e.hausdorff.sphere_to_mesh),
-                                   num(e.area_volume.area_error), num(e.area_volume.volume_error),
-                                   num(q.min_angle), num(q.max_angle), num(q.max_aspect),
-                                   num(q.mean_aspect), num(q.max_edge_ratio), num(q.mean_edge_ratio),
-                                   valence_string(q.valence)};
-        for (const auto& n : r.normals)
-            for (double x : {n.vertex.max, n.vertex.mean, n.vertex.rms, n.interior.max,
-                             n.interior.mean, n.interior.rms})
-                c.push_back(num(x * kDeg));
-        for (const auto& n : r.normals) c.push_back(num(n.ms));
-        c.push_back(num(r.subdivide_ms));
-        c.push_back(num(r.metrics_ms));
-        for (std::size_t i = 0; i < c.size(); ++i) out += (i ? "," : "") + c[i];
+        out += csv_row(r);
         out += '\n';
     }
     return out;
 }
+
+}  // namespace
+
+std::string csv_row(const Row& r) {
+    const auto& e = r.error;
+    const auto& q = r.quality;
+    std::vector<std::string> c{r.scheme, r.family, r.base, std::to_string(r.level),
+                               std::to_string(r.vertices), std::to_string(r.faces),
+                               num(e.max_vertex_deviation), num(e.max_deviation),
+                               num(e.surface.mean), num(e.surface.rms),
+                               num(e.hausdorff.distance()), num(e.hausdorff.sphere_to_mesh),
+                               num(e.area_volume.area_error), num(e.area_volume.volume_error),
+                               num(q.min_angle), num(q.max_angle), num(q.max_aspect),
+                               num(q.mean_aspect), num(q.max_edge_ratio), num(q.mean_edge_ratio),
+                               valence_string(q.valence)};
+    for (const auto& n : r.normals)
+        for (double x : {n.vertex.max, n.vertex.mean, n.vertex.rms, n.interior.max,
+                         n.interior.mean, n.interior.rms})
+            c.push_back(num(x * kDeg));
+    for (const auto& n : r.normals) c.push_back(num(n.ms));
+    c.push_back(num(r.subdivide_ms));
+    c.push_back(num(r.metrics_ms));
+    std::string out;
+    for (std::size_t i = 0; i < c.size(); ++i) out += (i ? "," : "") + c[i];
+    return out;
+}
+
+namespace {
 
 nlohmann::json angle_json(const metrics::AngleStats& s) {
     return {{"max_deg", s.max * kDeg}, {"mean_deg", s.mean * kDeg}, {"rms_deg", s.rms * kDeg},

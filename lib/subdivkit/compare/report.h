@@ -23,6 +23,9 @@ Format parse_format(std::string_view name);
 ///        method "vertex max / interior max" angle).
 std::string format_rows(std::span<const Row> rows, Format format);
 
+/// One row as a line of the CSV (no newline).
+std::string csv_row(const Row& row);
+
 /// The CSV header names for rows measured with these normal methods.
 std::vector<std::string> csv_columns(std::span<const NormalMethod> methods);
 

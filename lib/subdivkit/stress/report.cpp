@@ -68,29 +68,39 @@ std::string to_table(const StressReport& r, bool levels) {
     return out;
 }
 
-std::string to_csv(const StressReport& r) {
-    std::string out =
-        "scheme,base,precision,radius,centre_x,centre_y,centre_z,rotation,level,vertices,faces,"
-        "radial_eps,radial_limit_eps,degenerate,inverted,min_angle_deg,closed_manifold,oriented,"
-        "euler,self_intersections,divergence_eps,old_vertices_kept,deterministic,hash,stable,"
-        "deepest_stable,failure\n";
+std::vector<std::string> csv_columns() {
+    return {"scheme",      "base",          "precision",        "radius",
+            "centre_x",    "centre_y",      "centre_z",         "rotation",
+            "level",       "vertices",      "faces",            "radial_eps",
+            "radial_limit_eps", "degenerate", "inverted",       "min_angle_deg",
+            "closed_manifold", "oriented",  "euler",            "self_intersections",
+            "divergence_eps", "old_vertices_kept", "deterministic", "hash",
+            "stable",      "deepest_stable", "failure"};
+}
+
+std::string csv_row(const ConfigResult& c, const LevelResult& l) {
     auto quote = [](const std::string& s) {
         std::string q = "\"";
         for (char ch : s) q += ch == '"' ? std::string("\"\"") : std::string(1, ch);
         return q + "\"";
     };
+    return fmt::format(
+        "{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{},{},{:.6g},{:.6g},{},{},{:.6g},{},"
+        "{},{},{},{:.6g},{},{},{:016x},{},{},{}",
+        subdiv::to_string(c.scheme), shapes::to_string(c.base), to_string(c.precision),
+        c.placement.radius, c.placement.centre[0], c.placement.centre[1], c.placement.centre[2],
+        c.placement.rotation, l.level, l.vertices, l.faces, l.radial_eps, l.radial_limit_eps,
+        l.degenerate, l.inverted, l.min_angle_deg, int{l.closed_manifold}, int{l.oriented},
+        l.euler, l.self_intersections, l.divergence_eps, int{l.old_vertices_kept},
+        int{l.deterministic}, l.hash, int{l.failure.empty()}, c.deepest_stable, quote(l.failure));
+}
+
+std::string to_csv(const StressReport& r) {
+    std::string out;
+    for (const auto& name : csv_columns()) (out += out.empty() ? "" : ",") += name;
+    out += '\n';
     for (const auto& c : r.configs)
-        for (const auto& l : c.levels)
-            out += fmt::format(
-                "{},{},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{},{},{:.6g},{:.6g},{},{},{:.6g},{},"
-                "{},{},{},{:.6g},{},{},{:016x},{},{},{}\n",
-                subdiv::to_string(c.scheme), shapes::to_string(c.base), to_string(c.precision),
-                c.placement.radius, c.placement.centre[0], c.placement.centre[1],
-                c.placement.centre[2], c.placement.rotation, l.level, l.vertices, l.faces,
-                l.radial_eps, l.radial_limit_eps, l.degenerate, l.inverted, l.min_angle_deg,
-                int{l.closed_manifold}, int{l.oriented}, l.euler, l.self_intersections,
-                l.divergence_eps, int{l.old_vertices_kept}, int{l.deterministic}, l.hash,
-                int{l.failure.empty()}, c.deepest_stable, quote(l.failure));
+        for (const auto& l : c.levels) (out += csv_row(c, l)) += '\n';
     return out;
 }
 

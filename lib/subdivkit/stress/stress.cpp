@@ -12,6 +12,8 @@
 #include "subdivkit/stress/checks.h"
 #include "subdivkit/subdiv/projectors.h"
 
+#include <fmt/core.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -19,6 +21,7 @@
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <new>
 #include <optional>
@@ -306,6 +309,36 @@ void run_job(const Job& job, const StressOptions& opts, std::uint64_t max_memory
     }
 }
 
+/// Marks the levels whose second run (`second`, made on `how`) gave other bytes.
+void compare_hashes(ConfigResult& first, const ConfigResult& second, const std::string& how) {
+    auto& levels = first.levels;
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+        levels[l].deterministic =
+            l < second.levels.size() && second.levels[l].hash == levels[l].hash;
+        if (!levels[l].deterministic)
+            join(levels[l].failure,
+                 "not deterministic: the second run (" + how + ") gave other bytes");
+    }
+}
+
+/// The jobs of a run in report order: scheme, then base, then placement.
+std::vector<Job> jobs_of(const StressOptions& opts) {
+    std::vector<Job> jobs;
+    for (auto s : opts.schemes)
+        for (auto b : opts.bases)
+            for (const auto& p : placements(opts)) jobs.push_back({s, b, p});
+    return jobs;
+}
+
+/// A job's sweep key, e.g. "midpoint/tetrahedron/r=1e-06/c=0:0:0/rot=1" (shortest round-trip
+/// numbers, so distinct placements have distinct keys).
+std::string key_of(const Job& j) {
+    const auto& p = j.placement;
+    return fmt::format("{}/{}/r={}/c={}:{}:{}/rot={}", subdiv::to_string(j.scheme),
+                       shapes::to_string(j.base), p.radius, p.centre[0], p.centre[1],
+                       p.centre[2], p.rotation);
+}
+
 void summarize(ConfigResult& cr) {
     cr.deepest_stable = -1;
     for (const auto& l : cr.levels) {
@@ -408,10 +441,7 @@ StressReport run_stress(const StressOptions& opts) {
     report.options = opts;
     report.max_memory = opts.max_memory;
 
-    std::vector<Job> jobs;
-    for (auto s : opts.schemes)
-        for (auto b : opts.bases)
-            for (const auto& p : placements(opts)) jobs.push_back({s, b, p});
+    const std::vector<Job> jobs = jobs_of(opts);
     const std::size_t np = opts.precisions.size();
 
     report.threads_first = opts.threads;
@@ -430,22 +460,52 @@ StressReport run_stress(const StressOptions& opts) {
         run_job(jobs[j], opts, report.max_memory, false, out);
         for (std::size_t p = 0; p < np; ++p) again[j * np + p] = std::move(out[p]);
     });
+    const std::string second_run = std::to_string(report.threads_second) + " threads";
     for (std::size_t i = 0; i < report.configs.size(); ++i) {
-        auto& levels = report.configs[i].levels;
-        const auto& second = again[i].levels;
-        for (std::size_t l = 0; l < levels.size(); ++l) {
-            levels[l].deterministic = l < second.size() && second[l].hash == levels[l].hash;
-            if (!levels[l].deterministic)
-                join(levels[l].failure, "not deterministic: the second run (" +
-                                            std::to_string(report.threads_second) +
-                                            " threads) gave other bytes");
-        }
-        report.levels_checked += levels.size();
+        compare_hashes(report.configs[i], again[i], second_run);
+        report.levels_checked += report.configs[i].levels.size();
         summarize(report.configs[i]);
     }
     report.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return report;
+}
+
+sweep::Plan sweep_plan(const StressOptions& opts) {
+    validate(opts);
+    auto jobs = std::make_shared<const std::vector<Job>>(jobs_of(opts));
+    sweep::Plan plan;
+    plan.kind = "stress";
+    plan.columns = csv_columns();
+    for (const auto& j : *jobs) plan.keys.push_back(key_of(j));
+    plan.run = [jobs, opts](std::size_t i) {
+        if (i >= jobs->size())
+            core::fail<core::InvalidInput>("stress sweep: configuration ", i, " of ",
+                                           jobs->size(), " does not exist");
+        const Job& job = (*jobs)[i];
+        const std::size_t np = opts.precisions.size();
+        std::vector<ConfigResult> first(np), again(np);
+        run_job(job, opts, opts.max_memory, true, first);
+        // The determinism check: the same refinements again, on another thread.
+        std::exception_ptr error;
+        std::thread second([&] {
+            try {
+                run_job(job, opts, opts.max_memory, false, again);
+            } catch (...) {
+                error = std::current_exception();
+            }
+        });
+        second.join();
+        if (error) std::rethrow_exception(error);
+        std::vector<std::string> rows;
+        for (std::size_t p = 0; p < np; ++p) {
+            compare_hashes(first[p], again[p], "another thread");
+            summarize(first[p]);
+            for (const auto& l : first[p].levels) rows.push_back(csv_row(first[p], l));
+        }
+        return rows;
+    };
+    return plan;
 }
 
 }  // namespace subdivkit::stress

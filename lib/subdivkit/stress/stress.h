@@ -7,6 +7,7 @@
 #include "subdivkit/core/mesh.h"
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/split.h"
+#include "subdivkit/sweep/plan.h"
 
 #include <cstdint>
 #include <string>
@@ -106,9 +107,19 @@ std::array<double, 9> random_rotation(std::uint64_t seed, int k);
 ///        non-finite centre, threads < 1 or a negative rotation count.
 StressReport run_stress(const StressOptions& opts);
 
+/// The stress test as a sweep (sweep/plan.h): one configuration per scheme × base × placement,
+/// in run_stress's order. Each refines all its precisions together (their divergence is
+/// measured between them), then again on another thread for the determinism check, and
+/// yields to_csv's rows for its levels. The plan holds a copy of `opts`.
+/// \throw core::InvalidInput as run_stress.
+sweep::Plan sweep_plan(const StressOptions& opts);
+
 /// Output formats. `levels` includes one row per level, not only the per-configuration summary.
 std::string to_table(const StressReport& report, bool levels);
 std::string to_csv(const StressReport& report);
+/// to_csv's columns, and its row for one level of one configuration.
+std::vector<std::string> csv_columns();
+std::string csv_row(const ConfigResult& config, const LevelResult& level);
 std::string to_json(const StressReport& report);
 
 }  // namespace subdivkit::stress
