@@ -67,7 +67,7 @@ install(FILES ${_py_sources} DESTINATION ${SUBDIVKIT_PYTHON_INSTALL_DIR}/subdivk
 option(SUBDIVKIT_PYTHON_TESTS "Register the pytest suites with ctest" ON)
 if(SUBDIVKIT_PYTHON_TESTS)
   set(py_tests test_arrays test_sphere test_subdivide test_normals test_errors)
-  foreach(module io metrics raster compare stress)
+  foreach(module io metrics raster compare stress sweep)
     if(module IN_LIST bound AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${module}.py)
       list(APPEND py_tests test_${module})
     endif()

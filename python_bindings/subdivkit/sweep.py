@@ -39,8 +39,9 @@ import multiprocessing.connection
 import os
 import signal
 import sys
+import threading
 import time
-from concurrent.futures import ThreadPoolExecutor, as_completed as _futures_completed
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Callable, Optional, Sequence, Union
 
@@ -50,9 +51,10 @@ DASK_PACKAGES = "python3-dask python3-distributed"
 DASK_HINT = (f"the Dask backend needs Dask: install Debian's {DASK_PACKAGES} "
              f"(sudo apt-get install {DASK_PACKAGES})")
 
-#: Test-only fault injection: ``"<configuration key>"`` kills the process running that
-#: configuration (SIGKILL) every time; ``"<key>@<path>"`` only the first time (the file at
-#: ``path`` records that it happened).
+#: Test-only fault injection, read by every worker when it starts a configuration: entries
+#: separated by ``;``, each ``"<configuration key>"`` (kill the process running that
+#: configuration with SIGKILL, every time) or ``"<key>@<path>"`` (only the first time: the file
+#: at ``path`` records that it happened). Set it before the workers start.
 KILL_ENV = "SUBDIVKIT_SWEEP_TEST_KILL"
 
 _PLAN_MAKERS = {"stress": "stress_plan", "compare": "compare_plan", "bench": "bench_plan"}
@@ -121,18 +123,16 @@ def _worker_label() -> str:
 
 
 def _maybe_kill(key: str) -> None:
-    spec = os.environ.get(KILL_ENV)
-    if not spec:
-        return
-    target, _, marker = spec.partition("@")
-    if target != key:
-        return
-    if marker:
-        try:
-            os.close(os.open(marker, os.O_CREAT | os.O_EXCL | os.O_WRONLY))
-        except FileExistsError:
-            return
-    os.kill(os.getpid(), signal.SIGKILL)
+    for entry in os.environ.get(KILL_ENV, "").split(";"):
+        target, _, marker = entry.partition("@")
+        if target != key:
+            continue
+        if marker:
+            try:
+                os.close(os.open(marker, os.O_CREAT | os.O_EXCL | os.O_WRONLY))
+            except FileExistsError:
+                return
+        os.kill(os.getpid(), signal.SIGKILL)
 
 
 def run_batch(kind: str, options: dict, indices: Sequence[int]) -> list:
@@ -193,10 +193,26 @@ class _Progress:
 # `give_up(batch, reason)` for a batch whose worker died twice.
 
 def _run_in_process(kind, options, batches, deliver, give_up, threads):
+    # Each thread records its own results as soon as it has them; the first error (the rows
+    # file could not be written) stops the threads from starting more.
+    lock = threading.Lock()
+    stop = threading.Event()
+
+    def task(batch):
+        if stop.is_set():
+            return
+        results = run_batch(kind, options, batch)
+        with lock:
+            try:
+                deliver(results)
+            except BaseException:
+                stop.set()
+                raise
+
     with ThreadPoolExecutor(max_workers=max(1, threads)) as pool:
-        futures = [pool.submit(run_batch, kind, options, b) for b in batches]
-        for f in _futures_completed(futures):
-            deliver(f.result())
+        futures = [pool.submit(task, b) for b in batches]
+    for f in futures:
+        f.result()
 
 
 def _pool_worker(conn, kind: str, options: dict) -> None:
@@ -256,7 +272,7 @@ def _run_on_processes(kind, options, batches, deliver, give_up, workers):
                 p.join()
                 conn.close()
                 deaths[b] = deaths.get(b, 0) + 1
-                reason = f"its worker process (pid {p.pid}) {_death(p)}"
+                reason = f"its worker process (pid {p.pid}) died: {_death(p)}"
                 if deaths[b] <= 1:
                     pending.append(b)  # retried once, next
                 else:
@@ -302,37 +318,64 @@ def connect(address: str, timeout: float = 10.0):
             q.setLevel(level)
 
 
+#: The scheduler settings the sweep's retry rule needs: a task whose worker dies is retried
+#: once (Dask's default: three times), and a worker holds only the tasks it is running (so a
+#: dying worker takes no queued bystander's retry with it).
+SCHEDULER_CONFIG = {"distributed.scheduler.allowed-failures": 1,
+                    "distributed.scheduler.worker-saturation": 1.0}
+
+
 def local_cluster(n_workers: int = 2, **kwargs):
     """A ``distributed.LocalCluster`` of ``n_workers`` single-threaded worker processes on the
-    loopback address, whose scheduler retries a task once when its worker dies (the sweep's
-    rule; Dask's default is three times)."""
+    loopback address, its scheduler set up as :data:`SCHEDULER_CONFIG` says, its own log
+    quiet but for errors that end it."""
     distributed = _import_distributed()
     import dask
-    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+    kwargs.setdefault("silence_logs", logging.CRITICAL)
+    with dask.config.set(SCHEDULER_CONFIG):
         return distributed.LocalCluster(n_workers=n_workers, threads_per_worker=1,
                                         processes=True, host="127.0.0.1",
-                                        dashboard_address=None, **kwargs)
+                                        dashboard_address=":0", **kwargs)
+
+
+def _scheduler_settings(dask_scheduler):
+    return (dask_scheduler.allowed_failures, float(dask_scheduler.WORKER_SATURATION))
 
 
 def _run_on_dask(kind, options, batches, deliver, give_up, client):
     distributed = _import_distributed()
-    allowed = client.run_on_scheduler(lambda dask_scheduler: dask_scheduler.allowed_failures)
-    if allowed != 1:
+    settings = client.run_on_scheduler(_scheduler_settings)
+    if settings != (1, 1.0):
         logging.getLogger(__name__).warning(
-            "the scheduler retries a task whose worker died %s times, not once "
-            "(set distributed.scheduler.allowed-failures = 1, e.g. "
-            "DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES=1, where the scheduler starts)",
-            allowed)
-    futures = {client.submit(run_batch, kind, options, list(b), pure=False): n
-               for n, b in enumerate(batches)}
-    for f in distributed.as_completed(list(futures)):
-        n = futures[f]
+            "the scheduler has allowed-failures %s and worker-saturation %s: a configuration "
+            "whose worker dies is then not retried exactly once (start the scheduler with "
+            "DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES=1 and "
+            "DASK_DISTRIBUTED__SCHEDULER__WORKER_SATURATION=1.0)", *settings)
+    # As many tasks in flight as the cluster has threads: a worker then holds only the task it
+    # runs, so when it dies no queued task is charged with its death.
+    futures: dict = {}
+    waiting = list(range(len(batches)))[::-1]
+    done = distributed.as_completed()
+
+    def top_up():
+        slots = max(1, sum(client.nthreads().values()))
+        while waiting and len(futures) < slots:
+            n = waiting.pop()
+            f = client.submit(run_batch, kind, options, list(batches[n]), pure=False)
+            futures[f] = n
+            done.add(f)
+
+    top_up()
+    for f in done:
+        n = futures.pop(f)
         try:
             deliver(f.result())
         except distributed.KilledWorker as e:
             give_up(n, f"its worker died, on the retry as well ({e})")
         except Exception as e:  # the task could not run at all (e.g. not importable there)
             give_up(n, f"{type(e).__name__}: {e}")
+        f.release()
+        top_up()
 
 
 # --- the sweep -------------------------------------------------------------------------------

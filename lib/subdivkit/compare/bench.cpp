@@ -68,8 +68,10 @@ std::vector<BenchRow> run_bench(const BenchOptions& bench) {
     const int repeats = opts.repeats;
     scene::Scene sc;
     sc.image.width = sc.image.height = std::max(1, bench.render_size);
-    const TemporaryFile glb{
-        core::temporary_sibling(std::filesystem::temp_directory_path() / "subdivkit-bench.glb")};
+    // A name of its own (several benches may run at once), ending in .glb as write_gltf needs.
+    TemporaryFile glb{
+        core::temporary_sibling(std::filesystem::temp_directory_path() / "subdivkit-bench")};
+    glb.path += ".glb";
 
     std::vector<BenchRow> configs;
     opts.on_row = [&](const Row& row, const core::TriMesh& mesh) {
