@@ -215,3 +215,25 @@ def test_bench_sweep_rows_are_the_cli_bench_rows(tmp_path, cli):
     assert own_columns(result.values(), len(want[0]) - 1) == [w[:-1] for w in want]  # no pareto
     front = sweep.pareto_front(result)
     assert front and all(float(a["error"]) > float(b["error"]) for a, b in zip(front, front[1:]))
+
+
+def test_cli_stress_resume_writes_the_sweep_rows(tmp_path, cli, reference):
+    out = tmp_path / "stress.csv"
+    args = [str(cli), "stress", "--schemes", "midpoint,incenter", "--bases",
+            "tetrahedron,octahedron", "--radii", "1,1e6", "--centres", "origin", "--rotations",
+            "0", "--max-faces", "2048", "--format", "csv", "--resume", "-o", str(out)]
+    r = subprocess.run(args, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert csv_values(out.read_text()) == reference["stress"].values()
+    workers = {row["worker"] for row in csv.DictReader(io.StringIO(out.read_text()))}
+    assert len(workers) == 1 and workers.pop().startswith(socket.gethostname() + ":")
+
+
+def test_cli_resume_bad_input_is_one_line_and_exit_2(cli, tmp_path):
+    for extra, needle in ((["--format", "table", "-o", str(tmp_path / "t.txt")], "--format csv"),
+                          (["--format", "csv"], "-o FILE")):
+        r = subprocess.run([str(cli), "stress", "--max-faces", "16", "--resume", *extra],
+                           capture_output=True, text=True)
+        assert r.returncode == 2 and needle in r.stderr and len(r.stderr.splitlines()) == 1, \
+            r.stderr
+    assert not (tmp_path / "t.txt").exists()
