@@ -35,6 +35,7 @@ subdivkit_test(metrics_test SOURCES metrics/sphere_error_test.cpp metrics/normal
 subdivkit_test(sqrt3_test SOURCES subdiv/sqrt3_test.cpp DEPS subdivkit::subdiv subdivkit::shapes)
 subdivkit_test(metrics_cgal_test SOURCES metrics/hausdorff_cgal_test.cpp
                DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes vendor::cgal)
+subdivkit_test(sweep_test SOURCES sweep/journal_test.cpp DEPS subdivkit::sweep)
 subdivkit_test(compare_test SOURCES compare/schemes_test.cpp compare/report_test.cpp
                DEPS subdivkit::compare vendor::json)
 subdivkit_test(compare_cli_test SOURCES compare/compare_cli_test.cpp DEPS subdivkit::raster vendor::json)
