@@ -338,13 +338,13 @@ def local_cluster(n_workers: int = 2, **kwargs):
                                         dashboard_address=":0", **kwargs)
 
 
-def _scheduler_settings(dask_scheduler):
-    return (dask_scheduler.allowed_failures, float(dask_scheduler.WORKER_SATURATION))
-
-
 def _run_on_dask(kind, options, batches, deliver, give_up, client):
     distributed = _import_distributed()
-    settings = client.run_on_scheduler(_scheduler_settings)
+    try:  # a lambda travels by value: the scheduler need not have subdivkit installed
+        settings = client.run_on_scheduler(lambda dask_scheduler: (
+            dask_scheduler.allowed_failures, float(dask_scheduler.WORKER_SATURATION)))
+    except Exception as e:
+        settings = (f"unknown ({type(e).__name__})", "unknown")
     if settings != (1, 1.0):
         logging.getLogger(__name__).warning(
             "the scheduler has allowed-failures %s and worker-saturation %s: a configuration "
@@ -355,7 +355,7 @@ def _run_on_dask(kind, options, batches, deliver, give_up, client):
     # runs, so when it dies no queued task is charged with its death.
     futures: dict = {}
     waiting = list(range(len(batches)))[::-1]
-    done = distributed.as_completed()
+    done = distributed.as_completed(loop=client.loop)  # this client's, not a default one
 
     def top_up():
         slots = max(1, sum(client.nthreads().values()))
@@ -631,11 +631,15 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             result = bench(args.schemes, args.bases, args.levels, args.normals, args.repeats,
                            args.metric, args.render_size, not args.no_export, **backend)
     except (SweepError, ValueError) as e:
-        print(f"subdivkit.sweep: error: {e}", file=sys.stderr)
+        print(f"subdivkit.sweep: error: {' '.join(str(e).split())}", file=sys.stderr)
         return 2
     except OSError as e:
-        print(f"subdivkit.sweep: error: {e}", file=sys.stderr)
+        print(f"subdivkit.sweep: error: {' '.join(str(e).split())}", file=sys.stderr)
         return 3
+    except Exception as e:  # e.g. a Dask error the sweep cannot recover from
+        detail = " ".join(str(e).split())
+        print(f"subdivkit.sweep: error: {type(e).__name__}: {detail}", file=sys.stderr)
+        return 1
     print(result.summary())
     return 1 if result.failed else 0
 

@@ -82,6 +82,16 @@ def test_dask_rows_equal_the_in_process_rows(cluster, reference, tmp_path):
         assert all(float(r["t_config_ms"]) > 0 for r in result.rows)
 
 
+def test_module_command_on_a_scheduler_address(cluster, reference, tmp_path):
+    """`python3 -m subdivkit.sweep ... --scheduler tcp://...` (its own Client, no default)."""
+    out = tmp_path / "c.csv"
+    r = run_module("compare", *COMPARE_CLI, "--scheduler", cluster.scheduler.address,
+                   "--resume", "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    assert "4/4 configurations done" in r.stdout
+    assert csv_values(out.read_text()) == reference["compare"].values()
+
+
 def test_process_pool_rows_equal_the_in_process_rows(reference):
     result = sweep.compare(**COMPARE, client="processes", workers=2)
     assert not result.failed and result.values() == reference["compare"].values()
