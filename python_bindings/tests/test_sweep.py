@@ -225,6 +225,15 @@ def test_bench_sweep_rows_are_the_cli_bench_rows(tmp_path, cli):
     assert own_columns(result.values(), len(want[0]) - 1) == [w[:-1] for w in want]  # no pareto
     front = sweep.pareto_front(result)
     assert front and all(float(a["error"]) > float(b["error"]) for a, b in zip(front, front[1:]))
+    # The CLI's --resume writes the sweep's rows file and still prints the Pareto front.
+    resumed = tmp_path / "resumed.csv"
+    r = subprocess.run([str(cli), "bench", "--schemes", "midpoint,sqrt3", "--levels", "0-2",
+                        "--normals", "area,analytic", "--repeats", "1", "--render-size", "16",
+                        "--target", "1", "--resume", "-o", str(resumed)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert csv_values(resumed.read_text()) == result.values()
+    assert "Pareto front" in r.stdout and "Fastest configuration" in r.stdout
 
 
 def test_cli_stress_resume_writes_the_sweep_rows(tmp_path, cli, reference):

@@ -110,7 +110,9 @@ StressReport run_stress(const StressOptions& opts);
 /// The stress test as a sweep (sweep/plan.h): one configuration per scheme × base × placement,
 /// in run_stress's order. Each refines all its precisions together (their divergence is
 /// measured between them), then again on another thread for the determinism check, and
-/// yields to_csv's rows for its levels. The plan holds a copy of `opts`.
+/// yields to_csv's rows for its levels. The plan holds a copy of `opts`; `opts.threads` is
+/// not used (whoever runs the plan decides how many configurations run at once), and
+/// `opts.max_memory` is used as given (0: no limit), so the rows do not depend on the machine.
 /// \throw core::InvalidInput as run_stress.
 sweep::Plan sweep_plan(const StressOptions& opts);
 
