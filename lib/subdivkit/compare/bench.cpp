@@ -27,7 +27,7 @@ namespace subdivkit::compare {
 
 namespace {
 
-double elapsed_ms(std::chrono::steady_clock::time_point since) {
+double stage_ms(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
 }
 
@@ -88,7 +88,7 @@ std::vector<BenchRow> run_bench(const BenchOptions& bench) {
             }
             const auto e = metrics::sphere_error(mesh, opts.sphere, opts.error);
             const auto q = metrics::triangle_quality(mesh);
-            const double ms = elapsed_ms(t0);
+            const double ms = stage_ms(t0);
             if (!std::isfinite(e.max_deviation) || q.valence.empty())
                 core::fail<core::InvalidInput>("bench: metrics failed on ", row.scheme, " level ",
                                                row.level);
@@ -118,12 +118,12 @@ std::vector<BenchRow> run_bench(const BenchOptions& bench) {
                 if (bench.export_gltf) {
                     const auto t0 = std::chrono::steady_clock::now();
                     io::write_gltf(glb.path, buffers);
-                    export_ms.push_back(elapsed_ms(t0));
+                    export_ms.push_back(stage_ms(t0));
                 }
                 if (bench.render_size > 0) {
                     const auto t0 = std::chrono::steady_clock::now();
                     const auto image = raster::render(buffers, sc);
-                    render_ms.push_back(elapsed_ms(t0));
+                    render_ms.push_back(stage_ms(t0));
                     if (image.rgb.empty()) core::fail<core::InvalidInput>("bench: empty render");
                 }
             }

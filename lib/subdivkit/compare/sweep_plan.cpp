@@ -9,7 +9,7 @@ namespace subdivkit::compare {
 
 namespace {
 
-struct Pair {
+struct SchemeBase {
     const SchemeInfo* scheme;
     shapes::Base base;
 };
@@ -25,7 +25,7 @@ sweep::Plan sweep_plan(const SweepOptions& opts) {
     if (opts.repeats < 1)
         core::fail<core::InvalidInput>("compare sweep: repeats ", opts.repeats,
                                        " must be at least 1");
-    auto pairs = std::make_shared<std::vector<Pair>>();
+    auto pairs = std::make_shared<std::vector<SchemeBase>>();
     sweep::Plan plan;
     plan.kind = "compare";
     plan.columns = csv_columns(opts.normals);
