@@ -11,6 +11,7 @@ add_executable(subdivkit_cli
   compare_command.cpp
   bench_command.cpp
   compare_support.cpp
+  resumable.cpp
 )
 set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
@@ -20,5 +21,5 @@ subdivkit_target_warnings(subdivkit_cli)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::sphere subdivkit::memory
                       subdivkit::large_pages_new)  # huge-page operator new
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::stress)
-target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster)
+target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster subdivkit::sweep)
 install(TARGETS subdivkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
