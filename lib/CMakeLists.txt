@@ -10,10 +10,12 @@ subdivkit_module(io SOURCES subdivkit/io/gltf_write.cpp subdivkit/io/gltf_valida
                  DEPS subdivkit::core subdivkit::scene vendor::tinygltf vendor::json vendor::glm)
 target_compile_definitions(subdivkit_io PRIVATE SUBDIVKIT_VERSION="${PROJECT_VERSION}")
 subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp DEPS subdivkit::core vendor::glm vendor::json)
-subdivkit_module(raster SOURCES subdivkit/raster/image.cpp subdivkit/raster/lighting.cpp
+subdivkit_module(lighting SOURCES subdivkit/lighting/lighting.cpp DEPS subdivkit::scene vendor::glm)
+subdivkit_module(raster SOURCES subdivkit/raster/image.cpp
                  subdivkit/raster/render.cpp subdivkit/raster/clip.cpp subdivkit/raster/setup.cpp
                  subdivkit/raster/fill.cpp subdivkit/raster/wireframe.cpp
-                 subdivkit/raster/resolve.cpp DEPS subdivkit::core subdivkit::scene vendor::stb Threads::Threads)
+                 subdivkit/raster/resolve.cpp DEPS subdivkit::core subdivkit::scene subdivkit::lighting
+                 vendor::stb Threads::Threads)
 
 subdivkit_module(metrics SOURCES subdivkit/metrics/sphere_error.cpp subdivkit/metrics/normal_error.cpp
                  subdivkit/metrics/quality.cpp DEPS subdivkit::core)

@@ -11,8 +11,8 @@
 // y down, row 0 at the top) and the fixed-point screen position (1/256 sample).
 
 #include "subdivkit/core/buffers.h"
+#include "subdivkit/lighting/lighting.h"
 #include "subdivkit/raster/image.h"
-#include "subdivkit/raster/lighting.h"
 #include "subdivkit/raster/render.h"
 #include "subdivkit/scene/scene.h"
 
@@ -27,6 +27,7 @@ namespace subdivkit::raster::detail {
 
 using glm::dvec3;
 using glm::dvec4;
+using lighting::LightingProgram;  // the shared local light model (lib/subdivkit/lighting)
 
 constexpr int subpixel_bits = 8;
 constexpr std::int64_t subpixel = std::int64_t{1} << subpixel_bits;  // fixed-point units per sample

@@ -4,7 +4,7 @@
 #include "subdivkit/raster/render.h"
 
 #include "subdivkit/core/error.h"
-#include "subdivkit/raster/lighting.h"
+#include "subdivkit/lighting/lighting.h"
 #include "subdivkit/raster/pipeline.h"
 
 #include <algorithm>
@@ -17,6 +17,8 @@ namespace subdivkit::raster {
 namespace {
 
 using namespace detail;
+using lighting::LightingOptions;
+using lighting::prepare_lighting;
 using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {

@@ -1,5 +1,7 @@
 #pragma once
-// The lecture's lighting model (docs/SCENE_FORMAT.md, "Lighting"), prepared once per draw.
+// The lecture's lighting model (docs/SCENE_FORMAT.md, "Lighting"), prepared once per draw: the
+// one implementation of the local model, shared by the rasterizer and the ray tracer (which
+// multiplies each light's direct term by its shadow visibility).
 //
 // prepare_lighting() looks at the scene and one material and keeps, for every light, only the
 // terms that can contribute: a light whose ambient, diffuse and specular products are all zero
@@ -15,7 +17,7 @@
 
 #include <glm/glm.hpp>
 
-namespace subdivkit::raster {
+namespace subdivkit::lighting {
 
 /// One light with the material folded in (products ka·La, kd·Ld, ks·Ls), in world space.
 struct PreparedLight {
@@ -41,8 +43,15 @@ struct LightingConstants {
     bool attenuate_ambient = true;  // ambient scaled by att·spot
 };
 
-using LightFunction = glm::dvec3 (*)(const PreparedLight&, const LightingConstants&,
-                                     const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& v);
+/// One light's share of c: `ambient` = ka·La·(att·spot or 1), never shadowed, and `direct` =
+/// att·spot·(kd·Ld·diffuse + ks·Ls·spec), which a shadow removes.
+struct LightTerms {
+    glm::dvec3 ambient{0.0};
+    glm::dvec3 direct{0.0};
+};
+
+using LightFunction = LightTerms (*)(const PreparedLight&, const LightingConstants&, const glm::dvec3& p,
+                                     const glm::dvec3& n, const glm::dvec3& v);
 
 /// The lighting equation for one material, ready to evaluate at many points.
 struct LightingProgram {
@@ -55,8 +64,26 @@ struct LightingProgram {
     /// [0, 1] componentwise.
     glm::dvec3 shade(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& v) const {
         glm::dvec3 c = base;
-        for (std::size_t i = 0; i < lights.size(); ++i) c += functions[i](lights[i], constants, p, n, v);
+        for (std::size_t i = 0; i < lights.size(); ++i) {
+            const LightTerms t = functions[i](lights[i], constants, p, n, v);
+            c += t.ambient + t.direct;
+        }
         return glm::clamp(c, 0.0, 1.0);
+    }
+
+    /// c with light i's direct term kept only where `visible(lights[i])` (a shadow test),
+    /// not clamped. `visible` is not called for a light whose direct term is exactly zero
+    /// here. With every light visible the sum is bit-identical to shade() before its clamp.
+    template <class Visible>
+    glm::dvec3 shade_unclamped(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& v,
+                               Visible&& visible) const {
+        glm::dvec3 c = base;
+        for (std::size_t i = 0; i < lights.size(); ++i) {
+            const LightTerms t = functions[i](lights[i], constants, p, n, v);
+            const bool lit = t.direct != glm::dvec3(0.0) && visible(lights[i]);
+            c += lit ? t.ambient + t.direct : t.ambient + glm::dvec3(0.0);
+        }
+        return c;
     }
 };
 
@@ -70,4 +97,4 @@ struct LightingOptions {
 LightingProgram prepare_lighting(const scene::Scene& scene, const scene::Material& material,
                                  const LightingOptions& opts = {});
 
-}  // namespace subdivkit::raster
+}  // namespace subdivkit::lighting

@@ -7,12 +7,12 @@
 // with the same grouping, so a dropped term (an exact +0 added, or an exact factor 1.0) never
 // changes a bit of the result.
 
-#include "subdivkit/raster/lighting.h"
+#include "subdivkit/lighting/lighting.h"
 
 #include <array>
 #include <cmath>
 
-namespace subdivkit::raster {
+namespace subdivkit::lighting {
 
 namespace {
 
@@ -21,7 +21,7 @@ using glm::dvec3;
 bool is_zero(const dvec3& v) { return v.x == 0.0 && v.y == 0.0 && v.z == 0.0; }
 
 /// Everything, every time: the reference reading of the equation.
-dvec3 generic_light(const PreparedLight& l, const LightingConstants& k, const dvec3& p,
+LightTerms generic_light(const PreparedLight& l, const LightingConstants& k, const dvec3& p,
                     const dvec3& n, const dvec3& v) {
     dvec3 to_light;
     double att = 1.0, spot = 1.0;
@@ -45,13 +45,13 @@ dvec3 generic_light(const PreparedLight& l, const LightingConstants& k, const dv
     double spec = base > 0.0 ? std::pow(base, k.shininess) : 0.0;
     if (k.specular_gate && n_dot_l <= 0.0) spec = 0.0;
     const double f = att * spot;
-    return l.ka_la * (k.attenuate_ambient ? f : 1.0) + f * (l.kd_ld * diffuse + l.ks_ls * spec);
+    return {l.ka_la * (k.attenuate_ambient ? f : 1.0), f * (l.kd_ld * diffuse + l.ks_ls * spec)};
 }
 
 /// Exactly the terms one light needs, chosen at compile time.
 template <bool Positional, bool Attenuated, bool Spot, bool Diffuse, bool Specular, bool Halfway,
           bool Gate, bool AttenuateAmbient>
-dvec3 special_light(const PreparedLight& l, const LightingConstants& k, const dvec3& p,
+LightTerms special_light(const PreparedLight& l, const LightingConstants& k, const dvec3& p,
                     const dvec3& n, const dvec3& v) {
     dvec3 to_light;
     double f = 1.0;
@@ -83,10 +83,10 @@ dvec3 special_light(const PreparedLight& l, const LightingConstants& k, const dv
         else lit = l.ks_ls * spec;
     }
     if constexpr (Attenuated || Spot) {
-        if constexpr (AttenuateAmbient) return l.ka_la * f + f * lit;
-        else return l.ka_la * 1.0 + f * lit;
+        if constexpr (AttenuateAmbient) return {l.ka_la * f, f * lit};
+        else return {l.ka_la * 1.0, f * lit};
     } else {
-        return l.ka_la + lit;
+        return {l.ka_la, lit};
     }
 }
 
@@ -142,4 +142,4 @@ LightingProgram prepare_lighting(const scene::Scene& scene, const scene::Materia
     return prog;
 }
 
-}  // namespace subdivkit::raster
+}  // namespace subdivkit::lighting
