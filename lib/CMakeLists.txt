@@ -9,7 +9,7 @@ subdivkit_module(io SOURCES subdivkit/io/gltf_write.cpp subdivkit/io/gltf_valida
                  subdivkit/io/gltf_read.cpp subdivkit/io/gltf_material.cpp subdivkit/io/gltf_scene.cpp
                  DEPS subdivkit::core subdivkit::scene vendor::tinygltf vendor::json vendor::glm)
 target_compile_definitions(subdivkit_io PRIVATE SUBDIVKIT_VERSION="${PROJECT_VERSION}")
-subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp DEPS subdivkit::core vendor::glm vendor::json)
+subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp subdivkit/scene/objects.cpp DEPS subdivkit::core vendor::glm vendor::json)
 subdivkit_module(lighting SOURCES subdivkit/lighting/lighting.cpp DEPS subdivkit::scene vendor::glm)
 subdivkit_module(raster SOURCES subdivkit/raster/image.cpp
                  subdivkit/raster/render.cpp subdivkit/raster/clip.cpp subdivkit/raster/setup.cpp
@@ -32,3 +32,4 @@ subdivkit_module(stress SOURCES subdivkit/stress/checks.cpp subdivkit/stress/str
                  subdivkit/stress/report.cpp
                  DEPS subdivkit::subdiv subdivkit::shapes subdivkit::metrics vendor::cgal vendor::fmt
                       vendor::json Threads::Threads)
+

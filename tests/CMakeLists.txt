@@ -40,7 +40,7 @@ subdivkit_test(compare_test SOURCES compare/schemes_test.cpp compare/report_test
 subdivkit_test(compare_cli_test SOURCES compare/compare_cli_test.cpp DEPS subdivkit::raster vendor::json)
 target_compile_definitions(compare_cli_test PRIVATE SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
 add_dependencies(compare_cli_test subdivkit_cli)
-subdivkit_test(scene_test SOURCES scene/scene_test.cpp scene/gltf_scene_test.cpp
+subdivkit_test(scene_test SOURCES scene/scene_test.cpp scene/gltf_scene_test.cpp scene/objects_test.cpp
                DEPS subdivkit::scene subdivkit::io)
 subdivkit_test(raster_test SOURCES raster/render_test.cpp raster/golden_test.cpp
                DEPS subdivkit::raster subdivkit::normals subdivkit::shapes subdivkit::subdiv)

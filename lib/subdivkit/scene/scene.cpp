@@ -5,6 +5,7 @@
 #include "subdivkit/scene/scene.h"
 
 #include "subdivkit/core/error.h"
+#include "subdivkit/scene/json_read.h"
 
 #include <algorithm>
 #include <array>
@@ -23,113 +24,8 @@ namespace subdivkit::scene {
 
 namespace {
 
-using json = nlohmann::json;
+using namespace detail;
 
-/// Shortest text that reads back as `x` (95, not 95.000000000000000).
-std::string num(double x) {
-    std::array<char, 64> buf{};
-    const auto r = std::to_chars(buf.data(), buf.data() + buf.size(), x);
-    return std::string(buf.data(), r.ptr);
-}
-
-template <int N>
-std::string vec(const glm::vec<N, double>& v) {
-    std::string out(1, '[');
-    for (int k = 0; k < N; ++k) {
-        if (k > 0) out.append(", ");
-        out.append(num(v[k]));
-    }
-    out.push_back(']');
-    return out;
-}
-
-std::string key(const std::string& parent, std::string_view name) {
-    return parent.empty() ? std::string(name) : parent + "." + std::string(name);
-}
-
-template <class... Parts>
-[[noreturn]] void bad(const std::string& path, Parts&&... parts) {
-    core::fail<core::InvalidInput>(path, ": ", std::forward<Parts>(parts)...);
-}
-
-// ---- JSON → values, checking types and finiteness ---------------------------------------------
-
-std::string type_name(const json& v) {
-    if (v.is_null()) return "null";
-    if (v.is_boolean()) return "a boolean";
-    if (v.is_number()) return "a number";
-    if (v.is_string()) return "a string";
-    if (v.is_array()) return "an array";
-    return "an object";
-}
-
-void require_object(const json& v, const std::string& path) {
-    if (!v.is_object()) bad(path.empty() ? std::string("scene") : path, "expected an object, got ", type_name(v));
-}
-
-void check_keys(const json& obj, const std::string& path, std::initializer_list<std::string_view> allowed) {
-    for (const auto& [k, v] : obj.items()) {
-        if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
-        std::string list;
-        for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        bad(key(path, k), "unknown key (", path.empty() ? "top level" : path,
-            " accepts: ", list, ")");
-    }
-}
-
-double number(const json& v, const std::string& path) {
-    if (!v.is_number()) bad(path, "expected a number, got ", type_name(v), " ", v.dump());
-    const double x = v.get<double>();
-    if (!std::isfinite(x)) bad(path, v.dump(), " is not a finite number");
-    return x;
-}
-
-int integer(const json& v, const std::string& path) {
-    if (!v.is_number_integer()) bad(path, "expected an integer, got ", type_name(v), " ", v.dump());
-    const auto x = v.get<long long>();
-    if (x < -1'000'000'000LL || x > 1'000'000'000LL) bad(path, x, " is out of range");
-    return static_cast<int>(x);
-}
-
-bool boolean(const json& v, const std::string& path) {
-    if (!v.is_boolean()) bad(path, "expected true or false, got ", type_name(v), " ", v.dump());
-    return v.get<bool>();
-}
-
-template <std::size_t N>
-std::array<double, N> numbers(const json& v, const std::string& path) {
-    if (!v.is_array() || v.size() != N)
-        bad(path, "expected an array of ", N, " numbers, got ", type_name(v), " ", v.dump());
-    std::array<double, N> out{};
-    for (std::size_t i = 0; i < N; ++i) out[i] = number(v[i], path + "[" + std::to_string(i) + "]");
-    return out;
-}
-
-glm::dvec3 vec3(const json& v, const std::string& path) {
-    const auto a = numbers<3>(v, path);
-    return {a[0], a[1], a[2]};
-}
-
-glm::dvec4 vec4(const json& v, const std::string& path) {
-    const auto a = numbers<4>(v, path);
-    return {a[0], a[1], a[2], a[3]};
-}
-
-std::string_view text(const json& v, const std::string& path) {
-    if (!v.is_string()) bad(path, "expected a string, got ", type_name(v), " ", v.dump());
-    return v.get_ref<const std::string&>();
-}
-
-template <class E, std::size_t N>
-E choice(const json& v, const std::string& path, const std::array<std::pair<std::string_view, E>, N>& names) {
-    const auto s = text(v, path);
-    std::string list;
-    for (const auto& [n, e] : names) {
-        if (n == s) return e;
-        list += (list.empty() ? "" : ", ") + std::string(n);
-    }
-    bad(path, "\"", s, "\" is not one of ", list);
-}
 
 constexpr std::array<std::pair<std::string_view, Shading>, 4> shading_names{
     {{"flat", Shading::flat}, {"gouraud", Shading::gouraud}, {"phong", Shading::phong},
@@ -164,16 +60,6 @@ void read_camera(const json& j, const std::string& path, Camera& out) {
     if (j.contains("far")) out.far = number(j["far"], key(path, "far"));
 }
 
-void read_material(const json& j, const std::string& path, Material& out) {
-    require_object(j, path);
-    check_keys(j, path, {"ka", "kd", "ks", "shininess", "ke"});
-    if (j.contains("ka")) out.ka = vec3(j["ka"], key(path, "ka"));
-    if (j.contains("kd")) out.kd = vec3(j["kd"], key(path, "kd"));
-    if (j.contains("ks")) out.ks = vec3(j["ks"], key(path, "ks"));
-    if (j.contains("shininess")) out.shininess = number(j["shininess"], key(path, "shininess"));
-    if (j.contains("ke")) out.ke = vec3(j["ke"], key(path, "ke"));
-}
-
 Light read_light(const json& j, const std::string& path) {
     require_object(j, path);
     check_keys(j, path, {"position", "ambient", "diffuse", "specular", "attenuation",
@@ -193,52 +79,6 @@ Light read_light(const json& j, const std::string& path) {
     return out;
 }
 
-// ---- value checks, shared by parse_scene and validate -----------------------------------------
-
-void check_color(const Color& c, const std::string& path) {
-    for (int k = 0; k < 3; ++k)
-        if (!std::isfinite(c[k]) || c[k] < 0.0) bad(path, vec(c), " must be finite and >= 0");
-}
-
-void check_unit_color(const Color& c, const std::string& path) {
-    for (int k = 0; k < 3; ++k)
-        if (!(c[k] >= 0.0 && c[k] <= 1.0)) bad(path, vec(c), " has a component outside [0, 1]");
-}
-
-void check_finite(const glm::dvec3& v, const std::string& path) {
-    for (int k = 0; k < 3; ++k)
-        if (!std::isfinite(v[k])) bad(path, vec(v), " is not finite");
-}
-
-void check_material(const Material& m, const std::string& path) {
-    check_color(m.ka, key(path, "ka"));
-    check_color(m.kd, key(path, "kd"));
-    check_color(m.ks, key(path, "ks"));
-    check_color(m.ke, key(path, "ke"));
-    if (!std::isfinite(m.shininess) || m.shininess < 0.0)
-        bad(key(path, "shininess"), num(m.shininess), " must be finite and >= 0");
-}
-
-void check_light(const Light& l, const std::string& path) {
-    const auto& p = l.position;
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !std::isfinite(p.w))
-        bad(key(path, "position"), vec(p), " is not finite");
-    if (p.w == 0.0 && p.x == 0.0 && p.y == 0.0 && p.z == 0.0)
-        bad(key(path, "position"), vec(p), ": a directional light (w = 0) needs a non-zero direction");
-    check_color(l.ambient, key(path, "ambient"));
-    check_color(l.diffuse, key(path, "diffuse"));
-    check_color(l.specular, key(path, "specular"));
-    const auto& a = l.attenuation;
-    check_color(a, key(path, "attenuation"));
-    if (a.x + a.y + a.z <= 0.0) bad(key(path, "attenuation"), vec(a), " is zero: 1 / (a + b·d + c·d²) is undefined");
-    check_finite(l.spot_direction, key(path, "spot_direction"));
-    if (glm::length(l.spot_direction) == 0.0)
-        bad(key(path, "spot_direction"), vec(l.spot_direction), " has zero length");
-    if (!(l.spot_cutoff >= 0.0 && l.spot_cutoff <= 90.0) && l.spot_cutoff != 180.0)
-        bad(key(path, "spot_cutoff"), num(l.spot_cutoff), " is outside [0, 90] or 180");
-    if (!std::isfinite(l.spot_exponent) || l.spot_exponent < 0.0)
-        bad(key(path, "spot_exponent"), num(l.spot_exponent), " must be finite and >= 0");
-}
 
 }  // namespace
 
@@ -311,6 +151,14 @@ void validate(const Scene& s) {
         check_light(s.lights[i], "lights[" + std::to_string(i) + "]");
     if (s.ssaa < 1 || s.ssaa > max_ssaa) bad("ssaa", s.ssaa, " is outside [1, ", max_ssaa, "]");
     check_unit_color(s.wireframe_color, "wireframe_color");
+
+    if (s.method == Method::raytrace && s.shading == Shading::gouraud)
+        bad("shading", "\"gouraud\" is not defined for method \"raytrace\" (use flat, phong or blinn-phong)");
+    if (s.method == Method::raytrace && s.wireframe)
+        bad("wireframe", "the overlay is drawn by the rasterizer only, not under method \"raytrace\"");
+    if (s.raytrace.max_depth < 1 || s.raytrace.max_depth > max_trace_depth)
+        bad("raytrace.max_depth", s.raytrace.max_depth, " is outside [1, ", max_trace_depth, "]");
+    for (const auto& object : s.objects) check_object(object);
 }
 
 Scene parse_scene(std::string_view json_text, const Scene& base) {
@@ -331,7 +179,11 @@ Scene parse_scene(std::string_view json_text, const Scene& base) {
     check_keys(j, "", {"description", "image", "camera", "shading", "specular", "specular_gate",
                        "local_viewer", "attenuate_ambient", "interpolation", "cull", "two_sided",
                        "global_ambient", "model_matrix", "material", "back_material", "lights",
-                       "ssaa", "wireframe", "wireframe_color", "fill"});
+                       "ssaa", "wireframe", "wireframe_color", "fill", "method", "objects",
+                       "raytrace", "radiosity"});
+    // Part 2 keys this toolkit does not implement are rejected by name, never ignored.
+    if (j.contains("radiosity"))
+        bad("radiosity", "method \"radiosity\" is not implemented by this toolkit (implemented: raster, raytrace)");
     Scene s = base;
     if (j.contains("description")) (void)text(j["description"], "description");
     if (j.contains("image")) read_image(j["image"], "image", s.image);
@@ -377,6 +229,10 @@ Scene parse_scene(std::string_view json_text, const Scene& base) {
     if (j.contains("wireframe")) s.wireframe = boolean(j["wireframe"], "wireframe");
     if (j.contains("wireframe_color")) s.wireframe_color = vec3(j["wireframe_color"], "wireframe_color");
     if (j.contains("fill")) s.fill = boolean(j["fill"], "fill");
+    if (j.contains("method")) s.method = parse_method(text(j["method"], "method"));
+    if (j.contains("raytrace")) read_raytrace(j["raytrace"], "raytrace", s.raytrace);
+    // After the top-level materials, whose values the objects' missing keys take.
+    if (j.contains("objects")) s.objects = read_objects(j["objects"], "objects", s);
     validate(s);
     return s;
 }
@@ -388,7 +244,11 @@ Scene read_scene(const std::filesystem::path& path, const Scene& base) {
     text_stream << in.rdbuf();
     if (in.bad()) core::fail<core::IOError>(path.string(), ": reading the scene file failed");
     try {
-        return parse_scene(text_stream.str(), base);
+        Scene s = parse_scene(text_stream.str(), base);
+        for (auto& object : s.objects)
+            if (auto* mesh = std::get_if<MeshGeometry>(&object.geometry); mesh && mesh->path.is_relative())
+                mesh->path = path.parent_path() / mesh->path;
+        return s;
     } catch (const core::InvalidInput& e) {
         core::fail<core::InvalidInput>(path.string(), ": ", e.what());
     }
@@ -413,6 +273,17 @@ std::string_view to_string(Cull c) {
     for (const auto& [n, e] : cull_names)
         if (e == c) return n;
     return "?";
+}
+
+std::string_view to_string(Method m) { return m == Method::raster ? "raster" : "raytrace"; }
+
+Method parse_method(std::string_view name) {
+    if (name == "raster") return Method::raster;
+    if (name == "raytrace") return Method::raytrace;
+    if (name == "radiosity")
+        core::fail<core::InvalidInput>("method: \"radiosity\" is not implemented by this toolkit "
+                                       "(implemented: raster, raytrace)");
+    core::fail<core::InvalidInput>("method: \"", name, "\" is not one of raster, raytrace");
 }
 
 Shading parse_shading(std::string_view name) {
