@@ -18,6 +18,7 @@ find_package(nlohmann_json REQUIRED)     # nlohmann_json::nlohmann_json
 find_package(Threads REQUIRED)
 find_package(CGAL REQUIRED)              # CGAL::CGAL (header-only, links GMP and MPFR)
 message(STATUS "subdivkit: CGAL ${CGAL_VERSION} (required: exact predicates, reference schemes)")
+find_package(embree 3 REQUIRED)          # embree (the ray engine, lib/subdivkit/rays)
 
 function(_subdivkit_alias alias target)
   cmake_parse_arguments(ARG "" "PUBLIC" "LINK" ${ARGN})
@@ -42,6 +43,7 @@ _subdivkit_alias(vendor::cli11 CLI11::CLI11)
 _subdivkit_alias(vendor::fmt fmt::fmt LINK fmt)
 _subdivkit_alias(vendor::json nlohmann_json::nlohmann_json)
 _subdivkit_alias(vendor::cgal CGAL::CGAL LINK gmp mpfr)
+_subdivkit_alias(vendor::embree embree LINK embree3)
 
 # stb ships a library with a pkg-config file and headers under /usr/include/stb.
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)

@@ -33,3 +33,14 @@ subdivkit_module(stress SOURCES subdivkit/stress/checks.cpp subdivkit/stress/str
                  DEPS subdivkit::subdiv subdivkit::shapes subdivkit::metrics vendor::cgal vendor::fmt
                       vendor::json Threads::Threads)
 
+# Part 2 of the scene format: objects assembled into world-space meshes, the ray engine over
+# Embree, the Whitted tracer, and the method dispatch the CLI and Python share.
+subdivkit_module(assembly SOURCES subdivkit/assembly/assembly.cpp
+                 DEPS subdivkit::core subdivkit::scene subdivkit::subdiv subdivkit::shapes
+                      subdivkit::normals subdivkit::io vendor::glm)
+subdivkit_module(rays SOURCES subdivkit/rays/engine.cpp DEPS subdivkit::core vendor::glm vendor::embree)
+subdivkit_module(trace SOURCES subdivkit/trace/whitted.cpp
+                 DEPS subdivkit::assembly subdivkit::lighting subdivkit::rays subdivkit::raster
+                      Threads::Threads)
+subdivkit_module(render SOURCES subdivkit/render/scene_render.cpp
+                 DEPS subdivkit::assembly subdivkit::raster subdivkit::trace)

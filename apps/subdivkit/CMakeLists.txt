@@ -22,5 +22,5 @@ target_link_libraries(subdivkit_cli PRIVATE subdivkit::shapes subdivkit::subdiv 
 subdivkit_target_warnings(subdivkit_cli)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::flat subdivkit::memory)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::stress)
-target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster)
+target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster subdivkit::render)
 install(TARGETS subdivkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

@@ -1,5 +1,6 @@
-// subdivkit render: a glTF/GLB triangle mesh and a scene file in, a PNG preview out, drawn by
-// the bundled software rasterizer (lib/subdivkit/raster).
+// subdivkit render: a glTF/GLB triangle mesh and/or a scene file of objects in, a PNG out,
+// drawn by the bundled software rasterizer or ray traced (lib/subdivkit/render dispatches on
+// the scene's `method`, or on --method).
 
 #include "commands.h"
 #include "interrupt.h"
@@ -9,6 +10,7 @@
 #include "subdivkit/io/gltf.h"
 #include "subdivkit/io/gltf_scene.h"
 #include "subdivkit/raster/image.h"
+#include "subdivkit/render/scene_render.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
@@ -66,7 +68,7 @@ struct RenderArgs {
     std::string model;
     std::string scene;
     SceneOverrides overrides;
-    std::string shading, size;
+    std::string shading, size, method;
     int ssaa = 0;
     int threads = 0;
     std::string output = "preview.png";
@@ -77,26 +79,58 @@ void run_render(RenderArgs& args) {
     if (!args.size.empty()) args.overrides.size = args.size;
     if (args.ssaa != 0) args.overrides.ssaa = args.ssaa;
     if (args.threads < 0) core::fail<core::InvalidInput>("--threads ", args.threads, " is negative");
+    if (args.model.empty() && args.scene.empty())
+        core::fail<core::InvalidInput>("render: give a MODEL, a --scene with \"objects\", or both");
     // The glTF file's lights, camera and material first; the scene file overrides them.
-    const auto s = load_scene(args.scene, args.overrides, io::read_gltf_scene(args.model));
-    const auto mesh = io::read_gltf(args.model);
-    const auto st = write_preview(mesh, s, args.output, args.threads);
-    fmt::print("wrote {}: {}x{}, {} shading, ssaa {}, {} triangles ({} culled, {} clipped, {} drawn)\n",
-               args.output, s.image.width, s.image.height, scene::to_string(s.shading), s.ssaa,
-               st.triangles, st.culled, st.clipped, st.rasterized);
-    fmt::print("  time:   vertex {:.3f} ms, setup {:.3f} ms, raster {:.3f} ms, overlay {:.3f} ms, "
-               "resolve {:.3f} ms ({} fragments)\n",
-               st.vertex_ms, st.setup_ms, st.raster_ms, st.overlay_ms, st.resolve_ms, st.fragments);
+    auto s = load_scene(args.scene, args.overrides,
+                        args.model.empty() ? scene::Scene{} : io::read_gltf_scene(args.model));
+    if (!args.method.empty()) {
+        try {
+            s.method = scene::parse_method(args.method);
+            scene::validate(s);
+        } catch (const core::InvalidInput& e) {
+            core::fail<core::InvalidInput>("--method ", args.method, ": ", e.what());
+        }
+    }
+    core::MeshBuffers mesh;
+    if (!args.model.empty()) mesh = io::read_gltf(args.model);
+    render::SceneRenderStats st;
+    const auto image = render::render_scene(s, args.model.empty() ? nullptr : &mesh,
+                                            {.threads = args.threads, .stats = &st});
+    {
+        const PendingOutput pending(args.output);
+        raster::write_png(args.output, image);
+    }
+    fmt::print("wrote {}: {}x{}, method {}, {} shading, ssaa {}, {} object(s)\n", args.output, s.image.width,
+               s.image.height, scene::to_string(s.method), scene::to_string(s.shading), s.ssaa, st.objects);
+    if (s.method == scene::Method::raster) {
+        const auto& r = st.raster;
+        fmt::print("  raster: {} triangles ({} culled, {} clipped, {} drawn)\n", r.triangles, r.culled,
+                   r.clipped, r.rasterized);
+        fmt::print("  time:   assembly {:.3f} ms, vertex {:.3f} ms, setup {:.3f} ms, raster {:.3f} ms, "
+                   "overlay {:.3f} ms, resolve {:.3f} ms ({} fragments)\n",
+                   st.assembly_ms, r.vertex_ms, r.setup_ms, r.raster_ms, r.overlay_ms, r.resolve_ms, r.fragments);
+    } else {
+        const auto& t = st.trace;
+        fmt::print("  rays:   {} primary, {} shadow, {} reflection ({} hits); shadow rays skipped: {} zero "
+                   "contribution, {} lone convex object\n",
+                   t.primary, t.shadow, t.reflection, t.hits, t.shadow_skipped_zero, t.shadow_skipped_convex);
+        fmt::print("  time:   assembly {:.3f} ms, build {:.3f} ms ({} triangles), trace {:.3f} ms, "
+                   "resolve {:.3f} ms\n",
+                   st.assembly_ms, t.build_ms, t.triangles, t.trace_ms, t.resolve_ms);
+    }
 }
 
 }  // namespace
 
 void add_render_command(CLI::App& app) {
     auto args = std::make_shared<RenderArgs>();
-    auto* cmd = app.add_subcommand("render", "Render a glTF/GLB mesh to PNG with the software rasterizer");
-    cmd->add_option("model", args->model, "Input mesh, .glb or .gltf")->required();
+    auto* cmd = app.add_subcommand("render", "Render a glTF/GLB mesh or a scene of objects to PNG "
+                                             "(software rasterizer or Whitted ray tracer)");
+    cmd->add_option("model", args->model, "Input mesh, .glb or .gltf (optional when the scene has objects)");
     cmd->add_option("--scene", args->scene,
                     "Scene JSON (docs/SCENE_FORMAT.md), on top of the glTF file's own lights, camera and material");
+    cmd->add_option("--method", args->method, "Override the scene's method: raster or raytrace");
     cmd->add_option("--shading", args->shading, "Override: flat, gouraud, phong or blinn-phong");
     cmd->add_option("--size", args->size, "Override the image size, WIDTHxHEIGHT");
     cmd->add_option("--ssaa", args->ssaa, "Override: supersampling, N x N samples per pixel (1-8)");
