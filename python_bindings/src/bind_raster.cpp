@@ -1,5 +1,6 @@
-// subdivkit._core: render() with the bundled software rasterizer, and PNG in and out, with
-// images as (H, W, 3) uint8 arrays.
+// subdivkit._core: render() by the scene's method (the bundled software rasterizer, or the
+// Whitted ray tracer for Part 2 scenes), and PNG in and out, with images as (H, W, 3) uint8
+// arrays.
 
 #include "bindings.h"
 
@@ -19,6 +20,7 @@
 #include "subdivkit/io/gltf_scene.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/raster/render.h"
+#include "subdivkit/render/scene_render.h"
 #include "subdivkit/scene/scene.h"
 
 namespace subdivkit::python {
@@ -70,7 +72,9 @@ py::array render(const py::object& mesh_or_path, const py::object& scene, int th
     if (threads < 0) core::fail<core::InvalidInput>("render: threads ", threads, " is negative");
     core::MeshBuffers buffers;
     std::optional<std::filesystem::path> path;
-    if (py::isinstance<Mesh>(mesh_or_path)) {
+    const bool has_mesh = !mesh_or_path.is_none();  // None: the scene's objects alone
+    if (!has_mesh) {
+    } else if (py::isinstance<Mesh>(mesh_or_path)) {
         const Mesh& mesh = mesh_or_path.cast<const Mesh&>();
         py::gil_scoped_release release;
         buffers = core::to_indexed_buffers(mesh.mesh(), mesh.normals());
@@ -78,7 +82,7 @@ py::array render(const py::object& mesh_or_path, const py::object& scene, int th
                py::isinstance(mesh_or_path, py::module_::import("os").attr("PathLike"))) {
         path = mesh_or_path.cast<std::filesystem::path>();
     } else {
-        throw py::type_error("render: mesh_or_path must be a Mesh or a path to a glTF file, got " +
+        throw py::type_error("render: mesh_or_path must be None, a Mesh or a path to a glTF file, got " +
                              py::str(py::type::of(mesh_or_path).attr("__name__")).cast<std::string>());
     }
     scene::Scene base;
@@ -91,7 +95,7 @@ py::array render(const py::object& mesh_or_path, const py::object& scene, int th
     raster::Image image;
     {
         py::gil_scoped_release release;
-        image = raster::render(buffers, s, {.threads = threads});
+        image = render::render_scene(s, has_mesh ? &buffers : nullptr, {.threads = threads});
     }
     return image_array(std::move(image));
 }
@@ -99,7 +103,7 @@ py::array render(const py::object& mesh_or_path, const py::object& scene, int th
 }  // namespace
 
 void bind_raster(py::module_& m) {
-    m.def("render", &render, py::arg("mesh_or_path"), py::arg("scene") = py::none(),
+    m.def("render", &render, py::arg("mesh_or_path") = py::none(), py::arg("scene") = py::none(),
           py::arg("threads") = 0);
     m.def("write_png",
           [](const std::filesystem::path& path, const py::object& image) {

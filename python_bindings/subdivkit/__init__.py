@@ -167,10 +167,13 @@ if hasattr(_core, "write_gltf"):
 if hasattr(_core, "render"):
     SceneLike = Union[None, dict, str, "os.PathLike[str]"]
 
-    def render(mesh_or_path: Union[Mesh, str, "os.PathLike[str]"], scene: SceneLike = None,
+    def render(mesh_or_path: Union[None, Mesh, str, "os.PathLike[str]"] = None, scene: SceneLike = None,
                threads: int = 0) -> np.ndarray:
-        """Renders a mesh (or a glTF/GLB file) with the bundled software rasterizer, as an
-        ``(H, W, 3) uint8`` array, row 0 at the top.
+        """Renders a mesh (or a glTF/GLB file) and/or a scene's ``objects``, as an
+        ``(H, W, 3) uint8`` array, row 0 at the top: with the bundled software rasterizer, or
+        ray traced when the scene's ``method`` is ``"raytrace"`` (SCENE_FORMAT.md, Part 2).
+        With ``objects`` in the scene the mesh, when given, is one more object; a dict scene's
+        ``mesh`` paths are relative to the working directory, a scene file's to its folder.
 
         ``scene`` is what a scene JSON file holds (see SCENE_FORMAT.md): ``None`` for the
         defaults, a dict of the same keys, or the path of a scene file. As with

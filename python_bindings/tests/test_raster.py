@@ -212,3 +212,38 @@ def test_png_errors(tmp_path):
         subdivkit.write_png(tmp_path / "no_dir" / "f.png", np.zeros((4, 4, 3), dtype=np.uint8))
     with pytest.raises(OSError, match="nothing.png"):
         subdivkit.read_png(tmp_path / "nothing.png")
+
+
+# --- Part 2 scenes: objects and method raytrace -------------------------------------------------
+
+def part2_scene(method: str, **overrides) -> dict:
+    s = scene(method=method, lights=[{"position": [2, 4, 3, 1], "ambient": [0.3, 0.3, 0.3]}],
+              camera={"eye": [0, 1.5, 4], "target": [0, -0.3, 0], "fovy": 45},
+              objects=[{"sphere": {"level": 3, "radius": 0.7}, "material": {"kd": [0.8, 0.3, 0.2]}},
+                       {"quad": [[-3, -0.7, 3], [3, -0.7, 3], [3, -0.7, -3], [-3, -0.7, -3]],
+                        "material": {"kd": [0.6, 0.6, 0.6], "ks": [0, 0, 0]}}])
+    s.update(overrides)
+    return s
+
+
+def test_a_part2_scene_renders_without_a_mesh_and_equals_the_cli(run_cli, tmp_path):
+    sc = part2_scene("raytrace")
+    path, png = tmp_path / "scene.json", tmp_path / "cli.png"
+    path.write_text(json.dumps(sc))
+    run_cli("render", "--scene", str(path), "-o", str(png))
+    traced = subdivkit.render(scene=sc)
+    np.testing.assert_array_equal(traced, subdivkit.read_png(png))
+    # The floor under the sphere is in its shadow: only there does the raster image differ much.
+    drawn = subdivkit.render(scene=part2_scene("raster"))
+    diff = np.abs(traced.astype(int) - drawn.astype(int)).max(axis=-1)
+    assert (diff > 40).sum() > 100
+    assert (diff <= 1).mean() > 0.8  # elsewhere the two methods agree
+
+
+def test_a_part2_scene_error_names_the_key_path():
+    with pytest.raises(ValueError, match=r"^objects\[0\]\.material\.kr"):
+        subdivkit.render(scene=part2_scene("raytrace", objects=[{"sphere": {}, "material": {"kr": [2, 0, 0]}}]))
+    with pytest.raises(ValueError, match="nothing to render"):
+        subdivkit.render(scene=scene())
+    with pytest.raises(ValueError, match="radiosity"):
+        subdivkit.render(scene=part2_scene("radiosity"))
