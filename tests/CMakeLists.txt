@@ -46,6 +46,7 @@ subdivkit_test(raster_test SOURCES raster/render_test.cpp raster/golden_test.cpp
                DEPS subdivkit::raster subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 subdivkit_test(trace_test SOURCES trace/engine_test.cpp trace/assembly_test.cpp trace/whitted_test.cpp
                DEPS subdivkit::render subdivkit::rays subdivkit::assembly)
+subdivkit_test(povray_test SOURCES trace/povray_test.cpp DEPS subdivkit::render subdivkit::assembly)
 subdivkit_test(render_cli_test SOURCES trace/render_cli_test.cpp DEPS subdivkit::raster)
 target_compile_definitions(render_cli_test PRIVATE SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
 add_dependencies(render_cli_test subdivkit_cli)
