@@ -45,3 +45,8 @@ if(TARGET vendor::cgal AND TARGET vendor::opensubdiv)
   subdivkit_target_warnings(subdivkit_peers)
   subdivkit_bench(peers_bench SOURCES peers_bench.cpp DEPS subdivkit_peers)
 endif()
+# The Whitted tracer on the example scenes, against the ray engine alone on the same rays.
+subdivkit_bench(trace_bench SOURCES trace_bench.cpp DEPS subdivkit::render subdivkit::rays subdivkit::assembly)
+foreach(variant trace_bench trace_bench_small_pages)
+  target_compile_definitions(${variant} PRIVATE SUBDIVKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -52,6 +52,7 @@ struct Prepared {
 
 struct Counters {
     std::uint64_t primary = 0, shadow = 0, reflection = 0, hits = 0, skipped_zero = 0, skipped_convex = 0;
+    RayRecord* record = nullptr;  // this tile's rays, when recording
 };
 
 struct Tracer {
@@ -107,6 +108,7 @@ struct Tracer {
                 s.direction = l.direction;
             }
             ++k.shadow;
+            if (k.record) k.record->shadow.push_back(s);
             return !engine.occluded(s);
         };
         dvec3 color = shadows ? program.shade_unclamped(p, n, v, visible)
@@ -119,6 +121,7 @@ struct Tracer {
             r.direction = d - 2.0 * glm::dot(d, n) * n;
             r.origin = departure(r.direction);
             ++k.reflection;
+            if (k.record) k.record->reflection.push_back(r);
             color += kr * trace(r, depth + 1, rays::Facing::any, k);
         }
         return color;
@@ -192,6 +195,8 @@ raster::Image render(std::span<const assembly::Object> objects, const scene::Sce
     const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
     const int tile_count = tiles_x * tiles_y;
     std::vector<Counters> tile_counters(static_cast<std::size_t>(tile_count));
+    std::vector<RayRecord> tile_records(opts.record ? static_cast<std::size_t>(tile_count) : 0);
+    for (std::size_t i = 0; i < tile_records.size(); ++i) tile_counters[i].record = &tile_records[i];
     std::atomic<int> next{0};
     auto worker = [&] {
         for (int i = next.fetch_add(1); i < tile_count; i = next.fetch_add(1)) {
@@ -210,6 +215,7 @@ raster::Image render(std::span<const assembly::Object> objects, const scene::Sce
                     ray.t_min = cam.near / along;
                     ray.t_max = cam.far / along;
                     ++k.primary;
+                    if (k.record) k.record->primary.push_back(ray);
                     fb.color(x, y) = glm::vec3(glm::clamp(tracer.trace(ray, 1, accept, k), 0.0, 1.0));
                 }
         }
@@ -232,6 +238,14 @@ raster::Image render(std::span<const assembly::Object> objects, const scene::Sce
         stats.shadow_skipped_convex += k.skipped_convex;
     }
     stats.trace_ms = ms_since(t0);
+    if (opts.record) {
+        *opts.record = {};
+        for (auto& r : tile_records) {
+            opts.record->primary.insert(opts.record->primary.end(), r.primary.begin(), r.primary.end());
+            opts.record->shadow.insert(opts.record->shadow.end(), r.shadow.begin(), r.shadow.end());
+            opts.record->reflection.insert(opts.record->reflection.end(), r.reflection.begin(), r.reflection.end());
+        }
+    }
 
     t0 = Clock::now();
     raster::Image out = raster::resolve(fb, s);

@@ -7,10 +7,12 @@
 
 #include "subdivkit/assembly/assembly.h"
 #include "subdivkit/raster/image.h"
+#include "subdivkit/rays/engine.h"
 #include "subdivkit/scene/scene.h"
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 namespace subdivkit::trace {
 
@@ -31,11 +33,18 @@ struct TraceStats {
     double total_ms() const { return build_ms + trace_ms + resolve_ms; }
 };
 
+/// Every ray a render traced, by kind, in tile order (so the same for every thread count): for
+/// measuring the engine alone on exactly the tracer's rays (tests/bench/trace_bench.cpp).
+struct RayRecord {
+    std::vector<rays::Ray> primary, shadow, reflection;
+};
+
 struct TraceOptions {
     int threads = 0;     // 0: std::thread::hardware_concurrency()
     int tile_size = 32;  // samples per tile side; tiles are independent, so the image does not
                          // depend on the thread count
     TraceStats* stats = nullptr;
+    RayRecord* record = nullptr;  // filled when set (costs memory: 3 × 56 bytes per ray)
 };
 
 /// Offset of a secondary ray's origin along the geometric normal, on the side the ray leaves
