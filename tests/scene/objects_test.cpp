@@ -18,7 +18,7 @@
 namespace subdivkit {
 namespace {
 
-std::string error_of(const std::string& json) {
+std::string part2_error_of(const std::string& json) {
     try {
         (void)scene::parse_scene(json);
     } catch (const core::InvalidInput& e) {
@@ -124,14 +124,14 @@ TEST(ParseObjects, BadInputIsOneLineNamingTheKeyPath) {
         {R"({"method": "raytrace", "wireframe": true})", "wireframe: the overlay is drawn by the rasterizer"},
     };
     for (const auto& c : cases) {
-        const std::string e = error_of(c.json);
+        const std::string e = part2_error_of(c.json);
         EXPECT_EQ(e.rfind(c.message_start, 0), 0u) << c.json << "\n  gave: " << e;
         EXPECT_EQ(e.find('\n'), std::string::npos) << e;
     }
 }
 
 TEST(ParseObjects, RadiosityIsRejectedEvenWithAnotherMethod) {
-    EXPECT_NE(error_of(R"({"method": "raster", "radiosity": {}})").find("radiosity"), std::string::npos);
+    EXPECT_NE(part2_error_of(R"({"method": "raster", "radiosity": {}})").find("radiosity"), std::string::npos);
 }
 
 TEST(ReadScene, MeshPathsAreRelativeToTheSceneFile) {
