@@ -47,6 +47,4 @@ if(TARGET vendor::cgal AND TARGET vendor::opensubdiv)
 endif()
 # The Whitted tracer on the example scenes, against the ray engine alone on the same rays.
 subdivkit_bench(trace_bench SOURCES trace_bench.cpp DEPS subdivkit::render subdivkit::rays subdivkit::assembly)
-foreach(variant trace_bench trace_bench_small_pages)
-  target_compile_definitions(${variant} PRIVATE SUBDIVKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endforeach()
+target_compile_definitions(trace_bench_objects PRIVATE SUBDIVKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
