@@ -8,11 +8,13 @@ subdivkit_module(normals SOURCES subdivkit/normals/face_average.cpp DEPS subdivk
 subdivkit_module(io SOURCES subdivkit/io/gltf_write.cpp subdivkit/io/gltf_validate.cpp
                  subdivkit/io/gltf_read.cpp subdivkit/io/gltf_material.cpp subdivkit/io/gltf_scene.cpp
                  DEPS subdivkit::core subdivkit::scene vendor::tinygltf vendor::json vendor::glm)
-subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp DEPS subdivkit::core vendor::glm vendor::json)
-subdivkit_module(raster SOURCES subdivkit/raster/image.cpp subdivkit/raster/lighting.cpp
+subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp subdivkit/scene/objects.cpp DEPS subdivkit::core vendor::glm vendor::json)
+subdivkit_module(lighting SOURCES subdivkit/lighting/lighting.cpp DEPS subdivkit::scene vendor::glm)
+subdivkit_module(raster SOURCES subdivkit/raster/image.cpp
                  subdivkit/raster/render.cpp subdivkit/raster/clip.cpp subdivkit/raster/setup.cpp
                  subdivkit/raster/fill.cpp subdivkit/raster/wireframe.cpp
-                 subdivkit/raster/resolve.cpp DEPS subdivkit::core subdivkit::scene vendor::stb Threads::Threads)
+                 subdivkit/raster/resolve.cpp DEPS subdivkit::core subdivkit::scene subdivkit::lighting
+                 vendor::stb Threads::Threads)
 
 subdivkit_module(metrics SOURCES subdivkit/metrics/sphere_error.cpp subdivkit/metrics/normal_error.cpp
                  subdivkit/metrics/quality.cpp DEPS subdivkit::core)
@@ -41,3 +43,15 @@ subdivkit_module(stress SOURCES subdivkit/stress/checks.cpp subdivkit/stress/str
                  subdivkit/stress/report.cpp
                  DEPS subdivkit::subdiv subdivkit::shapes subdivkit::metrics subdivkit::sweep vendor::cgal vendor::fmt
                       vendor::json Threads::Threads)
+
+# Part 2 of the scene format: objects assembled into world-space meshes, the ray engine over
+# Embree, the Whitted tracer, and the method dispatch the CLI and Python share.
+subdivkit_module(assembly SOURCES subdivkit/assembly/assembly.cpp
+                 DEPS subdivkit::core subdivkit::scene subdivkit::subdiv subdivkit::shapes
+                      subdivkit::normals subdivkit::io vendor::glm)
+subdivkit_module(rays SOURCES subdivkit/rays/engine.cpp DEPS subdivkit::core vendor::glm vendor::embree)
+subdivkit_module(trace SOURCES subdivkit/trace/whitted.cpp
+                 DEPS subdivkit::assembly subdivkit::lighting subdivkit::rays subdivkit::raster
+                      Threads::Threads)
+subdivkit_module(render SOURCES subdivkit/render/scene_render.cpp
+                 DEPS subdivkit::assembly subdivkit::raster subdivkit::trace)

@@ -42,12 +42,19 @@ subdivkit_test(compare_test SOURCES compare/schemes_test.cpp compare/report_test
 subdivkit_test(compare_cli_test SOURCES compare/compare_cli_test.cpp DEPS subdivkit::raster vendor::json)
 target_compile_definitions(compare_cli_test PRIVATE SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
 add_dependencies(compare_cli_test subdivkit_cli)
-subdivkit_test(scene_test SOURCES scene/scene_test.cpp DEPS subdivkit::scene)
+subdivkit_test(scene_test SOURCES scene/scene_test.cpp scene/objects_test.cpp
+               DEPS subdivkit::scene subdivkit::io)
 subdivkit_test(raster_test SOURCES raster/render_test.cpp raster/golden_test.cpp
                DEPS subdivkit::raster subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 subdivkit_test(sphere_test SOURCES sphere/direct_test.cpp sphere/error_table_test.cpp
                sphere/pipeline_test.cpp sphere/projection_accuracy_test.cpp
                DEPS subdivkit::sphere subdivkit::normals subdivkit::shapes subdivkit::subdiv)
+subdivkit_test(trace_test SOURCES trace/engine_test.cpp trace/assembly_test.cpp trace/whitted_test.cpp
+               DEPS subdivkit::render subdivkit::rays subdivkit::assembly)
+subdivkit_test(povray_test SOURCES trace/povray_test.cpp DEPS subdivkit::render subdivkit::assembly)
+subdivkit_test(render_cli_test SOURCES trace/render_cli_test.cpp DEPS subdivkit::raster)
+target_compile_definitions(render_cli_test PRIVATE SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
+add_dependencies(render_cli_test subdivkit_cli)
 subdivkit_test(memory_test SOURCES memory/large_pages_test.cpp
                DEPS subdivkit::memory subdivkit::large_pages_new)
 

@@ -21,5 +21,6 @@ subdivkit_target_warnings(subdivkit_cli)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::sphere subdivkit::memory
                       subdivkit::large_pages_new)  # huge-page operator new
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::stress)
-target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster subdivkit::sweep)
+target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster subdivkit::sweep
+                      subdivkit::render)
 install(TARGETS subdivkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

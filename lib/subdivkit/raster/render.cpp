@@ -5,7 +5,7 @@
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/parallel.h"
-#include "subdivkit/raster/lighting.h"
+#include "subdivkit/lighting/lighting.h"
 #include "subdivkit/raster/pipeline.h"
 
 #include <algorithm>
@@ -18,6 +18,8 @@ namespace subdivkit::raster {
 namespace {
 
 using namespace detail;
+using lighting::LightingOptions;
+using lighting::prepare_lighting;
 using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {
