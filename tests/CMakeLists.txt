@@ -33,6 +33,7 @@ endif()
 subdivkit_test(metrics_test SOURCES metrics/sphere_error_test.cpp metrics/normal_error_test.cpp
                metrics/quality_test.cpp DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes)
 subdivkit_test(sqrt3_test SOURCES subdiv/sqrt3_test.cpp DEPS subdivkit::subdiv subdivkit::shapes)
+subdivkit_test(adaptive_test SOURCES subdiv/adaptive_test.cpp DEPS subdivkit::subdiv subdivkit::shapes)
 subdivkit_test(metrics_cgal_test SOURCES metrics/hausdorff_cgal_test.cpp
                DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes vendor::cgal)
 subdivkit_test(compare_test SOURCES compare/schemes_test.cpp compare/report_test.cpp

@@ -1,0 +1,323 @@
+#pragma once
+// Template bodies of adaptive_1to4 and adaptive_1to3. Include adaptive.h, not this file.
+//
+// Both work on plain arrays (points in double precision, corner triples, a hash map from an
+// undirected edge to its new vertex) and build the OpenMesh mesh only once the refinement has
+// succeeded, so a selector, rule or projector that throws, or a budget that is exceeded,
+// leaves the caller's mesh as it was.
+//
+// Red–green closure, as in Bank, Sherman & Weiser, "Refinement algorithms and data structures
+// for regular local mesh refinement" (1983), and Verfürth's review (1996, §4.1): a red (1→4)
+// face forces a neighbour with two or three split edges to red as well, an edge may be split
+// at most once more on one side than on the other (1-irregularity), and the faces left with one
+// split edge are closed green (1→2). The closure is a work list: when a face is split, only the
+// faces across its three edges (and, across an edge that is itself half of a coarser edge, the
+// coarser face) can have changed, and they are re-examined.
+
+#include "subdivkit/core/error.h"
+#include "subdivkit/core/mesh.h"
+#include "subdivkit/core/topology.h"
+#include "subdivkit/subdiv/adaptive.h"
+#include "subdivkit/subdiv/split.h"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace subdivkit::subdiv::detail {
+
+/// Key of the undirected edge {a, b}.
+inline std::uint64_t edge_key(int a, int b) {
+    if (a > b) std::swap(a, b);
+    return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+}
+
+/// A face of an adaptive refinement: its corners (vertex indices, in order) and level.
+struct AdaptiveTri {
+    std::array<int, 3> v;
+    int level = 0;
+    bool leaf = true;     // not split (yet)
+    bool offered = false;  // already shown to the selector
+};
+
+/// The points of an adaptive refinement, in double precision, rounded as `Mesh` stores them.
+template <class Mesh>
+struct AdaptivePoints {
+    std::vector<OpenMesh::Vec3d> p;
+    const char* who;
+
+    int add(const OpenMesh::Vec3d& x) {
+        if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2]))
+            core::fail<core::InvalidInput>(who, ": new vertex ", p.size(), " is not finite (", x,
+                                           ")");
+        p.push_back(core::to_vec3d(core::from_vec3d<typename Mesh::Point>(x)));
+        return static_cast<int>(p.size() - 1);
+    }
+};
+
+/// Checks the input and reads its points and faces (corners from halfedge_handle(f)'s source).
+template <class Mesh>
+void read_adaptive_input(const Mesh& mesh, const AdaptiveOptions& opts, const char* who,
+                         AdaptivePoints<Mesh>& points, std::vector<AdaptiveTri>& tris) {
+    core::require_triangle_manifold(mesh, who);
+    if (opts.max_level < 0)
+        core::fail<core::InvalidInput>(who, ": max_level ", opts.max_level, " is negative");
+    points.p.reserve(mesh.n_vertices());
+    for (auto v : mesh.vertices()) points.p.push_back(core::to_vec3d(mesh.point(v)));
+    tris.reserve(mesh.n_faces());
+    for (auto f : mesh.faces()) {
+        const auto h0 = mesh.halfedge_handle(f);
+        const auto h1 = mesh.next_halfedge_handle(h0);
+        tris.push_back({{mesh.from_vertex_handle(h0).idx(), mesh.to_vertex_handle(h0).idx(),
+                         mesh.to_vertex_handle(h1).idx()}});
+    }
+}
+
+/// Replaces `mesh` by the triangles `out` over `points` (old vertices first, same indices).
+template <class Mesh>
+void write_adaptive_output(Mesh& mesh, const AdaptivePoints<Mesh>& points,
+                           const std::vector<std::array<int, 3>>& out, const char* who) {
+    using VH = typename Mesh::VertexHandle;
+    require_int_handles(who, points.p.size(), points.p.size() + out.size(), out.size());
+    Mesh built;
+    built.reserve(points.p.size(), points.p.size() + out.size(), out.size());
+    for (const auto& x : points.p) built.add_vertex(core::from_vec3d<typename Mesh::Point>(x));
+    for (std::size_t f = 0; f < out.size(); ++f) {
+        const auto& t = out[f];
+        if (!built.add_face(VH(t[0]), VH(t[1]), VH(t[2])).is_valid())
+            core::fail<core::TopologyError>(who, ": output face ", f, " (", t[0], ", ", t[1], ", ",
+                                            t[2], ") would make a non-manifold edge");
+    }
+    mesh = std::move(built);
+}
+
+template <class Mesh, class Rule, class Select, class Project>
+class RedGreen {
+public:
+    RedGreen(const Mesh& mesh, const Rule& rule, const Select& select, const Project& project,
+             const AdaptiveOptions& opts, const char* who)
+        : rule_(rule), select_(select), project_(project), opts_(opts), who_(who) {
+        points_.who = who;
+        read_adaptive_input(mesh, opts, who, points_, tris_);
+        parent_.assign(points_.p.size(), {-1, -1});
+        leaves_ = tris_.size();
+        on_edge_.reserve(2 * tris_.size());
+        for (int t = 0; t < static_cast<int>(tris_.size()); ++t) attach(t);
+    }
+
+    AdaptiveStats run(Mesh& mesh) {
+        for (int level = 0; level < opts_.max_level; ++level) {
+            const int n = static_cast<int>(tris_.size());
+            for (int t = 0; t < n; ++t) {
+                AdaptiveTri& tri = tris_[t];
+                if (!tri.leaf || tri.offered || tri.level > level) continue;
+                tri.offered = true;
+                const CandidateFace face{{points_.p[tri.v[0]], points_.p[tri.v[1]],
+                                          points_.p[tri.v[2]]},
+                                         tri.level};
+                if (!select_(face)) continue;
+                ++stats_.selected;
+                split(t);
+            }
+            // The children of this level's splits are offered at the next level only, so an
+            // edge is split at most twice before the closure runs.
+            close();
+        }
+        // Green closure: a leaf with one split edge becomes two triangles through its midpoint.
+        std::vector<std::array<int, 3>> out;
+        out.reserve(leaves_ + leaves_ / 2);
+        for (const AdaptiveTri& tri : tris_) {
+            if (!tri.leaf) continue;
+            if (tri.level > stats_.deepest) stats_.deepest = tri.level;
+            int split_edge = -1, m = -1;
+            for (int k = 0; k < 3; ++k) {
+                const auto it = mid_.find(edge_key(tri.v[k], tri.v[(k + 1) % 3]));
+                if (it == mid_.end()) continue;
+                if (split_edge >= 0)
+                    core::fail<core::TopologyError>(who_, ": internal error: a face kept two "
+                                                          "split edges after the closure");
+                split_edge = k, m = it->second;
+            }
+            if (split_edge < 0) {
+                out.push_back(tri.v);
+                continue;
+            }
+            const int x = tri.v[split_edge], y = tri.v[(split_edge + 1) % 3],
+                      z = tri.v[(split_edge + 2) % 3];
+            out.push_back({x, m, z});
+            out.push_back({m, y, z});
+            ++stats_.green;
+        }
+        if (out.size() > opts_.max_faces) over_budget(out.size());
+        write_adaptive_output(mesh, points_, out, who_);
+        return stats_;
+    }
+
+private:
+    void over_budget(std::uint64_t faces) const {
+        core::fail<core::InvalidInput>(who_, ": the refinement needs more than ", faces,
+                                       " faces, over the budget of ", opts_.max_faces);
+    }
+
+    // Records leaf t on its three edges (at most two leaves per edge: the mesh is manifold).
+    void attach(int t) {
+        for (int k = 0; k < 3; ++k) {
+            auto& slot = on_edge_.try_emplace(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]),
+                                              std::array<int, 2>{-1, -1})
+                             .first->second;
+            if (slot[0] < 0)
+                slot[0] = t;
+            else if (slot[1] < 0)
+                slot[1] = t;
+            else
+                core::fail<core::TopologyError>(who_, ": an edge has more than two faces");
+        }
+    }
+
+    void detach(int t) {
+        for (int k = 0; k < 3; ++k) {
+            auto& slot = on_edge_.at(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]));
+            if (slot[0] == t) slot[0] = -1;
+            if (slot[1] == t) slot[1] = -1;
+        }
+    }
+
+    // The vertex on edge {a, b}, made by rule then projector the first time it is asked for.
+    int midpoint(int a, int b) {
+        const auto key = edge_key(a, b);
+        if (const auto it = mid_.find(key); it != mid_.end()) return it->second;
+        const int lo = a < b ? a : b, hi = a < b ? b : a;
+        const int m = points_.add(project_(rule_(points_.p[lo], points_.p[hi])));
+        parent_.push_back({lo, hi});
+        mid_.emplace(key, m);
+        return m;
+    }
+
+    void push_leaves_on(int a, int b) {
+        if (const auto it = on_edge_.find(edge_key(a, b)); it != on_edge_.end())
+            for (int t : it->second)
+                if (t >= 0) work_.push_back(t);
+    }
+
+    // Splits leaf t 1→4 (children ordered as split_1to4's) and queues every leaf whose closure
+    // condition this can have changed.
+    void split(int t) {
+        const auto v = tris_[t].v;
+        const int level = tris_[t].level + 1;
+        detach(t);
+        tris_[t].leaf = false;
+        const int m[3] = {midpoint(v[0], v[1]), midpoint(v[1], v[2]), midpoint(v[2], v[0])};
+        leaves_ += 3;
+        if (leaves_ > opts_.max_faces) over_budget(leaves_);
+        const std::array<int, 3> children[4] = {
+            {v[0], m[0], m[2]}, {v[1], m[1], m[0]}, {v[2], m[2], m[1]}, {m[0], m[1], m[2]}};
+        for (const auto& c : children) {
+            tris_.push_back({c, level});
+            const int id = static_cast<int>(tris_.size() - 1);
+            attach(id);
+            work_.push_back(id);
+        }
+        for (int k = 0; k < 3; ++k) {
+            const int a = v[k], b = v[(k + 1) % 3];
+            push_leaves_on(a, b);  // the neighbour across: now has a split edge
+            // {a, b} may be half of a coarser edge {p, q} (a or b its midpoint): the face on
+            // {p, q} now has an edge split twice.
+            for (const int end : {a, b}) {
+                const auto [p, q] = parent_[end];
+                const int other = end == a ? b : a;
+                if (p == other || q == other) push_leaves_on(p, q);
+            }
+        }
+    }
+
+    // Splits queued leaves that have two or three split edges or an edge split twice.
+    void close() {
+        while (!work_.empty()) {
+            const int t = work_.back();
+            work_.pop_back();
+            if (!tris_[t].leaf) continue;
+            int split_edges = 0;
+            bool twice = false;
+            for (int k = 0; k < 3; ++k) {
+                const int a = tris_[t].v[k], b = tris_[t].v[(k + 1) % 3];
+                const auto it = mid_.find(edge_key(a, b));
+                if (it == mid_.end()) continue;
+                ++split_edges;
+                if (mid_.contains(edge_key(a, it->second)) || mid_.contains(edge_key(it->second, b)))
+                    twice = true;
+            }
+            if (split_edges >= 2 || twice) {
+                ++stats_.forced;
+                split(t);
+            }
+        }
+    }
+
+    const Rule& rule_;
+    const Select& select_;
+    const Project& project_;
+    const AdaptiveOptions& opts_;
+    const char* who_;
+    AdaptivePoints<Mesh> points_;
+    std::vector<std::array<int, 2>> parent_;  // per vertex: the edge it splits, or {−1, −1}
+    std::vector<AdaptiveTri> tris_;           // every face made; leaves are the current mesh
+    std::unordered_map<std::uint64_t, int> mid_;  // edge → its new vertex
+    std::unordered_map<std::uint64_t, std::array<int, 2>> on_edge_;  // edge → leaves on it
+    std::vector<int> work_;
+    std::uint64_t leaves_ = 0;
+    AdaptiveStats stats_;
+};
+
+}  // namespace subdivkit::subdiv::detail
+
+namespace subdivkit::subdiv {
+
+template <core::OpenMeshMesh Mesh, EdgeRule Rule, FaceSelector Select, Projector Project>
+AdaptiveStats adaptive_1to4(Mesh& mesh, const Rule& rule, const Select& select,
+                            const Project& project, const AdaptiveOptions& opts) {
+    const char* who = opts.name ? opts.name : "adaptive_1to4";
+    detail::RedGreen<Mesh, Rule, Select, Project> refinement(mesh, rule, select, project, opts,
+                                                             who);
+    return refinement.run(mesh);
+}
+
+template <core::OpenMeshMesh Mesh, FaceRule Rule, FaceSelector Select, Projector Project>
+AdaptiveStats adaptive_1to3(Mesh& mesh, const Rule& rule, const Select& select,
+                            const Project& project, const AdaptiveOptions& opts) {
+    const char* who = opts.name ? opts.name : "adaptive_1to3";
+    detail::AdaptivePoints<Mesh> points{{}, who};
+    std::vector<detail::AdaptiveTri> tris;
+    detail::read_adaptive_input(mesh, opts, who, points, tris);
+    AdaptiveStats stats;
+    std::uint64_t leaves = tris.size();
+    for (int level = 0; level < opts.max_level; ++level) {
+        const int n = static_cast<int>(tris.size());
+        for (int t = 0; t < n; ++t) {
+            if (!tris[t].leaf || tris[t].level != level) continue;
+            const auto v = tris[t].v;
+            const auto &a = points.p[v[0]], &b = points.p[v[1]], &c = points.p[v[2]];
+            if (!select(CandidateFace{{a, b, c}, level})) continue;
+            ++stats.selected;
+            leaves += 2;
+            if (leaves > opts.max_faces)
+                core::fail<core::InvalidInput>(who, ": the refinement needs more than ", leaves,
+                                               " faces, over the budget of ", opts.max_faces);
+            const int centre = points.add(project(rule(a, b, c)));
+            tris[t].leaf = false;
+            for (int k = 0; k < 3; ++k) tris.push_back({{v[k], v[(k + 1) % 3], centre}, level + 1});
+        }
+    }
+    std::vector<std::array<int, 3>> out;
+    out.reserve(leaves);
+    for (const auto& tri : tris)
+        if (tri.leaf) {
+            out.push_back(tri.v);
+            if (tri.level > stats.deepest) stats.deepest = tri.level;
+        }
+    detail::write_adaptive_output(mesh, points, out, who);
+    return stats;
+}
+
+}  // namespace subdivkit::subdiv
