@@ -25,6 +25,8 @@ subdivkit_module(compare SOURCES subdivkit/compare/schemes.cpp subdivkit/compare
                       subdivkit::raster vendor::openmesh_tools vendor::opensubdiv vendor::cgal vendor::fmt vendor::json)
 subdivkit_module(flat SOURCES subdivkit/flat/flat_sphere.cpp subdivkit/flat/error_target.cpp
                  DEPS subdivkit::core subdivkit::shapes subdivkit::subdiv Threads::Threads)
+subdivkit_module(view SOURCES subdivkit/view/sphere_view.cpp
+                 DEPS subdivkit::core subdivkit::scene subdivkit::metrics subdivkit::shapes subdivkit::subdiv)
 subdivkit_module(stress SOURCES subdivkit/stress/checks.cpp subdivkit/stress/stress.cpp
                  subdivkit/stress/report.cpp
                  DEPS subdivkit::subdiv subdivkit::shapes subdivkit::metrics vendor::cgal vendor::fmt

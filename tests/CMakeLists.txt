@@ -50,3 +50,5 @@ subdivkit_test(flat_test SOURCES flat/flat_sphere_test.cpp flat/error_target_tes
 subdivkit_test(memory_test SOURCES memory/large_pages_test.cpp
                ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp DEPS subdivkit::memory)
 
+subdivkit_test(view_test SOURCES view/sphere_view_test.cpp
+               DEPS subdivkit::view subdivkit::raster subdivkit::normals subdivkit::flat)

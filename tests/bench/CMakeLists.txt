@@ -45,3 +45,6 @@ if(TARGET vendor::cgal AND TARGET vendor::opensubdiv)
   subdivkit_target_warnings(subdivkit_peers)
   subdivkit_bench(peers_bench SOURCES peers_bench.cpp DEPS subdivkit_peers)
 endif()
+# Adaptive against uniform spheres, generate + render, side by side.
+subdivkit_bench(adaptive_bench SOURCES adaptive_bench.cpp
+                DEPS subdivkit::view subdivkit::flat subdivkit::raster subdivkit::normals)

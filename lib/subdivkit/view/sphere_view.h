@@ -1,0 +1,126 @@
+#pragma once
+// The view-dependent refinement criterion of a sphere: which faces a camera needs finer, and
+// how far off, in pixels, each face looks. Feeds subdiv::adaptive_midpoint (see adaptive_sphere).
+
+#include "subdivkit/core/mesh.h"
+#include "subdivkit/metrics/triangles.h"
+#include "subdivkit/scene/scene.h"
+#include "subdivkit/shapes/solids.h"
+#include "subdivkit/subdiv/adaptive.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <span>
+
+namespace subdivkit::view {
+
+using Vec3 = OpenMesh::Vec3d;
+using metrics::Triangle;
+
+/// What a refined face must achieve on screen.
+struct ViewTarget {
+    /// Largest screen-space displacement of the surface, pixels (> 0).
+    double max_pixel_error = 0.5;
+    /// Faces not on the silhouette (whose piece of sphere is wholly visible) may be off by
+    /// this much instead (pixels, > 0): under Phong shading with analytic normals the inside of
+    /// the image is shaded from the true normals, and a displacement there only shifts smooth
+    /// shading (tests/view: within 2/255 of the uniform level at 4 px). Unset: max_pixel_error.
+    std::optional<double> interior_pixel_error;
+    /// Also refine while the true normals over a face spread by more than this (degrees,
+    /// > 0): what Gouraud shading interpolates across. Unset: no shading criterion.
+    std::optional<double> max_normal_angle_deg;
+};
+
+/// A sphere seen by a scene's camera (Part 1 of SCENE_FORMAT.md: eye, target, up, fovy,
+/// aspect, near, far, image size, model_matrix). Triangles are given in the mesh's own (object)
+/// space, as the projector sees them; the model matrix takes them to the world.
+///
+/// A face is refined while
+///   (a) it is at least partly inside the view frustum (the convex hull of the piece of sphere
+///       it stands for is inside each of the six planes) and front-facing or adjacent to the
+///       silhouette (that piece of sphere meets the cap the eye sees), and
+///   (b) its screen-space error exceeds the target: the exact triangle-to-sphere deviation
+///       (metrics::triangle_deviation) × the largest sine of the angle between the surface
+///       normal and the view ray over the face (1 where the face turns away), × pixels per
+///       world unit at the face's nearest depth (at least the near plane), or, with
+///       max_normal_angle_deg, its normal spread exceeds that.
+/// Faces outside the frustum or turned away keep the level they have.
+/// Holds the camera's derived quantities, so that the criterion costs a few dot products.
+class SphereView {
+public:
+    /// \throw core::InvalidInput for an invalid scene (scene::validate), a sphere radius that
+    ///        is not a positive finite number, a target that is not a positive number, or a
+    ///        model matrix that is not a similarity (rotation, uniform scale, translation: the
+    ///        criterion needs the sphere to stay a sphere).
+    SphereView(const scene::Scene& scene, const core::Sphere& sphere, const ViewTarget& target = {});
+
+    /// (a), first half: the face (with its bulge onto the sphere) meets the view frustum.
+    bool in_frustum(const Triangle& t) const;
+    /// (a), second half: some of the sphere the face stands for faces the eye.
+    bool facing(const Triangle& t) const;
+    bool visible(const Triangle& t) const { return in_frustum(t) && facing(t); }
+    /// The piece of sphere the face stands for holds both visible and hidden points.
+    bool on_silhouette(const Triangle& t) const;
+    /// (b): the screen-space error, pixels (≥ 0).
+    double pixel_error(const Triangle& t) const;
+    /// Largest angle between the sphere's normals at the corners and at the face's deepest
+    /// point, degrees.
+    double normal_spread_deg(const Triangle& t) const;
+    /// (a) and (b).
+    bool needs_refinement(const Triangle& t) const;
+    /// The selector for subdiv::adaptive_1to4.
+    bool operator()(const subdiv::CandidateFace& f) const { return needs_refinement(f.corners); }
+
+    const ViewTarget& target() const { return target_; }
+    const core::Sphere& sphere() const { return sphere_; }
+    /// Pixels per world unit at unit depth (the larger of the two axes).
+    double focal_pixels() const { return focal_; }
+    /// The sphere's diameter on screen, pixels, as `--pixels` takes it: 2·f·tan(asin(r/d)) for
+    /// a sphere at distance d from the eye (its silhouette's size when it is on the axis).
+    /// \throw core::InvalidInput when the eye is inside the sphere.
+    double screen_diameter() const;
+
+private:
+    Vec3 to_world(const Vec3& p) const;
+    void patch_directions(const Triangle& t, Vec3 (&dir)[3]) const;
+
+    ViewTarget target_;
+    core::Sphere sphere_;        // object space
+    glm::dmat4 model_{1.0};
+    double scale_ = 1.0;         // world length / object length
+    Vec3 center_w_, eye_, forward_;
+    double radius_w_ = 1.0, near_ = 0.1, focal_ = 1.0;
+    double planes_[6][4] = {};   // world space, unit normals, inside where n·p + d ≥ 0
+};
+
+/// The error a mesh achieves, over the faces the view sees (SphereView::visible).
+struct ViewError {
+    double worst_pixel_error = 0.0;             ///< over every visible face
+    double worst_silhouette_pixel_error = 0.0;  ///< over the faces on the silhouette
+    double worst_normal_spread_deg = 0.0;
+    std::uint64_t visible_faces = 0;
+};
+ViewError view_error(std::span<const Triangle> triangles, const SphereView& view);
+
+struct AdaptiveSphereOptions {
+    shapes::Base base = shapes::Base::icosahedron;
+    core::Sphere sphere = core::unit_sphere();
+    ViewTarget target;
+    int max_level = 12;                                   ///< see subdiv::AdaptiveOptions
+    std::uint64_t max_faces = std::uint64_t{1} << 27;     ///< see subdiv::AdaptiveOptions
+};
+
+struct AdaptiveSphere {
+    core::TriMesh mesh;
+    subdiv::AdaptiveStats stats;
+    ViewError error;  ///< what the mesh achieves (view_error)
+};
+
+/// The base solid scaled onto `opts.sphere`, refined by red–green midpoint subdivision (new
+/// vertices projected onto the sphere) where `scene`'s camera needs it.
+/// \throw core::InvalidInput for SphereView's errors and subdiv::adaptive_1to4's.
+AdaptiveSphere adaptive_sphere(const scene::Scene& scene, const AdaptiveSphereOptions& opts = {});
+
+}  // namespace subdivkit::view

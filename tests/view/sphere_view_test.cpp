@@ -1,0 +1,272 @@
+#include "subdivkit/view/sphere_view.h"
+
+#include "subdivkit/core/buffers.h"
+#include "subdivkit/core/error.h"
+#include "subdivkit/flat/error_target.h"
+#include "subdivkit/flat/flat_sphere.h"
+#include "subdivkit/normals/analytic.h"
+#include "subdivkit/raster/render.h"
+#include "subdivkit/shapes/solids.h"
+#include "subdivkit/subdiv/split.h"
+#include "support/conformity.h"
+#include "support/sphere_outline.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace subdivkit;
+
+namespace {
+
+const glm::u8vec3 kMagenta{255, 0, 255};
+
+scene::Scene make_scene(int w, int h, glm::dvec3 eye, glm::dvec3 target = {0, 0, 0}, double fovy = 45) {
+    scene::Scene s;
+    s.image.width = w;
+    s.image.height = h;
+    s.image.background = {1.0, 0.0, 1.0};
+    s.camera.eye = eye;
+    s.camera.target = target;
+    s.camera.fovy = fovy;
+    s.camera.up = std::abs(glm::normalize(target - eye).y) > 0.99 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+    s.lights[0].ambient = {0.2, 0.2, 0.2};
+    return s;
+}
+
+core::MeshBuffers sphere_buffers(const core::TriMesh& mesh) {
+    const subdiv::SphereProjection sphere;
+    return core::to_indexed_buffers(mesh, normals::analytic_normals(mesh, sphere));
+}
+
+// The uniform level `--pixels` picks for this view: the sphere's diameter on screen.
+core::MeshBuffers uniform_for(const view::SphereView& v) {
+    flat::ErrorTarget target;
+    target.pixels = v.screen_diameter();
+    const auto c = flat::choose_sphere(target, {shapes::Base::tetrahedron, shapes::Base::octahedron,
+                                                shapes::Base::icosahedron},
+                                       {subdiv::Scheme::midpoint}, 12);
+    return flat::flat_sphere({.base = c.base, .level = c.level, .sphere = {}, .normals = true});
+}
+
+scene::Scene random_scene(std::mt19937& rng, int max_side) {
+    std::uniform_real_distribution<double> u(-1.0, 1.0), dist(1.15, 8.0), fov(20.0, 90.0);
+    std::uniform_int_distribution<int> side(48, max_side);
+    glm::dvec3 dir;
+    do dir = {u(rng), u(rng), u(rng)};
+    while (glm::length(dir) < 0.1 || glm::length(dir) > 1.0);
+    const glm::dvec3 eye = glm::normalize(dir) * dist(rng);
+    const glm::dvec3 target = 0.6 * glm::dvec3(u(rng), u(rng), u(rng));
+    return make_scene(side(rng), side(rng), eye, target, fov(rng));
+}
+
+void expect_conforming(const core::TriMesh& m, const std::string& what) {
+    const auto c = test::check_conformity(m, {.geometric_t_junctions = false});
+    EXPECT_TRUE(c.ok()) << what << ": " << c.summary();
+    EXPECT_EQ(c.euler, 2) << what;
+    EXPECT_GT(c.signed_volume, 0.0) << what;
+}
+
+}  // namespace
+
+// Seen from (0, 0, 3), the far side of the sphere needs nothing: faces there stay at the base
+// level or the level one above it (the closure's grading), while the silhouette is refined.
+TEST(SphereView, FacesTurnedAwayStayCoarse) {
+    const auto s = make_scene(1920, 1080, {0, 0, 3});
+    const auto a = view::adaptive_sphere(s);
+    const double base_edge = (shapes::icosahedron_data().vertices[0] - shapes::icosahedron_data().vertices[1]).norm();
+    double far_side_shortest = 1e9, silhouette_shortest = 1e9;
+    for (const auto& t : metrics::triangles_of(a.mesh)) {
+        const auto g = (t[0] + t[1] + t[2]) / 3.0;
+        double shortest = 1e9;
+        for (int k = 0; k < 3; ++k) shortest = std::min(shortest, (t[(k + 1) % 3] - t[k]).norm());
+        if (g[2] < -0.6) far_side_shortest = std::min(far_side_shortest, shortest);
+        if (std::abs(g[2] - 1.0 / 3.0) < 0.05) silhouette_shortest = std::min(silhouette_shortest, shortest);
+    }
+    // A green half of a level-1 face has a side of half a base edge (at the sphere's scale).
+    EXPECT_GT(far_side_shortest, 0.45 * base_edge);
+    EXPECT_LT(silhouette_shortest, base_edge / 16.0);
+    EXPECT_LE(a.error.worst_pixel_error, 0.5);
+
+    // Looking away from the sphere: nothing is in the frustum, nothing is refined.
+    const auto away = view::adaptive_sphere(make_scene(640, 480, {0, 0, 3}, {0, 0, 10}));
+    EXPECT_EQ(away.mesh.n_faces(), 20u);
+    EXPECT_EQ(away.error.visible_faces, 0u);
+}
+
+// Conformity and topology of the adaptive mesh for many random cameras, checked from corner
+// triples; every visible face meets the target unless the level cap stopped it.
+TEST(SphereView, ConformingForRandomCameras) {
+    std::mt19937 rng(13);
+    for (int i = 0; i < 60; ++i) {
+        const auto s = random_scene(rng, 2400);
+        std::uniform_real_distribution<double> target(0.25, 2.0);
+        const view::ViewTarget vt{.max_pixel_error = target(rng), .interior_pixel_error = {}, .max_normal_angle_deg = {}};
+        const auto a = view::adaptive_sphere(s, {.target = vt});
+        expect_conforming(a.mesh, "camera " + std::to_string(i));
+        if (a.stats.deepest < 12) {
+            EXPECT_LE(a.error.worst_pixel_error, vt.max_pixel_error) << "camera " << i;
+        }
+    }
+}
+
+// The error the view criterion claims, measured independently: the rendered mask against the
+// true sphere's outline projected from the camera, for fixed and random cameras.
+TEST(AdaptiveRender, SilhouetteErrorIsWithinTheTarget) {
+    std::vector<scene::Scene> scenes = {make_scene(512, 512, {0, 0, 3}),
+                                        make_scene(960, 540, {0.3, 0.2, 1.25}, {0.2, 0.1, 0}),
+                                        make_scene(800, 600, {2, 1, 2}, {0.6, 0.4, 0}, 30)};
+    std::mt19937 rng(7);
+    for (int i = 0; i < 8; ++i) scenes.push_back(random_scene(rng, 400));
+    double worst = 0.0;
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+        const auto& s = scenes[i];
+        const auto a = view::adaptive_sphere(s);
+        const auto image = raster::render(sphere_buffers(a.mesh), s);
+        const test::SphereOutline outline(s, core::unit_sphere());
+        const auto e = test::mask_error(image, outline, kMagenta, 0.5);
+        // Pixel centres are sampled, so the mask misses by at most the geometric error; the
+        // outline distance is first order (tolerance 0.02 px).
+        EXPECT_LE(e.worst_px, 0.5 + 0.02) << "scene " << i << " (" << a.mesh.n_faces() << " faces)";
+        worst = std::max(worst, e.worst_px);
+    }
+    RecordProperty("worst_mask_error_px", std::to_string(worst));
+    // Negative control: the bare icosahedron misses the outline by many pixels.
+    const auto& s = scenes[0];
+    const auto image = raster::render(sphere_buffers(shapes::icosahedron()), s);
+    EXPECT_GT(test::mask_error(image, test::SphereOutline(s, core::unit_sphere()), kMagenta, 0.5).worst_px, 5.0);
+}
+
+// Crack-free on screen: against a magenta background, no pixel deeper inside the true outline
+// than the error target shows the background, for close-ups, partial views and random cameras.
+TEST(AdaptiveRender, NoBackgroundInsideTheSilhouette) {
+    std::vector<scene::Scene> scenes = {make_scene(640, 640, {0, 0, 1.2}),
+                                        make_scene(700, 400, {1.0, 0.9, 0.6}, {0.8, 0.5, 0.3}, 60)};
+    std::mt19937 rng(11);
+    for (int i = 0; i < 12; ++i) scenes.push_back(random_scene(rng, 320));
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+        const auto& s = scenes[i];
+        for (auto shading : {scene::Shading::phong, scene::Shading::flat}) {
+            auto si = s;
+            si.shading = shading;
+            const auto a = view::adaptive_sphere(si);
+            const auto image = raster::render(sphere_buffers(a.mesh), si);
+            const auto e = test::mask_error(image, test::SphereOutline(si, core::unit_sphere()), kMagenta, 0.52);
+            EXPECT_EQ(e.holes, 0u) << "scene " << i << " " << scene::to_string(shading);
+        }
+    }
+    // Negative control: a face split 1→4 and projected with its neighbours left alone opens
+    // cracks between the bulging new edges and the neighbours' chords.
+    auto m = shapes::icosahedron();
+    std::vector<OpenMesh::Vec3d> points;
+    std::vector<std::array<int, 3>> tris;
+    test::corner_triples(m, points, tris);
+    const auto s = make_scene(400, 400, {0, 0, 3});
+    std::size_t facing = 0;
+    for (std::size_t f = 0; f < tris.size(); ++f)
+        if ((points[tris[f][0]] + points[tris[f][1]] + points[tris[f][2]])[2] >
+            (points[tris[facing][0]] + points[tris[facing][1]] + points[tris[facing][2]])[2])
+            facing = f;
+    const auto t = tris[facing];
+    int mid[3];
+    for (int k = 0; k < 3; ++k) {
+        points.push_back((0.5 * (points[t[k]] + points[t[(k + 1) % 3]])).normalized());
+        mid[k] = static_cast<int>(points.size() - 1);
+    }
+    tris[facing] = {t[0], mid[0], mid[2]};
+    tris.push_back({t[1], mid[1], mid[0]});
+    tris.push_back({t[2], mid[2], mid[1]});
+    tris.push_back({mid[0], mid[1], mid[2]});
+    EXPECT_FALSE(test::check_conformity(points, tris, {.geometric_t_junctions = false}).ok());
+    core::MeshBuffers b;
+    for (const auto& p : points)
+        for (int k = 0; k < 3; ++k) {
+            b.positions.push_back(static_cast<float>(p[k]));
+            b.normals.push_back(static_cast<float>(p[k]));
+        }
+    for (const auto& tri : tris)
+        for (int v : tri) b.indices.push_back(static_cast<std::uint32_t>(v));
+    const auto image = raster::render(b, s);
+    // The icosahedron itself is 40 px inside the outline here; only the cracks are deeper.
+    const auto e = test::mask_error(image, test::SphereOutline(s, core::unit_sphere()), kMagenta, 0.52);
+    EXPECT_GT(e.holes, 100u);
+}
+
+// The adaptive render against the uniform level that meets the same target (the level
+// `--pixels` picks): at most 2/255 apart outside a one-pixel band around the true outline.
+TEST(AdaptiveRender, MatchesTheUniformLevelOffTheSilhouette) {
+    const std::vector<scene::Scene> scenes = {make_scene(512, 512, {0, 0, 3}),
+                                              make_scene(960, 540, {1.5, 1.0, 2.2}),
+                                              make_scene(640, 480, {0.2, 0.1, 1.6}, {0.1, 0, 0}, 40)};
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+        for (auto shading : {scene::Shading::phong, scene::Shading::blinn_phong})
+        for (double interior : {0.5, 4.0}) {
+            auto s = scenes[i];
+            s.shading = shading;
+            const auto a = view::adaptive_sphere(
+                s, {.target = {.max_pixel_error = 0.5, .interior_pixel_error = interior, .max_normal_angle_deg = {}}});
+            const view::SphereView v(s, core::unit_sphere());
+            const auto adaptive = raster::render(sphere_buffers(a.mesh), s);
+            const auto uniform = raster::render(uniform_for(v), s);
+            const test::SphereOutline outline(s, core::unit_sphere());
+            int worst = 0;
+            for (int y = 0; y < s.image.height; ++y)
+                for (int x = 0; x < s.image.width; ++x) {
+                    if (std::abs(outline.at(x, y)) <= 1.0) continue;
+                    for (int c = 0; c < 3; ++c)
+                        worst = std::max(worst, std::abs(int(adaptive.at(x, y)[c]) - int(uniform.at(x, y)[c])));
+                }
+            EXPECT_LE(worst, 2) << "scene " << i << " " << scene::to_string(shading) << " interior " << interior;
+        }
+    }
+    // Negative control: the bare icosahedron is far off the uniform level's image.
+    const auto& s = scenes[0];
+    const auto coarse = raster::render(sphere_buffers(shapes::icosahedron()), s);
+    const auto uniform = raster::render(uniform_for(view::SphereView(s, core::unit_sphere())), s);
+    const test::SphereOutline outline(s, core::unit_sphere());
+    int worst = 0;
+    for (int y = 0; y < s.image.height; ++y)
+        for (int x = 0; x < s.image.width; ++x)
+            if (std::abs(outline.at(x, y)) > 1.0)
+                for (int c = 0; c < 3; ++c)
+                    worst = std::max(worst, std::abs(int(coarse.at(x, y)[c]) - int(uniform.at(x, y)[c])));
+    EXPECT_GT(worst, 2);
+}
+
+TEST(SphereView, RejectsBadInput) {
+    const auto s = make_scene(64, 64, {0, 0, 3});
+    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = 0.0, .interior_pixel_error = {}, .max_normal_angle_deg = {}}), core::InvalidInput);
+    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = std::nan(""), .interior_pixel_error = {}, .max_normal_angle_deg = {}}), core::InvalidInput);
+    EXPECT_THROW(view::SphereView(s, {{0, 0, 0}, -1.0}), core::InvalidInput);
+    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_normal_angle_deg = -3.0}), core::InvalidInput);
+    auto squashed = s;
+    squashed.model_matrix[1][1] = 0.5;
+    try {
+        view::SphereView v(squashed, core::unit_sphere());
+        ADD_FAILURE() << "a non-uniform scale was accepted";
+    } catch (const core::InvalidInput& e) {
+        EXPECT_NE(std::string(e.what()).find("not a similarity"), std::string::npos) << e.what();
+    }
+    // A similarity is fine: scaling by 2 and moving the sphere makes the same picture as a
+    // sphere of radius 2 there.
+    auto moved = s;
+    moved.camera.eye = {1, 0, 6};
+    moved.camera.target = {1, 0, 0};
+    moved.model_matrix = glm::dmat4(2.0);
+    moved.model_matrix[3] = glm::dvec4(1, 0, 0, 1);
+    const view::SphereView a(moved, core::unit_sphere());
+    const view::SphereView b(make_scene(64, 64, {0, 0, 3}), core::unit_sphere());
+    EXPECT_NEAR(a.screen_diameter(), b.screen_diameter(), 1e-9);
+}
+
+// The shading criterion: with a normal-spread target, the interior is refined too.
+TEST(SphereView, NormalSpreadTargetRefinesTheInterior) {
+    const auto s = make_scene(512, 512, {0, 0, 3});
+    const auto plain = view::adaptive_sphere(s);
+    const auto shaded = view::adaptive_sphere(s, {.target = {.max_pixel_error = 0.5, .interior_pixel_error = {}, .max_normal_angle_deg = 4.0}});
+    EXPECT_GT(shaded.mesh.n_faces(), plain.mesh.n_faces());
+    EXPECT_LE(shaded.error.worst_normal_spread_deg, 4.0);
+    EXPECT_GT(plain.error.worst_normal_spread_deg, 4.0);
+    expect_conforming(shaded.mesh, "shaded");
+}
