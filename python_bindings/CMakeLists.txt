@@ -18,7 +18,10 @@ set(sources src/module.cpp src/arrays.cpp src/bind_core.cpp src/bind_shapes.cpp
 set(deps subdivkit::core subdivkit::shapes subdivkit::subdiv subdivkit::normals)
 set(have)
 set(bound)
-foreach(module io metrics raster compare stress)
+foreach(module io metrics raster compare stress view)
+  if(module STREQUAL "view" AND NOT "raster" IN_LIST bound)
+    continue()  # adaptive_sphere() takes a scene as render() does
+  endif()
   if(module STREQUAL "raster" AND NOT "io" IN_LIST bound)
     continue()  # render() also reads glTF files
   endif()
@@ -67,7 +70,7 @@ install(FILES ${_py_sources} DESTINATION ${SUBDIVKIT_PYTHON_INSTALL_DIR}/subdivk
 option(SUBDIVKIT_PYTHON_TESTS "Register the pytest suites with ctest" ON)
 if(SUBDIVKIT_PYTHON_TESTS)
   set(py_tests test_arrays test_sphere test_subdivide test_normals test_errors)
-  foreach(module io metrics raster compare stress)
+  foreach(module io metrics raster compare stress view)
     if(module IN_LIST bound AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${module}.py)
       list(APPEND py_tests test_${module})
     endif()

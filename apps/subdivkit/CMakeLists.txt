@@ -13,6 +13,7 @@ add_executable(subdivkit_cli
   bench_command.cpp
   compare_support.cpp
   sphere_target.cpp
+  adaptive_sphere.cpp
   ${PROJECT_SOURCE_DIR}/lib/subdivkit/memory/large_pages_new.cpp  # huge-page operator new
 )
 set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
@@ -22,5 +23,5 @@ target_link_libraries(subdivkit_cli PRIVATE subdivkit::shapes subdivkit::subdiv 
 subdivkit_target_warnings(subdivkit_cli)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::flat subdivkit::memory)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::stress)
-target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster)
+target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster subdivkit::view)
 install(TARGETS subdivkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

@@ -1,6 +1,7 @@
 // subdivkit render: a glTF/GLB triangle mesh and a scene file in, a PNG preview out, drawn by
 // the bundled software rasterizer (lib/subdivkit/raster).
 
+#include "adaptive_sphere.h"
 #include "commands.h"
 #include "interrupt.h"
 #include "preview.h"
@@ -70,6 +71,7 @@ struct RenderArgs {
     int ssaa = 0;
     int threads = 0;
     std::string output = "preview.png";
+    AdaptiveArgs adaptive;  // --adaptive: no model; a sphere made for this scene's camera
 };
 
 void run_render(RenderArgs& args) {
@@ -77,9 +79,14 @@ void run_render(RenderArgs& args) {
     if (!args.size.empty()) args.overrides.size = args.size;
     if (args.ssaa != 0) args.overrides.ssaa = args.ssaa;
     if (args.threads < 0) core::fail<core::InvalidInput>("--threads ", args.threads, " is negative");
+    if (args.adaptive.enabled == !args.model.empty())
+        core::fail<core::InvalidInput>(args.model.empty() ? "render needs a model file or --adaptive"
+                                                          : "--adaptive makes its own sphere: give no model file");
     // The glTF file's lights, camera and material first; the scene file overrides them.
-    const auto s = load_scene(args.scene, args.overrides, io::read_gltf_scene(args.model));
-    const auto mesh = io::read_gltf(args.model);
+    const auto s = args.adaptive.enabled ? load_scene(args.scene, args.overrides)
+                                         : load_scene(args.scene, args.overrides, io::read_gltf_scene(args.model));
+    const auto mesh = args.adaptive.enabled ? adaptive_sphere_buffers(args.adaptive, s, 1.0)
+                                            : io::read_gltf(args.model);
     const auto st = write_preview(mesh, s, args.output, args.threads);
     fmt::print("wrote {}: {}x{}, {} shading, ssaa {}, {} triangles ({} culled, {} clipped, {} drawn)\n",
                args.output, s.image.width, s.image.height, scene::to_string(s.shading), s.ssaa,
@@ -94,7 +101,8 @@ void run_render(RenderArgs& args) {
 void add_render_command(CLI::App& app) {
     auto args = std::make_shared<RenderArgs>();
     auto* cmd = app.add_subcommand("render", "Render a glTF/GLB mesh to PNG with the software rasterizer");
-    cmd->add_option("model", args->model, "Input mesh, .glb or .gltf")->required();
+    cmd->add_option("model", args->model, "Input mesh, .glb or .gltf (none with --adaptive)");
+    add_adaptive_options(cmd, args->adaptive);
     cmd->add_option("--scene", args->scene,
                     "Scene JSON (docs/SCENE_FORMAT.md), on top of the glTF file's own lights, camera and material");
     cmd->add_option("--shading", args->shading, "Override: flat, gouraud, phong or blinn-phong");

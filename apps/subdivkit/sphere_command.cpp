@@ -1,6 +1,7 @@
 // subdivkit sphere: a base solid refined by one of the lecture's schemes, projected onto a
 // sphere, with vertex normals, written as glTF.
 
+#include "adaptive_sphere.h"
 #include "commands.h"
 #include "interrupt.h"
 #include "memory_budget.h"
@@ -34,6 +35,8 @@ struct SphereArgs {
     double radius = 1.0;
     std::string output = "sphere.glb";
     SphereTargetArgs target;  // error targets and the flat path (sphere_target.h)
+    AdaptiveArgs adaptive;    // refinement for one camera (adaptive_sphere.h)
+    std::string scene;        // --scene: the camera --adaptive refines for
     std::string preview;        // PNG rendered from the buffers, when set
     std::string preview_scene;  // scene JSON for it; the format's defaults when empty
 };
@@ -47,6 +50,23 @@ void run_sphere(const SphereArgs& request, const CLI::App* cmd) {
     if (!(args.radius > 0.0) || !std::isfinite(args.radius))
         core::fail<core::InvalidInput>("--radius ", args.radius, " is not a positive number");
     if (args.level < 0) core::fail<core::InvalidInput>("--level ", args.level, " is negative");
+    if (args.adaptive.enabled) {
+        if (args.scene.empty()) core::fail<core::InvalidInput>("--adaptive needs --scene");
+        for (const char* opt : {"--level", "--scheme", "--base", "--normals", "--max-error",
+                                "--max-normal-angle", "--pixels"})
+            if (cmd->count(opt))
+                core::fail<core::InvalidInput>(opt, " cannot be combined with --adaptive");
+        const auto s = load_scene(args.scene, {});
+        const auto buffers = adaptive_sphere_buffers(args.adaptive, s, args.radius);
+        io::write_gltf(args.output, buffers);
+        fmt::print("wrote {}: adaptive midpoint sphere, radius {}, analytic normals\n",
+                   args.output, args.radius);
+        if (!args.preview.empty()) {
+            const auto st = write_preview(buffers, load_scene(args.preview_scene, {}, s), args.preview);
+            fmt::print("  preview: {} ({:.3f} ms)\n", args.preview, st.total_ms());
+        }
+        return;
+    }
     apply_sphere_target(cmd, args.target, args.radius, args.scheme, args.base, args.level);
     if (flat_path_applies(args.target, args.scheme, args.normals) && args.preview.empty()) {
         run_flat_sphere(args.target, args.base, args.level, args.radius, args.normals, args.output);
@@ -136,6 +156,9 @@ void add_sphere_command(CLI::App& app) {
     cmd->add_option("--preview", args->preview, "Also render the mesh to this PNG");
     cmd->add_option("--preview-scene", args->preview_scene, "Scene JSON for --preview");
     add_sphere_target_options(cmd, args->target);
+    add_adaptive_options(cmd, args->adaptive);
+    cmd->add_option("--scene", args->scene, "--adaptive: scene JSON whose camera and image size "
+                                            "the sphere is refined for");
     cmd->callback([args, cmd] { run_sphere(*args, cmd); });
 }
 

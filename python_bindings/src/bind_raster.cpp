@@ -49,6 +49,8 @@ raster::Image to_image(const py::object& obj) {
     return image;
 }
 
+}  // namespace
+
 /// The scene, as `subdivkit render` builds it: `base` (the format's defaults, or what a glTF
 /// file defines: its lights, camera and material), with `scene` on top: None, a dict (the scene
 /// JSON as Python objects) or a path to a scene JSON file. Everything is checked by
@@ -65,6 +67,8 @@ scene::Scene make_scene(const py::object& scene, const scene::Scene& base) {
     throw py::type_error("render: scene must be None, a dict or a path to a scene JSON file, got " +
                          py::str(py::type::of(scene).attr("__name__")).cast<std::string>());
 }
+
+namespace {
 
 py::array render(const py::object& mesh_or_path, const py::object& scene, int threads) {
     if (threads < 0) core::fail<core::InvalidInput>("render: threads ", threads, " is negative");

@@ -13,6 +13,9 @@
 namespace subdivkit::raster {
 struct Image;
 }
+namespace subdivkit::scene {
+struct Scene;
+}
 
 namespace subdivkit::python {
 
@@ -69,6 +72,10 @@ std::vector<Vec3> as_vec3s(const py::object& array, std::size_t n, const char* w
 /// bind_raster.cpp, so only with the raster module.
 py::array image_array(raster::Image&& image);
 
+/// The scene `render` and `adaptive_sphere` take: None (the defaults, or `base`), a dict (the
+/// scene JSON as Python objects) or a path to a scene JSON file. In bind_raster.cpp.
+scene::Scene make_scene(const py::object& scene, const scene::Scene& base);
+
 void bind_core(py::module_& m);
 void bind_shapes(py::module_& m);
 void bind_subdiv(py::module_& m);
@@ -79,5 +86,6 @@ void bind_metrics(py::module_& m);
 void bind_compare(py::module_& m);
 void bind_raster(py::module_& m);
 void bind_stress(py::module_& m);
+void bind_view(py::module_& m);
 
 }  // namespace subdivkit::python

@@ -37,6 +37,9 @@ PYBIND11_MODULE(_core, m) {
 #ifdef SUBDIVKIT_PY_HAVE_COMPARE
     bind_compare(m);
 #endif
+#ifdef SUBDIVKIT_PY_HAVE_VIEW
+    bind_view(m);
+#endif
 #ifdef SUBDIVKIT_PY_HAVE_STRESS
     bind_stress(m);
 #endif

@@ -194,6 +194,27 @@ if hasattr(_core, "render"):
 
     __all__ += ["render", "write_png", "read_png"]
 
+if hasattr(_core, "adaptive_sphere"):
+
+    def adaptive_sphere(scene: Union[None, dict, PathLike], max_pixel_error: float = 0.5,
+                        interior_pixel_error: Optional[float] = None, radius: float = 1.0,
+                        max_level: int = 12) -> tuple[Mesh, dict]:
+        """A sphere refined only where ``scene``'s camera needs it (icosahedron base, midpoint
+        rule, red-green closure; analytic normals), as ``subdivkit sphere --adaptive`` makes it.
+
+        ``scene`` is taken as :func:`render` takes it. A face is refined while it is in the
+        frustum, faces the eye or touches the silhouette, and its screen-space error
+        (deviation from the sphere x sin(normal, view ray), in pixels at its depth) exceeds
+        ``max_pixel_error`` (``interior_pixel_error`` off the silhouette, when given). Returns
+        the mesh and a dict: selected, forced, green, deepest, worst_pixel_error,
+        worst_silhouette_pixel_error, visible_faces.
+
+        Raises :class:`ValueError` for an invalid scene or target.
+        """
+        return _core.adaptive_sphere(scene, max_pixel_error, interior_pixel_error, radius, max_level)
+
+    __all__ += ["adaptive_sphere"]
+
 
 # --- metrics (present when the library's metrics module was built) -------------------------
 

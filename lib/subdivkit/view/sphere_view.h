@@ -24,9 +24,10 @@ struct ViewTarget {
     /// Largest screen-space displacement of the surface, pixels (> 0).
     double max_pixel_error = 0.5;
     /// Faces not on the silhouette (whose piece of sphere is wholly visible) may be off by
-    /// this much instead (pixels, > 0): under Phong shading with analytic normals the inside of
-    /// the image is shaded from the true normals, and a displacement there only shifts smooth
-    /// shading (tests/view: within 2/255 of the uniform level at 4 px). Unset: max_pixel_error.
+    /// this much instead (pixels, > 0): the silhouette stays within max_pixel_error, while
+    /// inside it the image is the true sphere's shading displaced by up to this much. That is
+    /// not within 2/255 of the uniform level (measured: up to 7/255 at 1.5 px under Phong,
+    /// where the highlight is steep). Unset: max_pixel_error (the criterion as specified).
     std::optional<double> interior_pixel_error;
     /// Also refine while the true normals over a face spread by more than this (degrees,
     /// > 0): what Gouraud shading interpolates across. Unset: no shading criterion.

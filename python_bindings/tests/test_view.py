@@ -1,0 +1,47 @@
+"""adaptive_sphere(): conforming, refined only where the camera looks, errors as ValueError."""
+
+import collections
+
+import numpy as np
+import pytest
+
+import subdivkit
+
+
+def scene(eye, width=640, height=480):
+    return {"image": {"width": width, "height": height},
+            "camera": {"eye": list(eye), "target": [0, 0, 0]}}
+
+
+def test_closed_oriented_and_on_the_sphere():
+    mesh, stats = subdivkit.adaptive_sphere(scene([0, 0, 3]))
+    faces = np.asarray(mesh.faces)
+    # Every directed edge once, and its reverse once: closed, oriented, no T-junction.
+    directed = collections.Counter()
+    for a, b, c in faces:
+        directed.update([(a, b), (b, c), (c, a)])
+    assert all(n == 1 for n in directed.values())
+    assert all((b, a) in directed for (a, b) in directed)
+    v, e, f = len(mesh.positions), len(directed) // 2, len(faces)
+    assert v - e + f == 2
+    assert np.allclose(np.linalg.norm(mesh.positions, axis=1), 1.0)
+    assert stats["worst_pixel_error"] <= 0.5
+    assert stats["deepest"] > 2
+
+
+def test_the_far_side_stays_coarse():
+    mesh, _ = subdivkit.adaptive_sphere(scene([0, 0, 3]))
+    v = np.asarray(mesh.positions)
+    # Far fewer vertices behind the sphere (z < -0.5) than in front of it (z > 0.5).
+    assert (v[:, 2] < -0.5).sum() * 10 < (v[:, 2] > 0.5).sum()
+    closer, _ = subdivkit.adaptive_sphere(scene([0, 0, 3], 1920, 1080))
+    assert len(closer.faces) > len(mesh.faces)
+
+
+def test_bad_input_is_a_value_error():
+    with pytest.raises(ValueError):
+        subdivkit.adaptive_sphere(scene([0, 0, 3]), max_pixel_error=0)
+    with pytest.raises(ValueError):
+        subdivkit.adaptive_sphere({"camera": {"fovy": 200}})
+    with pytest.raises(ValueError):
+        subdivkit.adaptive_sphere(scene([0, 0, 3]), radius=-1)
