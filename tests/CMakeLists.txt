@@ -34,6 +34,7 @@ endif()
 subdivkit_test(metrics_test SOURCES metrics/sphere_error_test.cpp metrics/normal_error_test.cpp
                metrics/quality_test.cpp DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes)
 subdivkit_test(sqrt3_test SOURCES subdiv/sqrt3_test.cpp DEPS subdivkit::subdiv subdivkit::shapes)
+subdivkit_test(adaptive_test SOURCES subdiv/adaptive_test.cpp DEPS subdivkit::subdiv subdivkit::shapes)
 subdivkit_test(metrics_cgal_test SOURCES metrics/hausdorff_cgal_test.cpp
                DEPS subdivkit::metrics subdivkit::subdiv subdivkit::shapes vendor::cgal)
 subdivkit_test(sweep_test SOURCES sweep/journal_test.cpp DEPS subdivkit::sweep)
@@ -58,3 +59,5 @@ add_dependencies(render_cli_test subdivkit_cli)
 subdivkit_test(memory_test SOURCES memory/large_pages_test.cpp
                DEPS subdivkit::memory subdivkit::large_pages_new)
 
+subdivkit_test(view_test SOURCES view/sphere_view_test.cpp
+               DEPS subdivkit::view subdivkit::raster subdivkit::normals subdivkit::sphere)

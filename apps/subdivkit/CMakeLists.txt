@@ -12,6 +12,7 @@ add_executable(subdivkit_cli
   bench_command.cpp
   compare_support.cpp
   resumable.cpp
+  adaptive_sphere.cpp
 )
 set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
@@ -22,5 +23,5 @@ target_link_libraries(subdivkit_cli PRIVATE subdivkit::sphere subdivkit::memory
                       subdivkit::large_pages_new)  # huge-page operator new
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::stress)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster subdivkit::sweep
-                      subdivkit::render)
+                      subdivkit::render subdivkit::view)
 install(TARGETS subdivkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

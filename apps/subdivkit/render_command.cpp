@@ -2,6 +2,7 @@
 // drawn by the bundled software rasterizer or ray traced (lib/subdivkit/render dispatches on
 // the scene's `method`, or on --method).
 
+#include "adaptive_sphere.h"
 #include "commands.h"
 #include "interrupt.h"
 #include "preview.h"
@@ -72,6 +73,7 @@ struct RenderArgs {
     int ssaa = 0;
     int threads = 0;
     std::string output = "preview.png";
+    AdaptiveArgs adaptive;  // --adaptive: no model; a sphere made for this scene's camera
 };
 
 void run_render(RenderArgs& args) {
@@ -79,7 +81,9 @@ void run_render(RenderArgs& args) {
     if (!args.size.empty()) args.overrides.size = args.size;
     if (args.ssaa != 0) args.overrides.ssaa = args.ssaa;
     if (args.threads < 0) core::fail<core::InvalidInput>("--threads ", args.threads, " is negative");
-    if (args.model.empty() && args.scene.empty())
+    if (args.adaptive.enabled && !args.model.empty())
+        core::fail<core::InvalidInput>("--adaptive makes its own sphere: give no model file");
+    if (args.model.empty() && args.scene.empty() && !args.adaptive.enabled)
         core::fail<core::InvalidInput>("render: give a MODEL, a --scene with \"objects\", or both");
     // The glTF file's lights, camera and material first; the scene file overrides them.
     auto s = load_scene(args.scene, args.overrides,
@@ -94,8 +98,10 @@ void run_render(RenderArgs& args) {
     }
     core::MeshBuffers mesh;
     if (!args.model.empty()) mesh = io::read_gltf(args.model);
+    if (args.adaptive.enabled) mesh = adaptive_sphere_buffers(args.adaptive, s, 1.0);
+    const bool have_mesh = !args.model.empty() || args.adaptive.enabled;
     render::SceneRenderStats st;
-    const auto image = render::render_scene(s, args.model.empty() ? nullptr : &mesh,
+    const auto image = render::render_scene(s, have_mesh ? &mesh : nullptr,
                                             {.threads = args.threads, .stats = &st});
     {
         const PendingOutput pending(args.output);
@@ -127,7 +133,8 @@ void add_render_command(CLI::App& app) {
     auto args = std::make_shared<RenderArgs>();
     auto* cmd = app.add_subcommand("render", "Render a glTF/GLB mesh or a scene of objects to PNG "
                                              "(software rasterizer or Whitted ray tracer)");
-    cmd->add_option("model", args->model, "Input mesh, .glb or .gltf (optional when the scene has objects)");
+    cmd->add_option("model", args->model, "Input mesh, .glb or .gltf (optional when the scene has objects; none with --adaptive)");
+    add_adaptive_options(cmd, args->adaptive);
     cmd->add_option("--scene", args->scene,
                     "Scene JSON (docs/SCENE_FORMAT.md), on top of the glTF file's own lights, camera and material");
     cmd->add_option("--method", args->method, "Override the scene's method: raster or raytrace");

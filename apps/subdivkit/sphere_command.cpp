@@ -2,6 +2,7 @@
 // sphere, with vertex normals, written as glTF. The request is parsed here, once, and run by
 // the library's sphere pipeline (lib/subdivkit/sphere/pipeline.h).
 
+#include "adaptive_sphere.h"
 #include "commands.h"
 #include "interrupt.h"
 #include "preview.h"
@@ -15,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -33,6 +35,8 @@ struct SphereArgs {
     int threads = 1;
     bool generic = false;
     std::string output = "sphere.glb";
+    AdaptiveArgs adaptive;    // refinement for one camera (adaptive_sphere.h)
+    std::string scene;        // --scene: the camera --adaptive refines for
     std::string preview;        // PNG rendered from the buffers, when set
     std::string preview_scene;  // scene JSON for it; the format's defaults when empty
 };
@@ -56,6 +60,25 @@ sphere::Request to_request(const SphereArgs& args, const CLI::App* cmd) {
 void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
     // On SIGINT/SIGTERM the temporary file of the output is removed.
     const PendingOutput pending(args.output);
+    if (args.adaptive.enabled) {
+        if (args.scene.empty()) core::fail<core::InvalidInput>("--adaptive needs --scene");
+        if (!(args.radius > 0.0) || !std::isfinite(args.radius))
+            core::fail<core::InvalidInput>("--radius ", args.radius, " is not a positive number");
+        for (const char* opt : {"--level", "--scheme", "--base", "--normals", "--max-error",
+                                "--max-normal-angle", "--pixels"})
+            if (cmd->count(opt))
+                core::fail<core::InvalidInput>(opt, " cannot be combined with --adaptive");
+        const auto s = load_scene(args.scene, {});
+        const auto buffers = adaptive_sphere_buffers(args.adaptive, s, args.radius);
+        io::write_gltf(args.output, buffers);
+        fmt::print("wrote {}: adaptive midpoint sphere, radius {}, analytic normals\n",
+                   args.output, args.radius);
+        if (!args.preview.empty()) {
+            const auto st = write_preview(buffers, load_scene(args.preview_scene, {}, s), args.preview);
+            fmt::print("  preview: {} ({:.3f} ms)\n", args.preview, st.total_ms());
+        }
+        return;
+    }
     const sphere::Plan plan = sphere::plan(to_request(args, cmd));
     const std::string scheme{subdiv::to_string(plan.scheme)}, base{shapes::to_string(plan.base)};
     if (plan.target)
@@ -122,6 +145,9 @@ void add_sphere_command(CLI::App& app) {
     cmd->add_option("-o,--output", args->output, "Output file, .glb or .gltf")->capture_default_str();
     cmd->add_option("--preview", args->preview, "Also render the mesh to this PNG");
     cmd->add_option("--preview-scene", args->preview_scene, "Scene JSON for --preview");
+    add_adaptive_options(cmd, args->adaptive);
+    cmd->add_option("--scene", args->scene, "--adaptive: scene JSON whose camera and image size "
+                                            "the sphere is refined for");
     cmd->callback([args, cmd] { run_sphere(*args, cmd); });
 }
 

@@ -49,3 +49,6 @@ endif()
 # The Whitted tracer on the example scenes, against the ray engine alone on the same rays.
 subdivkit_bench(trace_bench SOURCES trace_bench.cpp DEPS subdivkit::render subdivkit::rays subdivkit::assembly)
 target_compile_definitions(trace_bench_objects PRIVATE SUBDIVKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Adaptive against uniform spheres, generate + render, side by side.
+subdivkit_bench(adaptive_bench SOURCES adaptive_bench.cpp
+                DEPS subdivkit::view subdivkit::sphere subdivkit::raster subdivkit::normals)
