@@ -1,6 +1,6 @@
 #include "adaptive_sphere.h"
 
-#include "stopwatch.h"
+#include "subdivkit/core/stopwatch.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/normals/analytic.h"
@@ -31,7 +31,7 @@ core::MeshBuffers adaptive_sphere_buffers(const AdaptiveArgs& args, const scene:
     if (args.max_level < 0 || args.max_level > 20)
         core::fail<core::InvalidInput>("--max-adaptive-level ", args.max_level,
                                        " is outside 0 ... 20");
-    Stopwatch clock;
+    core::Stopwatch clock;
     const core::Sphere sphere{{0, 0, 0}, radius};
     auto a = view::adaptive_sphere(
         scene, {.base = shapes::Base::icosahedron,
