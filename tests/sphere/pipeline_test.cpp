@@ -185,6 +185,9 @@ TEST(SpherePipeline, BadRequestsAreRejectedWithTheirReason) {
 // The budget is checked before anything is allocated: under a 256 MiB address-space limit, a
 // level-12 request (≈ 1.6 GB) fails with the budget's message and level 3 still builds. Run in
 // a child process, so the limit does not reach the test runner.
+// ASan reserves terabytes of address space for its shadow before main(), so an RLIMIT_AS of
+// 256 MiB starves even the small control; this test runs in the uninstrumented builds only.
+#ifndef __SANITIZE_ADDRESS__
 TEST(SpherePipeline, MemoryBudgetIsCheckedBeforeAllocating) {
     const auto child = [](int level, bool generic) {
         const pid_t pid = fork();
@@ -210,3 +213,4 @@ TEST(SpherePipeline, MemoryBudgetIsCheckedBeforeAllocating) {
     EXPECT_EQ(child(3, false), 0);  // negative control: the limit itself lets small spheres through
     EXPECT_EQ(child(3, true), 0);
 }
+#endif
