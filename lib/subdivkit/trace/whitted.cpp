@@ -15,12 +15,13 @@
 
 #include "subdivkit/trace/whitted.h"
 
+#include "subdivkit/core/parallel.h"
+
 #include "subdivkit/core/error.h"
 #include "subdivkit/lighting/lighting.h"
 #include "subdivkit/rays/engine.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <thread>
@@ -197,9 +198,10 @@ raster::Image render(std::span<const assembly::Object> objects, const scene::Sce
     std::vector<Counters> tile_counters(static_cast<std::size_t>(tile_count));
     std::vector<RayRecord> tile_records(opts.record ? static_cast<std::size_t>(tile_count) : 0);
     for (std::size_t i = 0; i < tile_records.size(); ++i) tile_counters[i].record = &tile_records[i];
-    std::atomic<int> next{0};
-    auto worker = [&] {
-        for (int i = next.fetch_add(1); i < tile_count; i = next.fetch_add(1)) {
+    // One tile a chunk: each tile writes only its own pixels and counters, so the image and the
+    // summed counts do not depend on the thread count.
+    core::parallel_for(static_cast<std::size_t>(tile_count), 1, threads, [&](std::size_t begin, std::size_t end) {
+        for (int i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
             Counters& k = tile_counters[static_cast<std::size_t>(i)];
             const int x0 = (i % tiles_x) * tile, y0 = (i / tiles_x) * tile;
             for (int y = y0; y < std::min(height, y0 + tile); ++y)
@@ -219,16 +221,7 @@ raster::Image render(std::span<const assembly::Object> objects, const scene::Sce
                     fb.color(x, y) = glm::vec3(glm::clamp(tracer.trace(ray, 1, accept, k), 0.0, 1.0));
                 }
         }
-    };
-    const int workers = std::min(threads, tile_count);
-    if (workers <= 1) {
-        worker();
-    } else {
-        std::vector<std::thread> pool;
-        for (int i = 1; i < workers; ++i) pool.emplace_back(worker);
-        worker();
-        for (auto& t : pool) t.join();
-    }
+    });
     for (const auto& k : tile_counters) {
         stats.primary += k.primary;
         stats.shadow += k.shadow;
