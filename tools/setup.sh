@@ -39,10 +39,13 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-# The tests' Khronos glTF-Validator needs node and npm; keep an existing install of either.
+# The tests' npm packages (the Khronos glTF-Validator) run on Node; keep an existing install.
+# They are installed from tools/package-lock.json by tools/npm_lock_install.py, not by Debian's
+# npm, which would bring 349 Debian packages (minutes of dpkg) for a few downloads.
 if ((tests)); then
   command -v node >/dev/null 2>&1 || missing+=(nodejs)
-  command -v npm >/dev/null 2>&1 || missing+=(npm)
+  dpkg-query -W -f='${Status}' ca-certificates 2>/dev/null | grep -q "install ok installed" ||
+    missing+=(ca-certificates)
 fi
 
 if ((${#missing[@]})); then
@@ -55,11 +58,10 @@ if ((${#missing[@]})); then
     -o Dpkg::Options::=--force-unsafe-io "${missing[@]}" >/dev/null
 fi
 
-# The glTF-Validator from the npm registry, pinned, into tools/node_modules.
-if ((tests)) && [ ! -f tools/node_modules/gltf-validator/package.json ]; then
-  echo "setup: installing gltf-validator"
-  (cd tools && npm install --loglevel=error --no-audit --no-fund >/dev/null) ||
-    { echo "setup: npm could not install gltf-validator (see the error above)" >&2; exit 1; }
+# The npm packages of tools/package-lock.json (pinned, integrity-checked) into tools/node_modules.
+if ((tests)); then
+  /usr/bin/python3 tools/npm_lock_install.py tools ||
+    { echo "setup: could not install the npm packages of tools/package-lock.json" >&2; exit 1; }
 fi
 
 config=(-DCMAKE_BUILD_TYPE=Release -DSUBDIVKIT_WERROR=ON -DCMAKE_UNITY_BUILD=ON
