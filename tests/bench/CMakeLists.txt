@@ -22,7 +22,7 @@ function(subdivkit_bench name)
     set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
   endforeach()
   add_test(NAME bench.${name} COMMAND ${name} --benchmark_min_time=0 --benchmark_format=console)
-  set_tests_properties(bench.${name} PROPERTIES TIMEOUT 300 RUN_SERIAL ON
+  set_tests_properties(bench.${name} PROPERTIES TIMEOUT 300
                        ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 
