@@ -15,10 +15,13 @@ endif()
 if(SUBDIVKIT_SANITIZE)
   set(_subdivkit_san -fsanitize=address,undefined -fno-sanitize-recover=all
                      -fno-omit-frame-pointer)
-  # Later flags win: -O1 -g replace the build type's optimisation level. GCC's flow analysis
-  # reports false maybe-uninitialized warnings in instrumented code (inside OpenMesh's property
+  # Later flags win: -Og -g1 replace the build type's optimisation level. -Og, not -O1: with
+  # UBSan, GCC 12 compiles -O1 two to three times slower (io_test: 90 CPU-s at -O1 -g, 63 at
+  # -O1 -g1, 30 at -Og -g1, 26 at -O1 -g1 with ASan alone), and this tree is most of the test
+  # command's time. -g1 keeps file:line in every sanitizer report. GCC's flow analysis reports
+  # false maybe-uninitialized warnings in instrumented code (inside OpenMesh's property
   # vectors, for one), so that warning alone is off in this build.
-  add_compile_options(${_subdivkit_san} -O1 -g)
+  add_compile_options(${_subdivkit_san} -Og -g1)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     add_compile_options(-Wno-maybe-uninitialized)
   endif()
