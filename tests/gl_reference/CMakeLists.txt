@@ -10,8 +10,11 @@ set(_shader_dir ${CMAKE_CURRENT_SOURCE_DIR}/shaders)
 file(READ ${_shader_dir}/lighting.glsl LIGHTING_GLSL)
 file(READ ${_shader_dir}/scene.vert SCENE_VERT)
 file(READ ${_shader_dir}/scene.frag SCENE_FRAG)
+file(READ ${_shader_dir}/lines.vert LINES_VERT)
+file(READ ${_shader_dir}/lines.frag LINES_FRAG)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-             ${_shader_dir}/lighting.glsl ${_shader_dir}/scene.vert ${_shader_dir}/scene.frag)
+             ${_shader_dir}/lighting.glsl ${_shader_dir}/scene.vert ${_shader_dir}/scene.frag
+             ${_shader_dir}/lines.vert ${_shader_dir}/lines.frag)
 configure_file(shader_sources.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/shader_sources.cpp @ONLY)
 
 add_library(subdivkit_gl_reference STATIC

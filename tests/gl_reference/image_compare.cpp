@@ -58,8 +58,10 @@ Comparison compare_images(const RenderedImage& a, const RenderedImage& b,
     if (!ignore.empty() && ignore.size() != n)
         core::fail<core::InvalidInput>("compare_images: mask of ", ignore.size(), " for ", n,
                                        " pixels");
+    if (a.covered.size() != n || b.covered.size() != n)
+        core::fail<core::InvalidInput>("compare_images: coverage does not match the image size");
     Comparison out;
-    double squared_sum = 0.0;
+    double squared_sum = 0.0, covered_squared_sum = 0.0;
     for (std::size_t p = 0; p < n; ++p) {
         if (!ignore.empty() && ignore[p] != 0) {
             ++out.band_pixels;
@@ -67,17 +69,27 @@ Comparison compare_images(const RenderedImage& a, const RenderedImage& b,
         }
         ++out.compared_pixels;
         int worst = 0;
+        double squared = 0.0;
         for (int c = 0; c < 3; ++c) {
             const int d = std::abs(int{a.rgb[3 * p + c]} - int{b.rgb[3 * p + c]});
-            squared_sum += static_cast<double>(d) * d;
+            squared += static_cast<double>(d) * d;
             worst = std::max(worst, d);
+        }
+        squared_sum += squared;
+        if ((a.covered[p] != 0 || b.covered[p] != 0) && worst <= tolerance) {
+            ++out.covered_pixels;
+            covered_squared_sum += squared;
         }
         if (worst > tolerance) ++out.differing_pixels;
         out.max_difference = std::max(out.max_difference, worst);
     }
-    const double mse = out.compared_pixels == 0 ? 0.0 : squared_sum / (3.0 * static_cast<double>(out.compared_pixels));
-    out.psnr_db = mse == 0.0 ? std::numeric_limits<double>::infinity()
-                             : 10.0 * std::log10(255.0 * 255.0 / mse);
+    const auto psnr = [](double sum, std::size_t pixels) {
+        const double mse = pixels == 0 ? 0.0 : sum / (3.0 * static_cast<double>(pixels));
+        return mse == 0.0 ? std::numeric_limits<double>::infinity()
+                          : 10.0 * std::log10(255.0 * 255.0 / mse);
+    };
+    out.psnr_db = psnr(squared_sum, out.compared_pixels);
+    out.covered_psnr_db = psnr(covered_squared_sum, out.covered_pixels);
     return out;
 }
 

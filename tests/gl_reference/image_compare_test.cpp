@@ -51,6 +51,32 @@ TEST(CompareImages, PsnrAndDifferingShareMatchHandValues) {
     EXPECT_EQ(e.max_difference, 3);
 }
 
+// One covered pixel of four off by 2 in one channel: over the whole image MSE = 4/12, over the
+// covered pixels (covered in either image: pixel 0 in a, pixel 1 in b) MSE = 4/6. Background
+// pixels that agree no longer dilute the error. A pixel off by more than the tolerance leaves
+// the covered PSNR and is counted instead.
+TEST(CompareImages, CoveredPsnrCountsOnlyPixelsCoveredInEitherImage) {
+    auto a = flat_image(2, 2, 50);
+    auto b = a;
+    a.covered = {1, 0, 0, 0};
+    b.covered = {0, 1, 0, 0};
+    b.rgb[3] = 52;  // pixel 1, red
+    const auto c = gl_reference::compare_images(a, b, {});
+    EXPECT_EQ(c.covered_pixels, 2u);
+    EXPECT_NEAR(c.psnr_db, 10.0 * std::log10(255.0 * 255.0 / (4.0 / 12.0)), 1e-12);
+    EXPECT_NEAR(c.covered_psnr_db, 10.0 * std::log10(255.0 * 255.0 / (4.0 / 6.0)), 1e-12);
+
+    const auto masked = gl_reference::compare_images(a, b, {0, 1, 0, 0});
+    EXPECT_EQ(masked.covered_pixels, 1u);
+    EXPECT_EQ(masked.covered_psnr_db, std::numeric_limits<double>::infinity());
+
+    b.rgb[3] = 53;  // now over the tolerance: counted, and out of the covered PSNR
+    const auto d = gl_reference::compare_images(a, b, {}, 2);
+    EXPECT_EQ(d.differing_pixels, 1u);
+    EXPECT_EQ(d.covered_pixels, 1u);
+    EXPECT_EQ(d.covered_psnr_db, std::numeric_limits<double>::infinity());
+}
+
 TEST(CompareImages, IgnoredPixelsCountForNothing) {
     const auto a = flat_image(2, 2, 0);
     auto b = a;

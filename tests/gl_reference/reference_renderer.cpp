@@ -74,16 +74,11 @@ std::string preamble(const ProgramKey& key) {
     return s;
 }
 
-GLuint link_program(const ProgramKey& key) {
-    const std::string head = preamble(key);
-    const GLuint vs = compile_shader(GL_VERTEX_SHADER,
-                                     head + std::string(lighting_glsl) + std::string(scene_vert),
-                                     "vertex");
+GLuint link(const std::string& vertex_source, const std::string& fragment_source) {
+    const GLuint vs = compile_shader(GL_VERTEX_SHADER, vertex_source, "vertex");
     GLuint fs = 0;
     try {
-        fs = compile_shader(GL_FRAGMENT_SHADER,
-                            head + std::string(lighting_glsl) + std::string(scene_frag),
-                            "fragment");
+        fs = compile_shader(GL_FRAGMENT_SHADER, fragment_source, "fragment");
     } catch (...) {
         glDeleteShader(vs);
         throw;
@@ -107,6 +102,21 @@ GLuint link_program(const ProgramKey& key) {
     }
     return program;
 }
+
+GLuint link_program(const ProgramKey& key) {
+    const std::string head = preamble(key);
+    return link(head + std::string(lighting_glsl) + std::string(scene_vert),
+                head + std::string(lighting_glsl) + std::string(scene_frag));
+}
+
+GLuint link_line_program() {
+    const std::string head = "#version 330 core\n";
+    return link(head + std::string(lines_vert), head + std::string(lines_frag));
+}
+
+/// What a wireframe line adds to a pixel's alpha (the coverage channel, 1 under a triangle):
+/// up to 511 line fragments on one uncovered pixel keep it under 0.5.
+constexpr float line_alpha = 1.0f / 1024.0f;
 
 /// round(255 · clamp(c, 0, 1)). For x = 255·c in [0, 255], x + 0.5 is exact when c is a float
 /// (a float times 255 fits a double's mantissa), so truncating it equals std::lround(x); for
@@ -136,15 +146,40 @@ void validate_input(const core::MeshBuffers& mesh, const scene::Scene& scene) {
     if (scene.ssaa < 1 || scene.ssaa > scene::max_ssaa)
         core::fail<core::InvalidInput>("gl_reference::render: ssaa ", scene.ssaa,
                                        " is outside [1, ", scene::max_ssaa, "]");
-    if (scene.wireframe)
-        core::fail<core::InvalidInput>(
-            "gl_reference::render: wireframe is not implemented by the reference");
     if (scene.lights.size() > scene::max_lights)
         core::fail<core::InvalidInput>("gl_reference::render: ", scene.lights.size(),
                                        " lights, at most ", scene::max_lights);
     if (scene.image.width < 1 || scene.image.height < 1)
         core::fail<core::InvalidInput>("gl_reference::render: image ", scene.image.width, "x",
                                        scene.image.height, " is empty");
+}
+
+void validate_perturbation(const Perturbation& p) {
+    const double values[] = {p.color_scale, p.back_color_scale, p.shininess_offset,
+                             p.spot_exponent_offset, p.spot_cutoff_offset_deg, p.distance_scale,
+                             p.directional_tilt_deg, p.light_position_scale, p.eye_offset.x,
+                             p.eye_offset.y, p.eye_offset.z, p.near_clip_scale, p.pixel_shift_x,
+                             p.line_shift_x};
+    for (const double v : values)
+        if (!std::isfinite(v))
+            core::fail<core::InvalidInput>("gl_reference::render: a perturbation is not finite");
+    if (p.near_clip_scale < 1.0)
+        core::fail<core::InvalidInput>("gl_reference::render: near_clip_scale ", p.near_clip_scale,
+                                       " < 1 (the near plane itself still clips)");
+}
+
+/// `direction` turned by `degrees` about an axis perpendicular to it (the one through the
+/// smallest component of `direction`, crossed with it).
+glm::dvec3 tilted(const glm::dvec3& direction, double degrees) {
+    if (degrees == 0.0) return direction;
+    const glm::dvec3 d = glm::normalize(direction);
+    const glm::dvec3 a = std::abs(d.x) <= std::abs(d.y) && std::abs(d.x) <= std::abs(d.z)
+                             ? glm::dvec3(1, 0, 0)
+                             : (std::abs(d.y) <= std::abs(d.z) ? glm::dvec3(0, 1, 0)
+                                                               : glm::dvec3(0, 0, 1));
+    const glm::dvec3 side = glm::normalize(glm::cross(d, a));
+    const double t = glm::radians(degrees);
+    return (std::cos(t) * d + std::sin(t) * side) * glm::length(direction);
 }
 
 glm::dvec3 position_of(const core::MeshBuffers& mesh, std::uint32_t i) {
@@ -160,6 +195,7 @@ struct ReferenceRenderer::Context {
     int fb_width = 0, fb_height = 0;
     GLuint vertex_array = 0, position_buffer = 0, attribute_buffer = 0, index_buffer = 0;
     std::map<ProgramKey, GLuint> programs;
+    GLuint line_program = 0;
     std::vector<float> readback;
 
     void make_current() {
@@ -194,12 +230,81 @@ struct ReferenceRenderer::Context {
         fb_height = height;
     }
 
+    void draw_wireframe(const core::MeshBuffers& mesh, const scene::Scene& scene,
+                        const Perturbation& perturb);
+
     GLuint program(const ProgramKey& key) {
         auto it = programs.find(key);
         if (it == programs.end()) it = programs.emplace(key, link_program(key)).first;
         return it->second;
     }
 };
+
+/// The wireframe overlay: every edge of every triangle that survives culling (facing from the
+/// sign of det[x y w] of its clip-space corners, computed in double as OpenGL's window-space
+/// area would give it), as GL_LINES of width ssaa samples, depth-tested against the filled
+/// surface with the 1 % eye-depth tolerance (shaders/lines.frag), colour only.
+void ReferenceRenderer::Context::draw_wireframe(const core::MeshBuffers& mesh,
+                                                const scene::Scene& scene,
+                                                const Perturbation& perturb) {
+    Context& ctx = *this;
+    const glm::dmat4 mvp = scene::model_view_projection(scene);
+    std::vector<float> ends;
+    ends.reserve(mesh.indices.size() * 6);
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+        glm::dvec4 c[3];
+        for (int k = 0; k < 3; ++k)
+            c[k] = mvp * glm::dvec4(position_of(mesh, mesh.indices[3 * t + static_cast<std::size_t>(k)]), 1.0);
+        const double det = glm::determinant(glm::dmat3(glm::dvec3(c[0].x, c[0].y, c[0].w),
+                                                       glm::dvec3(c[1].x, c[1].y, c[1].w),
+                                                       glm::dvec3(c[2].x, c[2].y, c[2].w)));
+        if (det == 0.0) continue;
+        const bool back = det < 0.0;
+        if ((scene.cull == scene::Cull::back && back) || (scene.cull == scene::Cull::front && !back))
+            continue;
+        for (int k = 0; k < 3; ++k)
+            for (const int corner : {k, (k + 1) % 3})
+                for (int a = 0; a < 3; ++a)
+                    ends.push_back(mesh.positions[3 * mesh.indices[3 * t + static_cast<std::size_t>(corner)] +
+                                                  static_cast<std::size_t>(a)]);
+    }
+    if (ctx.line_program == 0) ctx.line_program = link_line_program();
+    const GLuint program = ctx.line_program;
+    glUseProgram(program);
+    glm::dmat4 shift(1.0);
+    shift[3][0] = 2.0 * (perturb.pixel_shift_x + perturb.line_shift_x) / scene.image.width;
+    const glm::mat4 line_mvp(shift * mvp);
+    glUniformMatrix4fv(glGetUniformLocation(program, "u_model_view_projection"), 1, GL_FALSE,
+                       glm::value_ptr(line_mvp));
+    glUniform3fv(glGetUniformLocation(program, "u_line_color"), 1,
+                 glm::value_ptr(to_float(scene.wireframe_color)));
+    glUniform1f(glGetUniformLocation(program, "u_near"), static_cast<float>(scene.camera.near));
+    glUniform1f(glGetUniformLocation(program, "u_far"), static_cast<float>(scene.camera.far));
+    glUniform1f(glGetUniformLocation(program, "u_depth_tolerance"), 1.01f);
+    glUniform1f(glGetUniformLocation(program, "u_line_alpha"), line_alpha);
+    glBindBuffer(GL_ARRAY_BUFFER, ctx.attribute_buffer);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(ends.size() * sizeof(float)), ends.data(),
+                 GL_STREAM_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glDisableVertexAttribArray(1);
+    glDisableVertexAttribArray(2);
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_CLIP_DISTANCE0);
+    glLineWidth(static_cast<float>(scene.ssaa));
+    glDepthMask(GL_FALSE);
+    glDepthFunc(perturb.show_hidden_lines ? GL_ALWAYS : GL_LEQUAL);
+    // Colour replaced, alpha accumulated: a line adds line_alpha to the coverage alpha (1 where
+    // a triangle is), so a pixel only lines reached keeps an alpha in (0, 0.5): drawn, not
+    // covered (see the readback).
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_ONE, GL_ZERO, GL_ONE, GL_ONE);
+    glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(ends.size() / 3));
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+    glDepthFunc(GL_LESS);
+    check_gl("drawing the wireframe");
+}
 
 ReferenceRenderer::ReferenceRenderer() : context_(std::make_unique<Context>()) {
     // llvmpipe unless the caller chose otherwise (softpipe would be far slower).
@@ -232,6 +337,7 @@ ReferenceRenderer::~ReferenceRenderer() {
     if (context_->osmesa == nullptr) return;
     context_->make_current();
     for (const auto& [key, program] : context_->programs) glDeleteProgram(program);
+    if (context_->line_program != 0) glDeleteProgram(context_->line_program);
     glDeleteBuffers(1, &context_->position_buffer);
     glDeleteBuffers(1, &context_->attribute_buffer);
     glDeleteBuffers(1, &context_->index_buffer);
@@ -253,12 +359,18 @@ std::string ReferenceRenderer::renderer_description() const {
 
 RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const scene::Scene& scene,
                                         ReferenceTimings* timings) {
+    return render(mesh, scene, Perturbation{}, timings);
+}
+
+RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const scene::Scene& scene,
+                                        const Perturbation& perturb, ReferenceTimings* timings) {
     using Clock = std::chrono::steady_clock;
     const auto ms_between = [](Clock::time_point a, Clock::time_point b) {
         return std::chrono::duration<double, std::milli>(b - a).count();
     };
     const auto t_start = Clock::now();
     validate_input(mesh, scene);
+    validate_perturbation(perturb);
     Context& ctx = *context_;
     ctx.make_current();
     // ssaa: ssaa × ssaa samples per pixel, box-filtered after clamping (the projection keeps
@@ -339,12 +451,26 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     auto loc = [program](const std::string& name) {
         return glGetUniformLocation(program, name.c_str());
     };
-    const glm::mat4 mvp(scene::model_view_projection(scene));
+    // Perturbation::pixel_shift_x: x_ndc + 2·shift / width moves the image right by `shift`
+    // output pixels (the sample grid is the pixel grid refined, so ssaa does not change it).
+    glm::dmat4 shift(1.0);
+    shift[3][0] = 2.0 * perturb.pixel_shift_x / scene.image.width;
+    const glm::mat4 mvp(perturb.pixel_shift_x == 0.0 ? scene::model_view_projection(scene)
+                                                     : shift * scene::model_view_projection(scene));
     const glm::mat4 model_f(model);
     const glm::mat3 normal_matrix = unweld ? glm::mat3(1.0f) : glm::mat3(scene::normal_matrix(scene));
     glUniformMatrix4fv(loc("u_model_view_projection"), 1, GL_FALSE, glm::value_ptr(mvp));
     glUniformMatrix4fv(loc("u_model"), 1, GL_FALSE, glm::value_ptr(model_f));
     glUniformMatrix3fv(loc("u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(normal_matrix));
+
+    glUniform1f(loc("u_perturb_color_scale"), static_cast<float>(perturb.color_scale));
+    glUniform1f(loc("u_perturb_back_color_scale"), static_cast<float>(perturb.back_color_scale));
+    glUniform1f(loc("u_perturb_shininess_offset"), static_cast<float>(perturb.shininess_offset));
+    glUniform1f(loc("u_perturb_spot_exponent_offset"),
+                static_cast<float>(perturb.spot_exponent_offset));
+    glUniform1f(loc("u_perturb_distance_scale"), static_cast<float>(perturb.distance_scale));
+    glUniform1f(loc("u_perturb_near_clip"),
+                static_cast<float>(scene.camera.near * perturb.near_clip_scale));
 
     auto set_material = [&](const std::string& name, const scene::Material& m) {
         glUniform3fv(loc(name + ".ka"), 1, glm::value_ptr(to_float(m.ka)));
@@ -358,7 +484,12 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     for (std::size_t i = 0; i < scene.lights.size(); ++i) {
         const scene::Light& light = scene.lights[i];
         const std::string name = "u_lights[" + std::to_string(i) + "]";
-        glUniform4fv(loc(name + ".position"), 1, glm::value_ptr(glm::vec4(light.position)));
+        glm::dvec4 position = light.position;
+        if (position.w == 0.0)
+            position = glm::dvec4(tilted(glm::dvec3(position), perturb.directional_tilt_deg), 0.0);
+        else
+            position = glm::dvec4(glm::dvec3(position) * perturb.light_position_scale, position.w);
+        glUniform4fv(loc(name + ".position"), 1, glm::value_ptr(glm::vec4(position)));
         glUniform3fv(loc(name + ".ambient"), 1, glm::value_ptr(to_float(light.ambient)));
         glUniform3fv(loc(name + ".diffuse"), 1, glm::value_ptr(to_float(light.diffuse)));
         glUniform3fv(loc(name + ".specular"), 1, glm::value_ptr(to_float(light.specular)));
@@ -366,12 +497,14 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
         const glm::dvec3 direction = glm::normalize(light.spot_direction);
         glUniform3fv(loc(name + ".spot_direction"), 1, glm::value_ptr(to_float(direction)));
         glUniform1f(loc(name + ".spot_cos_cutoff"),
-                    static_cast<float>(std::cos(glm::radians(light.spot_cutoff))));
+                    static_cast<float>(std::cos(
+                        glm::radians(light.spot_cutoff + perturb.spot_cutoff_offset_deg))));
         glUniform1f(loc(name + ".spot_exponent"), static_cast<float>(light.spot_exponent));
         glUniform1i(loc(name + ".is_spot"), light.is_spot() ? 1 : 0);
     }
     glUniform3fv(loc("u_global_ambient"), 1, glm::value_ptr(to_float(scene.global_ambient)));
-    glUniform3fv(loc("u_eye_world"), 1, glm::value_ptr(to_float(scene.camera.eye)));
+    glUniform3fv(loc("u_eye_world"), 1,
+                 glm::value_ptr(to_float(scene.camera.eye + perturb.eye_offset)));
     const glm::dvec3 view_direction = -glm::normalize(scene.camera.target - scene.camera.eye);
     glUniform3fv(loc("u_view_direction_world"), 1, glm::value_ptr(to_float(view_direction)));
     glUniform1i(loc("u_local_viewer"), scene.local_viewer ? 1 : 0);
@@ -391,6 +524,10 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     glDepthMask(GL_TRUE);
     glDepthRange(0.0, 1.0);
     glFrontFace(GL_CCW);
+    if (perturb.near_clip_scale != 1.0)
+        glEnable(GL_CLIP_DISTANCE0);
+    else
+        glDisable(GL_CLIP_DISTANCE0);
     switch (scene.cull) {
         case scene::Cull::back: glEnable(GL_CULL_FACE); glCullFace(GL_BACK); break;
         case scene::Cull::front: glEnable(GL_CULL_FACE); glCullFace(GL_FRONT); break;
@@ -406,6 +543,7 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
         else
             glDrawElements(GL_TRIANGLES, draw_count, GL_UNSIGNED_INT, nullptr);
     }
+    if (scene.wireframe) ctx.draw_wireframe(mesh, scene, perturb);
     glFinish();
     check_gl("drawing");
     const auto t_readback = Clock::now();
@@ -434,8 +572,9 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
             std::uint8_t* cov = &image.covered[static_cast<std::size_t>(y) * width];
             for (int x = 0; x < width; ++x, src += 4, dst += 3) {
                 const bool covered = src[3] > 0.5f;
+                const bool drawn = src[3] > 0.0f;  // by a triangle or a wireframe line
                 cov[x] = covered ? 1 : 0;
-                for (int c = 0; c < 3; ++c) dst[c] = covered ? to_byte(src[c]) : background_bytes[c];
+                for (int c = 0; c < 3; ++c) dst[c] = drawn ? to_byte(src[c]) : background_bytes[c];
             }
         }
     } else {
@@ -450,8 +589,8 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
                         const float* src =
                             &ctx.readback[4 * (static_cast<std::size_t>(gl_row) * width +
                                                static_cast<std::size_t>(x * ssaa + sx))];
-                        if (src[3] > 0.5f) {
-                            covered = true;
+                        if (src[3] > 0.0f) {  // a triangle or a wireframe line
+                            covered = covered || src[3] > 0.5f;
                             for (int c = 0; c < 3; ++c)
                                 sum[c] += std::clamp(static_cast<double>(src[c]), 0.0, 1.0);
                         } else {

@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include <glm/glm.hpp>
+
 namespace subdivkit::gl_reference {
 
 /// OpenGL could not be set up or reported an error; the message says which call and why.
@@ -45,6 +47,26 @@ struct ReferenceTimings {
     double total_ms() const { return prepare_ms + draw_ms + readback_ms; }
 };
 
+/// Deliberate small mistakes in the reference's own computation, for the negative controls of
+/// the comparison: the scene stays as it is and the renderer gets it slightly wrong, as a bug
+/// in a renderer would. Every default leaves the image bit-identical to an unperturbed render
+/// (each default is an exact ×1 or +0 in the shader, or switches the step off).
+struct Perturbation {
+    double color_scale = 1.0;            // every lit colour ×, before the clamp (both sides)
+    double back_color_scale = 1.0;       // back faces lit with the back material (two-sided) ×
+    double shininess_offset = 0.0;       // added to the specular exponent of both materials
+    double spot_exponent_offset = 0.0;   // added to every spot exponent
+    double spot_cutoff_offset_deg = 0.0; // added to every cone half-angle, in degrees
+    double distance_scale = 1.0;         // the light distance d in 1/(a + b·d + c·d²) ×
+    double directional_tilt_deg = 0.0;   // directional lights turned by this about an axis ⊥
+    double light_position_scale = 1.0;   // positional lights' position (world) × about the origin
+    glm::dvec3 eye_offset{0.0};          // added to the eye the lighting sees (not the camera)
+    double near_clip_scale = 1.0;        // ≥ 1: triangles clipped at near × this (depth as before)
+    double pixel_shift_x = 0.0;          // the whole image moved right by this many pixels
+    double line_shift_x = 0.0;           // the wireframe only, moved right by this many pixels
+    bool show_hidden_lines = false;      // the wireframe without its depth test
+};
+
 /// Draws MeshBuffers under a scene::Scene with OpenGL 3.3 core on Mesa's llvmpipe.
 ///
 /// One OSMesa context per object; shader programs are compiled once per (shading,
@@ -68,11 +90,17 @@ public:
     /// The toolkit's `ssaa` key is honoured: ssaa × ssaa samples per pixel, each clamped, their
     /// mean rounded; a pixel counts as covered when any of its samples is. `fill` = false
     /// draws no triangles.
-    /// \throw core::InvalidInput for indices out of range, a normals array of the wrong length,
-    ///        or the `wireframe` overlay (not implemented by the reference);
-    ///        GlError when OpenGL reports an error.
+    /// The `wireframe` overlay is drawn as GL_LINES over the surface (see draw_wireframe in the
+    /// .cpp); OpenGL's line rasterization is its own (diamond exit), not the toolkit's.
+    /// \throw core::InvalidInput for indices out of range or a normals array of the wrong
+    ///        length; GlError when OpenGL reports an error.
     RenderedImage render(const core::MeshBuffers& mesh, const scene::Scene& scene,
                          ReferenceTimings* timings = nullptr);
+
+    /// The same render with the deliberate mistakes of `perturbation`.
+    /// \throw core::InvalidInput for a near_clip_scale below 1 or non-finite fields, as above.
+    RenderedImage render(const core::MeshBuffers& mesh, const scene::Scene& scene,
+                         const Perturbation& perturbation, ReferenceTimings* timings = nullptr);
 
     /// GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 (Core Profile)".
     std::string renderer_description() const;

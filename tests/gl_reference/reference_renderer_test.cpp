@@ -463,8 +463,12 @@ TEST(ReferenceRenderer, RejectsBadInputWithAClearError) {
     s.shading = scene::Shading::phong;
     EXPECT_THROW(renderer().render(tri, s), core::InvalidInput);
     tri.normals.clear();
-    s.wireframe = true;
-    EXPECT_THROW(renderer().render(tri, s), core::InvalidInput);
+    gl_reference::Perturbation nearer;
+    nearer.near_clip_scale = 0.5;  // the near plane would still clip: not a perturbation
+    EXPECT_THROW(renderer().render(tri, s, nearer), core::InvalidInput);
+    gl_reference::Perturbation nan;
+    nan.color_scale = std::nan("");
+    EXPECT_THROW(renderer().render(tri, s, nan), core::InvalidInput);
 }
 
 TEST(ReferenceRenderer, EmptyMeshGivesTheBackground) {

@@ -38,7 +38,16 @@ uniform bool u_specular_gate;
 uniform bool u_attenuate_ambient;
 uniform bool u_two_sided;
 
-vec3 shade(vec3 p, vec3 n, Material m) {
+// The negative controls' deliberate mistakes (gl_reference::Perturbation); 1, 1, 0, 0, 1 draw
+// the image exactly as without them (×1 and +0 are exact).
+uniform float u_perturb_color_scale;
+uniform float u_perturb_back_color_scale;
+uniform float u_perturb_shininess_offset;
+uniform float u_perturb_spot_exponent_offset;
+uniform float u_perturb_distance_scale;
+
+// `back`: lit with the back material, for a back face of a two-sided scene.
+vec3 shade(vec3 p, vec3 n, Material m, bool back) {
     vec3 v = u_local_viewer ? normalize(u_eye_world - p) : u_view_direction_world;
     vec3 c = m.ke + u_global_ambient * m.ka;
     for (int i = 0; i < LIGHT_COUNT; ++i) {
@@ -52,25 +61,29 @@ vec3 shade(vec3 p, vec3 n, Material m) {
             vec3 to_light = light.position.xyz / light.position.w - p;
             float d = length(to_light);
             l = to_light / d;
-            att = 1.0 / (light.attenuation.x + light.attenuation.y * d +
-                         light.attenuation.z * d * d);
+            float da = d * u_perturb_distance_scale;
+            att = 1.0 / (light.attenuation.x + light.attenuation.y * da +
+                         light.attenuation.z * da * da);
             if (light.is_spot) {
                 float s = dot(-l, light.spot_direction);
+                float exponent = light.spot_exponent + u_perturb_spot_exponent_offset;
                 if (s < light.spot_cos_cutoff)
                     spot = 0.0;
-                else if (light.spot_exponent != 0.0)
-                    spot = s > 0.0 ? pow(s, light.spot_exponent) : 0.0;
+                else if (exponent != 0.0)
+                    spot = s > 0.0 ? pow(s, exponent) : 0.0;
             }
         }
         float n_dot_l = dot(n, l);
         float diffuse = max(n_dot_l, 0.0);
         float base = u_halfway ? max(dot(n, normalize(l + v)), 0.0)
                                : max(dot(2.0 * n_dot_l * n - l, v), 0.0);
-        float spec = base > 0.0 ? pow(base, m.shininess) : 0.0;
+        float spec = base > 0.0 ? pow(base, m.shininess + u_perturb_shininess_offset) : 0.0;
         if (u_specular_gate && n_dot_l <= 0.0) spec = 0.0;
         float ambient_scale = u_attenuate_ambient ? att * spot : 1.0;
         c += m.ka * light.ambient * ambient_scale +
              att * spot * (m.kd * light.diffuse * diffuse + m.ks * light.specular * spec);
     }
+    c *= u_perturb_color_scale;
+    if (back) c *= u_perturb_back_color_scale;
     return clamp(c, 0.0, 1.0);
 }

@@ -21,8 +21,8 @@ void main() {
 #else
     vec3 p_world = v_position_world;
     vec3 n_world = normalize(v_normal_world);
-    vec3 c = (u_two_sided && !gl_FrontFacing) ? shade(p_world, -n_world, u_back)
-                                              : shade(p_world, n_world, u_front);
+    vec3 c = (u_two_sided && !gl_FrontFacing) ? shade(p_world, -n_world, u_back, true)
+                                              : shade(p_world, n_world, u_front, false);
 #endif
     o_color = vec4(c, 1.0);
 }

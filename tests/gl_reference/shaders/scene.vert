@@ -20,6 +20,9 @@ layout(location = 1) in vec3 a_normal_object;
 uniform mat4 u_model_view_projection;
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
+// Perturbation::near_clip_scale: a user clip plane at w_clip = near·scale (w_clip is the eye
+// depth), enabled only when the scale is not 1.
+uniform float u_perturb_near_clip;
 
 #if defined(SHADING_GOURAUD)
 INTERP out vec3 v_color_front;
@@ -31,18 +34,19 @@ INTERP out vec3 v_normal_world;
 
 void main() {
     gl_Position = u_model_view_projection * vec4(a_position_object, 1.0);
+    gl_ClipDistance[0] = gl_Position.w - u_perturb_near_clip;
 #if defined(SHADING_FLAT)
     // Lit once per triangle at its centroid with the geometric normal.
-    v_color_front = shade(a_centroid_world, a_face_normal_world, u_front);
-    v_color_back = u_two_sided ? shade(a_centroid_world, -a_face_normal_world, u_back)
+    v_color_front = shade(a_centroid_world, a_face_normal_world, u_front, false);
+    v_color_back = u_two_sided ? shade(a_centroid_world, -a_face_normal_world, u_back, true)
                                : v_color_front;
 #else
     vec4 p_world = u_model * vec4(a_position_object, 1.0);
     vec3 n_world = normalize(u_normal_matrix * a_normal_object);
 #if defined(SHADING_GOURAUD)
     // Lit at the vertex, clamped, then interpolated; a back face uses -N and the back material.
-    v_color_front = shade(p_world.xyz, n_world, u_front);
-    v_color_back = u_two_sided ? shade(p_world.xyz, -n_world, u_back) : v_color_front;
+    v_color_front = shade(p_world.xyz, n_world, u_front, false);
+    v_color_back = u_two_sided ? shade(p_world.xyz, -n_world, u_back, true) : v_color_front;
 #else
     v_position_world = p_world.xyz;
     v_normal_world = n_world;
