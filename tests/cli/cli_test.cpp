@@ -5,15 +5,20 @@
 
 #include <gtest/gtest.h>
 
+#include "support/inscribed_triangle.h"
 #include "support/process.h"
 #include "support/test_dirs.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <numbers>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -146,6 +151,154 @@ TEST(CliSphere, GltfOutputGetsItsSidecar) {
                             " bytes (+ " + std::to_string(fs::file_size(dir / "s.bin")) +
                             " bytes of external buffers)"),
               std::string::npos) << info.out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Error targets: --max-error, --pixels, --max-normal-angle choose base, scheme and level. Each
+// chosen file is measured here (nearest point of every facet to the centre, facet angles: the
+// closed forms of support/inscribed_triangle.h) and must meet the target, and the level below
+// it, from the same base and scheme, must not: the choice is the shallowest that works.
+// ---------------------------------------------------------------------------------------------
+
+struct FileError {
+    double radial = 0.0;      // max over facets of radius − nearest distance (model units)
+    double normal_deg = 0.0;  // max facet angle
+};
+
+FileError measure_file(const fs::path& file, double radius) {
+    const auto mesh = io::read_gltf(file);
+    FileError e;
+    double least = radius, least_cos = 1.0;
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+        test::Point p[3];
+        for (int k = 0; k < 3; ++k) {
+            const std::size_t v = mesh.indices[3 * t + static_cast<std::size_t>(k)];
+            for (int c = 0; c < 3; ++c)
+                p[k][static_cast<std::size_t>(c)] = mesh.positions[3 * v + static_cast<std::size_t>(c)];
+        }
+        least = std::min(least, test::inscribed_nearest_distance(p[0], p[1], p[2]));
+        least_cos = std::min(least_cos, test::facet_least_cos(p[0], p[1], p[2]));
+    }
+    e.radial = radius - least;
+    e.normal_deg = std::acos(least_cos) * 180.0 / std::numbers::pi;
+    return e;
+}
+
+struct Chosen {
+    std::string base, scheme;
+    int level = -1;
+};
+
+/// The "target: chose <base> <scheme> level <n>" line of stdout.
+Chosen chosen(const std::string& out) {
+    std::smatch m;
+    Chosen c;
+    if (std::regex_search(out, m, std::regex("target: chose (\\w+) (\\w+) level (\\d+)"))) {
+        c.base = m[1];
+        c.scheme = m[2];
+        c.level = std::stoi(m[3]);
+    }
+    return c;
+}
+
+struct TargetCase {
+    const char* name;
+    std::vector<std::string> options;  // the target, and --base/--scheme when restricted
+    double radius;
+    double max_radial;  // model units; infinity: no radial constraint
+    double max_angle;   // degrees; infinity: none
+};
+
+class CliSphereTarget : public ::testing::TestWithParam<TargetCase> {};
+
+TEST_P(CliSphereTarget, ChoosesTheShallowestLevelThatMeetsIt) {
+    const auto& c = GetParam();
+    const auto dir = scratch_dir();
+    std::vector<std::string> args{"sphere", "--radius", std::to_string(c.radius), "-o", "t.glb"};
+    args.insert(args.end(), c.options.begin(), c.options.end());
+    const auto r = run(args, dir, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const Chosen pick = chosen(r.out);
+    ASSERT_GE(pick.level, 0) << r.out;
+    // Float32 positions: a radial error is measured to ~1e-7 of the radius.
+    const double slack = 2e-7 * c.radius;
+    const FileError e = measure_file(dir / "t.glb", c.radius);
+    EXPECT_LT(e.radial, c.max_radial + slack) << r.out;
+    EXPECT_LT(e.normal_deg, c.max_angle + 1e-4) << r.out;
+    std::printf("[ target   ] %-28s radius %g: %s %s level %d, radial %.4g, angle %.4g deg\n",
+                c.name, c.radius, pick.base.c_str(), pick.scheme.c_str(), pick.level, e.radial,
+                e.normal_deg);
+    if (pick.level == 0) return;
+    const auto below = run({"sphere", "--radius", std::to_string(c.radius), "--base", pick.base,
+                            "--scheme", pick.scheme, "--level", std::to_string(pick.level - 1),
+                            "-o", "below.glb"},
+                           dir, dir);
+    ASSERT_EQ(below.status, 0) << below.err;
+    const FileError b = measure_file(dir / "below.glb", c.radius);
+    EXPECT_TRUE(b.radial >= c.max_radial - slack || b.normal_deg >= c.max_angle - 1e-4)
+        << "level " << pick.level - 1 << " already meets the target: radial " << b.radial
+        << ", angle " << b.normal_deg;
+}
+
+constexpr double none = std::numeric_limits<double>::infinity();
+
+struct BadTarget {
+    std::vector<std::string> extra;
+    std::string mentions;
+};
+
+INSTANTIATE_TEST_SUITE_P(
+    Options, CliSphereTarget,
+    ::testing::Values(
+        // --max-error is in model units: the same 1e-3 needs a level more at radius 4 than at 1.
+        TargetCase{"max_error_radius_1", {"--max-error", "1e-3"}, 1.0, 1e-3, none},
+        TargetCase{"max_error_radius_4", {"--max-error", "1e-3"}, 4.0, 1e-3, none},
+        TargetCase{"max_error_octahedron_midpoint",
+                   {"--max-error", "2e-4", "--base", "octahedron", "--scheme", "midpoint"}, 2.5,
+                   2e-4, none},
+        // --pixels: under half a pixel on a sphere this many pixels across, i.e. radial < r / px
+        // whatever the radius.
+        TargetCase{"pixels_1080_radius_1", {"--pixels", "1080"}, 1.0, 1.0 / 1080, none},
+        TargetCase{"pixels_1080_radius_7", {"--pixels", "1080"}, 7.0, 7.0 / 1080, none},
+        TargetCase{"max_normal_angle_2", {"--max-normal-angle", "2"}, 1.0, none, 2.0},
+        TargetCase{"max_normal_angle_2_radius_3", {"--max-normal-angle", "2"}, 3.0, none, 2.0},
+        TargetCase{"all_three", {"--max-error", "0.01", "--pixels", "256", "--max-normal-angle", "5"},
+                   2.0, std::min(0.01, 2.0 / 256), 5.0}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });
+
+// The radius scales --max-error but not --pixels or --max-normal-angle.
+TEST(CliSphereTarget, RadiusScalesOnlyTheModelUnitTarget) {
+    const auto dir = scratch_dir();
+    auto level_for = [&](std::vector<std::string> target, const char* radius) {
+        std::vector<std::string> args{"sphere", "--radius", radius, "-o", "t.glb", "--base",
+                                      "icosahedron", "--scheme", "midpoint"};
+        args.insert(args.end(), target.begin(), target.end());
+        const auto r = run(args, dir, dir);
+        EXPECT_EQ(r.status, 0) << r.err;
+        return chosen(r.out).level;
+    };
+    // Radial error falls 4× per level: a radius 16× larger needs two levels more.
+    EXPECT_EQ(level_for({"--max-error", "1e-3"}, "16"), level_for({"--max-error", "1e-3"}, "1") + 2);
+    EXPECT_EQ(level_for({"--pixels", "512"}, "16"), level_for({"--pixels", "512"}, "1"));
+    EXPECT_EQ(level_for({"--max-normal-angle", "1"}, "16"),
+              level_for({"--max-normal-angle", "1"}, "1"));
+}
+
+TEST(CliSphereTarget, UnreachableOrBadTargetsExitWith2) {
+    const auto dir = scratch_dir();
+    const BadTarget cases[] = {
+        {{"--max-error", "0.1", "--scheme", "centroid", "--base", "octahedron"}, "meets the target"},
+        {{"--max-error", "-1"}, "--max-error -1"},
+        {{"--pixels", "0"}, "pixel size 0"},
+        {{"--max-normal-angle", "1", "--level", "3"}, "--level cannot be combined"}};
+    for (const auto& c : cases) {
+        std::vector<std::string> args{"sphere", "-o", "t.glb"};
+        args.insert(args.end(), c.extra.begin(), c.extra.end());
+        const auto r = run(args, dir, dir);
+        EXPECT_EQ(r.status, 2) << c.mentions << ": " << r.err;
+        expect_one_line_error(r, c.mentions);
+        EXPECT_TRUE(entries(dir).empty());
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
