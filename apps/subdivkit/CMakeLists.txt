@@ -8,6 +8,7 @@ add_executable(subdivkit_cli
   info_command.cpp
   stress_command.cpp
   interrupt.cpp
+  progress.cpp
   compare_command.cpp
   bench_command.cpp
   compare_support.cpp

@@ -3,6 +3,7 @@
 
 #include "commands.h"
 #include "interrupt.h"
+#include "progress.h"
 #include "compare_support.h"
 #include "resumable.h"
 
@@ -70,10 +71,14 @@ void run_compare(const CompareArgs& args) {
 
     // The contact sheet keeps one mesh per row: schemes × bases down, levels across.
     std::vector<core::TriMesh> kept;
-    if (!args.sheet.empty()) {
-        kept.reserve(opts.schemes.size() * opts.bases.size() * (levels.max - levels.min + 1));
-        opts.on_row = [&](const compare::Row&, const core::TriMesh& mesh) { kept.push_back(mesh); };
-    }
+    const std::size_t meshes =
+        opts.schemes.size() * opts.bases.size() * static_cast<std::size_t>(levels.max - levels.min + 1);
+    if (!args.sheet.empty()) kept.reserve(meshes);
+    Progress progress("compare", "meshes", meshes);
+    opts.on_row = [&](const compare::Row&, const core::TriMesh& mesh) {
+        if (!args.sheet.empty()) kept.push_back(mesh);
+        progress.advance();
+    };
     const auto rows = compare::run_sweep(opts);
 
     const std::string text = compare::format_rows(rows, format);

@@ -5,7 +5,10 @@
 
 #include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <string>
 #include <system_error>
@@ -72,12 +75,42 @@ void remove_temporaries(const fs::path& target) {
     std::_Exit(128 + sig);
 }
 
+const char* requested_stop() {
+    const char* stage = std::getenv("SUBDIVKIT_TEST_STOP_AT");
+    return stage != nullptr && *stage != '\0' ? stage : nullptr;
+}
+
+/// The stage a write of `target` is: by its extension.
+std::string_view writing_stage(const fs::path& target) {
+    const std::string ext = target.extension().string();
+    if (ext == ".glb") return "writing-glb";
+    if (ext == ".gltf") return "writing-gltf";
+    if (ext == ".bin") return "writing-bin";
+    if (ext == ".png") return "writing-png";
+    return "writing-report";
+}
+
+void stop_before_rename(const fs::path& /*temporary*/, const fs::path& target) {
+    stage_reached(writing_stage(target));
+}
+
 }  // namespace
 
 void install_interrupt_cleanup() {
     const sigset_t set = handled_signals();
     pthread_sigmask(SIG_BLOCK, &set, nullptr);
     std::thread(handle_signals).detach();
+    if (requested_stop() != nullptr) core::set_before_rename_hook(stop_before_rename);
+}
+
+void stage_reached(std::string_view stage) {
+    const char* requested = requested_stop();
+    if (requested == nullptr || stage != requested) return;
+    std::fprintf(stderr, "subdivkit: stopped at %s\n", requested);
+    std::fflush(stderr);
+    // The handled signals are blocked in every thread but the cleanup thread, so this thread
+    // sleeps until that thread ends the process.
+    for (;;) pause();
 }
 
 PendingOutput::PendingOutput(fs::path target) : target_(std::move(target)) {

@@ -10,12 +10,24 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 namespace subdivkit::cli {
 
 /// Blocks SIGINT, SIGTERM and SIGHUP in this thread (and so in every thread created after it)
-/// and starts the thread that handles them. Call first thing in main.
+/// and starts the thread that handles them. Call first thing in main. Also arms the test
+/// hook below when SUBDIVKIT_TEST_STOP_AT is set.
 void install_interrupt_cleanup();
+
+/// Test hook for deterministic interruption tests. With the environment variable
+/// SUBDIVKIT_TEST_STOP_AT=<stage>, the command stops when it reaches that stage: it prints
+/// "subdivkit: stopped at <stage>" on stderr and waits for a signal, which then ends it through
+/// the cleanup above. Stages: "subdividing" and "rendering" (the commands call this before
+/// that work), and "writing-glb", "writing-gltf", "writing-bin", "writing-png",
+/// "writing-report" (every other file), reached by the writers' before-rename hook
+/// (core::before_rename) with the whole temporary file on disk and the target untouched.
+/// Without the variable, or for another stage: no effect.
+void stage_reached(std::string_view stage);
 
 /// Registers `target` (and its glTF sidecar `<stem>.bin`) for cleanup on interruption while
 /// in scope.

@@ -25,6 +25,12 @@ struct SceneOverrides {
 scene::Scene load_scene(const std::string& scene_path, const SceneOverrides& overrides,
                         const scene::Scene& base = {});
 
+/// The scene of `sphere --preview` without --preview-scene: SCENE_FORMAT.md's defaults (which
+/// stay as they are) on a slate background, (0.3, 0.3, 0.35), with the lecture's light ambient
+/// 0.2. With the defaults' black background the unlit half of the sphere is black on black and
+/// its outline reads as an egg; here the whole outline shows.
+scene::Scene default_preview_scene();
+
 /// Renders and writes the PNG; returns the stage times.
 raster::RenderStats write_preview(const core::MeshBuffers& mesh, const scene::Scene& scene,
                                   const std::string& png_path, int threads = 0);

@@ -54,9 +54,17 @@ scene::Scene load_scene(const std::string& scene_path, const SceneOverrides& o, 
     return s;
 }
 
+scene::Scene default_preview_scene() {
+    scene::Scene s;
+    s.image.background = {0.3, 0.3, 0.35};
+    for (auto& light : s.lights) light.ambient = {0.2, 0.2, 0.2};
+    return s;
+}
+
 raster::RenderStats write_preview(const core::MeshBuffers& mesh, const scene::Scene& scene,
                                   const std::string& png_path, int threads) {
     raster::RenderStats stats;
+    stage_reached("rendering");
     const auto image = raster::render(mesh, scene, {.threads = threads, .stats = &stats});
     const PendingOutput pending(png_path);
     raster::write_png(png_path, image);

@@ -4,6 +4,7 @@
 
 #include "commands.h"
 #include "interrupt.h"
+#include "progress.h"
 #include "preview.h"
 
 #include "subdivkit/core/buffers.h"
@@ -184,6 +185,7 @@ void run_sheet(const SheetArgs& args) {
     const int height = args.tile * static_cast<int>(rows.values.size());
     raster::Image sheet(width, height);
     double total_ms = 0;
+    Progress progress("sheet", "tiles", rows.values.size() * cols.values.size());
     for (std::size_t r = 0; r < rows.values.size(); ++r)
         for (std::size_t c = 0; c < cols.values.size(); ++c) {
             TileParams p = args.defaults;
@@ -196,12 +198,14 @@ void run_sheet(const SheetArgs& args) {
             const auto s = load_scene(p.scene, o);
             const auto mesh = build_mesh(p);
             raster::RenderStats stats;
+            stage_reached("rendering");
             auto tile = raster::render(mesh, s, {.stats = &stats});
             total_ms += stats.total_ms();
             if (args.labels) draw_label(tile, 4, 4, describe(rows, r, cols, c, p, s), std::max(1, args.tile / 160));
             for (int y = 0; y < args.tile; ++y)
                 std::copy_n(tile.at(0, y), 3 * args.tile,
                             sheet.at(static_cast<int>(c) * args.tile, static_cast<int>(r) * args.tile + y));
+            progress.advance();
         }
     const PendingOutput pending(args.output);
     raster::write_png(args.output, sheet);

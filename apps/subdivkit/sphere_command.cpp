@@ -88,6 +88,7 @@ void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
                    plan.target->error.radial * plan.radius, plan.target->error.radial,
                    plan.target->error.normal_deg, plan.target->error.estimated ? " (extrapolated)" : "");
 
+    stage_reached("subdividing");
     const auto result = sphere::build(plan);
     core::Stopwatch clock;
     io::write_gltf(args.output, result.buffers);
@@ -111,7 +112,10 @@ void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
                    t_write);
     }
     if (!args.preview.empty()) {
-        const auto st = write_preview(b, load_scene(args.preview_scene, {}), args.preview);
+        const auto st = write_preview(b,
+                                      args.preview_scene.empty() ? default_preview_scene()
+                                                                 : load_scene(args.preview_scene, {}),
+                                      args.preview);
         fmt::print("  preview: {} ({:.3f} ms)\n", args.preview, st.total_ms());
     }
 }

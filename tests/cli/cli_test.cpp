@@ -2,17 +2,26 @@
 // its output, and the files it writes (read back with io::read_gltf).
 
 #include "subdivkit/io/gltf.h"
+#include "subdivkit/raster/image.h"
 
 #include <gtest/gtest.h>
 
+#include "progress.h"
 #include "support/inscribed_triangle.h"
 #include "support/process.h"
 #include "support/test_dirs.h"
 
+#include <pty.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -20,6 +29,7 @@
 #include <numbers>
 #include <regex>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #ifndef SUBDIVKIT_EXE
@@ -391,4 +401,337 @@ TEST(CliInfo, FailsCleanlyOnAMissingOrGarbageFile) {
     }
     const auto r = run({"info"}, dir, dir);  // no file named: CLI11's own message
     EXPECT_NE(r.status, 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Images: render, sheet and sphere --preview, checked on the PNG they write (size, and that a
+// sphere of the expected size is where the camera puts it), not only on the exit code.
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+fs::path source_dir() {
+    if (const char* env = std::getenv("SUBDIVKIT_SOURCE_DIR"); env != nullptr && *env != '\0')
+        return env;
+    return SUBDIVKIT_SOURCE_DIR_FALLBACK;
+}
+
+struct Drawn {
+    std::size_t pixels = 0;        // not the background colour
+    double farthest = 0.0;         // from the image centre, pixels
+};
+
+/// Pixels of `image` (or of its tile at (x0, y0), side w × h) that are not `background`, and
+/// how far from the tile's centre the farthest one lies.
+Drawn drawn_pixels(const raster::Image& image, int x0 = 0, int y0 = 0, int w = -1, int h = -1,
+                   std::array<std::uint8_t, 3> background = {0, 0, 0}) {
+    if (w < 0) w = image.width;
+    if (h < 0) h = image.height;
+    Drawn d;
+    for (int y = y0; y < y0 + h; ++y)
+        for (int x = x0; x < x0 + w; ++x) {
+            const std::uint8_t* p = image.at(x, y);
+            if (p[0] == background[0] && p[1] == background[1] && p[2] == background[2]) continue;
+            ++d.pixels;
+            const double dx = x + 0.5 - (x0 + w / 2.0), dy = y + 0.5 - (y0 + h / 2.0);
+            d.farthest = std::max(d.farthest, std::sqrt(dx * dx + dy * dy));
+        }
+    return d;
+}
+
+/// The unit sphere seen from the default camera (eye at distance 3, fovy 45°): its outline is a
+/// circle of radius tan(asin(1/3)) / tan(22.5°) · h/2 = 0.8536 · h/2 pixels. A sphere is
+/// there when nothing is drawn outside that circle (+1.5 px) and at least 30 % of its disc is
+/// (the default light leaves the far half black on black).
+void expect_default_sphere(const Drawn& d, int h, const std::string& what) {
+    const double r = std::tan(std::asin(1.0 / 3.0)) / std::tan(std::numbers::pi / 8) * h / 2.0;
+    EXPECT_LE(d.farthest, r + 1.5) << what;
+    EXPECT_GE(static_cast<double>(d.pixels), 0.3 * std::numbers::pi * r * r) << what;
+}
+
+fs::path make_model(const fs::path& dir) {
+    const auto r = run({"sphere", "--level", "3", "-o", "m.glb"}, dir, dir);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return dir / "m.glb";
+}
+
+std::size_t pixels_differing(const raster::Image& a, const raster::Image& b) {
+    std::size_t n = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x)
+            if (!std::equal(a.at(x, y), a.at(x, y) + 3, b.at(x, y))) ++n;
+    return n;
+}
+
+}  // namespace
+
+TEST(CliRender, SizeGivesTheImageAndTheSphereFillsItsView) {
+    const auto dir = scratch_dir();
+    make_model(dir);
+    for (const auto& [size, w, h] : {std::tuple{"80x60", 80, 60}, std::tuple{"200x100", 200, 100}}) {
+        const auto r = run({"render", "m.glb", "--size", size, "-o", "r.png"}, dir, dir);
+        ASSERT_EQ(r.status, 0) << r.err;
+        const auto im = raster::read_png(dir / "r.png");
+        EXPECT_EQ(im.width, w);
+        EXPECT_EQ(im.height, h);
+        expect_default_sphere(drawn_pixels(im), h, size);
+    }
+}
+
+TEST(CliRender, EveryShadingDrawsTheSphereDifferently) {
+    const auto dir = scratch_dir();
+    make_model(dir);
+    std::vector<raster::Image> images;
+    for (const char* shading : {"flat", "gouraud", "phong", "blinn-phong"}) {
+        const auto r = run({"render", "m.glb", "--size", "96x96", "--shading", shading, "-o",
+                            std::string(shading) + ".png"}, dir, dir);
+        ASSERT_EQ(r.status, 0) << r.err;
+        images.push_back(raster::read_png(dir / (std::string(shading) + ".png")));
+        expect_default_sphere(drawn_pixels(images.back()), 96, shading);
+    }
+    for (std::size_t i = 0; i < images.size(); ++i)
+        for (std::size_t j = i + 1; j < images.size(); ++j)
+            EXPECT_GT(pixels_differing(images[i], images[j]), 50u) << i << " vs " << j;
+    const auto bad = run({"render", "m.glb", "--shading", "toon", "-o", "x.png"}, dir, dir);
+    EXPECT_EQ(bad.status, 2);
+    expect_one_line_error(bad, "toon");
+}
+
+// Supersampling changes the outline (mixed pixels), not the inside; the wireframe adds lines in
+// its colour (white) over the surface.
+TEST(CliRender, SsaaSmoothsTheOutlineAndWireframeAddsLines) {
+    const auto dir = scratch_dir();
+    make_model(dir);
+    ASSERT_EQ(run({"render", "m.glb", "--size", "96x96", "--shading", "gouraud", "-o", "one.png"}, dir, dir).status, 0);
+    ASSERT_EQ(run({"render", "m.glb", "--size", "96x96", "--shading", "gouraud", "--ssaa", "4", "-o", "four.png"}, dir, dir).status, 0);
+    ASSERT_EQ(run({"render", "m.glb", "--size", "96x96", "--shading", "gouraud", "--wireframe", "-o", "wire.png"}, dir, dir).status, 0);
+    const auto one = raster::read_png(dir / "one.png"), four = raster::read_png(dir / "four.png"),
+               wire = raster::read_png(dir / "wire.png");
+    ASSERT_EQ(four.width, 96);
+    ASSERT_EQ(four.height, 96);
+    EXPECT_GT(pixels_differing(one, four), 20u);
+    for (int y = 44; y < 52; ++y)  // the middle: inside the surface either way
+        for (int x = 44; x < 52; ++x)
+            for (int c = 0; c < 3; ++c)
+                EXPECT_NEAR(one.at(x, y)[c], four.at(x, y)[c], 3) << x << "," << y;
+    auto white = [](const raster::Image& im) {
+        std::size_t n = 0;
+        for (int y = 0; y < im.height; ++y)
+            for (int x = 0; x < im.width; ++x)
+                n += im.at(x, y)[0] == 255 && im.at(x, y)[1] == 255 && im.at(x, y)[2] == 255;
+        return n;
+    };
+    // 256 triangles, about half facing the camera, edges ~10 px long: hundreds of line pixels.
+    EXPECT_GT(white(wire), white(one) + 200) << white(wire) << " vs " << white(one);
+    const auto bad = run({"render", "m.glb", "--ssaa", "9", "-o", "x.png"}, dir, dir);
+    EXPECT_EQ(bad.status, 2);
+}
+
+TEST(CliSheet, EveryAxisGivesOneTileAValueWithTheSphereInIt) {
+    const auto dir = scratch_dir();
+    const std::string scenes = (source_dir() / "data" / "scenes").string();
+    const std::vector<std::pair<std::string, std::string>> axes = {
+        {"scheme", "midpoint,centroid"}, {"base", "octahedron,icosahedron"},
+        {"level", "1,3"}, {"normals", "analytic,flat"}, {"shading", "flat,phong"},
+        {"scene", scenes + "/white_point_light.json," + scenes + "/lecture_point_light.json"},
+        {"open", "0.5,2"}};
+    const int tile = 64;
+    for (const auto& [axis, values] : axes) {
+        SCOPED_TRACE(axis);
+        const auto r = run({"sheet", "--rows", axis + "=" + values, "--tile", std::to_string(tile),
+                            "--no-labels", "-o", "s.png"}, dir, dir);
+        ASSERT_EQ(r.status, 0) << r.err;
+        const auto im = raster::read_png(dir / "s.png");
+        ASSERT_EQ(im.width, tile);
+        ASSERT_EQ(im.height, 2 * tile);
+        for (int row = 0; row < 2; ++row) {
+            const Drawn d = drawn_pixels(im, 0, row * tile, tile, tile);
+            if (axis == "open") {  // a cut sphere: inside the outline, but with a hole
+                EXPECT_GT(d.pixels, 0u);
+                EXPECT_LE(d.farthest, 0.8536 * tile / 2 + 1.5);
+            } else if (axis != "scene") {  // those scenes have their own cameras
+                expect_default_sphere(d, tile, axis + " row " + std::to_string(row));
+            }
+        }
+        // The two values draw different tiles.
+        std::size_t differ = 0;
+        for (int y = 0; y < tile; ++y)
+            for (int x = 0; x < tile; ++x)
+                differ += !std::equal(im.at(x, y), im.at(x, y) + 3, im.at(x, y + tile));
+        EXPECT_GT(differ, 20u);
+    }
+}
+
+TEST(CliSheet, TileColsAndLabels) {
+    const auto dir = scratch_dir();
+    ASSERT_EQ(run({"sheet", "--rows", "level=0,1,2", "--cols", "shading=flat,gouraud", "--tile",
+                   "48", "-o", "labelled.png"}, dir, dir).status, 0);
+    ASSERT_EQ(run({"sheet", "--rows", "level=0,1,2", "--cols", "shading=flat,gouraud", "--tile",
+                   "48", "--no-labels", "-o", "plain.png"}, dir, dir).status, 0);
+    const auto labelled = raster::read_png(dir / "labelled.png"), plain = raster::read_png(dir / "plain.png");
+    EXPECT_EQ(plain.width, 2 * 48);
+    EXPECT_EQ(plain.height, 3 * 48);
+    // Labels are drawn at the top left of every tile and nowhere else.
+    std::size_t in_labels = 0, elsewhere = 0;
+    for (int y = 0; y < plain.height; ++y)
+        for (int x = 0; x < plain.width; ++x) {
+            const bool differs = !std::equal(plain.at(x, y), plain.at(x, y) + 3, labelled.at(x, y));
+            ((y % 48) < 16 ? in_labels : elsewhere) += differs;
+        }
+    EXPECT_GT(in_labels, 6u * 10u);  // every tile has some label pixels
+    EXPECT_EQ(elsewhere, 0u);
+    for (const char* bad : {"8", "4096"}) {
+        const auto r = run({"sheet", "--rows", "level=1", "--tile", bad, "-o", "x.png"}, dir, dir);
+        EXPECT_EQ(r.status, 2) << bad;
+        expect_one_line_error(r, "--tile");
+    }
+    const auto r = run({"sheet", "--rows", "colour=red", "-o", "x.png"}, dir, dir);
+    EXPECT_EQ(r.status, 2);
+    expect_one_line_error(r, "colour");
+}
+
+// --open drops the faces above a height: fewer pixels are drawn, and the tile still holds a
+// sphere's worth of surface.
+TEST(CliSheet, OpenCutsTheSphere) {
+    const auto dir = scratch_dir();
+    ASSERT_EQ(run({"sheet", "--rows", "level=3", "--tile", "96", "--no-labels", "-o", "closed.png"}, dir, dir).status, 0);
+    ASSERT_EQ(run({"sheet", "--rows", "level=3", "--tile", "96", "--no-labels", "--open", "0.3", "-o", "open.png"}, dir, dir).status, 0);
+    const auto closed = raster::read_png(dir / "closed.png"), open = raster::read_png(dir / "open.png");
+    EXPECT_GT(pixels_differing(closed, open), 200u);
+}
+
+TEST(CliSpherePreview, DefaultAndSceneFilePreviews) {
+    const auto dir = scratch_dir();
+    const auto r = run({"sphere", "--level", "5", "-o", "s.glb", "--preview", "p.png"}, dir, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(entries(dir), (std::vector<std::string>{"p.png", "s.glb"}));
+    const auto p = raster::read_png(dir / "p.png");
+    EXPECT_EQ(p.width, 512);  // SCENE_FORMAT.md's default image
+    EXPECT_EQ(p.height, 512);
+    // The preview's slate background (0.3, 0.3, 0.35) → (77, 77, 89): the whole disc, its unlit
+    // half too, stands out from it (at least 97 % of the outline's area; the level-5 polygon
+    // lies within 0.4 % of the radius, 0.8 % of the area, of its circle).
+    const Drawn d = drawn_pixels(p, 0, 0, -1, -1, {77, 77, 89});
+    const double radius = std::tan(std::asin(1.0 / 3.0)) / std::tan(std::numbers::pi / 8) * 256.0;
+    EXPECT_LE(d.farthest, radius + 1.5);
+    EXPECT_GE(static_cast<double>(d.pixels), 0.97 * std::numbers::pi * radius * radius);
+    EXPECT_EQ(io::read_gltf(dir / "s.glb").triangle_count(), 4u * 1024u);
+
+    const std::string spot =
+        (source_dir() / "data" / "scenes" / "spotlight.json").string();
+    const auto s = run({"sphere", "--level", "3", "-o", "s2.glb", "--preview", "q.png",
+                        "--preview-scene", spot}, dir, dir);
+    ASSERT_EQ(s.status, 0) << s.err;
+    const auto q = raster::read_png(dir / "q.png");
+    EXPECT_EQ(q.width, 512);
+    EXPECT_GT(pixels_differing(p, q), 1000u);  // another light: another picture
+    const auto bad = run({"sphere", "--level", "1", "-o", "s3.glb", "--preview", "x.png",
+                          "--preview-scene", "missing.json"}, dir, dir);
+    EXPECT_NE(bad.status, 0);
+    expect_one_line_error(bad, "missing.json");
+}
+
+// --generic builds through OpenMesh and gives the flat path's file; --threads 2 gives the
+// one-thread file (octahedron level 8: 2^19 faces, where the flat path starts using 2).
+TEST(CliSphere, GenericAndThreadsGiveTheSameFile) {
+    const auto dir = scratch_dir();
+    ASSERT_EQ(run({"sphere", "--level", "4", "-o", "flat.glb"}, dir, dir).status, 0);
+    ASSERT_EQ(run({"sphere", "--level", "4", "--generic", "-o", "generic.glb"}, dir, dir).status, 0);
+    EXPECT_EQ(slurp(dir / "flat.glb"), slurp(dir / "generic.glb"));
+    const auto one = run({"sphere", "--base", "octahedron", "--level", "8", "--threads", "1", "-o", "t1.glb"}, dir, dir);
+    const auto two = run({"sphere", "--base", "octahedron", "--level", "8", "--threads", "2", "-o", "t2.glb"}, dir, dir);
+    ASSERT_EQ(one.status, 0) << one.err;
+    ASSERT_EQ(two.status, 0) << two.err;
+    EXPECT_NE(two.out.find("2 threads"), std::string::npos) << two.out;
+    EXPECT_EQ(io::read_gltf(dir / "t2.glb").triangle_count(), 8u << 16);
+    EXPECT_EQ(slurp(dir / "t1.glb"), slurp(dir / "t2.glb"));
+    const auto bad = run({"sphere", "--threads", "0", "-o", "t0.glb"}, dir, dir);
+    EXPECT_EQ(bad.status, 2);
+    expect_one_line_error(bad, "--threads");
+}
+
+// A request over the memory budget (here: more than any machine has) exits with exactly 2,
+// says how much it needs, and writes nothing.
+TEST(CliSphere, OverTheMemoryBudgetExitsWith2) {
+    const auto dir = scratch_dir();
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"sphere", "--base", "icosahedron", "--level", "14", "-o", "big.glb"},
+          std::vector<std::string>{"sphere", "--base", "icosahedron", "--level", "13", "--normals",
+                                   "area", "-o", "big.glb"}}) {
+        const auto r = run(args, dir, dir);
+        EXPECT_EQ(r.status, 2) << r.err;
+        expect_one_line_error(r, "MiB are available");
+        EXPECT_TRUE(entries(dir).empty());
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Progress: on a terminal only (stderr), with what, how far and the time left.
+// ---------------------------------------------------------------------------------------------
+
+TEST(CliProgress, LineSaysWhatHowFarAndTimeLeft) {
+    using cli::Progress;
+    EXPECT_EQ(Progress::line("compare", "meshes", 10, 40, 5.0),
+              "compare: 10/40 meshes, 25 %, about 15 s left");
+    EXPECT_EQ(Progress::line("bench", "meshes", 1, 41, 60.0),
+              "bench: 1/41 meshes, 2 %, about 40 min 0 s left");
+    EXPECT_EQ(Progress::line("sheet", "tiles", 0, 6, 0.0), "sheet: 0/6 tiles, 0 %");
+    EXPECT_EQ(Progress::line("sheet", "tiles", 6, 6, 2.0), "sheet: 6/6 tiles, 100 %");
+}
+
+namespace {
+
+/// Runs `subdivkit args...` with stdin, stdout and stderr on a new pseudo-terminal; returns
+/// everything it wrote there, and its exit status in `status`.
+std::string run_on_terminal(const std::vector<std::string>& args, const fs::path& cwd, int& status) {
+    int master = -1;
+    const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+    if (pid == 0) {
+        if (chdir(cwd.c_str()) != 0) _exit(127);
+        std::vector<std::string> copy = args;
+        std::string exe = SUBDIVKIT_EXE;
+        std::vector<char*> argv{exe.data()};
+        for (auto& a : copy) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(exe.c_str(), argv.data());
+        _exit(127);
+    }
+    std::string out;
+    char buffer[4096];
+    for (;;) {  // until the child closes the terminal (read fails with EIO)
+        const ssize_t n = read(master, buffer, sizeof buffer);
+        if (n <= 0) break;
+        out.append(buffer, static_cast<std::size_t>(n));
+    }
+    close(master);
+    int wstatus = 0;
+    waitpid(pid, &wstatus, 0);
+    status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
+    return out;
+}
+
+}  // namespace
+
+TEST(CliProgress, SheetAndCompareShowItOnATerminalAndNowhereElse) {
+    const auto dir = scratch_dir();
+    int status = -1;
+    const std::string sheet = run_on_terminal(
+        {"sheet", "--rows", "level=0,1", "--cols", "shading=flat,phong", "--tile", "32", "-o", "s.png"},
+        dir, status);
+    EXPECT_EQ(status, 0) << sheet;
+    EXPECT_NE(sheet.find("sheet: 0/4 tiles, 0 %"), std::string::npos) << sheet;
+    EXPECT_NE(sheet.find("sheet: 4/4 tiles, 100 %"), std::string::npos) << sheet;
+    const std::string compare = run_on_terminal(
+        {"compare", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels", "0-2", "--format", "csv",
+         "-o", "c.csv"}, dir, status);
+    EXPECT_EQ(status, 0) << compare;
+    EXPECT_NE(compare.find("compare: 3/3 meshes, 100 %"), std::string::npos) << compare;
+    // The same commands into files: no progress, stderr empty.
+    const auto r = run({"sheet", "--rows", "level=0,1", "--tile", "32", "-o", "s2.png"}, dir, dir);
+    EXPECT_EQ(r.status, 0);
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    const auto c = run({"compare", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels",
+                        "0-2", "--format", "csv", "-o", "c2.csv"}, dir, dir);
+    EXPECT_EQ(c.status, 0);
+    EXPECT_TRUE(c.err.empty()) << c.err;
 }

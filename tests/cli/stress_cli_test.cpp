@@ -12,9 +12,11 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 #ifndef SUBDIVKIT_EXE
 #error "SUBDIVKIT_EXE must name the subdivkit executable"
@@ -117,19 +119,139 @@ TEST(StressCommand, BadOptionsGiveAClearErrorAndNoFile) {
     }
 }
 
-TEST(Interrupt, SigintDuringSubdivisionLeavesNothing) {
-    const auto dir = test::test_dir("interrupt");
-    const pid_t pid = test::spawn(SUBDIVKIT_EXE,
-                                  {"sphere", "--level", std::to_string(SUBDIVKIT_INTERRUPT_LEVEL),
-                                   "-o", "out.glb"},
-                                  dir, dir);
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    ASSERT_EQ(kill(pid, SIGINT), 0);
-    const auto r = test::wait_for(pid, dir);
-    EXPECT_EQ(r.signal, SIGINT) << "status " << r.status << ": " << r.err;
-    EXPECT_TRUE(entries(dir).empty());
+// ---------------------------------------------------------------------------------------------
+// Interruption at a named stage. SUBDIVKIT_TEST_STOP_AT=<stage> makes the command stop there
+// (apps/subdivkit/interrupt.h: it prints "subdivkit: stopped at <stage>" and waits), so the
+// signal always lands at that stage, whatever the machine's speed: no sleeping and hoping.
+// ---------------------------------------------------------------------------------------------
+
+/// Sets SUBDIVKIT_TEST_STOP_AT for the children spawned while in scope.
+class StopAt {
+public:
+    explicit StopAt(const std::string& stage) { setenv("SUBDIVKIT_TEST_STOP_AT", stage.c_str(), 1); }
+    ~StopAt() { unsetenv("SUBDIVKIT_TEST_STOP_AT"); }
+    StopAt(const StopAt&) = delete;
+    StopAt& operator=(const StopAt&) = delete;
+};
+
+/// Waits until the child says it stopped at `stage` (true) or ends first (false; then it has
+/// been reaped and must not be waited for again).
+bool wait_until_stopped(pid_t pid, const fs::path& io_dir, const std::string& stage) {
+    const std::string line = "subdivkit: stopped at " + stage + "\n";
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
+    while (std::chrono::steady_clock::now() < deadline) {
+        if (test::slurp(io_dir / ".stderr").find(line) != std::string::npos) return true;
+        int status = 0;
+        if (waitpid(pid, &status, WNOHANG) == pid) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return false;
 }
 
+struct StopCase {
+    const char* name;
+    std::vector<std::string> setup;   // a command run first (to completion), or empty
+    std::vector<std::string> args;    // the command interrupted
+    const char* stage;
+    const char* temporary_of;         // the target whose temporary must exist at the stop, or ""
+    std::vector<std::string> after;   // what the folder holds after the signal
+};
+
+void PrintTo(const StopCase& c, std::ostream* os) { *os << c.name; }
+
+class InterruptAt : public ::testing::TestWithParam<std::tuple<StopCase, int>> {};
+
+TEST_P(InterruptAt, LeavesOnlyWholeFiles) {
+    const auto& [c, sig] = GetParam();
+    const auto dir = test::test_dir("interrupt");
+    if (!c.setup.empty()) {
+        ASSERT_EQ(test::run(SUBDIVKIT_EXE, c.setup, dir, dir).status, 0);
+    }
+    pid_t pid = 0;
+    {
+        const StopAt stop(c.stage);
+        pid = test::spawn(SUBDIVKIT_EXE, c.args, dir, dir);
+    }
+    ASSERT_TRUE(wait_until_stopped(pid, dir, c.stage))
+        << "never reached " << c.stage << ": " << test::slurp(dir / ".stderr");
+    if (*c.temporary_of != '\0') {
+        EXPECT_TRUE(has_temporary(dir, c.temporary_of)) << "no temporary of " << c.temporary_of;
+    } else {  // nothing is being written: the folder already holds what it will hold
+        EXPECT_EQ(entries(dir), c.after) << "at " << c.stage;
+    }
+    ASSERT_EQ(kill(pid, sig), 0);
+    const auto r = test::wait_for(pid, dir);
+    EXPECT_EQ(r.signal, sig) << "status " << r.status << ": " << r.err;
+    EXPECT_EQ(entries(dir), c.after);
+}
+
+const StopCase stop_cases[] = {
+    {"SphereFlatPathSubdividing", {}, {"sphere", "--level", "6", "-o", "out.glb"}, "subdividing",
+     "", {}},
+    {"SphereGenericSubdividing", {}, {"sphere", "--level", "4", "--normals", "area", "-o", "out.glb"},
+     "subdividing", "", {}},
+    {"SpherePreviewRendering", {},
+     {"sphere", "--level", "2", "--normals", "area", "-o", "s.glb", "--preview", "p.png"},
+     "rendering", "", {"s.glb"}},
+    {"SpherePreviewWritingPng", {},
+     {"sphere", "--level", "2", "--normals", "area", "-o", "s.glb", "--preview", "p.png"},
+     "writing-png", "p.png", {"s.glb"}},
+    {"RenderRendering", {"sphere", "--level", "2", "-o", "m.glb"},
+     {"render", "m.glb", "-o", "out.png"}, "rendering", "", {"m.glb"}},
+    {"RenderWritingPng", {"sphere", "--level", "2", "-o", "m.glb"},
+     {"render", "m.glb", "-o", "out.png"}, "writing-png", "out.png", {"m.glb"}},
+    {"SheetRendering", {}, {"sheet", "--rows", "level=1,2", "--cols", "shading=flat,phong", "--tile",
+                            "32", "-o", "sheet.png"}, "rendering", "", {}},
+    {"SheetWritingPng", {}, {"sheet", "--rows", "level=1,2", "--cols", "shading=flat,phong",
+                             "--tile", "32", "-o", "sheet.png"}, "writing-png", "sheet.png", {}},
+    {"CompareWritingReport", {}, {"compare", "--schemes", "midpoint", "--bases", "tetrahedron",
+                                  "--levels", "1-2", "--format", "csv", "-o", "report.csv"},
+     "writing-report", "report.csv", {}},
+    {"BenchWritingReport", {}, {"bench", "--schemes", "midpoint", "--bases", "tetrahedron",
+                                "--levels", "1", "--normals", "analytic", "--repeats", "1",
+                                "--no-export", "-o", "bench.csv"},
+     "writing-report", "bench.csv", {}},
+};
+
+INSTANTIATE_TEST_SUITE_P(
+    Stages, InterruptAt,
+    ::testing::Combine(::testing::ValuesIn(stop_cases), ::testing::Values(SIGINT, SIGTERM)),
+    [](const auto& param_info) {
+        return std::string(std::get<0>(param_info.param).name) +
+               (std::get<1>(param_info.param) == SIGINT ? "_SIGINT" : "_SIGTERM");
+    });
+
+// The old file survives an interrupted overwrite byte for byte.
+TEST(InterruptAt, ExistingPngSurvivesAnInterruptedOverwrite) {
+    const auto dir = test::test_dir("interrupt");
+    ASSERT_EQ(test::run(SUBDIVKIT_EXE, {"sphere", "--level", "2", "-o", "m.glb"}, dir, dir).status, 0);
+    ASSERT_EQ(test::run(SUBDIVKIT_EXE, {"render", "m.glb", "-o", "out.png"}, dir, dir).status, 0);
+    const std::string before = test::slurp(dir / "out.png");
+    pid_t pid = 0;
+    {
+        const StopAt stop("writing-png");
+        pid = test::spawn(SUBDIVKIT_EXE, {"render", "m.glb", "--size", "64x48", "-o", "out.png"},
+                          dir, dir);
+    }
+    ASSERT_TRUE(wait_until_stopped(pid, dir, "writing-png"));
+    ASSERT_EQ(kill(pid, SIGTERM), 0);
+    const auto r = test::wait_for(pid, dir);
+    EXPECT_EQ(r.signal, SIGTERM);
+    EXPECT_EQ(test::slurp(dir / "out.png"), before);
+}
+
+// Without the variable the hook does nothing: the same command runs to the end.
+TEST(InterruptAt, UnsetStopsNowhere) {
+    const auto dir = test::test_dir("interrupt");
+    const auto r = test::run(SUBDIVKIT_EXE, {"sheet", "--rows", "level=1", "--tile", "32", "-o",
+                                             "sheet.png"}, dir, dir);
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_EQ(r.err.find("stopped at"), std::string::npos);
+    EXPECT_EQ(entries(dir), std::vector<std::string>{"sheet.png"});
+}
+
+// A long write of a .glb, interrupted while its temporary file exists (found by polling the
+// folder: the glTF writer reaches the before-rename hook only after the io split).
 TEST(Interrupt, SigtermWhileWritingRemovesTheTemporaryFile) {
     const auto dir = test::test_dir("interrupt");
     const pid_t pid = test::spawn(SUBDIVKIT_EXE,

@@ -2,6 +2,7 @@
 
 #include "subdivkit/core/error.h"
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -45,6 +46,16 @@ void write_all(const fs::path& file, std::string_view bytes, std::ios::openmode 
 
 }  // namespace
 
+namespace {
+std::atomic<BeforeRenameHook> before_rename_hook{nullptr};
+}  // namespace
+
+void set_before_rename_hook(BeforeRenameHook hook) { before_rename_hook.store(hook); }
+
+void before_rename(const fs::path& temporary, const fs::path& target) {
+    if (const BeforeRenameHook hook = before_rename_hook.load()) hook(temporary, target);
+}
+
 void write_file_atomically(const fs::path& target, std::string_view bytes) {
     if (target.filename().empty()) fail<IOError>(target.string(), ": not a file name");
     if (fs::is_directory(target)) fail<IOError>(target.string(), ": is a folder");
@@ -55,6 +66,7 @@ void write_file_atomically(const fs::path& target, std::string_view bytes) {
     const fs::path tmp = temporary_sibling(target);
     try {
         write_all(tmp, bytes, std::ios::trunc, target);
+        before_rename(tmp, target);
     } catch (...) {
         std::error_code ignored;
         fs::remove(tmp, ignored);
