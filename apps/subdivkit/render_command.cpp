@@ -109,6 +109,7 @@ void run_render(RenderArgs& args) {
     if (args.adaptive.enabled) mesh = adaptive_sphere_buffers(args.adaptive, s, 1.0);
     const bool have_mesh = !args.model.empty() || args.adaptive.enabled;
     render::SceneRenderStats st;
+    stage_reached("rendering");
     const auto image = render::render_scene(s, have_mesh ? &mesh : nullptr,
                                             {.threads = args.threads, .stats = &st});
     {

@@ -21,12 +21,6 @@ add_executable(stress_cli_test stress_cli_test.cpp)
 target_link_libraries(stress_cli_test PRIVATE subdivkit::io vendor::json subdivkit_test_support
                       GTest::gtest_main)
 target_compile_definitions(stress_cli_test PRIVATE SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
-if(SUBDIVKIT_SANITIZE)
-  # Level 11 (16.7 million faces) takes minutes and gigabytes under ASan. Level 9 (25 MB) was
-  # too quick on an idle machine: the run finished before the SIGINT sent after 300 ms. Level
-  # 10 (100 MB) takes seconds under ASan, so the signal lands mid-run.
-  target_compile_definitions(stress_cli_test PRIVATE SUBDIVKIT_INTERRUPT_LEVEL=10)
-endif()
 add_dependencies(stress_cli_test subdivkit_cli)
 subdivkit_target_warnings(stress_cli_test)
 gtest_discover_tests(stress_cli_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES

@@ -21,9 +21,6 @@
 #ifndef SUBDIVKIT_EXE
 #error "SUBDIVKIT_EXE must name the subdivkit executable"
 #endif
-#ifndef SUBDIVKIT_INTERRUPT_LEVEL
-#define SUBDIVKIT_INTERRUPT_LEVEL 11
-#endif
 
 using namespace subdivkit;
 namespace fs = std::filesystem;
@@ -41,19 +38,6 @@ std::vector<std::string> one_config(const std::string& max_faces,
 bool has_temporary(const fs::path& dir, const std::string& target) {
     for (const auto& name : entries(dir))
         if (name.rfind("." + target + ".tmp", 0) == 0) return true;
-    return false;
-}
-
-/// Waits until a temporary file of `target` appears in `dir` (the write has begun) or the
-/// child ends; true when the temporary was seen.
-bool wait_for_temporary(pid_t pid, const fs::path& dir, const std::string& target) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
-    while (std::chrono::steady_clock::now() < deadline) {
-        if (has_temporary(dir, target)) return true;
-        int status = 0;
-        if (waitpid(pid, &status, WNOHANG) == pid) return false;  // (reaped: caller must not wait)
-        std::this_thread::sleep_for(std::chrono::microseconds(500));
-    }
     return false;
 }
 
@@ -186,8 +170,15 @@ TEST_P(InterruptAt, LeavesOnlyWholeFiles) {
 }
 
 const StopCase stop_cases[] = {
-    {"SphereFlatPathSubdividing", {}, {"sphere", "--level", "6", "-o", "out.glb"}, "subdividing",
+    {"SphereDirectPathSubdividing", {}, {"sphere", "--level", "6", "-o", "out.glb"}, "subdividing",
      "", {}},
+    {"SphereWritingGlb", {}, {"sphere", "--level", "3", "-o", "out.glb"}, "writing-glb", "out.glb",
+     {}},
+    // .gltf + .bin: both temporaries are whole before either is renamed; either stop leaves none.
+    {"SphereGltfWritingBin", {}, {"sphere", "--level", "3", "-o", "out.gltf"}, "writing-bin",
+     "out.bin", {}},
+    {"SphereGltfWritingGltf", {}, {"sphere", "--level", "3", "-o", "out.gltf"}, "writing-gltf",
+     "out.gltf", {}},
     {"SphereGenericSubdividing", {}, {"sphere", "--level", "4", "--normals", "area", "-o", "out.glb"},
      "subdividing", "", {}},
     {"SpherePreviewRendering", {},
@@ -250,42 +241,44 @@ TEST(InterruptAt, UnsetStopsNowhere) {
     EXPECT_EQ(entries(dir), std::vector<std::string>{"sheet.png"});
 }
 
-// A long write of a .glb, interrupted while its temporary file exists (found by polling the
-// folder: the glTF writer reaches the before-rename hook only after the io split).
-TEST(Interrupt, SigtermWhileWritingRemovesTheTemporaryFile) {
-    const auto dir = test::test_dir("interrupt");
-    const pid_t pid = test::spawn(SUBDIVKIT_EXE,
-                                  {"sphere", "--level", std::to_string(SUBDIVKIT_INTERRUPT_LEVEL),
-                                   "-o", "out.glb"},
-                                  dir, dir);
-    ASSERT_TRUE(wait_for_temporary(pid, dir, "out.glb")) << "the write never started";
-    ASSERT_EQ(kill(pid, SIGTERM), 0);
-    const auto r = test::wait_for(pid, dir);
-    // Either the signal came first (nothing left), or the rename won the race (a whole file).
-    if (r.signal == SIGTERM) {
-        EXPECT_TRUE(entries(dir).empty());
-    } else {
-        ASSERT_EQ(r.status, 0) << r.err;
-        EXPECT_EQ(entries(dir), std::vector<std::string>{"out.glb"});
-        EXPECT_NO_THROW(io::read_gltf(dir / "out.glb"));
+// An interrupted overwrite of a .gltf and its .bin leaves both old files as they were.
+TEST(InterruptAt, ExistingGltfAndBinSurviveAnInterruptedOverwrite) {
+    for (const char* stage : {"writing-bin", "writing-gltf"}) {
+        SCOPED_TRACE(stage);
+        const auto dir = test::test_dir("interrupt");
+        ASSERT_EQ(test::run(SUBDIVKIT_EXE, {"sphere", "--level", "1", "-o", "out.gltf"}, dir, dir).status, 0);
+        const std::string gltf = test::slurp(dir / "out.gltf"), bin = test::slurp(dir / "out.bin");
+        pid_t pid = 0;
+        {
+            const StopAt stop(stage);
+            pid = test::spawn(SUBDIVKIT_EXE, {"sphere", "--level", "3", "-o", "out.gltf"}, dir, dir);
+        }
+        ASSERT_TRUE(wait_until_stopped(pid, dir, stage));
+        EXPECT_TRUE(has_temporary(dir, "out.gltf"));
+        EXPECT_TRUE(has_temporary(dir, "out.bin"));
+        ASSERT_EQ(kill(pid, SIGINT), 0);
+        const auto r = test::wait_for(pid, dir);
+        EXPECT_EQ(r.signal, SIGINT);
+        EXPECT_EQ(entries(dir), (std::vector<std::string>{"out.bin", "out.gltf"}));
+        EXPECT_EQ(test::slurp(dir / "out.gltf"), gltf);
+        EXPECT_EQ(test::slurp(dir / "out.bin"), bin);
+        EXPECT_EQ(io::read_gltf(dir / "out.gltf").triangle_count(), 16u);  // the old level 1: 4 · 4 faces
     }
 }
 
-TEST(Interrupt, ExistingOutputSurvivesAnInterruptedOverwrite) {
+TEST(InterruptAt, ExistingGlbSurvivesAnInterruptedOverwrite) {
     const auto dir = test::test_dir("interrupt");
     ASSERT_EQ(test::run(SUBDIVKIT_EXE, {"sphere", "--level", "1", "-o", "out.glb"}, dir, dir).status, 0);
     const std::string before = test::slurp(dir / "out.glb");
-    const pid_t pid = test::spawn(SUBDIVKIT_EXE,
-                                  {"sphere", "--level", std::to_string(SUBDIVKIT_INTERRUPT_LEVEL),
-                                   "-o", "out.glb"},
-                                  dir, dir);
-    ASSERT_TRUE(wait_for_temporary(pid, dir, "out.glb")) << "the write never started";
+    pid_t pid = 0;
+    {
+        const StopAt stop("writing-glb");
+        pid = test::spawn(SUBDIVKIT_EXE, {"sphere", "--level", "3", "-o", "out.glb"}, dir, dir);
+    }
+    ASSERT_TRUE(wait_until_stopped(pid, dir, "writing-glb"));
     ASSERT_EQ(kill(pid, SIGTERM), 0);
     const auto r = test::wait_for(pid, dir);
+    EXPECT_EQ(r.signal, SIGTERM);
     EXPECT_EQ(entries(dir), std::vector<std::string>{"out.glb"});
-    if (r.signal == SIGTERM) {
-        EXPECT_EQ(test::slurp(dir / "out.glb"), before);
-    } else {
-        EXPECT_NO_THROW(io::read_gltf(dir / "out.glb"));
-    }
+    EXPECT_EQ(test::slurp(dir / "out.glb"), before);
 }

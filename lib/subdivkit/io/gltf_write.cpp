@@ -27,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "subdivkit/core/atomic_file.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf_model.h"
 #include "subdivkit/version.h"
@@ -286,6 +287,8 @@ public:
     /// one atomic rename. With several, an existing target is first hard-linked (or copied) to
     /// a backup so that a failing later rename can put every earlier target back as it was.
     void commit() {
+        // Every temporary is whole and no target touched yet (core/atomic_file.h).
+        for (const auto& f : files_) core::before_rename(f.tmp, f.target);
         std::size_t done = 0;
         std::error_code ec;
         const bool several = files_.size() > 1;
