@@ -298,9 +298,9 @@ TEST(CliSphereTarget, UnreachableOrBadTargetsExitWith2) {
     const auto dir = scratch_dir();
     const BadTarget cases[] = {
         {{"--max-error", "0.1", "--scheme", "centroid", "--base", "octahedron"}, "meets the target"},
-        {{"--max-error", "-1"}, "--max-error -1"},
+        {{"--max-error", "-1"}, "max error -1"},
         {{"--pixels", "0"}, "pixel size 0"},
-        {{"--max-normal-angle", "1", "--level", "3"}, "--level cannot be combined"}};
+        {{"--max-normal-angle", "1", "--level", "3"}, "level cannot be combined"}};
     for (const auto& c : cases) {
         std::vector<std::string> args{"sphere", "-o", "t.glb"};
         args.insert(args.end(), c.extra.begin(), c.extra.end());
@@ -647,20 +647,25 @@ TEST(CliSphere, GenericAndThreadsGiveTheSameFile) {
     EXPECT_EQ(slurp(dir / "t1.glb"), slurp(dir / "t2.glb"));
     const auto bad = run({"sphere", "--threads", "0", "-o", "t0.glb"}, dir, dir);
     EXPECT_EQ(bad.status, 2);
-    expect_one_line_error(bad, "--threads");
+    expect_one_line_error(bad, "threads 0");
 }
 
-// A request over the memory budget (here: more than any machine has) exits with exactly 2,
-// says how much it needs, and writes nothing.
+// A request over a budget exits with exactly 2, says what it needs, and writes nothing: more
+// memory than any machine has (sphere direct path 138 GiB; compare and bench), and more elements than OpenMesh's int
+// handles hold (generic path), both refused from the closed-form counts.
 TEST(CliSphere, OverTheMemoryBudgetExitsWith2) {
     const auto dir = scratch_dir();
-    for (const std::vector<std::string>& args :
-         {std::vector<std::string>{"sphere", "--base", "icosahedron", "--level", "14", "-o", "big.glb"},
-          std::vector<std::string>{"sphere", "--base", "icosahedron", "--level", "13", "--normals",
-                                   "area", "-o", "big.glb"}}) {
+    const std::pair<std::vector<std::string>, std::string> cases[] = {
+        {{"sphere", "--base", "icosahedron", "--level", "14", "-o", "big.glb"}, "MiB are available"},
+        {{"sphere", "--base", "icosahedron", "--level", "13", "--normals", "area", "-o", "big.glb"},
+         "exceeds OpenMesh's int handles"},
+        // compare and bench hold the deepest level's mesh: level 13, 100 GiB.
+        {{"compare", "--schemes", "midpoint", "--levels", "0-13", "-o", "big.csv"}, "MiB are available"},
+        {{"bench", "--schemes", "midpoint", "--levels", "0-13", "-o", "big.csv"}, "MiB are available"}};
+    for (const auto& [args, message] : cases) {
         const auto r = run(args, dir, dir);
         EXPECT_EQ(r.status, 2) << r.err;
-        expect_one_line_error(r, "MiB are available");
+        expect_one_line_error(r, message);
         EXPECT_TRUE(entries(dir).empty());
     }
 }
