@@ -54,9 +54,17 @@ scene::Scene load_scene(const std::string& scene_path, const SceneOverrides& o, 
     return s;
 }
 
+scene::Scene default_preview_scene() {
+    scene::Scene s;
+    s.image.background = {0.3, 0.3, 0.35};
+    for (auto& light : s.lights) light.ambient = {0.2, 0.2, 0.2};
+    return s;
+}
+
 raster::RenderStats write_preview(const core::MeshBuffers& mesh, const scene::Scene& scene,
                                   const std::string& png_path, int threads) {
     raster::RenderStats stats;
+    stage_reached("rendering");
     const auto image = raster::render(mesh, scene, {.threads = threads, .stats = &stats});
     const PendingOutput pending(png_path);
     raster::write_png(png_path, image);
@@ -101,6 +109,7 @@ void run_render(RenderArgs& args) {
     if (args.adaptive.enabled) mesh = adaptive_sphere_buffers(args.adaptive, s, 1.0);
     const bool have_mesh = !args.model.empty() || args.adaptive.enabled;
     render::SceneRenderStats st;
+    stage_reached("rendering");
     const auto image = render::render_scene(s, have_mesh ? &mesh : nullptr,
                                             {.threads = args.threads, .stats = &st});
     {
