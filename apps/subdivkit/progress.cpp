@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -9,16 +10,12 @@
 
 namespace subdivkit::cli {
 
-namespace {
-
-std::string duration(double seconds) {
-    const auto s = static_cast<long long>(std::llround(seconds));
+std::string format_duration(double seconds) {
+    const auto s = static_cast<long long>(std::llround(std::max(0.0, seconds)));
     if (s < 60) return fmt::format("{} s", s);
     if (s < 3600) return fmt::format("{} min {} s", s / 60, s % 60);
     return fmt::format("{} h {} min", s / 3600, (s % 3600) / 60);
 }
-
-}  // namespace
 
 Progress::Progress(std::string what, std::string unit, std::uint64_t total)
     : what_(std::move(what)), unit_(std::move(unit)), total_(total),
@@ -46,7 +43,7 @@ std::string Progress::line(const std::string& what, const std::string& unit, std
     // The time left at the rate so far, once there is a rate to go by.
     if (done > 0 && done < total && elapsed_s > 0.0)
         out += ", about " +
-               duration(elapsed_s / static_cast<double>(done) * static_cast<double>(total - done)) +
+               format_duration(elapsed_s / static_cast<double>(done) * static_cast<double>(total - done)) +
                " left";
     return out;
 }

@@ -11,6 +11,9 @@
 
 namespace subdivkit::cli {
 
+/// A duration as a person reads it: "42 s", "3 min 5 s", "2 h 10 min".
+std::string format_duration(double seconds);
+
 class Progress {
 public:
     /// `what`: the command or stage; `unit`: what is counted, plural ("meshes", "tiles").

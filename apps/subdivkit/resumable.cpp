@@ -1,6 +1,7 @@
 #include "resumable.h"
 
 #include "interrupt.h"
+#include "progress.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/sweep/journal.h"
@@ -17,16 +18,6 @@
 #include <unistd.h>
 
 namespace subdivkit::cli {
-
-namespace {
-
-std::string duration(double s) {
-    const long n = std::lround(std::max(0.0, s));
-    return n >= 3600 ? fmt::format("{}h{:02d}m", n / 3600, n / 60 % 60)
-                     : fmt::format("{}m{:02d}s", n / 60, n % 60);
-}
-
-}  // namespace
 
 void add_resume_options(CLI::App* cmd, bool& resume, int* threads) {
     cmd->add_flag("--resume", resume,
@@ -49,7 +40,7 @@ std::string run_resumable(const sweep::Plan& plan, const std::string& output, in
         if (!tty) return;
         const double rate = p.seconds > 0 ? static_cast<double>(p.ran) / p.seconds : 0.0;
         const std::string left =
-            rate > 0 ? duration(static_cast<double>(p.to_run - p.ran) / rate) : "?";
+            rate > 0 ? format_duration(static_cast<double>(p.to_run - p.ran) / rate) : "?";
         fmt::print(stderr, "\r{}: {}/{} done, {} failed, {:.1f}/min, {} left  ", plan.kind,
                    p.done, p.total, p.failed, rate * 60, left);
         std::fflush(stderr);
