@@ -38,10 +38,11 @@ def f32(x):
     return struct.unpack("<f", struct.pack("<f", x))[0]
 
 
-def binary(positions=POSITIONS, triangles=TRIANGLES):
-    """POSITION (float32 vec3), NORMAL (the unit positions), uint16 indices, 4-byte aligned."""
+def binary(positions=POSITIONS, triangles=TRIANGLES, normals=None):
+    """POSITION (float32 vec3), NORMAL (the unit positions unless given), uint16 indices,
+    4-byte aligned."""
     pos = b"".join(struct.pack("<3f", *p) for p in positions)
-    nor = b"".join(struct.pack("<3f", *p) for p in positions)
+    nor = b"".join(struct.pack("<3f", *p) for p in (normals or positions))
     idx = b"".join(struct.pack("<3H", *t) for t in triangles)
     idx += b"\0" * ((4 - len(idx) % 4) % 4)
     return pos + nor + idx, len(pos), len(nor), 2 * 3 * len(triangles)
@@ -271,20 +272,74 @@ gltf_with(setp(["nodes", 0, "scale"], [1e39, 1e39, 1e39]), "after the node trans
           "geometry/scale_overflows_float.gltf")
 gltf_with(setp(["meshes", 0, "primitives", 0, "attributes"], {"NORMAL": 1}), "has no POSITION",
           "geometry/missing_position.gltf")
-gltf_with(setp(["meshes", 0, "primitives", 0, "mode"], 5), "is a triangle strip (mode 5)",
-          "geometry/triangle_strip.gltf")
-gltf_with(setp(["meshes", 0, "primitives", 0, "mode"], 6), "is a triangle fan (mode 6)",
-          "geometry/triangle_fan.gltf")
 gltf_with(setp(["meshes", 0, "primitives", 0, "mode"], 9), "mode = 9 is not an integer in [0, 6]",
           "geometry/mode_unknown.gltf")
 gltf_with(setp(["meshes", 0, "primitives", 0, "mode"], 1), "the file holds no triangles",
           "geometry/lines_only.gltf")
 gltf_with(setp(["accessors", 0, "type"], "VEC2"), "only float32 vec3", "geometry/position_vec2.gltf")
-gltf_with(setp(["accessors", 0, "sparse"], {"count": 1, "indices": {"bufferView": 2, "componentType": 5123},
+gltf_with(setp(["accessors", 0, "sparse"], {"count": 1, "indices": {"bufferView": 2, "componentType": 5126},
                                             "values": {"bufferView": 0}}),
-          "uses a sparse accessor", "geometry/sparse_position.gltf")
+          "sparse indices are float32; they must be uint8, uint16 or uint32", "geometry/sparse_float_indices.gltf")
+# The triangle indices 0, 2, 1 as sparse indices: the third does not increase.
+gltf_with(setp(["accessors", 0, "sparse"], {"count": 3, "indices": {"bufferView": 2, "componentType": 5123},
+                                            "values": {"bufferView": 0}}),
+          "sparse: index 2 is 1; sparse indices must increase", "geometry/sparse_indices_not_increasing.gltf")
+gltf_with(setp(["accessors", 0, "sparse"], {"count": 5, "indices": {"bufferView": 2, "componentType": 5123},
+                                            "values": {"bufferView": 0}}),
+          "sparse.count = 5 is not in [1, 4]", "geometry/sparse_count_too_big.gltf")
+zero_normal_bin = binary(normals=[(0.0, 0.0, 0.0)] + POSITIONS[1:])[0]
+gltf_with(setp(["buffers", 0, "uri"], "data:application/octet-stream;base64," + base64.b64encode(zero_normal_bin).decode()),
+          "normal 0 has length 0", "geometry/normal_zero.gltf", base=EMBEDDED)
 gltf_with(setp(["extensionsRequired"], ["KHR_draco_mesh_compression"]), "requires the extension KHR_draco_mesh_compression",
           "geometry/draco_required.gltf")
+
+# ---- readable files with defects the reader reports as warnings (GltfWarning) -----------------
+
+warn_files = {}     # relative path -> bytes
+warn_expected = {}  # relative path -> {"codes": [...], "message": substring of the first}
+
+
+def warn_with(change, codes, message, name, base=EMBEDDED):
+    doc = copy.deepcopy(base)
+    change(doc)
+    warn_files[name] = json.dumps(doc, indent=1).encode()
+    warn_expected[name] = {"codes": codes, "message": message}
+
+
+def with_buffer(bin_bytes):
+    return setp(["buffers", 0, "uri"], "data:application/octet-stream;base64," + base64.b64encode(bin_bytes).decode())
+
+
+# Normals of length 2 and 0.5 (worst |n| - 1 = 1), and one just outside the validator's
+# tolerance of 0.00674 (|n| = 1.007), and one just inside it (1.006, not reported).
+long_normals = [tuple(2 * c for c in POSITIONS[0]), tuple(0.5 * c for c in POSITIONS[1]),
+                tuple(1.007 * c for c in POSITIONS[2]), tuple(1.006 * c for c in POSITIONS[3])]
+warn_with(with_buffer(binary(normals=long_normals)[0]), ["NORMAL_NOT_UNIT"],
+          "accessors[1] (meshes[0].primitives[0] NORMAL): 3 of 4 normals are not unit length "
+          "(worst |n| - 1 = 1, element 0); renormalised on read", "warn/normals_not_unit.gltf")
+warn_with(lambda d: (d["accessors"][0].pop("min"), d["accessors"][0].pop("max")), ["POSITION_WITHOUT_BOUNDS"],
+          "accessors[0] (meshes[0].primitives[0] POSITION) has no min/max", "warn/position_without_bounds.gltf")
+warn_with(setp(["accessors", 0, "max"], [1.0, 1.0, 1.0]), ["MAX_MISMATCH"],
+          "accessors[0] (meshes[0].primitives[0] POSITION): declared max (1, 1, 1) but the data's max is "
+          "(0.816496611, 0.942809045, 0.333333343)", "warn/position_max_mismatch.gltf")
+warn_with(setp(["accessors", 0, "min"], [-1.0, -1.0, -1.0]), ["MIN_MISMATCH"],
+          "accessors[0] (meshes[0].primitives[0] POSITION): declared min (-1, -1, -1) but the data's min is "
+          "(-0.816496611, -0.471404523, -1)", "warn/position_min_mismatch.gltf")
+warn_with(setp(["accessors", 1, "max"], [0.5, 0.5, 0.5]), ["MAX_MISMATCH"],
+          "accessors[1] (meshes[0].primitives[0] NORMAL): declared max (0.5, 0.5, 0.5)", "warn/normal_max_mismatch.gltf")
+
+
+def add_lines_primitive(doc):
+    doc["meshes"][0]["primitives"].append({"attributes": {"POSITION": 0}, "indices": 2, "mode": 1})
+
+
+warn_with(add_lines_primitive, ["PRIMITIVE_SKIPPED"],
+          "meshes[0].primitives[1] (nodes[0]) is lines (mode 1), which holds no triangles; skipped",
+          "warn/lines_skipped.gltf")
+warn_with(lambda d: (setp(["accessors", 0, "max"], [1.0, 1.0, 1.0])(d), d["accessors"][0].pop("min"),
+                     with_buffer(binary(normals=long_normals)[0])(d)),
+          ["POSITION_WITHOUT_BOUNDS", "MAX_MISMATCH", "NORMAL_NOT_UNIT"],
+          "accessors[0] (meshes[0].primitives[0] POSITION) has no min/max", "warn/several.gltf")
 
 # URIs
 for name, uri, error in [
@@ -390,14 +445,19 @@ def main():
             old = json.load(f)
     manifest = {
         "about": "Each file is a valid file (valid/) with one defect; the reader must reject it "
-                 "with an error containing the given text. Written by tools/make_bad_corpus.py; "
-                 "'fuzz' lists inputs found by fuzzing (tools/fuzz.sh), kept by hand.",
+                 "with an error containing the given text. 'warn' lists readable files whose "
+                 "defects must be reported as exactly the given warning codes, the first "
+                 "containing 'message' (and be errors with strict). Written by "
+                 "tools/make_bad_corpus.py; 'fuzz' lists inputs found by fuzzing "
+                 "(tools/fuzz.sh), kept by hand.",
         "gltf": {k: v for k, v in sorted(expected.items()) if not k.startswith("scene/")},
         "scene": {k: v for k, v in sorted(expected.items()) if k.startswith("scene/")},
         "fuzz": old.get("fuzz", {}),
+        "warn": dict(sorted(warn_expected.items())),
         "valid": sorted(k for k in valid if not k.endswith(".bin")),
     }
     outputs = dict(files)
+    outputs.update(warn_files)
     outputs.update(valid)
     outputs["expected.json"] = (json.dumps(manifest, indent=1, ensure_ascii=False) + "\n").encode()
     stale = []

@@ -6,6 +6,7 @@ add_executable(subdivkit_cli
   render_command.cpp
   sheet_command.cpp
   info_command.cpp
+  gltf_input.cpp
   stress_command.cpp
   interrupt.cpp
   compare_command.cpp

@@ -4,6 +4,7 @@
 
 #include "adaptive_sphere.h"
 #include "commands.h"
+#include "gltf_input.h"
 #include "interrupt.h"
 #include "preview.h"
 
@@ -17,6 +18,7 @@
 #include <fmt/core.h>
 
 #include <charconv>
+#include <utility>
 #include <memory>
 #include <string>
 
@@ -74,6 +76,7 @@ struct RenderArgs {
     int threads = 0;
     std::string output = "preview.png";
     AdaptiveArgs adaptive;  // --adaptive: no model; a sphere made for this scene's camera
+    GltfInputArgs input;
 };
 
 void run_render(RenderArgs& args) {
@@ -86,8 +89,10 @@ void run_render(RenderArgs& args) {
     if (args.model.empty() && args.scene.empty() && !args.adaptive.enabled)
         core::fail<core::InvalidInput>("render: give a MODEL, a --scene with \"objects\", or both");
     // The glTF file's lights, camera and material first; the scene file overrides them.
+    const io::GltfReadOptions read_options = args.input.options();
     auto s = load_scene(args.scene, args.overrides,
-                        args.model.empty() ? scene::Scene{} : io::read_gltf_scene(args.model));
+                        args.model.empty() ? scene::Scene{}
+                                           : io::read_gltf_scene(args.model, {}, read_options));
     if (!args.method.empty()) {
         try {
             s.method = scene::parse_method(args.method);
@@ -97,7 +102,11 @@ void run_render(RenderArgs& args) {
         }
     }
     core::MeshBuffers mesh;
-    if (!args.model.empty()) mesh = io::read_gltf(args.model);
+    if (!args.model.empty()) {
+        auto read = io::read_gltf_mesh(args.model, read_options);
+        print_gltf_warnings(args.model, read.warnings);
+        mesh = std::move(read.buffers);
+    }
     if (args.adaptive.enabled) mesh = adaptive_sphere_buffers(args.adaptive, s, 1.0);
     const bool have_mesh = !args.model.empty() || args.adaptive.enabled;
     render::SceneRenderStats st;
@@ -135,6 +144,7 @@ void add_render_command(CLI::App& app) {
                                              "(software rasterizer or Whitted ray tracer)");
     cmd->add_option("model", args->model, "Input mesh, .glb or .gltf (optional when the scene has objects; none with --adaptive)");
     add_adaptive_options(cmd, args->adaptive);
+    add_gltf_input_options(cmd, args->input);
     cmd->add_option("--scene", args->scene,
                     "Scene JSON (docs/SCENE_FORMAT.md), on top of the glTF file's own lights, camera and material");
     cmd->add_option("--method", args->method, "Override the scene's method: raster or raytrace");

@@ -7,6 +7,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -41,12 +42,34 @@ void write_sphere_gltf(const std::filesystem::path& path, const SphereBuffers& s
     io::write_gltf(path, sphere.result.buffers, {.material = material, .embed_buffers = embed_buffers});
 }
 
+io::GltfReadOptions read_options(bool strict, std::optional<std::size_t> scene) {
+    io::GltfReadOptions o;
+    o.strict = strict;
+    o.scene = scene;
+    return o;
+}
+
+/// The reader's warnings as Python UserWarnings (an error when the warnings filter says so).
+void emit_warnings(const std::filesystem::path& path, const std::vector<io::GltfWarning>& warnings) {
+    for (const auto& w : warnings) {
+        const std::string text = path.string() + ": " + w.message;
+        if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1) != 0) throw py::error_already_set();
+    }
+}
+
 /// The file's triangles as a Mesh: positions and normals widened from float32 to double,
-/// welded as the file indexes them. \throw core::IOError as io::read_gltf_mesh does, and
-/// core::TopologyError when the triangles do not form a manifold OpenMesh can hold.
-Mesh read_gltf(const std::filesystem::path& path) {
+/// welded as the file indexes them; the reader's warnings become Python UserWarnings.
+/// \throw core::IOError as io::read_gltf_mesh does, and core::TopologyError when the
+/// triangles do not form a manifold OpenMesh can hold.
+Mesh read_gltf(const std::filesystem::path& path, bool strict, std::optional<std::size_t> scene) {
+    io::GltfMesh read;
+    {
+        py::gil_scoped_release release;
+        read = io::read_gltf_mesh(path, read_options(strict, scene));
+    }
+    emit_warnings(path, read.warnings);
     py::gil_scoped_release release;
-    const auto buffers = io::read_gltf(path);
+    const auto& buffers = read.buffers;
     auto mesh = core::from_arrays<core::TriMesh>(std::span<const float>(buffers.positions),
                                                  std::span<const std::uint32_t>(buffers.indices));
     std::vector<Vec3> normals;
@@ -56,11 +79,11 @@ Mesh read_gltf(const std::filesystem::path& path) {
     return Mesh(std::move(mesh), std::move(normals));
 }
 
-py::dict gltf_info(const std::filesystem::path& path) {
+py::dict gltf_info(const std::filesystem::path& path, bool strict, std::optional<std::size_t> scene) {
     io::GltfSummary s;
     {
         py::gil_scoped_release release;
-        s = io::summarize_gltf(path);
+        s = io::summarize_gltf(path, read_options(strict, scene));
     }
     py::dict d;
     d["generator"] = s.generator;
@@ -79,6 +102,31 @@ py::dict gltf_info(const std::filesystem::path& path) {
     d["min"] = vec3_tuple(s.min);
     d["max"] = vec3_tuple(s.max);
     d["file_bytes"] = s.file_bytes;
+    d["scenes"] = s.scenes;
+    d["extensions_used"] = s.extensions_used;
+    d["extensions_required"] = s.extensions_required;
+    py::list warnings;
+    for (const auto& w : s.warnings) {
+        py::dict wd;
+        wd["code"] = w.code;
+        wd["message"] = w.message;
+        warnings.append(wd);
+    }
+    d["warnings"] = warnings;
+    py::list prims;
+    for (const auto& r : s.drawn) {
+        py::dict pd;
+        pd["node"] = r.node ? py::object(py::int_(*r.node)) : py::object(py::none());
+        pd["mesh"] = r.mesh;
+        pd["primitive"] = r.primitive;
+        pd["mode"] = r.mode;
+        pd["read"] = r.read;
+        pd["triangles"] = r.triangles;
+        pd["attributes"] = r.attributes;
+        pd["ignored"] = r.ignored;
+        prims.append(pd);
+    }
+    d["primitives"] = prims;
     return d;
 }
 
@@ -108,14 +156,16 @@ void bind_io(py::module_& m) {
           py::arg("material") = scene::Material{}, py::arg("embed_buffers") = false);
     m.def("write_gltf", &write_sphere_gltf, py::arg("path"), py::arg("mesh"),
           py::arg("material") = scene::Material{}, py::arg("embed_buffers") = false);
-    m.def("read_gltf", &read_gltf, py::arg("path"));
+    m.def("read_gltf", &read_gltf, py::arg("path"), py::kw_only(), py::arg("strict") = false,
+          py::arg("scene") = std::nullopt);
     m.def("read_gltf_material",
           [](const std::filesystem::path& path) {
               py::gil_scoped_release release;
               return io::read_gltf_mesh(path).material;
           },
           py::arg("path"));
-    m.def("gltf_info", &gltf_info, py::arg("path"));
+    m.def("gltf_info", &gltf_info, py::arg("path"), py::kw_only(), py::arg("strict") = false,
+          py::arg("scene") = std::nullopt);
 }
 
 }  // namespace subdivkit::python

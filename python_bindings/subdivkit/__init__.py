@@ -171,22 +171,29 @@ if hasattr(_core, "write_gltf"):
         """
         _core.write_gltf(path, mesh, material, embed_buffers)
 
-    def read_gltf(path: PathLike) -> Mesh:
-        """The triangles of a glTF/GLB file (default scene, node transforms applied) as one
-        mesh, welded as the file indexes them, positions and normals widened to float64.
+    def read_gltf(path: PathLike, *, strict: bool = False, scene: Optional[int] = None) -> Mesh:
+        """The triangles of a glTF/GLB file (its default scene, or ``scene``; node transforms
+        applied) as one mesh, welded as the file indexes them, positions and normals widened to
+        float64. What the file gets wrong but can be read (normals not of unit length, which are
+        renormalised; POSITION without min/max; min/max that differ from the data; skipped
+        points and lines) is reported as a :class:`UserWarning` each; ``strict=True`` makes
+        them errors.
 
-        Raises :class:`OSError` naming the file for a missing, unreadable or malformed file,
-        and :class:`TopologyError` when its triangles are not a manifold mesh.
+        Raises :class:`OSError` naming the file for a missing, unreadable or malformed file (or
+        any warning, with ``strict``), :class:`ValueError` for a ``scene`` the file does not
+        have, and :class:`TopologyError` when its triangles are not a manifold mesh.
         """
-        return _core.read_gltf(path)
+        return _core.read_gltf(path, strict=strict, scene=scene)
 
     def read_gltf_material(path: PathLike) -> Optional[Material]:
         """The Phong material subdivkit stored in the file's ``extras``, or ``None``."""
         return _core.read_gltf_material(path)
 
-    def gltf_info(path: PathLike) -> dict:
-        """What a glTF file holds (what ``subdivkit info`` prints), as a dict."""
-        return _core.gltf_info(path)
+    def gltf_info(path: PathLike, *, strict: bool = False, scene: Optional[int] = None) -> dict:
+        """What a glTF file holds (what ``subdivkit info --json`` prints), as a dict; its
+        ``warnings`` are dicts of ``code`` and ``message``, its ``primitives`` say per drawn
+        primitive what was read and what was skipped or ignored."""
+        return _core.gltf_info(path, strict=strict, scene=scene)
 
     __all__ += ["Material", "write_gltf", "read_gltf", "read_gltf_material", "gltf_info"]
 

@@ -138,3 +138,24 @@ def test_bad_write_requests_are_value_errors(tmp_path):
     with pytest.raises(ValueError):
         subdivkit.write_gltf(tmp_path / "m.glb", mesh, material=subdivkit.Material(kd=(2.0, 0, 0)))
     assert list(tmp_path.iterdir()) == []
+
+
+def test_reader_warnings_are_user_warnings_and_strict_makes_them_errors(source_dir):
+    bad = source_dir / "tests" / "data" / "bad"
+    path = bad / "warn" / "normals_not_unit.gltf"
+    with pytest.warns(UserWarning, match=r"accessors\[1\] .*3 of 4 normals are not unit length"):
+        mesh = subdivkit.read_gltf(path)
+    np.testing.assert_allclose(np.linalg.norm(mesh.normals[:3], axis=1), 1.0, atol=1e-6)
+    with pytest.raises(OSError, match="strict: warnings are errors"):
+        subdivkit.read_gltf(path, strict=True)
+    info = subdivkit.gltf_info(path)
+    assert [w["code"] for w in info["warnings"]] == ["NORMAL_NOT_UNIT"]
+    assert info["primitives"][0]["attributes"] == ["POSITION", "NORMAL"]
+    # Negative control: the valid tetrahedron warns about nothing, even with strict.
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        subdivkit.read_gltf(bad / "valid" / "tetra.gltf", strict=True)
+    assert subdivkit.gltf_info(bad / "valid" / "tetra.gltf")["warnings"] == []
+    with pytest.raises(ValueError, match="scene 3 does not exist"):
+        subdivkit.read_gltf(bad / "valid" / "tetra.gltf", scene=3)

@@ -12,9 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #ifndef SUBDIVKIT_EXE
 #error "SUBDIVKIT_EXE must name the subdivkit executable"
@@ -173,4 +175,108 @@ TEST(BadGltf, FuzzFindingsStayFixed) {
                                     : error_of<core::IOError>([&] { io::read_gltf(file); });
         EXPECT_NE(msg.find(want), std::string::npos) << name << ": " << msg;
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Readable files with defects: warnings naming the accessor and the figures (expected.json's
+// "warn" section, written by tools/make_bad_corpus.py), errors with strict.
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+std::vector<std::string> codes_of(const std::vector<io::GltfWarning>& warnings) {
+    std::vector<std::string> out;
+    for (const auto& w : warnings) out.push_back(w.code);
+    return out;
+}
+
+std::vector<std::string> expected_codes(const nlohmann::json& entry) {
+    return entry["codes"].get<std::vector<std::string>>();
+}
+
+}  // namespace
+
+TEST(GltfWarnings, EachCorpusFileGivesExactlyItsWarnings) {
+    ASSERT_GE(manifest()["warn"].size(), 7u);
+    for (const auto& [name, expected] : manifest()["warn"].items()) {
+        const auto file = corpus() / name;
+        const auto want = expected["message"].get<std::string>();
+        io::GltfMesh mesh;
+        ASSERT_NO_THROW(mesh = io::read_gltf_mesh(file)) << name;
+        EXPECT_EQ(codes_of(mesh.warnings), expected_codes(expected)) << name;
+        ASSERT_FALSE(mesh.warnings.empty()) << name;
+        EXPECT_NE(mesh.warnings[0].message.find(want), std::string::npos)
+            << name << ": expected '" << want << "', got: " << mesh.warnings[0].message;
+        EXPECT_EQ(mesh.buffers.triangle_count(), 4u) << name;
+        // summarize_gltf reports the same warnings.
+        EXPECT_EQ(codes_of(io::summarize_gltf(file).warnings), expected_codes(expected)) << name;
+        // With strict, the first warning is the error, naming the file.
+        const auto msg = error_of<core::IOError>([&] { io::read_gltf(file, {.strict = true, .scene = {}}); });
+        EXPECT_NE(msg.find(want), std::string::npos) << name << ": " << msg;
+        EXPECT_NE(msg.find(file.filename().string()), std::string::npos) << name << ": " << msg;
+        EXPECT_NE(msg.find("strict"), std::string::npos) << name << ": " << msg;
+    }
+}
+
+TEST(GltfWarnings, ValidFilesGiveNone) {
+    // The negative control of the test above: a correct file raises no warning, strict or not.
+    for (const auto& name : manifest()["valid"]) {
+        const auto file = corpus() / name.get<std::string>();
+        if (file.extension() == ".json") continue;
+        EXPECT_TRUE(io::read_gltf_mesh(file).warnings.empty()) << file;
+        EXPECT_NO_THROW(io::read_gltf(file, {.strict = true, .scene = {}})) << file;
+    }
+}
+
+TEST(GltfWarnings, NonUnitNormalsAreRenormalisedOnRead) {
+    // The corpus file's normals are the unit positions times 2, 0.5, 1.007 and 1.006: the first
+    // three come back as the unit positions (to float rounding), the last, inside the
+    // validator's tolerance, as it is stored.
+    const auto mesh = io::read_gltf(corpus() / "warn" / "normals_not_unit.gltf");
+    const auto valid = io::read_gltf(corpus() / "valid" / "tetra.gltf");
+    ASSERT_EQ(mesh.normals.size(), 12u);
+    for (std::size_t v = 0; v < 3; ++v)
+        for (std::size_t k = 0; k < 3; ++k)
+            EXPECT_NEAR(mesh.normals[3 * v + k], valid.normals[3 * v + k], 1e-7) << v;
+    for (std::size_t k = 0; k < 3; ++k)
+        EXPECT_EQ(mesh.normals[9 + k], static_cast<float>(1.006 * valid.normals[9 + k]));
+}
+
+TEST(BadInputCli, InfoJsonAndStrictReportTheWarnings) {
+    const auto dir = test::test_dir("bad_input");
+    for (const auto& [name, expected] : manifest()["warn"].items()) {
+        const auto file = (corpus() / name).string();
+        const auto want = expected["message"].get<std::string>();
+        const auto info = test::run(SUBDIVKIT_EXE, {"info", "--json", file}, dir, dir);
+        ASSERT_EQ(info.status, 0) << name << ": " << info.err;
+        const auto doc = nlohmann::json::parse(info.out);
+        std::vector<std::string> codes;
+        for (const auto& w : doc["warnings"]) codes.push_back(w["code"].get<std::string>());
+        EXPECT_EQ(codes, expected_codes(expected)) << name;
+        EXPECT_NE(doc["warnings"][0]["message"].get<std::string>().find(want), std::string::npos) << name;
+        EXPECT_EQ(doc["triangles"], 4) << name;
+
+        const auto strict = test::run(SUBDIVKIT_EXE, {"info", "--strict", file}, dir, dir);
+        EXPECT_EQ(strict.status, 3) << name << ": " << strict.err;
+        EXPECT_NE(strict.err.find(want), std::string::npos) << name << ": " << strict.err;
+        EXPECT_EQ(std::count(strict.err.begin(), strict.err.end(), '\n'), 1) << strict.err;
+
+        // render reads the file, saying what is wrong on stderr; with --strict it refuses it
+        // and writes nothing.
+        const auto render = test::run(SUBDIVKIT_EXE, {"render", file, "--size", "32x32", "-o", "out.png"}, dir, dir);
+        EXPECT_EQ(render.status, 0) << name << ": " << render.err;
+        EXPECT_NE(render.err.find("subdivkit: warning: " + file + ": " + want), std::string::npos)
+            << name << ": " << render.err;
+        fs::remove(dir / "out.png");
+        const auto refused = test::run(SUBDIVKIT_EXE, {"render", "--strict", file, "-o", "out.png"}, dir, dir);
+        EXPECT_EQ(refused.status, 3) << name << ": " << refused.err;
+        EXPECT_NE(refused.err.find(want), std::string::npos) << name << ": " << refused.err;
+        EXPECT_TRUE(test::entries(dir).empty()) << name << " left a file behind";
+    }
+    // A valid file: no warning in the JSON, none on stderr.
+    const auto valid = (corpus() / "valid" / "tetra.glb").string();
+    const auto info = test::run(SUBDIVKIT_EXE, {"info", "--json", "--strict", valid}, dir, dir);
+    ASSERT_EQ(info.status, 0) << info.err;
+    EXPECT_TRUE(nlohmann::json::parse(info.out)["warnings"].empty());
+    EXPECT_EQ(info.err, "");
 }

@@ -570,6 +570,15 @@ struct HandGltf {
         doc["accessors"].push_back(acc);
         return static_cast<int>(doc["accessors"].size() - 1);
     }
+    /// Any accessor over `count` elements of the given bytes; `extra` merged into its JSON.
+    int accessor(const void* data, std::size_t bytes, int component, const char* type,
+                 std::size_t count, const json& extra = json::object()) {
+        json acc = {{"bufferView", view(data, bytes, 34962)}, {"componentType", component},
+                    {"count", count}, {"type", type}};
+        acc.update(extra);
+        doc["accessors"].push_back(acc);
+        return static_cast<int>(doc["accessors"].size() - 1);
+    }
     template <class I>
     int indices(const std::vector<I>& idx) {
         json acc = {{"bufferView", view(idx.data(), sizeof(I) * idx.size(), 34963)},
@@ -678,10 +687,20 @@ TEST(GltfRead, MergesTrianglePrimitivesAndSkipsOthers) {
     const fs::path path = out_dir() / "merged.gltf";
     g.save(path);
 
-    const auto got = io::read_gltf(path);
+    const auto read = io::read_gltf_mesh(path);
+    const auto& got = read.buffers;
     EXPECT_EQ(got.vertex_count(), 10u);
     EXPECT_EQ(got.indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3, 4, 5, 6, 7, 8, 9}));
     expect_vec3(got.positions, 9, 5, 6, 5);
+    ASSERT_EQ(read.warnings.size(), 1u);
+    EXPECT_EQ(read.warnings[0].code, "PRIMITIVE_SKIPPED");
+    EXPECT_NE(read.warnings[0].message.find("meshes[0].primitives[2] (nodes[0]) is lines (mode 1)"),
+              std::string::npos) << read.warnings[0].message;
+    ASSERT_EQ(read.primitives.size(), 3u);
+    EXPECT_TRUE(read.primitives[0].read);
+    EXPECT_EQ(read.primitives[1].triangles, 2u);
+    EXPECT_FALSE(read.primitives[2].read);
+    EXPECT_EQ(read.primitives[2].mode, "lines");
 
     const auto s = io::summarize_gltf(path);
     EXPECT_EQ(s.meshes, 1u);
@@ -784,13 +803,23 @@ TEST(GltfRead, RejectsWhatItCannotRead) {
     cycle.save(dir / "cycle.gltf");
     expect_read_error(dir / "cycle.gltf", "node");
 
+}
+
+TEST(GltfRead, NormalsOnSomePrimitivesOnlyAreDroppedWithAWarning) {
     auto some_normals = one_triangle();
     const int nor = some_normals.vec3({0, 0, 1, 0, 0, 1, 0, 0, 1});
     const int pos2 = some_normals.vec3({0, 0, 1, 1, 0, 1, 0, 1, 1});
     some_normals.doc["meshes"][0]["primitives"].push_back(
         {{"attributes", {{"POSITION", pos2}, {"NORMAL", nor}}}});
-    some_normals.save(dir / "some_normals.gltf");
-    expect_read_error(dir / "some_normals.gltf", "some triangle primitives have normals");
+    const auto path = scratch_dir() / "some_normals.gltf";
+    some_normals.save(path);
+    const auto got = io::read_gltf_mesh(path);
+    EXPECT_EQ(got.buffers.triangle_count(), 2u);
+    EXPECT_FALSE(got.buffers.has_normals());
+    ASSERT_EQ(got.warnings.size(), 1u);
+    EXPECT_EQ(got.warnings[0].code, "NORMALS_DROPPED");
+    EXPECT_NE(got.warnings[0].message.find("meshes[0].primitives[0]"), std::string::npos)
+        << got.warnings[0].message;
 }
 
 TEST(GltfSummary, AFileWithoutTrianglesIsEmptyNotAnError) {
@@ -838,4 +867,284 @@ TEST(GltfSummary, DescribesWhatWasWritten) {
         EXPECT_NEAR(s.max[k], 2.0, 1e-6);
         EXPECT_NEAR(s.min[k], -2.0, 1e-6);
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Core-specification conformance: modes, sparse and quantized accessors, scenes, morph targets,
+// skins, extensions (glTF 2.0 §3.6.2, §3.7.2; KHR_mesh_quantization)
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+/// One primitive of `mode` over `positions` (float32, with exact min/max), optionally indexed.
+HandGltf one_primitive(const std::vector<float>& positions, int mode,
+                       const std::vector<std::uint8_t>& idx = {}) {
+    HandGltf g;
+    json prim = {{"attributes", {{"POSITION", g.vec3(positions)}}}, {"mode", mode}};
+    if (!idx.empty()) prim["indices"] = g.indices(idx);
+    g.doc["meshes"] = json::array({{{"primitives", json::array({prim})}}});
+    g.doc["nodes"] = json::array({{{"mesh", 0}}});
+    g.doc["scenes"] = json::array({{{"nodes", {0}}}});
+    return g;
+}
+
+/// The z component of each triangle's (unnormalized) geometric normal.
+std::vector<double> normal_z(const core::MeshBuffers& m) {
+    std::vector<double> out;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+        const float* a = &m.positions[3 * m.indices[3 * t]];
+        const float* b = &m.positions[3 * m.indices[3 * t + 1]];
+        const float* c = &m.positions[3 * m.indices[3 * t + 2]];
+        out.push_back((double{b[0]} - a[0]) * (double{c[1]} - a[1]) - (double{b[1]} - a[1]) * (double{c[0]} - a[0]));
+    }
+    return out;
+}
+
+}  // namespace
+
+// A strip zig-zagging up the plane z = 0 and a fan around the origin, the first triangle of
+// each counter-clockwise: the specification's rules (§3.7.2.1) keep every triangle so.
+TEST(GltfConformance, StripsAndFansBecomeTrianglesWithTheSpecWinding) {
+    const auto dir = scratch_dir();
+    const std::vector<float> strip = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 2, 0};
+    one_primitive(strip, 5).save(dir / "strip.gltf");
+    auto got = io::read_gltf(dir / "strip.gltf");
+    EXPECT_EQ(got.indices, (std::vector<std::uint32_t>{0, 1, 2, 1, 3, 2, 2, 3, 4}));
+    for (double z : normal_z(got)) EXPECT_GT(z, 0);
+
+    // The same strip indexed backwards from a shuffled vertex order: same triangles.
+    one_primitive({0, 2, 0, 1, 1, 0, 0, 1, 0, 1, 0, 0, 0, 0, 0}, 5, {4, 3, 2, 1, 0}).save(dir / "strip_idx.gltf");
+    got = io::read_gltf(dir / "strip_idx.gltf");
+    EXPECT_EQ(got.indices, (std::vector<std::uint32_t>{4, 3, 2, 3, 1, 2, 2, 1, 0}));
+    for (double z : normal_z(got)) EXPECT_GT(z, 0);
+
+    const std::vector<float> fan = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, -1, 1, 0};
+    one_primitive(fan, 6).save(dir / "fan.gltf");
+    got = io::read_gltf(dir / "fan.gltf");
+    EXPECT_EQ(got.indices, (std::vector<std::uint32_t>{1, 2, 0, 2, 3, 0, 3, 4, 0}));
+    for (double z : normal_z(got)) EXPECT_GT(z, 0);
+
+    // Negative control: reading the strip as a list of triangles would flip every other one.
+    one_primitive({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, 4, {}).save(dir / "list.gltf");
+    EXPECT_GT(normal_z(io::read_gltf(dir / "list.gltf"))[1], 0);
+    std::vector<double> naive;
+    for (std::size_t i = 0; i + 2 < 5; ++i) {
+        const float* a = &strip[3 * i];
+        const float* b = &strip[3 * i + 3];
+        const float* c = &strip[3 * i + 6];
+        naive.push_back((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+    }
+    EXPECT_LT(naive[1], 0);
+}
+
+TEST(GltfConformance, PointsAndLineModesAreSkippedByName) {
+    const auto dir = scratch_dir();
+    for (int mode : {0, 1, 2, 3}) {
+        auto g = one_primitive({0, 0, 0, 1, 0, 0, 0, 1, 0}, mode);
+        const int tri = g.vec3({0, 0, 1, 1, 0, 1, 0, 1, 1});
+        g.doc["meshes"][0]["primitives"].push_back({{"attributes", {{"POSITION", tri}}}});
+        const auto path = dir / ("mode" + std::to_string(mode) + ".gltf");
+        g.save(path);
+        const auto got = io::read_gltf_mesh(path);
+        EXPECT_EQ(got.buffers.triangle_count(), 1u) << mode;
+        ASSERT_EQ(got.warnings.size(), 1u) << mode;
+        EXPECT_NE(got.warnings[0].message.find("meshes[0].primitives[0] (nodes[0]) is"), std::string::npos)
+            << got.warnings[0].message;
+        EXPECT_NE(got.warnings[0].message.find("(mode " + std::to_string(mode) + ")"), std::string::npos);
+        EXPECT_THROW(io::read_gltf(path, {.strict = true, .scene = {}}), core::IOError) << mode;
+    }
+}
+
+// POSITION sparse over a dense view (elements 1 and 3 replaced; uint8 sparse indices), NORMAL
+// sparse with no buffer view at all (zeros, then element 0..2 replaced), and sparse indices.
+TEST(GltfConformance, SparseAccessorsReplaceTheirElements) {
+    HandGltf g;
+    const std::vector<float> dense = {0, 0, 0, 9, 9, 9, 0, 1, 0, 9, 9, 9};
+    const std::vector<std::uint8_t> at = {1, 3};
+    const std::vector<float> values = {1, 0, 0, 1, 1, 0};
+    const int v_dense = g.view(dense.data(), 4 * dense.size(), 34962);
+    const int v_at = g.view(at.data(), at.size(), 0);
+    const int v_values = g.view(values.data(), 4 * values.size(), 0);
+    for (auto& v : g.doc["bufferViews"]) v.erase("target");
+    g.doc["accessors"].push_back({{"bufferView", v_dense}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"},
+                                  {"min", {0, 0, 0}}, {"max", {1, 1, 0}},
+                                  {"sparse", {{"count", 2}, {"indices", {{"bufferView", v_at}, {"componentType", 5121}}},
+                                              {"values", {{"bufferView", v_values}}}}}});
+    const std::vector<std::uint16_t> n_at = {0, 1, 2, 3};
+    const std::vector<float> n_values = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
+    const int v_nat = g.view(n_at.data(), 2 * n_at.size(), 0);
+    const int v_nval = g.view(n_values.data(), 4 * n_values.size(), 0);
+    g.doc["bufferViews"][static_cast<std::size_t>(v_nat)].erase("target");
+    g.doc["bufferViews"][static_cast<std::size_t>(v_nval)].erase("target");
+    g.doc["accessors"].push_back({{"componentType", 5126}, {"count", 4}, {"type", "VEC3"},
+                                  {"sparse", {{"count", 4}, {"indices", {{"bufferView", v_nat}, {"componentType", 5123}}},
+                                              {"values", {{"bufferView", v_nval}, {"byteOffset", 0}}}}}});
+    // Indices 0 1 2 0 0 0, sparse: elements 4, 5 become 2, 3.
+    const std::vector<std::uint16_t> idx = {0, 1, 2, 0, 0, 0};
+    const std::vector<std::uint32_t> i_at = {4, 5};
+    const std::vector<std::uint16_t> i_val = {2, 3};
+    const int v_idx = g.view(idx.data(), 2 * idx.size(), 0);
+    const int v_iat = g.view(i_at.data(), 4 * i_at.size(), 0);
+    const int v_ival = g.view(i_val.data(), 2 * i_val.size(), 0);
+    for (int v : {v_idx, v_iat, v_ival}) g.doc["bufferViews"][static_cast<std::size_t>(v)].erase("target");
+    g.doc["accessors"].push_back({{"bufferView", v_idx}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"},
+                                  {"sparse", {{"count", 2}, {"indices", {{"bufferView", v_iat}, {"componentType", 5125}}},
+                                              {"values", {{"bufferView", v_ival}}}}}});
+    g.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}},
+                                                                 {"indices", 2}}})}}});
+    g.doc["nodes"] = json::array({{{"mesh", 0}}});
+    g.doc["scenes"] = json::array({{{"nodes", {0}}}});
+    const auto path = scratch_dir() / "sparse.gltf";
+    g.save(path);
+    const auto got = io::read_gltf_mesh(path);
+    EXPECT_TRUE(got.warnings.empty()) << got.warnings.front().message;
+    EXPECT_EQ(got.buffers.positions, (std::vector<float>{0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0}));
+    EXPECT_EQ(got.buffers.normals, n_values);
+    EXPECT_EQ(got.buffers.indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}));
+
+    // Declared bounds are those of the data after the substitution: the dense 9s would be
+    // reported (negative control of the bounds check on sparse data).
+    g.doc["accessors"][0]["max"] = {9, 9, 9};
+    g.save(path);
+    const auto wrong = io::read_gltf_mesh(path);
+    ASSERT_EQ(wrong.warnings.size(), 1u);
+    EXPECT_EQ(wrong.warnings[0].code, "MAX_MISMATCH");
+}
+
+// KHR_mesh_quantization: int16 positions (not normalized) scaled by the node, int8 normalized
+// normals, uint16 normalized positions; min/max in the stored integers.
+TEST(GltfConformance, QuantizedAndNormalizedAttributes) {
+    HandGltf g;
+    const std::vector<std::int16_t> pos = {0, 0, 0, 0, 100, 0, 0, 0, 0, 100, 0, 0, 0, 100, 0, 0};  // stride 8
+    const int v = g.view(pos.data(), 2 * pos.size(), 34962);
+    g.doc["bufferViews"][static_cast<std::size_t>(v)]["byteStride"] = 8;
+    g.doc["accessors"].push_back({{"bufferView", v}, {"componentType", 5122}, {"count", 3}, {"type", "VEC3"},
+                                  {"min", {0, 0, 0}}, {"max", {100, 100, 0}}});
+    const std::vector<std::int8_t> nor = {0, 0, 127, 0, -128, 0, 0, 0, 0, 127, 0, 0};  // stride 4
+    const int vn = g.view(nor.data(), nor.size(), 34962);
+    g.doc["bufferViews"][static_cast<std::size_t>(vn)]["byteStride"] = 4;
+    g.doc["accessors"].push_back({{"bufferView", vn}, {"componentType", 5120}, {"normalized", true},
+                                  {"count", 3}, {"type", "VEC3"}});
+    const std::vector<std::uint16_t> upos = {0, 0, 0, 65535, 0, 0, 0, 65535, 0};
+    g.accessor(upos.data(), 2 * upos.size(), 5123, "VEC3", 3,
+               {{"normalized", true}, {"min", {0, 0, 0}}, {"max", {65535, 65535, 0}}});
+    g.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}},
+                                                                {{"attributes", {{"POSITION", 2}}}}})}}});
+    g.doc["nodes"] = json::array({{{"mesh", 0}, {"scale", {0.01, 0.01, 0.01}}}});
+    g.doc["scenes"] = json::array({{{"nodes", {0}}}});
+    g.doc["extensionsUsed"] = {"KHR_mesh_quantization"};
+    g.doc["extensionsRequired"] = {"KHR_mesh_quantization"};
+    const auto path = scratch_dir() / "quantized.gltf";
+    g.save(path);
+    const auto got = io::read_gltf_mesh(path);
+    EXPECT_EQ(got.warnings.size(), 1u);  // NORMALS_DROPPED: the second primitive has none
+    const auto& b = got.buffers;
+    ASSERT_EQ(b.vertex_count(), 6u);
+    expect_vec3(b.positions, 0, 0, 0, 0);
+    expect_vec3(b.positions, 1, 1, 0, 0);
+    expect_vec3(b.positions, 2, 0, 1, 0);
+    expect_vec3(b.positions, 4, 0.01, 0, 0, 1e-7);  // 65535/65535 · 0.01
+    expect_vec3(b.positions, 5, 0, 0.01, 0, 1e-7);
+    EXPECT_FALSE(b.has_normals());
+
+    // The first primitive alone keeps its normals.
+    g.doc["meshes"][0]["primitives"].erase(1);
+    g.save(path);
+    const auto alone = io::read_gltf_mesh(path);
+    EXPECT_TRUE(alone.warnings.empty()) << alone.warnings.front().message;
+    expect_vec3(alone.buffers.normals, 0, 0, 0, 1);
+    expect_vec3(alone.buffers.normals, 1, -1, 0, 0);  // −128 clamps to −1 (§3.11)
+    expect_vec3(alone.buffers.normals, 2, 0, 1, 0);
+}
+
+TEST(GltfConformance, SceneIndexChoosesAScene) {
+    auto g = one_primitive({0, 0, 0, 1, 0, 0, 0, 1, 0}, 4);
+    g.doc["nodes"].push_back({{"mesh", 0}, {"translation", {0, 0, 5}}});
+    g.doc["scenes"].push_back({{"nodes", {1}}});
+    g.doc["scene"] = 0;
+    const auto path = scratch_dir() / "scenes.gltf";
+    g.save(path);
+    EXPECT_EQ(io::read_gltf(path).positions[2], 0.0f);
+    EXPECT_EQ(io::read_gltf(path, {.strict = false, .scene = 1}).positions[2], 5.0f);
+    EXPECT_EQ(io::summarize_gltf(path, {.strict = false, .scene = 1}).max[2], 5.0);
+    EXPECT_EQ(io::summarize_gltf(path).scenes, 2u);
+    try {
+        io::read_gltf(path, {.strict = false, .scene = 2});
+        ADD_FAILURE() << "scene 2 was read";
+    } catch (const core::InvalidInput& e) {
+        EXPECT_NE(std::string(e.what()).find("scene 2 does not exist (the file has 2 scenes)"), std::string::npos)
+            << e.what();
+    }
+}
+
+// SimpleMorph's arrangement: a triangle, two targets moving one vertex each; the mesh's
+// weights apply unless the node has its own (§3.7.2.2).
+TEST(GltfConformance, MorphTargetsTakeTheirDefaultWeights) {
+    HandGltf g;
+    const int base = g.vec3({0, 0, 0, 1, 0, 0, 0.5f, 0.5f, 0});
+    const int t0 = g.vec3({0, 0, 0, 0, 0, 0, 0, 1, 0});   // moves the apex up by 1
+    const int t1 = g.vec3({0, 0, 0, 1, 0, 0, 0, 0, 0});   // moves the second vertex right by 1
+    const int nor = g.vec3({0, 0, 1, 0, 0, 1, 0, 0, 1});
+    const int dn = g.vec3({1, 0, 0, 1, 0, 0, 1, 0, 0});   // tilts the normals towards +x
+    g.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", base}, {"NORMAL", nor}}},
+                                                                 {"targets", json::array({{{"POSITION", t0}, {"NORMAL", dn}},
+                                                                                          {{"POSITION", t1}}})}}})},
+                                    {"weights", {0.5, 0.5}}}});
+    g.doc["nodes"] = json::array({{{"mesh", 0}}});
+    g.doc["scenes"] = json::array({{{"nodes", {0}}}});
+    const auto path = scratch_dir() / "morph.gltf";
+    g.save(path);
+    auto got = io::read_gltf_mesh(path);
+    EXPECT_TRUE(got.warnings.empty());
+    expect_vec3(got.buffers.positions, 1, 1.5, 0, 0);
+    expect_vec3(got.buffers.positions, 2, 0.5, 1.0, 0);
+    const double r = 1 / std::sqrt(1.25);  // (0.5, 0, 1) normalized
+    expect_vec3(got.buffers.normals, 0, 0.5 * r, 0, r);
+
+    g.doc["nodes"][0]["weights"] = {1.0, 0.0};
+    g.save(path);
+    got = io::read_gltf_mesh(path);
+    expect_vec3(got.buffers.positions, 1, 1, 0, 0);
+    expect_vec3(got.buffers.positions, 2, 0.5, 1.5, 0);
+
+    g.doc["nodes"][0]["weights"] = {1.0};
+    g.save(path);
+    EXPECT_THROW(io::read_gltf(path), core::IOError);  // 2 targets, 1 weight
+}
+
+TEST(GltfConformance, SkinsAreNotAppliedAndSaySo) {
+    auto g = one_primitive({0, 0, 0, 1, 0, 0, 0, 1, 0}, 4);
+    g.doc["nodes"] = json::array({{{"mesh", 0}, {"skin", 0}, {"translation", {0, 0, 2}}}, json::object()});
+    g.doc["scenes"] = json::array({{{"nodes", {0, 1}}}});
+    g.doc["skins"] = json::array({{{"joints", {1}}}});
+    const auto path = scratch_dir() / "skin.gltf";
+    g.save(path);
+    const auto got = io::read_gltf_mesh(path);
+    ASSERT_EQ(got.warnings.size(), 1u);
+    EXPECT_EQ(got.warnings[0].code, "SKIN_NOT_APPLIED");
+    EXPECT_NE(got.warnings[0].message.find("nodes[0] has skins[0]"), std::string::npos) << got.warnings[0].message;
+    EXPECT_EQ(got.buffers.positions[2], 2.0f);
+}
+
+TEST(GltfConformance, CompressionIsRefusedOtherRequiredExtensionsAreListed) {
+    const auto dir = scratch_dir();
+    for (const char* ext : {"KHR_draco_mesh_compression", "EXT_meshopt_compression"}) {
+        auto g = one_primitive({0, 0, 0, 1, 0, 0, 0, 1, 0}, 4);
+        g.doc["extensionsUsed"] = {ext};
+        g.doc["extensionsRequired"] = {ext};
+        g.save(dir / "compressed.gltf");
+        expect_read_error(dir / "compressed.gltf", std::string("requires the extension ") + ext);
+    }
+    auto g = one_primitive({0, 0, 0, 1, 0, 0, 0, 1, 0}, 4);
+    g.doc["extensionsUsed"] = {"KHR_texture_transform", "KHR_materials_unlit"};
+    g.doc["extensionsRequired"] = {"KHR_texture_transform"};
+    g.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = g.accessor(
+        std::vector<float>{0, 0, 1, 0, 0, 1}.data(), 24, 5126, "VEC2", 3);
+    g.save(dir / "texture_transform.gltf");
+    const auto s = io::summarize_gltf(dir / "texture_transform.gltf");
+    EXPECT_EQ(s.triangles, 1u);
+    EXPECT_EQ(s.extensions_required, (std::vector<std::string>{"KHR_texture_transform"}));
+    ASSERT_EQ(s.drawn.size(), 1u);
+    EXPECT_EQ(s.drawn[0].attributes, (std::vector<std::string>{"POSITION"}));
+    EXPECT_EQ(s.drawn[0].ignored, (std::vector<std::string>{"TEXCOORD_0"}));
 }

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace subdivkit::io {
 
@@ -40,33 +41,72 @@ double phong_roughness(double shininess);
 void write_gltf(const std::filesystem::path& path, const core::MeshBuffers& mesh,
                 const GltfWriteOptions& opts = {});
 
+/// How read_gltf_mesh reads a file.
+struct GltfReadOptions {
+    /// Every warning is an error: the read throws core::IOError naming the first one.
+    bool strict = false;
+    /// The scene to read; empty: the file's default scene (scene 0 when none is named).
+    std::optional<std::size_t> scene;
+};
+
+/// Something a file gets wrong that the reader can still read (or repair), or a part of the
+/// file it leaves out. `message` names the object (e.g. "accessors[1] (meshes[0].primitives[0]
+/// NORMAL)") and the figures; it does not name the file.
+struct GltfWarning {
+    /// NORMAL_NOT_UNIT (renormalised on read), POSITION_WITHOUT_BOUNDS, MIN_MISMATCH,
+    /// MAX_MISMATCH, PRIMITIVE_SKIPPED (points or lines), SKIN_NOT_APPLIED, NORMALS_DROPPED
+    /// (some primitives have none).
+    std::string code;
+    std::string message;
+};
+
+/// What the reader did with one primitive drawn by the scene (one entry per node that draws
+/// it; `node` is empty for the meshes of a file without scenes).
+struct GltfPrimitiveReport {
+    std::optional<std::size_t> node;
+    std::size_t mesh = 0, primitive = 0;
+    std::string mode;                     // "triangles", "triangle strip", "lines", …
+    bool read = false;                    // false: skipped (no triangles in it)
+    std::size_t triangles = 0;
+    std::vector<std::string> attributes;  // the attributes read, e.g. "POSITION", "NORMAL"
+    std::vector<std::string> ignored;     // attributes, targets, skins, extensions not used
+};
+
 /// A glTF file's triangles merged into one mesh, and the Phong material we wrote, if any.
 struct GltfMesh {
     core::MeshBuffers buffers;
     /// From `extras.phong` of the first triangle primitive's material that has a material;
     /// empty when that material has no (complete) Phong extras.
     std::optional<scene::Material> material;
+    /// In the order met; each defect once per accessor.
+    std::vector<GltfWarning> warnings;
+    std::vector<GltfPrimitiveReport> primitives;
 };
 
-/// Reads every triangle primitive (mode 4 or absent) of the meshes reachable from the default
-/// scene (scene 0 when none is named; all meshes untransformed when there is no scene), with
-/// node transforms applied to positions and the normal matrix to normals (renormalized).
+/// Reads every triangle primitive of the meshes reachable from the chosen scene (see
+/// GltfReadOptions; all meshes untransformed when there is no scene), with node transforms
+/// applied to positions and the normal matrix to normals (renormalized).
 /// Accepts `.glb` and `.gltf` (told apart by content), indexed or not, uint8/16/32 indices,
-/// float32 POSITION and NORMAL; points and lines are skipped. The file is checked against the
-/// glTF 2.0 structure before tinygltf parses it (see gltf_validate.cpp).
+/// float32 POSITION and NORMAL. The file is checked against the glTF 2.0 structure before
+/// tinygltf parses it (see gltf_validate.cpp).
+/// What the file gets wrong but can be read is a warning (GltfWarning): normals that are not
+/// unit length (|n| − 1 beyond the Khronos validator's 0.00674; renormalised), POSITION without
+/// min/max, min/max that differ from the data. Points and lines are skipped with a warning.
 /// \throw core::IOError naming the file and the problem: missing or unparsable file, no
-///        triangles, triangle strips or fans, an attribute of another type, a non-finite
-///        coordinate, an index out of range, a reference to a missing object, a node cycle, a
-///        singular transform, normals on some primitives only.
-GltfMesh read_gltf_mesh(const std::filesystem::path& path);
+///        triangles, an attribute of another type, a non-finite coordinate, an index out of
+///        range, a reference to a missing object, a node cycle, a singular transform, a zero
+///        normal; with `opts.strict`, any warning.
+/// \throw core::InvalidInput for an `opts.scene` the file does not have.
+GltfMesh read_gltf_mesh(const std::filesystem::path& path, const GltfReadOptions& opts = {});
 
-/// `read_gltf_mesh(path).buffers`.
-core::MeshBuffers read_gltf(const std::filesystem::path& path);
+/// `read_gltf_mesh(path, opts).buffers`.
+core::MeshBuffers read_gltf(const std::filesystem::path& path, const GltfReadOptions& opts = {});
 
 /// What a glTF file holds, for `subdivkit info`.
 struct GltfSummary {
     std::string generator, version;
     std::size_t meshes = 0, primitives = 0, nodes = 0, materials = 0, lights = 0, cameras = 0;
+    std::size_t scenes = 0;
     std::size_t vertices = 0, triangles = 0;
     bool has_normals = false;
     bool has_phong_material = false;  // read_gltf_mesh finds our Phong extras
@@ -74,11 +114,16 @@ struct GltfSummary {
     OpenMesh::Vec3d min{0.0}, max{0.0};
     std::size_t file_bytes = 0;      // the .gltf or .glb itself
     std::size_t external_bytes = 0;  // buffers in other files (a .gltf's sidecar .bin)
+    std::vector<std::string> extensions_used, extensions_required;
+    std::vector<GltfWarning> warnings;             // as read_gltf_mesh gives them
+    std::vector<GltfPrimitiveReport> drawn;        // as read_gltf_mesh gives them
 };
-/// Counts come from the file; vertices, triangles, normals and the bounding box are those of
-/// `read_gltf_mesh` (default scene, transforms applied). A valid file without triangles (only
-/// points or lines, or no meshes) gives zero vertices and triangles and a zero box.
-/// \throw core::IOError as read_gltf_mesh does, except for having no triangles.
-GltfSummary summarize_gltf(const std::filesystem::path& path);
+/// Counts come from the file; vertices, triangles, normals, the bounding box, the warnings and
+/// the primitive reports are those of `read_gltf_mesh(path, opts)`. A valid file without
+/// triangles (only points or lines, or no meshes) gives zero vertices and triangles and a
+/// zero box.
+/// \throw core::IOError (core::InvalidInput) as read_gltf_mesh does, except for having no
+///        triangles.
+GltfSummary summarize_gltf(const std::filesystem::path& path, const GltfReadOptions& opts = {});
 
 }  // namespace subdivkit::io

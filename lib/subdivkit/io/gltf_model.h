@@ -52,15 +52,18 @@ Mat4 local_matrix(const tinygltf::Node& node, const std::filesystem::path& path,
 /// when none is named), parents before children, `world` the product of the local matrices
 /// from the root. Returns false, visiting nothing, when the file has no scene.
 /// \throw core::IOError for a missing default scene, a missing node or a node cycle.
+/// `scene` picks another scene than the default.
+/// \throw core::InvalidInput for a `scene` the file does not have.
 bool walk_default_scene(
     const tinygltf::Model& model, const std::filesystem::path& path, const char* who,
-    const std::function<void(std::size_t, const tinygltf::Node&, const Mat4&)>& visit);
+    const std::function<void(std::size_t, const tinygltf::Node&, const Mat4&)>& visit,
+    std::optional<std::size_t> scene = std::nullopt);
 
 /// The triangles of the default scene (every mesh untransformed when there is no scene), as
 /// read_gltf_mesh documents; `require_triangles`: a file without any is an error (read_gltf)
 /// or just empty (summaries).
 GltfMesh read_model(const tinygltf::Model& model, const std::filesystem::path& path,
-                    bool require_triangles);
+                    bool require_triangles, const GltfReadOptions& opts = {});
 
 /// The glTF material write_gltf stores for `m`: PBR fields for every viewer, the Phong values
 /// themselves in extras.phong (mapping in gltf_material.cpp).

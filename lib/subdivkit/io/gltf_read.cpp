@@ -11,7 +11,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <iomanip>
 #include <limits>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -39,112 +42,92 @@ const char* component_name(int type) {
     }
 }
 
-// Each check below throws IOError naming the file, the object and the reason.
-
-const tinygltf::Accessor& checked_accessor(const tinygltf::Model& model, int index,
-                                           const fs::path& path, const std::string& what) {
-    if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
-        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " refers to accessor ", index,
-                                  " of ", model.accessors.size());
-    const auto& acc = model.accessors[static_cast<std::size_t>(index)];
-    if (acc.sparse.isSparse)
-        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " uses a sparse accessor, "
-                                  "which is not supported");
-    if (acc.bufferView < 0 || static_cast<std::size_t>(acc.bufferView) >= model.bufferViews.size())
-        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " has no valid buffer view");
-    const auto& view = model.bufferViews[static_cast<std::size_t>(acc.bufferView)];
-    if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size())
-        core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": buffer view ",
-                                  acc.bufferView, " refers to buffer ", view.buffer, " of ",
-                                  model.buffers.size());
-    return acc;
-}
-
-// Bounds of one accessor's bytes inside its buffer: start, stride, element size.
-struct Span {
-    const unsigned char* base;
-    std::size_t stride;
-};
-
-Span checked_span(const tinygltf::Model& model, const tinygltf::Accessor& acc,
-                  std::size_t element_bytes, const fs::path& path, const std::string& what) {
-    const auto& view = model.bufferViews[static_cast<std::size_t>(acc.bufferView)];
-    const auto& buffer = model.buffers[static_cast<std::size_t>(view.buffer)];
-    const std::size_t stride = view.byteStride ? view.byteStride : element_bytes;
-    if (stride < element_bytes)
-        core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": byte stride ", stride,
-                                  " is smaller than an element (", element_bytes, " bytes)");
-    if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
-        core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": buffer view ",
-                                  acc.bufferView, " (offset ", view.byteOffset, ", length ",
-                                  view.byteLength, ") runs past its buffer of ",
-                                  buffer.data.size(), " bytes");
-    if (acc.count > 0) {
-        // Written so that no product can overflow: (count − 1)·stride + element ≤ room.
-        const std::size_t room = acc.byteOffset > view.byteLength ? 0 : view.byteLength - acc.byteOffset;
-        if (acc.byteOffset > view.byteLength || room < element_bytes ||
-            (acc.count - 1) > (room - element_bytes) / stride)
-            core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": ", acc.count,
-                                      " elements from offset ", acc.byteOffset,
-                                      " run past buffer view ", acc.bufferView, " of ",
-                                      view.byteLength, " bytes");
+const char* mode_name(int mode) {
+    switch (mode) {
+        case TINYGLTF_MODE_POINTS: return "points";
+        case TINYGLTF_MODE_LINE: return "lines";
+        case TINYGLTF_MODE_LINE_LOOP: return "line loop";
+        case TINYGLTF_MODE_LINE_STRIP: return "line strip";
+        case TINYGLTF_MODE_TRIANGLES: return "triangles";
+        case TINYGLTF_MODE_TRIANGLE_STRIP: return "triangle strip";
+        case TINYGLTF_MODE_TRIANGLE_FAN: return "triangle fan";
+        default: return "unknown";
     }
-    return {buffer.data.data() + view.byteOffset + acc.byteOffset, stride};
 }
 
-std::vector<float> read_vec3(const tinygltf::Model& model, int index, const fs::path& path,
-                             const std::string& what) {
-    const auto& acc = checked_accessor(model, index, path, what);
-    if (acc.type != TINYGLTF_TYPE_VEC3 || acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT)
-        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " is ",
-                                  component_name(acc.componentType), " with ",
-                                  tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type)),
-                                  " components; only float32 vec3 is supported");
-    if (acc.normalized)
-        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " is marked normalized");
-    const auto span = checked_span(model, acc, 12, path, what);
-    std::vector<float> out(3 * acc.count);
-    for (std::size_t i = 0; i < acc.count; ++i)
-        std::memcpy(&out[3 * i], span.base + i * span.stride, 12);
-    return out;
-}
-
-std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int index,
-                                        std::size_t vertices, const fs::path& path,
-                                        const std::string& what) {
-    const auto& acc = checked_accessor(model, index, path, what);
-    if (acc.type != TINYGLTF_TYPE_SCALAR)
-        core::fail<core::IOError>("read_gltf: ", path, ": ", what, " are not scalars");
-    std::size_t bytes = 0;
-    switch (acc.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: bytes = 1; break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: bytes = 2; break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: bytes = 4; break;
-        default:
-            core::fail<core::IOError>("read_gltf: ", path, ": ", what, " are ",
-                                      component_name(acc.componentType),
-                                      "; indices must be uint8, uint16 or uint32");
+std::size_t component_bytes(int type) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+        default: return 0;
     }
-    const auto span = checked_span(model, acc, bytes, path, what);
-    std::vector<std::uint32_t> out(acc.count);
-    for (std::size_t i = 0; i < acc.count; ++i) {
-        const unsigned char* p = span.base + i * span.stride;
-        std::uint32_t v = 0;
-        if (bytes == 1) {
-            v = *p;
-        } else if (bytes == 2) {
-            std::uint16_t s;
-            std::memcpy(&s, p, 2);
-            v = s;
-        } else {
-            std::memcpy(&v, p, 4);
+}
+
+// One component as stored (not normalized), converted to T (exact for every type the callers
+// allow: 8- and 16-bit integers and float32 to float, unsigned integers to uint32).
+template <class T>
+T decode(const unsigned char* p, int type) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: {
+            std::int8_t v;
+            std::memcpy(&v, p, 1);
+            return static_cast<T>(v);
         }
-        if (v >= vertices)
-            core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": index ", i, " is ", v,
-                                      " but the primitive has ", vertices, " vertices");
-        out[i] = v;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return static_cast<T>(*p);
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            std::int16_t v;
+            std::memcpy(&v, p, 2);
+            return static_cast<T>(v);
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            std::uint16_t v;
+            std::memcpy(&v, p, 2);
+            return static_cast<T>(v);
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+            std::uint32_t v;
+            std::memcpy(&v, p, 4);
+            return static_cast<T>(v);
+        }
+        default: {
+            float v;
+            std::memcpy(&v, p, 4);
+            return static_cast<T>(v);
+        }
     }
-    return out;
+}
+
+// A normalized integer as the glTF specification maps it to [-1, 1] or [0, 1] (§3.11).
+float dequantize(float c, int type) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: return std::max(c / 127.0f, -1.0f);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return c / 255.0f;
+        case TINYGLTF_COMPONENT_TYPE_SHORT: return std::max(c / 32767.0f, -1.0f);
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return c / 65535.0f;
+        default: return c;
+    }
+}
+
+std::string figures(const float* v, std::size_t n) {
+    std::ostringstream os;
+    os.precision(9);  // enough to tell any two floats apart
+    os << '(';
+    for (std::size_t k = 0; k < n; ++k) os << (k ? ", " : "") << v[k];
+    os << ')';
+    return os.str();
+}
+
+std::string figures(const std::vector<double>& v) {
+    std::ostringstream os;
+    os.precision(9);
+    os << '(';
+    for (std::size_t k = 0; k < v.size(); ++k) os << (k ? ", " : "") << v[k];
+    os << ')';
+    return os.str();
 }
 
 // Inverse transpose of the upper 3x3 (row-major result), for normals.
@@ -161,89 +144,392 @@ std::array<double, 9> normal_matrix(const Mat4& m, const fs::path& path) {
             (b * f - c * e) / det, -(a * f - c * d) / det, (a * e - b * d) / det};
 }
 
-// Appends triangle primitives to `out`, transformed to world space.
-struct Triangles {
+// An accessor's elements, `width` components each, as stored (integers not yet normalized).
+template <class T>
+struct Raw {
+    std::vector<T> values;
+    std::size_t width = 0;
+    int component = 0;
+    bool normalized = false;
+};
+
+// The triangles of the chosen scene, appended to `out` in world space; every check throws
+// IOError naming the file, the object and the reason, and every defect the reader can live
+// with is a warning (once per accessor).
+struct Reader {
     const tinygltf::Model& model;
     const fs::path& path;
     GltfMesh& out;
-    bool normals_seen = false, normals_missing = false;
+    std::set<std::pair<int, std::string>> reported;  // (accessor, warning code) said once
+    std::vector<std::string> with_normals, without_normals;
+    bool material_seen = false;
 
-    void require_finite(const std::vector<float>& xyz, const std::string& what) const {
-        for (std::size_t i = 0; i < xyz.size(); ++i)
-            if (!std::isfinite(xyz[i]))
-                core::fail<core::IOError>("read_gltf: ", path, ": ", what, ": element ", i / 3,
-                                          " has a non-finite coordinate (", xyz[i], ")");
+    template <class... Parts>
+    [[noreturn]] void error(Parts&&... parts) const {
+        core::fail<core::IOError>("read_gltf: ", path, ": ", std::forward<Parts>(parts)...);
     }
 
-    void primitive(const tinygltf::Primitive& prim, const Mat4& world, const std::string& what) {
+    template <class... Parts>
+    void warn(int accessor, const std::string& code, Parts&&... parts) {
+        if (accessor >= 0 && !reported.emplace(accessor, code).second) return;
+        std::ostringstream os;
+        (os << ... << std::forward<Parts>(parts));
+        out.warnings.push_back({code, os.str()});
+    }
+
+    static std::string accessor_name(int index, const std::string& what) {
+        return "accessors[" + std::to_string(index) + "] (" + what + ")";
+    }
+
+    const tinygltf::BufferView& checked_view(int index, const std::string& what) const {
+        if (index < 0 || static_cast<std::size_t>(index) >= model.bufferViews.size())
+            error(what, " refers to buffer view ", index, " of ", model.bufferViews.size());
+        const auto& view = model.bufferViews[static_cast<std::size_t>(index)];
+        if (view.buffer < 0 || static_cast<std::size_t>(view.buffer) >= model.buffers.size())
+            error(what, ": buffer view ", index, " refers to buffer ", view.buffer, " of ",
+                  model.buffers.size());
+        const auto& buffer = model.buffers[static_cast<std::size_t>(view.buffer)];
+        if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
+            error(what, ": buffer view ", index, " (offset ", view.byteOffset, ", length ",
+                  view.byteLength, ") runs past its buffer of ", buffer.data.size(), " bytes");
+        return view;
+    }
+
+    // Start of `count` elements of `element` bytes, `stride` apart, from `offset` in a view;
+    // written so that no product can overflow: (count − 1)·stride + element ≤ room.
+    const unsigned char* checked_range(int view_index, std::size_t offset, std::size_t count,
+                                       std::size_t element, std::size_t stride,
+                                       const std::string& what) const {
+        const auto& view = checked_view(view_index, what);
+        if (stride < element)
+            error(what, ": byte stride ", stride, " is smaller than an element (", element, " bytes)");
+        const std::size_t room = offset > view.byteLength ? 0 : view.byteLength - offset;
+        if (count > 0 && (offset > view.byteLength || room < element || (count - 1) > (room - element) / stride))
+            error(what, ": ", count, " elements from offset ", offset, " run past buffer view ",
+                  view_index, " of ", view.byteLength, " bytes");
+        return model.buffers[static_cast<std::size_t>(view.buffer)].data.data() + view.byteOffset + offset;
+    }
+
+    const tinygltf::Accessor& checked_accessor(int index, const std::string& what) const {
+        if (index < 0 || static_cast<std::size_t>(index) >= model.accessors.size())
+            error(what, " refers to accessor ", index, " of ", model.accessors.size());
+        return model.accessors[static_cast<std::size_t>(index)];
+    }
+
+    // Dense data (zeros without a buffer view, §3.6.2.1), then the sparse substitution
+    // (§3.6.2.3), then the declared min/max compared with the result.
+    template <class T>
+    Raw<T> read_raw(int index, const std::string& what) {
+        const auto& acc = checked_accessor(index, what);
+        const std::string name = accessor_name(index, what);
+        Raw<T> raw;
+        raw.width = static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type)));
+        raw.component = acc.componentType;
+        raw.normalized = acc.normalized;
+        const std::size_t bytes = component_bytes(acc.componentType);
+        if (bytes == 0 || raw.width == 0 || raw.width > 16)
+            error(name, " has component type ", acc.componentType, " and type ", acc.type);
+        const std::size_t element = bytes * raw.width;
+        raw.values.assign(acc.count * raw.width, T{});
+        if (acc.bufferView >= 0) {
+            const auto& view = checked_view(acc.bufferView, name);
+            const std::size_t stride = view.byteStride ? view.byteStride : element;
+            const unsigned char* base = checked_range(acc.bufferView, acc.byteOffset, acc.count,
+                                                      element, stride, name);
+            for (std::size_t i = 0; i < acc.count; ++i)
+                for (std::size_t k = 0; k < raw.width; ++k)
+                    raw.values[i * raw.width + k] = decode<T>(base + i * stride + k * bytes, acc.componentType);
+        } else if (!acc.sparse.isSparse) {
+            error(name, " has neither a buffer view nor sparse values");
+        }
+        if (acc.sparse.isSparse) {
+            const auto& sp = acc.sparse;
+            const std::string sname = name + " sparse";
+            if (sp.count <= 0 || static_cast<std::size_t>(sp.count) > acc.count)
+                error(sname, ".count = ", sp.count, " is not in [1, ", acc.count, "]");
+            const auto n = static_cast<std::size_t>(sp.count);
+            const std::size_t ibytes = component_bytes(sp.indices.componentType);
+            if (sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_BYTE ||
+                sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_SHORT ||
+                sp.indices.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT || ibytes == 0)
+                error(sname, " indices are ", component_name(sp.indices.componentType),
+                      "; they must be uint8, uint16 or uint32");
+            if (sp.indices.byteOffset < 0 || sp.values.byteOffset < 0)
+                error(sname, " has a negative byte offset");
+            const unsigned char* ip = checked_range(sp.indices.bufferView,
+                                                    static_cast<std::size_t>(sp.indices.byteOffset),
+                                                    n, ibytes, ibytes, sname + " indices");
+            const unsigned char* vp = checked_range(sp.values.bufferView,
+                                                    static_cast<std::size_t>(sp.values.byteOffset),
+                                                    n, element, element, sname + " values");
+            std::uint64_t previous = 0;
+            for (std::size_t j = 0; j < n; ++j) {
+                const std::uint32_t at = decode<std::uint32_t>(ip + j * ibytes, sp.indices.componentType);
+                if (at >= acc.count || (j > 0 && at <= previous))
+                    error(sname, ": index ", j, " is ", at, "; sparse indices must increase and stay below ",
+                          acc.count);
+                previous = at;
+                for (std::size_t k = 0; k < raw.width; ++k)
+                    raw.values[at * raw.width + k] = decode<T>(vp + j * element + k * bytes, acc.componentType);
+            }
+        }
+        check_bounds(acc, index, raw.values.data(), raw.width, name);
+        return raw;
+    }
+
+    // The Khronos validator's ACCESSOR_MIN_MISMATCH / ACCESSOR_MAX_MISMATCH, as warnings.
+    template <class T>
+    void check_bounds(const tinygltf::Accessor& acc, int index, const T* values, std::size_t width,
+                      const std::string& name) {
+        if (acc.minValues.empty() && acc.maxValues.empty()) return;
+        std::vector<float> lo(width), hi(width);
+        for (std::size_t k = 0; k < width; ++k) lo[k] = hi[k] = static_cast<float>(values[k]);
+        for (std::size_t i = 1; i < acc.count; ++i)
+            for (std::size_t k = 0; k < width; ++k) {
+                const auto v = static_cast<float>(values[i * width + k]);
+                lo[k] = std::min(lo[k], v);
+                hi[k] = std::max(hi[k], v);
+            }
+        const auto differs = [&](const std::vector<double>& declared, const std::vector<float>& actual) {
+            if (declared.size() != width) return true;
+            for (std::size_t k = 0; k < width; ++k)
+                if (static_cast<float>(declared[k]) != actual[k]) return true;
+            return false;
+        };
+        if (!acc.minValues.empty() && differs(acc.minValues, lo))
+            warn(index, "MIN_MISMATCH", name, ": declared min ", figures(acc.minValues),
+                 " but the data's min is ", figures(lo.data(), width));
+        if (!acc.maxValues.empty() && differs(acc.maxValues, hi))
+            warn(index, "MAX_MISMATCH", name, ": declared max ", figures(acc.maxValues),
+                 " but the data's max is ", figures(hi.data(), width));
+    }
+
+    // A float attribute of `width` components: float32, or 8/16-bit integers (normalized or
+    // not: KHR_mesh_quantization), converted as the specification says.
+    std::vector<float> read_attribute(int index, std::size_t width, const std::string& what) {
+        const auto& acc = checked_accessor(index, what);
+        const std::string name = accessor_name(index, what);
+        const std::size_t n = static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type)));
+        const bool is_float = acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
+        if (n != width || (!is_float && (acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ||
+                                         component_bytes(acc.componentType) == 0)))
+            error(name, " is ", component_name(acc.componentType), " with ", n,
+                  " components; only float32 vec", width,
+                  " (or int8/int16 vec", width, " with KHR_mesh_quantization) is supported");
+        if (is_float && acc.normalized) error(name, " is float32 marked normalized");
+        auto raw = read_raw<float>(index, what);
+        if (raw.normalized)
+            for (auto& v : raw.values) v = dequantize(v, raw.component);
+        for (std::size_t i = 0; i < raw.values.size(); ++i)
+            if (!std::isfinite(raw.values[i]))
+                error(name, ": element ", i / width, " has a non-finite coordinate (", raw.values[i], ")");
+        return std::move(raw.values);
+    }
+
+    std::vector<std::uint32_t> read_indices(int index, std::size_t vertices, const std::string& what) {
+        const auto& acc = checked_accessor(index, what);
+        const std::string name = accessor_name(index, what);
+        if (acc.type != TINYGLTF_TYPE_SCALAR) error(name, " are not scalars");
+        if (acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+            acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+            acc.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+            error(name, " are ", component_name(acc.componentType),
+                  "; indices must be uint8, uint16 or uint32");
+        auto raw = read_raw<std::uint32_t>(index, what);
+        for (std::size_t i = 0; i < raw.values.size(); ++i)
+            if (raw.values[i] >= vertices)
+                error(name, ": index ", i, " is ", raw.values[i], " but the primitive has ", vertices,
+                      " vertices");
+        return std::move(raw.values);
+    }
+
+    // Normals must be unit length; the validator allows | |n| − 1 | ≤ 0.00674. Those beyond are
+    // renormalised (and reported once per accessor); a zero normal cannot be, and is an error.
+    void check_unit(std::vector<float>& normals, int index, const std::string& what) {
+        constexpr double tolerance = 0.00674;  // gltf-validator's unitLengthThresholdVec3
+        std::size_t off = 0, worst_at = 0;
+        double worst = 0;
+        for (std::size_t v = 0; v < normals.size() / 3; ++v) {
+            float* n = &normals[3 * v];
+            const double len = std::sqrt(double{n[0]} * n[0] + double{n[1]} * n[1] + double{n[2]} * n[2]);
+            if (std::abs(len - 1.0) <= tolerance) continue;
+            if (!(len > 0)) error(accessor_name(index, what), ": normal ", v, " has length 0");
+            if (off == 0 || std::abs(len - 1.0) > std::abs(worst)) {
+                worst = len - 1.0;
+                worst_at = v;
+            }
+            ++off;
+            for (std::size_t k = 0; k < 3; ++k) n[k] = static_cast<float>(n[k] / len);
+        }
+        if (off > 0)
+            warn(index, "NORMAL_NOT_UNIT", accessor_name(index, what), ": ", off, " of ",
+                 normals.size() / 3, " normals are not unit length (worst |n| - 1 = ",
+                 std::setprecision(6), worst, ", element ", worst_at, "); renormalised on read");
+    }
+
+    // Triangles of a strip or fan in the specification's order (§3.7.2.1), so that their
+    // winding matches the first triangle's.
+    std::vector<std::uint32_t> triangulate(std::vector<std::uint32_t> idx, int mode,
+                                           const std::string& what) const {
+        if (mode == TINYGLTF_MODE_TRIANGLES) {
+            if (idx.size() % 3 != 0)
+                error(what, " has ", idx.size(), " indices, not a multiple of 3");
+            return idx;
+        }
+        std::vector<std::uint32_t> tris;
+        if (idx.size() < 3) return tris;
+        tris.reserve(3 * (idx.size() - 2));
+        for (std::size_t i = 0; i + 2 < idx.size(); ++i) {
+            if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+                tris.insert(tris.end(), {idx[i], idx[i + 1 + i % 2], idx[i + 2 - i % 2]});
+            } else {
+                tris.insert(tris.end(), {idx[i + 1], idx[i + 2], idx[0]});
+            }
+        }
+        return tris;
+    }
+
+    void primitive(const tinygltf::Mesh& mesh, std::size_t m, std::size_t p, const Mat4& world,
+                   std::optional<std::size_t> node, const std::vector<double>& node_weights) {
+        const tinygltf::Primitive& prim = mesh.primitives[p];
+        const std::string what = "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "]";
         const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-        if (mode == TINYGLTF_MODE_TRIANGLE_STRIP || mode == TINYGLTF_MODE_TRIANGLE_FAN)
-            core::fail<core::IOError>("read_gltf: ", path, ": ", what, " is a triangle ",
-                                      mode == TINYGLTF_MODE_TRIANGLE_STRIP ? "strip" : "fan",
-                                      " (mode ", mode, "), which this reader does not support");
-        if (mode != TINYGLTF_MODE_TRIANGLES) return;  // points and lines hold no triangles
+        GltfPrimitiveReport report;
+        report.node = node;
+        report.mesh = m;
+        report.primitive = p;
+        report.mode = mode_name(mode);
+        for (const auto& [name, ext] : prim.extensions) report.ignored.push_back("extension " + name);
+        if (mode < TINYGLTF_MODE_TRIANGLES) {
+            warn(-1, "PRIMITIVE_SKIPPED", what, node ? " (nodes[" + std::to_string(*node) + "])" : "",
+                 " is ", mode_name(mode), " (mode ", mode, "), which holds no triangles; skipped");
+            out.primitives.push_back(std::move(report));
+            return;
+        }
         const auto pos_it = prim.attributes.find("POSITION");
-        if (pos_it == prim.attributes.end())
-            core::fail<core::IOError>("read_gltf: ", path, ": ", what, " has no POSITION");
-        auto positions = read_vec3(model, pos_it->second, path, what + " POSITION");
+        if (pos_it == prim.attributes.end()) error(what, " has no POSITION");
+        {
+            const auto& acc = checked_accessor(pos_it->second, what + " POSITION");
+            if (acc.minValues.empty() || acc.maxValues.empty())
+                warn(pos_it->second, "POSITION_WITHOUT_BOUNDS", accessor_name(pos_it->second, what + " POSITION"),
+                     " has no min/max (glTF requires both on POSITION)");
+        }
+        auto positions = read_attribute(pos_it->second, 3, what + " POSITION");
         const std::size_t nv = positions.size() / 3;
-        require_finite(positions, what + " POSITION");
+        report.attributes.push_back("POSITION");
         std::vector<float> normals;
         if (const auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
-            normals = read_vec3(model, it->second, path, what + " NORMAL");
-            require_finite(normals, what + " NORMAL");
+            normals = read_attribute(it->second, 3, what + " NORMAL");
             if (normals.size() != positions.size())
-                core::fail<core::IOError>("read_gltf: ", path, ": ", what, " has ",
-                                          normals.size() / 3, " normals for ", nv, " positions");
+                error(what, " has ", normals.size() / 3, " normals for ", nv, " positions");
+            check_unit(normals, it->second, what + " NORMAL");
+            report.attributes.push_back("NORMAL");
         }
+        for (const auto& [name, index] : prim.attributes) {
+            (void)index;
+            if (name != "POSITION" && name != "NORMAL") report.ignored.push_back(name);
+        }
+        morph(prim, mesh, node_weights, positions, normals, what, report);
+
         std::vector<std::uint32_t> indices;
         if (prim.indices >= 0) {
-            indices = read_indices(model, prim.indices, nv, path, what + " indices");
+            indices = read_indices(prim.indices, nv, what + " indices");
         } else {
             indices.resize(nv);
             for (std::size_t i = 0; i < nv; ++i) indices[i] = static_cast<std::uint32_t>(i);
         }
-        if (indices.size() % 3 != 0)
-            core::fail<core::IOError>("read_gltf: ", path, ": ", what, " has ", indices.size(),
-                                      " indices, not a multiple of 3");
+        indices = triangulate(std::move(indices), mode, what);
         const std::size_t base = out.buffers.vertex_count();
         if (base + nv > std::numeric_limits<std::uint32_t>::max())
-            core::fail<core::IOError>("read_gltf: ", path, ": more than 2^32 - 1 vertices");
+            error("more than 2^32 - 1 vertices");
 
-        (normals.empty() ? normals_missing : normals_seen) = true;
-        if (world != identity()) {
-            for (std::size_t v = 0; v < nv; ++v) {
-                float* p = &positions[3 * v];
-                const double x = p[0], y = p[1], z = p[2];
-                for (std::size_t r = 0; r < 3; ++r)
-                    p[r] = static_cast<float>(world[r] * x + world[4 + r] * y + world[8 + r] * z +
-                                              world[12 + r]);
-            }
-            if (!normals.empty()) {
-                const auto nm = normal_matrix(world, path);
-                for (std::size_t v = 0; v < nv; ++v) {
-                    float* n = &normals[3 * v];
-                    const double x = n[0], y = n[1], z = n[2];
-                    double t[3];
-                    for (std::size_t r = 0; r < 3; ++r)
-                        t[r] = nm[3 * r] * x + nm[3 * r + 1] * y + nm[3 * r + 2] * z;
-                    const double len = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-                    for (std::size_t r = 0; r < 3; ++r)
-                        n[r] = static_cast<float>(len > 0 ? t[r] / len : t[r]);
-                }
-            }
-        }
-        if (world != identity()) require_finite(positions, what + " POSITION after the node transforms");
+        (normals.empty() ? without_normals : with_normals).push_back(what);
+        transform(world, positions, normals, what);
         out.buffers.positions.insert(out.buffers.positions.end(), positions.begin(), positions.end());
         out.buffers.normals.insert(out.buffers.normals.end(), normals.begin(), normals.end());
         for (auto i : indices) out.buffers.indices.push_back(static_cast<std::uint32_t>(base + i));
+        report.read = true;
+        report.triangles = indices.size() / 3;
+        out.primitives.push_back(std::move(report));
 
-        if (!out.material && prim.material >= 0) {
+        if (!material_seen && prim.material >= 0) {
             if (static_cast<std::size_t>(prim.material) >= model.materials.size())
-                core::fail<core::IOError>("read_gltf: ", path, ": ", what, " refers to material ",
-                                          prim.material, " of ", model.materials.size());
+                error(what, " refers to material ", prim.material, " of ", model.materials.size());
             out.material = phong_from_extras(model.materials[static_cast<std::size_t>(prim.material)]);
+            material_seen = true;
         }
+    }
+
+    // Morph targets with the default weights (§3.7.2.2): the node's, else the mesh's, else 0.
+    void morph(const tinygltf::Primitive& prim, const tinygltf::Mesh& mesh,
+               const std::vector<double>& node_weights, std::vector<float>& positions,
+               std::vector<float>& normals, const std::string& what, GltfPrimitiveReport& report) {
+        if (prim.targets.empty()) return;
+        const auto& weights = node_weights.empty() ? mesh.weights : node_weights;
+        if (!weights.empty() && weights.size() != prim.targets.size())
+            error(what, " has ", prim.targets.size(), " morph targets but ", weights.size(), " weights");
+        std::vector<double> pos(positions.begin(), positions.end()), nor(normals.begin(), normals.end());
+        bool moved = false;
+        for (std::size_t t = 0; t < prim.targets.size(); ++t) {
+            const double w = weights.empty() ? 0.0 : weights[t];
+            if (!std::isfinite(w)) error(what, " morph weight ", t, " is not finite");
+            const std::string tw = what + " targets[" + std::to_string(t) + "]";
+            for (const auto& [name, index] : prim.targets[t]) {
+                std::vector<double>* dst = name == "POSITION"                        ? &pos
+                                          : (name == "NORMAL" && !normals.empty()) ? &nor
+                                                                                   : nullptr;
+                if (!dst) {
+                    report.ignored.push_back("targets[" + std::to_string(t) + "]." + name);
+                    continue;
+                }
+                const auto d = read_attribute(index, 3, tw + " " + name);
+                if (d.size() != dst->size())
+                    error(tw, " ", name, " has ", d.size() / 3, " elements for ", dst->size() / 3, " vertices");
+                if (w == 0) continue;
+                for (std::size_t i = 0; i < d.size(); ++i) (*dst)[i] += w * d[i];
+                moved = true;
+            }
+        }
+        std::ostringstream note;
+        note << prim.targets.size() << " morph target(s), weights";
+        for (std::size_t t = 0; t < prim.targets.size(); ++t) note << ' ' << (weights.empty() ? 0.0 : weights[t]);
+        report.attributes.push_back(note.str());
+        if (!moved) return;
+        for (std::size_t i = 0; i < pos.size(); ++i) positions[i] = static_cast<float>(pos[i]);
+        for (std::size_t v = 0; v < nor.size() / 3; ++v) {
+            const double len = std::sqrt(nor[3 * v] * nor[3 * v] + nor[3 * v + 1] * nor[3 * v + 1] +
+                                         nor[3 * v + 2] * nor[3 * v + 2]);
+            if (!(len > 0)) error(what, ": morphed normal ", v, " has length 0");
+            for (std::size_t k = 0; k < 3; ++k) normals[3 * v + k] = static_cast<float>(nor[3 * v + k] / len);
+        }
+        for (std::size_t i = 0; i < positions.size(); ++i)
+            if (!std::isfinite(positions[i])) error(what, " POSITION: element ", i / 3, " is not finite after morphing");
+    }
+
+    void transform(const Mat4& world, std::vector<float>& positions, std::vector<float>& normals,
+                   const std::string& what) const {
+        if (world == identity()) return;
+        for (std::size_t v = 0; v < positions.size() / 3; ++v) {
+            float* p = &positions[3 * v];
+            const double x = p[0], y = p[1], z = p[2];
+            for (std::size_t r = 0; r < 3; ++r)
+                p[r] = static_cast<float>(world[r] * x + world[4 + r] * y + world[8 + r] * z + world[12 + r]);
+        }
+        if (!normals.empty()) {
+            const auto nm = normal_matrix(world, path);
+            for (std::size_t v = 0; v < normals.size() / 3; ++v) {
+                float* n = &normals[3 * v];
+                const double x = n[0], y = n[1], z = n[2];
+                double t[3];
+                for (std::size_t r = 0; r < 3; ++r) t[r] = nm[3 * r] * x + nm[3 * r + 1] * y + nm[3 * r + 2] * z;
+                const double len = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
+                for (std::size_t r = 0; r < 3; ++r) n[r] = static_cast<float>(len > 0 ? t[r] / len : t[r]);
+            }
+        }
+        for (std::size_t i = 0; i < positions.size(); ++i)
+            if (!std::isfinite(positions[i]))
+                error(what, " POSITION after the node transforms: element ", i / 3,
+                      " has a non-finite coordinate (", positions[i], ")");
     }
 };
 
@@ -309,10 +595,14 @@ Mat4 local_matrix(const tinygltf::Node& node, const fs::path& path, std::size_t 
 
 bool walk_default_scene(
     const tinygltf::Model& model, const fs::path& path, const char* who,
-    const std::function<void(std::size_t, const tinygltf::Node&, const Mat4&)>& visit) {
+    const std::function<void(std::size_t, const tinygltf::Node&, const Mat4&)>& visit,
+    std::optional<std::size_t> scene) {
+    if (scene && *scene >= model.scenes.size())
+        core::fail<core::InvalidInput>(who, ": ", path, ": scene ", *scene, " does not exist (the file has ",
+                                       model.scenes.size(), " scenes)");
     if (model.scenes.empty()) return false;
-    const int s = model.defaultScene >= 0 ? model.defaultScene : 0;
-    if (static_cast<std::size_t>(s) >= model.scenes.size())
+    const std::size_t s = scene ? *scene : model.defaultScene >= 0 ? static_cast<std::size_t>(model.defaultScene) : 0;
+    if (s >= model.scenes.size())
         core::fail<core::IOError>(who, ": ", path, ": default scene ", s, " does not exist (",
                                   model.scenes.size(), " scenes)");
     std::vector<char> visiting(model.nodes.size(), 0);
@@ -331,48 +621,62 @@ bool walk_default_scene(
         for (int child : n.children) self(self, child, world);
         visiting[i] = 0;
     };
-    for (int n : model.scenes[static_cast<std::size_t>(s)].nodes) node(node, n, identity());
+    for (int n : model.scenes[s].nodes) node(node, n, identity());
     return true;
 }
 
-GltfMesh read_model(const tinygltf::Model& model, const fs::path& path, bool require_triangles) {
+GltfMesh read_model(const tinygltf::Model& model, const fs::path& path, bool require_triangles,
+                    const GltfReadOptions& opts) {
     GltfMesh out;
-    Triangles walk{model, path, out};
+    Reader reader{model, path, out, {}, {}, {}, false};
     const bool has_scene = walk_default_scene(
-        model, path, "read_gltf", [&](std::size_t index, const tinygltf::Node& n, const Mat4& world) {
+        model, path, "read_gltf",
+        [&](std::size_t index, const tinygltf::Node& n, const Mat4& world) {
             if (n.mesh < 0) return;
             if (static_cast<std::size_t>(n.mesh) >= model.meshes.size())
-                core::fail<core::IOError>("read_gltf: ", path, ": node ", index, " refers to mesh ",
-                                          n.mesh, " of ", model.meshes.size());
-            const auto& mesh = model.meshes[static_cast<std::size_t>(n.mesh)];
-            for (std::size_t p = 0; p < mesh.primitives.size(); ++p)
-                walk.primitive(mesh.primitives[p], world,
-                               "mesh " + std::to_string(n.mesh) + " primitive " + std::to_string(p));
-        });
+                reader.error("node ", index, " refers to mesh ", n.mesh, " of ", model.meshes.size());
+            if (n.skin >= 0)
+                reader.warn(-1, "SKIN_NOT_APPLIED", "nodes[", index, "] has skins[", n.skin,
+                            "], which is not applied: meshes[", n.mesh,
+                            "] is drawn as stored (bind pose), with the node's transform");
+            const auto m = static_cast<std::size_t>(n.mesh);
+            for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p)
+                reader.primitive(model.meshes[m], m, p, world, index, n.weights);
+        },
+        opts.scene);
     if (!has_scene) {
         // No scene: every mesh as it is, untransformed.
         for (std::size_t m = 0; m < model.meshes.size(); ++m)
             for (std::size_t p = 0; p < model.meshes[m].primitives.size(); ++p)
-                walk.primitive(model.meshes[m].primitives[p], identity(),
-                               "mesh " + std::to_string(m) + " primitive " + std::to_string(p));
+                reader.primitive(model.meshes[m], m, p, identity(), std::nullopt, {});
     }
     if (require_triangles && out.buffers.triangle_count() == 0)
         core::fail<core::IOError>("read_gltf: ", path, ": the file holds no triangles");
-    if (walk.normals_seen && walk.normals_missing)
-        core::fail<core::IOError>("read_gltf: ", path,
-                                  ": some triangle primitives have normals and some do not");
+    if (!reader.with_normals.empty() && !reader.without_normals.empty()) {
+        reader.warn(-1, "NORMALS_DROPPED", reader.without_normals.size(), " triangle primitive(s) (",
+                    reader.without_normals.front(), reader.without_normals.size() > 1 ? ", …" : "",
+                    ") have no NORMAL and ", reader.with_normals.size(),
+                    " have; the merged mesh keeps none");
+        out.buffers.normals.clear();
+    }
+    if (opts.strict && !out.warnings.empty())
+        core::fail<core::IOError>("read_gltf: ", path, ": ", out.warnings.front().message,
+                                  " (strict: warnings are errors; ", out.warnings.size(),
+                                  " warning(s) in all)");
     return out;
 }
 
 }  // namespace detail
 
-GltfMesh read_gltf_mesh(const fs::path& path) {
-    return detail::read_model(detail::load_model(path, "read_gltf").model, path, true);
+GltfMesh read_gltf_mesh(const fs::path& path, const GltfReadOptions& opts) {
+    return detail::read_model(detail::load_model(path, "read_gltf").model, path, true, opts);
 }
 
-core::MeshBuffers read_gltf(const fs::path& path) { return read_gltf_mesh(path).buffers; }
+core::MeshBuffers read_gltf(const fs::path& path, const GltfReadOptions& opts) {
+    return read_gltf_mesh(path, opts).buffers;
+}
 
-GltfSummary summarize_gltf(const fs::path& path) {
+GltfSummary summarize_gltf(const fs::path& path, const GltfReadOptions& opts) {
     const detail::LoadedModel loaded = detail::load_model(path, "summarize_gltf");
     const auto& model = loaded.model;
     GltfSummary s;
@@ -380,16 +684,19 @@ GltfSummary summarize_gltf(const fs::path& path) {
     s.version = model.asset.version;
     s.meshes = model.meshes.size();
     s.nodes = model.nodes.size();
+    s.scenes = model.scenes.size();
     s.materials = model.materials.size();
     s.cameras = model.cameras.size();
     s.lights = model.lights.size();
     s.file_bytes = loaded.file_bytes;
+    s.extensions_used = model.extensionsUsed;
+    s.extensions_required = model.extensionsRequired;
     for (const auto& m : model.meshes) s.primitives += m.primitives.size();
     for (const auto& b : model.buffers)
         if (!b.uri.empty() && b.uri.rfind("data:", 0) != 0) s.external_bytes += b.data.size();
 
-    // Counts and bounds of what read_gltf would return (default scene, transforms applied).
-    const GltfMesh mesh = detail::read_model(model, path, false);
+    // Counts and bounds of what read_gltf would return (chosen scene, transforms applied).
+    GltfMesh mesh = detail::read_model(model, path, false, opts);
     s.vertices = mesh.buffers.vertex_count();
     s.triangles = mesh.buffers.triangle_count();
     s.has_normals = mesh.buffers.has_normals();
@@ -401,15 +708,18 @@ GltfSummary summarize_gltf(const fs::path& path) {
         if (i < 3 || x > s.max[k]) s.max[k] = x;
     }
     std::vector<std::string> types;
-    for (const auto& m : model.meshes)
-        for (const auto& p : m.primitives) {
-            std::string t = "none";
-            if (p.indices >= 0 && static_cast<std::size_t>(p.indices) < model.accessors.size())
-                t = detail::component_name(model.accessors[static_cast<std::size_t>(p.indices)].componentType);
-            if (std::find(types.begin(), types.end(), t) == types.end()) types.push_back(t);
-        }
+    for (const auto& r : mesh.primitives) {
+        if (!r.read) continue;
+        const auto& p = model.meshes[r.mesh].primitives[r.primitive];
+        std::string t = "none";
+        if (p.indices >= 0 && static_cast<std::size_t>(p.indices) < model.accessors.size())
+            t = detail::component_name(model.accessors[static_cast<std::size_t>(p.indices)].componentType);
+        if (std::find(types.begin(), types.end(), t) == types.end()) types.push_back(t);
+    }
     for (const auto& t : types) s.index_type += (s.index_type.empty() ? "" : ", ") + t;
     if (s.index_type.empty()) s.index_type = "none";
+    s.warnings = std::move(mesh.warnings);
+    s.drawn = std::move(mesh.primitives);
     return s;
 }
 

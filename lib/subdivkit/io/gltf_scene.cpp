@@ -80,10 +80,11 @@ void visit(const tinygltf::Model& model, const fs::path& path, std::size_t index
 
 }  // namespace
 
-scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base) {
+scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base,
+                             const GltfReadOptions& opts) {
     const detail::LoadedModel loaded = detail::load_model(path, "read_gltf");
     const tinygltf::Model& model = loaded.model;
-    const GltfMesh mesh = detail::read_model(model, path, true);
+    const GltfMesh mesh = detail::read_model(model, path, true, opts);
     const std::string p = path.string();
 
     scene::Scene s = base;
@@ -92,7 +93,8 @@ scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base) {
         model, path, "read_gltf_scene",
         [&](std::size_t index, const tinygltf::Node& n, const detail::Mat4& world) {
             visit(model, path, index, n, glm::make_mat4(world.data()), found, base);
-        });
+        },
+        opts.scene);
     if (found.lights.size() > scene::max_lights)
         core::fail<core::IOError>("read_gltf_scene: ", p, ": ", found.lights.size(),
                                   " lights, at most ", scene::max_lights, " are supported");

@@ -3,6 +3,7 @@
 // camera and its first material, mapped onto the lecture's model (docs/SCENE_FORMAT.md, "glTF
 // scenes"). A scene file read on top of it (scene::read_scene(path, base)) overrides any key.
 
+#include "subdivkit/io/gltf.h"
 #include "subdivkit/scene/scene.h"
 
 #include <filesystem>
@@ -22,8 +23,10 @@ namespace subdivkit::io {
 ///   ks = KHR_materials_specular specularColorFactor · specularFactor (base's ks without the
 ///   extension), shininess = 2 / roughness⁴ − 2 (the inverse of what write_gltf stores),
 ///   ke = emissiveFactor, ka = base's; doubleSided sets two_sided and cull "none".
+/// `opts` chooses the scene and strictness as for read_gltf_mesh.
 /// \throw core::IOError naming the file (unreadable, more than 8 lights, a light or camera
 ///        index out of range); the scene is validated as scene::validate does.
-scene::Scene read_gltf_scene(const std::filesystem::path& path, const scene::Scene& base = {});
+scene::Scene read_gltf_scene(const std::filesystem::path& path, const scene::Scene& base = {},
+                             const GltfReadOptions& opts = {});
 
 }  // namespace subdivkit::io

@@ -31,10 +31,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Extensions that change how geometry is stored; a file that requires one cannot be read here.
+// Extensions that compress geometry; a file that requires one cannot be read here. Any other
+// required extension (KHR_mesh_quantization is read; material and texture extensions do not
+// change the triangles) is read past and listed by `subdivkit info`.
 void check_required_extensions(const tinygltf::Model& model, const fs::path& path, const char* who) {
     static constexpr std::string_view geometry[] = {
-        "KHR_draco_mesh_compression", "KHR_mesh_quantization", "EXT_meshopt_compression"};
+        "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression"};
     for (const auto& ext : model.extensionsRequired)
         if (std::find(std::begin(geometry), std::end(geometry), ext) != std::end(geometry))
             core::fail<core::IOError>(who, ": ", path, ": requires the extension ", ext,
