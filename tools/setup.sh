@@ -39,7 +39,7 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-# The tests' npm packages (the Khronos glTF-Validator) run on Node; keep an existing install.
+# The tests' npm packages (the Khronos glTF-Validator, three.js) run on Node; keep an existing install.
 # They are installed from tools/package-lock.json by tools/npm_lock_install.py, not by Debian's
 # npm, which would bring 349 Debian packages (minutes of dpkg) for a few downloads.
 if ((tests)); then

@@ -45,3 +45,15 @@ add_dependencies(bad_input_test subdivkit_cli)
 subdivkit_target_warnings(bad_input_test)
 gtest_discover_tests(bad_input_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# The Khronos sample models (tests/data/khronos) against three.js's GLTFLoader in Node
+# (tools/three_reference.mjs; tools/setup.sh --tests installs three). Fails, never skips,
+# without node.
+add_executable(khronos_test khronos_test.cpp)
+target_link_libraries(khronos_test PRIVATE subdivkit::io subdivkit::raster vendor::json vendor::glm
+                      subdivkit_test_support GTest::gtest_main)
+target_compile_definitions(khronos_test PRIVATE
+                           SUBDIVKIT_NODE_EXE="$<IF:$<BOOL:${SUBDIVKIT_NODE}>,${SUBDIVKIT_NODE},node>")
+subdivkit_target_warnings(khronos_test)
+gtest_discover_tests(khronos_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
