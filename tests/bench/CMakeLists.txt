@@ -34,7 +34,8 @@ subdivkit_bench(metrics_bench SOURCES metrics_bench.cpp DEPS subdivkit::metrics 
 # Our rasterizer against Mesa's llvmpipe, same scene, same run, same thread count.
 subdivkit_bench(gl_reference_bench SOURCES gl_reference_bench.cpp
                 DEPS subdivkit_gl_reference subdivkit::raster subdivkit::normals subdivkit::shapes
-                     subdivkit::subdiv)
+                     subdivkit::subdiv subdivkit::sphere subdivkit::assembly)
+target_compile_definitions(gl_reference_bench_objects PRIVATE SUBDIVKIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Ours against OpenSubdiv, CGAL and OpenMesh: the contestants (peers*.cpp, compiled once; the
 # OpenSubdiv and OpenMesh ones run compare/references.h), driven by peers_bench (--table: the
