@@ -423,6 +423,33 @@ TEST(Render, OutputDoesNotDependOnThreadsOrTiles) {
                 << threads << " threads, tile " << tile;
 }
 
+TEST(Render, TileByTileRenderEqualsDrawThenResolve) {
+    // render() without the wireframe clears, fills and resolves each tile on its own: the
+    // image must be resolve(draw())'s,
+    // bit for bit, for every mode, with and without SSAA (3 does not divide the tile size),
+    // on any thread count and tile size.
+    const auto sphere = sphere_buffers(6);
+    scene::Scene s;
+    s.image.width = 96;
+    s.image.height = 64;
+    s.image.background = {0.2, 0.3, 0.4};
+    for (const auto shading : {scene::Shading::flat, scene::Shading::gouraud, scene::Shading::phong,
+                               scene::Shading::blinn_phong})
+        for (const int ssaa : {1, 3}) {
+            s.shading = shading;
+            s.ssaa = ssaa;
+            raster::Framebuffer fb(s.image.width * ssaa, s.image.height * ssaa);
+            fb.clear(s.image.background);
+            raster::draw(sphere, s, fb, {.threads = 1});
+            const raster::Image reference = raster::resolve(fb, ssaa);
+            for (const int threads : {1, 2, 3})
+                for (const int tile : {8, 64})
+                    EXPECT_EQ(raster::render(sphere, s, {.threads = threads, .tile_size = tile}), reference)
+                        << scene::to_string(shading) << ", ssaa " << ssaa << ", " << threads
+                        << " threads, tile " << tile;
+        }
+}
+
 TEST(Render, SupersamplingAveragesTheSamplesOfAPixel) {
     // A quad whose left edge runs down the middle of pixel column 10: with 4 × 4 samples, two
     // of each row's four samples are inside. Emission 0.8: columns 9, 10, 11 → 0, 0.4, 0.8.

@@ -19,11 +19,23 @@ struct Tile {
     int x0, y0, x1, y1;  // samples [x0, x1) × [y0, y1)
 };
 
+/// Colour and depth of the samples of one tile, wherever they live: the framebuffer (draw())
+/// or a thread's scratch tile (render()).
+struct Target {
+    glm::vec3* color;
+    float* depth;
+    std::size_t stride;  // samples per row
+    int x0, y0;          // the sample at color[0]
+    std::size_t at(int x, int y) const {
+        return static_cast<std::size_t>(y - y0) * stride + static_cast<std::size_t>(x - x0);
+    }
+};
+
 /// Fills one triangle's samples inside one tile. The three edge functions are exact integers;
 /// a sample on an edge belongs to the triangle only when that edge is a top or a left edge.
 template <Mode M, bool Perspective, bool LocalViewer>
 std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const DrawContext& ctx,
-                            Framebuffer& fb) {
+                            const Target& fb) {
     const int x0 = std::max(t.x0, tile.x0), x1 = std::min(t.x1, tile.x1 - 1);
     const int y0 = std::max(t.y0, tile.y0), y1 = std::min(t.y1, tile.y1 - 1);
     if (x0 > x1 || y0 > y1) return 0;
@@ -54,12 +66,13 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
                 const double l1 = static_cast<double>(e[1]) * inv_area;
                 const double l2 = static_cast<double>(e[2]) * inv_area;
                 const float depth = static_cast<float>(l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2]);
-                float& stored = fb.depth(x, y);
+                const std::size_t i = fb.at(x, y);
+                float& stored = fb.depth[i];
                 if (depth < stored) {
                     stored = depth;
                     ++fragments;
                     if constexpr (M == Mode::flat) {
-                        fb.color(x, y) = glm::vec3(t.flat_color);
+                        fb.color[i] = glm::vec3(t.flat_color);
                     } else {
                         double b0 = l0, b1 = l1, b2 = l2;
                         if constexpr (Perspective) {
@@ -72,7 +85,7 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
                             b2 *= s;
                         }
                         if constexpr (M == Mode::gouraud) {
-                            fb.color(x, y) = glm::vec3(b0 * t.color[0] + b1 * t.color[1] + b2 * t.color[2]);
+                            fb.color[i] = glm::vec3(b0 * t.color[0] + b1 * t.color[1] + b2 * t.color[2]);
                         } else {
                             const dvec3 p = b0 * t.p_world[0] + b1 * t.p_world[1] + b2 * t.p_world[2];
                             const dvec3 n =
@@ -80,7 +93,7 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
                             dvec3 v;
                             if constexpr (LocalViewer) v = safe_normalize(ctx.eye - p);
                             else v = ctx.v_infinite;
-                            fb.color(x, y) = glm::vec3(t.program->shade(p, n, v));
+                            fb.color[i] = glm::vec3(t.program->shade(p, n, v));
                         }
                     }
                 }
@@ -92,7 +105,7 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
     return fragments;
 }
 
-using FillFunction = std::uint64_t (*)(const ScreenTriangle&, const Tile&, const DrawContext&, Framebuffer&);
+using FillFunction = std::uint64_t (*)(const ScreenTriangle&, const Tile&, const DrawContext&, const Target&);
 
 FillFunction choose_fill(const DrawContext& c) {
     switch (c.mode) {
@@ -113,19 +126,58 @@ FillFunction choose_fill(const DrawContext& c) {
 }  // namespace
 
 std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const DrawContext& ctx,
-                         int threads, Framebuffer& fb) {
+                         int threads, const FillOutput& out) {
     const FillFunction fill = choose_fill(ctx);
     const int tile_count = grid.count();
+    const int factor = out.factor;
     std::vector<std::uint64_t> tile_fragments(static_cast<std::size_t>(tile_count), 0);
+    // render(): what a pixel of background only resolves to (the same arithmetic as any other
+    // pixel, so an empty tile is written without being filled).
+    std::array<std::uint8_t, 3> background_rgb{};
+    if (out.image) {
+        const std::vector<glm::vec3> block(static_cast<std::size_t>(factor) * factor, out.background);
+        resolve_block(block.data(), static_cast<std::size_t>(factor), factor, 1, 1, background_rgb.data(), 3);
+    }
     auto fill_tile = [&](int i) {
         const int tx = i % grid.tiles_x, ty = i / grid.tiles_x;
         const Tile tile{tx * grid.tile_size, ty * grid.tile_size,
                         std::min(grid.width, (tx + 1) * grid.tile_size),
                         std::min(grid.height, (ty + 1) * grid.tile_size)};
+        const auto& bin = setup.bins[static_cast<std::size_t>(i)];
         std::uint64_t count = 0;
-        for (const std::uint32_t t : setup.bins[static_cast<std::size_t>(i)])
-            count += fill(setup.screen[t], tile, ctx, fb);
+        if (out.fb) {
+            const Target target{&out.fb->color(0, 0), &out.fb->depth(0, 0),
+                                static_cast<std::size_t>(out.fb->width()), 0, 0};
+            for (const std::uint32_t t : bin) count += fill(setup.screen[t], tile, ctx, target);
+            tile_fragments[static_cast<std::size_t>(i)] = count;
+            return;
+        }
+        // render(): the tile's samples live in this thread's scratch tile from clear to resolve.
+        Image& image = *out.image;
+        const int px0 = tile.x0 / factor, py0 = tile.y0 / factor;
+        const int pw = (tile.x1 - tile.x0) / factor, ph = (tile.y1 - tile.y0) / factor;
+        const std::size_t row_bytes = 3 * static_cast<std::size_t>(image.width);
+        if (bin.empty()) {
+            for (int y = py0; y < py0 + ph; ++y) {
+                std::uint8_t* dst = image.at(px0, y);
+                for (int x = 0; x < pw; ++x, dst += 3) std::copy(background_rgb.begin(), background_rgb.end(), dst);
+            }
+            return;
+        }
+        const std::size_t stride = static_cast<std::size_t>(tile.x1 - tile.x0);
+        const std::size_t samples = stride * static_cast<std::size_t>(tile.y1 - tile.y0);
+        thread_local std::vector<glm::vec3> color;
+        thread_local std::vector<float> depth;
+        if (color.size() < samples) {
+            color.resize(samples);
+            depth.resize(samples);
+        }
+        std::fill_n(color.begin(), samples, out.background);
+        std::fill_n(depth.begin(), samples, 1.0f);
+        const Target target{color.data(), depth.data(), stride, tile.x0, tile.y0};
+        for (const std::uint32_t t : bin) count += fill(setup.screen[t], tile, ctx, target);
         tile_fragments[static_cast<std::size_t>(i)] = count;
+        resolve_block(color.data(), stride, factor, pw, ph, image.at(px0, py0), row_bytes);
     };
     // One tile a chunk: a tile is written by one thread only.
     core::parallel_for(static_cast<std::size_t>(tile_count), 1, setup.screen.empty() ? 1 : threads,

@@ -27,7 +27,14 @@ struct Image {
 };
 
 /// 8-bit value of a linear colour channel: round(255 · clamp(c, 0, 1)).
-std::uint8_t to_8bit(double c);
+inline std::uint8_t to_8bit(double c) {
+    if (!(c > 0.0)) return 0;  // also NaN
+    if (c >= 1.0) return 255;
+    // round half away from zero, as std::lround, without the library call: 255·c + 0.5 is
+    // exact here except within one ulp of a half, where either neighbour is a correct rounding
+    // of the value c approximates.
+    return static_cast<std::uint8_t>(255.0 * c + 0.5);
+}
 
 /// Colour (linear RGB, float) and depth (window z in [0, 1], cleared to 1) of every sample.
 /// Keeps the invariant that both planes have width × height entries.

@@ -6,7 +6,7 @@
 //   setup.cpp      culling, clipping, perspective divide, viewport, snapping, binning
 //   fill.cpp       the tiles across threads: edge functions, depth test, interpolation, shading
 //   wireframe.cpp  the depth-tested wireframe overlay
-//   resolve.cpp    the SSAA box filter to 8 bits
+//   resolve.cpp    the SSAA box filter to 8 bits, of a framebuffer or of one tile
 // Spaces are named in the variables: p_object, p_world, p_clip, p_ndc, p_screen (samples,
 // y down, row 0 at the top) and the fixed-point screen position (1/256 sample).
 
@@ -138,9 +138,29 @@ SetupResult setup_triangles(const core::MeshBuffers& mesh, const Vertices& verti
 
 // ---- fill.cpp ---------------------------------------------------------------------------------
 
+/// Where the fill stage writes. draw(): into `fb`, which keeps the samples. render() without
+/// the wireframe overlay (`fb` null): tile by tile, each tile's samples cleared to `background`
+/// in a scratch tile of the filling thread, filled, then resolved by `factor` straight into
+/// `image` (the grid's tile size a multiple of `factor`), so the image needs no framebuffer
+/// and no full-image pass.
+struct FillOutput {
+    Framebuffer* fb = nullptr;
+    Image* image = nullptr;
+    int factor = 1;
+    glm::vec3 background{0.0f};
+};
+
 /// Fills every tile's triangles in mesh order, tiles across `threads`; returns the fragments.
 std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const DrawContext& ctx,
-                         int threads, Framebuffer& fb);
+                         int threads, const FillOutput& out);
+
+// ---- resolve.cpp ------------------------------------------------------------------------------
+
+/// Box-filters `factor` × `factor` blocks of samples (from `color`, `stride` samples a row) into
+/// `width` × `height` 8-bit RGB pixels (from `rgb`, `rgb_stride` bytes a row): the average of the
+/// clamped colours, converted by to_8bit. resolve() is this over the whole framebuffer.
+void resolve_block(const glm::vec3* color, std::size_t stride, int factor, int width, int height,
+                   std::uint8_t* rgb, std::size_t rgb_stride);
 
 // ---- wireframe.cpp ----------------------------------------------------------------------------
 

@@ -113,18 +113,12 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
     return out;
 }
 
-}  // namespace
-
-void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer& fb,
-          const RenderOptions& opts) {
-    scene::validate(scene);
-    check_buffers(mesh);
-    if (opts.tile_size < 8 || opts.tile_size > 4096)
-        core::fail<core::InvalidInput>("raster::draw: tile size ", opts.tile_size, " is outside [8, 4096]");
-    RenderStats stats;
+/// draw() and render()'s shared body: the stages into `out` (a framebuffer of `width` × `height`
+/// samples, or render()'s image tile by tile); `tile_size` already checked.
+void draw_into(const core::MeshBuffers& mesh, const scene::Scene& scene, int width, int height,
+               int tile_size, const FillOutput& out, const RenderOptions& opts, RenderStats& stats) {
     const int threads = opts.threads > 0 ? opts.threads
                                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    const int width = fb.width(), height = fb.height();
 
     // ---- per-draw choices ------------------------------------------------------------------
     DrawContext ctx;
@@ -148,28 +142,59 @@ void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer&
 
     // ---- setup: cull, clip, project, snap, bin -------------------------------------------
     t0 = Clock::now();
-    const TileGrid grid(width, height, opts.tile_size);
+    const TileGrid grid(width, height, tile_size);
     const SetupResult setup = setup_triangles(mesh, vertices, scene, ctx, front, back, grid, stats);
     stats.setup_ms = ms_since(t0);
 
     // ---- raster: tiles across threads ------------------------------------------------------
     t0 = Clock::now();
-    stats.fragments += fill_tiles(setup, grid, ctx, threads, fb);
+    stats.fragments += fill_tiles(setup, grid, ctx, threads, out);
     stats.raster_ms = ms_since(t0);
 
     // ---- overlay: the wireframe, depth-tested against the filled surface ------------------
     t0 = Clock::now();
-    if (scene.wireframe) draw_wireframe(mesh, vertices.p_clip, setup.drawn_faces, scene, fb);
+    if (scene.wireframe && out.fb) draw_wireframe(mesh, vertices.p_clip, setup.drawn_faces, scene, *out.fb);
     stats.overlay_ms = ms_since(t0);
+}
+
+void check_tile_size(const RenderOptions& opts) {
+    if (opts.tile_size < 8 || opts.tile_size > 4096)
+        core::fail<core::InvalidInput>("raster::draw: tile size ", opts.tile_size, " is outside [8, 4096]");
+}
+
+}  // namespace
+
+void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer& fb,
+          const RenderOptions& opts) {
+    scene::validate(scene);
+    check_buffers(mesh);
+    check_tile_size(opts);
+    RenderStats stats;
+    draw_into(mesh, scene, fb.width(), fb.height(), opts.tile_size, {.fb = &fb}, opts, stats);
     if (opts.stats) *opts.stats = stats;
 }
 
 Image render(const core::MeshBuffers& mesh, const scene::Scene& scene, const RenderOptions& opts) {
     scene::validate(scene);
     const int s = scene.ssaa;
+    RenderStats stats;
+    if (!scene.wireframe) {
+        // Each tile cleared, filled and resolved by the thread that fills it: no framebuffer,
+        // no pass over the whole image (stats.raster_ms includes the clear and the resolve).
+        check_buffers(mesh);
+        check_tile_size(opts);
+        Image out;
+        out.width = scene.image.width;
+        out.height = scene.image.height;
+        out.rgb.resize(3 * static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height));
+        const int tile_size = std::max(s, opts.tile_size / s * s);  // whole pixels in every tile
+        draw_into(mesh, scene, out.width * s, out.height * s, tile_size,
+                  {.image = &out, .factor = s, .background = glm::vec3(scene.image.background)}, opts, stats);
+        if (opts.stats) *opts.stats = stats;
+        return out;
+    }
     Framebuffer fb(scene.image.width * s, scene.image.height * s);
     fb.clear(scene.image.background);
-    RenderStats stats;
     RenderOptions inner = opts;
     inner.stats = &stats;
     draw(mesh, scene, fb, inner);

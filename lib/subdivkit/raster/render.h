@@ -13,7 +13,9 @@
 //              interpolation, shading; each tile sees its triangles in mesh order, so the image
 //              does not depend on the thread count
 //   wireframe  wireframe.cpp: optional overlay, through the same near/far clip and viewport
-//   resolve    resolve.cpp: the SSAA box filter to 8 bits (render()).
+//   resolve    resolve.cpp: the SSAA box filter to 8 bits. render() without the wireframe
+//              overlay runs it tile by tile inside the fill, on each tile's scratch samples, so
+//              it needs no framebuffer and no pass over the whole image.
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/raster/image.h"
@@ -24,7 +26,8 @@
 
 namespace subdivkit::raster {
 
-/// Time per stage (milliseconds, wall clock) and what each stage saw.
+/// Time per stage (milliseconds, wall clock) and what each stage saw. render() without the
+/// wireframe clears and resolves inside the fill: raster_ms includes both, resolve_ms is 0.
 struct RenderStats {
     double vertex_ms = 0, setup_ms = 0, raster_ms = 0, overlay_ms = 0, resolve_ms = 0;
     std::size_t triangles = 0;        // in the mesh
@@ -53,8 +56,9 @@ struct RenderOptions {
 void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer& fb,
           const RenderOptions& opts = {});
 
-/// The whole render: a framebuffer of (width·ssaa) × (height·ssaa) samples cleared to the
-/// background, draw(), then resolve() to width × height pixels.
+/// The whole render: (width·ssaa) × (height·ssaa) samples cleared to the background, draw(),
+/// then resolve() to width × height pixels (the same image, bit for bit, however it is done:
+/// without the wireframe overlay each tile is cleared, drawn and resolved on its own).
 Image render(const core::MeshBuffers& mesh, const scene::Scene& scene, const RenderOptions& opts = {});
 
 }  // namespace subdivkit::raster
