@@ -424,8 +424,8 @@ TEST(Render, OutputDoesNotDependOnThreadsOrTiles) {
 }
 
 TEST(Render, TileByTileRenderEqualsDrawThenResolve) {
-    // render() without the wireframe clears, fills and resolves each tile on its own: the
-    // image must be resolve(draw())'s,
+    // render() without the wireframe clears, fills and resolves each tile on its own (and sets
+    // up a mesh of 16 384 triangles in one chunk a thread): the image must be resolve(draw())'s,
     // bit for bit, for every mode, with and without SSAA (3 does not divide the tile size),
     // on any thread count and tile size.
     const auto sphere = sphere_buffers(6);

@@ -143,13 +143,16 @@ std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const D
         const Tile tile{tx * grid.tile_size, ty * grid.tile_size,
                         std::min(grid.width, (tx + 1) * grid.tile_size),
                         std::min(grid.height, (ty + 1) * grid.tile_size)};
-        const auto& bin = setup.bins[static_cast<std::size_t>(i)];
-        std::uint64_t count = 0;
+        const auto bin_index = static_cast<std::size_t>(i);
+        // The tile's triangles in mesh order: chunk by chunk, each chunk's bin in order.
+        auto fill_bins = [&](const Target& target) {
+            std::uint64_t count = 0;
+            for (const SetupChunk& chunk : setup.chunks)
+                for (const std::uint32_t t : chunk.bins[bin_index]) count += fill(chunk.screen[t], tile, ctx, target);
+            tile_fragments[bin_index] = count;
+        };
         if (out.fb) {
-            const Target target{&out.fb->color(0, 0), &out.fb->depth(0, 0),
-                                static_cast<std::size_t>(out.fb->width()), 0, 0};
-            for (const std::uint32_t t : bin) count += fill(setup.screen[t], tile, ctx, target);
-            tile_fragments[static_cast<std::size_t>(i)] = count;
+            fill_bins({&out.fb->color(0, 0), &out.fb->depth(0, 0), static_cast<std::size_t>(out.fb->width()), 0, 0});
             return;
         }
         // render(): the tile's samples live in this thread's scratch tile from clear to resolve.
@@ -157,7 +160,9 @@ std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const D
         const int px0 = tile.x0 / factor, py0 = tile.y0 / factor;
         const int pw = (tile.x1 - tile.x0) / factor, ph = (tile.y1 - tile.y0) / factor;
         const std::size_t row_bytes = 3 * static_cast<std::size_t>(image.width);
-        if (bin.empty()) {
+        bool empty = true;
+        for (const SetupChunk& chunk : setup.chunks) empty = empty && chunk.bins[bin_index].empty();
+        if (empty) {
             for (int y = py0; y < py0 + ph; ++y) {
                 std::uint8_t* dst = image.at(px0, y);
                 for (int x = 0; x < pw; ++x, dst += 3) std::copy(background_rgb.begin(), background_rgb.end(), dst);
@@ -174,13 +179,11 @@ std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const D
         }
         std::fill_n(color.begin(), samples, out.background);
         std::fill_n(depth.begin(), samples, 1.0f);
-        const Target target{color.data(), depth.data(), stride, tile.x0, tile.y0};
-        for (const std::uint32_t t : bin) count += fill(setup.screen[t], tile, ctx, target);
-        tile_fragments[static_cast<std::size_t>(i)] = count;
+        fill_bins({color.data(), depth.data(), stride, tile.x0, tile.y0});
         resolve_block(color.data(), stride, factor, pw, ph, image.at(px0, py0), row_bytes);
     };
     // One tile a chunk: a tile is written by one thread only.
-    core::parallel_for(static_cast<std::size_t>(tile_count), 1, setup.screen.empty() ? 1 : threads,
+    core::parallel_for(static_cast<std::size_t>(tile_count), 1, setup.empty() ? 1 : threads,
                        [&](std::size_t begin, std::size_t end) {
                            for (std::size_t i = begin; i < end; ++i) fill_tile(static_cast<int>(i));
                        });

@@ -122,19 +122,29 @@ struct TileGrid {
     int count() const { return tiles_x * tiles_y; }
 };
 
-/// What setup hands the fill stage (and the wireframe).
-struct SetupResult {
+/// The set-up of one consecutive run of the mesh's faces.
+struct SetupChunk {
     std::vector<ScreenTriangle> screen;
     std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into `screen`, mesh order
     std::vector<std::uint32_t> drawn_faces;        // wireframe: faces that survived culling
 };
 
-/// Culls, clips and projects every face, snaps the corners and bins the screen triangles
-/// (stats: triangles, culled, rejected, clipped, rasterized).
+/// What setup hands the fill stage (and the wireframe): the faces cut into consecutive chunks,
+/// one a thread, so a tile's triangles in mesh order are its bins of chunk 0, 1, … in turn.
+/// Every triangle's set-up is the same whatever chunk it falls in: the image does not depend on
+/// the number of chunks.
+struct SetupResult {
+    std::vector<SetupChunk> chunks;
+    bool empty() const;                       // no screen triangle at all
+    std::vector<std::uint32_t> drawn_faces() const;  // all chunks', in mesh order
+};
+
+/// Culls, clips and projects every face, snaps the corners and bins the screen triangles, the
+/// faces in chunks across `threads` (stats: triangles, culled, rejected, clipped, rasterized).
 SetupResult setup_triangles(const core::MeshBuffers& mesh, const Vertices& vertices,
                             const scene::Scene& scene, const DrawContext& ctx,
                             const LightingProgram& front, const LightingProgram& back,
-                            const TileGrid& grid, RenderStats& stats);
+                            const TileGrid& grid, int threads, RenderStats& stats);
 
 // ---- fill.cpp ---------------------------------------------------------------------------------
 

@@ -143,7 +143,7 @@ void draw_into(const core::MeshBuffers& mesh, const scene::Scene& scene, int wid
     // ---- setup: cull, clip, project, snap, bin -------------------------------------------
     t0 = Clock::now();
     const TileGrid grid(width, height, tile_size);
-    const SetupResult setup = setup_triangles(mesh, vertices, scene, ctx, front, back, grid, stats);
+    const SetupResult setup = setup_triangles(mesh, vertices, scene, ctx, front, back, grid, threads, stats);
     stats.setup_ms = ms_since(t0);
 
     // ---- raster: tiles across threads ------------------------------------------------------
@@ -153,7 +153,7 @@ void draw_into(const core::MeshBuffers& mesh, const scene::Scene& scene, int wid
 
     // ---- overlay: the wireframe, depth-tested against the filled surface ------------------
     t0 = Clock::now();
-    if (scene.wireframe && out.fb) draw_wireframe(mesh, vertices.p_clip, setup.drawn_faces, scene, *out.fb);
+    if (scene.wireframe && out.fb) draw_wireframe(mesh, vertices.p_clip, setup.drawn_faces(), scene, *out.fb);
     stats.overlay_ms = ms_since(t0);
 }
 

@@ -6,6 +6,8 @@
 
 #include "subdivkit/raster/pipeline.h"
 
+#include "subdivkit/core/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -23,7 +25,7 @@ std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b)
 /// are rejected.
 void emit(const std::array<ClipVertex, 3>& c, bool is_back, bool two_sided,
           const LightingProgram* program, const dvec3& flat_color, const TileGrid& grid,
-          SetupResult& out, RenderStats& stats) {
+          SetupChunk& out, RenderStats& stats) {
     const int width = grid.width, height = grid.height;
     ScreenTriangle t;
     for (int k = 0; k < 3; ++k) {
@@ -74,26 +76,22 @@ void emit(const std::array<ClipVertex, 3>& c, bool is_back, bool two_sided,
             out.bins[static_cast<std::size_t>(ty) * grid.tiles_x + tx].push_back(index);
 }
 
-}  // namespace
-
-SetupResult setup_triangles(const core::MeshBuffers& mesh, const Vertices& vertices,
-                            const scene::Scene& scene, const DrawContext& ctx,
-                            const LightingProgram& front, const LightingProgram& back,
-                            const TileGrid& grid, RenderStats& stats) {
-    const std::size_t nt = mesh.triangle_count();
+/// Faces [begin, end) into `out`, counting into `stats`.
+void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const scene::Scene& scene,
+                 const DrawContext& ctx, const LightingProgram& front, const LightingProgram& back,
+                 const TileGrid& grid, std::size_t begin, std::size_t end, SetupChunk& out,
+                 RenderStats& stats) {
     const bool draw_front = scene.cull != scene::Cull::front;
     const bool draw_back = scene.cull != scene::Cull::back;
     const bool has_normals = mesh.has_normals();
     const auto& p_clip = vertices.p_clip;
     const auto& p_world = vertices.p_world;
-    stats.triangles = nt;
     // Guard band: keeps fixed-point coordinates below 2^28, so edge products fit in 63 bits.
     const double guard = std::clamp(std::ldexp(1.0, 21) / std::max(grid.width, grid.height) - 1.0, 1.0, 16.0);
-    SetupResult out;
-    out.screen.reserve(scene.fill ? nt : 0);
+    out.screen.reserve(scene.fill ? end - begin : 0);
     out.bins.resize(static_cast<std::size_t>(grid.count()));
 
-    for (std::size_t f = 0; f < nt; ++f) {
+    for (std::size_t f = begin; f < end; ++f) {
         const std::uint32_t idx[3] = {mesh.indices[3 * f], mesh.indices[3 * f + 1], mesh.indices[3 * f + 2]};
         const dvec4& c0 = p_clip[idx[0]];
         const dvec4& c1 = p_clip[idx[1]];
@@ -155,6 +153,46 @@ SetupResult setup_triangles(const core::MeshBuffers& mesh, const Vertices& verti
         for (int i = 1; i + 1 < poly.n; ++i)
             emit({poly.v[0], poly.v[i], poly.v[i + 1]}, is_back, scene.two_sided, program, flat_color, grid, out,
                  stats);
+    }
+}
+
+}  // namespace
+
+bool SetupResult::empty() const {
+    for (const auto& c : chunks)
+        if (!c.screen.empty()) return false;
+    return true;
+}
+
+std::vector<std::uint32_t> SetupResult::drawn_faces() const {
+    std::vector<std::uint32_t> out;
+    for (const auto& c : chunks) out.insert(out.end(), c.drawn_faces.begin(), c.drawn_faces.end());
+    return out;
+}
+
+SetupResult setup_triangles(const core::MeshBuffers& mesh, const Vertices& vertices,
+                            const scene::Scene& scene, const DrawContext& ctx,
+                            const LightingProgram& front, const LightingProgram& back,
+                            const TileGrid& grid, int threads, RenderStats& stats) {
+    const std::size_t nt = mesh.triangle_count();
+    stats.triangles = nt;
+    // One chunk a thread, none under a minimum size (a small mesh is not worth the threads).
+    constexpr std::size_t min_chunk = 8192;
+    const std::size_t chunks =
+        std::clamp<std::size_t>(nt / min_chunk, 1, static_cast<std::size_t>(std::max(threads, 1)));
+    SetupResult out;
+    out.chunks.resize(chunks);
+    std::vector<RenderStats> chunk_stats(chunks);
+    core::parallel_for(chunks, 1, threads, [&](std::size_t first, std::size_t last) {
+        for (std::size_t c = first; c < last; ++c)
+            setup_range(mesh, vertices, scene, ctx, front, back, grid, nt * c / chunks,
+                        nt * (c + 1) / chunks, out.chunks[c], chunk_stats[c]);
+    });
+    for (const auto& s : chunk_stats) {
+        stats.culled += s.culled;
+        stats.rejected += s.rejected;
+        stats.clipped += s.clipped;
+        stats.rasterized += s.rasterized;
     }
     return out;
 }
