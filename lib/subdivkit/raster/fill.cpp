@@ -45,16 +45,11 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
     const std::int64_t sx = std::int64_t{x0} * subpixel + half_subpixel;
     const std::int64_t sy = std::int64_t{y0} * subpixel + half_subpixel;
     for (int k = 0; k < 3; ++k) {
-        const int a = (k + 1) % 3, b = (k + 2) % 3;
-        const std::int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
-        // E(p) = dx·(p.y − a.y) − dy·(p.x − a.x), positive inside (area > 0).
-        step_x[k] = -dy * subpixel;
-        step_y[k] = dx * subpixel;
-        row[k] = dx * (sy - t.y[a]) - dy * (sx - t.x[a]);
-        // With area > 0 in y-down screen space the corners run clockwise on screen: a top
-        // edge runs left to right (dy = 0, dx > 0), a left edge runs upwards (dy < 0).
-        const bool top_left = dy < 0 || (dy == 0 && dx > 0);
-        bias[k] = top_left ? 0 : -1;
+        const EdgeFunction e(t.x, t.y, k, sx, sy);
+        step_x[k] = e.step_x;
+        step_y[k] = e.step_y;
+        row[k] = e.value;
+        bias[k] = e.bias;
     }
     const double inv_area = 1.0 / static_cast<double>(t.area);
     std::uint64_t fragments = 0;

@@ -112,6 +112,27 @@ struct ScreenTriangle {
     dvec3 flat_color{0.0};
 };
 
+/// Edge k of a triangle with corners (x, y) ordered so that its area is positive (fixed point):
+/// from corner k+1 to corner k+2, its function the weight of corner k,
+/// E(p) = dx·(p.y − a.y) − dy·(p.x − a.x), positive inside, here at sample position (sx, sy),
+/// with its steps per sample and the top-left rule's bias: a sample on the edge belongs to the
+/// triangle only when the edge is a top or a left edge (E + bias ≥ 0 inside).
+struct EdgeFunction {
+    std::int64_t value, step_x, step_y, bias;
+    EdgeFunction(const std::array<std::int64_t, 3>& x, const std::array<std::int64_t, 3>& y, int k,
+                 std::int64_t sx, std::int64_t sy) {
+        const int a = (k + 1) % 3, b = (k + 2) % 3;
+        const std::int64_t dx = x[b] - x[a], dy = y[b] - y[a];
+        step_x = -dy * subpixel;
+        step_y = dx * subpixel;
+        value = dx * (sy - y[a]) - dy * (sx - x[a]);
+        // With area > 0 in y-down screen space the corners run clockwise on screen: a top
+        // edge runs left to right (dy = 0, dx > 0), a left edge runs upwards (dy < 0).
+        const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+        bias = top_left ? 0 : -1;
+    }
+};
+
 /// The sample grid cut into tiles of `tile_size` samples, row-major.
 struct TileGrid {
     int width = 0, height = 0, tile_size = 64;

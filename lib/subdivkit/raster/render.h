@@ -32,7 +32,7 @@ struct RenderStats {
     double vertex_ms = 0, setup_ms = 0, raster_ms = 0, overlay_ms = 0, resolve_ms = 0;
     std::size_t triangles = 0;        // in the mesh
     std::size_t culled = 0;           // removed by facing
-    std::size_t rejected = 0;         // wholly outside the view volume, or of zero area
+    std::size_t rejected = 0;         // wholly outside the view volume, of zero area, or covering no sample
     std::size_t clipped = 0;          // crossing the near/far plane or the guard band
     std::size_t rasterized = 0;       // screen triangles after clipping
     std::uint64_t fragments = 0;      // samples that passed the depth test and were shaded

@@ -21,39 +21,37 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) {
 }
 std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
 
-/// Projects, snaps and bins one (clipped) triangle; slivers and triangles covering no sample
-/// are rejected.
-void emit(const std::array<ClipVertex, 3>& c, bool is_back, bool two_sided,
-          const LightingProgram* program, const dvec3& flat_color, const TileGrid& grid,
-          SetupChunk& out, RenderStats& stats) {
+/// A triangle's corners projected and snapped, ordered so that `area` > 0, and the samples
+/// of its bounding box: all that decides whether it is drawn at all.
+struct Snapped {
+    std::array<std::int64_t, 3> x, y;
+    std::array<double, 3> z, inv_w;
+    std::int64_t area = 0;
+    bool swapped = false;  // corners 1 and 2 exchanged
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+/// Projects and snaps corners `p_clip`; false for slivers and triangles that cover no sample.
+bool snap(const std::array<const dvec4*, 3>& p_clip, bool is_back, const TileGrid& grid, Snapped& t) {
     const int width = grid.width, height = grid.height;
-    ScreenTriangle t;
     for (int k = 0; k < 3; ++k) {
-        const double inv_w = 1.0 / c[k].p_clip.w;
-        const dvec3 p_screen = ndc_to_screen(dvec3(c[k].p_clip) * inv_w, width, height);
+        const double inv_w = 1.0 / p_clip[k]->w;
+        const dvec3 p_screen = ndc_to_screen(dvec3(*p_clip[k]) * inv_w, width, height);
         t.x[k] = std::llround(p_screen.x * static_cast<double>(subpixel));
         t.y[k] = std::llround(p_screen.y * static_cast<double>(subpixel));
         t.z[k] = p_screen.z;
         t.inv_w[k] = inv_w;
-        t.p_world[k] = c[k].p_world;
-        t.n_world[k] = is_back && two_sided ? -c[k].n_world : c[k].n_world;
-        t.color[k] = c[k].color;
     }
     t.area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
     // In y-down screen space a front face (counter-clockwise in NDC) has area < 0. A sliver
     // whose snapped corners flipped its orientation covers no sample its neighbours do not.
-    if (t.area == 0 || (t.area < 0) == is_back) {
-        ++stats.rejected;
-        return;
-    }
-    if (t.area < 0) {  // order the corners so that the edge functions are positive inside
+    if (t.area == 0 || (t.area < 0) == is_back) return false;
+    t.swapped = t.area < 0;
+    if (t.swapped) {  // order the corners so that the edge functions are positive inside
         std::swap(t.x[1], t.x[2]);
         std::swap(t.y[1], t.y[2]);
         std::swap(t.z[1], t.z[2]);
         std::swap(t.inv_w[1], t.inv_w[2]);
-        std::swap(t.p_world[1], t.p_world[2]);
-        std::swap(t.n_world[1], t.n_world[2]);
-        std::swap(t.color[1], t.color[2]);
         t.area = -t.area;
     }
     const std::int64_t min_x = std::min({t.x[0], t.x[1], t.x[2]}), max_x = std::max({t.x[0], t.x[1], t.x[2]});
@@ -62,9 +60,35 @@ void emit(const std::array<ClipVertex, 3>& c, bool is_back, bool two_sided,
     t.x1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_x - half_subpixel, subpixel), width - 1));
     t.y0 = static_cast<int>(std::max<std::int64_t>(ceil_div(min_y - half_subpixel, subpixel), 0));
     t.y1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_y - half_subpixel, subpixel), height - 1));
-    if (t.x0 > t.x1 || t.y0 > t.y1) {
-        ++stats.rejected;
-        return;
+    if (t.x0 > t.x1 || t.y0 > t.y1) return false;
+    // A box of one sample (most triangles of a dense mesh): the fill's own test of that sample.
+    if (t.x0 == t.x1 && t.y0 == t.y1) {
+        const std::int64_t sx = std::int64_t{t.x0} * subpixel + half_subpixel;
+        const std::int64_t sy = std::int64_t{t.y0} * subpixel + half_subpixel;
+        for (int k = 0; k < 3; ++k) {
+            const EdgeFunction e(t.x, t.y, k, sx, sy);
+            if (e.value + e.bias < 0) return false;
+        }
+    }
+    return true;
+}
+
+/// Bins one snapped triangle with its corners' attributes `c` (in the order before snapping).
+void emit(const Snapped& s, const std::array<ClipVertex, 3>& c, bool is_back, bool two_sided,
+          const LightingProgram* program, const dvec3& flat_color, const TileGrid& grid,
+          SetupChunk& out, RenderStats& stats) {
+    ScreenTriangle t;
+    t.x = s.x;
+    t.y = s.y;
+    t.z = s.z;
+    t.inv_w = s.inv_w;
+    t.area = s.area;
+    t.x0 = s.x0, t.y0 = s.y0, t.x1 = s.x1, t.y1 = s.y1;
+    for (int k = 0; k < 3; ++k) {
+        const int from = s.swapped && k > 0 ? 3 - k : k;
+        t.p_world[k] = c[from].p_world;
+        t.n_world[k] = is_back && two_sided ? -c[from].n_world : c[from].n_world;
+        t.color[k] = c[from].color;
     }
     t.program = program;
     t.flat_color = flat_color;
@@ -116,6 +140,14 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         if (scene.wireframe) out.drawn_faces.push_back(static_cast<std::uint32_t>(f));
         if (!scene.fill) continue;
 
+        // Unclipped (nearly all): projected and snapped first, so that a triangle covering no
+        // sample (most of a dense mesh's) costs no attributes and no flat or corner lighting.
+        const unsigned needs_clip = outcode(c0, guard) | outcode(c1, guard) | outcode(c2, guard);
+        Snapped snapped;
+        if (!needs_clip && !snap({&c0, &c1, &c2}, is_back, grid, snapped)) {
+            ++stats.rejected;
+            continue;
+        }
         const bool use_back = is_back && scene.two_sided;
         const LightingProgram* program = use_back ? &back : &front;
         std::array<ClipVertex, 3> corner;
@@ -140,9 +172,8 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
             const dvec3 centroid = (p_world[idx[0]] + p_world[idx[1]] + p_world[idx[2]]) / 3.0;
             flat_color = program->shade(centroid, use_back ? -face_normal : face_normal, viewer(ctx, centroid));
         }
-        const unsigned needs_clip = outcode(c0, guard) | outcode(c1, guard) | outcode(c2, guard);
         if (!needs_clip) {
-            emit(corner, is_back, scene.two_sided, program, flat_color, grid, out, stats);
+            emit(snapped, corner, is_back, scene.two_sided, program, flat_color, grid, out, stats);
             continue;
         }
         ++stats.clipped;
@@ -150,9 +181,14 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         poly.n = 3;
         for (int k = 0; k < 3; ++k) poly.v[k] = corner[k];
         clip_polygon(poly, needs_clip, guard);
-        for (int i = 1; i + 1 < poly.n; ++i)
-            emit({poly.v[0], poly.v[i], poly.v[i + 1]}, is_back, scene.two_sided, program, flat_color, grid, out,
-                 stats);
+        for (int i = 1; i + 1 < poly.n; ++i) {
+            const std::array<ClipVertex, 3> piece{poly.v[0], poly.v[i], poly.v[i + 1]};
+            if (!snap({&piece[0].p_clip, &piece[1].p_clip, &piece[2].p_clip}, is_back, grid, snapped)) {
+                ++stats.rejected;
+                continue;
+            }
+            emit(snapped, piece, is_back, scene.two_sided, program, flat_color, grid, out, stats);
+        }
     }
 }
 
