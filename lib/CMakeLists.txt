@@ -13,7 +13,7 @@ subdivkit_module(lighting SOURCES subdivkit/lighting/lighting.cpp DEPS subdivkit
 subdivkit_module(raster SOURCES subdivkit/raster/image.cpp
                  subdivkit/raster/render.cpp subdivkit/raster/clip.cpp subdivkit/raster/setup.cpp
                  subdivkit/raster/fill.cpp subdivkit/raster/wireframe.cpp
-                 subdivkit/raster/resolve.cpp DEPS subdivkit::core subdivkit::scene subdivkit::lighting
+                 subdivkit/raster/resolve.cpp subdivkit/raster/shade.cpp DEPS subdivkit::core subdivkit::scene subdivkit::lighting
                  vendor::stb Threads::Threads)
 
 subdivkit_module(metrics SOURCES subdivkit/metrics/sphere_error.cpp subdivkit/metrics/normal_error.cpp

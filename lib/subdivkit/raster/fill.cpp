@@ -19,13 +19,26 @@ struct Tile {
     int x0, y0, x1, y1;  // samples [x0, x1) × [y0, y1)
 };
 
+/// Deferred Phong: what the fragment that last passed the depth test left at each sample of
+/// the tile being filled (program null: none), shaded after the tile's last triangle.
+struct Pending {
+    std::vector<const LightingProgram*> program;
+    std::vector<dvec3> p, n;  // world point, interpolated normal (not normalised)
+    std::size_t stride = 0;   // samples per row of the tile
+    int x0 = 0, y0 = 0;       // the tile's first sample
+    std::size_t at(int x, int y) const {
+        return static_cast<std::size_t>(y - y0) * stride + static_cast<std::size_t>(x - x0);
+    }
+};
+
 /// Colour and depth of the samples of one tile, wherever they live: the framebuffer (draw())
-/// or a thread's scratch tile (render()).
+/// or a thread's scratch tile (render()); `pending` for deferred Phong.
 struct Target {
     glm::vec3* color;
     float* depth;
     std::size_t stride;  // samples per row
     int x0, y0;          // the sample at color[0]
+    Pending* pending = nullptr;
     std::size_t at(int x, int y) const {
         return static_cast<std::size_t>(y - y0) * stride + static_cast<std::size_t>(x - x0);
     }
@@ -33,7 +46,7 @@ struct Target {
 
 /// Fills one triangle's samples inside one tile. The three edge functions are exact integers;
 /// a sample on an edge belongs to the triangle only when that edge is a top or a left edge.
-template <Mode M, bool Perspective, bool LocalViewer>
+template <Mode M, bool Perspective, bool LocalViewer, bool Deferred = false>
 std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const DrawContext& ctx,
                             const Target& fb) {
     const int x0 = std::max(t.x0, tile.x0), x1 = std::min(t.x1, tile.x1 - 1);
@@ -81,6 +94,12 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
                         }
                         if constexpr (M == Mode::gouraud) {
                             fb.color[i] = glm::vec3(b0 * t.color[0] + b1 * t.color[1] + b2 * t.color[2]);
+                        } else if constexpr (Deferred) {
+                            Pending& pending = *fb.pending;
+                            const std::size_t j = pending.at(x, y);
+                            pending.program[j] = t.program;
+                            pending.p[j] = b0 * t.p_world[0] + b1 * t.p_world[1] + b2 * t.p_world[2];
+                            pending.n[j] = b0 * t.n_world[0] + b1 * t.n_world[1] + b2 * t.n_world[2];
                         } else {
                             const dvec3 p = b0 * t.p_world[0] + b1 * t.p_world[1] + b2 * t.p_world[2];
                             const dvec3 n =
@@ -109,6 +128,9 @@ FillFunction choose_fill(const DrawContext& c) {
             return c.perspective ? &fill_triangle<Mode::gouraud, true, false>
                                  : &fill_triangle<Mode::gouraud, false, false>;
         case Mode::phong:
+            if (c.deferred)
+                return c.perspective ? &fill_triangle<Mode::phong, true, false, true>
+                                     : &fill_triangle<Mode::phong, false, false, true>;
             if (c.perspective)
                 return c.local_viewer ? &fill_triangle<Mode::phong, true, true>
                                       : &fill_triangle<Mode::phong, true, false>;
@@ -116,6 +138,43 @@ FillFunction choose_fill(const DrawContext& c) {
                                   : &fill_triangle<Mode::phong, false, false>;
     }
     return nullptr;
+}
+
+/// Deferred Phong: shades the samples `pending` holds for `tile` into `target`, one batch per
+/// lighting program (front, back), and leaves `pending` empty.
+void shade_pending(Pending& pending, const Tile& tile, const Target& target, const DrawContext& ctx) {
+    struct Batch {
+        const LightingProgram* program = nullptr;
+        DeferredSamples samples;
+        std::vector<std::size_t> where;  // indices into target.color
+        std::vector<glm::vec3> color;
+    };
+    thread_local std::vector<Batch> batches(2);
+    for (auto& b : batches) {
+        b.program = nullptr;
+        b.samples.clear();
+        b.where.clear();
+    }
+    for (int y = tile.y0; y < tile.y1; ++y)
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            const std::size_t j = pending.at(x, y);
+            const LightingProgram* program = pending.program[j];
+            if (!program) continue;
+            pending.program[j] = nullptr;
+            std::size_t k = 0;
+            while (k < batches.size() && batches[k].program && batches[k].program != program) ++k;
+            if (k == batches.size()) batches.emplace_back();
+            Batch& b = batches[k];
+            b.program = program;
+            b.samples.push(pending.p[j], pending.n[j]);
+            b.where.push_back(target.at(x, y));
+        }
+    for (auto& b : batches) {
+        if (!b.program) continue;
+        b.color.resize(b.where.size());
+        shade_phong(*b.program, ctx, b.where.size(), b.samples, b.color.data());
+        for (std::size_t i = 0; i < b.where.size(); ++i) target.color[b.where[i]] = b.color[i];
+    }
 }
 
 }  // namespace
@@ -140,11 +199,25 @@ std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const D
                         std::min(grid.height, (ty + 1) * grid.tile_size)};
         const auto bin_index = static_cast<std::size_t>(i);
         // The tile's triangles in mesh order: chunk by chunk, each chunk's bin in order.
-        auto fill_bins = [&](const Target& target) {
+        auto fill_bins = [&](Target target) {
+            thread_local Pending pending;
+            if (ctx.deferred) {
+                const std::size_t n = static_cast<std::size_t>(grid.tile_size) * grid.tile_size;
+                if (pending.program.size() < n) {
+                    pending.program.assign(n, nullptr);
+                    pending.p.resize(n);
+                    pending.n.resize(n);
+                }
+                pending.stride = static_cast<std::size_t>(tile.x1 - tile.x0);
+                pending.x0 = tile.x0;
+                pending.y0 = tile.y0;
+                target.pending = &pending;
+            }
             std::uint64_t count = 0;
             for (const SetupChunk& chunk : setup.chunks)
                 for (const std::uint32_t t : chunk.bins[bin_index]) count += fill(chunk.screen[t], tile, ctx, target);
             tile_fragments[bin_index] = count;
+            if (ctx.deferred) shade_pending(pending, tile, target, ctx);
         };
         if (out.fb) {
             fill_bins({&out.fb->color(0, 0), &out.fb->depth(0, 0), static_cast<std::size_t>(out.fb->width()), 0, 0});

@@ -5,6 +5,8 @@
 //                  and the near/far clip of a wireframe segment
 //   setup.cpp      culling, clipping, perspective divide, viewport, snapping, binning
 //   fill.cpp       the tiles across threads: edge functions, depth test, interpolation, shading
+//                  (Phong: the tile's visible samples after its last triangle, shade.cpp)
+//   shade.cpp      Phong and Blinn-Phong of a batch of samples in SSE2, bit-identical to scalar
 //   wireframe.cpp  the depth-tested wireframe overlay
 //   resolve.cpp    the SSAA box filter to 8 bits, of a framebuffer or of one tile
 // Spaces are named in the variables: p_object, p_world, p_clip, p_ndc, p_screen (samples,
@@ -42,6 +44,10 @@ struct DrawContext {
     bool local_viewer = true;
     dvec3 eye{0.0};
     dvec3 v_infinite{0.0};
+    /// Phong and Blinn-Phong: shade each tile's visible samples after its last triangle, in
+    /// SIMD (shade.cpp), instead of every fragment as it passes the depth test. Needs the
+    /// specialised lighting program (LightingOptions::skip_inactive_terms); the image is the same.
+    bool deferred = false;
 };
 
 inline dvec3 safe_normalize(const dvec3& v) {
@@ -192,6 +198,26 @@ std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const D
 /// clamped colours, converted by to_8bit. resolve() is this over the whole framebuffer.
 void resolve_block(const glm::vec3* color, std::size_t stride, int factor, int width, int height,
                    std::uint8_t* rgb, std::size_t rgb_stride);
+
+// ---- shade.cpp --------------------------------------------------------------------------------
+
+/// Phong samples waiting for their shading, compacted: the interpolated world point and the
+/// interpolated (not yet normalised) normal, one entry a sample.
+struct DeferredSamples {
+    std::vector<double> px, py, pz, nx, ny, nz;
+    void clear() {
+        for (auto* a : {&px, &py, &pz, &nx, &ny, &nz}) a->clear();
+    }
+    void push(const dvec3& p, const dvec3& n) {
+        px.push_back(p.x), py.push_back(p.y), pz.push_back(p.z);
+        nx.push_back(n.x), ny.push_back(n.y), nz.push_back(n.z);
+    }
+};
+
+/// out[i] = program.shade(p_i, safe_normalize(n_i), viewer(ctx, p_i)) for i < count, bit for bit,
+/// computed two samples at a time (SSE2).
+void shade_phong(const LightingProgram& program, const DrawContext& ctx, std::size_t count,
+                 const DeferredSamples& in, glm::vec3* out);
 
 // ---- wireframe.cpp ----------------------------------------------------------------------------
 

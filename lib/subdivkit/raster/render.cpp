@@ -129,6 +129,7 @@ void draw_into(const core::MeshBuffers& mesh, const scene::Scene& scene, int wid
     ctx.local_viewer = scene.local_viewer;
     ctx.eye = scene.camera.eye;
     ctx.v_infinite = -glm::normalize(scene.camera.target - scene.camera.eye);
+    ctx.deferred = ctx.mode == Mode::phong && opts.skip_inactive_terms;
     const LightingOptions lighting_opts{.skip_inactive_terms = opts.skip_inactive_terms};
     const LightingProgram front = prepare_lighting(scene, scene.material, lighting_opts);
     const LightingProgram back = scene.two_sided
