@@ -9,6 +9,7 @@
 #include "subdivkit/raster/pipeline.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -26,8 +27,9 @@ double ms_since(Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-/// Vertices per chunk of the vertex stage's parallel loops.
+/// Vertices (faces) per chunk of the vertex stage's parallel loops.
 constexpr std::size_t vertex_grain = 4096;
+constexpr std::size_t triangle_grain = 65536;
 
 void check_buffers(const core::MeshBuffers& mesh) {
     if (mesh.positions.size() % 3 != 0)
@@ -87,19 +89,25 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
         // Gouraud: light only the vertices of triangles that will be drawn, on the side they
         // are drawn with (bit 0: front colour, bit 1: back colour); culled back faces and
         // triangles outside the view cost no lighting.
+        // The faces across threads: the bits are or-ed atomically, so the result is the same.
         std::vector<std::uint8_t> need(nv, 0);
-        for (std::size_t f = 0; f < nt; ++f) {
-            const std::uint32_t* idx = &mesh.indices[3 * f];
-            const double det = facing_determinant(p_clip[idx[0]], p_clip[idx[1]], p_clip[idx[2]]);
-            if (det == 0.0) continue;
-            const bool is_back = det < 0.0;
-            if (is_back ? !draw_back : !draw_front) continue;
-            if (outcode(p_clip[idx[0]], 1.0) & outcode(p_clip[idx[1]], 1.0) & outcode(p_clip[idx[2]], 1.0)) continue;
-            const std::uint8_t side = is_back && scene.two_sided ? 2 : 1;
-            need[idx[0]] |= side;
-            need[idx[1]] |= side;
-            need[idx[2]] |= side;
-        }
+        core::parallel_for(nt, triangle_grain, threads, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t f = begin; f < end; ++f) {
+                const std::uint32_t* idx = &mesh.indices[3 * f];
+                const double det = facing_determinant(p_clip[idx[0]], p_clip[idx[1]], p_clip[idx[2]]);
+                if (det == 0.0) continue;
+                const bool is_back = det < 0.0;
+                if (is_back ? !draw_back : !draw_front) continue;
+                if (outcode(p_clip[idx[0]], 1.0) & outcode(p_clip[idx[1]], 1.0) & outcode(p_clip[idx[2]], 1.0))
+                    continue;
+                const std::uint8_t side = is_back && scene.two_sided ? 2 : 1;
+                for (int k = 0; k < 3; ++k) {
+                    std::atomic_ref<std::uint8_t> bits(need[idx[k]]);
+                    if ((bits.load(std::memory_order_relaxed) & side) == 0)  // most are set already
+                        bits.fetch_or(side, std::memory_order_relaxed);
+                }
+            }
+        });
         for (const auto n : need) stats.lit_vertices += n != 0;
         core::parallel_for(nv, vertex_grain, threads, [&](std::size_t begin, std::size_t end) {
             for (std::size_t i = begin; i < end; ++i) {
