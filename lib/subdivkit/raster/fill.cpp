@@ -19,11 +19,36 @@ struct Tile {
     int x0, y0, x1, y1;  // samples [x0, x1) × [y0, y1)
 };
 
+/// Deferred Phong: what the fragment that last passed the depth test left at each sample of
+/// the tile being filled (program null: none), shaded after the tile's last triangle.
+struct Pending {
+    std::vector<const LightingProgram*> program;
+    std::vector<dvec3> p, n;  // world point, interpolated normal (not normalised)
+    std::size_t stride = 0;   // samples per row of the tile
+    int x0 = 0, y0 = 0;       // the tile's first sample
+    std::size_t at(int x, int y) const {
+        return static_cast<std::size_t>(y - y0) * stride + static_cast<std::size_t>(x - x0);
+    }
+};
+
+/// Colour and depth of the samples of one tile, wherever they live: the framebuffer (draw())
+/// or a thread's scratch tile (render()); `pending` for deferred Phong.
+struct Target {
+    glm::vec3* color;
+    float* depth;
+    std::size_t stride;  // samples per row
+    int x0, y0;          // the sample at color[0]
+    Pending* pending = nullptr;
+    std::size_t at(int x, int y) const {
+        return static_cast<std::size_t>(y - y0) * stride + static_cast<std::size_t>(x - x0);
+    }
+};
+
 /// Fills one triangle's samples inside one tile. The three edge functions are exact integers;
 /// a sample on an edge belongs to the triangle only when that edge is a top or a left edge.
-template <Mode M, bool Perspective, bool LocalViewer>
+template <Mode M, bool Perspective, bool LocalViewer, bool Deferred = false>
 std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const DrawContext& ctx,
-                            Framebuffer& fb) {
+                            const Target& fb) {
     const int x0 = std::max(t.x0, tile.x0), x1 = std::min(t.x1, tile.x1 - 1);
     const int y0 = std::max(t.y0, tile.y0), y1 = std::min(t.y1, tile.y1 - 1);
     if (x0 > x1 || y0 > y1) return 0;
@@ -33,16 +58,11 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
     const std::int64_t sx = std::int64_t{x0} * subpixel + half_subpixel;
     const std::int64_t sy = std::int64_t{y0} * subpixel + half_subpixel;
     for (int k = 0; k < 3; ++k) {
-        const int a = (k + 1) % 3, b = (k + 2) % 3;
-        const std::int64_t dx = t.x[b] - t.x[a], dy = t.y[b] - t.y[a];
-        // E(p) = dx·(p.y − a.y) − dy·(p.x − a.x), positive inside (area > 0).
-        step_x[k] = -dy * subpixel;
-        step_y[k] = dx * subpixel;
-        row[k] = dx * (sy - t.y[a]) - dy * (sx - t.x[a]);
-        // With area > 0 in y-down screen space the corners run clockwise on screen: a top
-        // edge runs left to right (dy = 0, dx > 0), a left edge runs upwards (dy < 0).
-        const bool top_left = dy < 0 || (dy == 0 && dx > 0);
-        bias[k] = top_left ? 0 : -1;
+        const EdgeFunction e(t.x, t.y, k, sx, sy);
+        step_x[k] = e.step_x;
+        step_y[k] = e.step_y;
+        row[k] = e.value;
+        bias[k] = e.bias;
     }
     const double inv_area = 1.0 / static_cast<double>(t.area);
     std::uint64_t fragments = 0;
@@ -54,12 +74,13 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
                 const double l1 = static_cast<double>(e[1]) * inv_area;
                 const double l2 = static_cast<double>(e[2]) * inv_area;
                 const float depth = static_cast<float>(l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2]);
-                float& stored = fb.depth(x, y);
+                const std::size_t i = fb.at(x, y);
+                float& stored = fb.depth[i];
                 if (depth < stored) {
                     stored = depth;
                     ++fragments;
                     if constexpr (M == Mode::flat) {
-                        fb.color(x, y) = glm::vec3(t.flat_color);
+                        fb.color[i] = glm::vec3(t.flat_color);
                     } else {
                         double b0 = l0, b1 = l1, b2 = l2;
                         if constexpr (Perspective) {
@@ -72,7 +93,13 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
                             b2 *= s;
                         }
                         if constexpr (M == Mode::gouraud) {
-                            fb.color(x, y) = glm::vec3(b0 * t.color[0] + b1 * t.color[1] + b2 * t.color[2]);
+                            fb.color[i] = glm::vec3(b0 * t.color[0] + b1 * t.color[1] + b2 * t.color[2]);
+                        } else if constexpr (Deferred) {
+                            Pending& pending = *fb.pending;
+                            const std::size_t j = pending.at(x, y);
+                            pending.program[j] = t.program;
+                            pending.p[j] = b0 * t.p_world[0] + b1 * t.p_world[1] + b2 * t.p_world[2];
+                            pending.n[j] = b0 * t.n_world[0] + b1 * t.n_world[1] + b2 * t.n_world[2];
                         } else {
                             const dvec3 p = b0 * t.p_world[0] + b1 * t.p_world[1] + b2 * t.p_world[2];
                             const dvec3 n =
@@ -80,7 +107,7 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
                             dvec3 v;
                             if constexpr (LocalViewer) v = safe_normalize(ctx.eye - p);
                             else v = ctx.v_infinite;
-                            fb.color(x, y) = glm::vec3(t.program->shade(p, n, v));
+                            fb.color[i] = glm::vec3(t.program->shade(p, n, v));
                         }
                     }
                 }
@@ -92,7 +119,7 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
     return fragments;
 }
 
-using FillFunction = std::uint64_t (*)(const ScreenTriangle&, const Tile&, const DrawContext&, Framebuffer&);
+using FillFunction = std::uint64_t (*)(const ScreenTriangle&, const Tile&, const DrawContext&, const Target&);
 
 FillFunction choose_fill(const DrawContext& c) {
     switch (c.mode) {
@@ -101,6 +128,9 @@ FillFunction choose_fill(const DrawContext& c) {
             return c.perspective ? &fill_triangle<Mode::gouraud, true, false>
                                  : &fill_triangle<Mode::gouraud, false, false>;
         case Mode::phong:
+            if (c.deferred)
+                return c.perspective ? &fill_triangle<Mode::phong, true, false, true>
+                                     : &fill_triangle<Mode::phong, false, false, true>;
             if (c.perspective)
                 return c.local_viewer ? &fill_triangle<Mode::phong, true, true>
                                       : &fill_triangle<Mode::phong, true, false>;
@@ -110,25 +140,118 @@ FillFunction choose_fill(const DrawContext& c) {
     return nullptr;
 }
 
+/// Deferred Phong: shades the samples `pending` holds for `tile` into `target`, one batch per
+/// lighting program (front, back), and leaves `pending` empty.
+void shade_pending(Pending& pending, const Tile& tile, const Target& target, const DrawContext& ctx) {
+    struct Batch {
+        const LightingProgram* program = nullptr;
+        DeferredSamples samples;
+        std::vector<std::size_t> where;  // indices into target.color
+        std::vector<glm::vec3> color;
+    };
+    thread_local std::vector<Batch> batches(2);
+    for (auto& b : batches) {
+        b.program = nullptr;
+        b.samples.clear();
+        b.where.clear();
+    }
+    for (int y = tile.y0; y < tile.y1; ++y)
+        for (int x = tile.x0; x < tile.x1; ++x) {
+            const std::size_t j = pending.at(x, y);
+            const LightingProgram* program = pending.program[j];
+            if (!program) continue;
+            pending.program[j] = nullptr;
+            std::size_t k = 0;
+            while (k < batches.size() && batches[k].program && batches[k].program != program) ++k;
+            if (k == batches.size()) batches.emplace_back();
+            Batch& b = batches[k];
+            b.program = program;
+            b.samples.push(pending.p[j], pending.n[j]);
+            b.where.push_back(target.at(x, y));
+        }
+    for (auto& b : batches) {
+        if (!b.program) continue;
+        b.color.resize(b.where.size());
+        shade_phong(*b.program, ctx, b.where.size(), b.samples, b.color.data());
+        for (std::size_t i = 0; i < b.where.size(); ++i) target.color[b.where[i]] = b.color[i];
+    }
+}
+
 }  // namespace
 
 std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const DrawContext& ctx,
-                         int threads, Framebuffer& fb) {
+                         int threads, const FillOutput& out) {
     const FillFunction fill = choose_fill(ctx);
     const int tile_count = grid.count();
+    const int factor = out.factor;
     std::vector<std::uint64_t> tile_fragments(static_cast<std::size_t>(tile_count), 0);
+    // render(): what a pixel of background only resolves to (the same arithmetic as any other
+    // pixel, so an empty tile is written without being filled).
+    std::array<std::uint8_t, 3> background_rgb{};
+    if (out.image) {
+        const std::vector<glm::vec3> block(static_cast<std::size_t>(factor) * factor, out.background);
+        resolve_block(block.data(), static_cast<std::size_t>(factor), factor, 1, 1, background_rgb.data(), 3);
+    }
     auto fill_tile = [&](int i) {
         const int tx = i % grid.tiles_x, ty = i / grid.tiles_x;
         const Tile tile{tx * grid.tile_size, ty * grid.tile_size,
                         std::min(grid.width, (tx + 1) * grid.tile_size),
                         std::min(grid.height, (ty + 1) * grid.tile_size)};
-        std::uint64_t count = 0;
-        for (const std::uint32_t t : setup.bins[static_cast<std::size_t>(i)])
-            count += fill(setup.screen[t], tile, ctx, fb);
-        tile_fragments[static_cast<std::size_t>(i)] = count;
+        const auto bin_index = static_cast<std::size_t>(i);
+        // The tile's triangles in mesh order: chunk by chunk, each chunk's bin in order.
+        auto fill_bins = [&](Target target) {
+            thread_local Pending pending;
+            if (ctx.deferred) {
+                const std::size_t n = static_cast<std::size_t>(grid.tile_size) * grid.tile_size;
+                if (pending.program.size() < n) {
+                    pending.program.assign(n, nullptr);
+                    pending.p.resize(n);
+                    pending.n.resize(n);
+                }
+                pending.stride = static_cast<std::size_t>(tile.x1 - tile.x0);
+                pending.x0 = tile.x0;
+                pending.y0 = tile.y0;
+                target.pending = &pending;
+            }
+            std::uint64_t count = 0;
+            for (const SetupChunk& chunk : setup.chunks)
+                for (const std::uint32_t t : chunk.bins[bin_index]) count += fill(chunk.screen[t], tile, ctx, target);
+            tile_fragments[bin_index] = count;
+            if (ctx.deferred) shade_pending(pending, tile, target, ctx);
+        };
+        if (out.fb) {
+            fill_bins({&out.fb->color(0, 0), &out.fb->depth(0, 0), static_cast<std::size_t>(out.fb->width()), 0, 0});
+            return;
+        }
+        // render(): the tile's samples live in this thread's scratch tile from clear to resolve.
+        Image& image = *out.image;
+        const int px0 = tile.x0 / factor, py0 = tile.y0 / factor;
+        const int pw = (tile.x1 - tile.x0) / factor, ph = (tile.y1 - tile.y0) / factor;
+        const std::size_t row_bytes = 3 * static_cast<std::size_t>(image.width);
+        bool empty = true;
+        for (const SetupChunk& chunk : setup.chunks) empty = empty && chunk.bins[bin_index].empty();
+        if (empty) {
+            for (int y = py0; y < py0 + ph; ++y) {
+                std::uint8_t* dst = image.at(px0, y);
+                for (int x = 0; x < pw; ++x, dst += 3) std::copy(background_rgb.begin(), background_rgb.end(), dst);
+            }
+            return;
+        }
+        const std::size_t stride = static_cast<std::size_t>(tile.x1 - tile.x0);
+        const std::size_t samples = stride * static_cast<std::size_t>(tile.y1 - tile.y0);
+        thread_local std::vector<glm::vec3> color;
+        thread_local std::vector<float> depth;
+        if (color.size() < samples) {
+            color.resize(samples);
+            depth.resize(samples);
+        }
+        std::fill_n(color.begin(), samples, out.background);
+        std::fill_n(depth.begin(), samples, 1.0f);
+        fill_bins({color.data(), depth.data(), stride, tile.x0, tile.y0});
+        resolve_block(color.data(), stride, factor, pw, ph, image.at(px0, py0), row_bytes);
     };
     // One tile a chunk: a tile is written by one thread only.
-    core::parallel_for(static_cast<std::size_t>(tile_count), 1, setup.screen.empty() ? 1 : threads,
+    core::parallel_for(static_cast<std::size_t>(tile_count), 1, setup.empty() ? 1 : threads,
                        [&](std::size_t begin, std::size_t end) {
                            for (std::size_t i = begin; i < end; ++i) fill_tile(static_cast<int>(i));
                        });

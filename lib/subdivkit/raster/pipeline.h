@@ -5,8 +5,10 @@
 //                  and the near/far clip of a wireframe segment
 //   setup.cpp      culling, clipping, perspective divide, viewport, snapping, binning
 //   fill.cpp       the tiles across threads: edge functions, depth test, interpolation, shading
+//                  (Phong: the tile's visible samples after its last triangle, shade.cpp)
+//   shade.cpp      Phong and Blinn-Phong of a batch of samples in SSE2, bit-identical to scalar
 //   wireframe.cpp  the depth-tested wireframe overlay
-//   resolve.cpp    the SSAA box filter to 8 bits
+//   resolve.cpp    the SSAA box filter to 8 bits, of a framebuffer or of one tile
 // Spaces are named in the variables: p_object, p_world, p_clip, p_ndc, p_screen (samples,
 // y down, row 0 at the top) and the fixed-point screen position (1/256 sample).
 
@@ -42,6 +44,10 @@ struct DrawContext {
     bool local_viewer = true;
     dvec3 eye{0.0};
     dvec3 v_infinite{0.0};
+    /// Phong and Blinn-Phong: shade each tile's visible samples after its last triangle, in
+    /// SIMD (shade.cpp), instead of every fragment as it passes the depth test. Needs the
+    /// specialised lighting program (LightingOptions::skip_inactive_terms); the image is the same.
+    bool deferred = false;
 };
 
 inline dvec3 safe_normalize(const dvec3& v) {
@@ -112,6 +118,27 @@ struct ScreenTriangle {
     dvec3 flat_color{0.0};
 };
 
+/// Edge k of a triangle with corners (x, y) ordered so that its area is positive (fixed point):
+/// from corner k+1 to corner k+2, its function the weight of corner k,
+/// E(p) = dx·(p.y − a.y) − dy·(p.x − a.x), positive inside, here at sample position (sx, sy),
+/// with its steps per sample and the top-left rule's bias: a sample on the edge belongs to the
+/// triangle only when the edge is a top or a left edge (E + bias ≥ 0 inside).
+struct EdgeFunction {
+    std::int64_t value, step_x, step_y, bias;
+    EdgeFunction(const std::array<std::int64_t, 3>& x, const std::array<std::int64_t, 3>& y, int k,
+                 std::int64_t sx, std::int64_t sy) {
+        const int a = (k + 1) % 3, b = (k + 2) % 3;
+        const std::int64_t dx = x[b] - x[a], dy = y[b] - y[a];
+        step_x = -dy * subpixel;
+        step_y = dx * subpixel;
+        value = dx * (sy - y[a]) - dy * (sx - x[a]);
+        // With area > 0 in y-down screen space the corners run clockwise on screen: a top
+        // edge runs left to right (dy = 0, dx > 0), a left edge runs upwards (dy < 0).
+        const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+        bias = top_left ? 0 : -1;
+    }
+};
+
 /// The sample grid cut into tiles of `tile_size` samples, row-major.
 struct TileGrid {
     int width = 0, height = 0, tile_size = 64;
@@ -122,25 +149,75 @@ struct TileGrid {
     int count() const { return tiles_x * tiles_y; }
 };
 
-/// What setup hands the fill stage (and the wireframe).
-struct SetupResult {
+/// The set-up of one consecutive run of the mesh's faces.
+struct SetupChunk {
     std::vector<ScreenTriangle> screen;
     std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into `screen`, mesh order
     std::vector<std::uint32_t> drawn_faces;        // wireframe: faces that survived culling
 };
 
-/// Culls, clips and projects every face, snaps the corners and bins the screen triangles
-/// (stats: triangles, culled, rejected, clipped, rasterized).
+/// What setup hands the fill stage (and the wireframe): the faces cut into consecutive chunks,
+/// one a thread, so a tile's triangles in mesh order are its bins of chunk 0, 1, … in turn.
+/// Every triangle's set-up is the same whatever chunk it falls in: the image does not depend on
+/// the number of chunks.
+struct SetupResult {
+    std::vector<SetupChunk> chunks;
+    bool empty() const;                       // no screen triangle at all
+    std::vector<std::uint32_t> drawn_faces() const;  // all chunks', in mesh order
+};
+
+/// Culls, clips and projects every face, snaps the corners and bins the screen triangles, the
+/// faces in chunks across `threads` (stats: triangles, culled, rejected, clipped, rasterized).
 SetupResult setup_triangles(const core::MeshBuffers& mesh, const Vertices& vertices,
                             const scene::Scene& scene, const DrawContext& ctx,
                             const LightingProgram& front, const LightingProgram& back,
-                            const TileGrid& grid, RenderStats& stats);
+                            const TileGrid& grid, int threads, RenderStats& stats);
 
 // ---- fill.cpp ---------------------------------------------------------------------------------
 
+/// Where the fill stage writes. draw(): into `fb`, which keeps the samples. render() without
+/// the wireframe overlay (`fb` null): tile by tile, each tile's samples cleared to `background`
+/// in a scratch tile of the filling thread, filled, then resolved by `factor` straight into
+/// `image` (the grid's tile size a multiple of `factor`), so the image needs no framebuffer
+/// and no full-image pass.
+struct FillOutput {
+    Framebuffer* fb = nullptr;
+    Image* image = nullptr;
+    int factor = 1;
+    glm::vec3 background{0.0f};
+};
+
 /// Fills every tile's triangles in mesh order, tiles across `threads`; returns the fragments.
 std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const DrawContext& ctx,
-                         int threads, Framebuffer& fb);
+                         int threads, const FillOutput& out);
+
+// ---- resolve.cpp ------------------------------------------------------------------------------
+
+/// Box-filters `factor` × `factor` blocks of samples (from `color`, `stride` samples a row) into
+/// `width` × `height` 8-bit RGB pixels (from `rgb`, `rgb_stride` bytes a row): the average of the
+/// clamped colours, converted by to_8bit. resolve() is this over the whole framebuffer.
+void resolve_block(const glm::vec3* color, std::size_t stride, int factor, int width, int height,
+                   std::uint8_t* rgb, std::size_t rgb_stride);
+
+// ---- shade.cpp --------------------------------------------------------------------------------
+
+/// Phong samples waiting for their shading, compacted: the interpolated world point and the
+/// interpolated (not yet normalised) normal, one entry a sample.
+struct DeferredSamples {
+    std::vector<double> px, py, pz, nx, ny, nz;
+    void clear() {
+        for (auto* a : {&px, &py, &pz, &nx, &ny, &nz}) a->clear();
+    }
+    void push(const dvec3& p, const dvec3& n) {
+        px.push_back(p.x), py.push_back(p.y), pz.push_back(p.z);
+        nx.push_back(n.x), ny.push_back(n.y), nz.push_back(n.z);
+    }
+};
+
+/// out[i] = program.shade(p_i, safe_normalize(n_i), viewer(ctx, p_i)) for i < count, bit for bit,
+/// computed two samples at a time (SSE2).
+void shade_phong(const LightingProgram& program, const DrawContext& ctx, std::size_t count,
+                 const DeferredSamples& in, glm::vec3* out);
 
 // ---- wireframe.cpp ----------------------------------------------------------------------------
 

@@ -9,6 +9,7 @@
 #include "subdivkit/raster/pipeline.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <thread>
 #include <vector>
@@ -26,8 +27,9 @@ double ms_since(Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-/// Vertices per chunk of the vertex stage's parallel loops.
+/// Vertices (faces) per chunk of the vertex stage's parallel loops.
 constexpr std::size_t vertex_grain = 4096;
+constexpr std::size_t triangle_grain = 65536;
 
 void check_buffers(const core::MeshBuffers& mesh) {
     if (mesh.positions.size() % 3 != 0)
@@ -87,19 +89,25 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
         // Gouraud: light only the vertices of triangles that will be drawn, on the side they
         // are drawn with (bit 0: front colour, bit 1: back colour); culled back faces and
         // triangles outside the view cost no lighting.
+        // The faces across threads: the bits are or-ed atomically, so the result is the same.
         std::vector<std::uint8_t> need(nv, 0);
-        for (std::size_t f = 0; f < nt; ++f) {
-            const std::uint32_t* idx = &mesh.indices[3 * f];
-            const double det = facing_determinant(p_clip[idx[0]], p_clip[idx[1]], p_clip[idx[2]]);
-            if (det == 0.0) continue;
-            const bool is_back = det < 0.0;
-            if (is_back ? !draw_back : !draw_front) continue;
-            if (outcode(p_clip[idx[0]], 1.0) & outcode(p_clip[idx[1]], 1.0) & outcode(p_clip[idx[2]], 1.0)) continue;
-            const std::uint8_t side = is_back && scene.two_sided ? 2 : 1;
-            need[idx[0]] |= side;
-            need[idx[1]] |= side;
-            need[idx[2]] |= side;
-        }
+        core::parallel_for(nt, triangle_grain, threads, [&](std::size_t begin, std::size_t end) {
+            for (std::size_t f = begin; f < end; ++f) {
+                const std::uint32_t* idx = &mesh.indices[3 * f];
+                const double det = facing_determinant(p_clip[idx[0]], p_clip[idx[1]], p_clip[idx[2]]);
+                if (det == 0.0) continue;
+                const bool is_back = det < 0.0;
+                if (is_back ? !draw_back : !draw_front) continue;
+                if (outcode(p_clip[idx[0]], 1.0) & outcode(p_clip[idx[1]], 1.0) & outcode(p_clip[idx[2]], 1.0))
+                    continue;
+                const std::uint8_t side = is_back && scene.two_sided ? 2 : 1;
+                for (int k = 0; k < 3; ++k) {
+                    std::atomic_ref<std::uint8_t> bits(need[idx[k]]);
+                    if ((bits.load(std::memory_order_relaxed) & side) == 0)  // most are set already
+                        bits.fetch_or(side, std::memory_order_relaxed);
+                }
+            }
+        });
         for (const auto n : need) stats.lit_vertices += n != 0;
         core::parallel_for(nv, vertex_grain, threads, [&](std::size_t begin, std::size_t end) {
             for (std::size_t i = begin; i < end; ++i) {
@@ -113,18 +121,12 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
     return out;
 }
 
-}  // namespace
-
-void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer& fb,
-          const RenderOptions& opts) {
-    scene::validate(scene);
-    check_buffers(mesh);
-    if (opts.tile_size < 8 || opts.tile_size > 4096)
-        core::fail<core::InvalidInput>("raster::draw: tile size ", opts.tile_size, " is outside [8, 4096]");
-    RenderStats stats;
+/// draw() and render()'s shared body: the stages into `out` (a framebuffer of `width` × `height`
+/// samples, or render()'s image tile by tile); `tile_size` already checked.
+void draw_into(const core::MeshBuffers& mesh, const scene::Scene& scene, int width, int height,
+               int tile_size, const FillOutput& out, const RenderOptions& opts, RenderStats& stats) {
     const int threads = opts.threads > 0 ? opts.threads
                                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    const int width = fb.width(), height = fb.height();
 
     // ---- per-draw choices ------------------------------------------------------------------
     DrawContext ctx;
@@ -135,6 +137,7 @@ void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer&
     ctx.local_viewer = scene.local_viewer;
     ctx.eye = scene.camera.eye;
     ctx.v_infinite = -glm::normalize(scene.camera.target - scene.camera.eye);
+    ctx.deferred = ctx.mode == Mode::phong && opts.skip_inactive_terms;
     const LightingOptions lighting_opts{.skip_inactive_terms = opts.skip_inactive_terms};
     const LightingProgram front = prepare_lighting(scene, scene.material, lighting_opts);
     const LightingProgram back = scene.two_sided
@@ -148,28 +151,59 @@ void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer&
 
     // ---- setup: cull, clip, project, snap, bin -------------------------------------------
     t0 = Clock::now();
-    const TileGrid grid(width, height, opts.tile_size);
-    const SetupResult setup = setup_triangles(mesh, vertices, scene, ctx, front, back, grid, stats);
+    const TileGrid grid(width, height, tile_size);
+    const SetupResult setup = setup_triangles(mesh, vertices, scene, ctx, front, back, grid, threads, stats);
     stats.setup_ms = ms_since(t0);
 
     // ---- raster: tiles across threads ------------------------------------------------------
     t0 = Clock::now();
-    stats.fragments += fill_tiles(setup, grid, ctx, threads, fb);
+    stats.fragments += fill_tiles(setup, grid, ctx, threads, out);
     stats.raster_ms = ms_since(t0);
 
     // ---- overlay: the wireframe, depth-tested against the filled surface ------------------
     t0 = Clock::now();
-    if (scene.wireframe) draw_wireframe(mesh, vertices.p_clip, setup.drawn_faces, scene, fb);
+    if (scene.wireframe && out.fb) draw_wireframe(mesh, vertices.p_clip, setup.drawn_faces(), scene, *out.fb);
     stats.overlay_ms = ms_since(t0);
+}
+
+void check_tile_size(const RenderOptions& opts) {
+    if (opts.tile_size < 8 || opts.tile_size > 4096)
+        core::fail<core::InvalidInput>("raster::draw: tile size ", opts.tile_size, " is outside [8, 4096]");
+}
+
+}  // namespace
+
+void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer& fb,
+          const RenderOptions& opts) {
+    scene::validate(scene);
+    check_buffers(mesh);
+    check_tile_size(opts);
+    RenderStats stats;
+    draw_into(mesh, scene, fb.width(), fb.height(), opts.tile_size, {.fb = &fb}, opts, stats);
     if (opts.stats) *opts.stats = stats;
 }
 
 Image render(const core::MeshBuffers& mesh, const scene::Scene& scene, const RenderOptions& opts) {
     scene::validate(scene);
     const int s = scene.ssaa;
+    RenderStats stats;
+    if (!scene.wireframe) {
+        // Each tile cleared, filled and resolved by the thread that fills it: no framebuffer,
+        // no pass over the whole image (stats.raster_ms includes the clear and the resolve).
+        check_buffers(mesh);
+        check_tile_size(opts);
+        Image out;
+        out.width = scene.image.width;
+        out.height = scene.image.height;
+        out.rgb.resize(3 * static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height));
+        const int tile_size = std::max(s, opts.tile_size / s * s);  // whole pixels in every tile
+        draw_into(mesh, scene, out.width * s, out.height * s, tile_size,
+                  {.image = &out, .factor = s, .background = glm::vec3(scene.image.background)}, opts, stats);
+        if (opts.stats) *opts.stats = stats;
+        return out;
+    }
     Framebuffer fb(scene.image.width * s, scene.image.height * s);
     fb.clear(scene.image.background);
-    RenderStats stats;
     RenderOptions inner = opts;
     inner.stats = &stats;
     draw(mesh, scene, fb, inner);
