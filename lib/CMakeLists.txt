@@ -47,7 +47,7 @@ subdivkit_module(stress SOURCES subdivkit/stress/checks.cpp subdivkit/stress/str
                       vendor::json Threads::Threads)
 
 # Part 2 of the scene format: objects assembled into world-space meshes, the ray engine over
-# Embree, the Whitted tracer, and the method dispatch the CLI and Python share.
+# Embree, the Whitted tracer, radiosity, and the method dispatch the CLI and Python share.
 subdivkit_module(assembly SOURCES subdivkit/assembly/assembly.cpp
                  DEPS subdivkit::core subdivkit::scene subdivkit::subdiv subdivkit::shapes
                       subdivkit::normals subdivkit::io vendor::glm)
@@ -55,5 +55,9 @@ subdivkit_module(rays SOURCES subdivkit/rays/engine.cpp DEPS subdivkit::core ven
 subdivkit_module(trace SOURCES subdivkit/trace/whitted.cpp
                  DEPS subdivkit::assembly subdivkit::lighting subdivkit::rays subdivkit::raster
                       Threads::Threads)
+subdivkit_module(radiosity SOURCES subdivkit/radiosity/form_factors.cpp subdivkit/radiosity/solve.cpp
+                 subdivkit/radiosity/output.cpp
+                 DEPS subdivkit::assembly subdivkit::lighting subdivkit::rays subdivkit::raster
+                      subdivkit::trace subdivkit::io Threads::Threads)
 subdivkit_module(render SOURCES subdivkit/render/scene_render.cpp
-                 DEPS subdivkit::assembly subdivkit::raster subdivkit::trace)
+                 DEPS subdivkit::assembly subdivkit::raster subdivkit::trace subdivkit::radiosity)

@@ -61,3 +61,16 @@ subdivkit_test(memory_test SOURCES memory/large_pages_test.cpp
 
 subdivkit_test(view_test SOURCES view/sphere_view_test.cpp
                DEPS subdivkit::view subdivkit::raster subdivkit::normals subdivkit::sphere)
+subdivkit_test(radiosity_test SOURCES radiosity/radiosity_test.cpp
+               DEPS subdivkit::radiosity subdivkit::render subdivkit::assembly)
+add_executable(radiosity_cli_test radiosity/radiosity_cli_test.cpp)
+target_link_libraries(radiosity_cli_test PRIVATE subdivkit::io subdivkit::raster vendor::json
+                      subdivkit_test_support GTest::gtest_main)
+target_compile_definitions(radiosity_cli_test PRIVATE SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF_OUT}"
+                           SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
+add_dependencies(radiosity_cli_test subdivkit_cli)
+subdivkit_target_warnings(radiosity_cli_test)
+# Writes into the validator's folder: a writer of the gltf_out fixture (tests/io).
+gtest_discover_tests(radiosity_cli_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                                FIXTURES_SETUP gltf_out FIXTURES_REQUIRED gltf_out_clean)

@@ -15,6 +15,8 @@ add_executable(subdivkit_cli
   compare_support.cpp
   resumable.cpp
   adaptive_sphere.cpp
+  radiosity_command.cpp
+  radiosity_report.cpp
 )
 set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
@@ -25,5 +27,5 @@ target_link_libraries(subdivkit_cli PRIVATE subdivkit::sphere subdivkit::memory
                       subdivkit::large_pages_new)  # huge-page operator new
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::stress)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::compare subdivkit::raster subdivkit::sweep
-                      subdivkit::render subdivkit::view)
+                      subdivkit::render subdivkit::view subdivkit::radiosity)
 install(TARGETS subdivkit_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)

@@ -14,5 +14,6 @@ void add_info_command(CLI::App& app);
 void add_stress_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_radiosity_command(CLI::App& app);
 
 }  // namespace subdivkit::cli

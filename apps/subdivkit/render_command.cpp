@@ -7,6 +7,7 @@
 #include "gltf_input.h"
 #include "interrupt.h"
 #include "preview.h"
+#include "radiosity_report.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
@@ -118,9 +119,11 @@ void run_render(RenderArgs& args) {
     if (args.adaptive.enabled) mesh = adaptive_sphere_buffers(args.adaptive, s, 1.0);
     const bool have_mesh = !args.model.empty() || args.adaptive.enabled;
     render::SceneRenderStats st;
+    render::SceneRenderOptions render_opts{.threads = args.threads, .stats = &st};
+    render_opts.radiosity.progress = progress_printer();
     stage_reached("rendering");
-    const auto image = render::render_scene(s, have_mesh ? &mesh : nullptr,
-                                            {.threads = args.threads, .stats = &st});
+    const auto image = render::render_scene(s, have_mesh ? &mesh : nullptr, render_opts);
+    end_progress();
     {
         const PendingOutput pending(args.output);
         raster::write_png(args.output, image);
@@ -134,6 +137,9 @@ void run_render(RenderArgs& args) {
         fmt::print("  time:   assembly {:.3f} ms, vertex {:.3f} ms, setup {:.3f} ms, raster {:.3f} ms, "
                    "overlay {:.3f} ms, resolve {:.3f} ms ({} fragments)\n",
                    st.assembly_ms, r.vertex_ms, r.setup_ms, r.raster_ms, r.overlay_ms, r.resolve_ms, r.fragments);
+    } else if (s.method == scene::Method::radiosity) {
+        print_radiosity_stats(st.radiosity);
+        fmt::print("  image: {:.3f} ms through the rasterizer\n", st.draw_ms);
     } else {
         const auto& t = st.trace;
         fmt::print("  rays:   {} primary, {} shadow, {} reflection ({} hits); shadow rays skipped: {} zero "
@@ -150,13 +156,13 @@ void run_render(RenderArgs& args) {
 void add_render_command(CLI::App& app) {
     auto args = std::make_shared<RenderArgs>();
     auto* cmd = app.add_subcommand("render", "Render a glTF/GLB mesh or a scene of objects to PNG "
-                                             "(software rasterizer or Whitted ray tracer)");
+                                             "(software rasterizer, Whitted ray tracer or radiosity)");
     cmd->add_option("model", args->model, "Input mesh, .glb or .gltf (optional when the scene has objects; none with --adaptive)");
     add_adaptive_options(cmd, args->adaptive);
     add_gltf_input_options(cmd, args->input);
     cmd->add_option("--scene", args->scene,
                     "Scene JSON (docs/SCENE_FORMAT.md), on top of the glTF file's own lights, camera and material");
-    cmd->add_option("--method", args->method, "Override the scene's method: raster or raytrace");
+    cmd->add_option("--method", args->method, "Override the scene's method: raster, raytrace or radiosity");
     cmd->add_option("--shading", args->shading, "Override: flat, gouraud, phong or blinn-phong");
     cmd->add_option("--size", args->size, "Override the image size, WIDTHxHEIGHT");
     cmd->add_option("--ssaa", args->ssaa, "Override: supersampling, N x N samples per pixel (1-8)");

@@ -19,6 +19,7 @@
 #include "subdivkit/io/gltf.h"
 #include "subdivkit/io/gltf_scene.h"
 #include "subdivkit/raster/image.h"
+#include "subdivkit/radiosity/radiosity.h"
 #include "subdivkit/raster/render.h"
 #include "subdivkit/render/scene_render.h"
 #include "subdivkit/scene/scene.h"
@@ -104,9 +105,59 @@ py::array render(const py::object& mesh_or_path, const py::object& scene, int th
     return image_array(std::move(image));
 }
 
+/// B per patch as an (N, 3) float64 array, and the solve's figures.
+py::tuple radiosity_solve(const py::object& scene, int threads, double memory_budget_mib) {
+    if (threads < 0) core::fail<core::InvalidInput>("radiosity: threads ", threads, " is negative");
+    if (!(memory_budget_mib > 0) || memory_budget_mib > 1e9)
+        core::fail<core::InvalidInput>("radiosity: memory_budget_mib ", memory_budget_mib, " is outside (0, 1e9]");
+    scene::Scene s = make_scene(scene, scene::Scene{});
+    s.method = scene::Method::radiosity;
+    radiosity::Solution solution;
+    {
+        py::gil_scoped_release release;
+        solution = radiosity::solve_scene(
+            s, nullptr,
+            {.threads = threads, .memory_budget = static_cast<std::uint64_t>(memory_budget_mib * 1024.0 * 1024.0)});
+    }
+    const std::size_t n = solution.radiosity.size();
+    py::array_t<double> b({n, std::size_t{3}}), d({n, std::size_t{3}}), area(static_cast<py::ssize_t>(n));
+    py::array_t<std::int32_t> object(static_cast<py::ssize_t>(n));
+    auto bb = b.mutable_unchecked<2>();
+    auto dd = d.mutable_unchecked<2>();
+    auto aa = area.mutable_unchecked<1>();
+    auto oo = object.mutable_unchecked<1>();
+    for (std::size_t i = 0; i < n; ++i) {
+        for (int c = 0; c < 3; ++c) {
+            bb(i, c) = solution.radiosity[i][c];
+            dd(i, c) = solution.direct[i][c];
+        }
+        aa(i) = solution.patches[i].area;
+        oo(i) = static_cast<std::int32_t>(solution.patches[i].object);
+    }
+    const auto& st = solution.stats;
+    py::list residuals;
+    for (const auto& it : st.history) residuals.append(it.residual);
+    py::dict info;
+    info["direct"] = d;
+    info["area"] = area;
+    info["object"] = object;
+    info["iterations"] = st.iterations;
+    info["residual"] = st.residual;
+    info["residuals"] = residuals;
+    info["rays"] = st.form_factors.rays;
+    info["form_factors"] = st.nonzeros;
+    info["raw_reciprocity_error"] = st.form_factors.raw_reciprocity_error;
+    info["closure_error"] = st.form_factors.closure_error;
+    info["energy_error"] = st.energy.relative_error();
+    info["solve_ms"] = st.total_ms();
+    return py::make_tuple(b, info);
+}
+
 }  // namespace
 
 void bind_raster(py::module_& m) {
+    m.def("radiosity", &radiosity_solve, py::arg("scene"), py::arg("threads") = 0,
+          py::arg("memory_budget_mib") = 1024.0);
     m.def("render", &render, py::arg("mesh_or_path") = py::none(), py::arg("scene") = py::none(),
           py::arg("threads") = 0);
     m.def("write_png",

@@ -231,7 +231,21 @@ if hasattr(_core, "render"):
         """A PNG file as an ``(H, W, 3) uint8`` array (grey and alpha converted to RGB)."""
         return _core.read_png(path)
 
-    __all__ += ["render", "write_png", "read_png"]
+    def radiosity(scene: SceneLike, threads: int = 0,
+                  memory_budget_mib: float = 1024.0) -> tuple[np.ndarray, dict]:
+        """Solves a scene's ``objects`` for radiosity (SCENE_FORMAT.md Part 2, whatever the
+        scene's ``method``): ``(B, info)`` with ``B`` the radiosity of every patch (one patch a
+        triangle, objects in order) as an ``(N, 3) float64`` array, unclamped, and ``info`` a
+        dict: ``direct`` (N, 3), ``area`` (N,), ``object`` (N,) int32, ``iterations``,
+        ``residual``, ``residuals`` (one per iteration), ``rays``, ``form_factors``,
+        ``raw_reciprocity_error``, ``closure_error``, ``energy_error``, ``solve_ms``.
+
+        ``scene`` is taken as :func:`render` takes it. Raises :class:`ValueError` for an
+        invalid scene, a reflectance over 1, or more patches than ``memory_budget_mib`` allows.
+        """
+        return _core.radiosity(scene, threads, memory_budget_mib)
+
+    __all__ += ["render", "write_png", "read_png", "radiosity"]
 
 if hasattr(_core, "adaptive_sphere"):
 

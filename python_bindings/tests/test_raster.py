@@ -245,5 +245,35 @@ def test_a_part2_scene_error_names_the_key_path():
         subdivkit.render(scene=part2_scene("raytrace", objects=[{"sphere": {}, "material": {"kr": [2, 0, 0]}}]))
     with pytest.raises(ValueError, match="nothing to render"):
         subdivkit.render(scene=scene())
-    with pytest.raises(ValueError, match="radiosity"):
-        subdivkit.render(scene=part2_scene("radiosity"))
+    with pytest.raises(ValueError, match=r"^radiosity\.tolerance"):
+        subdivkit.render(scene=part2_scene("radiosity", radiosity={"tolerance": 0}))
+
+
+FURNACE = {"lights": [], "material": {"ke": [0.2, 0.2, 0.2], "kd": [0.5, 0.5, 0.5]},
+           "objects": [{"box": {"min": [-1, -1, -1], "max": [1, 1, 1]}, "inward": True, "subdivisions": 2}]}
+
+
+def test_radiosity_returns_b_per_patch_and_solves_the_furnace():
+    b, info = subdivkit.radiosity(FURNACE)
+    assert b.shape == (6 * 2 * 2 * 2, 3) and b.dtype == np.float64
+    assert info["area"].shape == (48,) and info["object"].tolist() == [0] * 48
+    # B = e / (1 - rho) everywhere, to Jacobi's bound residual * max B / (1 - rho).
+    assert np.abs(b - 0.4).max() <= 1e-4 * 0.4 / 0.5
+    assert info["residual"] <= 1e-4 and info["residuals"][-1] == info["residual"]
+    assert info["energy_error"] < 1e-3
+    # Negative control: a reflectance of 0.6 gives another furnace value.
+    b6, _ = subdivkit.radiosity({**FURNACE, "material": {"ke": [0.2] * 3, "kd": [0.6] * 3}})
+    assert np.abs(b6 - 0.4).max() > 0.05
+
+
+def test_radiosity_render_is_the_cli_image(run_cli, tmp_path):
+    sc = {**FURNACE, "method": "radiosity", "image": {"width": 32, "height": 32},
+          "camera": {"eye": [0, 0, 0.9], "target": [0, 0, 0]}}
+    path, png = tmp_path / "room.json", tmp_path / "room.png"
+    path.write_text(json.dumps(sc))
+    assert run_cli("render", "--scene", str(path), "-o", str(png)).returncode == 0
+    image = subdivkit.render(scene=sc)
+    np.testing.assert_array_equal(image, subdivkit.read_png(png))
+    assert (image == round(255 * 0.4)).all()  # the furnace is uniform from any camera
+    with pytest.raises(ValueError, match=r"memory budget of 1 MiB"):
+        subdivkit.radiosity({**FURNACE, "objects": [{"box": {}, "subdivisions": 40}]}, memory_budget_mib=1)

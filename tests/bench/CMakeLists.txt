@@ -53,3 +53,7 @@ target_compile_definitions(trace_bench_objects PRIVATE SUBDIVKIT_SOURCE_DIR="${P
 # Adaptive against uniform spheres, generate + render, side by side.
 subdivkit_bench(adaptive_bench SOURCES adaptive_bench.cpp
                 DEPS subdivkit::view subdivkit::sphere subdivkit::raster subdivkit::normals)
+# Radiosity: solve time and memory against patches, the form-factor rays against the engine
+# alone, schemes compared by the room's radiosity, and the hemicube alternative's cost.
+subdivkit_bench(radiosity_bench SOURCES radiosity_bench.cpp DEPS subdivkit::radiosity subdivkit::raster)
+set_property(TEST bench.radiosity_bench APPEND PROPERTY ENVIRONMENT SUBDIVKIT_BENCH_SMOKE=1)

@@ -15,6 +15,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/timed_parallel.h"
+
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -71,19 +73,7 @@ BENCHMARK(BM_RenderScene)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-/// Runs fn(i) for i in [0, n) over `threads` threads in contiguous chunks; returns seconds.
-template <class F>
-double timed_parallel(std::size_t n, int threads, F&& fn) {
-    const auto t0 = Clock::now();
-    std::vector<std::thread> pool;
-    auto chunk = [&](int c) {
-        for (std::size_t i = n * c / threads; i < n * (c + 1) / threads; ++i) fn(i);
-    };
-    for (int c = 1; c < threads; ++c) pool.emplace_back(chunk, c);
-    chunk(0);
-    for (auto& t : pool) t.join();
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using bench::timed_parallel;
 
 void BM_EngineBound(benchmark::State& state) {
     const auto s = bench_scene(state.range(0), scene::Method::raytrace);

@@ -115,8 +115,12 @@ TEST(ParseObjects, BadInputIsOneLineNamingTheKeyPath) {
         {R"({"objects": [{"sphere": {}, "model_matrix": [0,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}]})",
          "objects[0].model_matrix: its upper 3x3 is singular"},
         {R"({"objects": {"sphere": {}}})", "objects: expected an array"},
-        {R"({"method": "radiosity"})", "method: \"radiosity\" is not implemented"},
-        {R"({"radiosity": {"tolerance": 1e-4}})", "radiosity: method \"radiosity\" is not implemented"},
+        {R"({"radiosity": {"tolerance": 0}})", "radiosity.tolerance: 0 must be finite and > 0"},
+        {R"({"radiosity": {"rays": 0}})", "radiosity.rays: 0 is outside [1, 65536]"},
+        {R"({"radiosity": {"max_iterations": 0}})", "radiosity.max_iterations: 0 must be"},
+        {R"({"radiosity": {"tol": 1}})", "radiosity.tol: unknown key"},
+        {R"({"radiosity": []})", "radiosity: expected an object"},
+        {R"({"method": "radiosity", "wireframe": true})", "wireframe: the overlay is not defined"},
         {R"({"method": "pathtrace"})", "method: \"pathtrace\" is not one of raster, raytrace"},
         {R"({"raytrace": {"max_depth": 0}})", "raytrace.max_depth: 0 is outside [1, 64]"},
         {R"({"raytrace": {"shadow": true}})", "raytrace.shadow: unknown key"},
@@ -130,8 +134,16 @@ TEST(ParseObjects, BadInputIsOneLineNamingTheKeyPath) {
     }
 }
 
-TEST(ParseObjects, RadiosityIsRejectedEvenWithAnotherMethod) {
-    EXPECT_NE(part2_error_of(R"({"method": "raster", "radiosity": {}})").find("radiosity"), std::string::npos);
+TEST(ParseObjects, RadiosityKeysAreRead) {
+    const auto s = scene::parse_scene(
+        R"({"method": "radiosity", "radiosity": {"tolerance": 1e-3, "max_iterations": 7, "rays": 64}})");
+    EXPECT_EQ(s.method, scene::Method::radiosity);
+    EXPECT_EQ(s.radiosity.tolerance, 1e-3);
+    EXPECT_EQ(s.radiosity.max_iterations, 7);
+    EXPECT_EQ(s.radiosity.rays, 64);
+    const auto d = scene::parse_scene("{}");  // the format's defaults
+    EXPECT_EQ(d.radiosity.tolerance, 1e-4);
+    EXPECT_EQ(d.radiosity.max_iterations, 100000);
 }
 
 TEST(ReadScene, MeshPathsAreRelativeToTheSceneFile) {

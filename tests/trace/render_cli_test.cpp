@@ -63,8 +63,9 @@ TEST(RenderSceneCli, BadPart2InputIsOneLineNamingTheKeyWithExitTwoAndNoOutput) {
         {R"({"objects": [{"sphere": {}, "quad": [[0,0,0],[1,0,0],[1,1,0],[0,1,0]]}]})", "objects[0]: an object needs exactly one"},
         {R"({"objects": [{"mesh": "missing.glb"}]})", "objects[0].mesh: "},
         {R"({"objects": [{"sphere": {"level": 20}}]})", "objects[0].sphere.level: "},
-        {R"({"method": "radiosity", "objects": [{"sphere": {}}]})", "method: \"radiosity\" is not implemented"},
-        {R"({"radiosity": {}, "objects": [{"sphere": {}}]})", "radiosity: "},
+        {R"({"method": "radiosity", "objects": [{"sphere": {}, "material": {"kd": [2, 0, 0]}}]})",
+         "objects[0].material.kd: "},
+        {R"({"radiosity": {"tolerance": -1}, "objects": [{"sphere": {}}]})", "radiosity.tolerance: "},
         {R"({"method": "raytrace", "shading": "gouraud", "objects": [{"sphere": {}}]})", "shading: \"gouraud\""},
     };
     int i = 0;

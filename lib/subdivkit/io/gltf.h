@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,12 @@ struct GltfWriteOptions {
     std::optional<scene::Material> material = scene::Material{};
     /// For `.gltf` only: embed the buffer as a data URI instead of a sidecar `<stem>.bin`.
     bool embed_buffers = false;
+    /// COLOR_0 per vertex (float32 rgb triples in [0, 1], as long as mesh.positions); none
+    /// when empty.
+    std::span<const float> colors;
+    /// Instead of `material`: a white KHR_materials_unlit material, so that viewers show
+    /// COLOR_0 as it is (baked lighting).
+    bool unlit = false;
 };
 
 /// The glTF roughness written for a Phong/Blinn-Phong `shininess` n: (2 / (n + 2))^(1/4),
@@ -36,7 +43,8 @@ double phong_roughness(double shininess);
 /// an existing file is replaced whole or not at all.
 /// \throw core::InvalidInput for an empty mesh, an unknown extension, an index out of range, a
 ///        non-finite position, a normal that is not unit length (glTF requires unit normals;
-///        tolerance 1e-4), or a material colour outside [0, 1] or negative shininess;
+///        tolerance 1e-4), a colour outside [0, 1] or of the wrong length, or a material colour
+///        outside [0, 1] or negative shininess;
 ///        core::IOError naming the path when writing fails (nothing is then left behind).
 void write_gltf(const std::filesystem::path& path, const core::MeshBuffers& mesh,
                 const GltfWriteOptions& opts = {});

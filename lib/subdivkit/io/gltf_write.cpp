@@ -6,7 +6,8 @@
 // Layout of what we write: one buffer holding POSITION (float32 vec3), then NORMAL (float32
 // vec3, if any), then the indices (uint16 when every index is below 65535, else uint32), each
 // in its own buffer view starting on a 4-byte boundary; one mesh with one triangle primitive,
-// one node, one scene, and one material (mapped in gltf_material.cpp).
+// one node, one scene, and one material (mapped in gltf_material.cpp). With colours, COLOR_0
+// (float32 vec3) follows NORMAL; an unlit material is KHR_materials_unlit over white.
 
 #include "subdivkit/io/gltf.h"
 
@@ -158,7 +159,7 @@ int add_view(tinygltf::Model& model, BinaryLayout& layout, const void* bytes, st
 }
 
 // A float vec3 accessor with min/max taken from the float values themselves.
-int add_vec3_accessor(tinygltf::Model& model, BinaryLayout& layout, const std::vector<float>& xyz) {
+int add_vec3_accessor(tinygltf::Model& model, BinaryLayout& layout, std::span<const float> xyz) {
     tinygltf::Accessor acc;
     acc.bufferView = add_view(model, layout, xyz.data(), xyz.size() * sizeof(float),
                               TINYGLTF_TARGET_ARRAY_BUFFER);
@@ -211,8 +212,20 @@ tinygltf::Model make_model(const core::MeshBuffers& mesh, const GltfWriteOptions
     prim.attributes["POSITION"] = add_vec3_accessor(model, layout, mesh.positions);
     if (mesh.has_normals())
         prim.attributes["NORMAL"] = add_vec3_accessor(model, layout, mesh.normals);
+    if (!opts.colors.empty())
+        prim.attributes["COLOR_0"] = add_vec3_accessor(model, layout, opts.colors);
     prim.indices = add_index_accessor(model, layout, mesh.indices);
-    if (opts.material) {
+    if (opts.unlit) {
+        tinygltf::Material unlit;
+        unlit.name = "subdivkit baked (unlit)";
+        unlit.pbrMetallicRoughness.baseColorFactor = {1.0, 1.0, 1.0, 1.0};
+        unlit.pbrMetallicRoughness.metallicFactor = 0.0;
+        unlit.pbrMetallicRoughness.roughnessFactor = 1.0;
+        unlit.extensions["KHR_materials_unlit"] = tinygltf::Value(tinygltf::Value::Object());
+        model.materials.push_back(std::move(unlit));
+        model.extensionsUsed.push_back("KHR_materials_unlit");
+        prim.material = 0;
+    } else if (opts.material) {
         model.materials.push_back(detail::to_gltf_material(*opts.material));
         model.extensionsUsed.push_back("KHR_materials_specular");
         prim.material = 0;
@@ -365,7 +378,14 @@ void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfW
     if (path.filename().empty() || path.stem().empty())
         core::fail<core::InvalidInput>("write_gltf: ", path, ": not a file name");
     check_writable(mesh, path);
-    if (opts.material) check_material(*opts.material, path);
+    if (opts.material && !opts.unlit) check_material(*opts.material, path);
+    if (!opts.colors.empty() && opts.colors.size() != mesh.positions.size())
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", opts.colors.size(), " colour values for ",
+                                       mesh.positions.size(), " position values");
+    for (std::size_t i = 0; i < opts.colors.size(); ++i)
+        if (!(opts.colors[i] >= 0.0f && opts.colors[i] <= 1.0f))
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": colour ", i / 3, " component ", i % 3, " is ",
+                                           opts.colors[i], ", outside [0, 1]");
 
     BinaryLayout layout;
     tinygltf::Model model = make_model(mesh, opts, layout);

@@ -65,6 +65,7 @@ struct Vertices {
     std::vector<dvec3> p_world, n_world;
     std::vector<dvec4> p_clip;
     std::vector<dvec3> color_front, color_back;
+    bool colors_given = false;  // RenderOptions::vertex_colors: both arrays hold them
 };
 
 // ---- clip.cpp ---------------------------------------------------------------------------------

@@ -52,7 +52,8 @@ void check_buffers(const core::MeshBuffers& mesh) {
 /// vertices of the triangles that will be drawn are lit here (stats.lit_vertices).
 Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
                       const DrawContext& ctx, const LightingProgram& front,
-                      const LightingProgram& back, int threads, RenderStats& stats) {
+                      const LightingProgram& back, std::span<const float> given, int threads,
+                      RenderStats& stats) {
     const bool draw_front = scene.cull != scene::Cull::front;
     const bool draw_back = scene.cull != scene::Cull::back;
     const bool lit_back = scene.two_sided && draw_back;  // back faces use −N and the back material
@@ -85,7 +86,13 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
         }
     });
     const std::size_t nt = mesh.triangle_count();
-    if (vertex_colors) {
+    if (!given.empty()) {  // baked colours: no light model
+        out.colors_given = true;
+        out.color_front.resize(nv);
+        for (std::size_t i = 0; i < nv; ++i)
+            out.color_front[i] = glm::clamp(dvec3(given[3 * i], given[3 * i + 1], given[3 * i + 2]), 0.0, 1.0);
+        out.color_back = out.color_front;
+    } else if (vertex_colors) {
         // Gouraud: light only the vertices of triangles that will be drawn, on the side they
         // are drawn with (bit 0: front colour, bit 1: back colour); culled back faces and
         // triangles outside the view cost no lighting.
@@ -127,12 +134,16 @@ void draw_into(const core::MeshBuffers& mesh, const scene::Scene& scene, int wid
                int tile_size, const FillOutput& out, const RenderOptions& opts, RenderStats& stats) {
     const int threads = opts.threads > 0 ? opts.threads
                                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (!opts.vertex_colors.empty() && opts.vertex_colors.size() != mesh.positions.size())
+        core::fail<core::InvalidInput>("raster::draw: ", opts.vertex_colors.size(), " colour values for ",
+                                       mesh.positions.size(), " position values");
 
     // ---- per-draw choices ------------------------------------------------------------------
     DrawContext ctx;
     ctx.mode = scene.shading == scene::Shading::flat      ? Mode::flat
                : scene.shading == scene::Shading::gouraud ? Mode::gouraud
                                                           : Mode::phong;
+    if (!opts.vertex_colors.empty()) ctx.mode = Mode::gouraud;
     ctx.perspective = scene.interpolation == scene::Interpolation::perspective;
     ctx.local_viewer = scene.local_viewer;
     ctx.eye = scene.camera.eye;
@@ -146,7 +157,7 @@ void draw_into(const core::MeshBuffers& mesh, const scene::Scene& scene, int wid
 
     // ---- vertex stage ------------------------------------------------------------------------
     auto t0 = Clock::now();
-    const Vertices vertices = vertex_stage(mesh, scene, ctx, front, back, threads, stats);
+    const Vertices vertices = vertex_stage(mesh, scene, ctx, front, back, opts.vertex_colors, threads, stats);
     stats.vertex_ms = ms_since(t0);
 
     // ---- setup: cull, clip, project, snap, bin -------------------------------------------

@@ -23,6 +23,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 namespace subdivkit::raster {
 
@@ -46,6 +47,10 @@ struct RenderOptions {
     /// false: evaluate every light and every term of the equation (same image, slower).
     bool skip_inactive_terms = true;
     RenderStats* stats = nullptr;  // filled when set
+    /// Colours given per vertex (rgb triples, as long as mesh.positions): drawn as Gouraud
+    /// colours, clamped to [0, 1], with no light model (shading, lights and materials are
+    /// ignored); for baked lighting such as radiosity. Empty: the scene's light model.
+    std::span<const float> vertex_colors;
 };
 
 /// Draws `mesh` into `fb` as `scene` says (shading, lights, culling, the wireframe overlay),

@@ -159,7 +159,7 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
             corner[k].p_world = p_world[idx[k]];
             corner[k].n_world = has_normals ? vertices.n_world[idx[k]] : face_normal;
             if (ctx.mode == Mode::gouraud) {
-                if (has_normals) {
+                if (has_normals || vertices.colors_given) {
                     corner[k].color = use_back ? vertices.color_back[idx[k]] : vertices.color_front[idx[k]];
                 } else {  // no NORMAL: the corners are lit with the face normal
                     const dvec3 n = use_back ? -face_normal : face_normal;

@@ -1,5 +1,6 @@
 // Method dispatch: Part 1 scenes go to the rasterizer untouched; Part 2 scenes are assembled
-// into world-space objects first, then drawn object by object or ray traced.
+// into world-space objects first, then drawn object by object, ray traced, or solved for
+// radiosity and drawn with the solution's colours.
 
 #include "subdivkit/render/scene_render.h"
 
@@ -43,7 +44,16 @@ raster::Image render_scene(const scene::Scene& scene, const core::MeshBuffers* m
     stats.method = scene.method;
     stats.objects = scene.objects.size() + (model ? 1 : 0);
     raster::Image image;
-    if (scene.method == scene::Method::raster && scene.objects.empty()) {
+    if (scene.method == scene::Method::radiosity) {
+        radiosity::SolveOptions solve_opts = opts.radiosity;
+        if (solve_opts.threads == 0) solve_opts.threads = opts.threads;
+        const auto solution = radiosity::solve_scene(scene, model, solve_opts);
+        stats.radiosity = solution.stats;
+        stats.assembly_ms = solution.stats.assembly_ms;
+        const auto t0 = Clock::now();
+        image = radiosity::render(solution, scene, opts.threads);
+        stats.draw_ms = ms_since(t0);
+    } else if (scene.method == scene::Method::raster && scene.objects.empty()) {
         image = raster::render(*model, scene, {.threads = opts.threads, .stats = &stats.raster});
     } else {
         auto t0 = Clock::now();

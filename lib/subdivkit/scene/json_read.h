@@ -185,6 +185,8 @@ std::vector<SceneObject> read_objects(const json& j, const std::string& path, co
 
 /// Reads `raytrace` over `out`.
 void read_raytrace(const json& j, const std::string& path, RaytraceOptions& out);
+/// The `radiosity` object: tolerance, max_iterations, and the toolkit's `rays`.
+void read_radiosity(const json& j, const std::string& path, RadiosityOptions& out);
 
 /// The value checks of one object, as validate() applies them.
 void check_object(const SceneObject& object);

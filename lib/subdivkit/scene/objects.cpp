@@ -126,6 +126,14 @@ void read_raytrace(const json& j, const std::string& path, RaytraceOptions& out)
     if (j.contains("max_depth")) out.max_depth = integer(j["max_depth"], key(path, "max_depth"));
 }
 
+void read_radiosity(const json& j, const std::string& path, RadiosityOptions& out) {
+    require_object(j, path);
+    check_keys(j, path, {"tolerance", "max_iterations", "rays"});
+    if (j.contains("tolerance")) out.tolerance = number(j["tolerance"], key(path, "tolerance"));
+    if (j.contains("max_iterations")) out.max_iterations = integer(j["max_iterations"], key(path, "max_iterations"));
+    if (j.contains("rays")) out.rays = integer(j["rays"], key(path, "rays"));
+}
+
 void check_object(const SceneObject& o) {
     const std::string& path = o.key_path.empty() ? std::string("objects[?]") : o.key_path;
     if (const auto* s = std::get_if<SphereGeometry>(&o.geometry)) {

@@ -158,6 +158,14 @@ void validate(const Scene& s) {
         bad("wireframe", "the overlay is drawn by the rasterizer only, not under method \"raytrace\"");
     if (s.raytrace.max_depth < 1 || s.raytrace.max_depth > max_trace_depth)
         bad("raytrace.max_depth", s.raytrace.max_depth, " is outside [1, ", max_trace_depth, "]");
+    const auto& r = s.radiosity;
+    if (!(r.tolerance > 0.0) || !std::isfinite(r.tolerance))
+        bad("radiosity.tolerance", num(r.tolerance), " must be finite and > 0");
+    if (r.max_iterations < 1) bad("radiosity.max_iterations", r.max_iterations, " must be ≥ 1");
+    if (r.rays < 1 || r.rays > max_radiosity_rays)
+        bad("radiosity.rays", r.rays, " is outside [1, ", max_radiosity_rays, "]");
+    if (s.method == Method::radiosity && s.wireframe)
+        bad("wireframe", "the overlay is not defined under method \"radiosity\"");
     for (const auto& object : s.objects) check_object(object);
 }
 
@@ -181,9 +189,6 @@ Scene parse_scene(std::string_view json_text, const Scene& base) {
                        "global_ambient", "model_matrix", "material", "back_material", "lights",
                        "ssaa", "wireframe", "wireframe_color", "fill", "method", "objects",
                        "raytrace", "radiosity"});
-    // Part 2 keys this toolkit does not implement are rejected by name, never ignored.
-    if (j.contains("radiosity"))
-        bad("radiosity", "method \"radiosity\" is not implemented by this toolkit (implemented: raster, raytrace)");
     Scene s = base;
     if (j.contains("description")) (void)text(j["description"], "description");
     if (j.contains("image")) read_image(j["image"], "image", s.image);
@@ -231,6 +236,7 @@ Scene parse_scene(std::string_view json_text, const Scene& base) {
     if (j.contains("fill")) s.fill = boolean(j["fill"], "fill");
     if (j.contains("method")) s.method = parse_method(text(j["method"], "method"));
     if (j.contains("raytrace")) read_raytrace(j["raytrace"], "raytrace", s.raytrace);
+    if (j.contains("radiosity")) read_radiosity(j["radiosity"], "radiosity", s.radiosity);
     // After the top-level materials, whose values the objects' missing keys take.
     if (j.contains("objects")) s.objects = read_objects(j["objects"], "objects", s);
     validate(s);
@@ -275,15 +281,15 @@ std::string_view to_string(Cull c) {
     return "?";
 }
 
-std::string_view to_string(Method m) { return m == Method::raster ? "raster" : "raytrace"; }
+std::string_view to_string(Method m) {
+    return m == Method::raster ? "raster" : m == Method::raytrace ? "raytrace" : "radiosity";
+}
 
 Method parse_method(std::string_view name) {
     if (name == "raster") return Method::raster;
     if (name == "raytrace") return Method::raytrace;
-    if (name == "radiosity")
-        core::fail<core::InvalidInput>("method: \"radiosity\" is not implemented by this toolkit "
-                                       "(implemented: raster, raytrace)");
-    core::fail<core::InvalidInput>("method: \"", name, "\" is not one of raster, raytrace");
+    if (name == "radiosity") return Method::radiosity;
+    core::fail<core::InvalidInput>("method: \"", name, "\" is not one of raster, raytrace, radiosity");
 }
 
 Shading parse_shading(std::string_view name) {

@@ -105,7 +105,7 @@ struct SceneObject {
     std::string key_path;                   // "objects[2]", for errors about this object
 };
 
-enum class Method { raster, raytrace };  // `radiosity` is rejected: not implemented
+enum class Method { raster, raytrace, radiosity };
 
 /// `raytrace`: Whitted ray tracing's own keys.
 struct RaytraceOptions {
@@ -113,6 +113,15 @@ struct RaytraceOptions {
     int max_depth = 4;  // 1 … max_trace_depth; the primary hit is depth 1
 };
 
+/// `radiosity`: the diffuse energy balance's own keys. `rays` is the toolkit's own key: the
+/// form-factor rays cast from each patch (its default gives the accuracy the README states).
+struct RadiosityOptions {
+    double tolerance = 1e-4;     // > 0: the largest residual over max_i B_i at which solving stops
+    int max_iterations = 100000;  // ≥ 1
+    int rays = 256;               // per patch, 1 … max_radiosity_rays
+};
+
+inline constexpr int max_radiosity_rays = 1 << 16;
 inline constexpr int max_subdivisions = 4096;
 inline constexpr int max_trace_depth = 64;
 inline constexpr std::size_t max_lights = 8;
@@ -147,6 +156,7 @@ struct Scene {
     // Part 2.
     Method method = Method::raster;
     RaytraceOptions raytrace;
+    RadiosityOptions radiosity;
     std::vector<SceneObject> objects;  // empty: the command-line mesh alone (Part 1)
 };
 
@@ -176,8 +186,7 @@ glm::dmat3 normal_matrix(const Scene& scene);
 ///        "lights[1].spot_cutoff: 95 is outside [0, 90] or 180", for malformed JSON, an
 ///        unknown key, a wrong type, a non-finite number, a value out of range, more than
 ///        eight lights or a light without `position`; for Part 2, an object without exactly
-///        one geometry key, `kr` outside [0, 1], and the keys this toolkit does not implement
-///        (`radiosity`, `method: radiosity`).
+///        one geometry key, `kr` outside [0, 1], a radiosity tolerance that is not > 0.
 Scene parse_scene(std::string_view json_text, const Scene& base = {});
 
 /// Reads and parses a scene file; errors are prefixed with the path. Relative `mesh` paths of
@@ -195,7 +204,7 @@ std::string_view to_string(SpecularModel s);
 std::string_view to_string(Interpolation i);
 std::string_view to_string(Cull c);
 std::string_view to_string(Method m);
-/// \throw core::InvalidInput listing the accepted names (radiosity: not implemented).
+/// \throw core::InvalidInput listing the accepted names.
 Method parse_method(std::string_view name);
 /// \throw core::InvalidInput listing the accepted names.
 Shading parse_shading(std::string_view name);

@@ -96,18 +96,7 @@ struct Tracer {
                 return true;
             }
             rays::Ray s;
-            if (l.positional) {
-                const dvec3 to_light = l.position - p;
-                s.origin = departure(to_light);
-                const dvec3 delta = l.position - s.origin;
-                const double dist = glm::length(delta);
-                s.direction = delta / dist;
-                s.t_max = dist - epsilon;  // the open segment to the light
-                if (!(s.t_max > 0.0)) return true;
-            } else {
-                s.origin = departure(l.direction);
-                s.direction = l.direction;
-            }
+            if (!shadow_ray(l, p, ng, epsilon, s)) return true;
             ++k.shadow;
             if (k.record) k.record->shadow.push_back(s);
             return !engine.occluded(s);
@@ -130,6 +119,23 @@ struct Tracer {
 };
 
 }  // namespace
+
+bool shadow_ray(const lighting::PreparedLight& l, const dvec3& p, const dvec3& ng, double epsilon, rays::Ray& s) {
+    // Leaves P on the side of the geometric plane that `towards` points to.
+    auto departure = [&](const dvec3& towards) { return p + (glm::dot(ng, towards) >= 0.0 ? epsilon : -epsilon) * ng; };
+    s = rays::Ray{};
+    if (l.positional) {
+        s.origin = departure(l.position - p);
+        const dvec3 delta = l.position - s.origin;
+        const double dist = glm::length(delta);
+        s.direction = delta / dist;
+        s.t_max = dist - epsilon;  // the open segment to the light
+        return s.t_max > 0.0;
+    }
+    s.origin = departure(l.direction);
+    s.direction = l.direction;
+    return true;
+}
 
 raster::Image render(std::span<const assembly::Object> objects, const scene::Scene& scene, const TraceOptions& opts) {
     scene::validate(scene);

@@ -6,6 +6,7 @@
 // through rays::Engine; nothing here knows Embree.
 
 #include "subdivkit/assembly/assembly.h"
+#include "subdivkit/lighting/lighting.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/rays/engine.h"
 #include "subdivkit/scene/scene.h"
@@ -50,6 +51,13 @@ struct TraceOptions {
 /// Offset of a secondary ray's origin along the geometric normal, on the side the ray leaves
 /// from: epsilon_scale · max(1, the largest absolute world coordinate of the scene).
 inline constexpr double epsilon_scale = 1e-5;
+
+/// The shadow ray from point `p` (unit geometric normal `ng`) towards light `l`: it leaves p
+/// by `epsilon` along ±ng on the light's side and, for a positional light, ends `epsilon`
+/// short of it (the open segment to the light). False when a positional light is within
+/// epsilon of p (nothing can be between them: the light is visible).
+bool shadow_ray(const lighting::PreparedLight& l, const glm::dvec3& p, const glm::dvec3& ng, double epsilon,
+                rays::Ray& out);
 
 /// Ray traces `objects` under `scene` (camera, lights, shading, ssaa, raytrace options; the
 /// objects carry their own materials). Primary rays honour `cull` and the near/far planes
