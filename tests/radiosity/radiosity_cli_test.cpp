@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -45,14 +46,14 @@ TEST(RadiosityCli, WritesAValidUnlitGltfAndAPreview) {
     EXPECT_NE(r.out.find("48 patches"), std::string::npos) << r.out;
     std::ifstream in(dir / "lit.gltf");
     const auto doc = nlohmann::json::parse(in);
-    const auto& prim = doc.at("meshes").at(0).at("primitives").at(0);
+    const auto& prim = doc.at("meshes").at(std::size_t{0}).at("primitives").at(std::size_t{0});
     ASSERT_TRUE(prim.at("attributes").contains("COLOR_0"));
     const auto& colors = doc.at("accessors").at(prim.at("attributes").at("COLOR_0").get<int>());
     EXPECT_EQ(colors.at("count"), doc.at("accessors").at(prim.at("attributes").at("POSITION").get<int>()).at("count"));
     // The furnace: every vertex B = e / (1 − ρ) = 0.4.
-    EXPECT_NEAR(colors.at("min").at(0).get<double>(), 0.4, 1e-4);
-    EXPECT_NEAR(colors.at("max").at(0).get<double>(), 0.4, 1e-4);
-    EXPECT_TRUE(doc.at("materials").at(0).at("extensions").contains("KHR_materials_unlit"));
+    EXPECT_NEAR(colors.at("min").at(std::size_t{0}).get<double>(), 0.4, 1e-4);
+    EXPECT_NEAR(colors.at("max").at(std::size_t{0}).get<double>(), 0.4, 1e-4);
+    EXPECT_TRUE(doc.at("materials").at(std::size_t{0}).at("extensions").contains("KHR_materials_unlit"));
     const auto used = doc.at("extensionsUsed").get<std::vector<std::string>>();
     EXPECT_NE(std::find(used.begin(), used.end(), "KHR_materials_unlit"), used.end());
     EXPECT_EQ(subdivkit::io::read_gltf(dir / "lit.gltf").triangle_count(), 48u);
@@ -102,9 +103,10 @@ TEST(RadiosityCli, TheExampleRoomRenders) {
     const char* root = std::getenv("SUBDIVKIT_SOURCE_DIR");
     const fs::path scene = fs::path(root ? root : ".") / "data/scenes/objects/radiosity_room.json";
     // Smaller than the gallery's: the same room at a quarter of the patches and a small image.
-    auto doc = nlohmann::json::parse(std::ifstream(scene));
+    std::ifstream scene_file(scene);
+    auto doc = nlohmann::json::parse(scene_file);
     doc["image"] = {{"width", 48}, {"height", 48}};
-    doc["objects"][0]["subdivisions"] = 4;
+    doc["objects"][std::size_t{0}]["subdivisions"] = 4;
     doc["objects"][2]["subdivisions"] = 4;
     doc["objects"][3]["sphere"]["level"] = 2;
     std::ofstream(dir / "room.json") << doc.dump();

@@ -21,7 +21,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -53,15 +55,15 @@ double perpendicular_rectangles(double w, double h, double l) {
 }
 
 /// Everything a form-factor check needs: the scene's patches, engine and form factors.
-struct Setup {
+struct Cast {
     std::vector<assembly::Object> objects;
     std::vector<radiosity::Patch> patches;
     radiosity::FormFactors raw, f;
     radiosity::FormFactorStats stats;
 };
 
-Setup setup(const std::string& json, int rays = 256) {
-    Setup s;
+Cast cast_scene(const std::string& json, int rays = 256) {
+    Cast s;
     const auto scene = scene::parse_scene(json);
     s.objects = assembly::assemble(scene);
     s.patches = radiosity::make_patches(s.objects);
@@ -74,7 +76,7 @@ Setup setup(const std::string& json, int rays = 256) {
 }
 
 /// F from object `from` to object `to`: Σ_{i∈from} A_i Σ_{j∈to} F_ij / Σ_{i∈from} A_i.
-double object_factor(const Setup& s, const radiosity::FormFactors& f, std::uint32_t from, std::uint32_t to) {
+double object_factor(const Cast& s, const radiosity::FormFactors& f, std::uint32_t from, std::uint32_t to) {
     double num = 0.0, area = 0.0;
     for (std::size_t i = 0; i < s.patches.size(); ++i) {
         if (s.patches[i].object != from) continue;
@@ -100,8 +102,10 @@ constexpr double closed_form_tolerance = 0.004;
 TEST(FormFactors, ParallelSquaresMatchHowellC11) {
     const double exact = parallel_rectangles(1, 1, 1);
     EXPECT_NEAR(exact, 0.19982, 5e-5);  // Howell's table value for a = b = c
-    const Setup s = setup(parallel_squares(1.0, 8));
+    const Cast s = cast_scene(parallel_squares(1.0, 8));
     const double f01 = object_factor(s, s.f, 0, 1), f10 = object_factor(s, s.f, 1, 0);
+    std::printf("C-11: exact %.6f, F01 %.6f, F10 %.6f, raw F01 %.6f\n", exact, f01, f10,
+                object_factor(s, s.raw, 0, 1));
     EXPECT_NEAR(f01, exact, closed_form_tolerance);
     EXPECT_NEAR(f10, exact, closed_form_tolerance);
     EXPECT_NEAR(object_factor(s, s.raw, 0, 1), exact, closed_form_tolerance);  // before balancing too
@@ -113,10 +117,11 @@ TEST(FormFactors, PerpendicularSquaresMatchHowellC14) {
     const double exact = perpendicular_rectangles(1, 1, 1);
     EXPECT_NEAR(exact, 0.20004, 5e-5);  // Howell's table value for W = H = 1
     // Floor z = 0 facing up, wall x = 0 facing +x, sharing the edge x = z = 0.
-    const Setup s = setup(R"({"objects": [
+    const Cast s = cast_scene(R"({"objects": [
         {"quad": [[0,0,0],[1,0,0],[1,1,0],[0,1,0]], "subdivisions": 8},
         {"quad": [[0,0,0],[0,1,0],[0,1,1],[0,0,1]], "subdivisions": 8}]})");
     const double f01 = object_factor(s, s.f, 0, 1);
+    std::printf("C-14: exact %.6f, F01 %.6f, F10 %.6f\n", exact, f01, object_factor(s, s.f, 1, 0));
     EXPECT_NEAR(f01, exact, closed_form_tolerance);
     EXPECT_NEAR(object_factor(s, s.f, 1, 0), exact, closed_form_tolerance);
     // Negative control: against a wall of height 1.2 the same comparison fails.
@@ -125,9 +130,15 @@ TEST(FormFactors, PerpendicularSquaresMatchHowellC14) {
 
 TEST(FormFactors, ErrorShrinksWithMoreRays) {
     const double exact = parallel_rectangles(1, 1, 1);
-    const Setup few = setup(parallel_squares(1.0, 4), 4);
-    const Setup many = setup(parallel_squares(1.0, 4), 1024);
-    EXPECT_LT(std::abs(object_factor(many, many.f, 0, 1) - exact), std::abs(object_factor(few, few.f, 0, 1) - exact));
+    std::vector<double> errors;
+    for (const int rays : {4, 16, 64, 256, 1024}) {
+        const Cast c = cast_scene(parallel_squares(1.0, 8), rays);
+        errors.push_back(std::abs(object_factor(c, c.f, 0, 1) - exact));
+        EXPECT_TRUE(std::isfinite(errors.back())) << rays;  // even where balancing cannot close
+        std::printf("C-11 at %4d rays a patch: |error| %.2e (raw %.2e)\n", rays, errors.back(),
+                    std::abs(object_factor(c, c.raw, 0, 1) - exact));
+    }
+    EXPECT_LT(errors.back(), errors[1]);  // 1024 rays against 16
 }
 
 constexpr const char* closed_room = R"({"lights": [], "objects": [
@@ -135,7 +146,7 @@ constexpr const char* closed_room = R"({"lights": [], "objects": [
     {"sphere": {"level": 1, "radius": 0.4}}]})";
 
 TEST(FormFactors, ClosedRoomIsReciprocalAndClosed) {
-    const Setup s = setup(closed_room);
+    const Cast s = cast_scene(closed_room);
     EXPECT_EQ(s.stats.front_hits, s.stats.rays);  // every ray ends on a front face
     double worst_closure = 0.0, worst_reciprocity = 0.0, raw_reciprocity = 0.0;
     for (std::size_t i = 0; i < s.patches.size(); ++i) {
@@ -149,6 +160,8 @@ TEST(FormFactors, ClosedRoomIsReciprocalAndClosed) {
                                                                  s.patches[j].area * s.raw.at(j, i)) / aij);
         }
     }
+    std::printf("closed room: closure %.3g, reciprocity %.3g, raw reciprocity %.3g\n", worst_closure,
+                worst_reciprocity, raw_reciprocity);
     EXPECT_LT(worst_closure, 1e-10);
     EXPECT_LT(worst_reciprocity, 1e-10);
     EXPECT_LT(s.stats.closure_error, 1e-10);
@@ -271,10 +284,18 @@ TEST(Solve, EnergyBalancesToTheTolerance) {
         e.push_back(sol.objects[p.object].material.ke);
         rho.push_back(sol.objects[p.object].material.kd);
     }
+    // Both solved to 1e-6: the reciprocal form factors balance to that, the raw ones do not.
+    const auto reciprocal = radiosity::reciprocal_form_factors(raw, sol.patches);
     radiosity::SolveStats st;
-    const auto b = radiosity::solve_system(raw, area, e, rho, sol.direct, 1e-6, 10000, 0, st);
-    EXPECT_GT(radiosity::energy_balance(raw, area, e, rho, sol.direct, b).relative_error(),
-              100 * scene.radiosity.tolerance);
+    const auto b = radiosity::solve_system(reciprocal, area, e, rho, sol.direct, 1e-6, 10000, 0, st);
+    const double fine_bound = 1e-6 * max_b * total_area / in;
+    const double balanced = radiosity::energy_balance(reciprocal, area, e, rho, sol.direct, b).relative_error();
+    const auto b_raw = radiosity::solve_system(raw, area, e, rho, sol.direct, 1e-6, 10000, 0, st);
+    const double unbalanced = radiosity::energy_balance(raw, area, e, rho, sol.direct, b_raw).relative_error();
+    std::printf("energy gap: %.3g at tolerance 1e-4 (bound %.3g); at 1e-6: %.3g reciprocal, %.3g raw\n",
+                eb.relative_error(), scene.radiosity.tolerance * max_b * total_area / in, balanced, unbalanced);
+    EXPECT_LT(balanced, fine_bound);
+    EXPECT_GT(unbalanced, 10 * fine_bound);
 }
 
 TEST(Solve, RedWallBleedsOntoTheWhiteSphere) {

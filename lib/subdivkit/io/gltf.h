@@ -23,7 +23,7 @@ struct GltfWriteOptions {
     bool embed_buffers = false;
     /// COLOR_0 per vertex (float32 rgb triples in [0, 1], as long as mesh.positions); none
     /// when empty.
-    std::span<const float> colors;
+    std::span<const float> colors = {};
     /// Instead of `material`: a white KHR_materials_unlit material, so that viewers show
     /// COLOR_0 as it is (baked lighting).
     bool unlit = false;

@@ -149,7 +149,7 @@ struct SolveOptions {
     /// form factors (or its meshes, when the assembly can tell) are allocated.
     std::uint64_t memory_budget = std::uint64_t{1} << 30;
     /// Called after each residual is computed (progress on a terminal).
-    std::function<void(const Iteration&)> progress;
+    std::function<void(const Iteration&)> progress = {};
 };
 
 /// A solved scene: its objects, patches and the radiosity of each patch.

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <string>
 #include <thread>
+#include <utility>
 
 namespace subdivkit::radiosity {
 
@@ -29,10 +30,6 @@ int worker_count(int threads) {
 }
 
 double max_component(const dvec3& v) { return std::max({v.x, v.y, v.z}); }
-
-std::string vec_text(const dvec3& v) {
-    return "[" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + "]";
-}
 
 /// D_i at every patch centroid: the scene's lights through lighting::LightingProgram with
 /// kd = 1 and no ambient, specular or emission, each light's term kept where its shadow ray
@@ -165,8 +162,8 @@ Solution solve(std::vector<assembly::Object> objects, const scene::Scene& scene,
         n += o.mesh.triangle_count();
         const dvec3& kd = o.material.kd;
         if (kd.x > 1.0 || kd.y > 1.0 || kd.z > 1.0)
-            core::fail<core::InvalidInput>(o.key_path, ".material.kd: ", vec_text(kd),
-                                           " has a component over 1; radiosity needs reflectances in [0, 1]");
+            core::fail<core::InvalidInput>(o.key_path, ".material.kd: [", kd.x, ", ", kd.y, ", ", kd.z,
+                                           "] has a component over 1; radiosity needs reflectances in [0, 1]");
     }
     const std::uint64_t per_patch = bytes_per_patch(scene.radiosity.rays);
     stats.memory_bytes = per_patch * n;

@@ -50,7 +50,7 @@ struct RenderOptions {
     /// Colours given per vertex (rgb triples, as long as mesh.positions): drawn as Gouraud
     /// colours, clamped to [0, 1], with no light model (shading, lights and materials are
     /// ignored); for baked lighting such as radiosity. Empty: the scene's light model.
-    std::span<const float> vertex_colors;
+    std::span<const float> vertex_colors = {};
 };
 
 /// Draws `mesh` into `fb` as `scene` says (shading, lights, culling, the wireframe overlay),

@@ -30,7 +30,7 @@ struct SceneRenderStats {
 struct SceneRenderOptions {
     int threads = 0;  // 0: one per core
     SceneRenderStats* stats = nullptr;
-    radiosity::SolveOptions radiosity;  // method radiosity: memory budget, progress
+    radiosity::SolveOptions radiosity = {};  // method radiosity: memory budget, progress
 };
 
 /// Renders `scene` with `model` (the command-line mesh, optional) as one more object.
