@@ -70,8 +70,7 @@ void BM_Solve(benchmark::State& state) {
     double total_ms = 0;
     for (auto _ : state) {
         const auto t0 = Clock::now();
-        auto solution = radiosity::solve_scene(
-            s, nullptr, {.threads = threads, .record = bound ? &record : nullptr, .memory_budget = std::uint64_t{4} << 30});
+        auto solution = radiosity::solve_scene(s, nullptr, {.threads = threads, .memory_budget = std::uint64_t{4} << 30});
         total_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         st = solution.stats;
         benchmark::DoNotOptimize(solution.radiosity.data());
@@ -87,8 +86,10 @@ void BM_Solve(benchmark::State& state) {
     state.counters["stored_MiB"] = static_cast<double>(st.nonzeros) * 12.0 / (1 << 20);
     state.counters["energy_err"] = st.energy.relative_error();
     if (bound) {
+        // The same rays again, recorded (outside the timed solve: recording costs 56 bytes a ray).
         std::vector<core::MeshBuffers> meshes;
-        for (const auto& o : radiosity::solve_scene(s, nullptr, {.threads = threads}).objects) meshes.push_back(o.mesh);
+        for (const auto& o : radiosity::solve_scene(s, nullptr, {.threads = threads, .record = &record}).objects)
+            meshes.push_back(o.mesh);
         const rays::Engine engine(meshes);
         std::atomic<std::uint64_t> sink{0};
         double best = 1e300;

@@ -126,6 +126,7 @@ FormFactors cast_form_factors(const rays::Engine& engine, std::span<const Patch>
     for (const auto& p : patches) ++first[p.object + 1];
     for (std::size_t i = 1; i < first.size(); ++i) first[i] += first[i - 1];
     std::vector<std::uint32_t> hit(n * k_rays, no_patch);
+    std::vector<std::uint64_t> distinct(n, 0);
     if (opts.record) opts.record->assign(n * k_rays, rays::Ray{.t_max = 0.0});
     // R_4: the additive recurrence with α_d = 1 / g^d, g the real root of x^5 = x + 1.
     constexpr double g = 1.1673039782614187;
@@ -166,6 +167,12 @@ FormFactors cast_form_factors(const rays::Engine& engine, std::span<const Patch>
                 hit[i * k_rays + r] =
                     glm::dot(patches[j].normal, ray.direction) < 0.0 ? static_cast<std::uint32_t>(j) : back_hit;
             }
+            // The hits of this patch sorted (front hits first, by receiver), receivers counted.
+            auto* h = hit.data() + i * k_rays;
+            std::sort(h, h + k_rays);
+            std::uint64_t count = 0;
+            for (std::size_t r = 0; r < k_rays && h[r] < back_hit; ++r) count += r == 0 || h[r] != h[r - 1];
+            distinct[i] = count;
         }
     });
     // Rows: each patch's hits sorted, counted per receiver.
@@ -173,35 +180,29 @@ FormFactors cast_form_factors(const rays::Engine& engine, std::span<const Patch>
     f.rows.assign(n + 1, 0);
     FormFactorStats stats;
     stats.rays = static_cast<std::uint64_t>(n) * k_rays;
-    for (std::size_t i = 0; i < n; ++i) {
-        auto* h = hit.data() + i * k_rays;
-        std::sort(h, h + k_rays);
-        std::uint64_t distinct = 0;
-        for (std::size_t r = 0; r < k_rays; ++r) {
-            if (h[r] == no_patch) ++stats.misses;
-            else if (h[r] == back_hit) ++stats.back_hits;
-            else {
-                ++stats.front_hits;
-                distinct += r == 0 || h[r] != h[r - 1];
-            }
-        }
-        f.rows[i + 1] = f.rows[i] + distinct;
+    for (std::size_t i = 0; i < n; ++i) f.rows[i + 1] = f.rows[i] + distinct[i];
+    for (const auto h : hit) {
+        if (h == no_patch) ++stats.misses;
+        else if (h == back_hit) ++stats.back_hits;
     }
+    stats.front_hits = stats.rays - stats.misses - stats.back_hits;
     f.columns.resize(f.rows[n]);
     f.values.resize(f.rows[n]);
     const double w = 1.0 / static_cast<double>(k_rays);
-    for (std::size_t i = 0; i < n; ++i) {
-        const auto* h = hit.data() + i * k_rays;
-        std::uint64_t k = f.rows[i];
-        for (std::size_t r = 0; r < k_rays && h[r] < back_hit; ++r) {
-            if (r > 0 && h[r] == h[r - 1]) {
-                f.values[k - 1] += w;
-            } else {
-                f.columns[k] = h[r];
-                f.values[k++] = w;
+    core::parallel_for(n, grain, ray_threads(opts.threads), [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const auto* h = hit.data() + i * k_rays;
+            std::uint64_t k = f.rows[i];
+            for (std::size_t r = 0; r < k_rays && h[r] < back_hit; ++r) {
+                if (r > 0 && h[r] == h[r - 1]) {
+                    f.values[k - 1] += w;
+                } else {
+                    f.columns[k] = h[r];
+                    f.values[k++] = w;
+                }
             }
         }
-    }
+    });
     stats.trace_ms = clock.lap();
     if (opts.stats) *opts.stats = stats;
     return f;
@@ -301,22 +302,24 @@ FormFactors reciprocal_form_factors(const FormFactors& raw, std::span<const Patc
     std::vector<double> last = s;
     while (error > balance_tolerance && iterations < max_balance_iterations) {
         last = s;
+        error = 0.0;  // the error of row i just before its update: the sweep's own test
         for (std::size_t i = 0; i < n; ++i) {
             const double r = off_diagonal(i);
+            if (patches[i].area > 0.0)
+                error = std::max(error, std::abs(s[i] * (r + diag[i] * s[i]) - target[i]) / patches[i].area);
             if (target[i] == 0.0) s[i] = 0.0;
             else if (diag[i] > 0.0) s[i] = (-r + std::sqrt(r * r + 4.0 * diag[i] * target[i])) / (2.0 * diag[i]);
             else if (r > 0.0) s[i] = target[i] / r;
         }
-        error = closure_error();
         ++iterations;
         // Row sums that no symmetric scaling reaches (a few rays a patch can measure such):
         // the scaling runs away; keep the last finite one and its closure error.
-        if (!std::isfinite(error)) {
+        if (!std::all_of(s.begin(), s.end(), [](double x) { return std::isfinite(x); })) {
             s = last;
-            error = closure_error();
             break;
         }
     }
+    error = closure_error();
     for (std::size_t i = 0; i < n; ++i)
         for (std::uint64_t k = g.rows[i]; k < g.rows[i + 1]; ++k)
             g.values[k] = patches[i].area > 0.0 ? s[i] * g.values[k] * s[g.columns[k]] / patches[i].area : 0.0;
