@@ -99,7 +99,7 @@ std::string parallel_squares(double c, int n) {
 // squares 0.0009, perpendicular 0.0015 (absolute); the bound leaves a margin of about 3.
 constexpr double closed_form_tolerance = 0.004;
 
-TEST(FormFactors, ParallelSquaresMatchHowellC11) {
+TEST(RadiosityFormFactors, ParallelSquaresMatchHowellC11) {
     const double exact = parallel_rectangles(1, 1, 1);
     EXPECT_NEAR(exact, 0.19982, 5e-5);  // Howell's table value for a = b = c
     const Cast s = cast_scene(parallel_squares(1.0, 8));
@@ -113,7 +113,7 @@ TEST(FormFactors, ParallelSquaresMatchHowellC11) {
     EXPECT_GT(std::abs(f01 - parallel_rectangles(1, 1, 1.1)), closed_form_tolerance);
 }
 
-TEST(FormFactors, PerpendicularSquaresMatchHowellC14) {
+TEST(RadiosityFormFactors, PerpendicularSquaresMatchHowellC14) {
     const double exact = perpendicular_rectangles(1, 1, 1);
     EXPECT_NEAR(exact, 0.20004, 5e-5);  // Howell's table value for W = H = 1
     // Floor z = 0 facing up, wall x = 0 facing +x, sharing the edge x = z = 0.
@@ -128,7 +128,7 @@ TEST(FormFactors, PerpendicularSquaresMatchHowellC14) {
     EXPECT_GT(std::abs(f01 - perpendicular_rectangles(1, 1.2, 1)), closed_form_tolerance);
 }
 
-TEST(FormFactors, ErrorShrinksWithMoreRays) {
+TEST(RadiosityFormFactors, ErrorShrinksWithMoreRays) {
     const double exact = parallel_rectangles(1, 1, 1);
     std::vector<double> errors;
     for (const int rays : {4, 16, 64, 256, 1024}) {
@@ -145,7 +145,7 @@ constexpr const char* closed_room = R"({"lights": [], "objects": [
     {"box": {"min": [-1,-1,-1], "max": [1,1,1]}, "inward": true, "subdivisions": 3},
     {"sphere": {"level": 1, "radius": 0.4}}]})";
 
-TEST(FormFactors, ClosedRoomIsReciprocalAndClosed) {
+TEST(RadiosityFormFactors, ClosedRoomIsReciprocalAndClosed) {
     const Cast s = cast_scene(closed_room);
     EXPECT_EQ(s.stats.front_hits, s.stats.rays);  // every ray ends on a front face
     double worst_closure = 0.0, worst_reciprocity = 0.0, raw_reciprocity = 0.0;
@@ -179,7 +179,7 @@ scene::Scene furnace(double e, double rho) {
     return s;
 }
 
-TEST(Solve, WhiteFurnaceGivesEOverOneMinusRho) {
+TEST(RadiositySolve, WhiteFurnaceGivesEOverOneMinusRho) {
     const double e = 0.2, rho = 0.5;
     const auto scene = furnace(e, rho);
     const auto sol = radiosity::solve_scene(scene);
@@ -201,7 +201,7 @@ TEST(Solve, WhiteFurnaceGivesEOverOneMinusRho) {
     EXPECT_GT(leaky_worst, bound);
 }
 
-TEST(Solve, ResidualFallsEveryIteration) {
+TEST(RadiositySolve, ResidualFallsEveryIteration) {
     const auto sol = radiosity::solve_scene(furnace(0.2, 0.8));
     ASSERT_GE(sol.stats.history.size(), 3u);
     for (std::size_t k = 1; k < sol.stats.history.size(); ++k) {
@@ -226,7 +226,7 @@ int max_difference(const raster::Image& a, const raster::Image& b) {
     return worst;
 }
 
-TEST(Solve, ConvexObjectGivesTheFlatRasterImage) {
+TEST(RadiositySolve, ConvexObjectGivesTheFlatRasterImage) {
     auto scene = scene::parse_scene(lone_sphere);
     scene.method = scene::Method::radiosity;
     const auto solution = radiosity::solve_scene(scene);
@@ -256,7 +256,7 @@ constexpr const char* bleeding_room = R"({"lights": [{"position": [0.3, 0.6, 0.4
        "material": {"kd": [0.8, 0.1, 0.1]}},
       {"sphere": {"level": 2, "radius": 0.35, "center": [-0.4, -0.6, 0]}}]})";
 
-TEST(Solve, EnergyBalancesToTheTolerance) {
+TEST(RadiositySolve, EnergyBalancesToTheTolerance) {
     const auto scene = scene::parse_scene(bleeding_room);
     const auto sol = radiosity::solve_scene(scene);
     const auto& eb = sol.stats.energy;
@@ -298,7 +298,7 @@ TEST(Solve, EnergyBalancesToTheTolerance) {
     EXPECT_GT(unbalanced, 10 * fine_bound);
 }
 
-TEST(Solve, RedWallBleedsOntoTheWhiteSphere) {
+TEST(RadiositySolve, RedWallBleedsOntoTheWhiteSphere) {
     const auto sol = radiosity::solve_scene(scene::parse_scene(bleeding_room));
     // The sphere's patches facing the red wall (−x) against those facing +x.
     dvec3 toward(0.0), away(0.0);
@@ -311,7 +311,7 @@ TEST(Solve, RedWallBleedsOntoTheWhiteSphere) {
     EXPECT_GT(toward.x / toward.y, 1.2 * away.x / away.y);
 }
 
-TEST(Solve, SameForEveryThreadCount) {
+TEST(RadiositySolve, SameForEveryThreadCount) {
     const auto scene = scene::parse_scene(bleeding_room);
     const auto one = radiosity::solve_scene(scene, nullptr, {.threads = 1});
     const auto three = radiosity::solve_scene(scene, nullptr, {.threads = 3});
@@ -319,7 +319,7 @@ TEST(Solve, SameForEveryThreadCount) {
     for (std::size_t i = 0; i < one.radiosity.size(); ++i) ASSERT_EQ(one.radiosity[i], three.radiosity[i]) << i;
 }
 
-TEST(Solve, DirectLightHonoursShadows) {
+TEST(RadiositySolve, DirectLightHonoursShadows) {
     // A floor under a small blocker, the light straight above: floor patches under it are dark.
     const auto sol = radiosity::solve_scene(scene::parse_scene(R"({"lights": [{"position": [0, 2, 0, 1]}],
         "objects": [{"quad": [[-1,0,-1],[-1,0,1],[1,0,1],[1,0,-1]], "subdivisions": 8},
@@ -353,7 +353,7 @@ std::string error_of(const std::string& json, const radiosity::SolveOptions& opt
     return "";
 }
 
-TEST(Solve, BadInputIsRefusedWithItsReason) {
+TEST(RadiositySolve, BadInputIsRefusedWithItsReason) {
     EXPECT_EQ(error_of(R"({"objects": [{"sphere": {}, "material": {"kd": [1.2, 0, 0]}}]})")
                   .rfind("objects[0].material.kd: ", 0),
               0u);
