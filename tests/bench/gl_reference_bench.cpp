@@ -7,7 +7,7 @@
 //   part2     data/scenes/objects/schemes_spotlight.json under `method: raster`, ssaa 1: four
 //             objects (three spheres, a floor), one spotlight with attenuation
 // Both sides are timed from MeshBuffers + Scene to an 8-bit RGB image in memory: ours is
-// raster::render (part2: one framebuffer, a raster::draw per object, raster::resolve, as
+// raster::render (part2: the objects as raster::DrawCall's into one image, as
 // render::render_scene does after assembly); llvmpipe's is the reference renderer's render()
 // (vertex upload, draw, glReadPixels of the float colour, rounding), with its shader programs
 // compiled once beforehand (a warm-up iteration), as a GL application would. part2 is assembled
@@ -160,10 +160,9 @@ raster::Image ours(const Case& c, const scene::Scene& s) {
     const raster::RenderOptions opts{.threads = thread_count()};
     if (c.kind == sphere6) return raster::render(sphere_level6(), s, opts);
     if (c.kind == sphere4m) return raster::render(sphere_4m(), s, opts);
-    raster::Framebuffer fb(s.image.width, s.image.height);
-    fb.clear(s.image.background);
-    for (const auto& o : part2_scene().objects) raster::draw(o.mesh, object_scene(s, o), fb, opts);
-    return raster::resolve(fb);
+    std::vector<raster::DrawCall> draws;
+    for (const auto& o : part2_scene().objects) draws.push_back({&o.mesh, object_scene(s, o)});
+    return raster::render(draws, opts);
 }
 
 /// Ours drawn into `fb` (for its coverage), resolved.

@@ -450,6 +450,37 @@ TEST(Render, TileByTileRenderEqualsDrawThenResolve) {
         }
 }
 
+TEST(Render, SeveralDrawsTileByTileEqualOneFramebuffer) {
+    // render(draws) fills each tile with every draw in turn: the image must be that of one
+    // framebuffer cleared once, draw() of each, resolve(), bit for bit. Two interpenetrating
+    // spheres of different materials and shading (the depth test decides between draws), with
+    // and without SSAA, on 1 and 3 threads; the control: the first draw alone differs.
+    const auto sphere = sphere_buffers(4);
+    scene::Scene a;
+    a.image.width = 80;
+    a.image.height = 60;
+    a.image.background = {0.1, 0.2, 0.3};
+    a.model_matrix = glm::translate(glm::dmat4(1.0), dvec3(-0.4, 0, 0));
+    scene::Scene b = a;
+    b.model_matrix = glm::translate(glm::dmat4(1.0), dvec3(0.4, 0.1, 0.2));
+    b.material.kd = {0.9, 0.2, 0.1};
+    for (const auto shading : {scene::Shading::flat, scene::Shading::gouraud, scene::Shading::blinn_phong})
+        for (const int ssaa : {1, 2}) {
+            a.shading = shading;
+            a.ssaa = b.ssaa = ssaa;
+            b.shading = scene::Shading::phong;
+            raster::Framebuffer fb(a.image.width * ssaa, a.image.height * ssaa);
+            fb.clear(a.image.background);
+            raster::draw(sphere, a, fb, {.threads = 1});
+            raster::draw(sphere, b, fb, {.threads = 1});
+            const raster::Image reference = raster::resolve(fb, ssaa);
+            for (const int threads : {1, 3})
+                EXPECT_EQ(raster::render({{&sphere, a}, {&sphere, b}}, {.threads = threads}), reference)
+                    << scene::to_string(shading) << ", ssaa " << ssaa << ", " << threads << " threads";
+            EXPECT_NE(raster::render({{&sphere, a}}), reference) << "the control";
+        }
+}
+
 TEST(Render, DeferredSimdPhongEqualsTheScalarShadingBitForBit) {
     // Phong and Blinn-Phong shade each tile's visible samples in SSE2 after the tile's last
     // triangle; with every term evaluated (skip_inactive_terms false) every fragment is shaded

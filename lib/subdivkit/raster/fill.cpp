@@ -179,9 +179,14 @@ void shade_pending(Pending& pending, const Tile& tile, const Target& target, con
 
 }  // namespace
 
-std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const DrawContext& ctx,
-                         int threads, const FillOutput& out) {
-    const FillFunction fill = choose_fill(ctx);
+std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid, int threads,
+                         const FillOutput& out) {
+    std::vector<FillFunction> fills;
+    bool nothing = true;
+    for (const FillPass& pass : passes) {
+        fills.push_back(choose_fill(*pass.ctx));
+        nothing = nothing && pass.setup->empty();
+    }
     const int tile_count = grid.count();
     const int factor = out.factor;
     std::vector<std::uint64_t> tile_fragments(static_cast<std::size_t>(tile_count), 0);
@@ -198,8 +203,8 @@ std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const D
                         std::min(grid.width, (tx + 1) * grid.tile_size),
                         std::min(grid.height, (ty + 1) * grid.tile_size)};
         const auto bin_index = static_cast<std::size_t>(i);
-        // The tile's triangles in mesh order: chunk by chunk, each chunk's bin in order.
-        auto fill_bins = [&](Target target) {
+        // One pass: its triangles in mesh order, chunk by chunk, each chunk's bin in order.
+        auto fill_pass = [&](const SetupResult& setup, const DrawContext& ctx, FillFunction fill, Target target) {
             thread_local Pending pending;
             if (ctx.deferred) {
                 const std::size_t n = static_cast<std::size_t>(grid.tile_size) * grid.tile_size;
@@ -216,8 +221,17 @@ std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const D
             std::uint64_t count = 0;
             for (const SetupChunk& chunk : setup.chunks)
                 for (const std::uint32_t t : chunk.bins[bin_index]) count += fill(chunk.screen[t], tile, ctx, target);
-            tile_fragments[bin_index] = count;
             if (ctx.deferred) shade_pending(pending, tile, target, ctx);
+            return count;
+        };
+        // The passes (draws) in order.
+        auto fill_bins = [&](const Target& target) {
+            std::uint64_t count = 0;
+            for (std::size_t p = 0; p < passes.size(); ++p) {
+                const DrawContext& ctx = *passes[p].ctx;
+                count += fill_pass(*passes[p].setup, ctx, fills[p], target);
+            }
+            tile_fragments[bin_index] = count;
         };
         if (out.fb) {
             fill_bins({&out.fb->color(0, 0), &out.fb->depth(0, 0), static_cast<std::size_t>(out.fb->width()), 0, 0});
@@ -229,7 +243,8 @@ std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const D
         const int pw = (tile.x1 - tile.x0) / factor, ph = (tile.y1 - tile.y0) / factor;
         const std::size_t row_bytes = 3 * static_cast<std::size_t>(image.width);
         bool empty = true;
-        for (const SetupChunk& chunk : setup.chunks) empty = empty && chunk.bins[bin_index].empty();
+        for (const FillPass& pass : passes)
+            for (const SetupChunk& chunk : pass.setup->chunks) empty = empty && chunk.bins[bin_index].empty();
         if (empty) {
             for (int y = py0; y < py0 + ph; ++y) {
                 std::uint8_t* dst = image.at(px0, y);
@@ -251,7 +266,7 @@ std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const D
         resolve_block(color.data(), stride, factor, pw, ph, image.at(px0, py0), row_bytes);
     };
     // One tile a chunk: a tile is written by one thread only.
-    core::parallel_for(static_cast<std::size_t>(tile_count), 1, setup.empty() ? 1 : threads,
+    core::parallel_for(static_cast<std::size_t>(tile_count), 1, nothing ? 1 : threads,
                        [&](std::size_t begin, std::size_t end) {
                            for (std::size_t i = begin; i < end; ++i) fill_tile(static_cast<int>(i));
                        });

@@ -21,6 +21,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -187,9 +188,16 @@ struct FillOutput {
     glm::vec3 background{0.0f};
 };
 
-/// Fills every tile's triangles in mesh order, tiles across `threads`; returns the fragments.
-std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const DrawContext& ctx,
-                         int threads, const FillOutput& out);
+/// One draw's share of a fill: its set-up triangles and its shading choices.
+struct FillPass {
+    const SetupResult* setup;
+    const DrawContext* ctx;
+};
+
+/// Fills every tile with the passes in order (each pass's triangles in mesh order; deferred
+/// Phong shaded at the end of each pass), tiles across `threads`; returns the fragments.
+std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid, int threads,
+                         const FillOutput& out);
 
 // ---- resolve.cpp ------------------------------------------------------------------------------
 

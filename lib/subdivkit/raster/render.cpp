@@ -121,15 +121,27 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
     return out;
 }
 
-/// draw() and render()'s shared body: the stages into `out` (a framebuffer of `width` × `height`
-/// samples, or render()'s image tile by tile); `tile_size` already checked.
-void draw_into(const core::MeshBuffers& mesh, const scene::Scene& scene, int width, int height,
-               int tile_size, const FillOutput& out, const RenderOptions& opts, RenderStats& stats) {
-    const int threads = opts.threads > 0 ? opts.threads
-                                         : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+int thread_count(const RenderOptions& opts) {
+    return opts.threads > 0 ? opts.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+/// One draw up to its fill: the per-draw choices, the lighting programs (which the screen
+/// triangles point to: a PreparedDraw is filled in place and never moved), the vertices and
+/// the set-up.
+struct PreparedDraw {
+    DrawContext ctx;
+    LightingProgram front, back;
+    Vertices vertices;
+    SetupResult setup;
+};
+
+/// The stages before the fill, for a sample grid `grid`.
+void prepare_draw(PreparedDraw& d, const core::MeshBuffers& mesh, const scene::Scene& scene,
+                  const TileGrid& grid, const RenderOptions& opts, RenderStats& stats) {
+    const int threads = thread_count(opts);
 
     // ---- per-draw choices ------------------------------------------------------------------
-    DrawContext ctx;
+    DrawContext& ctx = d.ctx;
     ctx.mode = scene.shading == scene::Shading::flat      ? Mode::flat
                : scene.shading == scene::Shading::gouraud ? Mode::gouraud
                                                           : Mode::phong;
@@ -139,31 +151,30 @@ void draw_into(const core::MeshBuffers& mesh, const scene::Scene& scene, int wid
     ctx.v_infinite = -glm::normalize(scene.camera.target - scene.camera.eye);
     ctx.deferred = ctx.mode == Mode::phong && opts.skip_inactive_terms;
     const LightingOptions lighting_opts{.skip_inactive_terms = opts.skip_inactive_terms};
-    const LightingProgram front = prepare_lighting(scene, scene.material, lighting_opts);
-    const LightingProgram back = scene.two_sided
-                                     ? prepare_lighting(scene, scene::back_material(scene), lighting_opts)
-                                     : LightingProgram{};
+    d.front = prepare_lighting(scene, scene.material, lighting_opts);
+    d.back = scene.two_sided ? prepare_lighting(scene, scene::back_material(scene), lighting_opts)
+                             : LightingProgram{};
 
     // ---- vertex stage ------------------------------------------------------------------------
     auto t0 = Clock::now();
-    const Vertices vertices = vertex_stage(mesh, scene, ctx, front, back, threads, stats);
-    stats.vertex_ms = ms_since(t0);
+    d.vertices = vertex_stage(mesh, scene, ctx, d.front, d.back, threads, stats);
+    stats.vertex_ms += ms_since(t0);
 
     // ---- setup: cull, clip, project, snap, bin -------------------------------------------
     t0 = Clock::now();
-    const TileGrid grid(width, height, tile_size);
-    const SetupResult setup = setup_triangles(mesh, vertices, scene, ctx, front, back, grid, threads, stats);
-    stats.setup_ms = ms_since(t0);
+    d.setup = setup_triangles(mesh, d.vertices, scene, ctx, d.front, d.back, grid, threads, stats);
+    stats.setup_ms += ms_since(t0);
+}
 
-    // ---- raster: tiles across threads ------------------------------------------------------
-    t0 = Clock::now();
-    stats.fragments += fill_tiles(setup, grid, ctx, threads, out);
-    stats.raster_ms = ms_since(t0);
-
-    // ---- overlay: the wireframe, depth-tested against the filled surface ------------------
-    t0 = Clock::now();
-    if (scene.wireframe && out.fb) draw_wireframe(mesh, vertices.p_clip, setup.drawn_faces(), scene, *out.fb);
-    stats.overlay_ms = ms_since(t0);
+/// Sums what the draws of one image saw (triangles and fragments; times are added where measured).
+void add_counts(RenderStats& sum, const RenderStats& s) {
+    sum.triangles += s.triangles;
+    sum.culled += s.culled;
+    sum.rejected += s.rejected;
+    sum.clipped += s.clipped;
+    sum.rasterized += s.rasterized;
+    sum.fragments += s.fragments;
+    sum.lit_vertices += s.lit_vertices;
 }
 
 void check_tile_size(const RenderOptions& opts) {
@@ -179,34 +190,80 @@ void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer&
     check_buffers(mesh);
     check_tile_size(opts);
     RenderStats stats;
-    draw_into(mesh, scene, fb.width(), fb.height(), opts.tile_size, {.fb = &fb}, opts, stats);
+    const TileGrid grid(fb.width(), fb.height(), opts.tile_size);
+    PreparedDraw d;
+    prepare_draw(d, mesh, scene, grid, opts, stats);
+
+    // ---- raster: tiles across threads ------------------------------------------------------
+    auto t0 = Clock::now();
+    const FillPass pass{&d.setup, &d.ctx};
+    stats.fragments += fill_tiles({&pass, 1}, grid, thread_count(opts), {.fb = &fb});
+    stats.raster_ms = ms_since(t0);
+
+    // ---- overlay: the wireframe, depth-tested against the filled surface ------------------
+    t0 = Clock::now();
+    if (scene.wireframe) draw_wireframe(mesh, d.vertices.p_clip, d.setup.drawn_faces(), scene, fb);
+    stats.overlay_ms = ms_since(t0);
     if (opts.stats) *opts.stats = stats;
 }
 
 Image render(const core::MeshBuffers& mesh, const scene::Scene& scene, const RenderOptions& opts) {
-    scene::validate(scene);
-    const int s = scene.ssaa;
+    return render(std::vector<DrawCall>{{&mesh, scene}}, opts);
+}
+
+Image render(const std::vector<DrawCall>& draws, const RenderOptions& opts) {
+    if (draws.empty()) core::fail<core::InvalidInput>("raster::render: no draws");
+    for (const auto& d : draws) {
+        scene::validate(d.scene);
+        if (!d.mesh) core::fail<core::InvalidInput>("raster::render: a draw without a mesh");
+    }
+    const scene::Scene& first = draws.front().scene;
+    const int s = first.ssaa;
     RenderStats stats;
-    if (!scene.wireframe) {
-        // Each tile cleared, filled and resolved by the thread that fills it: no framebuffer,
-        // no pass over the whole image (stats.raster_ms includes the clear and the resolve).
-        check_buffers(mesh);
+    bool wireframe = false;
+    for (const auto& d : draws) wireframe = wireframe || d.scene.wireframe;
+    if (!wireframe) {
+        // Each tile cleared, filled by every draw in turn and resolved by the thread that fills
+        // it: no framebuffer, no pass over the whole image (raster_ms includes the clear and the
+        // resolve).
+        for (const auto& d : draws) check_buffers(*d.mesh);
         check_tile_size(opts);
         Image out;
-        out.width = scene.image.width;
-        out.height = scene.image.height;
+        out.width = first.image.width;
+        out.height = first.image.height;
         out.rgb.resize(3 * static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height));
         const int tile_size = std::max(s, opts.tile_size / s * s);  // whole pixels in every tile
-        draw_into(mesh, scene, out.width * s, out.height * s, tile_size,
-                  {.image = &out, .factor = s, .background = glm::vec3(scene.image.background)}, opts, stats);
+        const TileGrid grid(out.width * s, out.height * s, tile_size);
+        std::vector<PreparedDraw> prepared(draws.size());  // filled in place, never moved
+        std::vector<FillPass> passes;
+        for (std::size_t i = 0; i < draws.size(); ++i) {
+            RenderStats one;
+            prepare_draw(prepared[i], *draws[i].mesh, draws[i].scene, grid, opts, one);
+            add_counts(stats, one);
+            stats.vertex_ms += one.vertex_ms;
+            stats.setup_ms += one.setup_ms;
+            passes.push_back({&prepared[i].setup, &prepared[i].ctx});
+        }
+        const auto t0 = Clock::now();
+        stats.fragments += fill_tiles(passes, grid, thread_count(opts),
+                                      {.image = &out, .factor = s, .background = glm::vec3(first.image.background)});
+        stats.raster_ms = ms_since(t0);
         if (opts.stats) *opts.stats = stats;
         return out;
     }
-    Framebuffer fb(scene.image.width * s, scene.image.height * s);
-    fb.clear(scene.image.background);
-    RenderOptions inner = opts;
-    inner.stats = &stats;
-    draw(mesh, scene, fb, inner);
+    Framebuffer fb(first.image.width * s, first.image.height * s);
+    fb.clear(first.image.background);
+    for (const auto& d : draws) {
+        RenderStats one;
+        RenderOptions inner = opts;
+        inner.stats = &one;
+        draw(*d.mesh, d.scene, fb, inner);
+        add_counts(stats, one);
+        stats.vertex_ms += one.vertex_ms;
+        stats.setup_ms += one.setup_ms;
+        stats.raster_ms += one.raster_ms;
+        stats.overlay_ms += one.overlay_ms;
+    }
     const auto t0 = Clock::now();
     Image out = resolve(fb, s);
     stats.resolve_ms = ms_since(t0);

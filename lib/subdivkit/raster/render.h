@@ -23,6 +23,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace subdivkit::raster {
 
@@ -55,6 +56,20 @@ struct RenderOptions {
 ///        invalid scene (scene::validate).
 void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer& fb,
           const RenderOptions& opts = {});
+
+/// One of several draws into one image: a mesh and the scene it is drawn with (its own materials,
+/// model matrix, shading, …).
+struct DrawCall {
+    const core::MeshBuffers* mesh = nullptr;
+    scene::Scene scene;
+};
+
+/// Several draws, in order, into one image of draws[0].scene's size, ssaa and background: the
+/// same image, bit for bit, as one framebuffer cleared once, draw() of each, then resolve();
+/// without a wireframe overlay each tile is cleared, filled by every draw in turn and resolved on
+/// its own. stats: summed over the draws. \throw core::InvalidInput for no draws, a null mesh,
+/// or what draw() rejects.
+Image render(const std::vector<DrawCall>& draws, const RenderOptions& opts = {});
 
 /// The whole render: (width·ssaa) × (height·ssaa) samples cleared to the background, draw(),
 /// then resolve() to width × height pixels (the same image, bit for bit, however it is done:

@@ -7,6 +7,7 @@
 #include "subdivkit/core/error.h"
 
 #include <chrono>
+#include <vector>
 
 namespace subdivkit::render {
 
@@ -16,20 +17,6 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-void add(raster::RenderStats& sum, const raster::RenderStats& s) {
-    sum.vertex_ms += s.vertex_ms;
-    sum.setup_ms += s.setup_ms;
-    sum.raster_ms += s.raster_ms;
-    sum.overlay_ms += s.overlay_ms;
-    sum.triangles += s.triangles;
-    sum.culled += s.culled;
-    sum.rejected += s.rejected;
-    sum.clipped += s.clipped;
-    sum.rasterized += s.rasterized;
-    sum.fragments += s.fragments;
-    sum.lit_vertices += s.lit_vertices;
 }
 
 }  // namespace
@@ -52,22 +39,16 @@ raster::Image render_scene(const scene::Scene& scene, const core::MeshBuffers* m
         if (scene.method == scene::Method::raytrace) {
             image = trace::render(objects, scene, {.threads = opts.threads, .stats = &stats.trace});
         } else {
-            const int s = scene.ssaa;
-            raster::Framebuffer fb(scene.image.width * s, scene.image.height * s);
-            fb.clear(scene.image.background);
             scene::Scene per_object = scene;
             per_object.objects.clear();
             per_object.model_matrix = glm::dmat4(1.0);  // the meshes are in world space already
+            std::vector<raster::DrawCall> draws;
             for (const auto& o : objects) {
                 per_object.material = o.material;
                 per_object.back_material = o.back_material;
-                raster::RenderStats one;
-                raster::draw(o.mesh, per_object, fb, {.threads = opts.threads, .stats = &one});
-                add(stats.raster, one);
+                draws.push_back({&o.mesh, per_object});
             }
-            t0 = Clock::now();
-            image = raster::resolve(fb, s);
-            stats.raster.resolve_ms = ms_since(t0);
+            image = raster::render(draws, {.threads = opts.threads, .stats = &stats.raster});
         }
     }
     if (opts.stats) *opts.stats = stats;
