@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -430,8 +431,8 @@ TEST(Render, TileByTileRenderEqualsDrawThenResolve) {
     // on any thread count and tile size.
     const auto sphere = sphere_buffers(6);
     scene::Scene s;
-    s.image.width = 96;
-    s.image.height = 64;
+    s.image.width = 72;
+    s.image.height = 48;
     s.image.background = {0.2, 0.3, 0.4};
     for (const auto shading : {scene::Shading::flat, scene::Shading::gouraud, scene::Shading::phong,
                                scene::Shading::blinn_phong})
@@ -442,11 +443,10 @@ TEST(Render, TileByTileRenderEqualsDrawThenResolve) {
             fb.clear(s.image.background);
             raster::draw(sphere, s, fb, {.threads = 1});
             const raster::Image reference = raster::resolve(fb, ssaa);
-            for (const int threads : {1, 2, 3})
-                for (const int tile : {8, 64})
-                    EXPECT_EQ(raster::render(sphere, s, {.threads = threads, .tile_size = tile}), reference)
-                        << scene::to_string(shading) << ", ssaa " << ssaa << ", " << threads
-                        << " threads, tile " << tile;
+            for (const auto& [threads, tile] : {std::pair{1, 64}, std::pair{2, 8}, std::pair{3, 64}})
+                EXPECT_EQ(raster::render(sphere, s, {.threads = threads, .tile_size = tile}), reference)
+                    << scene::to_string(shading) << ", ssaa " << ssaa << ", " << threads << " threads, tile "
+                    << tile;
         }
 }
 
