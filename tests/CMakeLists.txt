@@ -17,7 +17,7 @@ target_include_directories(subdivkit_test_support INTERFACE ${CMAKE_CURRENT_SOUR
 target_link_libraries(subdivkit_test_support INTERFACE GTest::gtest)
 
 subdivkit_test(core_test SOURCES core/topology_test.cpp core/buffers_test.cpp core/atomic_file_test.cpp
-               core/parallel_test.cpp
+               core/parallel_test.cpp core/progress_test.cpp
                DEPS subdivkit::core subdivkit::shapes)
 subdivkit_test(shapes_test SOURCES shapes/solids_test.cpp DEPS subdivkit::shapes)
 subdivkit_test(subdiv_test SOURCES subdiv/split_test.cpp subdiv/subdivide_test.cpp

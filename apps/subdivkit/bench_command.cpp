@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "interrupt.h"
+#include "progress.h"
 #include "compare_support.h"
 #include "resumable.h"
 
@@ -81,6 +82,8 @@ void run_bench(const BenchArgs& args) {
         const auto text = run_resumable(compare::bench_plan(bench), args.output, args.threads);
         configs = compare::bench_rows_from_csv(text);
     } else {
+        Progress progress("bench");
+        bench.sweep.progress = progress.sink();
         configs = compare::run_bench(bench);
     }
     compare::mark_pareto(configs, args.metric);

@@ -71,15 +71,15 @@ void run_compare(const CompareArgs& args) {
 
     // The contact sheet keeps one mesh per row: schemes × bases down, levels across.
     std::vector<core::TriMesh> kept;
-    const std::size_t meshes =
-        opts.schemes.size() * opts.bases.size() * static_cast<std::size_t>(levels.max - levels.min + 1);
-    if (!args.sheet.empty()) kept.reserve(meshes);
-    Progress progress("compare", "meshes", meshes);
-    opts.on_row = [&](const compare::Row&, const core::TriMesh& mesh) {
-        if (!args.sheet.empty()) kept.push_back(mesh);
-        progress.advance();
-    };
+    if (!args.sheet.empty()) {
+        kept.reserve(opts.schemes.size() * opts.bases.size() *
+                     static_cast<std::size_t>(levels.max - levels.min + 1));
+        opts.on_row = [&](const compare::Row&, const core::TriMesh& mesh) { kept.push_back(mesh); };
+    }
+    Progress progress("compare");
+    opts.progress = progress.sink();
     const auto rows = compare::run_sweep(opts);
+    progress.finish();
 
     const std::string text = compare::format_rows(rows, format);
     if (args.output.empty()) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include <fmt/core.h>
 
@@ -17,28 +18,49 @@ std::string format_duration(double seconds) {
     return fmt::format("{} h {} min", s / 3600, (s % 3600) / 60);
 }
 
-Progress::Progress(std::string what, std::string unit, std::uint64_t total)
-    : what_(std::move(what)), unit_(std::move(unit)), total_(total),
-      enabled_(isatty(STDERR_FILENO) == 1), start_(std::chrono::steady_clock::now()),
-      last_draw_(start_) {
-    draw(true);
+Progress::Progress(std::string command)
+    : command_(std::move(command)), enabled_(isatty(STDERR_FILENO) == 1),
+      stage_start_(std::chrono::steady_clock::now()), last_draw_(stage_start_) {}
+
+Progress::~Progress() { finish(); }
+
+void Progress::finish() {
+    const std::lock_guard lock(mutex_);
+    if (!drawn_) return;
+    std::fputs("\r\033[K", stderr);  // clear the line
+    std::fflush(stderr);
+    drawn_ = false;
 }
 
-Progress::~Progress() {
-    if (enabled_) {
-        std::fputs("\r\033[K", stderr);  // clear the line
-        std::fflush(stderr);
+core::ProgressFn Progress::sink() {
+    if (!enabled_) return {};
+    return [this](std::string_view stage, std::uint64_t done, std::uint64_t total) {
+        report(stage, done, total);
+    };
+}
+
+void Progress::report(std::string_view stage, std::uint64_t done, std::uint64_t total) {
+    if (!enabled_) return;
+    const std::lock_guard lock(mutex_);
+    const auto now = std::chrono::steady_clock::now();
+    const bool restart = stage != stage_ || done < last_done_;
+    if (restart) {
+        stage_ = stage;
+        stage_start_ = now;
     }
+    last_done_ = done;
+    // A stage's first and last reports are always drawn; the rest at most every 100 ms.
+    if (!restart && done != total && now - last_draw_ < std::chrono::milliseconds(100)) return;
+    last_draw_ = now;
+    drawn_ = true;
+    const double elapsed = std::chrono::duration<double>(now - stage_start_).count();
+    std::fprintf(stderr, "\r\033[K%s", line(command_, stage_, done, total, elapsed).c_str());
+    std::fflush(stderr);
 }
 
-void Progress::advance(std::uint64_t n) {
-    done_ += n;
-    draw(done_ == total_);
-}
-
-std::string Progress::line(const std::string& what, const std::string& unit, std::uint64_t done,
+std::string Progress::line(std::string_view command, std::string_view stage, std::uint64_t done,
                            std::uint64_t total, double elapsed_s) {
-    std::string out = fmt::format("{}: {}/{} {}", what, done, total, unit);
+    std::string out = fmt::format("{}: {} {}/{}", command, stage, done, total);
     if (total > 0) out += fmt::format(", {} %", done * 100 / total);
     // The time left at the rate so far, once there is a rate to go by.
     if (done > 0 && done < total && elapsed_s > 0.0)
@@ -46,16 +68,6 @@ std::string Progress::line(const std::string& what, const std::string& unit, std
                format_duration(elapsed_s / static_cast<double>(done) * static_cast<double>(total - done)) +
                " left";
     return out;
-}
-
-void Progress::draw(bool force) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (!force && now - last_draw_ < std::chrono::milliseconds(100)) return;
-    last_draw_ = now;
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    std::fprintf(stderr, "\r\033[K%s", line(what_, unit_, done_, total_, elapsed).c_str());
-    std::fflush(stderr);
 }
 
 }  // namespace subdivkit::cli

@@ -1,13 +1,23 @@
 #pragma once
 // Progress of a long command on a terminal: one line on stderr, rewritten in place, saying what
-// is being done, how far it is (done / total) and the time left at the rate so far, e.g.
-//   compare: 14/27 meshes, 52 %, about 1 min 10 s left
+// is being done, how far it is (done / total) and the time left at the stage's rate so far:
+//   compare: meshes 14/27, 52 %, about 1 min 10 s left
+//   render: tiles traced 40/256, 15 %, about 3 s left
 // Only when stderr is a terminal (isatty); silent for pipes and files, so scripts, logs and the
-// tests see nothing. Redrawn at most 10 times a second; the line is cleared when done.
+// tests see nothing. Redrawn at most 10 times a second (a stage's start and end always); the
+// line is cleared by finish() or when the Progress ends: call finish() before printing to
+// stdout (the same terminal), so the command's own output starts on a clean line.
+//
+// The reports come from the library through core::ProgressFn (core/progress.h): pass sink()
+// into the options' `progress` field. A command's own loops call report() directly.
+
+#include "subdivkit/core/progress.h"
 
 #include <chrono>
 #include <cstdint>
+#include <mutex>
 #include <string>
+#include <string_view>
 
 namespace subdivkit::cli {
 
@@ -16,27 +26,38 @@ std::string format_duration(double seconds);
 
 class Progress {
 public:
-    /// `what`: the command or stage; `unit`: what is counted, plural ("meshes", "tiles").
-    Progress(std::string what, std::string unit, std::uint64_t total);
+    /// `command`: the line's prefix ("compare", "render").
+    explicit Progress(std::string command);
     ~Progress();
     Progress(const Progress&) = delete;
     Progress& operator=(const Progress&) = delete;
 
-    /// `n` more are done.
-    void advance(std::uint64_t n = 1);
+    /// True when stderr is a terminal: reports are drawn.
+    bool enabled() const { return enabled_; }
 
-    /// The line as it would be drawn after `done` of `total` in `elapsed` seconds (for tests
-    /// and for drawing).
-    static std::string line(const std::string& what, const std::string& unit,
-                            std::uint64_t done, std::uint64_t total, double elapsed_s);
+    /// A ProgressFn drawing into this line; empty when not enabled (the library then skips its
+    /// reports). Valid while this Progress lives.
+    core::ProgressFn sink();
+
+    /// `done` of `total` `stage` units finished (thread-safe). A new stage name, or done
+    /// going back, restarts the time-left estimate.
+    void report(std::string_view stage, std::uint64_t done, std::uint64_t total);
+
+    /// Clears the line; later reports draw it again.
+    void finish();
+
+    /// The line as drawn for `done` of `total` after `elapsed_s` seconds in the stage.
+    static std::string line(std::string_view command, std::string_view stage, std::uint64_t done,
+                            std::uint64_t total, double elapsed_s);
 
 private:
-    void draw(bool force);
-
-    std::string what_, unit_;
-    std::uint64_t total_ = 0, done_ = 0;
+    std::string command_;
     bool enabled_ = false;
-    std::chrono::steady_clock::time_point start_, last_draw_;
+    std::mutex mutex_;
+    std::string stage_;
+    std::uint64_t last_done_ = 0;
+    bool drawn_ = false;
+    std::chrono::steady_clock::time_point stage_start_, last_draw_;
 };
 
 }  // namespace subdivkit::cli

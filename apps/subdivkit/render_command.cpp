@@ -7,6 +7,7 @@
 #include "gltf_input.h"
 #include "interrupt.h"
 #include "preview.h"
+#include "progress.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
@@ -67,7 +68,10 @@ raster::RenderStats write_preview(const core::MeshBuffers& mesh, const scene::Sc
                                   const std::string& png_path, int threads) {
     raster::RenderStats stats;
     stage_reached("rendering");
-    const auto image = raster::render(mesh, scene, {.threads = threads, .stats = &stats});
+    Progress progress("preview");
+    const auto image =
+        raster::render(mesh, scene, {.threads = threads, .stats = &stats, .progress = progress.sink()});
+    progress.finish();
     const PendingOutput pending(png_path);
     raster::write_png(png_path, image);
     return stats;
@@ -119,8 +123,10 @@ void run_render(RenderArgs& args) {
     const bool have_mesh = !args.model.empty() || args.adaptive.enabled;
     render::SceneRenderStats st;
     stage_reached("rendering");
-    const auto image = render::render_scene(s, have_mesh ? &mesh : nullptr,
-                                            {.threads = args.threads, .stats = &st});
+    Progress progress("render");
+    const auto image = render::render_scene(
+        s, have_mesh ? &mesh : nullptr, {.threads = args.threads, .stats = &st, .progress = progress.sink()});
+    progress.finish();
     {
         const PendingOutput pending(args.output);
         raster::write_png(args.output, image);

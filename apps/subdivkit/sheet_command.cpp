@@ -20,6 +20,7 @@
 #include <stb_easy_font.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -185,7 +186,9 @@ void run_sheet(const SheetArgs& args) {
     const int height = args.tile * static_cast<int>(rows.values.size());
     raster::Image sheet(width, height);
     double total_ms = 0;
-    Progress progress("sheet", "tiles", rows.values.size() * cols.values.size());
+    const std::uint64_t tiles = rows.values.size() * cols.values.size();
+    Progress progress("sheet");
+    progress.report("tiles", 0, tiles);
     for (std::size_t r = 0; r < rows.values.size(); ++r)
         for (std::size_t c = 0; c < cols.values.size(); ++c) {
             TileParams p = args.defaults;
@@ -205,8 +208,9 @@ void run_sheet(const SheetArgs& args) {
             for (int y = 0; y < args.tile; ++y)
                 std::copy_n(tile.at(0, y), 3 * args.tile,
                             sheet.at(static_cast<int>(c) * args.tile, static_cast<int>(r) * args.tile + y));
-            progress.advance();
+            progress.report("tiles", r * cols.values.size() + c + 1, tiles);
         }
+    progress.finish();
     const PendingOutput pending(args.output);
     raster::write_png(args.output, sheet);
     fmt::print("wrote {}: {} x {} tiles of {} px, rendered in {:.1f} ms\n", args.output, rows.values.size(),

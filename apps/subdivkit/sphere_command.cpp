@@ -6,6 +6,7 @@
 #include "commands.h"
 #include "interrupt.h"
 #include "preview.h"
+#include "progress.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/stopwatch.h"
@@ -89,7 +90,9 @@ void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
                    plan.target->error.normal_deg, plan.target->error.estimated ? " (extrapolated)" : "");
 
     stage_reached("subdividing");
-    const auto result = sphere::build(plan);
+    Progress progress("sphere");
+    const auto result = sphere::build(plan, progress.sink());
+    progress.finish();
     core::Stopwatch clock;
     io::write_gltf(args.output, result.buffers);
     const double t_write = clock.lap();

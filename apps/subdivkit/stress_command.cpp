@@ -3,6 +3,7 @@
 
 #include "commands.h"
 #include "interrupt.h"
+#include "progress.h"
 #include "resumable.h"
 #include "subdivkit/memory/budget.h"
 
@@ -91,7 +92,10 @@ void run_stress_command(const StressArgs& args) {
         run_resumable(stress::sweep_plan(o), args.output, o.threads);
         return;
     }
+    Progress progress("stress");
+    o.progress = progress.sink();
     const auto report = stress::run_stress(o);
+    progress.finish();
     const std::string text = args.format == "json"  ? stress::to_json(report)
                              : args.format == "csv" ? stress::to_csv(report)
                                                     : stress::to_table(report, args.levels);

@@ -677,11 +677,13 @@ TEST(CliSphere, OverTheMemoryBudgetExitsWith2) {
 TEST(CliProgress, LineSaysWhatHowFarAndTimeLeft) {
     using cli::Progress;
     EXPECT_EQ(Progress::line("compare", "meshes", 10, 40, 5.0),
-              "compare: 10/40 meshes, 25 %, about 15 s left");
+              "compare: meshes 10/40, 25 %, about 15 s left");
     EXPECT_EQ(Progress::line("bench", "meshes", 1, 41, 60.0),
-              "bench: 1/41 meshes, 2 %, about 40 min 0 s left");
-    EXPECT_EQ(Progress::line("sheet", "tiles", 0, 6, 0.0), "sheet: 0/6 tiles, 0 %");
-    EXPECT_EQ(Progress::line("sheet", "tiles", 6, 6, 2.0), "sheet: 6/6 tiles, 100 %");
+              "bench: meshes 1/41, 2 %, about 40 min 0 s left");
+    EXPECT_EQ(Progress::line("stress", "configurations", 1, 100, 90.0),
+              "stress: configurations 1/100, 1 %, about 2 h 28 min left");
+    EXPECT_EQ(Progress::line("sheet", "tiles", 0, 6, 0.0), "sheet: tiles 0/6, 0 %");
+    EXPECT_EQ(Progress::line("sheet", "tiles", 6, 6, 2.0), "sheet: tiles 6/6, 100 %");
 }
 
 namespace {
@@ -717,26 +719,71 @@ std::string run_on_terminal(const std::vector<std::string>& args, const fs::path
 
 }  // namespace
 
-TEST(CliProgress, SheetAndCompareShowItOnATerminalAndNowhereElse) {
+// Every long command shows its progress on a terminal: the stage's first (0 of n) and last
+// (n of n) reports are always drawn, so each line below must appear however fast the machine
+// is. The same command with stderr into a file writes nothing there (the negative control:
+// the search strings are absent from its output).
+struct TerminalCase {
+    const char* name;
+    std::vector<std::string> setup;  // run first, piped
+    std::vector<std::string> args;
+    std::vector<std::string> lines;  // each must appear on the terminal
+};
+
+void PrintTo(const TerminalCase& c, std::ostream* os) { *os << c.name; }
+
+class CliProgressOnATerminal : public ::testing::TestWithParam<TerminalCase> {};
+
+TEST_P(CliProgressOnATerminal, ShowsItThereAndNowhereElse) {
+    const auto& c = GetParam();
     const auto dir = scratch_dir();
+    if (!c.setup.empty()) {
+        ASSERT_EQ(run(c.setup, dir, dir).status, 0);
+    }
     int status = -1;
-    const std::string sheet = run_on_terminal(
-        {"sheet", "--rows", "level=0,1", "--cols", "shading=flat,phong", "--tile", "32", "-o", "s.png"},
-        dir, status);
-    EXPECT_EQ(status, 0) << sheet;
-    EXPECT_NE(sheet.find("sheet: 0/4 tiles, 0 %"), std::string::npos) << sheet;
-    EXPECT_NE(sheet.find("sheet: 4/4 tiles, 100 %"), std::string::npos) << sheet;
-    const std::string compare = run_on_terminal(
-        {"compare", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels", "0-2", "--format", "csv",
-         "-o", "c.csv"}, dir, status);
-    EXPECT_EQ(status, 0) << compare;
-    EXPECT_NE(compare.find("compare: 3/3 meshes, 100 %"), std::string::npos) << compare;
-    // The same commands into files: no progress, stderr empty.
-    const auto r = run({"sheet", "--rows", "level=0,1", "--tile", "32", "-o", "s2.png"}, dir, dir);
-    EXPECT_EQ(r.status, 0);
-    EXPECT_TRUE(r.err.empty()) << r.err;
-    const auto c = run({"compare", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels",
-                        "0-2", "--format", "csv", "-o", "c2.csv"}, dir, dir);
-    EXPECT_EQ(c.status, 0);
-    EXPECT_TRUE(c.err.empty()) << c.err;
+    const std::string tty = run_on_terminal(c.args, dir, status);
+    EXPECT_EQ(status, 0) << tty;
+    for (const auto& line : c.lines) {
+        EXPECT_NE(tty.find(line), std::string::npos) << line << " in\n" << tty;
+    }
+    EXPECT_NE(tty.find("\r\033[K"), std::string::npos);  // redrawn in place, cleared at the end
+    const auto piped = run(c.args, dir, dir);
+    EXPECT_EQ(piped.status, 0) << piped.err;
+    EXPECT_TRUE(piped.err.empty()) << piped.err;
+    for (const auto& line : c.lines) {
+        EXPECT_EQ(piped.out.find(line), std::string::npos) << line;
+    }
 }
+
+std::string scene_path(const char* name) { return (source_dir() / "data" / "scenes" / name).string(); }
+
+INSTANTIATE_TEST_SUITE_P(
+    Commands, CliProgressOnATerminal,
+    ::testing::Values(
+        TerminalCase{"sheet", {}, {"sheet", "--rows", "level=0,1", "--cols", "shading=flat,phong", "--tile", "32", "-o", "s.png"},
+                     {"sheet: tiles 0/4, 0 %", "sheet: tiles 4/4, 100 %"}},
+        TerminalCase{"compare", {}, {"compare", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels", "0-2",
+                                     "--format", "csv", "-o", "c.csv"},
+                     {"compare: meshes 0/3, 0 %", "compare: meshes 3/3, 100 %"}},
+        TerminalCase{"bench", {}, {"bench", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels", "0-1",
+                                   "--normals", "analytic", "--repeats", "1", "--render-size", "32", "-o", "b.csv"},
+                     {"bench: meshes 0/2, 0 %", "bench: meshes 2/2, 100 %"}},
+        TerminalCase{"stress", {}, {"stress", "--schemes", "midpoint", "--bases", "tetrahedron", "--precisions", "double",
+                                    "--radii", "1", "--centres", "origin", "--rotations", "0", "--max-faces", "256",
+                                    "--threads", "1", "-o", "r.txt"},
+                     {"stress: configurations 1/1, 100 %", "stress: configurations rerun 1/1, 100 %"}},
+        // Tetrahedron level 6: 4·(4 + 16 + … + 4096) = 21840 faces made on either path.
+        TerminalCase{"sphere_direct", {}, {"sphere", "--level", "6", "-o", "s.glb"},
+                     {"sphere: faces made 0/21840, 0 %", "sphere: faces made 21840/21840, 100 %"}},
+        TerminalCase{"sphere_generic_and_preview", {}, {"sphere", "--level", "6", "--generic", "-o", "s.glb", "--preview", "p.png"},
+                     {"sphere: faces made 21840/21840, 100 %", "preview: triangles set up 16384/16384, 100 %",
+                      "preview: tiles filled 64/64, 100 %"}},
+        // 200 × 100 with ssaa 2: 400 × 200 samples, 7 × 4 tiles of 64.
+        TerminalCase{"render_raster", {"sphere", "--level", "3", "-o", "m.glb"},
+                     {"render", "m.glb", "--size", "200x100", "--ssaa", "2", "-o", "r.png"},
+                     {"render: triangles set up 256/256, 100 %", "render: tiles filled 28/28, 100 %"}},
+        // The ray tracer's 32-sample tiles: 192 × 96 gives 6 × 3.
+        TerminalCase{"render_raytrace", {"sphere", "--level", "3", "-o", "m.glb"},
+                     {"render", "m.glb", "--method", "raytrace", "--size", "192x96", "-o", "r.png"},
+                     {"render: tiles traced 0/18, 0 %", "render: tiles traced 18/18, 100 %"}}),
+    [](const auto& param_info) { return std::string(param_info.param.name); });

@@ -6,12 +6,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <numbers>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 using namespace subdivkit;
@@ -126,4 +128,27 @@ TEST(Sweep, RejectsBadOptions) {
     EXPECT_THROW(compare::run_sweep(opts), core::InvalidInput);
     EXPECT_THROW(compare::parse_normal_list("uniform,bogus"), core::InvalidInput);
     EXPECT_TRUE(compare::parse_normal_list("none").empty());
+}
+
+// Progress: "meshes" 0 … schemes × bases × levels, each reported after its row is measured
+// (on_row has seen exactly that many rows by then).
+TEST(Sweep, ProgressCountsTheMeshesAfterTheirRows) {
+    compare::SweepOptions opts;
+    opts.schemes = compare::parse_scheme_list("midpoint,sqrt3");
+    opts.bases = compare::parse_base_list("tetrahedron,octahedron");
+    opts.min_level = 1;
+    opts.max_level = 2;
+    opts.normals = {};
+    opts.error.hausdorff_samples = 16;
+    std::uint64_t rows_seen = 0;
+    std::vector<std::uint64_t> done;
+    opts.on_row = [&](const compare::Row&, const core::TriMesh&) { ++rows_seen; };
+    opts.progress = [&](std::string_view stage, std::uint64_t d, std::uint64_t total) {
+        EXPECT_EQ(stage, "meshes");
+        EXPECT_EQ(total, 8u);
+        EXPECT_EQ(d, rows_seen);
+        done.push_back(d);
+    };
+    EXPECT_EQ(compare::run_sweep(opts).size(), 8u);
+    EXPECT_EQ(done, (std::vector<std::uint64_t>{0, 1, 2, 3, 4, 5, 6, 7, 8}));
 }

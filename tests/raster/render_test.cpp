@@ -15,6 +15,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -550,6 +554,37 @@ TEST(Render, BadBuffersAreRejectedWithAClearError) {
     bad.lights[0].spot_cutoff = 120;
     EXPECT_THROW(raster::render(make_buffers({0, 0, 0, 1, 0, 0, 0, 1, 0}, {}, {0, 1, 2}), bad),
                  core::InvalidInput);
+}
+
+// Progress: "triangles set up" 0 then all, then one "tiles filled" report per tile (the 64 × 64
+// sample tiles of a 256 × 192 image with ssaa 2: 8 × 6 = 48), and the image is the one drawn
+// without reports, on 1 and 3 threads.
+TEST(Render, ProgressCountsTrianglesThenTilesAndChangesNothing) {
+    const auto mesh = sphere_buffers(3);
+    scene::Scene s;
+    s.image.width = 256;
+    s.image.height = 192;
+    s.ssaa = 2;
+    const auto plain = raster::render(mesh, s, {.threads = 1});
+    for (int threads : {1, 3}) {
+        std::vector<std::pair<std::string, std::uint64_t>> calls;
+        std::uint64_t tiles = 0;
+        const auto image = raster::render(
+            mesh, s, {.threads = threads, .progress = [&](std::string_view stage, std::uint64_t d, std::uint64_t t) {
+                          calls.emplace_back(std::string(stage), d);
+                          if (stage == "tiles filled") tiles = t;
+                      }});
+        ASSERT_GE(calls.size(), 4u);
+        EXPECT_EQ(calls[0], (std::pair<std::string, std::uint64_t>{"triangles set up", 0}));
+        EXPECT_EQ(calls[1], (std::pair<std::string, std::uint64_t>{"triangles set up", mesh.triangle_count()}));
+        EXPECT_EQ(calls[2], (std::pair<std::string, std::uint64_t>{"tiles filled", 0}));
+        EXPECT_EQ(tiles, 48u);
+        EXPECT_EQ(calls.back(), (std::pair<std::string, std::uint64_t>{"tiles filled", 48}));
+        if (threads == 1) {
+            EXPECT_EQ(calls.size(), 2u + 49u);
+        }
+        EXPECT_EQ(image.rgb, plain.rgb);
+    }
 }
 
 }  // namespace

@@ -18,8 +18,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <string>
+#include <string_view>
+#include <vector>
 
 using namespace subdivkit;
 using shapes::Base;
@@ -214,3 +218,49 @@ TEST(SpherePipeline, MemoryBudgetIsCheckedBeforeAllocating) {
     EXPECT_EQ(child(3, true), 0);
 }
 #endif
+
+// Progress: both paths report "faces made" up to the closed-form total (every level's output
+// faces), ending with done == total, and reporting changes nothing in the buffers (the direct
+// path cuts its last level into chunks for the reports; level 9 from the tetrahedron gives
+// 4 chunks, on one thread and on two).
+TEST(SpherePipeline, ProgressCountsTheFacesMadeAndChangesNothing) {
+    struct Case {
+        Scheme scheme;
+        Normals normals;
+        int level, threads;
+    };
+    for (const Case c : {Case{Scheme::midpoint, Normals::analytic, 9, 1},
+                         Case{Scheme::midpoint, Normals::analytic, 9, 2},
+                         Case{Scheme::midpoint, Normals::area, 4, 1},
+                         Case{Scheme::centroid, Normals::analytic, 4, 1}}) {
+        SCOPED_TRACE(testing::Message() << subdiv::to_string(c.scheme) << " level " << c.level
+                                        << " threads " << c.threads);
+        sphere::Request r;
+        r.scheme = c.scheme;
+        r.level = c.level;
+        r.normals = c.normals;
+        r.threads = c.threads;
+        const auto plan = sphere::plan(r);
+        std::uint64_t want = 0;
+        const auto& solid = shapes::solid_data(plan.base);
+        for (int level = 1; level <= c.level; ++level)
+            want += subdiv::refined_counts(c.scheme, {solid.vertices.size(), solid.vertices.size() + solid.triangles.size() - 2,
+                                                      solid.triangles.size()}, level).faces;
+        std::vector<std::uint64_t> done;
+        std::uint64_t total = 0;
+        const auto with = sphere::build(plan, [&](std::string_view stage, std::uint64_t d, std::uint64_t t) {
+            EXPECT_EQ(stage, "faces made");
+            done.push_back(d);
+            total = t;
+        });
+        EXPECT_EQ(total, want);
+        ASSERT_GE(done.size(), 2u);
+        EXPECT_EQ(done.front(), 0u);
+        EXPECT_EQ(done.back(), want);
+        EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+        if (c.level == 9 && c.threads == 1) {
+            EXPECT_EQ(done.size(), 1u + 8u + 4u);  // 0, 8 levels, 4 chunks
+        }
+        EXPECT_TRUE(same_buffers(with.buffers, sphere::build(plan).buffers));
+    }
+}

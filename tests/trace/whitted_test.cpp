@@ -18,10 +18,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -331,6 +333,32 @@ TEST(Whitted, GouraudIsRejected) {
         FAIL() << "gouraud was accepted";
     } catch (const core::InvalidInput& e) {
         EXPECT_NE(std::string(e.what()).find("gouraud"), std::string::npos) << e.what();
+    }
+}
+
+// Progress: one "tiles traced" report per 32-pixel tile (192² pixels: 36 tiles), ending at
+// the total, from 1 and 3 threads, and the image is the one traced without reports.
+TEST(WhittedProgress, CountsEveryTileAndChangesNothing) {
+    const auto scene = scene::parse_scene(with_method(lone_sphere, R"("method": "raytrace", )"));
+    const auto plain = render::render_scene(scene, nullptr, {.threads = 1});
+    for (int threads : {1, 3}) {
+        std::uint64_t last = 0, total = 0;
+        std::size_t calls = 0;
+        const auto image = render::render_scene(
+            scene, nullptr,
+            {.threads = threads, .progress = [&](std::string_view stage, std::uint64_t d, std::uint64_t t) {
+                 EXPECT_EQ(stage, "tiles traced");
+                 EXPECT_TRUE(calls == 0 ? d == 0 : d > last) << d << " after " << last;
+                 last = d;
+                 total = t;
+                 ++calls;
+             }});
+        EXPECT_EQ(total, 36u);
+        EXPECT_EQ(last, 36u);
+        if (threads == 1) {
+            EXPECT_EQ(calls, 37u);
+        }
+        EXPECT_EQ(image.rgb, plain.rgb);
     }
 }
 

@@ -91,6 +91,9 @@ std::vector<Row> run_sweep(const SweepOptions& opts) {
     (void)check;
 
     std::vector<Row> rows;
+    core::ProgressStage progress(opts.progress, "meshes",
+                                 opts.schemes.size() * opts.bases.size() *
+                                     static_cast<std::size_t>(opts.max_level - opts.min_level + 1));
     for (const SchemeInfo* scheme : opts.schemes) {
         for (const shapes::Base base : opts.bases) {
             // Timing runs of the whole chain (all but the last repeat), then the measured run.
@@ -147,6 +150,7 @@ std::vector<Row> run_sweep(const SweepOptions& opts) {
                 row.metrics_ms = metrics_ms + elapsed_ms(t0);
                 if (opts.on_row) opts.on_row(row, mesh);
                 rows.push_back(std::move(row));
+                progress.advance();
             }
         }
     }

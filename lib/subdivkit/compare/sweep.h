@@ -2,6 +2,7 @@
 
 #include "subdivkit/compare/schemes.h"
 #include "subdivkit/core/mesh.h"
+#include "subdivkit/core/progress.h"
 #include "subdivkit/metrics/normal_error.h"
 #include "subdivkit/metrics/quality.h"
 #include "subdivkit/metrics/sphere_error.h"
@@ -58,6 +59,8 @@ struct SweepOptions {
     core::Sphere sphere = core::unit_sphere();
     /// Called with each row as soon as it is measured, and with the refined mesh; optional.
     std::function<void(const Row&, const core::TriMesh&)> on_row;
+    /// "meshes" done of schemes × bases × levels, each reported after its on_row; optional.
+    core::ProgressFn progress;
 };
 
 /// Runs every scheme on every base from level 0 up to max_level, one step at a time, and

@@ -180,7 +180,7 @@ void shade_pending(Pending& pending, const Tile& tile, const Target& target, con
 }  // namespace
 
 std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const DrawContext& ctx,
-                         int threads, const FillOutput& out) {
+                         int threads, const FillOutput& out, core::ProgressStage* progress) {
     const FillFunction fill = choose_fill(ctx);
     const int tile_count = grid.count();
     const int factor = out.factor;
@@ -253,7 +253,10 @@ std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const D
     // One tile a chunk: a tile is written by one thread only.
     core::parallel_for(static_cast<std::size_t>(tile_count), 1, setup.empty() ? 1 : threads,
                        [&](std::size_t begin, std::size_t end) {
-                           for (std::size_t i = begin; i < end; ++i) fill_tile(static_cast<int>(i));
+                           for (std::size_t i = begin; i < end; ++i) {
+                               fill_tile(static_cast<int>(i));
+                               if (progress) progress->advance();
+                           }
                        });
     std::uint64_t fragments = 0;
     for (const auto c : tile_fragments) fragments += c;

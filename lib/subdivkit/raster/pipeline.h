@@ -188,8 +188,9 @@ struct FillOutput {
 };
 
 /// Fills every tile's triangles in mesh order, tiles across `threads`; returns the fragments.
+/// Advances `progress` (when set) by one per tile filled.
 std::uint64_t fill_tiles(const SetupResult& setup, const TileGrid& grid, const DrawContext& ctx,
-                         int threads, const FillOutput& out);
+                         int threads, const FillOutput& out, core::ProgressStage* progress = nullptr);
 
 // ---- resolve.cpp ------------------------------------------------------------------------------
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -145,6 +146,8 @@ void draw_into(const core::MeshBuffers& mesh, const scene::Scene& scene, int wid
                                      : LightingProgram{};
 
     // ---- vertex stage ------------------------------------------------------------------------
+    std::optional<core::ProgressStage> progress;
+    progress.emplace(opts.progress, "triangles set up", mesh.triangle_count());
     auto t0 = Clock::now();
     const Vertices vertices = vertex_stage(mesh, scene, ctx, front, back, threads, stats);
     stats.vertex_ms = ms_since(t0);
@@ -154,10 +157,12 @@ void draw_into(const core::MeshBuffers& mesh, const scene::Scene& scene, int wid
     const TileGrid grid(width, height, tile_size);
     const SetupResult setup = setup_triangles(mesh, vertices, scene, ctx, front, back, grid, threads, stats);
     stats.setup_ms = ms_since(t0);
+    progress->advance(mesh.triangle_count());
 
     // ---- raster: tiles across threads ------------------------------------------------------
+    progress.emplace(opts.progress, "tiles filled", static_cast<std::uint64_t>(grid.count()));
     t0 = Clock::now();
-    stats.fragments += fill_tiles(setup, grid, ctx, threads, out);
+    stats.fragments += fill_tiles(setup, grid, ctx, threads, out, &*progress);
     stats.raster_ms = ms_since(t0);
 
     // ---- overlay: the wireframe, depth-tested against the filled surface ------------------

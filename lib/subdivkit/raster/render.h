@@ -18,6 +18,7 @@
 //              it needs no framebuffer and no pass over the whole image.
 
 #include "subdivkit/core/buffers.h"
+#include "subdivkit/core/progress.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/scene/scene.h"
 
@@ -46,6 +47,9 @@ struct RenderOptions {
     /// false: evaluate every light and every term of the equation (same image, slower).
     bool skip_inactive_terms = true;
     RenderStats* stats = nullptr;  // filled when set
+    /// Optional: "triangles set up" (0, then all once the vertex and setup stages are done),
+    /// then "tiles filled", per tile.
+    core::ProgressFn progress{};
 };
 
 /// Draws `mesh` into `fb` as `scene` says (shading, lights, culling, the wireframe overlay),

@@ -44,13 +44,15 @@ raster::Image render_scene(const scene::Scene& scene, const core::MeshBuffers* m
     stats.objects = scene.objects.size() + (model ? 1 : 0);
     raster::Image image;
     if (scene.method == scene::Method::raster && scene.objects.empty()) {
-        image = raster::render(*model, scene, {.threads = opts.threads, .stats = &stats.raster});
+        image = raster::render(*model, scene,
+                               {.threads = opts.threads, .stats = &stats.raster, .progress = opts.progress});
     } else {
         auto t0 = Clock::now();
         const auto objects = assembly::assemble(scene, model);
         stats.assembly_ms = ms_since(t0);
         if (scene.method == scene::Method::raytrace) {
-            image = trace::render(objects, scene, {.threads = opts.threads, .stats = &stats.trace});
+            image = trace::render(objects, scene,
+                                  {.threads = opts.threads, .stats = &stats.trace, .progress = opts.progress});
         } else {
             const int s = scene.ssaa;
             raster::Framebuffer fb(scene.image.width * s, scene.image.height * s);
@@ -62,7 +64,8 @@ raster::Image render_scene(const scene::Scene& scene, const core::MeshBuffers* m
                 per_object.material = o.material;
                 per_object.back_material = o.back_material;
                 raster::RenderStats one;
-                raster::draw(o.mesh, per_object, fb, {.threads = opts.threads, .stats = &one});
+                raster::draw(o.mesh, per_object, fb,
+                             {.threads = opts.threads, .stats = &one, .progress = opts.progress});
                 add(stats.raster, one);
             }
             t0 = Clock::now();

@@ -26,6 +26,7 @@ struct SceneRenderStats {
 struct SceneRenderOptions {
     int threads = 0;  // 0: one per core
     SceneRenderStats* stats = nullptr;
+    core::ProgressFn progress{};  // optional: raster::RenderOptions' or trace::TraceOptions' stages
 };
 
 /// Renders `scene` with `model` (the command-line mesh, optional) as one more object.

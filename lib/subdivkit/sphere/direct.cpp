@@ -216,6 +216,10 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
         out.normals.clear();
     }
     if (out.indices.size() != n_idx) out.indices.resize(n_idx);
+    std::uint64_t faces_made = 0;
+    for (int level = 1; opts.progress && level <= levels; ++level)
+        faces_made += counts_at(opts.base, level).f;
+    core::ProgressStage progress(opts.progress, "faces made", faces_made);
     float* out_pos = out.positions.data();
     float* out_nrm = opts.normals ? out.normals.data() : nullptr;
     std::uint32_t* idx = out.indices.data();
@@ -291,6 +295,7 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
         }
         rec = next;
         c = counts_at(opts.base, level);
+        progress.advance(c.f);
     }
 
     // The last level: old vertices to float, new ones straight from their double midpoints.
@@ -303,10 +308,22 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
         }
     }
     const auto nf = static_cast<std::uint32_t>(c.f);
+    // Faces [begin, end) in order, in chunks for the progress reports (the same output as one
+    // call: a face's children overwrite only records of faces before it).
+    auto last_faces = [&](const std::uint32_t* records, std::uint32_t begin, std::uint32_t end) {
+        const std::uint32_t chunk = opts.progress ? std::max(1u << 16, nf / 64) : nf;
+        for (std::uint32_t b = begin; b < end;) {
+            const std::uint32_t e = end - b > chunk ? b + chunk : end;
+            last_level(records + 6 * std::size_t(b - begin), b, e, nv, pos.data(), project,
+                       out_pos, out_nrm, idx);
+            progress.advance(4 * std::uint64_t(e - b));
+            b = e;
+        }
+    };
     // A second thread pays for its start and for copying half the records only on large
     // levels (measured: slower up to level 8 from the tetrahedron, 65536 faces before the last).
     if (opts.threads <= 1 || nf < (1u << 17)) {
-        last_level(rec, 0, nf, nv, pos.data(), project, out_pos, out_nrm, idx);
+        last_faces(rec, 0, nf);
         return;
     }
     // Two threads: the first half of the faces writes the front half of the index array,
@@ -316,14 +333,13 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
     std::exception_ptr error;
     std::thread helper([&] {
         try {
-            last_level(front.data(), 0, half, nv, pos.data(), project, out_pos, out_nrm, idx);
+            last_faces(front.data(), 0, half);
         } catch (...) {
             error = std::current_exception();
         }
     });
     try {
-        last_level(rec + 6 * std::size_t(half), half, nf, nv, pos.data(), project, out_pos,
-                   out_nrm, idx);
+        last_faces(rec + 6 * std::size_t(half), half, nf);
     } catch (...) {
         helper.join();
         throw;

@@ -2,6 +2,7 @@
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/mesh.h"
+#include "subdivkit/core/progress.h"
 #include "subdivkit/shapes/solids.h"
 
 #include <cstdint>
@@ -16,6 +17,7 @@ struct DirectOptions {
     bool normals = true;               ///< analytic (true sphere) normals; none when false
     int threads = 1;                   ///< 1 or 2 (more are treated as 2; levels under 2¹⁹
                                        ///< output faces use 1); output is the same
+    core::ProgressFn progress{};       ///< optional: "faces made", every level's output faces
 };
 
 /// Element counts and bytes of a direct sphere, from the closed-form counts.

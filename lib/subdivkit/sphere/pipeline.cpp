@@ -165,19 +165,21 @@ core::MeshBuffers to_buffers(const core::TriMesh& mesh, Normals n, const core::S
     return core::to_indexed_buffers(mesh, vertex_normals(mesh, n, sphere));
 }
 
-Result build(const Plan& p) {
+Result build(const Plan& p, const core::ProgressFn& progress) {
     Result r;
     r.plan = p;
     core::Stopwatch clock;
     if (p.path == Path::direct) {
-        direct_sphere(direct_options(p), r.buffers);
+        auto opts = direct_options(p);
+        opts.progress = progress;
+        direct_sphere(opts, r.buffers);
         r.ms.buffers = clock.lap();
         r.mesh_counts = p.counts;
         return r;
     }
     auto mesh = base_mesh(p.base, p.sphere());
     r.ms.base = clock.lap();
-    subdiv::subdivide(mesh, p.scheme, p.level, subdiv::SphereProjection(p.sphere()));
+    subdiv::subdivide(mesh, p.scheme, p.level, subdiv::SphereProjection(p.sphere()), progress);
     r.ms.subdivide = clock.lap();
     r.mesh_counts = {mesh.n_vertices(), mesh.n_edges(), mesh.n_faces()};
     if (p.normals == Normals::flat) {

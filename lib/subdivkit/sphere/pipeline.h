@@ -15,6 +15,7 @@
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/mesh.h"
+#include "subdivkit/core/progress.h"
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/sphere/error_table.h"
 #include "subdivkit/subdiv/split.h"
@@ -107,8 +108,9 @@ struct Result {
     subdiv::Counts mesh_counts;
 };
 
-/// Builds the planned sphere's buffers on its path.
-Result build(const Plan& plan);
+/// Builds the planned sphere's buffers on its path; `progress` (optional) counts the "faces
+/// made" by the refinement on either path.
+Result build(const Plan& plan, const core::ProgressFn& progress = {});
 /// `build(plan(request))`.
 inline Result run(const Request& request) { return build(plan(request)); }
 

@@ -413,19 +413,27 @@ StressReport run_stress(const StressOptions& opts) {
     report.threads_first = opts.threads;
     report.threads_second = opts.threads == 1 ? 2 : 1;
     report.configs.resize(jobs.size() * np);
-    for_each_job(jobs.size(), report.threads_first, [&](std::size_t j) {
-        std::vector<ConfigResult> out(np);
-        run_job(jobs[j], opts, report.max_memory, true, out);
-        for (std::size_t p = 0; p < np; ++p) report.configs[j * np + p] = std::move(out[p]);
-    });
+    {
+        core::ProgressStage progress(opts.progress, "configurations", jobs.size());
+        for_each_job(jobs.size(), report.threads_first, [&](std::size_t j) {
+            std::vector<ConfigResult> out(np);
+            run_job(jobs[j], opts, report.max_memory, true, out);
+            for (std::size_t p = 0; p < np; ++p) report.configs[j * np + p] = std::move(out[p]);
+            progress.advance();
+        });
+    }
 
     // The second run: the same refinements on another number of workers, hashes only.
     std::vector<ConfigResult> again(jobs.size() * np);
-    for_each_job(jobs.size(), report.threads_second, [&](std::size_t j) {
-        std::vector<ConfigResult> out(np);
-        run_job(jobs[j], opts, report.max_memory, false, out);
-        for (std::size_t p = 0; p < np; ++p) again[j * np + p] = std::move(out[p]);
-    });
+    {
+        core::ProgressStage progress(opts.progress, "configurations rerun", jobs.size());
+        for_each_job(jobs.size(), report.threads_second, [&](std::size_t j) {
+            std::vector<ConfigResult> out(np);
+            run_job(jobs[j], opts, report.max_memory, false, out);
+            for (std::size_t p = 0; p < np; ++p) again[j * np + p] = std::move(out[p]);
+            progress.advance();
+        });
+    }
     const std::string second_run = std::to_string(report.threads_second) + " threads";
     for (std::size_t i = 0; i < report.configs.size(); ++i) {
         compare_hashes(report.configs[i], again[i], second_run);

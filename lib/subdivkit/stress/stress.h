@@ -5,6 +5,7 @@
 // still hold.
 
 #include "subdivkit/core/mesh.h"
+#include "subdivkit/core/progress.h"
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/split.h"
 #include "subdivkit/sweep/plan.h"
@@ -50,6 +51,9 @@ struct StressOptions {
     /// A level's radial error passes when max |‖v − c‖ − r| / r ≤ tolerance · eps · (1 + ‖c‖∞ / r):
     /// a few roundings of the coordinates, whose spacing near c is eps · ‖c‖∞.
     double radial_tolerance = 4.0;
+    /// "configurations" of the first run, then "configurations rerun" of the determinism run;
+    /// optional (run_stress only).
+    core::ProgressFn progress;
 };
 
 /// What one level of one configuration measured. Errors are in units of the working

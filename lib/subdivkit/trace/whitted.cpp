@@ -200,6 +200,7 @@ raster::Image render(std::span<const assembly::Object> objects, const scene::Sce
     for (std::size_t i = 0; i < tile_records.size(); ++i) tile_counters[i].record = &tile_records[i];
     // One tile a chunk: each tile writes only its own pixels and counters, so the image and the
     // summed counts do not depend on the thread count.
+    core::ProgressStage progress(opts.progress, "tiles traced", static_cast<std::uint64_t>(tile_count));
     core::parallel_for(static_cast<std::size_t>(tile_count), 1, threads, [&](std::size_t begin, std::size_t end) {
         for (int i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
             Counters& k = tile_counters[static_cast<std::size_t>(i)];
@@ -220,6 +221,7 @@ raster::Image render(std::span<const assembly::Object> objects, const scene::Sce
                     if (k.record) k.record->primary.push_back(ray);
                     fb.color(x, y) = glm::vec3(glm::clamp(tracer.trace(ray, 1, accept, k), 0.0, 1.0));
                 }
+            progress.advance();
         }
     });
     for (const auto& k : tile_counters) {

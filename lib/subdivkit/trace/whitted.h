@@ -6,6 +6,7 @@
 // through rays::Engine; nothing here knows Embree.
 
 #include "subdivkit/assembly/assembly.h"
+#include "subdivkit/core/progress.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/rays/engine.h"
 #include "subdivkit/scene/scene.h"
@@ -45,6 +46,7 @@ struct TraceOptions {
                          // depend on the thread count
     TraceStats* stats = nullptr;
     RayRecord* record = nullptr;  // filled when set (costs memory: 3 × 56 bytes per ray)
+    core::ProgressFn progress{};  // optional: "tiles traced", per tile
 };
 
 /// Offset of a secondary ray's origin along the geometric normal, on the side the ray leaves
