@@ -8,6 +8,7 @@
 #include "interrupt.h"
 #include "preview.h"
 #include "radiosity_report.h"
+#include "progress.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
@@ -68,7 +69,10 @@ raster::RenderStats write_preview(const core::MeshBuffers& mesh, const scene::Sc
                                   const std::string& png_path, int threads) {
     raster::RenderStats stats;
     stage_reached("rendering");
-    const auto image = raster::render(mesh, scene, {.threads = threads, .stats = &stats});
+    Progress progress("preview");
+    const auto image =
+        raster::render(mesh, scene, {.threads = threads, .stats = &stats, .progress = progress.sink()});
+    progress.finish();
     const PendingOutput pending(png_path);
     raster::write_png(png_path, image);
     return stats;
@@ -122,7 +126,10 @@ void run_render(RenderArgs& args) {
     render::SceneRenderOptions render_opts{.threads = args.threads, .stats = &st};
     render_opts.radiosity.progress = progress_printer();
     stage_reached("rendering");
+    Progress progress("render");
+    render_opts.progress = progress.sink();
     const auto image = render::render_scene(s, have_mesh ? &mesh : nullptr, render_opts);
+    progress.finish();
     end_progress();
     {
         const PendingOutput pending(args.output);

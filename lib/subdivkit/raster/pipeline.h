@@ -197,8 +197,9 @@ struct FillPass {
 
 /// Fills every tile with the passes in order (each pass's triangles in mesh order; deferred
 /// Phong shaded at the end of each pass), tiles across `threads`; returns the fragments.
+/// Advances `progress` (when set) by one per tile filled.
 std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid, int threads,
-                         const FillOutput& out);
+                         const FillOutput& out, core::ProgressStage* progress = nullptr);
 
 // ---- resolve.cpp ------------------------------------------------------------------------------
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -167,6 +168,7 @@ void prepare_draw(PreparedDraw& d, const core::MeshBuffers& mesh, const scene::S
                              : LightingProgram{};
 
     // ---- vertex stage ------------------------------------------------------------------------
+    core::ProgressStage progress(opts.progress, "triangles set up", mesh.triangle_count());
     auto t0 = Clock::now();
     d.vertices = vertex_stage(mesh, scene, ctx, d.front, d.back, opts.vertex_colors, threads, stats);
     stats.vertex_ms += ms_since(t0);
@@ -175,6 +177,7 @@ void prepare_draw(PreparedDraw& d, const core::MeshBuffers& mesh, const scene::S
     t0 = Clock::now();
     d.setup = setup_triangles(mesh, d.vertices, scene, ctx, d.front, d.back, grid, threads, stats);
     stats.setup_ms += ms_since(t0);
+    progress.advance(mesh.triangle_count());
 }
 
 /// Sums what the draws of one image saw (triangles and fragments; times are added where measured).
@@ -206,9 +209,10 @@ void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer&
     prepare_draw(d, mesh, scene, grid, opts, stats);
 
     // ---- raster: tiles across threads ------------------------------------------------------
+    core::ProgressStage progress(opts.progress, "tiles filled", static_cast<std::uint64_t>(grid.count()));
     auto t0 = Clock::now();
     const FillPass pass{&d.setup, &d.ctx};
-    stats.fragments += fill_tiles({&pass, 1}, grid, thread_count(opts), {.fb = &fb});
+    stats.fragments += fill_tiles({&pass, 1}, grid, thread_count(opts), {.fb = &fb}, &progress);
     stats.raster_ms = ms_since(t0);
 
     // ---- overlay: the wireframe, depth-tested against the filled surface ------------------
@@ -255,9 +259,11 @@ Image render(const std::vector<DrawCall>& draws, const RenderOptions& opts) {
             stats.setup_ms += one.setup_ms;
             passes.push_back({&prepared[i].setup, &prepared[i].ctx});
         }
+        core::ProgressStage progress(opts.progress, "tiles filled", static_cast<std::uint64_t>(grid.count()));
         const auto t0 = Clock::now();
         stats.fragments += fill_tiles(passes, grid, thread_count(opts),
-                                      {.image = &out, .factor = s, .background = glm::vec3(first.image.background)});
+                                      {.image = &out, .factor = s, .background = glm::vec3(first.image.background)},
+                                      &progress);
         stats.raster_ms = ms_since(t0);
         if (opts.stats) *opts.stats = stats;
         return out;

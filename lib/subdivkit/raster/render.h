@@ -18,6 +18,7 @@
 //              it needs no framebuffer and no pass over the whole image.
 
 #include "subdivkit/core/buffers.h"
+#include "subdivkit/core/progress.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/scene/scene.h"
 
@@ -52,6 +53,9 @@ struct RenderOptions {
     /// colours, clamped to [0, 1], with no light model (shading, lights and materials are
     /// ignored); for baked lighting such as radiosity. Empty: the scene's light model.
     std::span<const float> vertex_colors = {};
+    /// Optional: "triangles set up" (0, then all once the vertex and setup stages are done),
+    /// then "tiles filled", per tile.
+    core::ProgressFn progress{};
 };
 
 /// Draws `mesh` into `fb` as `scene` says (shading, lights, culling, the wireframe overlay),

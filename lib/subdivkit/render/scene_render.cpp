@@ -41,13 +41,15 @@ raster::Image render_scene(const scene::Scene& scene, const core::MeshBuffers* m
         image = radiosity::render(solution, scene, opts.threads);
         stats.draw_ms = ms_since(t0);
     } else if (scene.method == scene::Method::raster && scene.objects.empty()) {
-        image = raster::render(*model, scene, {.threads = opts.threads, .stats = &stats.raster});
+        image = raster::render(*model, scene,
+                               {.threads = opts.threads, .stats = &stats.raster, .progress = opts.progress});
     } else {
         auto t0 = Clock::now();
         const auto objects = assembly::assemble(scene, model);
         stats.assembly_ms = ms_since(t0);
         if (scene.method == scene::Method::raytrace) {
-            image = trace::render(objects, scene, {.threads = opts.threads, .stats = &stats.trace});
+            image = trace::render(objects, scene,
+                                  {.threads = opts.threads, .stats = &stats.trace, .progress = opts.progress});
         } else {
             scene::Scene per_object = scene;
             per_object.objects.clear();
@@ -58,7 +60,7 @@ raster::Image render_scene(const scene::Scene& scene, const core::MeshBuffers* m
                 per_object.back_material = o.back_material;
                 draws.push_back({&o.mesh, per_object});
             }
-            image = raster::render(draws, {.threads = opts.threads, .stats = &stats.raster});
+            image = raster::render(draws, {.threads = opts.threads, .stats = &stats.raster, .progress = opts.progress});
         }
     }
     if (opts.stats) *opts.stats = stats;

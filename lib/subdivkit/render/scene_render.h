@@ -31,6 +31,7 @@ struct SceneRenderOptions {
     int threads = 0;  // 0: one per core
     SceneRenderStats* stats = nullptr;
     radiosity::SolveOptions radiosity = {};  // method radiosity: memory budget, progress
+    core::ProgressFn progress{};  // optional: raster::RenderOptions' or trace::TraceOptions' stages
 };
 
 /// Renders `scene` with `model` (the command-line mesh, optional) as one more object.

@@ -7,6 +7,7 @@
 
 #include "subdivkit/assembly/assembly.h"
 #include "subdivkit/lighting/lighting.h"
+#include "subdivkit/core/progress.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/rays/engine.h"
 #include "subdivkit/scene/scene.h"
@@ -46,6 +47,7 @@ struct TraceOptions {
                          // depend on the thread count
     TraceStats* stats = nullptr;
     RayRecord* record = nullptr;  // filled when set (costs memory: 3 × 56 bytes per ray)
+    core::ProgressFn progress{};  // optional: "tiles traced", per tile
 };
 
 /// Offset of a secondary ray's origin along the geometric normal, on the side the ray leaves
