@@ -7,7 +7,8 @@ subdivkit_module(subdiv SOURCES subdivkit/subdiv/split.cpp DEPS subdivkit::core)
 subdivkit_module(normals SOURCES subdivkit/normals/face_average.cpp DEPS subdivkit::core subdivkit::subdiv)
 subdivkit_module(io SOURCES subdivkit/io/gltf_write.cpp subdivkit/io/gltf_validate.cpp
                  subdivkit/io/gltf_read.cpp subdivkit/io/gltf_material.cpp subdivkit/io/gltf_scene.cpp
-                 DEPS subdivkit::core subdivkit::scene vendor::tinygltf vendor::json vendor::glm)
+                 subdivkit/io/gltf_scene_export.cpp
+                 DEPS subdivkit::core subdivkit::scene vendor::tinygltf vendor::json vendor::glm vendor::fmt)
 subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp subdivkit/scene/objects.cpp DEPS subdivkit::core vendor::glm vendor::json)
 subdivkit_module(lighting SOURCES subdivkit/lighting/lighting.cpp DEPS subdivkit::scene vendor::glm)
 subdivkit_module(raster SOURCES subdivkit/raster/image.cpp
@@ -55,5 +56,5 @@ subdivkit_module(rays SOURCES subdivkit/rays/engine.cpp DEPS subdivkit::core ven
 subdivkit_module(trace SOURCES subdivkit/trace/whitted.cpp
                  DEPS subdivkit::assembly subdivkit::lighting subdivkit::rays subdivkit::raster
                       Threads::Threads)
-subdivkit_module(render SOURCES subdivkit/render/scene_render.cpp
+subdivkit_module(render SOURCES subdivkit/render/scene_render.cpp subdivkit/render/scene_export.cpp
                  DEPS subdivkit::assembly subdivkit::raster subdivkit::trace)

@@ -4,6 +4,7 @@ add_executable(subdivkit_cli
   data_dir.cpp
   sphere_command.cpp
   render_command.cpp
+  scene_command.cpp
   sheet_command.cpp
   info_command.cpp
   gltf_input.cpp

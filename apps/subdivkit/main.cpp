@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
     subdivkit::cli::add_stress_command(app);
     subdivkit::cli::add_compare_command(app);
     subdivkit::cli::add_bench_command(app);
+    subdivkit::cli::add_scene_command(app);
 
     try {
         app.parse(argc, argv);

@@ -83,6 +83,7 @@ struct RenderArgs {
     int ssaa = 0;
     int threads = 0;
     std::string output = "preview.png";
+    std::string export_gltf;  // --export-gltf: the scene as one glTF file too
     AdaptiveArgs adaptive;  // --adaptive: no model; a sphere made for this scene's camera
     GltfInputArgs input;
 };
@@ -96,11 +97,12 @@ void run_render(RenderArgs& args) {
         core::fail<core::InvalidInput>("--adaptive makes its own sphere: give no model file");
     if (args.model.empty() && args.scene.empty() && !args.adaptive.enabled)
         core::fail<core::InvalidInput>("render: give a MODEL, a --scene with \"objects\", or both");
-    // The glTF file's lights, camera and material first; the scene file overrides them.
+    // The glTF file's lights, camera and material first; the scene file overrides them. A
+    // scene glTF (`subdivkit scene`) brings its objects instead of one merged mesh.
     const io::GltfReadOptions read_options = args.input.options();
-    auto s = load_scene(args.scene, args.overrides,
-                        args.model.empty() ? scene::Scene{}
-                                           : io::read_gltf_scene(args.model, {}, read_options));
+    const auto from_gltf = args.model.empty() ? scene::Scene{} : io::read_gltf_scene(args.model, {}, read_options);
+    const bool model_is_scene = !from_gltf.objects.empty();
+    auto s = load_scene(args.scene, args.overrides, from_gltf);
     if (!args.method.empty()) {
         try {
             s.method = scene::parse_method(args.method);
@@ -110,17 +112,19 @@ void run_render(RenderArgs& args) {
         }
     }
     core::MeshBuffers mesh;
-    if (!args.model.empty()) {
+    if (!args.model.empty() && !model_is_scene) {
         auto read = io::read_gltf_mesh(args.model, read_options);
         print_gltf_warnings(args.model, read.warnings);
         mesh = std::move(read.buffers);
     }
     if (args.adaptive.enabled) mesh = adaptive_sphere_buffers(args.adaptive, s, 1.0);
-    const bool have_mesh = !args.model.empty() || args.adaptive.enabled;
+    const bool have_mesh = (!args.model.empty() && !model_is_scene) || args.adaptive.enabled;
     render::SceneRenderStats st;
     stage_reached("rendering");
     const auto image = render::render_scene(s, have_mesh ? &mesh : nullptr,
                                             {.threads = args.threads, .stats = &st});
+    // After the render (which checks everything) and before the PNG: a failure leaves neither.
+    if (!args.export_gltf.empty()) export_scene_gltf(args.export_gltf, s, have_mesh ? &mesh : nullptr, false);
     {
         const PendingOutput pending(args.output);
         raster::write_png(args.output, image);
@@ -163,6 +167,8 @@ void add_render_command(CLI::App& app) {
     cmd->add_flag("--wireframe", args->overrides.wireframe, "Draw the triangle edges over the image");
     cmd->add_option("--threads", args->threads, "Render threads (0: one per core)")->capture_default_str();
     cmd->add_option("-o,--output", args->output, "Output PNG")->capture_default_str();
+    cmd->add_option("--export-gltf", args->export_gltf,
+                    "Also write the scene as one .glb/.gltf, as `subdivkit scene` does");
     cmd->callback([args] { run_render(*args); });
 }
 

@@ -11,6 +11,9 @@
 #include <string>
 #include <utility>
 #include <variant>
+#include <vector>
+
+#include <pybind11/stl.h>
 
 #include <pybind11/stl/filesystem.h>
 
@@ -20,6 +23,7 @@
 #include "subdivkit/io/gltf_scene.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/raster/render.h"
+#include "subdivkit/render/scene_export.h"
 #include "subdivkit/render/scene_render.h"
 #include "subdivkit/scene/scene.h"
 
@@ -72,36 +76,54 @@ scene::Scene make_scene(const py::object& scene, const scene::Scene& base) {
 
 namespace {
 
-py::array render(const py::object& mesh_or_path, const py::object& scene, int threads) {
-    if (threads < 0) core::fail<core::InvalidInput>("render: threads ", threads, " is negative");
+/// The mesh and base scene `mesh_or_path` gives, as `subdivkit render` reads them: a Mesh, or a
+/// glTF file's mesh with its lights, camera and material (a scene glTF: its objects, no mesh).
+struct Input {
     core::MeshBuffers buffers;
-    std::optional<std::filesystem::path> path;
-    const bool has_mesh = !mesh_or_path.is_none();  // None: the scene's objects alone
-    if (!has_mesh) {
-    } else if (py::isinstance<Mesh>(mesh_or_path)) {
+    scene::Scene base;
+    bool has_mesh = false;
+};
+
+Input read_input(const py::object& mesh_or_path, const char* who) {
+    Input in;
+    if (mesh_or_path.is_none()) return in;  // the scene's objects alone
+    if (py::isinstance<Mesh>(mesh_or_path)) {
         const Mesh& mesh = mesh_or_path.cast<const Mesh&>();
         py::gil_scoped_release release;
-        buffers = core::to_indexed_buffers(mesh.mesh(), mesh.normals());
-    } else if (py::isinstance<py::str>(mesh_or_path) ||
-               py::isinstance(mesh_or_path, py::module_::import("os").attr("PathLike"))) {
-        path = mesh_or_path.cast<std::filesystem::path>();
-    } else {
-        throw py::type_error("render: mesh_or_path must be None, a Mesh or a path to a glTF file, got " +
+        in.buffers = core::to_indexed_buffers(mesh.mesh(), mesh.normals());
+        in.has_mesh = true;
+        return in;
+    }
+    if (!py::isinstance<py::str>(mesh_or_path) &&
+        !py::isinstance(mesh_or_path, py::module_::import("os").attr("PathLike")))
+        throw py::type_error(std::string(who) + ": mesh_or_path must be None, a Mesh or a path to a glTF file, got " +
                              py::str(py::type::of(mesh_or_path).attr("__name__")).cast<std::string>());
-    }
-    scene::Scene base;
-    if (path) {
-        py::gil_scoped_release release;
-        buffers = io::read_gltf(*path);
-        base = io::read_gltf_scene(*path);
-    }
-    const scene::Scene s = make_scene(scene, base);
+    const auto path = mesh_or_path.cast<std::filesystem::path>();
+    py::gil_scoped_release release;
+    in.base = io::read_gltf_scene(path);
+    in.has_mesh = in.base.objects.empty();
+    if (in.has_mesh) in.buffers = io::read_gltf(path);
+    return in;
+}
+
+py::array render(const py::object& mesh_or_path, const py::object& scene, int threads) {
+    if (threads < 0) core::fail<core::InvalidInput>("render: threads ", threads, " is negative");
+    Input in = read_input(mesh_or_path, "render");
+    const scene::Scene s = make_scene(scene, in.base);
     raster::Image image;
     {
         py::gil_scoped_release release;
-        image = render::render_scene(s, has_mesh ? &buffers : nullptr, {.threads = threads});
+        image = render::render_scene(s, in.has_mesh ? &in.buffers : nullptr, {.threads = threads});
     }
     return image_array(std::move(image));
+}
+
+std::vector<std::string> export_gltf(const std::filesystem::path& out, const py::object& mesh_or_path,
+                                     const py::object& scene, bool embed) {
+    Input in = read_input(mesh_or_path, "export_gltf");
+    const scene::Scene s = make_scene(scene, in.base);
+    py::gil_scoped_release release;
+    return render::export_gltf(out, s, in.has_mesh ? &in.buffers : nullptr, embed);
 }
 
 }  // namespace
@@ -109,6 +131,8 @@ py::array render(const py::object& mesh_or_path, const py::object& scene, int th
 void bind_raster(py::module_& m) {
     m.def("render", &render, py::arg("mesh_or_path") = py::none(), py::arg("scene") = py::none(),
           py::arg("threads") = 0);
+    m.def("export_gltf", &export_gltf, py::arg("path"), py::arg("mesh_or_path") = py::none(),
+          py::arg("scene") = py::none(), py::arg("embed_buffers") = false);
     m.def("write_png",
           [](const std::filesystem::path& path, const py::object& image) {
               const raster::Image img = to_image(image);

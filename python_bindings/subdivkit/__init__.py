@@ -223,6 +223,18 @@ if hasattr(_core, "render"):
         """
         return _core.render(mesh_or_path, scene, threads)
 
+    def export_gltf(path: PathLike, mesh_or_path: Union[None, Mesh, str, "os.PathLike[str]"] = None,
+                    scene: SceneLike = None, embed_buffers: bool = False) -> list[str]:
+        """Writes the scene :func:`render` would draw (the same arguments) as one glTF/GLB file,
+        as ``subdivkit scene`` does: a node per object with its mesh, material and model matrix,
+        the camera, KHR_lights_punctual lights, and the exact Phong values and render settings
+        in extras. ``render(path)`` gives the same image back. Returns one line per thing the
+        glTF fields only approximate (e.g. a light's attenuation). Raises :class:`ValueError`
+        for an invalid scene and :class:`OSError` when the file cannot be written (nothing is
+        then left behind).
+        """
+        return _core.export_gltf(path, mesh_or_path, scene, embed_buffers)
+
     def write_png(path: PathLike, image: npt.ArrayLike) -> None:
         """Writes an ``(H, W, 3) uint8`` image as an 8-bit RGB PNG (via a temporary file)."""
         _core.write_png(path, image)
@@ -231,7 +243,7 @@ if hasattr(_core, "render"):
         """A PNG file as an ``(H, W, 3) uint8`` array (grey and alpha converted to RGB)."""
         return _core.read_png(path)
 
-    __all__ += ["render", "write_png", "read_png"]
+    __all__ += ["render", "export_gltf", "write_png", "read_png"]
 
 if hasattr(_core, "adaptive_sphere"):
 

@@ -9,13 +9,23 @@ set(SUBDIVKIT_GLTF_OUT ${PROJECT_BINARY_DIR}/tests/gltf_out CACHE INTERNAL
 add_test(NAME gltf_out_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${SUBDIVKIT_GLTF_OUT})
 set_tests_properties(gltf_out_clean PROPERTIES FIXTURES_SETUP gltf_out_clean)
 
-add_executable(io_test gltf_test.cpp gltf_scene_test.cpp)
+add_executable(io_test gltf_test.cpp gltf_scene_test.cpp gltf_material_test.cpp)
 target_link_libraries(io_test PRIVATE subdivkit::io subdivkit::shapes subdivkit::subdiv
                       subdivkit::normals vendor::json subdivkit_test_support GTest::gtest_main)
 target_compile_definitions(io_test PRIVATE SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF_OUT}"
                            SUBDIVKIT_VERSION="${PROJECT_VERSION}")
 subdivkit_target_warnings(io_test)
 gtest_discover_tests(io_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                                FIXTURES_SETUP gltf_out FIXTURES_REQUIRED gltf_out_clean)
+
+# Scene export: writes its glTF files into ${SUBDIVKIT_GLTF_OUT}/scene_export for the validator.
+add_executable(scene_export_test scene_export_test.cpp)
+target_link_libraries(scene_export_test PRIVATE subdivkit::render subdivkit::io vendor::json vendor::glm
+                      subdivkit_test_support GTest::gtest_main)
+target_compile_definitions(scene_export_test PRIVATE SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF_OUT}")
+subdivkit_target_warnings(scene_export_test)
+gtest_discover_tests(scene_export_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
                                 FIXTURES_SETUP gltf_out FIXTURES_REQUIRED gltf_out_clean)
 

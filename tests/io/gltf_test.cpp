@@ -1,4 +1,5 @@
 #include "subdivkit/io/gltf.h"
+#include "subdivkit/io/gltf_material.h"
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
@@ -371,20 +372,27 @@ TEST(GltfMaterial, PbrFieldsFollowTheDocumentedMapping) {
     for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(pbr.at("baseColorFactor").at(k).get<double>(), m.kd[static_cast<int>(k)]);
     EXPECT_EQ(pbr.at("baseColorFactor").at(3).get<double>(), 1.0);
     EXPECT_EQ(pbr.at("metallicFactor").get<double>(), 0.0);
-    // Beckmann alpha = sqrt(2 / (n + 2)) = sqrt(1/16) = 1/4 for n = 30; glTF alpha = r^2, r = 1/2.
-    EXPECT_DOUBLE_EQ(pbr.at("roughnessFactor").get<double>(), 0.5);
-    EXPECT_DOUBLE_EQ(io::phong_roughness(30.0), 0.5);
-    EXPECT_DOUBLE_EQ(io::phong_roughness(0.0), 1.0);
-    EXPECT_DOUBLE_EQ(io::phong_roughness(2.0), std::pow(2.0, -0.25));
+    // The mapping itself is checked against the GGX lobe in gltf_material_test.cpp; here, that
+    // the writer stores it (default scene: reflect).
+    const double r = pbr.at("roughnessFactor").get<double>();
+    EXPECT_DOUBLE_EQ(r, io::phong_roughness(30.0, scene::SpecularModel::reflect));
+    const double a2 = r * r * r * r;
+    // F0 = 4 alpha² ks, stored as ior (largest channel) × specularColorFactor.
     const auto& spec = mat.at("extensions").at("KHR_materials_specular");
+    const double ior = mat.at("extensions").at("KHR_materials_ior").at("ior").get<double>();
+    const double f0_ior = std::pow((ior - 1) / (ior + 1), 2);
+    EXPECT_NEAR(f0_ior, 4.0 * a2 * 0.9, 1e-12);
+    EXPECT_EQ(spec.at("specularFactor").get<double>(), 1.0);
     for (std::size_t k = 0; k < 3; ++k) {
-        EXPECT_EQ(spec.at("specularColorFactor").at(k).get<double>(), m.ks[static_cast<int>(k)]);
+        EXPECT_NEAR(spec.at("specularColorFactor").at(k).get<double>() * f0_ior,
+                    4.0 * a2 * m.ks[static_cast<int>(k)], 1e-12);
         EXPECT_EQ(mat.at("emissiveFactor").at(k).get<double>(), m.ke[static_cast<int>(k)]);
         EXPECT_EQ(mat.at("extras").at("phong").at("ka").at(k).get<double>(), m.ka[static_cast<int>(k)]);
     }
     EXPECT_EQ(mat.at("extras").at("phong").at("shininess").get<double>(), 30.0);
     const auto& used = doc.at("extensionsUsed");
     EXPECT_NE(std::find(used.begin(), used.end(), "KHR_materials_specular"), used.end());
+    EXPECT_NE(std::find(used.begin(), used.end(), "KHR_materials_ior"), used.end());
 }
 
 TEST(GltfMaterial, NoMaterialWhenNoneAsked) {

@@ -168,7 +168,7 @@ Object assemble_object(const scene::SceneObject& o, const scene::Scene& scene, c
         out.convex = !b->inward;
     } else {
         const auto& m = std::get<scene::MeshGeometry>(o.geometry);
-        out.mesh = at_key(path + ".mesh", [&] { return io::read_gltf(m.path); });
+        out.mesh = m.buffers ? *m.buffers : at_key(path + ".mesh", [&] { return io::read_gltf(m.path); });
         check_budget(out.mesh.triangle_count(), opts.max_triangles, path + ".mesh", m.path.string());
     }
     transform(out.mesh, scene.model_matrix * o.model_matrix * placement, path);

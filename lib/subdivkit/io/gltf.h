@@ -14,18 +14,16 @@
 namespace subdivkit::io {
 
 struct GltfWriteOptions {
-    /// The lecture's Phong material, written as a glTF material (mapping documented in
-    /// gltf_material.cpp and the README) with the Phong values kept in `extras`. No material
+    /// The lecture's Phong material, written as a glTF material (mapping: gltf_material.h)
+    /// with the Phong values kept in `extras`. No material
     /// when empty.
     std::optional<scene::Material> material = scene::Material{};
+    /// How `material.shininess` is read (the scene's specular model): sets the glTF roughness
+    /// (io::phong_to_pbr). `reflect` is the default scene's (phong shading).
+    scene::SpecularModel specular_model = scene::SpecularModel::reflect;
     /// For `.gltf` only: embed the buffer as a data URI instead of a sidecar `<stem>.bin`.
     bool embed_buffers = false;
 };
-
-/// The glTF roughness written for a Phong/Blinn-Phong `shininess` n: (2 / (n + 2))^(1/4),
-/// i.e. the square root of Walter et al.'s Beckmann width sqrt(2 / (n + 2)), since glTF's
-/// BRDF uses alpha = roughness^2. See gltf_material.cpp for the whole material mapping.
-double phong_roughness(double shininess);
 
 /// Writes `mesh` as glTF 2.0: `.glb` (binary) or `.gltf` (JSON), chosen by the extension
 /// (case-insensitive). A `.gltf` gets a sidecar `<stem>.bin` unless `opts.embed_buffers`.

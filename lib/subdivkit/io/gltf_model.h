@@ -10,13 +10,19 @@
 //   gltf_scene.cpp     lights, camera and material as a render scene
 
 #include "subdivkit/io/gltf.h"
+#include "subdivkit/io/gltf_material.h"
 #include "subdivkit/scene/scene.h"
 
 #include <array>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <cstdint>
+#include <cstring>
+#include <list>
 #include <optional>
+#include <ostream>
+#include <vector>
 
 #include <tiny_gltf.h>
 
@@ -34,6 +40,63 @@ struct LoadedModel {
 /// refused. Errors start with `who` and name the file.
 /// \throw core::IOError naming the file and the problem.
 LoadedModel load_model(const std::filesystem::path& path, const char* who);
+
+// The binary buffer as pieces laid end to end, each starting on a 4-byte boundary. The pieces
+// point into the caller's arrays, so the data is written to the file without being copied
+// (only narrowed indices get an array of their own).
+struct BinaryLayout {
+    struct Piece {
+        const void* data;
+        std::size_t bytes;
+    };
+    std::vector<Piece> pieces;
+    std::list<std::vector<std::uint16_t>> narrow_indices;  // one per mesh; a list never moves them
+    std::size_t size = 0;  // a multiple of 4
+
+    std::size_t add(const void* data, std::size_t bytes) {
+        const std::size_t offset = size;
+        pieces.push_back({data, bytes});
+        size = (size + bytes + 3) / 4 * 4;
+        return offset;
+    }
+
+    void write(std::ostream& out) const {
+        static constexpr char zeros[4] = {};
+        for (const auto& p : pieces) {
+            out.write(static_cast<const char*>(p.data), static_cast<std::streamsize>(p.bytes));
+            out.write(zeros, static_cast<std::streamsize>((4 - p.bytes % 4) % 4));
+        }
+    }
+
+    std::vector<unsigned char> joined() const {
+        std::vector<unsigned char> out(size, 0);
+        std::size_t at = 0;
+        for (const auto& p : pieces) {
+            std::memcpy(out.data() + at, p.data, p.bytes);
+            at = (at + p.bytes + 3) / 4 * 4;
+        }
+        return out;
+    }
+};
+
+/// The writer's checks of a mesh (see write_gltf).
+/// \throw core::InvalidInput naming `path`.
+void check_writable(const core::MeshBuffers& mesh, const std::filesystem::path& path);
+/// \throw core::InvalidInput for an extension other than .glb/.gltf or no file name.
+void check_path(const std::filesystem::path& path);
+
+/// asset (version, generator) and one empty buffer, which `add_primitive`'s views use.
+tinygltf::Model empty_model();
+
+/// POSITION, NORMAL (if any) and indices of `mesh` as accessors over `layout`, in a triangle
+/// primitive (no material).
+tinygltf::Primitive add_primitive(tinygltf::Model& model, BinaryLayout& layout, const core::MeshBuffers& mesh);
+
+/// Writes `model` with buffer 0 holding `layout`: GLB or JSON by the extension, a sidecar or
+/// embedded buffer for .gltf, through temporary files renamed into place.
+/// \throw core::IOError naming `path`; nothing is left behind.
+void write_model(const std::filesystem::path& path, tinygltf::Model& model, const BinaryLayout& layout,
+                 bool embed_buffers);
 
 /// Column-major 4x4, as glTF stores it.
 using Mat4 = std::array<double, 16>;
@@ -65,15 +128,29 @@ bool walk_default_scene(
 GltfMesh read_model(const tinygltf::Model& model, const std::filesystem::path& path,
                     bool require_triangles, const GltfReadOptions& opts = {});
 
-/// The glTF material write_gltf stores for `m`: PBR fields for every viewer, the Phong values
-/// themselves in extras.phong (mapping in gltf_material.cpp).
-tinygltf::Material to_gltf_material(const scene::Material& m);
+/// The triangles of mesh `mesh_index` as they are (no node transform), read as read_model reads
+/// every primitive, and the material of its first primitive that has one (-1: none).
+/// \throw core::IOError as read_model does.
+GltfMesh read_mesh_untransformed(const tinygltf::Model& model, const std::filesystem::path& path,
+                                 std::size_t mesh_index, int& material);
 
-/// Our Phong values from extras.phong; empty unless all five are there and well-formed.
+/// The glTF material for `m` (mapping in gltf_material.cpp: io::phong_to_pbr under `model`),
+/// KHR_materials_specular and KHR_materials_ior set, the Phong values themselves in
+/// extras.phong, and `back` (doubleSided set) in extras.phong_back.
+tinygltf::Material to_gltf_material(const scene::Material& m, scene::SpecularModel model,
+                                    const std::optional<scene::Material>& back = std::nullopt);
+
+/// Our Phong values from extras.phong; empty unless ka, kd, ks, shininess and ke are there and
+/// well-formed (kr is optional: files written before scene export lack it).
 std::optional<scene::Material> phong_from_extras(const tinygltf::Material& mat);
+/// The back material from extras.phong_back, the same way.
+std::optional<scene::Material> phong_back_from_extras(const tinygltf::Material& mat);
 
-/// The inverse of to_gltf_material's PBR fields, for files that have no Phong extras: what
-/// the PBR material sets replaces `base`'s values (see read_gltf_scene).
-scene::Material phong_from_pbr(const tinygltf::Material& mat, const scene::Material& base);
+/// The fields io::pbr_to_phong needs, glTF's defaults where the file leaves them out.
+PbrMaterial pbr_from_gltf(const tinygltf::Material& mat);
+
+/// io::pbr_to_phong(pbr_from_gltf(mat), model, base): for files that have no Phong extras.
+scene::Material phong_from_pbr(const tinygltf::Material& mat, scene::SpecularModel model,
+                               const scene::Material& base);
 
 }  // namespace subdivkit::io::detail

@@ -666,6 +666,24 @@ GltfMesh read_model(const tinygltf::Model& model, const fs::path& path, bool req
     return out;
 }
 
+GltfMesh read_mesh_untransformed(const tinygltf::Model& model, const fs::path& path,
+                                 std::size_t mesh_index, int& material) {
+    GltfMesh out;
+    Reader reader{model, path, out, {}, {}, {}, false};
+    material = -1;
+    const auto& mesh = model.meshes.at(mesh_index);
+    for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
+        reader.primitive(mesh, mesh_index, p, identity(), std::nullopt, {});
+        if (material < 0) material = mesh.primitives[p].material;
+    }
+    if (out.buffers.triangle_count() == 0)
+        core::fail<core::IOError>("read_gltf: ", path, ": mesh ", mesh_index, " holds no triangles");
+    if (!reader.with_normals.empty() && !reader.without_normals.empty())
+        core::fail<core::IOError>("read_gltf: ", path, ": mesh ", mesh_index,
+                                  ": some triangle primitives have normals and some do not");
+    return out;
+}
+
 }  // namespace detail
 
 GltfMesh read_gltf_mesh(const fs::path& path, const GltfReadOptions& opts) {

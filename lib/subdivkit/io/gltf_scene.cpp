@@ -8,12 +8,14 @@
 #include "subdivkit/io/gltf_scene.h"
 
 #include <algorithm>
+#include <memory>
 #include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/gtc/type_ptr.hpp>
+#include <nlohmann/json.hpp>
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf_model.h"
@@ -27,7 +29,45 @@ namespace fs = std::filesystem;
 struct Found {
     std::vector<scene::Light> lights;
     std::optional<scene::Camera> camera;
+    std::vector<scene::SceneObject> objects;  // a scene export's mesh nodes
 };
+
+// tinygltf's JSON value as JSON text, for the scene reader.
+nlohmann::json to_json(const tinygltf::Value& v) {
+    if (v.IsBool()) return v.Get<bool>();
+    if (v.IsInt()) return v.Get<int>();
+    if (v.IsNumber()) return v.GetNumberAsDouble();
+    if (v.IsString()) return v.Get<std::string>();
+    if (v.IsArray()) {
+        nlohmann::json a = nlohmann::json::array();
+        for (std::size_t i = 0; i < v.ArrayLen(); ++i) a.push_back(to_json(v.Get(static_cast<int>(i))));
+        return a;
+    }
+    if (v.IsObject()) {
+        nlohmann::json o = nlohmann::json::object();
+        for (const auto& k : v.Keys()) o[k] = to_json(v.Get(k));
+        return o;
+    }
+    return nullptr;
+}
+
+// A scene export's exact light values (extras.subdivkit_light) over what the node gives;
+// the position and directions stay the node's.
+void exact_light(const tinygltf::Light& gl, scene::Light& l, const fs::path& path, int index) {
+    if (!gl.extras.IsObject() || !gl.extras.Has("subdivkit_light")) return;
+    nlohmann::json j = to_json(gl.extras.Get("subdivkit_light"));
+    const glm::dvec4 position = l.position;
+    const glm::dvec3 direction = l.spot_direction;
+    try {
+        const auto s = scene::parse_scene(nlohmann::json{{"lights", nlohmann::json::array({j})}}.dump());
+        l = s.lights.at(0);
+    } catch (const core::InvalidInput& e) {
+        core::fail<core::IOError>("read_gltf_scene: ", path.string(), ": light ", index,
+                                  " extras.subdivkit_light: ", e.what());
+    }
+    l.position = position;
+    if (l.is_spot()) l.spot_direction = direction;
+}
 
 void visit(const tinygltf::Model& model, const fs::path& path, std::size_t index,
            const tinygltf::Node& n, const glm::dmat4& world, Found& found,
@@ -41,6 +81,7 @@ void visit(const tinygltf::Model& model, const fs::path& path, std::size_t index
             core::fail<core::IOError>("read_gltf_scene: ", path.string(), ": node ", index,
                                       " refers to light ", li, " of ", model.lights.size());
         const auto& gl = model.lights[static_cast<std::size_t>(li)];
+        const bool exported = gl.extras.IsObject() && gl.extras.Has("subdivkit_light");
         scene::Light l;
         glm::dvec3 color(1.0);
         if (gl.color.size() == 3) color = {gl.color[0], gl.color[1], gl.color[2]};
@@ -52,9 +93,10 @@ void visit(const tinygltf::Model& model, const fs::path& path, std::size_t index
             l.position = glm::dvec4(origin, 1.0);
             if (gl.type == "spot") {
                 l.spot_direction = minus_z;
-                l.spot_cutoff = std::min(90.0, glm::degrees(gl.spot.outerConeAngle));
+                if (!exported) l.spot_cutoff = std::min(90.0, glm::degrees(gl.spot.outerConeAngle));
             }
         }
+        if (exported) exact_light(gl, l, path, li);
         found.lights.push_back(l);
     }
     if (!found.camera && n.camera >= 0) {
@@ -78,6 +120,38 @@ void visit(const tinygltf::Model& model, const fs::path& path, std::size_t index
     }
 }
 
+void validate_or_fail(const scene::Scene& s, const std::string& p) {
+    try {
+        scene::validate(s);
+    } catch (const core::InvalidInput& e) {
+        core::fail<core::IOError>("read_gltf_scene: ", p,
+                                  ": the scene it describes is not usable: ", e.what());
+    }
+}
+
+// A scene export: the node's mesh as an object of its own, with its world matrix.
+void add_object(const tinygltf::Model& model, const fs::path& path, std::size_t index,
+                const tinygltf::Node& n, const glm::dmat4& world, Found& found, const scene::Scene& s) {
+    if (n.mesh < 0) return;
+    if (static_cast<std::size_t>(n.mesh) >= model.meshes.size())
+        core::fail<core::IOError>("read_gltf_scene: ", path.string(), ": node ", index, " refers to mesh ",
+                                  n.mesh, " of ", model.meshes.size());
+    int material = -1;
+    auto mesh = detail::read_mesh_untransformed(model, path, static_cast<std::size_t>(n.mesh), material);
+    scene::SceneObject o;
+    o.key_path = "objects[" + std::to_string(found.objects.size()) + "]";
+    o.geometry = scene::MeshGeometry{path, std::make_shared<const core::MeshBuffers>(std::move(mesh.buffers))};
+    o.model_matrix = world;
+    o.material = s.material;
+    if (material >= 0 && static_cast<std::size_t>(material) < model.materials.size()) {
+        const auto& gm = model.materials[static_cast<std::size_t>(material)];
+        const auto exact = detail::phong_from_extras(gm);
+        o.material = exact ? *exact : detail::phong_from_pbr(gm, scene::specular_model(s), s.material);
+        o.back_material = detail::phong_back_from_extras(gm);
+    }
+    found.objects.push_back(std::move(o));
+}
+
 }  // namespace
 
 scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base,
@@ -88,11 +162,22 @@ scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base,
     const std::string p = path.string();
 
     scene::Scene s = base;
+    const bool exported = model.extras.IsObject() && model.extras.Has("subdivkit_scene");
+    if (exported) {
+        try {
+            s = scene::parse_scene(to_json(model.extras.Get("subdivkit_scene")).dump(), base);
+        } catch (const core::InvalidInput& e) {
+            core::fail<core::IOError>("read_gltf_scene: ", p, ": extras.subdivkit_scene: ", e.what());
+        }
+        s.model_matrix = glm::dmat4(1.0);  // the nodes hold it
+        s.lights.clear();                  // the file's lights, or none
+    }
     Found found;
     detail::walk_default_scene(
         model, path, "read_gltf_scene",
         [&](std::size_t index, const tinygltf::Node& n, const detail::Mat4& world) {
             visit(model, path, index, n, glm::make_mat4(world.data()), found, base);
+            if (exported) add_object(model, path, index, n, glm::make_mat4(world.data()), found, s);
         },
         opts.scene);
     if (found.lights.size() > scene::max_lights)
@@ -110,18 +195,18 @@ scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base,
                     return &model.materials[static_cast<std::size_t>(prim.material)];
         return nullptr;
     }();
+    if (exported) {
+        s.objects = std::move(found.objects);
+        validate_or_fail(s, p);
+        return s;
+    }
     if (mesh.material) s.material = *mesh.material;
-    else if (first) s.material = detail::phong_from_pbr(*first, s.material);
+    else if (first) s.material = detail::phong_from_pbr(*first, scene::specular_model(s), s.material);
     if (first && first->doubleSided) {
         s.two_sided = true;
         s.cull = scene::Cull::none;
     }
-    try {
-        scene::validate(s);
-    } catch (const core::InvalidInput& e) {
-        core::fail<core::IOError>("read_gltf_scene: ", p,
-                                  ": the scene it describes is not usable: ", e.what());
-    }
+    validate_or_fail(s, p);
     return s;
 }
 

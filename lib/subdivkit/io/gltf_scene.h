@@ -3,14 +3,24 @@
 // camera and its first material, mapped onto the lecture's model (docs/SCENE_FORMAT.md, "glTF
 // scenes"). A scene file read on top of it (scene::read_scene(path, base)) overrides any key.
 
+#include "subdivkit/core/buffers.h"
 #include "subdivkit/io/gltf.h"
 #include "subdivkit/scene/scene.h"
 
 #include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace subdivkit::io {
 
-/// `base` with what the glTF file defines put in (default scene, node transforms applied):
+/// `base` with what the glTF file defines put in. A file write_gltf_scene wrote (its root
+/// extras hold `subdivkit_scene`) is read back as that scene: its settings from those extras,
+/// one object per mesh node (the node's mesh untransformed as an in-memory `mesh` geometry,
+/// the node's world matrix as the object's model_matrix, the Phong material and back material
+/// from the material's extras), the camera from the camera node, every light from its node
+/// with its exact values from extras.subdivkit_light; `objects` is empty for any other file.
+/// Otherwise, (default scene, node transforms applied):
 /// - lights: every node's KHR_lights_punctual light replaces base.lights (none: base's kept);
 ///   position = node origin (w = 1; directional: w = 0 and xyz = the node's +Z, towards the
 ///   light), diffuse = specular = color · intensity, ambient 0, attenuation (1, 0, 0) (glTF's
@@ -28,5 +38,27 @@ namespace subdivkit::io {
 ///        index out of range); the scene is validated as scene::validate does.
 scene::Scene read_gltf_scene(const std::filesystem::path& path, const scene::Scene& base = {},
                              const GltfReadOptions& opts = {});
+
+/// One object of a scene to export: its mesh (not owned; must outlive the call) in the space
+/// of its node, the node's matrix, its materials.
+struct GltfSceneObject {
+    const core::MeshBuffers* mesh = nullptr;
+    glm::dmat4 matrix{1.0};
+    scene::Material material;
+    std::optional<scene::Material> back_material;
+    std::string name;  // "objects[2]": node, mesh and material name
+};
+
+/// Writes `scene` with `objects` as one glTF 2.0 file (.glb, or .gltf with a sidecar .bin
+/// unless `embed_buffers`), written whole or not at all as write_gltf does: a node per object
+/// (mesh, material, matrix), the camera, KHR_lights_punctual lights, PBR materials for other
+/// viewers, and in extras everything glTF cannot hold (the list is in gltf_scene_export.cpp).
+/// Returns one line per thing the glTF fields only approximate (exact in extras), e.g.
+/// "lights[0]: attenuation (1, 0, 0) is glTF's 1/d² only at d = 3.2 …".
+/// \throw core::InvalidInput for an invalid scene, no objects, an unknown extension, an object
+///        whose mesh write_gltf would refuse (named); core::IOError when writing fails.
+std::vector<std::string> write_gltf_scene(const std::filesystem::path& path, const scene::Scene& scene,
+                                          const std::vector<GltfSceneObject>& objects,
+                                          bool embed_buffers = false);
 
 }  // namespace subdivkit::io

@@ -56,7 +56,9 @@ Container container_for(const fs::path& path) {
                                    path.extension().string(), "' (expected .glb or .gltf)");
 }
 
-void check_writable(const core::MeshBuffers& mesh, const fs::path& path) {
+}  // namespace
+
+void detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path) {
     if (mesh.positions.empty() || mesh.indices.empty())
         core::fail<core::InvalidInput>("write_gltf: ", path, ": the mesh is empty (",
                                        mesh.vertex_count(), " vertices, ", mesh.triangle_count(),
@@ -95,6 +97,8 @@ void check_writable(const core::MeshBuffers& mesh, const fs::path& path) {
                                            mesh.vertex_count(), " vertices");
 }
 
+namespace {
+
 void check_material(const scene::Material& m, const fs::path& path) {
     const std::pair<const char*, const scene::Color*> colours[] = {
         {"ka", &m.ka}, {"kd", &m.kd}, {"ks", &m.ks}, {"ke", &m.ke}};
@@ -108,45 +112,7 @@ void check_material(const scene::Material& m, const fs::path& path) {
                                        m.shininess, " is not a non-negative number");
 }
 
-// The binary buffer as pieces laid end to end, each starting on a 4-byte boundary. The pieces
-// point into the caller's arrays, so the data is written to the file without being copied
-// (only narrowed indices get an array of their own).
-struct BinaryLayout {
-    struct Piece {
-        const void* data;
-        std::size_t bytes;
-    };
-    std::vector<Piece> pieces;
-    std::vector<std::uint16_t> narrow_indices;
-    std::size_t size = 0;  // a multiple of 4
-
-    std::size_t add(const void* data, std::size_t bytes) {
-        const std::size_t offset = size;
-        pieces.push_back({data, bytes});
-        size = (size + bytes + 3) / 4 * 4;
-        return offset;
-    }
-
-    void write(std::ostream& out) const {
-        static constexpr char zeros[4] = {};
-        for (const auto& p : pieces) {
-            out.write(static_cast<const char*>(p.data), static_cast<std::streamsize>(p.bytes));
-            out.write(zeros, static_cast<std::streamsize>((4 - p.bytes % 4) % 4));
-        }
-    }
-
-    std::vector<unsigned char> joined() const {
-        std::vector<unsigned char> out(size, 0);
-        std::size_t at = 0;
-        for (const auto& p : pieces) {
-            std::memcpy(out.data() + at, p.data, p.bytes);
-            at = (at + p.bytes + 3) / 4 * 4;
-        }
-        return out;
-    }
-};
-
-int add_view(tinygltf::Model& model, BinaryLayout& layout, const void* bytes, std::size_t size,
+int add_view(tinygltf::Model& model, detail::BinaryLayout& layout, const void* bytes, std::size_t size,
              int target) {
     tinygltf::BufferView view;
     view.buffer = 0;
@@ -158,7 +124,7 @@ int add_view(tinygltf::Model& model, BinaryLayout& layout, const void* bytes, st
 }
 
 // A float vec3 accessor with min/max taken from the float values themselves.
-int add_vec3_accessor(tinygltf::Model& model, BinaryLayout& layout, const std::vector<float>& xyz) {
+int add_vec3_accessor(tinygltf::Model& model, detail::BinaryLayout& layout, const std::vector<float>& xyz) {
     tinygltf::Accessor acc;
     acc.bufferView = add_view(model, layout, xyz.data(), xyz.size() * sizeof(float),
                               TINYGLTF_TARGET_ARRAY_BUFFER);
@@ -178,17 +144,16 @@ int add_vec3_accessor(tinygltf::Model& model, BinaryLayout& layout, const std::v
 }
 
 // uint16 when every index is below 65535 (uint16's primitive-restart value), else uint32.
-int add_index_accessor(tinygltf::Model& model, BinaryLayout& layout,
+int add_index_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
                        const std::vector<std::uint32_t>& indices) {
     const std::uint32_t largest = *std::max_element(indices.begin(), indices.end());
     tinygltf::Accessor acc;
     acc.type = TINYGLTF_TYPE_SCALAR;
     acc.count = indices.size();
     if (largest < 0xFFFFu) {
-        layout.narrow_indices.assign(indices.begin(), indices.end());
+        const auto& narrow = layout.narrow_indices.emplace_back(indices.begin(), indices.end());
         acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-        acc.bufferView = add_view(model, layout, layout.narrow_indices.data(),
-                                  layout.narrow_indices.size() * 2,
+        acc.bufferView = add_view(model, layout, narrow.data(), narrow.size() * 2,
                                   TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     } else {
         acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
@@ -201,23 +166,15 @@ int add_index_accessor(tinygltf::Model& model, BinaryLayout& layout,
 
 // The model with an empty buffer; `layout` receives the buffer's pieces.
 tinygltf::Model make_model(const core::MeshBuffers& mesh, const GltfWriteOptions& opts,
-                           BinaryLayout& layout) {
-    tinygltf::Model model;
-    model.asset.version = "2.0";
-    model.asset.generator = "subdivkit " SUBDIVKIT_VERSION;
-
-    tinygltf::Primitive prim;
-    prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.attributes["POSITION"] = add_vec3_accessor(model, layout, mesh.positions);
-    if (mesh.has_normals())
-        prim.attributes["NORMAL"] = add_vec3_accessor(model, layout, mesh.normals);
-    prim.indices = add_index_accessor(model, layout, mesh.indices);
+                           detail::BinaryLayout& layout) {
+    tinygltf::Model model = detail::empty_model();
+    tinygltf::Primitive prim = detail::add_primitive(model, layout, mesh);
     if (opts.material) {
-        model.materials.push_back(detail::to_gltf_material(*opts.material));
+        model.materials.push_back(detail::to_gltf_material(*opts.material, opts.specular_model));
         model.extensionsUsed.push_back("KHR_materials_specular");
+        model.extensionsUsed.push_back("KHR_materials_ior");
         prim.material = 0;
     }
-    model.buffers.emplace_back();
 
     tinygltf::Mesh m;
     m.name = "subdivkit";
@@ -358,23 +315,42 @@ void write_file(const fs::path& tmp, const fs::path& path, const Fill& fill) {
 
 }  // namespace
 
-void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfWriteOptions& opts) {
+namespace detail {
+
+tinygltf::Model empty_model() {
+    tinygltf::Model model;
+    model.asset.version = "2.0";
+    model.asset.generator = "subdivkit " SUBDIVKIT_VERSION;
+    model.buffers.emplace_back();
+    return model;
+}
+
+tinygltf::Primitive add_primitive(tinygltf::Model& model, BinaryLayout& layout, const core::MeshBuffers& mesh) {
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.attributes["POSITION"] = add_vec3_accessor(model, layout, mesh.positions);
+    if (mesh.has_normals())
+        prim.attributes["NORMAL"] = add_vec3_accessor(model, layout, mesh.normals);
+    prim.indices = add_index_accessor(model, layout, mesh.indices);
+    return prim;
+}
+
+void check_path(const fs::path& path) {
+    (void)container_for(path);
+    if (path.filename().empty() || path.stem().empty())
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": not a file name");
+}
+
+void write_model(const fs::path& path, tinygltf::Model& model, const BinaryLayout& layout, bool embed_buffers) {
     static_assert(std::endian::native == std::endian::little,
                   "glTF buffers are little-endian; this writer copies memory as it is");
     const Container container = container_for(path);
-    if (path.filename().empty() || path.stem().empty())
-        core::fail<core::InvalidInput>("write_gltf: ", path, ": not a file name");
-    check_writable(mesh, path);
-    if (opts.material) check_material(*opts.material, path);
-
-    BinaryLayout layout;
-    tinygltf::Model model = make_model(mesh, opts, layout);
     if (container == Container::glb && layout.size > std::numeric_limits<std::uint32_t>::max() - (1u << 20))
         core::fail<core::InvalidInput>("write_gltf: ", path, ": ", layout.size,
                                        " bytes of data do not fit in a GLB file (4 GiB)");
 
     TempFiles temps;
-    if (container == Container::gltf && opts.embed_buffers) {
+    if (container == Container::gltf && embed_buffers) {
         model.buffers[0].data = layout.joined();
         const std::string text = serialize(model, true, path);
         write_file(temps.make(path), path, [&](std::ostream& out) { out << text; });
@@ -412,6 +388,17 @@ void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfW
         write_file(temps.make(path), path, [&](std::ostream& out) { out << text; });
     }
     temps.commit();
+}
+
+}  // namespace detail
+
+void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfWriteOptions& opts) {
+    detail::check_path(path);
+    detail::check_writable(mesh, path);
+    if (opts.material) check_material(*opts.material, path);
+    detail::BinaryLayout layout;
+    tinygltf::Model model = make_model(mesh, opts, layout);
+    detail::write_model(path, model, layout, opts.embed_buffers);
 }
 
 }  // namespace subdivkit::io

@@ -69,7 +69,7 @@ SceneObject read_object(const json& j, const std::string& path, const Scene& top
     if (j.contains("mesh")) {
         const auto file = text(j["mesh"], key(path, "mesh"));
         if (file.empty()) bad(key(path, "mesh"), "the path is empty");
-        o.geometry = MeshGeometry{std::filesystem::path(std::string(file))};
+        o.geometry = MeshGeometry{std::filesystem::path(std::string(file)), nullptr};
     }
     if (j.contains("subdivisions")) {
         if (!j.contains("quad") && !j.contains("box"))

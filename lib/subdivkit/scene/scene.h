@@ -3,11 +3,14 @@
 // docs/SCENE_FORMAT.md key for key. Defaults are the format's defaults, so `Scene{}` is the
 // scene of an empty JSON object `{}`.
 
+#include "subdivkit/core/buffers.h"
+
 #include <glm/glm.hpp>
 
 #include <array>
 #include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -92,6 +95,9 @@ struct BoxGeometry {
 /// `mesh`: a glTF/GLB file, its path resolved against the scene file's folder by read_scene.
 struct MeshGeometry {
     std::filesystem::path path;
+    /// Set by io::read_gltf_scene for a scene glTF: this object's triangles, already read from
+    /// `path` (so the file is not read again, nor merged whole); not a scene file key.
+    std::shared_ptr<const core::MeshBuffers> buffers;
 };
 
 /// One entry of `objects`. Its materials are complete: keys the file left out were filled
