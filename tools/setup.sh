@@ -27,6 +27,8 @@ test_packages=(
   libgtest-dev libgmock-dev libbenchmark-dev clang libclang-rt-14-dev
   # the OpenGL reference renderer (Mesa llvmpipe, headless) and the POV-Ray reference
   libosmesa6-dev libgl-dev povray
+  # three.js's view of an exported scene (tools/threejs_render.mjs: WebGL 2 on SwiftShader)
+  chromium
   # Python tests, plots, sweeps on Dask, and installing the module with pip
   python3-pytest python3-matplotlib python3-dask python3-distributed
   python3-venv python3-pip python3-setuptools python3-wheel

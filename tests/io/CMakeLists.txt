@@ -67,3 +67,26 @@ target_compile_definitions(khronos_test PRIVATE
 subdivkit_target_warnings(khronos_test)
 gtest_discover_tests(khronos_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                      PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# three.js (npm, tools/package-lock.json) in headless Chromium (Debian's chromium, WebGL 2 on
+# SwiftShader) renders a scene's glTF export; tools/threejs_compare.py checks silhouette, light
+# direction and highlight peak/position/size against our render of the same file. About 8 s
+# each: Chromium's start and SwiftShader's shader compiles, not our code. The control renders
+# the materials of the old mapping and must fail on the highlight.
+find_program(SUBDIVKIT_CHROMIUM chromium)
+if(SUBDIVKIT_NODE AND SUBDIVKIT_CHROMIUM)
+  add_test(NAME threejs_compare
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/threejs_compare.py
+                   --exe $<TARGET_FILE:subdivkit_cli> --scene ${PROJECT_SOURCE_DIR}/tests/threejs/sphere.json
+                   --workdir ${PROJECT_BINARY_DIR}/tests/threejs/compare)
+  add_test(NAME threejs_compare_catches_old_mapping
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tools/threejs_compare.py
+                   --exe $<TARGET_FILE:subdivkit_cli> --scene ${PROJECT_SOURCE_DIR}/tests/threejs/sphere.json
+                   --workdir ${PROJECT_BINARY_DIR}/tests/threejs/control --control old-mapping)
+  set_tests_properties(threejs_compare_catches_old_mapping PROPERTIES
+                       PASS_REGULAR_EXPRESSION "FAIL peak ratio 0\\.[0-4]")
+  set_tests_properties(threejs_compare threejs_compare_catches_old_mapping PROPERTIES TIMEOUT 120)
+else()
+  add_test(NAME threejs_compare
+           COMMAND sh -c "echo 'threejs_compare: node or chromium is not installed; run tools/setup.sh --tests' >&2; exit 1")
+endif()
