@@ -78,8 +78,9 @@ scene::Scene small(scene::Scene s, int w, int h) {
     return s;
 }
 
-// Exported and rendered back; the threshold is what the float rounding of node matrices and
-// camera frames leaves (measured: 0 on the examples, a few edge pixels under rotations).
+// Exported and rendered back. Measured: byte-identical on every scene below, rotations and
+// shears included (the node matrices and camera frame survive in doubles); the limits allow
+// one level in a handful of pixels for float rounding a different build could bring.
 struct RoundTrip {
     raster::Image direct, back;
     scene::Scene read;
@@ -104,8 +105,7 @@ TEST(SceneExport, ExampleScenesRenderBackToTheSameImage) {
             ASSERT_EQ(r.read.objects.size(), s.objects.size());
             EXPECT_EQ(r.read.method, method);
             const Diff d = compare(r.direct, r.back);
-            EXPECT_LE(d.max, 1) << name;
-            EXPECT_LE(d.pixels, 3u) << name;
+            EXPECT_EQ(d.max, 0) << name << ": identity node matrices, the same floats";
         }
     }
 }
@@ -162,8 +162,8 @@ TEST(SceneExport, TransformsLightsAndCameraSurviveTheRoundTrip) {
     const auto s = transformed_scene();
     const auto r = round_trip(s, out_dir() / "transformed.gltf");
     const Diff d = compare(r.direct, r.back);
-    EXPECT_LE(d.max, 2);
-    EXPECT_LE(d.pixels, 0.002 * 80 * 60);
+    EXPECT_LE(d.max, 1);
+    EXPECT_LE(d.pixels, 5u);
     ASSERT_EQ(r.read.lights.size(), 3u);
     EXPECT_EQ(r.read.lights[1].spot_exponent, 2.0);
     EXPECT_EQ(r.read.lights[0].attenuation, s.lights[0].attenuation);
@@ -251,8 +251,8 @@ TEST(SceneExport, ACommandLineMeshIsOneMoreObject) {
     ASSERT_EQ(r.read.objects.size(), 1u);
     EXPECT_EQ(r.read.objects[0].material.kd, s.material.kd);
     const Diff d = compare(r.direct, r.back);
-    EXPECT_LE(d.max, 2);
-    EXPECT_LE(d.pixels, 10u);
+    EXPECT_LE(d.max, 1);
+    EXPECT_LE(d.pixels, 5u);
 }
 
 TEST(SceneExport, BadInputThrowsAndWritesNothing) {

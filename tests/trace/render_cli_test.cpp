@@ -8,6 +8,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -100,6 +101,44 @@ TEST(RenderSceneCli, ExampleScenesRenderByBothMethodsAndReportRays) {
         const auto a = subdivkit::raster::read_png(dir / "rt.png"), b = subdivkit::raster::read_png(dir / "ra.png");
         EXPECT_EQ(a.width, 96);
         EXPECT_NE(a, b) << name << ": shadows make the traced image differ";
+    }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(SceneExportCli, SceneToGlbRendersBackAndBadInputWritesNothing) {
+    const auto dir = fs::absolute(subdivkit::test::fresh_test_dir("render_cli"));
+    const auto scene = source_dir() / "data" / "scenes" / "objects" / "shadow_floor.json";
+    const auto exported = run("scene '" + scene.string() + "' -o s.glb", dir);
+    ASSERT_EQ(exported.status, 0) << exported.err;
+    EXPECT_NE(exported.out.find("wrote s.glb: 2 object(s), 1 light(s)"), std::string::npos) << exported.out;
+    ASSERT_EQ(run("render s.glb --size 64x48 --ssaa 1 -o back.png", dir).status, 0);
+    ASSERT_EQ(run("render --scene '" + scene.string() + "' --size 64x48 --ssaa 1 --export-gltf t.glb -o direct.png", dir).status, 0);
+    EXPECT_TRUE(fs::exists(dir / "t.glb"));
+    // The examples' node matrices are the identity: the image comes back byte for byte.
+    EXPECT_EQ(subdivkit::raster::read_png(dir / "back.png"), subdivkit::raster::read_png(dir / "direct.png"));
+
+    std::ofstream(dir / "unknown.json") << R"({"objects": [{"sphere": {}}], "shiny": 1})";
+    std::ofstream(dir / "missing.json") << R"({"objects": [{"mesh": "missing.glb"}]})";
+    struct Case {
+        std::string args, key;
+    };
+    const Case cases[] = {
+        {"scene unknown.json -o out.glb", "shiny"},
+        {"scene missing.json -o out.glb", "objects[0].mesh"},
+        {"scene '" + scene.string() + "' -o out.obj", "unknown extension"},
+        {"render --scene unknown.json --export-gltf out.glb -o out.png", "shiny"},
+    };
+    for (const auto& c : cases) {
+        const auto r = run(c.args, dir);
+        EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.key), std::string::npos) << c.args << "\n" << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_FALSE(fs::exists(dir / "out.glb")) << c.args;
+        EXPECT_FALSE(fs::exists(dir / "out.obj")) << c.args;
+        EXPECT_FALSE(fs::exists(dir / "out.png")) << c.args;
     }
 }
 
