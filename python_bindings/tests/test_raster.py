@@ -247,3 +247,26 @@ def test_a_part2_scene_error_names_the_key_path():
         subdivkit.render(scene=scene())
     with pytest.raises(ValueError, match="radiosity"):
         subdivkit.render(scene=part2_scene("radiosity"))
+
+
+def test_export_gltf_renders_back_to_the_same_image(tmp_path):
+    """export_gltf writes the scene render() draws; render(path) of it gives the same image."""
+    sc = scene(method="raytrace", lights=[{"position": [2, 3, 4, 1], "attenuation": [1, 0.1, 0]}],
+               objects=[{"sphere": {"level": 2, "center": [-0.6, 0, 0], "radius": 0.5},
+                         "material": {"kd": [0.8, 0.2, 0.1], "kr": [0.2, 0.2, 0.2]}},
+                        {"box": {"min": [0.2, -0.5, -0.5], "max": [1.0, 0.5, 0.5]},
+                         "model_matrix": [1, 0, 0, 0, 0.3, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]}])
+    path = tmp_path / "scene.glb"
+    notes = subdivkit.export_gltf(path, scene=sc)
+    assert any(n.startswith("lights[0]: attenuation") for n in notes)
+    assert any(n.startswith("objects[1]: its model matrix") for n in notes)  # the shear is baked
+    direct = subdivkit.render(scene=sc)
+    back = subdivkit.render(path)
+    assert back.shape == direct.shape
+    assert np.abs(back.astype(int) - direct.astype(int)).max() <= 1
+    # The control: the same file under another camera is another image.
+    moved = subdivkit.render(path, scene={"camera": {"eye": [0.3, 0, 3]}})
+    assert np.abs(moved.astype(int) - direct.astype(int)).max() > 50
+    with pytest.raises(ValueError, match="objects"):
+        subdivkit.export_gltf(tmp_path / "bad.glb", scene={"objects": [{"sphere": {}, "shiny": 1}]})
+    assert not (tmp_path / "bad.glb").exists()
