@@ -344,15 +344,17 @@ TEST(WhittedProgress, CountsEveryTileAndChangesNothing) {
     for (int threads : {1, 3}) {
         std::uint64_t last = 0, total = 0;
         std::size_t calls = 0;
-        const auto image = render::render_scene(
-            scene, nullptr,
-            {.threads = threads, .progress = [&](std::string_view stage, std::uint64_t d, std::uint64_t t) {
-                 EXPECT_EQ(stage, "tiles traced");
-                 EXPECT_TRUE(calls == 0 ? d == 0 : d > last) << d << " after " << last;
-                 last = d;
-                 total = t;
-                 ++calls;
-             }});
+        // A named options object: GCC 12 -O3 warns (falsely) of an uninitialised std::function
+        // in the temporary's skipped `radiosity` member.
+        render::SceneRenderOptions opts{.threads = threads};
+        opts.progress = [&](std::string_view stage, std::uint64_t d, std::uint64_t t) {
+            EXPECT_EQ(stage, "tiles traced");
+            EXPECT_TRUE(calls == 0 ? d == 0 : d > last) << d << " after " << last;
+            last = d;
+            total = t;
+            ++calls;
+        };
+        const auto image = render::render_scene(scene, nullptr, opts);
         EXPECT_EQ(total, 36u);
         EXPECT_EQ(last, 36u);
         if (threads == 1) {
