@@ -7,6 +7,7 @@ add_executable(subdivkit_cli
   sheet_command.cpp
   info_command.cpp
   gltf_input.cpp
+  subdivide_command.cpp
   stress_command.cpp
   interrupt.cpp
   progress.cpp

@@ -11,6 +11,7 @@ void add_sphere_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_sheet_command(CLI::App& app);
 void add_info_command(CLI::App& app);
+void add_subdivide_command(CLI::App& app);
 void add_stress_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_bench_command(CLI::App& app);

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
     subdivkit::cli::add_render_command(app);
     subdivkit::cli::add_sheet_command(app);
     subdivkit::cli::add_info_command(app);
+    subdivkit::cli::add_subdivide_command(app);
     subdivkit::cli::add_stress_command(app);
     subdivkit::cli::add_compare_command(app);
     subdivkit::cli::add_bench_command(app);

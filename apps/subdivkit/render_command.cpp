@@ -99,9 +99,11 @@ void run_render(RenderArgs& args) {
         core::fail<core::InvalidInput>("render: give a MODEL, a --scene with \"objects\", or both");
     // The glTF file's lights, camera and material first; the scene file overrides them.
     const io::GltfReadOptions read_options = args.input.options();
-    auto s = load_scene(args.scene, args.overrides,
-                        args.model.empty() ? scene::Scene{}
-                                           : io::read_gltf_scene(args.model, {}, read_options));
+    const scene::Scene base = args.model.empty() ? scene::Scene{} : io::read_gltf_scene(args.model, {}, read_options);
+    auto s = load_scene(args.scene, args.overrides, base);
+    if (!args.model.empty())
+        if (const auto note = io::fit_gltf_camera_aspect(s, base.camera.aspect))
+            fmt::print(stderr, "subdivkit: warning: {}: {}\n", args.model, *note);
     if (!args.method.empty()) {
         try {
             s.method = scene::parse_method(args.method);

@@ -96,7 +96,11 @@ py::array render(const py::object& mesh_or_path, const py::object& scene, int th
         buffers = io::read_gltf(*path);
         base = io::read_gltf_scene(*path);
     }
-    const scene::Scene s = make_scene(scene, base);
+    scene::Scene s = make_scene(scene, base);
+    if (path)
+        if (const auto note = io::fit_gltf_camera_aspect(s, base.camera.aspect))
+            if (PyErr_WarnEx(PyExc_UserWarning, (path->string() + ": " + *note).c_str(), 1) != 0)
+                throw py::error_already_set();
     raster::Image image;
     {
         py::gil_scoped_release release;

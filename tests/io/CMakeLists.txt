@@ -53,7 +53,12 @@ add_executable(khronos_test khronos_test.cpp)
 target_link_libraries(khronos_test PRIVATE subdivkit::io subdivkit::raster vendor::json vendor::glm
                       subdivkit_test_support GTest::gtest_main)
 target_compile_definitions(khronos_test PRIVATE
-                           SUBDIVKIT_NODE_EXE="$<IF:$<BOOL:${SUBDIVKIT_NODE}>,${SUBDIVKIT_NODE},node>")
+                           SUBDIVKIT_NODE_EXE="$<IF:$<BOOL:${SUBDIVKIT_NODE}>,${SUBDIVKIT_NODE},node>"
+                           SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>"
+                           SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF_OUT}")
+add_dependencies(khronos_test subdivkit_cli)
 subdivkit_target_warnings(khronos_test)
+# It writes `subdivide` outputs under SUBDIVKIT_GLTF_OUT, which gltf_validate checks.
 gtest_discover_tests(khronos_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                                FIXTURES_SETUP gltf_out FIXTURES_REQUIRED gltf_out_clean)

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -123,6 +124,18 @@ scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base,
                                   ": the scene it describes is not usable: ", e.what());
     }
     return s;
+}
+
+std::optional<std::string> fit_gltf_camera_aspect(scene::Scene& s, std::optional<double> gltf_aspect) {
+    if (!gltf_aspect || !s.camera.aspect || *s.camera.aspect != *gltf_aspect) return std::nullopt;
+    const double image = static_cast<double>(s.image.width) / s.image.height;
+    if (std::abs(*gltf_aspect - image) <= 1e-6 * image) return std::nullopt;
+    s.camera.aspect.reset();
+    std::ostringstream note;
+    note << "the glTF camera's aspectRatio " << *gltf_aspect << " differs from the image's "
+         << s.image.width << "x" << s.image.height << " (" << image
+         << "): rendered at the image's aspect with the camera's yfov, not stretched";
+    return note.str();
 }
 
 }  // namespace subdivkit::io

@@ -7,6 +7,8 @@
 #include "subdivkit/scene/scene.h"
 
 #include <filesystem>
+#include <optional>
+#include <string>
 
 namespace subdivkit::io {
 
@@ -28,5 +30,13 @@ namespace subdivkit::io {
 ///        index out of range); the scene is validated as scene::validate does.
 scene::Scene read_gltf_scene(const std::filesystem::path& path, const scene::Scene& base = {},
                              const GltfReadOptions& opts = {});
+
+/// A glTF camera's `aspectRatio` is the frame its author chose; an image of another aspect
+/// must not be stretched to it (glTF 2.0 §3.10.2 leaves letterboxing or the viewport's aspect
+/// to the client). When `s.camera.aspect` is still `gltf_aspect` (the file's; no scene file or
+/// option replaced it) and differs from the image's width / height by more than 1e-6
+/// relatively, the camera takes the image's aspect (null) with its vertical field of view kept,
+/// and the returned note says so; otherwise `s` is unchanged and the note empty.
+std::optional<std::string> fit_gltf_camera_aspect(scene::Scene& s, std::optional<double> gltf_aspect);
 
 }  // namespace subdivkit::io
