@@ -108,6 +108,9 @@ void run_render(RenderArgs& args) {
     const auto from_gltf = args.model.empty() ? scene::Scene{} : io::read_gltf_scene(args.model, {}, read_options);
     const bool model_is_scene = !from_gltf.objects.empty();
     auto s = load_scene(args.scene, args.overrides, from_gltf);
+    if (!args.model.empty())
+        if (const auto note = io::fit_gltf_camera_aspect(s, from_gltf.camera.aspect))
+            fmt::print(stderr, "subdivkit: warning: {}: {}\n", args.model, *note);
     if (!args.method.empty()) {
         try {
             s.method = scene::parse_method(args.method);

@@ -82,6 +82,7 @@ namespace {
 struct Input {
     core::MeshBuffers buffers;
     scene::Scene base;
+    std::optional<std::filesystem::path> path;  // a glTF file's
     bool has_mesh = false;
 };
 
@@ -101,6 +102,7 @@ Input read_input(const py::object& mesh_or_path, const char* who) {
                              py::str(py::type::of(mesh_or_path).attr("__name__")).cast<std::string>());
     const auto path = mesh_or_path.cast<std::filesystem::path>();
     py::gil_scoped_release release;
+    in.path = path;
     in.base = io::read_gltf_scene(path);
     in.has_mesh = in.base.objects.empty();
     if (in.has_mesh) in.buffers = io::read_gltf(path);
@@ -110,7 +112,11 @@ Input read_input(const py::object& mesh_or_path, const char* who) {
 py::array render(const py::object& mesh_or_path, const py::object& scene, int threads) {
     if (threads < 0) core::fail<core::InvalidInput>("render: threads ", threads, " is negative");
     Input in = read_input(mesh_or_path, "render");
-    const scene::Scene s = make_scene(scene, in.base);
+    scene::Scene s = make_scene(scene, in.base);
+    if (in.path)
+        if (const auto note = io::fit_gltf_camera_aspect(s, in.base.camera.aspect))
+            if (PyErr_WarnEx(PyExc_UserWarning, (in.path->string() + ": " + *note).c_str(), 1) != 0)
+                throw py::error_already_set();
     raster::Image image;
     {
         py::gil_scoped_release release;
