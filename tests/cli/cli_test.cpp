@@ -410,12 +410,6 @@ TEST(CliInfo, FailsCleanlyOnAMissingOrGarbageFile) {
 
 namespace {
 
-fs::path source_dir() {
-    if (const char* env = std::getenv("SUBDIVKIT_SOURCE_DIR"); env != nullptr && *env != '\0')
-        return env;
-    return SUBDIVKIT_SOURCE_DIR_FALLBACK;
-}
-
 struct Drawn {
     std::size_t pixels = 0;        // not the background colour
     double farthest = 0.0;         // from the image centre, pixels
@@ -529,7 +523,7 @@ TEST(CliRender, SsaaSmoothsTheOutlineAndWireframeAddsLines) {
 
 TEST(CliSheet, EveryAxisGivesOneTileAValueWithTheSphereInIt) {
     const auto dir = scratch_dir();
-    const std::string scenes = (source_dir() / "data" / "scenes").string();
+    const std::string scenes = (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes").string();
     const std::vector<std::pair<std::string, std::string>> axes = {
         {"scheme", "midpoint,centroid"}, {"base", "octahedron,icosahedron"},
         {"level", "1,3"}, {"normals", "analytic,flat"}, {"shading", "flat,phong"},
@@ -618,7 +612,7 @@ TEST(CliSpherePreview, DefaultAndSceneFilePreviews) {
     EXPECT_EQ(io::read_gltf(dir / "s.glb").triangle_count(), 4u * 1024u);
 
     const std::string spot =
-        (source_dir() / "data" / "scenes" / "spotlight.json").string();
+        (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes" / "spotlight.json").string();
     const auto s = run({"sphere", "--level", "3", "-o", "s2.glb", "--preview", "q.png",
                         "--preview-scene", spot}, dir, dir);
     ASSERT_EQ(s.status, 0) << s.err;
@@ -755,7 +749,7 @@ TEST_P(CliProgressOnATerminal, ShowsItThereAndNowhereElse) {
     }
 }
 
-std::string scene_path(const char* name) { return (source_dir() / "data" / "scenes" / name).string(); }
+std::string scene_path(const char* name) { return (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes" / name).string(); }
 
 INSTANTIATE_TEST_SUITE_P(
     Commands, CliProgressOnATerminal,

@@ -16,6 +16,7 @@
 #include "subdivkit/scene/scene.h"
 
 #include <gtest/gtest.h>
+#include "support/test_dirs.h"
 
 #include <algorithm>
 #include <array>
@@ -50,15 +51,9 @@ bool passes(const gl_reference::Comparison& c) {
     return c.covered_psnr_db >= min_covered_psnr_db && c.differing_pixels <= max_differing_pixels;
 }
 
-fs::path source_dir() {
-    if (const char* env = std::getenv("SUBDIVKIT_SOURCE_DIR"); env != nullptr && *env != '\0')
-        return env;
-    return SUBDIVKIT_SOURCE_DIR_FALLBACK;
-}
-
 std::vector<fs::path> example_scenes() {
     std::vector<fs::path> out;
-    const fs::path dir = source_dir() / "data" / "scenes";
+    const fs::path dir = test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes";
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(dir, ec))
         if (entry.is_regular_file() && entry.path().extension() == ".json")
@@ -168,7 +163,7 @@ void compare_and_report(const std::string& name, const core::MeshBuffers& mesh,
 
 TEST(ExampleScenes, ExistAndParse) {
     const auto files = example_scenes();
-    ASSERT_FALSE(files.empty()) << "no scene files in " << (source_dir() / "data" / "scenes");
+    ASSERT_FALSE(files.empty()) << "no scene files in " << (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes");
     for (const auto& f : files) EXPECT_NO_THROW(scene::read_scene(f)) << f;
 }
 
@@ -567,7 +562,7 @@ scene::Scene wire_scene(const WireCase& c) {
 
 const WireCase wire_cases[] = {
     {"example_file_lines_only", [](scene::Scene& s) {
-         s = scene::read_scene(source_dir() / "data" / "scenes" / "wireframe.json");
+         s = scene::read_scene(test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes" / "wireframe.json");
      }, 1},
     {"over_phong_back_culled", [](scene::Scene& s) { s.shading = scene::Shading::phong; }, 3},
     {"over_gouraud_no_culling_hidden_edges_hidden",

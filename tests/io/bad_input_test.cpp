@@ -3,6 +3,7 @@
 // must give a clear error naming the file and its defect, no crash, and no output file.
 
 #include "support/process.h"
+#include "support/test_dirs.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
@@ -28,8 +29,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path corpus() {
-    const char* src = std::getenv("SUBDIVKIT_SOURCE_DIR");
-    return fs::path(src ? src : ".") / "tests" / "data" / "bad";
+    return test::source_dir() / "tests" / "data" / "bad";
 }
 
 const nlohmann::json& manifest() {

@@ -5,6 +5,7 @@
 // lists; and each renders to an image where the model covers pixels.
 
 #include "support/process.h"
+#include "support/test_dirs.h"
 
 #include "subdivkit/io/gltf.h"
 #include "subdivkit/io/gltf_scene.h"
@@ -32,12 +33,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path source_dir() {
-    const char* src = std::getenv("SUBDIVKIT_SOURCE_DIR");
-    return fs::path(src ? src : ".");
-}
-
-fs::path khronos() { return source_dir() / "tests" / "data" / "khronos"; }
+fs::path khronos() { return test::source_dir() / "tests" / "data" / "khronos"; }
 
 const nlohmann::json& models() {
     static const nlohmann::json m =
@@ -48,7 +44,7 @@ const nlohmann::json& models() {
 /// three.js's reading of `files`, by file path.
 std::map<std::string, nlohmann::json> three_read(const std::vector<std::string>& files) {
     const auto dir = test::test_dir("khronos");
-    std::vector<std::string> args{(source_dir() / "tools" / "three_reference.mjs").string()};
+    std::vector<std::string> args{(test::source_dir() / "tools" / "three_reference.mjs").string()};
     args.insert(args.end(), files.begin(), files.end());
     const auto r = test::run(SUBDIVKIT_NODE_EXE, args, dir, dir);
     EXPECT_EQ(r.status, 0) << "three_reference.mjs failed (tools/setup.sh --tests installs three): " << r.err;

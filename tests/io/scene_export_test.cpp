@@ -11,6 +11,7 @@
 #include "subdivkit/scene/scene.h"
 
 #include <gtest/gtest.h>
+#include "support/test_dirs.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -38,11 +39,6 @@ fs::path out_dir() {
     const fs::path d = fs::path(SUBDIVKIT_GLTF_OUT) / "scene_export";
     fs::create_directories(d);
     return d;
-}
-
-fs::path source_dir() {
-    const char* root = std::getenv("SUBDIVKIT_SOURCE_DIR");
-    return root ? fs::path(root) : fs::path(".");
 }
 
 struct Diff {
@@ -97,7 +93,7 @@ RoundTrip round_trip(const scene::Scene& s, const fs::path& path, const core::Me
 
 TEST(SceneExport, ExampleScenesRenderBackToTheSameImage) {
     for (const char* name : {"shadow_floor", "mirror_spheres", "schemes_spotlight"}) {
-        const auto s = small(scene::read_scene(source_dir() / "data/scenes/objects" / (std::string(name) + ".json")), 96, 64);
+        const auto s = small(scene::read_scene(test::source_dir() / "data/scenes/objects" / (std::string(name) + ".json")), 96, 64);
         for (const auto method : {scene::Method::raytrace, scene::Method::raster}) {
             auto m = s;
             m.method = method;

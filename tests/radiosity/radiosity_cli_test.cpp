@@ -100,8 +100,7 @@ TEST(RadiosityCli, BadInputIsOneLineWithExitTwoAndNoOutput) {
 
 TEST(RadiosityCli, TheExampleRoomRenders) {
     const auto dir = fs::absolute(subdivkit::test::fresh_test_dir(fs::current_path() / "work" / "radiosity_room"));
-    const char* root = std::getenv("SUBDIVKIT_SOURCE_DIR");
-    const fs::path scene = fs::path(root ? root : ".") / "data/scenes/objects/radiosity_room.json";
+    const fs::path scene = subdivkit::test::source_dir() / "data/scenes/objects/radiosity_room.json";
     // Smaller than the gallery's: the same room at a quarter of the patches and a small image.
     std::ifstream scene_file(scene);
     auto doc = nlohmann::json::parse(scene_file);

@@ -13,6 +13,7 @@
 #include "subdivkit/subdiv/subdivide.h"
 
 #include <gtest/gtest.h>
+#include "support/test_dirs.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -20,11 +21,6 @@
 
 namespace subdivkit {
 namespace {
-
-std::filesystem::path source_dir() {
-    const char* root = std::getenv("SUBDIVKIT_SOURCE_DIR");
-    return root ? std::filesystem::path(root) : std::filesystem::path(".");
-}
 
 core::MeshBuffers sphere(int level) {
     auto mesh = shapes::make_solid(shapes::Base::tetrahedron);
@@ -44,11 +40,11 @@ class Golden : public testing::TestWithParam<GoldenCase> {};
 
 TEST_P(Golden, RenderMatchesTheStoredImage) {
     const auto& c = GetParam();
-    auto s = scene::read_scene(source_dir() / "data" / "scenes" / c.scene);
+    auto s = scene::read_scene(test::source_dir() / "data" / "scenes" / c.scene);
     s.image.width = s.image.height = 64;
     if (!c.shading.empty()) s.shading = scene::parse_shading(c.shading);
     const auto image = raster::render(sphere(c.level), s);
-    const auto path = source_dir() / "data" / "golden" / (c.name + ".png");
+    const auto path = test::source_dir() / "data" / "golden" / (c.name + ".png");
     if (std::getenv("SUBDIVKIT_UPDATE_GOLDEN")) {
         raster::write_png(path, image);
         GTEST_SKIP() << "regenerated " << path;

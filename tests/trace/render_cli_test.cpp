@@ -46,11 +46,6 @@ Run run(const std::string& args, const fs::path& dir) {
     return r;
 }
 
-fs::path source_dir() {
-    const char* root = std::getenv("SUBDIVKIT_SOURCE_DIR");
-    return root ? fs::path(root) : fs::path(".");
-}
-
 TEST(RenderSceneCli, BadPart2InputIsOneLineNamingTheKeyWithExitTwoAndNoOutput) {
     const auto dir = fs::absolute(subdivkit::test::fresh_test_dir("render_cli"));
     struct Case {
@@ -93,7 +88,7 @@ TEST(RenderSceneCli, BadPart2InputIsOneLineNamingTheKeyWithExitTwoAndNoOutput) {
 TEST(RenderSceneCli, ExampleScenesRenderByBothMethodsAndReportRays) {
     const auto dir = fs::absolute(subdivkit::test::fresh_test_dir("render_cli"));
     for (const char* name : {"shadow_floor", "mirror_spheres", "schemes_spotlight"}) {
-        const auto scene = source_dir() / "data" / "scenes" / "objects" / (std::string(name) + ".json");
+        const auto scene = subdivkit::test::source_dir() / "data" / "scenes" / "objects" / (std::string(name) + ".json");
         const auto traced = run("render --scene '" + scene.string() + "' --size 96x64 --ssaa 1 -o rt.png", dir);
         ASSERT_EQ(traced.status, 0) << traced.err;
         EXPECT_NE(traced.out.find(" shadow, "), std::string::npos) << traced.out;
@@ -111,7 +106,7 @@ namespace {
 
 TEST(SceneExportCli, SceneToGlbRendersBackAndBadInputWritesNothing) {
     const auto dir = fs::absolute(subdivkit::test::fresh_test_dir("render_cli"));
-    const auto scene = source_dir() / "data" / "scenes" / "objects" / "shadow_floor.json";
+    const auto scene = subdivkit::test::source_dir() / "data" / "scenes" / "objects" / "shadow_floor.json";
     const auto exported = run("scene '" + scene.string() + "' -o s.glb", dir);
     ASSERT_EQ(exported.status, 0) << exported.err;
     EXPECT_NE(exported.out.find("wrote s.glb: 2 object(s), 1 light(s)"), std::string::npos) << exported.out;
