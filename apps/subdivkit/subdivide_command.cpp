@@ -135,7 +135,7 @@ void run_subdivide(const SubdivideArgs& args) {
         refine(mesh, args.scheme, args.levels, subdiv::NoProjection{});
     }
     const double subdivide_ms = clock.lap();
-    std::vector<normals::Vec3> vertex_normals;
+    std::vector<core::Vec3> vertex_normals;
     if (weighting) vertex_normals = normals::vertex_normals(mesh, *weighting);
     const auto out = core::to_indexed_buffers(mesh, vertex_normals);
     const double normals_ms = clock.lap();

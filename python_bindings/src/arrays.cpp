@@ -43,7 +43,7 @@ void require_n_by_3(const py::array& a, const char* what) {
 
 }  // namespace
 
-Mesh::Mesh(core::TriMesh mesh, std::vector<Vec3> normals)
+Mesh::Mesh(core::TriMesh mesh, std::vector<core::Vec3> normals)
     : mesh_(std::move(mesh)), normals_(std::move(normals)) {
     if (!normals_.empty() && normals_.size() != mesh_.n_vertices())
         core::fail<core::InvalidInput>("Mesh: ", normals_.size(), " normals for ",
@@ -54,21 +54,21 @@ Mesh::Mesh(core::TriMesh mesh, std::vector<Vec3> normals)
     });
 }
 
-py::array vec3_view(const Vec3* data, std::size_t n, py::handle owner) {
+py::array vec3_view(const core::Vec3* data, std::size_t n, py::handle owner) {
     const auto rows = static_cast<py::ssize_t>(n);
     py::array view(py::dtype::of<double>(), {rows, py::ssize_t{3}},
-                   {static_cast<py::ssize_t>(sizeof(Vec3)), static_cast<py::ssize_t>(sizeof(double))},
+                   {py::ssize_t{sizeof(core::Vec3)}, py::ssize_t{sizeof(double)}},
                    n ? data[0].data() : nullptr, owner);
     view.attr("setflags")(py::arg("write") = false);
     return view;
 }
 
-py::array vec3_array(std::vector<Vec3>&& v) {
-    auto* owned = new std::vector<Vec3>(std::move(v));
-    py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<Vec3>*>(p); });
+py::array vec3_array(std::vector<core::Vec3>&& v) {
+    auto* owned = new std::vector<core::Vec3>(std::move(v));
+    py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<core::Vec3>*>(p); });
     const auto rows = static_cast<py::ssize_t>(owned->size());
     return py::array(py::dtype::of<double>(), {rows, py::ssize_t{3}},
-                     {static_cast<py::ssize_t>(sizeof(Vec3)), static_cast<py::ssize_t>(sizeof(double))},
+                     {py::ssize_t{sizeof(core::Vec3)}, py::ssize_t{sizeof(double)}},
                      owned->empty() ? nullptr : owned->front().data(), owner);
 }
 
@@ -102,14 +102,14 @@ py::array_t<std::int64_t, py::array::c_style> as_triangles(const py::object& obj
     return py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
 }
 
-std::vector<Vec3> as_vec3s(const py::object& obj, std::size_t n, const char* what) {
+std::vector<core::Vec3> as_vec3s(const py::object& obj, std::size_t n, const char* what) {
     const auto a = as_points(obj, what);
     if (static_cast<std::size_t>(a.shape(0)) != n)
         core::fail<core::InvalidInput>(what, " has ", a.shape(0), " rows for ", n, " vertices");
-    std::vector<Vec3> out(n);
+    std::vector<core::Vec3> out(n);
     const double* p = a.data();
     for (std::size_t i = 0; i < n; ++i) {
-        out[i] = Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
+        out[i] = core::Vec3(p[3 * i], p[3 * i + 1], p[3 * i + 2]);
         if (!std::isfinite(out[i][0]) || !std::isfinite(out[i][1]) || !std::isfinite(out[i][2]))
             core::fail<core::InvalidInput>(what, ": row ", i, " is not finite");
     }

@@ -48,7 +48,7 @@ Mesh mesh_from_arrays(const py::object& vertices, const py::object& faces,
                       const py::object& normals) {
     const auto v = as_points(vertices, "vertices");
     const auto f = as_triangles(faces, "faces");
-    std::vector<Vec3> n;
+    std::vector<core::Vec3> n;
     if (!normals.is_none()) n = as_vec3s(normals, static_cast<std::size_t>(v.shape(0)), "normals");
     const std::span<const double> xyz(v.data(), static_cast<std::size_t>(v.size()));
     const std::span<const std::int64_t> tri(f.data(), static_cast<std::size_t>(f.size()));
@@ -70,7 +70,7 @@ void bind_core(py::module_& m) {
 
     py::class_<core::Sphere>(m, "Sphere", "A sphere: centre and radius (> 0).")
         .def(py::init([](const std::array<double, 3>& center, double radius) {
-                 const core::Sphere s{Vec3(center[0], center[1], center[2]), radius};
+                 const core::Sphere s{core::Vec3(center[0], center[1], center[2]), radius};
                  subdiv::SphereProjection check(s);  // throws InvalidInput for a bad sphere
                  return s;
              }),

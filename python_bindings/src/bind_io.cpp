@@ -72,7 +72,7 @@ Mesh read_gltf(const std::filesystem::path& path, bool strict, std::optional<std
     const auto& buffers = read.buffers;
     auto mesh = core::from_arrays<core::TriMesh>(std::span<const float>(buffers.positions),
                                                  std::span<const std::uint32_t>(buffers.indices));
-    std::vector<Vec3> normals;
+    std::vector<core::Vec3> normals;
     normals.reserve(buffers.normals.size() / 3);
     for (std::size_t i = 0; i + 2 < buffers.normals.size(); i += 3)
         normals.emplace_back(buffers.normals[i], buffers.normals[i + 1], buffers.normals[i + 2]);

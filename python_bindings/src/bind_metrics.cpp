@@ -26,7 +26,7 @@ py::dict angle_dict(const metrics::AngleStats& s) {
 }
 
 /// `normals` (an (n, 3) array) or, when None, the normals the mesh carries.
-std::vector<Vec3> normals_for(const Mesh& mesh, const py::object& normals, const char* who) {
+std::vector<core::Vec3> normals_for(const Mesh& mesh, const py::object& normals, const char* who) {
     if (!normals.is_none()) return as_vec3s(normals, mesh.mesh().n_vertices(), "normals");
     if (!mesh.has_normals())
         core::fail<core::InvalidInput>(who, ": the mesh has no normals; pass normals=");

@@ -14,7 +14,7 @@ namespace subdivkit::python {
 void bind_normals(py::module_& m) {
     m.def("face_normals",
           [](const Mesh& mesh) {
-              std::vector<Vec3> n;
+              std::vector<core::Vec3> n;
               {
                   py::gil_scoped_release release;
                   n = normals::face_normals(mesh.mesh());
@@ -25,7 +25,7 @@ void bind_normals(py::module_& m) {
     m.def("vertex_normals",
           [](const Mesh& mesh, const std::string& method) {
               const auto weighting = normals::parse_weighting(method);
-              std::vector<Vec3> n;
+              std::vector<core::Vec3> n;
               {
                   py::gil_scoped_release release;
                   n = normals::vertex_normals(mesh.mesh(), weighting);
@@ -36,7 +36,7 @@ void bind_normals(py::module_& m) {
     m.def("analytic_normals",
           [](const Mesh& mesh, const core::Sphere& sphere) {
               const subdiv::SphereProjection surface(sphere);
-              std::vector<Vec3> n;
+              std::vector<core::Vec3> n;
               {
                   py::gil_scoped_release release;
                   n = normals::analytic_normals(mesh.mesh(), surface);

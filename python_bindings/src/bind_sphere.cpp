@@ -54,7 +54,7 @@ Mesh sphere_mesh(const std::optional<std::string>& scheme, std::optional<int> le
     // its face's normal, in the order core::to_unwelded_buffers writes them for the CLI.
     const auto fn = normals::face_normals(mesh);
     core::TriMesh unwelded;
-    std::vector<Vec3> corner_normals;
+    std::vector<core::Vec3> corner_normals;
     unwelded.reserve(3 * mesh.n_faces(), 3 * mesh.n_faces(), mesh.n_faces());
     corner_normals.reserve(3 * mesh.n_faces());
     for (auto f : mesh.faces()) {

@@ -22,7 +22,7 @@ namespace subdivkit::python {
 namespace {
 
 /// A centre as the CLI names it ("origin", "far" = (1e6, 1e6, 1e6)) or three numbers.
-Vec3 to_centre(const py::handle& c) {
+core::Vec3 to_centre(const py::handle& c) {
     if (py::isinstance<py::str>(c)) {
         const auto name = c.cast<std::string>();
         if (name == "origin") return {0.0, 0.0, 0.0};

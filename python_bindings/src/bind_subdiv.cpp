@@ -22,7 +22,7 @@ class PythonProjector {
 public:
     explicit PythonProjector(py::handle fn) : fn_(fn) {}
 
-    Vec3 operator()(const Vec3& p) const {
+    core::Vec3 operator()(const core::Vec3& p) const {
         py::gil_scoped_acquire gil;
         py::array_t<double> arg(3);
         auto* a = arg.mutable_data();

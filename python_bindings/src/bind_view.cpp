@@ -25,7 +25,7 @@ py::tuple adaptive_sphere(const py::object& scene_arg, double max_pixel_error,
         core::fail<core::InvalidInput>("adaptive_sphere: radius ", radius, " is not a positive number");
     const core::Sphere sphere{{0, 0, 0}, radius};
     view::AdaptiveSphere a;
-    std::vector<Vec3> normals;
+    std::vector<core::Vec3> normals;
     {
         py::gil_scoped_release release;
         a = view::adaptive_sphere(

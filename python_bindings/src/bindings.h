@@ -21,9 +21,8 @@ struct Scene;
 namespace subdivkit::python {
 
 namespace py = pybind11;
-using Vec3 = OpenMesh::Vec3d;
 
-static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3d must be three packed doubles");
+static_assert(sizeof(core::Vec3) == 3 * sizeof(double), "Vec3d must be three packed doubles");
 
 /// The mesh Python sees: a core::TriMesh that never changes after construction, with optional
 /// per-vertex normals and its faces as index triples.
@@ -35,17 +34,17 @@ class Mesh {
 public:
     /// \throw core::InvalidInput unless `normals` is empty or holds one normal per vertex, and
     ///        core::TopologyError unless every face is a triangle.
-    explicit Mesh(core::TriMesh mesh, std::vector<Vec3> normals = {});
+    explicit Mesh(core::TriMesh mesh, std::vector<core::Vec3> normals = {});
 
     const core::TriMesh& mesh() const { return mesh_; }
-    const std::vector<Vec3>& normals() const { return normals_; }
+    const std::vector<core::Vec3>& normals() const { return normals_; }
     bool has_normals() const { return !normals_.empty(); }
     /// Three vertex indices per face, in face order, counter-clockwise seen from the front.
     const std::vector<std::int32_t>& faces() const { return faces_; }
 
 private:
     core::TriMesh mesh_;
-    std::vector<Vec3> normals_;
+    std::vector<core::Vec3> normals_;
     std::vector<std::int32_t> faces_;
 };
 
@@ -56,10 +55,10 @@ struct SphereBuffers {
 };
 
 /// A read-only (n, 3) float64 view of `n` packed Vec3s owned by `owner`.
-py::array vec3_view(const Vec3* data, std::size_t n, py::handle owner);
+py::array vec3_view(const core::Vec3* data, std::size_t n, py::handle owner);
 
 /// `v` as a writable (n, 3) float64 array that takes over its storage (no copy).
-py::array vec3_array(std::vector<Vec3>&& v);
+py::array vec3_array(std::vector<core::Vec3>&& v);
 
 /// `array` as a C-contiguous (n, 3) float64 array: the same object when it already is one,
 /// else one converted copy. Real (float or integer) dtypes only.
@@ -73,7 +72,7 @@ py::array_t<std::int64_t, py::array::c_style> as_triangles(const py::object& arr
                                                            const char* what);
 
 /// `array` as n packed Vec3s (one copy), checked as by `as_points` and to have `n` rows.
-std::vector<Vec3> as_vec3s(const py::object& array, std::size_t n, const char* what);
+std::vector<core::Vec3> as_vec3s(const py::object& array, std::size_t n, const char* what);
 
 /// `image` as an (H, W, 3) uint8 array that takes over its pixels (no copy). In
 /// bind_raster.cpp, so only with the raster module.

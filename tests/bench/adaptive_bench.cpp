@@ -1,7 +1,7 @@
 // Adaptive (view-dependent, red–green) against uniform spheres, side by side in one run:
 // a unit sphere seen from 3 radii at 512², 1080p and 4K, and close-ups from 1.2 radii where it
 // fills the frame. For each, the uniform level `subdivkit sphere --pixels` picks (its diameter
-// on screen; the flat path, analytic normals) and the adaptive mesh for the same target
+// on screen; the direct path, analytic normals) and the adaptive mesh for the same target
 // (0.5 px; "strict": the same bound inside the silhouette, "phong": 4 px inside, see
 // view::ViewTarget::interior_pixel_error). Time per iteration = generate + render (one render
 // thread); counters: faces, gen_ms, render_ms, err_px (the criterion's worst over visible faces,

@@ -625,13 +625,13 @@ TEST(CliSpherePreview, DefaultAndSceneFilePreviews) {
     expect_one_line_error(bad, "missing.json");
 }
 
-// --generic builds through OpenMesh and gives the flat path's file; --threads 2 gives the
-// one-thread file (octahedron level 8: 2^19 faces, where the flat path starts using 2).
+// --generic builds through OpenMesh and gives the direct path's file; --threads 2 gives the
+// one-thread file (octahedron level 8: 2^19 faces, where the direct path starts using 2).
 TEST(CliSphere, GenericAndThreadsGiveTheSameFile) {
     const auto dir = scratch_dir();
-    ASSERT_EQ(run({"sphere", "--level", "4", "-o", "flat.glb"}, dir, dir).status, 0);
+    ASSERT_EQ(run({"sphere", "--level", "4", "-o", "direct.glb"}, dir, dir).status, 0);
     ASSERT_EQ(run({"sphere", "--level", "4", "--generic", "-o", "generic.glb"}, dir, dir).status, 0);
-    EXPECT_EQ(slurp(dir / "flat.glb"), slurp(dir / "generic.glb"));
+    EXPECT_EQ(slurp(dir / "direct.glb"), slurp(dir / "generic.glb"));
     const auto one = run({"sphere", "--base", "octahedron", "--level", "8", "--threads", "1", "-o", "t1.glb"}, dir, dir);
     const auto two = run({"sphere", "--base", "octahedron", "--level", "8", "--threads", "2", "-o", "t2.glb"}, dir, dir);
     ASSERT_EQ(one.status, 0) << one.err;

@@ -13,7 +13,7 @@
 #include <vector>
 
 using namespace subdivkit;
-using metrics::Vec3;
+using core::Vec3;
 
 TEST(AngleBetween, UsesTheStableFormNearZero) {
     // acos(cos 1e-9) is 0 in double precision; atan2 keeps the angle.

@@ -11,7 +11,7 @@
 
 using namespace subdivkit;
 using metrics::Triangle;
-using metrics::Vec3;
+using core::Vec3;
 
 TEST(TriangleShape, EquilateralIsOne) {
     const Triangle t{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, std::sqrt(3.0) / 2, 0)};

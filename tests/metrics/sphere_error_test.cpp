@@ -14,7 +14,7 @@
 using namespace subdivkit;
 using metrics::SurfaceDeviation;
 using metrics::Triangle;
-using metrics::Vec3;
+using core::Vec3;
 
 namespace {
 

@@ -16,7 +16,7 @@
 
 using namespace subdivkit;
 using stress::Geometry;
-using stress::Vec3;
+using core::Vec3;
 
 namespace {
 

@@ -154,7 +154,7 @@ TYPED_TEST(Adaptive, OneRedFaceClosesItsNeighboursGreen) {
     const auto c = test::check_conformity(m);
     EXPECT_TRUE(c.ok()) << c.summary();
     EXPECT_EQ(c.euler, 2);
-    EXPECT_NEAR(c.signed_volume, core::signed_volume(base), 1e-6);  // flat: the same solid
+    EXPECT_NEAR(c.signed_volume, core::signed_volume(base), 1e-6);  // unprojected: the same solid
 }
 
 // Selecting everything up to level L gives exactly the uniform level L: same triangles, same
@@ -202,7 +202,7 @@ TYPED_TEST(Adaptive, PartialRefinementUsesTheUniformVerticesAndKeepsItsAngles) {
 
 // Without projection, hanging midpoints would lie exactly on the coarse edges: the geometric
 // T-junction search finds none, on closed meshes and on a mesh with boundary.
-TYPED_TEST(Adaptive, FlatRefinementHasNoTJunctions) {
+TYPED_TEST(Adaptive, UnprojectedRefinementHasNoTJunctions) {
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
         auto cube = test::triangulated_cube<TypeParam>();
         const double volume = core::signed_volume(cube);
@@ -211,7 +211,7 @@ TYPED_TEST(Adaptive, FlatRefinementHasNoTJunctions) {
         EXPECT_TRUE(c.ok()) << "seed " << seed << ": " << c.summary();
         EXPECT_EQ(c.t_junctions, 0u);
         EXPECT_EQ(c.euler, 2);
-        EXPECT_NEAR(c.signed_volume, volume, 1e-5);  // flat refinement keeps the solid
+        EXPECT_NEAR(c.signed_volume, volume, 1e-5);  // unprojected refinement keeps the solid
 
         auto patch = test::grid_patch<TypeParam>(3);
         subdiv::adaptive_midpoint(patch, HalfSpace{1.5}, {}, {.max_level = 4});

@@ -3,6 +3,8 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 
+#include "subdivkit/core/vec3.h"
+
 #include <concepts>
 
 namespace subdivkit::core {

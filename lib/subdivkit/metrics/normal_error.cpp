@@ -10,6 +10,8 @@
 
 namespace subdivkit::metrics {
 
+using core::Vec3;
+
 namespace {
 
 struct Accumulator {

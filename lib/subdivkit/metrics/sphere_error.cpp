@@ -18,6 +18,8 @@
 
 namespace subdivkit::metrics {
 
+using core::Vec3;
+
 namespace {
 
 Vec3 closest_on_segment(const Vec3& p, const Vec3& a, const Vec3& b) {

@@ -10,7 +10,7 @@ namespace subdivkit::metrics {
 /// The point of triangle (a, b, c) nearest to `p` (exact up to rounding: the foot of the
 /// perpendicular when it falls inside the triangle, else the nearest point of an edge or a
 /// corner). A degenerate triangle is handled as the segment or point it is.
-Vec3 closest_point_on_triangle(const Vec3& p, const Triangle& t);
+core::Vec3 closest_point_on_triangle(const core::Vec3& p, const Triangle& t);
 
 /// Smallest and largest distance from `p` to the points of a triangle.
 struct DistanceRange {
@@ -18,7 +18,7 @@ struct DistanceRange {
 };
 /// The nearest distance is |p − closest_point_on_triangle|; the farthest is at a corner, since
 /// the distance is convex on the triangle.
-DistanceRange distance_range(const Vec3& p, const Triangle& t);
+DistanceRange distance_range(const core::Vec3& p, const Triangle& t);
 
 /// The exact largest radial deviation |‖x − c‖ − r| over all points x of the triangle. The
 /// distances from c over a triangle fill the interval [nearest, farthest], so this is
@@ -26,7 +26,7 @@ DistanceRange distance_range(const Vec3& p, const Triangle& t);
 double triangle_deviation(const Triangle& t, const core::Sphere& sphere);
 
 /// Largest |‖v − c‖ − r| over the points (vertices); 0 for none.
-double max_vertex_deviation(std::span<const Vec3> points, const core::Sphere& sphere);
+double max_vertex_deviation(std::span<const core::Vec3> points, const core::Sphere& sphere);
 
 /// Largest triangle_deviation over the triangles (the mesh-to-sphere one-sided Hausdorff
 /// distance); 0 for none.
@@ -62,7 +62,7 @@ Hausdorff hausdorff_to_sphere(std::span<const Triangle> triangles, const core::S
                               int samples = 4096);
 
 /// Distance from `p` to the nearest point of any triangle (brute force over the span).
-double distance_to_triangles(const Vec3& p, std::span<const Triangle> triangles);
+double distance_to_triangles(const core::Vec3& p, std::span<const Triangle> triangles);
 
 /// Area and enclosed volume against the sphere's 4πr² and 4/3·πr³.
 struct AreaVolume {
@@ -89,7 +89,7 @@ struct SphereErrorOptions {
     int hausdorff_samples = 4096;  ///< see hausdorff_to_sphere
 };
 
-SphereError sphere_error(std::span<const Vec3> points, std::span<const Triangle> triangles,
+SphereError sphere_error(std::span<const core::Vec3> points, std::span<const Triangle> triangles,
                          const core::Sphere& sphere, const SphereErrorOptions& opts = {});
 
 /// All of the above for an OpenMesh mesh, taken as given.

@@ -8,9 +8,8 @@
 
 namespace subdivkit::metrics {
 
-using Vec3 = OpenMesh::Vec3d;
 /// A triangle's corners in double precision, in face order.
-using Triangle = std::array<Vec3, 3>;
+using Triangle = std::array<core::Vec3, 3>;
 
 /// The mesh's triangles as corner triples, converted to double precision, in face order.
 /// Metrics work on these, so they take the mesh as given and never assume how it was made.

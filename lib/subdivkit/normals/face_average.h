@@ -8,8 +8,6 @@
 
 namespace subdivkit::normals {
 
-using Vec3 = OpenMesh::Vec3d;
-
 /// How adjacent faces are weighted when their normals are averaged at a vertex.
 enum class Weighting {
     uniform,  ///< every face's unit normal counts once
@@ -26,14 +24,15 @@ Weighting parse_weighting(std::string_view name);
 /// Unit normal of each face, normalize((B − A) × (C − A)) in double precision; (0, 0, 0) for a
 /// face of zero area. Indexed by face.
 template <core::OpenMeshMesh Mesh>
-std::vector<Vec3> face_normals(const Mesh& mesh) {
-    std::vector<Vec3> out(mesh.n_faces(), Vec3(0.0));
+std::vector<core::Vec3> face_normals(const Mesh& mesh) {
+    std::vector<core::Vec3> out(mesh.n_faces(), core::Vec3(0.0));
     for (auto f : mesh.faces()) {
         auto h = mesh.halfedge_handle(f);
-        const Vec3 a = core::to_vec3d(mesh.point(mesh.from_vertex_handle(h)));
-        const Vec3 b = core::to_vec3d(mesh.point(mesh.to_vertex_handle(h)));
-        const Vec3 c = core::to_vec3d(mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))));
-        const Vec3 n = OpenMesh::cross(b - a, c - a);
+        const auto a = core::to_vec3d(mesh.point(mesh.from_vertex_handle(h)));
+        const auto b = core::to_vec3d(mesh.point(mesh.to_vertex_handle(h)));
+        const auto c =
+            core::to_vec3d(mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))));
+        const core::Vec3 n = OpenMesh::cross(b - a, c - a);
         const double len = n.norm();
         if (len > 0.0) out[f.idx()] = n / len;
     }
@@ -46,10 +45,10 @@ namespace detail {
 /// face's corners are read through its halfedges in the face-vertex circulator's order
 /// (from the target of `halfedge_handle(f)`), without the circulator.
 template <Weighting W, core::OpenMeshMesh Mesh>
-void accumulate_vertex_normals(const Mesh& mesh, std::vector<Vec3>& sum) {
+void accumulate_vertex_normals(const Mesh& mesh, std::vector<core::Vec3>& sum) {
     for (auto f : mesh.faces()) {
         int idx[3];
-        Vec3 p[3];
+        core::Vec3 p[3];
         auto h = mesh.halfedge_handle(f);
         for (int k = 0; k < 3; ++k) {
             const auto v = mesh.to_vertex_handle(h);
@@ -57,20 +56,20 @@ void accumulate_vertex_normals(const Mesh& mesh, std::vector<Vec3>& sum) {
             p[k] = core::to_vec3d(mesh.point(v));
             h = mesh.next_halfedge_handle(h);
         }
-        const Vec3 face_cross = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
+        const core::Vec3 face_cross = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
         const double twice_area = face_cross.norm();
         if (!(twice_area > 0.0)) continue;
         if constexpr (W == Weighting::uniform) {
-            const Vec3 unit = face_cross / twice_area;
+            const core::Vec3 unit = face_cross / twice_area;
             for (int c = 0; c < 3; ++c) sum[idx[c]] += unit;
         } else if constexpr (W == Weighting::area) {
             for (int c = 0; c < 3; ++c) sum[idx[c]] += face_cross;
         } else {
-            const Vec3 unit = face_cross / twice_area;
+            const core::Vec3 unit = face_cross / twice_area;
             for (int c = 0; c < 3; ++c) {
-                const Vec3 e1 = p[(c + 1) % 3] - p[c], e2 = p[(c + 2) % 3] - p[c];
+                const core::Vec3 e1 = p[(c + 1) % 3] - p[c], e2 = p[(c + 2) % 3] - p[c];
                 if constexpr (W == Weighting::angle) {
-                    const Vec3 x = OpenMesh::cross(e1, e2);
+                    const core::Vec3 x = OpenMesh::cross(e1, e2);
                     sum[idx[c]] += std::atan2(x.norm(), OpenMesh::dot(e1, e2)) * unit;
                 } else {
                     const double l = e1.sqrnorm() * e2.sqrnorm();
@@ -88,8 +87,8 @@ void accumulate_vertex_normals(const Mesh& mesh, std::vector<Vec3>& sum) {
 /// a vertex with no face of non-zero area (or no face at all) gets (0, 0, 0), never NaN.
 /// Indexed by vertex. Faces must be triangles (of a polygon, the first three corners count).
 template <core::OpenMeshMesh Mesh>
-std::vector<Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
-    std::vector<Vec3> sum(mesh.n_vertices(), Vec3(0.0));
+std::vector<core::Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
+    std::vector<core::Vec3> sum(mesh.n_vertices(), core::Vec3(0.0));
     switch (weighting) {
         case Weighting::uniform: detail::accumulate_vertex_normals<Weighting::uniform>(mesh, sum); break;
         case Weighting::area: detail::accumulate_vertex_normals<Weighting::area>(mesh, sum); break;
@@ -98,7 +97,7 @@ std::vector<Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
     }
     for (auto& n : sum) {
         const double len = n.norm();
-        n = len > 0.0 && std::isfinite(len) ? n / len : Vec3(0.0);
+        n = len > 0.0 && std::isfinite(len) ? n / len : core::Vec3(0.0);
     }
     return sum;
 }

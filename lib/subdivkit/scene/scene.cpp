@@ -37,7 +37,7 @@ constexpr std::array<std::pair<std::string_view, Interpolation>, 2> interpolatio
 constexpr std::array<std::pair<std::string_view, Cull>, 3> cull_names{
     {{"back", Cull::back}, {"front", Cull::front}, {"none", Cull::none}}};
 
-void read_image(const json& j, const std::string& path, Image& out) {
+void read_image(const json& j, const std::string& path, ImageSettings& out) {
     require_object(j, path);
     check_keys(j, path, {"width", "height", "background"});
     if (j.contains("width")) out.width = integer(j["width"], key(path, "width"));

@@ -22,7 +22,9 @@ namespace subdivkit::scene {
 /// Colours are linear RGB; reflectivities and light colours are ≥ 0 (not capped at 1).
 using Color = glm::dvec3;
 
-struct Image {
+/// The scene file's `image` key: the size and background of the picture to make (the pixels
+/// themselves are a raster::Image).
+struct ImageSettings {
     int width = 512;   // pixels, 1 … max_image_side
     int height = 512;  // pixels, 1 … max_image_side
     Color background{0.0, 0.0, 0.0};  // each in [0, 1]
@@ -135,7 +137,7 @@ inline constexpr int max_image_side = 16384;
 inline constexpr int max_ssaa = 8;
 
 struct Scene {
-    Image image;
+    ImageSettings image;
     Camera camera;
     Shading shading = Shading::phong;
     /// Empty: `reflect` under phong, `halfway` otherwise (see specular_model()).

@@ -34,7 +34,7 @@ namespace subdivkit::sphere {
 
 namespace {
 
-using Vec3 = OpenMesh::Vec3d;
+using core::Vec3;
 
 struct LevelCounts {
     std::uint64_t v, e, f;

@@ -23,6 +23,8 @@
 
 namespace subdivkit::stress {
 
+using core::Vec3;
+
 namespace {
 
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;

@@ -16,13 +16,12 @@
 
 namespace subdivkit::stress {
 
-using Vec3 = OpenMesh::Vec3d;
 using Face = std::array<int, 3>;
 
 /// A mesh as plain arrays: points converted exactly to double, faces as corner triples in face
 /// order (counter-clockwise seen from the front).
 struct Geometry {
-    std::vector<Vec3> points;
+    std::vector<core::Vec3> points;
     std::vector<Face> faces;
 };
 
@@ -37,7 +36,7 @@ struct FaceClasses {
                                  ///< (its normal points inward or the plane passes through it)
 };
 /// \throw core::InvalidInput for a corner index out of range.
-FaceClasses classify_faces(const Geometry& g, const Vec3& centre);
+FaceClasses classify_faces(const Geometry& g, const core::Vec3& centre);
 
 /// Combinatorial structure, from the corner triples alone.
 struct TopologyCheck {
@@ -56,7 +55,7 @@ std::size_t count_self_intersections(const Geometry& g);
 
 /// max over vertices of |‖v − c‖ − r| / r, evaluated in long double (64-bit significand), so the
 /// measurement itself adds far less error than the double values it judges.
-double max_relative_radial_error(std::span<const Vec3> points, const core::Sphere& sphere);
+double max_relative_radial_error(std::span<const core::Vec3> points, const core::Sphere& sphere);
 
 /// The smallest interior angle over the faces, in degrees (the angle opposite each face's
 /// shortest side, in the atan2 form). 0 for a face with a zero-length side; 180 for no faces.

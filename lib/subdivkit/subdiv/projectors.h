@@ -23,7 +23,7 @@ concept SurfaceProjector = Projector<P> && requires(const P& project, const Open
     { project.normal(p) } -> std::convertible_to<OpenMesh::Vec3d>;
 };
 
-/// Leaves new vertices where the rule put them (plain, flat subdivision).
+/// Leaves new vertices where the rule put them (plain, unprojected subdivision).
 struct NoProjection {
     OpenMesh::Vec3d operator()(const OpenMesh::Vec3d& p) const { return p; }
 };

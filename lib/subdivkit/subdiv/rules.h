@@ -1,36 +1,33 @@
 #pragma once
 
 #include "subdivkit/core/error.h"
-
-#include <OpenMesh/Core/Geometry/VectorT.hh>
+#include "subdivkit/core/vec3.h"
 
 #include <concepts>
 
 namespace subdivkit::subdiv {
 
-using Vec3 = OpenMesh::Vec3d;
-
 /// Places the new vertex of an edge from its two end points (double precision).
 template <class R>
-concept EdgeRule = requires(const R& rule, const Vec3& a) {
-    { rule(a, a) } -> std::convertible_to<Vec3>;
+concept EdgeRule = requires(const R& rule, const core::Vec3& a) {
+    { rule(a, a) } -> std::convertible_to<core::Vec3>;
 };
 
 /// Places the new vertex of a triangle from its three corners (double precision).
 template <class R>
-concept FaceRule = requires(const R& rule, const Vec3& a) {
-    { rule(a, a, a) } -> std::convertible_to<Vec3>;
+concept FaceRule = requires(const R& rule, const core::Vec3& a) {
+    { rule(a, a, a) } -> std::convertible_to<core::Vec3>;
 };
 
 /// The midpoint (a + b) / 2: one rounding per component, symmetric in a and b.
 struct EdgeMidpoint {
-    Vec3 operator()(const Vec3& a, const Vec3& b) const { return 0.5 * (a + b); }
+    core::Vec3 operator()(const core::Vec3& a, const core::Vec3& b) const { return 0.5 * (a + b); }
 };
 
 /// The centroid (a + b + c) / 3, formed relative to `a` so that a triangle far from the
 /// origin loses no more digits than its own size demands.
 struct Centroid {
-    Vec3 operator()(const Vec3& a, const Vec3& b, const Vec3& c) const {
+    core::Vec3 operator()(const core::Vec3& a, const core::Vec3& b, const core::Vec3& c) const {
         return a + ((b - a) + (c - a)) / 3.0;
     }
 };
@@ -42,8 +39,8 @@ struct Centroid {
 /// a well-defined point on its longest side.
 /// \throw core::InvalidInput for a zero-perimeter triangle (all three corners equal).
 struct Incenter {
-    Vec3 operator()(const Vec3& a, const Vec3& b, const Vec3& c) const {
-        const Vec3 ab = b - a, ac = c - a;
+    core::Vec3 operator()(const core::Vec3& a, const core::Vec3& b, const core::Vec3& c) const {
+        const core::Vec3 ab = b - a, ac = c - a;
         const double la = (c - b).norm(), lb = ac.norm(), lc = ab.norm();
         const double perimeter = la + lb + lc;
         if (!(perimeter > 0.0))

@@ -19,6 +19,8 @@
 
 namespace subdivkit::view {
 
+using core::Vec3;
+
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;

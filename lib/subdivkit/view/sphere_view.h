@@ -16,7 +16,6 @@
 
 namespace subdivkit::view {
 
-using Vec3 = OpenMesh::Vec3d;
 using metrics::Triangle;
 
 /// What a refined face must achieve on screen.
@@ -84,14 +83,14 @@ public:
     double screen_diameter() const;
 
 private:
-    Vec3 to_world(const Vec3& p) const;
-    void patch_directions(const Triangle& t, Vec3 (&dir)[3]) const;
+    core::Vec3 to_world(const core::Vec3& p) const;
+    void patch_directions(const Triangle& t, core::Vec3 (&dir)[3]) const;
 
     ViewTarget target_;
     core::Sphere sphere_;        // object space
     glm::dmat4 model_{1.0};
     double scale_ = 1.0;         // world length / object length
-    Vec3 center_w_, eye_, forward_;
+    core::Vec3 center_w_, eye_, forward_;
     double radius_w_ = 1.0, near_ = 0.1, focal_ = 1.0;
     double planes_[6][4] = {};   // world space, unit normals, inside where n·p + d ≥ 0
 };
