@@ -62,12 +62,7 @@ TEST(Buffers, EveryFlatArrayWalkSeesTheSameCornersAndRefusesAQuad) {
         }
 
     // A quad, named in the error by the caller's name.
-    OpenMesh::PolyMesh_ArrayKernelT<core::DoubleTraits> quad;
-    std::vector<decltype(quad)::VertexHandle> v;
-    for (const auto& p : {OpenMesh::Vec3d(0, 0, 0), OpenMesh::Vec3d(1, 0, 0),
-                          OpenMesh::Vec3d(1, 1, 0), OpenMesh::Vec3d(0, 1, 0)})
-        v.push_back(quad.add_vertex(p));
-    quad.add_face(v);
+    const auto quad = test::unit_quad();
     try {
         (void)core::corner_indices_of(quad, "who");
         FAIL() << "a quad was accepted";

@@ -41,11 +41,7 @@ TEST(Topology, TwoTrianglesSharingOneVertexAreNonManifold) {
 }
 
 TEST(Topology, QuadFaceIsRejected) {
-    OpenMesh::PolyMesh_ArrayKernelT<core::DoubleTraits> m;
-    using P = core::TriMesh::Point;
-    auto a = m.add_vertex(P(0, 0, 0)), b = m.add_vertex(P(1, 0, 0));
-    auto c = m.add_vertex(P(1, 1, 0)), d = m.add_vertex(P(0, 1, 0));
-    m.add_face(std::vector{a, b, c, d});
+    const auto m = test::unit_quad();
     EXPECT_THROW(core::require_triangle_manifold(m, "test"), core::TopologyError);
 }
 

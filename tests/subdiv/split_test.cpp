@@ -246,11 +246,7 @@ TYPED_TEST(SplitKernel, ThrowingUserProjectorLeavesMeshUnchanged) {
 }
 
 TEST(SplitKernelPoly, QuadFaceIsRejected) {
-    OpenMesh::PolyMesh_ArrayKernelT<core::DoubleTraits> m;
-    using P = core::TriMesh::Point;
-    auto a = m.add_vertex(P(0, 0, 0)), b = m.add_vertex(P(1, 0, 0));
-    auto c = m.add_vertex(P(1, 1, 0)), d = m.add_vertex(P(0, 1, 0));
-    m.add_face(std::vector{a, b, c, d});
+    auto m = test::unit_quad();
     EXPECT_THROW(subdiv::midpoint_1to4(m), core::TopologyError);
     EXPECT_THROW(subdiv::centroid_1to3(m), core::TopologyError);
     EXPECT_EQ(m.n_faces(), 1u);

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace subdivkit::test {
 
@@ -15,6 +16,17 @@ Mesh right_triangle() {
     Mesh m;
     auto a = m.add_vertex(P(0, 0, 0)), b = m.add_vertex(P(4, 0, 0)), c = m.add_vertex(P(0, 3, 0));
     m.add_face(a, b, c);
+    return m;
+}
+
+/// One quad, the unit square in the z = 0 plane, as a double PolyMesh: the input every
+/// triangles-only operator must refuse.
+inline OpenMesh::PolyMesh_ArrayKernelT<core::DoubleTraits> unit_quad() {
+    OpenMesh::PolyMesh_ArrayKernelT<core::DoubleTraits> m;
+    using P = core::TriMesh::Point;
+    auto a = m.add_vertex(P(0, 0, 0)), b = m.add_vertex(P(1, 0, 0));
+    auto c = m.add_vertex(P(1, 1, 0)), d = m.add_vertex(P(0, 1, 0));
+    m.add_face(std::vector{a, b, c, d});
     return m;
 }
 
