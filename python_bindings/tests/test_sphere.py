@@ -143,13 +143,15 @@ def test_byte_comparison_can_fail(run_cli, tmp_path):
 
 
 def test_direct_buffers_are_the_generic_mesh_in_float32():
-    """The direct path (no connectivity) against sphere()'s double mesh, an independent build."""
+    """The direct path (no connectivity) against sphere()'s double mesh, an independent build:
+    the same positions and triangles, normals within 1 float ulp (the direct path writes the
+    direction it projected along, the generic one the normal of the projected point)."""
     fast = subdivkit.sphere_buffers(level=5, base="icosahedron", radius=3.0)
     mesh = subdivkit.sphere(level=5, base="icosahedron", radius=3.0)
     assert fast.path == "direct" and (fast.scheme, fast.base, fast.level) == ("midpoint", "icosahedron", 5)
     assert fast.positions.dtype == np.float32 and fast.indices.dtype == np.uint32
     np.testing.assert_array_equal(fast.positions, mesh.positions.astype(np.float32))
-    np.testing.assert_array_equal(fast.normals, mesh.normals.astype(np.float32))
+    np.testing.assert_array_max_ulp(fast.normals, mesh.normals.astype(np.float32), maxulp=1)
     np.testing.assert_array_equal(fast.indices, mesh.faces)
     assert not fast.positions.flags.writeable
     assert subdivkit.sphere_buffers(level=2, normals="none").normals is None

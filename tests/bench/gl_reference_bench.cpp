@@ -85,7 +85,7 @@ const core::MeshBuffers& sphere_level6() {
     return buffers;
 }
 
-/// The same construction at level 10, through the direct path (bit-identical to the generic one).
+/// The same construction at level 10, through the direct path (the generic one's mesh, normals to 1 ulp).
 const core::MeshBuffers& sphere_4m() {
     static const core::MeshBuffers buffers =
         sphere::direct_sphere({.base = shapes::Base::tetrahedron, .level = 10, .threads = 2});

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "progress.h"
+#include "support/agreement.h"
 #include "support/inscribed_triangle.h"
 #include "support/process.h"
 #include "support/test_dirs.h"
@@ -625,13 +626,17 @@ TEST(CliSpherePreview, DefaultAndSceneFilePreviews) {
     expect_one_line_error(bad, "missing.json");
 }
 
-// --generic builds through OpenMesh and gives the direct path's file; --threads 2 gives the
+// --generic builds through OpenMesh and gives the direct path's mesh (the same triangles and
+// positions, normals within 1 float ulp: support/agreement.h); --threads 2 gives the
 // one-thread file (octahedron level 8: 2^19 faces, where the direct path starts using 2).
 TEST(CliSphere, GenericAndThreadsGiveTheSameFile) {
     const auto dir = scratch_dir();
     ASSERT_EQ(run({"sphere", "--level", "4", "-o", "direct.glb"}, dir, dir).status, 0);
     ASSERT_EQ(run({"sphere", "--level", "4", "--generic", "-o", "generic.glb"}, dir, dir).status, 0);
-    EXPECT_EQ(slurp(dir / "direct.glb"), slurp(dir / "generic.glb"));
+    const auto agree = test::agreement(io::read_gltf(dir / "direct.glb"),
+                                       io::read_gltf(dir / "generic.glb"));
+    EXPECT_TRUE(agree.ok()) << agree.max_normal_ulps << " ulp, " << agree.normals_differing
+                            << " normal components differ";
     const auto one = run({"sphere", "--base", "octahedron", "--level", "8", "--threads", "1", "-o", "t1.glb"}, dir, dir);
     const auto two = run({"sphere", "--base", "octahedron", "--level", "8", "--threads", "2", "-o", "t2.glb"}, dir, dir);
     ASSERT_EQ(one.status, 0) << one.err;

@@ -6,11 +6,13 @@
 #include "subdivkit/normals/analytic.h"
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/subdivide.h"
+#include "support/agreement.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <span>
 
 using namespace subdivkit;
@@ -34,17 +36,23 @@ core::MeshBuffers generic_sphere(Base base, int level, const core::Sphere& spher
     return core::to_indexed_buffers(mesh, n);
 }
 
-template <class T>
-bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
-    // memcmp must not see the null data() of an empty vector (UBSan: nonnull argument).
-    return a.size() == b.size() &&
-           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
+using test::same_bits;
 
 void expect_identical(const core::MeshBuffers& a, const core::MeshBuffers& b) {
     EXPECT_TRUE(same_bits(a.positions, b.positions)) << "positions differ";
     EXPECT_TRUE(same_bits(a.normals, b.normals)) << "normals differ";
     EXPECT_TRUE(same_bits(a.indices, b.indices)) << "indices differ";
+}
+
+/// The agreement the two paths owe each other (support/agreement.h): indices and positions
+/// bit for bit, normals within 1 float ulp. Returns how many normal components differ.
+std::size_t expect_agreement(const core::MeshBuffers& direct, const core::MeshBuffers& generic) {
+    const auto g = test::agreement(direct, generic);
+    EXPECT_TRUE(g.same_indices) << "indices differ";
+    EXPECT_TRUE(g.same_positions) << "positions differ";
+    EXPECT_TRUE(g.same_normal_count) << "normal counts differ";
+    EXPECT_LE(g.max_normal_ulps, 1u) << g.normals_differing << " normal components differ";
+    return g.normals_differing;
 }
 
 std::uint64_t base_faces(Base b) { return b == Base::tetrahedron ? 4 : b == Base::octahedron ? 8 : 20; }
@@ -53,14 +61,39 @@ std::uint64_t base_faces(Base b) { return b == Base::tetrahedron ? 4 : b == Base
 
 class DirectSphereLevels : public ::testing::TestWithParam<Base> {};
 
-TEST_P(DirectSphereLevels, BitIdenticalToTheGenericOperatorAfterFloatRounding) {
+TEST_P(DirectSphereLevels, AgreesWithTheGenericOperatorToOneFloatUlp) {
     const Base base = GetParam();
+    std::size_t differing = 0, components = 0;
     for (int level = 0; level <= 6; ++level) {
         SCOPED_TRACE(testing::Message() << shapes::to_string(base) << " level " << level);
         const auto want = generic_sphere(base, level, core::unit_sphere(), true);
         const auto got = sphere::direct_sphere({.base = base, .level = level});
-        expect_identical(got, want);
+        differing += expect_agreement(got, want);
+        components += got.normals.size();
     }
+    // The two normals are the nearest floats to the same exact normal but for rounding-boundary
+    // cases: measured, none differ (of 3.3·10⁴, 6.6·10⁴ and 1.6·10⁵ components from the
+    // tetrahedron, octahedron and icosahedron); the bound allows 3, 6 and 16.
+    RecordProperty("normals_differing", std::to_string(differing));
+    EXPECT_LE(double(differing), 1e-4 * double(components));
+}
+
+// Negative control: one normal component moved by 2 ulp, or one position by 1 ulp, is caught.
+TEST(DirectSphere, AgreementCatchesTwoUlpNormalsAndOneUlpPositions) {
+    const auto want = generic_sphere(Base::octahedron, 3, core::unit_sphere(), true);
+    auto got = sphere::direct_sphere({.base = Base::octahedron, .level = 3});
+    ASSERT_TRUE(test::agreement(got, want).ok());
+    auto worse = got;
+    float& n = worse.normals[7];
+    n = std::nextafter(std::nextafter(n, 2.0f), 2.0f);
+    EXPECT_EQ(test::agreement(worse, want).max_normal_ulps, 2u);
+    EXPECT_FALSE(test::agreement(worse, want).ok());
+    worse = got;
+    worse.positions[5] = std::nextafter(worse.positions[5], 2.0f);
+    EXPECT_FALSE(test::agreement(worse, want).ok());
+    EXPECT_EQ(test::float_ulps(0.0f, -0.0f), 0u);
+    EXPECT_EQ(test::float_ulps(-std::numeric_limits<float>::denorm_min(),
+                               std::numeric_limits<float>::denorm_min()), 2u);
 }
 
 TEST_P(DirectSphereLevels, TwoThreadsGiveTheSameBitsAsOne) {
@@ -104,7 +137,7 @@ TEST(DirectSphere, OffCentreSphereMatchesTheGenericOperator) {
         const auto want = generic_sphere(Base::icosahedron, level, s, true);
         const auto got = sphere::direct_sphere({.base = Base::icosahedron, .level = level, .sphere = s,
                                             .threads = 2});
-        expect_identical(got, want);
+        expect_agreement(got, want);
     }
 }
 

@@ -11,6 +11,7 @@
 #include "subdivkit/normals/face_average.h"
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/subdivide.h"
+#include "support/agreement.h"
 
 #include <gtest/gtest.h>
 
@@ -96,9 +97,10 @@ TEST(SpherePipeline, PicksTheDirectPathForMidpointWithAnalyticOrNoNormalsOnly) {
     EXPECT_EQ(path(Scheme::centroid, Normals::analytic, false), sphere::Path::generic);
 }
 
-// The agreement the two paths owe each other: the same bits, for every base, level, radius
-// and normals the direct path takes (a request differs only in force_generic).
-TEST(SpherePipeline, DirectAndGenericPathsGiveTheSameBits) {
+// The agreement the two paths owe each other (support/agreement.h: the same triangles and
+// positions bit for bit, normals within 1 float ulp), for every base, level, radius and
+// normals the direct path takes (a request differs only in force_generic).
+TEST(SpherePipeline, DirectAndGenericPathsAgree) {
     for (Base base : {Base::tetrahedron, Base::octahedron, Base::icosahedron})
         for (int level : {0, 1, 3, 5})
             for (Normals n : {Normals::analytic, Normals::none})
@@ -111,7 +113,8 @@ TEST(SpherePipeline, DirectAndGenericPathsGiveTheSameBits) {
                     const auto generic = sphere::run(r);
                     ASSERT_EQ(direct.plan.path, sphere::Path::direct);
                     ASSERT_EQ(generic.plan.path, sphere::Path::generic);
-                    EXPECT_TRUE(same_buffers(direct.buffers, generic.buffers));
+                    const auto agree = test::agreement(direct.buffers, generic.buffers);
+                    EXPECT_TRUE(agree.ok()) << agree.max_normal_ulps << " ulp";
                 }
 }
 

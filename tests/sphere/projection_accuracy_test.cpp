@@ -140,3 +140,49 @@ TEST(ProjectionAccuracy, DirectPathNormalsAreTheNearestFloatsToTheExactNormal) {
     EXPECT_LE(worst, 0.5 + 1e-6);
     EXPECT_LE(double(not_nearest), 1e-5 * double(total));
 }
+
+namespace {
+
+/// |got − exact| in float ulps of the exact value (ulp(x) = 2^(e − 23) for x in [2^e, 2^(e+1))).
+double float_ulps_off(float got, long double exact) {
+    const long double a = std::fabs(exact);
+    if (a == 0) return got == 0 ? 0.0 : std::numeric_limits<double>::infinity();
+    const long double ulp = std::ldexp(1.0L, std::ilogb(a) - 23);
+    return double(std::fabs(static_cast<long double>(got) - exact) / ulp);
+}
+
+/// Worst float-ulp error of `normal(q)` against q/‖q‖ in long double over random points.
+template <class Normalise>
+double worst_float_normal(const Normalise& normal, unsigned seed) {
+    double worst = 0;
+    for (const V& q : random_points(200000, 1.0, V(0, 0, 0), seed)) {
+        const Exact e = exact(q, core::unit_sphere());
+        const V n = normal(q);
+        for (int k = 0; k < 3; ++k)
+            worst = std::max(worst, float_ulps_off(static_cast<float>(n[k]), e.n[k]));
+    }
+    return worst;
+}
+
+}  // namespace
+
+// The direct path's normal of a new vertex is the unit direction it was projected along,
+// SphereProjection::normal of the unprojected midpoint, rounded to float: within ½ float ulp
+// of the exact direction and a hair (a few double ulps, 2⁻²⁹ float ulp each) more. Negative
+// control: the same normalisation done in float arithmetic misses that bound.
+TEST(ProjectionAccuracy, DirectNormalIsTheExactDirectionToHalfAFloatUlp) {
+    const subdiv::SphereProjection project;
+    const double ours = worst_float_normal([&](const V& q) { return project.normal(q); }, 5);
+    RecordProperty("float_ulp", std::to_string(ours));
+    EXPECT_LE(ours, 0.5 + 1e-7);
+    EXPECT_GT(ours, 0.49) << "random points must reach a rounding boundary";
+    const double in_float = worst_float_normal(
+        [](const V& q) {
+            const float x = float(q[0]), y = float(q[1]), z = float(q[2]);
+            const float inv = 1.0f / std::sqrt(x * x + y * y + z * z);
+            return V(x * inv, y * inv, z * inv);
+        },
+        5);
+    RecordProperty("float_ulp_in_float_arithmetic", std::to_string(in_float));
+    EXPECT_GT(in_float, 0.5 + 1e-7);
+}

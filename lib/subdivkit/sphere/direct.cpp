@@ -60,28 +60,33 @@ struct NewVertex {
     std::uint32_t a, b, m;
 };
 
-/// project(rule(pos[a], pos[b])) and, when asked, project.normal(of that), rounded to float,
-/// for one new vertex: the reference the paired version below must match bit for bit.
+/// For one new vertex, rounded to float: its point project(rule(pos[a], pos[b])), the generic
+/// path's bits, and its normal u = project.normal(rule(pos[a], pos[b])), the unit direction
+/// that point was made from (project(q) is on_sphere(u)), so one square root and one division
+/// give both. The generic path takes the normal of the projected point instead: the two
+/// normals agree to 1 float ulp (tests/sphere/direct_test). The reference the paired
+/// version below must match bit for bit.
 void place_one(const NewVertex& v, const Vec3* pos, const subdiv::SphereProjection& project,
                float* out_pos, float* out_nrm) {
-    const Vec3 p = project(subdiv::EdgeMidpoint{}(pos[v.a], pos[v.b]));
+    const Vec3 u = project.normal(subdiv::EdgeMidpoint{}(pos[v.a], pos[v.b]));
+    const Vec3 p = project.on_sphere(u);
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
         core::fail<core::InvalidInput>("direct_sphere: new vertex ", v.m, " is not finite");
     float* q = out_pos + 3 * std::size_t(v.m);
     for (int k = 0; k < 3; ++k) q[k] = static_cast<float>(p[k]);
     if (out_nrm) {
-        const Vec3 n = project.normal(p);
         float* o = out_nrm + 3 * std::size_t(v.m);
-        for (int k = 0; k < 3; ++k) o[k] = static_cast<float>(n[k]);
+        for (int k = 0; k < 3; ++k) o[k] = static_cast<float>(u[k]);
     }
 }
 
 #if defined(__SSE2__)
-/// Two new vertices at once with SSE2: the very operations of EdgeMidpoint, SphereProjection
-/// and SphereProjection::normal, in their order (OpenMesh's norm() is sqrt((x² + y²) + z²),
-/// a vector times a scalar multiplies each component), one lane per vertex. IEEE arithmetic
-/// is exact per lane, so the bits equal place_one's. A pair that would throw (a point at the
-/// centre, a non-finite result) is redone by place_one, which throws the same error.
+/// Two new vertices at once with SSE2: the very operations of EdgeMidpoint,
+/// SphereProjection::normal and on_sphere, in their order (OpenMesh's norm() is
+/// sqrt((x² + y²) + z²), a vector times a scalar multiplies each component), one lane per
+/// vertex. IEEE arithmetic is exact per lane, so the bits equal place_one's. A pair that would
+/// throw (a point at the centre, a non-finite result) is redone by place_one, which throws the
+/// same error.
 void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
                const subdiv::SphereProjection& project, float* out_pos, float* out_nrm) {
     const Vec3 &a0 = pos[v0.a], &b0 = pos[v0.b], &a1 = pos[v1.a], &b1 = pos[v1.b];
@@ -97,29 +102,23 @@ void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
     sq = _mm_add_pd(sq, _mm_mul_pd(d[1], d[1]));
     sq = _mm_add_pd(sq, _mm_mul_pd(d[2], d[2]));
     const __m128d len = _mm_sqrt_pd(sq);
-    const __m128d s = _mm_div_pd(r, len);
-    __m128d p[3], e[3];
+    const __m128d inv = _mm_div_pd(one, len);
+    __m128d p[3], u[3];
     __m128d finite = _mm_cmpgt_pd(len, zero);
     for (int k = 0; k < 3; ++k) {
-        p[k] = _mm_add_pd(c[k], _mm_mul_pd(d[k], s));
+        u[k] = _mm_mul_pd(d[k], inv);
+        p[k] = _mm_add_pd(c[k], _mm_mul_pd(u[k], r));
         finite = _mm_and_pd(finite, _mm_cmpeq_pd(_mm_sub_pd(p[k], p[k]), zero));
-        e[k] = _mm_sub_pd(p[k], c[k]);
     }
-    __m128d sq2 = _mm_mul_pd(e[0], e[0]);
-    sq2 = _mm_add_pd(sq2, _mm_mul_pd(e[1], e[1]));
-    sq2 = _mm_add_pd(sq2, _mm_mul_pd(e[2], e[2]));
-    const __m128d len2 = _mm_sqrt_pd(sq2);
-    if (out_nrm) finite = _mm_and_pd(finite, _mm_cmpgt_pd(len2, zero));
     if (_mm_movemask_pd(finite) != 3) {
         place_one(v0, pos, project, out_pos, out_nrm);
         place_one(v1, pos, project, out_pos, out_nrm);
         return;
     }
     alignas(16) double pv[3][2], nv[3][2];
-    const __m128d inv2 = _mm_div_pd(one, len2);
     for (int k = 0; k < 3; ++k) {
         _mm_store_pd(pv[k], p[k]);
-        if (out_nrm) _mm_store_pd(nv[k], _mm_mul_pd(e[k], inv2));
+        _mm_store_pd(nv[k], u[k]);
     }
     float* q0 = out_pos + 3 * std::size_t(v0.m);
     float* q1 = out_pos + 3 * std::size_t(v1.m);

@@ -29,8 +29,11 @@ struct NoProjection {
 };
 
 /// Moves a point radially onto a sphere, computed relative to its centre:
-/// c + r·(p − c)/‖p − c‖. The centre-relative form keeps a small sphere far from the origin
-/// as accurate as its own coordinates allow.
+/// c + r·u with u = (p − c)·(1/‖p − c‖), the unit direction `normal(p)`: one square root and
+/// one division per point, and the projected point's unit normal comes with it (the direct
+/// sphere path writes u as the normal of every new vertex). The centre-relative form keeps a
+/// small sphere far from the origin as accurate as its own coordinates allow. Accuracy against
+/// long double: tests/sphere/projection_accuracy_test.
 struct SphereProjection {
     core::Sphere sphere;
 
@@ -52,7 +55,7 @@ struct SphereProjection {
             core::fail<core::InvalidInput>("SphereProjection: point (", p,
                                            ") is at the projection centre; its direction is "
                                            "undefined");
-        return sphere.center + d * (sphere.radius / len);
+        return on_sphere(d * (1.0 / len));
     }
 
     /// The outward unit normal at (the radial projection of) `p`: (p − c)·(1/‖p − c‖), one
@@ -65,6 +68,12 @@ struct SphereProjection {
             core::fail<core::InvalidInput>("SphereProjection::normal: point (", p,
                                            ") is at the centre");
         return d * (1.0 / len);
+    }
+
+    /// The point c + r·u of the sphere in the unit direction `u`: `operator()(p)` is
+    /// `on_sphere(normal(p))`, bit for bit.
+    OpenMesh::Vec3d on_sphere(const OpenMesh::Vec3d& u) const {
+        return sphere.center + u * sphere.radius;
     }
 };
 
