@@ -1,9 +1,10 @@
 #pragma once
 // The toolkit's one way of running a loop on several threads (raster vertices and tiles, the
-// stress configurations). Deterministic by construction: the indices are cut into chunks
-// that depend only on the count and the grain, never on the thread count, so anything
-// computed per chunk and combined in chunk order comes out the same for any number of
-// threads; a failure is reported the same way too (the lowest failing chunk's exception).
+// stress configurations, the direct sphere path's last level). Deterministic by construction:
+// the indices are cut into chunks that depend only on the count and the grain, never on the
+// thread count, so anything computed per chunk and combined in chunk order comes out the same
+// for any number of threads; a failure is reported the same way too (the lowest failing
+// chunk's exception).
 
 #include <algorithm>
 #include <atomic>

@@ -16,6 +16,7 @@
 #include "subdivkit/sphere/base.h"
 
 #include "subdivkit/core/error.h"
+#include "subdivkit/core/parallel.h"
 #include "subdivkit/subdiv/projectors.h"
 #include "subdivkit/subdiv/rules.h"
 #include "subdivkit/subdiv/split.h"
@@ -23,7 +24,6 @@
 
 #include <algorithm>
 #include <cstring>
-#include <thread>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -325,26 +325,16 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
         last_faces(rec, 0, nf);
         return;
     }
-    // Two threads: the first half of the faces writes the front half of the index array,
-    // which holds no records, reading a copy of its records; the second half runs in place.
+    // Two threads, two chunks of core::parallel_for: the first half of the faces writes the
+    // front half of the index array, which holds no records, reading a copy of its records
+    // (the second half's output overwrites them); the second half runs in place. New vertices
+    // are disjoint (each is placed by the face holding its edge's even halfedge).
     const std::uint32_t half = nf / 2;
     std::vector<std::uint32_t> front(rec, rec + 6 * std::size_t(half));
-    std::exception_ptr error;
-    std::thread helper([&] {
-        try {
-            last_faces(front.data(), 0, half);
-        } catch (...) {
-            error = std::current_exception();
-        }
+    core::parallel_for(2, 1, 2, [&](std::size_t chunk, std::size_t) {
+        if (chunk == 0) last_faces(front.data(), 0, half);
+        else last_faces(rec + 6 * std::size_t(half), half, nf);
     });
-    try {
-        last_faces(rec + 6 * std::size_t(half), half, nf);
-    } catch (...) {
-        helper.join();
-        throw;
-    }
-    helper.join();
-    if (error) std::rethrow_exception(error);
 }
 
 }  // namespace subdivkit::sphere
