@@ -452,9 +452,21 @@ TEST(GltfWrite, InvalidMeshesAreRejected) {
     long_normal.normals[0] = 2.0f;
     auto infinite = good;
     infinite.positions[7] = INFINITY;
-    for (const auto* m : {&empty, &out_of_range, &ragged, &short_normals, &long_normal, &infinite})
+    auto nan_normal = good;
+    nan_normal.normals[4] = NAN;
+    // The tolerance |‖n‖ − 1| ≤ 1e-4 from both sides: 2e-4 off is refused, 0.5e-4 accepted.
+    auto scaled = [&](double s) {
+        auto m = good;
+        for (std::size_t k = 3; k < 6; ++k) m.normals[k] = static_cast<float>(m.normals[k] * s);
+        return m;
+    };
+    auto too_long = scaled(1 + 2e-4), too_short = scaled(1 - 2e-4);
+    for (const auto* m : {&empty, &out_of_range, &ragged, &short_normals, &long_normal, &infinite,
+                          &nan_normal, &too_long, &too_short})
         EXPECT_THROW(io::write_gltf(dir / "m.glb", *m), core::InvalidInput);
     EXPECT_TRUE(entries(dir).empty());
+    EXPECT_NO_THROW(io::write_gltf(dir / "near.glb", scaled(1 + 0.5e-4)));
+    EXPECT_NO_THROW(io::write_gltf(dir / "near.glb", scaled(1 - 0.5e-4)));
 }
 
 TEST(GltfWrite, MissingFolderThrowsAndCreatesNothing) {

@@ -78,25 +78,49 @@ void detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path)
     if (mesh.vertex_count() > std::numeric_limits<std::uint32_t>::max())
         core::fail<core::InvalidInput>("write_gltf: ", path, ": ", mesh.vertex_count(),
                                        " vertices is more than uint32 indices can address");
-    for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-        if (!std::isfinite(mesh.positions[i]))
-            core::fail<core::InvalidInput>("write_gltf: ", path, ": vertex ", i / 3,
-                                           " has a non-finite coordinate");
-    for (std::size_t v = 0; v < mesh.normals.size() / 3; ++v) {
-        const float* n = &mesh.normals[3 * v];
-        const double len = std::sqrt(double{n[0]} * n[0] + double{n[1]} * n[1] +
-                                     double{n[2]} * n[2]);
-        // glTF requires unit normals (the Khronos validator reports ACCESSOR_VECTOR3_NON_UNIT);
-        // float rounding of a unit double vector is far inside this tolerance.
-        if (!std::isfinite(len) || std::abs(len - 1.0) > 1e-4)
-            core::fail<core::InvalidInput>("write_gltf: ", path, ": normal ", v, " has length ",
-                                           len, ", glTF needs unit normals");
+    // Each check is first one branch-free pass (no early exit, no square root: at level 10
+    // these passes cost 98 M instructions, 216 M as loops that could fail at every element,
+    // more than generating the mesh); only a mesh that fails one walks it again to name the
+    // first offender.
+    std::uint32_t non_finite = 0;  // an exponent of all ones: infinity or NaN
+    for (const float x : mesh.positions)
+        non_finite |= static_cast<std::uint32_t>((std::bit_cast<std::uint32_t>(x) & 0x7F800000u) ==
+                                                 0x7F800000u);
+    if (non_finite)
+        for (std::size_t i = 0; i < mesh.positions.size(); ++i)
+            if (!std::isfinite(mesh.positions[i]))
+                core::fail<core::InvalidInput>("write_gltf: ", path, ": vertex ", i / 3,
+                                               " has a non-finite coordinate");
+    // glTF requires unit normals (the Khronos validator reports ACCESSOR_VECTOR3_NON_UNIT);
+    // float rounding of a unit double vector is far inside this tolerance: |‖n‖ − 1| ≤ 1e-4.
+    // The fast pass tests ‖n‖² against a slightly wider interval (a NaN fails it), so the
+    // exact test, with its square root, decides every normal near the edge.
+    constexpr double lo = (1.0 - 1e-4) * (1.0 - 1e-4) * (1.0 - 1e-12);
+    constexpr double hi = (1.0 + 1e-4) * (1.0 + 1e-4) * (1.0 + 1e-12);
+    std::uint32_t non_unit = 0;
+    const float* n = mesh.normals.data();
+    for (std::size_t v = 0; v < mesh.normals.size() / 3; ++v, n += 3) {
+        const double sq = double{n[0]} * n[0] + double{n[1]} * n[1] + double{n[2]} * n[2];
+        non_unit |= static_cast<std::uint32_t>(!(sq >= lo && sq <= hi));
     }
-    for (std::size_t i = 0; i < mesh.indices.size(); ++i)
-        if (mesh.indices[i] >= mesh.vertex_count())
-            core::fail<core::InvalidInput>("write_gltf: ", path, ": index ", i, " of triangle ",
-                                           i / 3, " is ", mesh.indices[i], " but there are only ",
-                                           mesh.vertex_count(), " vertices");
+    if (non_unit)
+        for (std::size_t v = 0; v < mesh.normals.size() / 3; ++v) {
+            const float* m = &mesh.normals[3 * v];
+            const double len = std::sqrt(double{m[0]} * m[0] + double{m[1]} * m[1] +
+                                         double{m[2]} * m[2]);
+            if (!std::isfinite(len) || std::abs(len - 1.0) > 1e-4)
+                core::fail<core::InvalidInput>("write_gltf: ", path, ": normal ", v,
+                                               " has length ", len, ", glTF needs unit normals");
+        }
+    std::uint32_t largest = 0;
+    for (const std::uint32_t i : mesh.indices) largest = std::max(largest, i);
+    if (largest >= mesh.vertex_count())
+        for (std::size_t i = 0; i < mesh.indices.size(); ++i)
+            if (mesh.indices[i] >= mesh.vertex_count())
+                core::fail<core::InvalidInput>("write_gltf: ", path, ": index ", i,
+                                               " of triangle ", i / 3, " is ", mesh.indices[i],
+                                               " but there are only ", mesh.vertex_count(),
+                                               " vertices");
 }
 
 namespace {
