@@ -34,7 +34,7 @@ std::vector<core::Vec3> face_normals(const Mesh& mesh) {
             core::to_vec3d(mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))));
         const core::Vec3 n = OpenMesh::cross(b - a, c - a);
         const double len = n.norm();
-        if (len > 0.0) out[f.idx()] = n / len;
+        if (len > 0.0) out[f.idx()] = n * (1.0 / len);
     }
     return out;
 }
@@ -60,12 +60,12 @@ void accumulate_vertex_normals(const Mesh& mesh, std::vector<core::Vec3>& sum) {
         const double twice_area = face_cross.norm();
         if (!(twice_area > 0.0)) continue;
         if constexpr (W == Weighting::uniform) {
-            const core::Vec3 unit = face_cross / twice_area;
+            const core::Vec3 unit = face_cross * (1.0 / twice_area);
             for (int c = 0; c < 3; ++c) sum[idx[c]] += unit;
         } else if constexpr (W == Weighting::area) {
             for (int c = 0; c < 3; ++c) sum[idx[c]] += face_cross;
         } else {
-            const core::Vec3 unit = face_cross / twice_area;
+            const core::Vec3 unit = face_cross * (1.0 / twice_area);
             for (int c = 0; c < 3; ++c) {
                 const core::Vec3 e1 = p[(c + 1) % 3] - p[c], e2 = p[(c + 2) % 3] - p[c];
                 if constexpr (W == Weighting::angle) {
@@ -97,7 +97,7 @@ std::vector<core::Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
     }
     for (auto& n : sum) {
         const double len = n.norm();
-        n = len > 0.0 && std::isfinite(len) ? n / len : core::Vec3(0.0);
+        n = len > 0.0 && std::isfinite(len) ? n * (1.0 / len) : core::Vec3(0.0);
     }
     return sum;
 }
