@@ -97,12 +97,12 @@ Contestant generic(std::string key, std::string name, subdiv::Scheme scheme) {
     return c;
 }
 
-Contestant flat(int threads) {
+Contestant direct(int threads) {
     auto out = std::make_shared<core::MeshBuffers>();
     Contestant c;
-    c.key = threads == 1 ? "flat" : "flat-2t";
-    c.name = threads == 1 ? "ours: flat sphere path (buffers + analytic normals)"
-                          : "ours: flat sphere path, 2 threads";
+    c.key = threads == 1 ? "direct" : "direct-2t";
+    c.name = threads == 1 ? "ours: direct sphere path (buffers + analytic normals)"
+                          : "ours: direct sphere path, 2 threads";
     c.scheme = "1to4";
     c.run = [out, threads](int level) {
         sphere::direct_sphere({.level = level, .threads = threads}, *out);
@@ -112,7 +112,7 @@ Contestant flat(int threads) {
         const auto point = [p](std::uint64_t i) { return p + 3 * i; };
         return check_indexed(out->vertex_count(), out->indices, point, expected_faces(level, 4));
     };
-    // The buffers are kept (reused by the next run): that is the flat path's warm mode.
+    // The buffers are kept (reused by the next run): that is the direct path's warm mode.
     c.release = [] {};
     return c;
 }
@@ -200,7 +200,7 @@ Contestant openmesh_loop() {
     return c;
 }
 
-// One memcpy of the flat path's output bytes (float32 positions and normals, uint32 indices).
+// One memcpy of the direct path's output bytes (float32 positions and normals, uint32 indices).
 struct CopyState {
     std::unique_ptr<char[]> src, dst;
     std::size_t bytes = 0;
@@ -210,7 +210,7 @@ Contestant copy_output() {
     auto st = std::make_shared<CopyState>();
     Contestant c;
     c.key = "memcpy";
-    c.name = "memcpy of the flat output's bytes";
+    c.name = "memcpy of the direct path's output bytes";
     c.scheme = "copy";
     c.prepare = [st](int level) {
         const std::size_t bytes = sphere::direct_size({.level = level}).output_bytes;
@@ -277,8 +277,8 @@ std::vector<Contestant> contestants() {
                                          subdiv::Scheme::centroid));
     all.push_back(generic<core::TriMesh>("incenter", "ours: incenter_1to3, double mesh",
                                          subdiv::Scheme::incenter));
-    all.push_back(flat(1));
-    all.push_back(flat(2));
+    all.push_back(direct(1));
+    all.push_back(direct(2));
     all.push_back(face_average_normals());
     all.push_back(opensubdiv());
     all.push_back(cgal_ptq_contestant());
@@ -407,10 +407,10 @@ std::string format_table(const std::vector<Measurement>& rows) {
         {"midpoint_1to4 (double) / CGAL PTQ", "midpoint", "cgal-ptq", false, false, 0.0},
         {"centroid_1to3 / midpoint_1to4, per face", "centroid", "midpoint", true, false, 1.5},
         {"incenter_1to3 / midpoint_1to4, per face", "incenter", "midpoint", true, false, 1.5},
-        {"flat path / memcpy of its output", "flat", "memcpy", false, false, 4.0},
-        {"flat path / memcpy of its output, cold", "flat", "memcpy", false, true, 4.0},
-        {"flat path 2 threads / 1 thread", "flat-2t", "flat", false, false, 1.0},
-        {"face-average normals / flat path", "face-normals", "flat", false, false, 2.0},
+        {"direct path / memcpy of its output", "direct", "memcpy", false, false, 4.0},
+        {"direct path / memcpy of its output, cold", "direct", "memcpy", false, true, 4.0},
+        {"direct path 2 threads / 1 thread", "direct-2t", "direct", false, false, 1.0},
+        {"face-average normals / direct path", "face-normals", "direct", false, false, 2.0},
     };
     out += "\n| ratio (ours / peer) | target |";
     for (int l : levels) out += fmt::format(" L{} |", l);
@@ -422,7 +422,7 @@ std::string format_table(const std::vector<Measurement>& rows) {
         for (int l : levels) {
             const Measurement *a = at(r.ours, l), *b = at(r.peer, l);
             // CPU time, except where threads are compared (wall time).
-            const bool wall = std::string(r.ours) == "flat-2t";
+            const bool wall = std::string(r.ours) == "direct-2t";
             const auto time_of = [&](const Measurement* m) {
                 return wall ? (r.cold ? m->cold_ms : m->warm_ms) : (r.cold ? m->cold_cpu_ms : m->warm_cpu_ms);
             };
@@ -437,7 +437,7 @@ std::string format_table(const std::vector<Measurement>& rows) {
         }
         out += "\n";
     }
-    // Peak memory: ours against OpenSubdiv's; the flat path against its output bytes.
+    // Peak memory: ours against OpenSubdiv's; the direct path against its output bytes.
     out += "\n| peak memory | target |";
     for (int l : levels) out += fmt::format(" L{} |", l);
     out += "\n|---|---:|";
@@ -447,9 +447,9 @@ std::string format_table(const std::vector<Measurement>& rows) {
         const Measurement *a = at("midpoint", l), *b = at("osd", l);
         out += a && b && b->peak_bytes ? fmt::format(" {:.2f} |", double(a->peak_bytes) / double(b->peak_bytes)) : " — |";
     }
-    out += "\n| flat path / its output bytes | ≤ 1.3 |";
+    out += "\n| direct path / its output bytes | ≤ 1.3 |";
     for (int l : levels) {
-        const Measurement* a = at("flat", l);
+        const Measurement* a = at("direct", l);
         const double bytes = double(sphere::direct_size({.level = l}).output_bytes);
         out += a && a->peak_bytes ? fmt::format(" {:.2f} |", double(a->peak_bytes) / bytes) : " — |";
     }
