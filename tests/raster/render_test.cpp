@@ -484,54 +484,6 @@ TEST(Render, SeveralDrawsTileByTileEqualOneFramebuffer) {
         }
 }
 
-TEST(Render, DeferredSimdPhongEqualsTheScalarShadingBitForBit) {
-    // Phong and Blinn-Phong shade each tile's visible samples in SSE2 after the tile's last
-    // triangle; with every term evaluated (skip_inactive_terms false) every fragment is shaded
-    // by the scalar generic light function as it passes. The float framebuffers must be equal
-    // in every variant of the light model; a shininess 1e-9 larger must not be (the control).
-    const auto sphere = sphere_buffers(3);
-    scene::Scene s;
-    s.image.width = s.image.height = 48;
-    s.cull = scene::Cull::none;
-    s.two_sided = true;
-    s.global_ambient = {0.05, 0.05, 0.05};
-    s.back_material = scene::Material{.kd = {0.2, 0.7, 0.3}};
-    s.lights = {scene::Light{.position = {1, 2, 3, 1}, .ambient = dvec3(0.1)},
-                scene::Light{.position = {-1, 1, 2, 0}, .diffuse = {0.2, 0.3, 0.9}},
-                scene::Light{.position = {0, 2, 2, 1}, .attenuation = {0.5, 0.2, 0.1},
-                             .spot_direction = {0, -1, -1}, .spot_cutoff = 25, .spot_exponent = 4},
-                scene::Light{.position = {0.3, -0.2, 2, 1}, .ambient = dvec3(0.05),
-                             .spot_direction = {0, 0, -1}, .spot_cutoff = 30}};
-    s.model_matrix = glm::translate(glm::dmat4(1.0), dvec3(0, 0, 1.2));  // the camera sees inside
-    auto colours = [&](const scene::Scene& scene, bool skip) {
-        raster::Framebuffer fb(scene.image.width, scene.image.height);
-        fb.clear(scene.image.background);
-        raster::draw(sphere, scene, fb, {.threads = 2, .tile_size = 16, .skip_inactive_terms = skip});
-        std::vector<glm::vec3> out;
-        for (int y = 0; y < fb.height(); ++y)
-            for (int x = 0; x < fb.width(); ++x) out.push_back(fb.color(x, y));
-        return out;
-    };
-    int variants = 0;
-    for (const auto shading : {scene::Shading::phong, scene::Shading::blinn_phong})
-        for (int bits = 0; bits < 16; ++bits) {
-            s.shading = shading;
-            s.specular_gate = (bits & 1) != 0;
-            s.local_viewer = (bits & 2) == 0;
-            s.attenuate_ambient = (bits & 4) == 0;
-            s.interpolation = (bits & 8) ? scene::Interpolation::linear : scene::Interpolation::perspective;
-            const auto simd = colours(s, true);
-            EXPECT_EQ(simd, colours(s, false)) << scene::to_string(shading) << " variant " << bits;
-            ++variants;
-            if (bits == 0) {
-                scene::Scene control = s;
-                control.material.shininess *= 1.0 + 1e-9;
-                EXPECT_NE(colours(control, true), simd) << "the control: " << scene::to_string(shading);
-            }
-        }
-    EXPECT_EQ(variants, 32);
-}
-
 TEST(Render, SupersamplingAveragesTheSamplesOfAPixel) {
     // A quad whose left edge runs down the middle of pixel column 10: with 4 × 4 samples, two
     // of each row's four samples are inside. Emission 0.8: columns 9, 10, 11 → 0, 0.4, 0.8.

@@ -41,17 +41,6 @@ ClipVertex intersect(const ClipVertex& a, const ClipVertex& b, double da, double
 
 }  // namespace
 
-unsigned outcode(const dvec4& p, double guard) {
-    unsigned code = 0;
-    for (int i = 0; i < plane_count; ++i)
-        if (plane_distance(p, i, i < 2 ? 1.0 : guard) < 0.0) code |= 1u << i;
-    return code;
-}
-
-double facing_determinant(const dvec4& c0, const dvec4& c1, const dvec4& c2) {
-    return glm::dot(dvec3(c0.x, c0.y, c0.w), glm::cross(dvec3(c1.x, c1.y, c1.w), dvec3(c2.x, c2.y, c2.w)));
-}
-
 void clip_polygon(Polygon& poly, unsigned planes, double guard) {
     Polygon out;
     for (int plane = 0; plane < plane_count; ++plane) {

@@ -8,6 +8,7 @@
 #include "subdivkit/raster/pipeline.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "subdivkit/core/parallel.h"
 
@@ -20,15 +21,22 @@ struct Tile {
 };
 
 /// Deferred Phong: what the fragment that last passed the depth test left at each sample of
-/// the tile being filled (program null: none), shaded after the tile's last triangle.
+/// the tile being filled (program null: none), shaded after the tile's last triangle; the
+/// world point and normal a plane a coordinate, as shade_phong reads them.
 struct Pending {
     std::vector<const LightingProgram*> program;
-    std::vector<dvec3> p, n;  // world point, interpolated normal (not normalised)
+    std::vector<double> px, py, pz, nx, ny, nz;  // world point, interpolated normal (not normalised)
     std::size_t stride = 0;   // samples per row of the tile
     int x0 = 0, y0 = 0;       // the tile's first sample
     std::size_t at(int x, int y) const {
         return static_cast<std::size_t>(y - y0) * stride + static_cast<std::size_t>(x - x0);
     }
+    void resize(std::size_t n) {
+        if (program.size() >= n) return;
+        program.assign(n, nullptr);
+        for (auto* a : {&px, &py, &pz, &nx, &ny, &nz}) a->resize(n);
+    }
+    PhongInputs inputs() const { return {px.data(), py.data(), pz.data(), nx.data(), ny.data(), nz.data()}; }
 };
 
 /// Colour and depth of the samples of one tile, wherever they live: the framebuffer (draw())
@@ -98,8 +106,12 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
                             Pending& pending = *fb.pending;
                             const std::size_t j = pending.at(x, y);
                             pending.program[j] = t.program;
-                            pending.p[j] = b0 * t.p_world[0] + b1 * t.p_world[1] + b2 * t.p_world[2];
-                            pending.n[j] = b0 * t.n_world[0] + b1 * t.n_world[1] + b2 * t.n_world[2];
+                            pending.px[j] = (b0 * t.p_world[0].x + b1 * t.p_world[1].x) + b2 * t.p_world[2].x;
+                            pending.py[j] = (b0 * t.p_world[0].y + b1 * t.p_world[1].y) + b2 * t.p_world[2].y;
+                            pending.pz[j] = (b0 * t.p_world[0].z + b1 * t.p_world[1].z) + b2 * t.p_world[2].z;
+                            pending.nx[j] = (b0 * t.n_world[0].x + b1 * t.n_world[1].x) + b2 * t.n_world[2].x;
+                            pending.ny[j] = (b0 * t.n_world[0].y + b1 * t.n_world[1].y) + b2 * t.n_world[2].y;
+                            pending.nz[j] = (b0 * t.n_world[0].z + b1 * t.n_world[1].z) + b2 * t.n_world[2].z;
                         } else {
                             const dvec3 p = b0 * t.p_world[0] + b1 * t.p_world[1] + b2 * t.p_world[2];
                             const dvec3 n =
@@ -145,19 +157,20 @@ FillFunction choose_fill(const DrawContext& c) {
 void shade_pending(Pending& pending, const Tile& tile, const Target& target, const DrawContext& ctx) {
     struct Batch {
         const LightingProgram* program = nullptr;
-        DeferredSamples samples;
-        std::vector<std::size_t> where;  // indices into target.color
+        std::vector<std::uint32_t> sample;  // indices into pending
+        std::vector<std::size_t> where;     // indices into target.color
         std::vector<glm::vec3> color;
     };
     thread_local std::vector<Batch> batches(2);
     for (auto& b : batches) {
         b.program = nullptr;
-        b.samples.clear();
+        b.sample.clear();
         b.where.clear();
     }
-    for (int y = tile.y0; y < tile.y1; ++y)
-        for (int x = tile.x0; x < tile.x1; ++x) {
-            const std::size_t j = pending.at(x, y);
+    for (int y = tile.y0; y < tile.y1; ++y) {
+        std::size_t j = pending.at(tile.x0, y);
+        std::size_t where = target.at(tile.x0, y);
+        for (int x = tile.x0; x < tile.x1; ++x, ++j, ++where) {
             const LightingProgram* program = pending.program[j];
             if (!program) continue;
             pending.program[j] = nullptr;
@@ -166,13 +179,15 @@ void shade_pending(Pending& pending, const Tile& tile, const Target& target, con
             if (k == batches.size()) batches.emplace_back();
             Batch& b = batches[k];
             b.program = program;
-            b.samples.push(pending.p[j], pending.n[j]);
-            b.where.push_back(target.at(x, y));
+            b.sample.push_back(static_cast<std::uint32_t>(j));
+            b.where.push_back(where);
         }
+    }
+    const PhongInputs in = pending.inputs();
     for (auto& b : batches) {
         if (!b.program) continue;
         b.color.resize(b.where.size());
-        shade_phong(*b.program, ctx, b.where.size(), b.samples, b.color.data());
+        shade_phong(*b.program, ctx, b.where.size(), b.sample.data(), in, b.color.data());
         for (std::size_t i = 0; i < b.where.size(); ++i) target.color[b.where[i]] = b.color[i];
     }
 }
@@ -207,12 +222,7 @@ std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid,
         auto fill_pass = [&](const SetupResult& setup, const DrawContext& ctx, FillFunction fill, Target target) {
             thread_local Pending pending;
             if (ctx.deferred) {
-                const std::size_t n = static_cast<std::size_t>(grid.tile_size) * grid.tile_size;
-                if (pending.program.size() < n) {
-                    pending.program.assign(n, nullptr);
-                    pending.p.resize(n);
-                    pending.n.resize(n);
-                }
+                pending.resize(static_cast<std::size_t>(grid.tile_size) * grid.tile_size);
                 pending.stride = static_cast<std::size_t>(tile.x1 - tile.x0);
                 pending.x0 = tile.x0;
                 pending.y0 = tile.y0;
@@ -245,11 +255,11 @@ std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid,
         bool empty = true;
         for (const FillPass& pass : passes)
             for (const SetupChunk& chunk : pass.setup->chunks) empty = empty && chunk.bins[bin_index].empty();
-        if (empty) {
-            for (int y = py0; y < py0 + ph; ++y) {
-                std::uint8_t* dst = image.at(px0, y);
-                for (int x = 0; x < pw; ++x, dst += 3) std::copy(background_rgb.begin(), background_rgb.end(), dst);
-            }
+        if (empty) {  // one row of background pixels, copied row by row
+            thread_local std::vector<std::uint8_t> row;
+            row.resize(3 * static_cast<std::size_t>(pw));
+            for (int x = 0; x < pw; ++x) std::copy(background_rgb.begin(), background_rgb.end(), &row[3 * x]);
+            for (int y = py0; y < py0 + ph; ++y) std::memcpy(image.at(px0, y), row.data(), row.size());
             return;
         }
         const std::size_t stride = static_cast<std::size_t>(tile.x1 - tile.x0);

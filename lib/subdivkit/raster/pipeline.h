@@ -6,7 +6,7 @@
 //   setup.cpp      culling, clipping, perspective divide, viewport, snapping, binning
 //   fill.cpp       the tiles across threads: edge functions, depth test, interpolation, shading
 //                  (Phong: the tile's visible samples after its last triangle, shade.cpp)
-//   shade.cpp      Phong and Blinn-Phong of a batch of samples in SSE2, bit-identical to scalar
+//   shade.cpp      Phong and Blinn-Phong of a batch of samples in SSE2 or AVX2 (shade_lanes.inc)
 //   wireframe.cpp  the depth-tested wireframe overlay
 //   resolve.cpp    the SSAA box filter to 8 bits, of a framebuffer or of one tile
 // Spaces are named in the variables: p_object, p_world, p_clip, p_ndc, p_screen (samples,
@@ -18,9 +18,12 @@
 #include "subdivkit/raster/render.h"
 #include "subdivkit/scene/scene.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -61,10 +64,44 @@ inline dvec3 viewer(const DrawContext& ctx, const dvec3& p) {
     return ctx.local_viewer ? safe_normalize(ctx.eye - p) : ctx.v_infinite;
 }
 
-/// The vertex stage's output, one entry per mesh vertex (colours: Gouraud only).
+/// A vertex projected and snapped: fixed-point screen position (1/256 sample), window depth
+/// and 1/w.
+struct ScreenVertex {
+    std::int64_t x = 0, y = 0;
+    double z = 0, inv_w = 0;
+};
+
+/// std::llround(v) (half away from zero), inline where |v| < 2^52.
+inline std::int64_t round_to_integer(double v) {
+    if (!(std::fabs(v) < 0x1p52)) return std::llround(v);
+    auto i = static_cast<std::int64_t>(v);  // towards zero
+    const double rest = v - static_cast<double>(i);  // exact
+    if (rest >= 0.5) ++i;
+    else if (rest <= -0.5) --i;
+    return i;
+}
+
+/// The viewport transform: NDC to screen samples (y down) and window depth in [0, 1].
+inline dvec3 ndc_to_screen(const dvec3& p_ndc, int width, int height) {
+    return {(p_ndc.x * 0.5 + 0.5) * width, (0.5 - p_ndc.y * 0.5) * height, p_ndc.z * 0.5 + 0.5};
+}
+
+/// The perspective divide, the viewport and the snap of one corner inside the guard band.
+inline ScreenVertex project(const dvec4& p_clip, int width, int height) {
+    const double inv_w = 1.0 / p_clip.w;
+    const dvec3 p_screen = ndc_to_screen(dvec3(p_clip) * inv_w, width, height);
+    return {round_to_integer(p_screen.x * static_cast<double>(subpixel)),
+            round_to_integer(p_screen.y * static_cast<double>(subpixel)), p_screen.z, inv_w};
+}
+
+/// The vertex stage's output, one entry per mesh vertex (colours: Gouraud only). `screen` and
+/// the outcodes are what set-up reads for the triangles needing no clipping: each vertex
+/// projected and snapped once (where its guard-band outcode is 0), not once per triangle.
 struct Vertices {
     std::vector<dvec3> p_world, n_world;
     std::vector<dvec4> p_clip;
+    std::vector<ScreenVertex> screen;
+    std::vector<std::uint8_t> outcode_view, outcode_guard;  // outcode(p_clip, 1 or the guard)
     std::vector<dvec3> color_front, color_back;
     bool colors_given = false;  // RenderOptions::vertex_colors: both arrays hold them
 };
@@ -80,12 +117,19 @@ struct ClipVertex {
 };
 
 /// Bit i set: outside plane i (near, far, then the guard band in x and y; guard = 1 gives the
-/// view frustum itself).
-unsigned outcode(const dvec4& p_clip, double guard);
+/// view frustum itself), each plane's distance as clip.cpp's plane_distance computes it.
+inline unsigned outcode(const dvec4& p, double guard) {
+    const double gw = guard * p.w;
+    return static_cast<unsigned>(p.w + p.z < 0.0) | (static_cast<unsigned>(p.w - p.z < 0.0) << 1) |
+           (static_cast<unsigned>(gw + p.x < 0.0) << 2) | (static_cast<unsigned>(gw - p.x < 0.0) << 3) |
+           (static_cast<unsigned>(gw + p.y < 0.0) << 4) | (static_cast<unsigned>(gw - p.y < 0.0) << 5);
+}
 
 /// det[x y w] of the three corners: its sign is the sign of the window-space area of the
 /// (clipped) triangle, counter-clockwise positive, even for corners behind the eye.
-double facing_determinant(const dvec4& c0, const dvec4& c1, const dvec4& c2);
+inline double facing_determinant(const dvec4& c0, const dvec4& c1, const dvec4& c2) {
+    return glm::dot(dvec3(c0.x, c0.y, c0.w), glm::cross(dvec3(c1.x, c1.y, c1.w), dvec3(c2.x, c2.y, c2.w)));
+}
 
 /// A small polygon for Sutherland–Hodgman: a triangle clipped by six planes has at most nine
 /// vertices.
@@ -101,11 +145,6 @@ void clip_polygon(Polygon& poly, unsigned planes, double guard);
 bool clip_segment_near_far(dvec4& a, dvec4& b);
 
 // ---- setup.cpp --------------------------------------------------------------------------------
-
-/// The viewport transform: NDC to screen samples (y down) and window depth in [0, 1].
-inline dvec3 ndc_to_screen(const dvec3& p_ndc, int width, int height) {
-    return {(p_ndc.x * 0.5 + 0.5) * width, (0.5 - p_ndc.y * 0.5) * height, p_ndc.z * 0.5 + 0.5};
-}
 
 /// A triangle ready for the tiles: snapped corners ordered so that `area` > 0, depth, 1/w and
 /// the attributes the shading mode reads.
@@ -149,6 +188,9 @@ struct TileGrid {
         : width(w), height(h), tile_size(size), tiles_x((w + size - 1) / size),
           tiles_y((h + size - 1) / size) {}
     int count() const { return tiles_x * tiles_y; }
+    /// The guard band (in units of w): keeps fixed-point coordinates below 2^28, so edge
+    /// products fit in 63 bits.
+    double guard() const { return std::clamp(std::ldexp(1.0, 21) / std::max(width, height) - 1.0, 1.0, 16.0); }
 };
 
 /// The set-up of one consecutive run of the mesh's faces.
@@ -211,23 +253,30 @@ void resolve_block(const glm::vec3* color, std::size_t stride, int factor, int w
 
 // ---- shade.cpp --------------------------------------------------------------------------------
 
-/// Phong samples waiting for their shading, compacted: the interpolated world point and the
-/// interpolated (not yet normalised) normal, one entry a sample.
-struct DeferredSamples {
-    std::vector<double> px, py, pz, nx, ny, nz;
-    void clear() {
-        for (auto* a : {&px, &py, &pz, &nx, &ny, &nz}) a->clear();
-    }
-    void push(const dvec3& p, const dvec3& n) {
-        px.push_back(p.x), py.push_back(p.y), pz.push_back(p.z);
-        nx.push_back(n.x), ny.push_back(n.y), nz.push_back(n.z);
-    }
+/// Deferred Phong's inputs, one entry a sample of a tile: the interpolated world point and the
+/// interpolated (not yet normalised) normal, a plane a coordinate.
+struct PhongInputs {
+    const double *px, *py, *pz, *nx, *ny, *nz;
 };
 
-/// out[i] = program.shade(p_i, safe_normalize(n_i), viewer(ctx, p_i)) for i < count, bit for bit,
-/// computed two samples at a time (SSE2).
+/// The instruction set of the SIMD kernels: SSE2 (2 lanes of double) or AVX2 (4 lanes), the
+/// same bits either way.
+enum class Simd { sse2 = 0, avx2 = 1 };
+bool cpu_has_avx2();
+/// AVX2 when the CPU has it, unless force_simd() chose.
+Simd simd_level();
+/// For tests and measurements: use `level` (nullopt: the CPU's best) from now on, in every
+/// thread. \throw core::InvalidInput for AVX2 on a CPU without it.
+void force_simd(std::optional<Simd> level);
+
+/// out[i] = program.shade(p, safe_normalize(n), viewer(ctx, p)) at the samples sample[0..count)
+/// of `in`, in SIMD (simd_level()); bit for bit the scalar evaluation except the powers, which
+/// are vector_pow's (shade_lanes.inc) instead of std::pow's.
 void shade_phong(const LightingProgram& program, const DrawContext& ctx, std::size_t count,
-                 const DeferredSamples& in, glm::vec3* out);
+                 const std::uint32_t* sample, const PhongInputs& in, glm::vec3* out);
+
+/// out[i] = x[i]^y for x[i] > 0 by the kernels' vector_pow (for tests).
+void simd_pow(const double* x, double y, std::size_t count, double* out);
 
 // ---- wireframe.cpp ----------------------------------------------------------------------------
 

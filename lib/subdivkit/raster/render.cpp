@@ -53,8 +53,8 @@ void check_buffers(const core::MeshBuffers& mesh) {
 /// vertices of the triangles that will be drawn are lit here (stats.lit_vertices).
 Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
                       const DrawContext& ctx, const LightingProgram& front,
-                      const LightingProgram& back, std::span<const float> given, int threads,
-                      RenderStats& stats) {
+                      const LightingProgram& back, std::span<const float> given, const TileGrid& grid,
+                      int threads, RenderStats& stats) {
     const bool draw_front = scene.cull != scene::Cull::front;
     const bool draw_back = scene.cull != scene::Cull::back;
     const bool lit_back = scene.two_sided && draw_back;  // back faces use −N and the back material
@@ -70,6 +70,10 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
     p_world.resize(nv);
     n_world.resize(has_normals ? nv : 0);
     p_clip.resize(nv);
+    out.screen.resize(nv);
+    out.outcode_view.resize(nv);
+    out.outcode_guard.resize(nv);
+    const double guard = grid.guard();
     const bool vertex_colors = ctx.mode == Mode::gouraud && has_normals;
     const bool need_front_colors = vertex_colors && (draw_front || !scene.two_sided);
     out.color_front.resize(need_front_colors ? nv : 0);
@@ -80,6 +84,9 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
             const dvec4 pw = model * p_object;
             p_world[i] = dvec3(pw) / pw.w;
             p_clip[i] = view_projection * dvec4(p_world[i], 1.0);
+            out.outcode_view[i] = static_cast<std::uint8_t>(outcode(p_clip[i], 1.0));
+            out.outcode_guard[i] = static_cast<std::uint8_t>(outcode(p_clip[i], guard));
+            out.screen[i] = out.outcode_guard[i] ? ScreenVertex{} : project(p_clip[i], grid.width, grid.height);
             if (has_normals) {
                 const dvec3 n_object(mesh.normals[3 * i], mesh.normals[3 * i + 1], mesh.normals[3 * i + 2]);
                 n_world[i] = safe_normalize(normal_matrix * n_object);
@@ -106,8 +113,8 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
                 if (det == 0.0) continue;
                 const bool is_back = det < 0.0;
                 if (is_back ? !draw_back : !draw_front) continue;
-                if (outcode(p_clip[idx[0]], 1.0) & outcode(p_clip[idx[1]], 1.0) & outcode(p_clip[idx[2]], 1.0))
-                    continue;
+                const auto& view = out.outcode_view;
+                if (view[idx[0]] & view[idx[1]] & view[idx[2]]) continue;
                 const std::uint8_t side = is_back && scene.two_sided ? 2 : 1;
                 for (int k = 0; k < 3; ++k) {
                     std::atomic_ref<std::uint8_t> bits(need[idx[k]]);
@@ -170,7 +177,7 @@ void prepare_draw(PreparedDraw& d, const core::MeshBuffers& mesh, const scene::S
     // ---- vertex stage ------------------------------------------------------------------------
     core::ProgressStage progress(opts.progress, "triangles set up", mesh.triangle_count());
     auto t0 = Clock::now();
-    d.vertices = vertex_stage(mesh, scene, ctx, d.front, d.back, opts.vertex_colors, threads, stats);
+    d.vertices = vertex_stage(mesh, scene, ctx, d.front, d.back, opts.vertex_colors, grid, threads, stats);
     stats.vertex_ms += ms_since(t0);
 
     // ---- setup: cull, clip, project, snap, bin -------------------------------------------

@@ -7,6 +7,9 @@
 #include "subdivkit/raster/pipeline.h"
 
 #include <cstdint>
+#include <cstring>
+
+#include <emmintrin.h>
 
 #include <glm/glm.hpp>
 
@@ -14,18 +17,38 @@ namespace subdivkit::raster {
 
 namespace detail {
 
+namespace {
+
+/// to_8bit of `n` channels, four at a time in SSE2 with to_8bit's very operations: the float
+/// widened to double, max(c, 0) (NaN → 0) and min(c, 1), 255·c + 0.5 truncated.
+void channels_to_8bit(const float* src, std::size_t n, std::uint8_t* dst) {
+    const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
+    const __m128d scale = _mm_set1_pd(255.0), half = _mm_set1_pd(0.5);
+    auto convert = [&](__m128d c) {
+        c = _mm_min_pd(_mm_max_pd(c, zero), one);  // max: the second operand where c is NaN
+        return _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(scale, c), half));
+    };
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        const __m128 c = _mm_loadu_ps(src + i);
+        const __m128i lo = convert(_mm_cvtps_pd(c));
+        const __m128i hi = convert(_mm_cvtps_pd(_mm_movehl_ps(c, c)));
+        const __m128i words = _mm_packs_epi32(_mm_unpacklo_epi64(lo, hi), _mm_setzero_si128());
+        const int bytes = _mm_cvtsi128_si32(_mm_packus_epi16(words, words));
+        std::memcpy(dst + i, &bytes, 4);
+    }
+    for (; i < n; ++i) dst[i] = to_8bit(src[i]);
+}
+
+}  // namespace
+
 void resolve_block(const glm::vec3* color, std::size_t stride, int factor, int width, int height,
                    std::uint8_t* rgb, std::size_t rgb_stride) {
-    if (factor == 1) {
-        for (int y = 0; y < height; ++y) {
-            const glm::vec3* src = color + static_cast<std::size_t>(y) * stride;
-            std::uint8_t* dst = rgb + static_cast<std::size_t>(y) * rgb_stride;
-            for (int x = 0; x < width; ++x, dst += 3) {
-                dst[0] = to_8bit(src[x].r);
-                dst[1] = to_8bit(src[x].g);
-                dst[2] = to_8bit(src[x].b);
-            }
-        }
+    if (factor == 1) {  // a row of samples is 3·width floats, a row of pixels 3·width bytes
+        static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
+        for (int y = 0; y < height; ++y)
+            channels_to_8bit(&color[static_cast<std::size_t>(y) * stride].x, 3 * static_cast<std::size_t>(width),
+                             rgb + static_cast<std::size_t>(y) * rgb_stride);
         return;
     }
     const double inv = 1.0 / (static_cast<double>(factor) * factor);

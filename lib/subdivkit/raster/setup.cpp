@@ -31,16 +31,15 @@ struct Snapped {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
-/// Projects and snaps corners `p_clip`; false for slivers and triangles that cover no sample.
-bool snap(const std::array<const dvec4*, 3>& p_clip, bool is_back, const TileGrid& grid, Snapped& t) {
+/// Orders snapped corners `c` so that the area is positive and finds the samples of their box;
+/// false for slivers and triangles that cover no sample.
+bool snap(const std::array<ScreenVertex, 3>& c, bool is_back, const TileGrid& grid, Snapped& t) {
     const int width = grid.width, height = grid.height;
     for (int k = 0; k < 3; ++k) {
-        const double inv_w = 1.0 / p_clip[k]->w;
-        const dvec3 p_screen = ndc_to_screen(dvec3(*p_clip[k]) * inv_w, width, height);
-        t.x[k] = std::llround(p_screen.x * static_cast<double>(subpixel));
-        t.y[k] = std::llround(p_screen.y * static_cast<double>(subpixel));
-        t.z[k] = p_screen.z;
-        t.inv_w[k] = inv_w;
+        t.x[k] = c[k].x;
+        t.y[k] = c[k].y;
+        t.z[k] = c[k].z;
+        t.inv_w[k] = c[k].inv_w;
     }
     t.area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
     // In y-down screen space a front face (counter-clockwise in NDC) has area < 0. A sliver
@@ -110,8 +109,7 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
     const bool has_normals = mesh.has_normals();
     const auto& p_clip = vertices.p_clip;
     const auto& p_world = vertices.p_world;
-    // Guard band: keeps fixed-point coordinates below 2^28, so edge products fit in 63 bits.
-    const double guard = std::clamp(std::ldexp(1.0, 21) / std::max(grid.width, grid.height) - 1.0, 1.0, 16.0);
+    const double guard = grid.guard();
     out.screen.reserve(scene.fill ? end - begin : 0);
     out.bins.resize(static_cast<std::size_t>(grid.count()));
 
@@ -132,8 +130,8 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
             ++stats.culled;
             continue;
         }
-        const unsigned o0 = outcode(c0, 1.0), o1 = outcode(c1, 1.0), o2 = outcode(c2, 1.0);
-        if (o0 & o1 & o2) {
+        const auto& view = vertices.outcode_view;
+        if (view[idx[0]] & view[idx[1]] & view[idx[2]]) {
             ++stats.rejected;
             continue;
         }
@@ -142,9 +140,11 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
 
         // Unclipped (nearly all): projected and snapped first, so that a triangle covering no
         // sample (most of a dense mesh's) costs no attributes and no flat or corner lighting.
-        const unsigned needs_clip = outcode(c0, guard) | outcode(c1, guard) | outcode(c2, guard);
+        const auto& in_guard = vertices.outcode_guard;
+        const unsigned needs_clip = in_guard[idx[0]] | in_guard[idx[1]] | in_guard[idx[2]];
         Snapped snapped;
-        if (!needs_clip && !snap({&c0, &c1, &c2}, is_back, grid, snapped)) {
+        const auto& screen = vertices.screen;
+        if (!needs_clip && !snap({screen[idx[0]], screen[idx[1]], screen[idx[2]]}, is_back, grid, snapped)) {
             ++stats.rejected;
             continue;
         }
@@ -183,7 +183,9 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         clip_polygon(poly, needs_clip, guard);
         for (int i = 1; i + 1 < poly.n; ++i) {
             const std::array<ClipVertex, 3> piece{poly.v[0], poly.v[i], poly.v[i + 1]};
-            if (!snap({&piece[0].p_clip, &piece[1].p_clip, &piece[2].p_clip}, is_back, grid, snapped)) {
+            const int w = grid.width, h = grid.height;
+            if (!snap({project(piece[0].p_clip, w, h), project(piece[1].p_clip, w, h), project(piece[2].p_clip, w, h)},
+                      is_back, grid, snapped)) {
                 ++stats.rejected;
                 continue;
             }
