@@ -94,13 +94,13 @@ inline ScreenVertex project(const dvec4& p_clip, int width, int height) {
             round_to_integer(p_screen.y * static_cast<double>(subpixel)), p_screen.z, inv_w};
 }
 
-/// The vertex stage's output, one entry per mesh vertex (colours: Gouraud only). `screen` and
-/// the outcodes are what set-up reads for the triangles needing no clipping: each vertex
-/// projected and snapped once (where its guard-band outcode is 0), not once per triangle.
+/// The vertex stage's output, one entry per mesh vertex (colours: Gouraud only), with each
+/// vertex's outcodes, computed once rather than once per triangle. (Projecting and snapping each
+/// vertex once too was measured slower on the 4M-triangle sphere: more memory written than
+/// arithmetic saved.)
 struct Vertices {
     std::vector<dvec3> p_world, n_world;
     std::vector<dvec4> p_clip;
-    std::vector<ScreenVertex> screen;
     std::vector<std::uint8_t> outcode_view, outcode_guard;  // outcode(p_clip, 1 or the guard)
     std::vector<dvec3> color_front, color_back;
     bool colors_given = false;  // RenderOptions::vertex_colors: both arrays hold them

@@ -70,7 +70,6 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
     p_world.resize(nv);
     n_world.resize(has_normals ? nv : 0);
     p_clip.resize(nv);
-    out.screen.resize(nv);
     out.outcode_view.resize(nv);
     out.outcode_guard.resize(nv);
     const double guard = grid.guard();
@@ -86,7 +85,6 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
             p_clip[i] = view_projection * dvec4(p_world[i], 1.0);
             out.outcode_view[i] = static_cast<std::uint8_t>(outcode(p_clip[i], 1.0));
             out.outcode_guard[i] = static_cast<std::uint8_t>(outcode(p_clip[i], guard));
-            out.screen[i] = out.outcode_guard[i] ? ScreenVertex{} : project(p_clip[i], grid.width, grid.height);
             if (has_normals) {
                 const dvec3 n_object(mesh.normals[3 * i], mesh.normals[3 * i + 1], mesh.normals[3 * i + 2]);
                 n_world[i] = safe_normalize(normal_matrix * n_object);

@@ -143,8 +143,8 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         const auto& in_guard = vertices.outcode_guard;
         const unsigned needs_clip = in_guard[idx[0]] | in_guard[idx[1]] | in_guard[idx[2]];
         Snapped snapped;
-        const auto& screen = vertices.screen;
-        if (!needs_clip && !snap({screen[idx[0]], screen[idx[1]], screen[idx[2]]}, is_back, grid, snapped)) {
+        const int w = grid.width, h = grid.height;
+        if (!needs_clip && !snap({project(c0, w, h), project(c1, w, h), project(c2, w, h)}, is_back, grid, snapped)) {
             ++stats.rejected;
             continue;
         }
@@ -183,7 +183,6 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         clip_polygon(poly, needs_clip, guard);
         for (int i = 1; i + 1 < poly.n; ++i) {
             const std::array<ClipVertex, 3> piece{poly.v[0], poly.v[i], poly.v[i + 1]};
-            const int w = grid.width, h = grid.height;
             if (!snap({project(piece[0].p_clip, w, h), project(piece[1].p_clip, w, h), project(piece[2].p_clip, w, h)},
                       is_back, grid, snapped)) {
                 ++stats.rejected;
