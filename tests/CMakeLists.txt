@@ -20,7 +20,7 @@ subdivkit_test(core_test SOURCES core/topology_test.cpp core/buffers_test.cpp co
                core/parallel_test.cpp core/progress_test.cpp
                DEPS subdivkit::core subdivkit::shapes)
 subdivkit_test(shapes_test SOURCES shapes/solids_test.cpp DEPS subdivkit::shapes)
-subdivkit_test(subdiv_test SOURCES subdiv/split_test.cpp subdiv/subdivide_test.cpp
+subdivkit_test(subdiv_test SOURCES subdiv/split_test.cpp subdiv/subdivide_test.cpp subdiv/corners_test.cpp
                DEPS subdivkit::subdiv subdivkit::shapes)
 subdivkit_test(normals_test SOURCES normals/face_average_test.cpp
                DEPS subdivkit::normals subdivkit::shapes)

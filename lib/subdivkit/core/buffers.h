@@ -8,20 +8,32 @@
 #include <cstdint>
 #include <cmath>
 #include <span>
+#include <string>
 #include <type_traits>
 #include <vector>
 
 namespace subdivkit::core {
 
+/// A per-vertex attribute besides position and normal, named as glTF names it: TEXCOORD_n
+/// (`width` 2) or COLOR_n (3 or 4), `width` float32 values per vertex (integers already
+/// converted as glTF says).
+struct VertexAttribute {
+    std::string name;
+    std::size_t width = 0;
+    std::vector<float> values;
+};
+
 /// A triangle mesh as flat, render- and glTF-ready arrays.
 ///
 /// `positions` and `normals` hold xyz triples (float32, as glTF stores them); `normals` is
 /// either empty or as long as `positions`; `indices` holds three vertex indices per triangle,
-/// counter-clockwise seen from the front.
+/// counter-clockwise seen from the front. `attributes` (UVs, colours) have one value of their
+/// width per vertex each.
 struct MeshBuffers {
     std::vector<float> positions;
     std::vector<float> normals;
     std::vector<std::uint32_t> indices;
+    std::vector<VertexAttribute> attributes;
 
     std::size_t vertex_count() const { return positions.size() / 3; }
     std::size_t triangle_count() const { return indices.size() / 3; }

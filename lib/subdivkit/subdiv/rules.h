@@ -3,6 +3,7 @@
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/vec3.h"
 
+#include <array>
 #include <concepts>
 
 namespace subdivkit::subdiv {
@@ -19,7 +20,15 @@ concept FaceRule = requires(const R& rule, const core::Vec3& a) {
     { rule(a, a, a) } -> std::convertible_to<core::Vec3>;
 };
 
+/// A face rule that also says its point's barycentric weights, so that the kernels can give
+/// the new vertex's corner attributes (UVs, colours: core/corners.h) by the same rule.
+template <class R>
+concept WeightedFaceRule = FaceRule<R> && requires(const R& rule, const Vec3& a) {
+    { rule.weights(a, a, a) } -> std::convertible_to<std::array<double, 3>>;
+};
+
 /// The midpoint (a + b) / 2: one rounding per component, symmetric in a and b.
+/// Corner attributes: the mean of the edge's two ends, on each side of the edge.
 struct EdgeMidpoint {
     core::Vec3 operator()(const core::Vec3& a, const core::Vec3& b) const { return 0.5 * (a + b); }
 };
@@ -29,6 +38,9 @@ struct EdgeMidpoint {
 struct Centroid {
     core::Vec3 operator()(const core::Vec3& a, const core::Vec3& b, const core::Vec3& c) const {
         return a + ((b - a) + (c - a)) / 3.0;
+    }
+    std::array<double, 3> weights(const Vec3&, const Vec3&, const Vec3&) const {
+        return {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
     }
 };
 
@@ -47,6 +59,15 @@ struct Incenter {
             core::fail<core::InvalidInput>("incenter_1to3: triangle (", a, ") (", b, ") (", c,
                                            ") has zero perimeter; its incenter is undefined");
         return a + (lb * ab + lc * ac) / perimeter;
+    }
+    /// (|BC|, |CA|, |AB|) / perimeter; same error as operator().
+    std::array<double, 3> weights(const Vec3& a, const Vec3& b, const Vec3& c) const {
+        const double la = (c - b).norm(), lb = (c - a).norm(), lc = (b - a).norm();
+        const double perimeter = la + lb + lc;
+        if (!(perimeter > 0.0))
+            core::fail<core::InvalidInput>("incenter_1to3: triangle (", a, ") (", b, ") (", c,
+                                           ") has zero perimeter; its incenter is undefined");
+        return {la / perimeter, lb / perimeter, lc / perimeter};
     }
 };
 

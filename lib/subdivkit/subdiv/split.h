@@ -1,5 +1,6 @@
 #pragma once
 
+#include "subdivkit/core/corners.h"
 #include "subdivkit/core/mesh.h"
 #include "subdivkit/subdiv/projectors.h"
 #include "subdivkit/subdiv/rules.h"
@@ -16,6 +17,11 @@ struct SplitOptions {
     bool validate = true;
     /// Operator name used in error messages.
     const char* name = nullptr;
+    /// Corner attributes (UVs, colours, normals: core/corners.h) to carry through the split,
+    /// each new corner given by the scheme's own vertex rule inside its old face: the mean of
+    /// the edge's two corners for 1→4, the rule's barycentric weights (FaceRule::weights) for
+    /// 1→3. Old corners keep their values, so seams stay where they were. None when null.
+    const core::CornerAttributes* corners = nullptr;
 };
 
 /// Splits every triangle into four through a new vertex on each edge (the 1→4 kernel).
@@ -29,8 +35,8 @@ struct SplitOptions {
 /// V + e. Face f's children are 4f + k, the corner at its k-th corner (k = 0, 1, 2, counted
 /// from `halfedge_handle(f)`'s source), and 4f + 3, the middle triangle. Orientation is kept.
 /// Old edge e becomes edges 2e and 2e + 1; the three inner edges of face f are 2E + 3f + k.
-/// Vertex properties of old vertices are kept; properties of all other elements are
-/// unspecified afterwards (recompute normals with the normals module).
+/// Vertex properties of old vertices are kept, and `opts.corners` carried; properties of all
+/// other elements are unspecified afterwards (recompute normals with the normals module).
 ///
 /// \throw core::InvalidInput / core::TopologyError for a non-triangle face, a non-manifold
 ///        vertex, a non-finite coordinate, deleted elements, a point the projector rejects, or
@@ -44,7 +50,8 @@ void split_1to4(Mesh& mesh, const Rule& rule, const Project& project = {},
 /// The new vertex of face f, placed by `rule(a, b, c)` then `project`, is vertex V + f; the
 /// children of face f are 3f + k = (v_k, v_k+1, centre), k counted from
 /// `halfedge_handle(f)`'s source. Old edges keep their indices; spokes are E + 3f + k.
-/// Same guarantees and errors as `split_1to4`.
+/// Same guarantees and errors as `split_1to4`; carrying `opts.corners` needs a
+/// WeightedFaceRule (InvalidInput otherwise).
 template <core::OpenMeshMesh Mesh, FaceRule Rule, Projector Project = NoProjection>
 void split_1to3(Mesh& mesh, const Rule& rule, const Project& project = {},
                 const SplitOptions& opts = {});

@@ -33,6 +33,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <type_traits>
 #include <vector>
 
@@ -63,6 +64,59 @@ inline void put_halfedge(Mesh& mesh, int h, int face, int to, int next, int prev
                   "OpenMesh's halfedge is expected to be (face, vertex, next, prev) ints");
     const int fields[4] = {face, to, next, prev};
     std::memcpy(static_cast<void*>(&target), fields, sizeof fields);
+}
+
+/// The corner values (core/corners.h) a 1→4 split needs, read before the rebuild: each
+/// face's three halfedges and every channel's value per halfedge.
+template <class Mesh>
+struct CornerSnapshot {
+    std::vector<int> face_h;                  // h_0 h_1 h_2 of each face
+    std::vector<std::vector<float>> values;   // per channel, per old halfedge
+
+    CornerSnapshot(const Mesh& mesh, const core::CornerAttributes& corners) {
+        using HH = typename Mesh::HalfedgeHandle;
+        const int nf = static_cast<int>(mesh.n_faces());
+        face_h.resize(3 * std::size_t(nf));
+        for (int f = 0; f < nf; ++f) {
+            const HH h0 = mesh.halfedge_handle(typename Mesh::FaceHandle(f));
+            const HH h1 = mesh.next_halfedge_handle(h0);
+            face_h[3 * std::size_t(f)] = h0.idx();
+            face_h[3 * std::size_t(f) + 1] = h1.idx();
+            face_h[3 * std::size_t(f) + 2] = mesh.next_halfedge_handle(h1).idx();
+        }
+        for (const auto& a : corners)
+            for (auto ph : a.channels) values.push_back(mesh.property(ph).data_vector());
+    }
+};
+
+/// After a 1→4 rebuild (either path): the corner values of face f's children. Corner k of f
+/// has c_k (old halfedge h_{k−1}'s value); midpoint m_k gets (c_k + c_{k+1}) / 2 in both the
+/// corner triangles and the centre, so each old face interpolates its own values.
+template <class Mesh>
+void carry_corners_1to4(Mesh& mesh, const core::CornerAttributes& corners, const CornerSnapshot<Mesh>& old,
+                        int ne) {
+    const int nf = static_cast<int>(old.face_h.size() / 3);
+    std::size_t channel = 0;
+    for (const auto& a : corners)
+        for (auto ph : a.channels) {
+            const std::vector<float>& before = old.values[channel++];
+            std::vector<float>& after = mesh.property(ph).data_vector();
+            for (int f = 0; f < nf; ++f) {
+                const int* h = &old.face_h[3 * std::size_t(f)];
+                float c[3], mid[3];
+                for (int k = 0; k < 3; ++k) c[k] = before[static_cast<std::size_t>(h[(k + 2) % 3])];
+                for (int k = 0; k < 3; ++k)
+                    mid[k] = static_cast<float>(0.5 * (double{c[k]} + double{c[(k + 1) % 3]}));
+                for (int k = 0; k < 3; ++k) {
+                    const int k2 = (k + 2) % 3;
+                    const int even = split_numbering::inner_even(ne, f, k);
+                    after[static_cast<std::size_t>(split_numbering::first_half(h[k]))] = mid[k];
+                    after[static_cast<std::size_t>(even)] = mid[k2];
+                    after[static_cast<std::size_t>(split_numbering::second_half(h[k2]))] = c[k];
+                    after[static_cast<std::size_t>(even + 1)] = mid[k];
+                }
+            }
+        }
 }
 
 /// The new points of a 1→4 split, vertex V + e for edge e, placed by rule(a, b) then project
@@ -271,10 +325,14 @@ void split_1to4(Mesh& mesh, const Rule& rule, const Project& project, const Spli
     if (nf == 0) return;
     detail::require_int_handles(who, nv + ne, 2 * ne + 3 * nf, 4 * nf);
     // A triangle mesh without boundary has 3F = 2E (every halfedge in exactly one face).
+    std::optional<detail::CornerSnapshot<Mesh>> corners;
+    if (opts.corners && !opts.corners->empty()) corners.emplace(mesh, *opts.corners);
     if (3 * nf == 2 * ne)
         detail::split_1to4_closed(mesh, rule, project, who);
     else
         detail::split_1to4_with_boundary(mesh, rule, project, who);
+    if (corners)
+        detail::carry_corners_1to4(mesh, *opts.corners, *corners, static_cast<int>(ne));
 }
 
 template <core::OpenMeshMesh Mesh, FaceRule Rule, Projector Project>
@@ -290,6 +348,11 @@ void split_1to3(Mesh& mesh, const Rule& rule, const Project& project, const Spli
     if (nf == 0) return;
     detail::require_int_handles(who, std::uint64_t(nv) + nf, std::uint64_t(ne) + 3ull * nf,
                                 3ull * nf);
+    const bool carry = opts.corners && !opts.corners->empty();
+    if constexpr (!WeightedFaceRule<Rule>) {
+        if (carry)
+            core::fail<core::InvalidInput>(who, ": this rule gives no weights, so it cannot carry corner attributes");
+    }
 
     // New points first: a rule or projector that throws leaves the mesh as it was.
     mesh.resize(std::size_t(nv) + nf, ne, nf);
@@ -323,6 +386,26 @@ void split_1to3(Mesh& mesh, const Rule& rule, const Project& project, const Spli
         int corner[3];
         for (int k = 0; k < 3; ++k) corner[k] = mesh.to_vertex_handle(HH(h[(k + 2) % 3])).idx();
         const int c = nv + f, spoke = ne + 3 * f;
+        if constexpr (WeightedFaceRule<Rule>) {
+            // Corner k keeps its value on h_{k-1}; the centre gets the rule's weights of the
+            // three, on the up spokes; the down spoke into v_k gets v_k's value.
+            if (carry) {
+                const auto w = rule.weights(core::to_vec3d(mesh.point(VH(corner[0]))),
+                                            core::to_vec3d(mesh.point(VH(corner[1]))),
+                                            core::to_vec3d(mesh.point(VH(corner[2]))));
+                for (const auto& a : *opts.corners)
+                    for (auto ph : a.channels) {
+                        std::vector<float>& vals = mesh.property(ph).data_vector();
+                        float cv[3];
+                        for (int k = 0; k < 3; ++k) cv[k] = vals[static_cast<std::size_t>(h[(k + 2) % 3])];
+                        const auto centre = static_cast<float>(w[0] * cv[0] + w[1] * cv[1] + w[2] * cv[2]);
+                        for (int k = 0; k < 3; ++k) {
+                            vals[static_cast<std::size_t>(2 * (spoke + k))] = centre;
+                            vals[static_cast<std::size_t>(2 * (spoke + k) + 1)] = cv[k];
+                        }
+                    }
+            }
+        }
         for (int k = 0; k < 3; ++k) {
             const int k1 = (k + 1) % 3, child = 3 * f + k;
             const int up = 2 * (spoke + k1), down = 2 * (spoke + k) + 1;

@@ -15,12 +15,13 @@ namespace subdivkit::subdiv {
 /// fails (a projector rejects a point, memory runs out), the mesh is restored to the input:
 /// a copy of the input is kept for that, which costs 1/4^levels (1/3^levels) of the output.
 /// `progress` (optional) counts "faces made": each level's output faces, reported as it ends.
+/// `corners` (optional) are carried through every level (SplitOptions::corners).
 /// \throw core::InvalidInput for negative levels or a result too large for OpenMesh's int
 ///        handles (checked from the closed-form counts before anything is allocated), and
 ///        the kernels' errors.
 template <core::OpenMeshMesh Mesh, Projector Project = NoProjection>
 void subdivide(Mesh& mesh, Scheme scheme, int levels, const Project& project = {},
-               const core::ProgressFn& progress = {}) {
+               const core::ProgressFn& progress = {}, const core::CornerAttributes* corners = nullptr) {
     if (levels < 0)
         core::fail<core::InvalidInput>("subdivide: level count ", levels, " is negative");
     core::require_triangle_manifold(mesh, "subdivide");
@@ -39,7 +40,7 @@ void subdivide(Mesh& mesh, Scheme scheme, int levels, const Project& project = {
             total += refined_counts(scheme, c0, level).faces;
         core::ProgressStage stage(progress, "faces made", total);
         for (int level = 0; level < levels; ++level) {
-            refine_once(mesh, scheme, project, {.validate = false});
+            refine_once(mesh, scheme, project, {.validate = false, .corners = corners});
             stage.advance(mesh.n_faces());
         }
     } catch (...) {
