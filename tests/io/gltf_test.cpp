@@ -1165,6 +1165,7 @@ TEST(GltfConformance, CompressionIsRefusedOtherRequiredExtensionsAreListed) {
     EXPECT_EQ(s.triangles, 1u);
     EXPECT_EQ(s.extensions_required, (std::vector<std::string>{"KHR_texture_transform"}));
     ASSERT_EQ(s.drawn.size(), 1u);
-    EXPECT_EQ(s.drawn[0].attributes, (std::vector<std::string>{"POSITION"}));
-    EXPECT_EQ(s.drawn[0].ignored, (std::vector<std::string>{"TEXCOORD_0"}));
+    // The UVs are read (and kept); the transform the extension would apply to them is not.
+    EXPECT_EQ(s.drawn[0].attributes, (std::vector<std::string>{"POSITION", "TEXCOORD_0"}));
+    EXPECT_TRUE(s.drawn[0].ignored.empty());
 }

@@ -35,17 +35,24 @@ struct GltfWriteOptions {
 /// Writes `mesh` as glTF 2.0: `.glb` (binary) or `.gltf` (JSON), chosen by the extension
 /// (case-insensitive). A `.gltf` gets a sidecar `<stem>.bin` unless `opts.embed_buffers`.
 ///
-/// POSITION and NORMAL (if present) are float32 with min/max; indices are uint16 when every
+/// POSITION and NORMAL (if present) are float32 with min/max, the mesh's TEXCOORD_n and COLOR_n
+/// (`mesh.attributes`) float32 as they are; indices are uint16 when every
 /// index fits, else uint32. `asset.generator` names subdivkit and its version. The file (and
 /// any sidecar) is written to a temporary name in the same folder and renamed into place, so
 /// an existing file is replaced whole or not at all.
 /// \throw core::InvalidInput for an empty mesh, an unknown extension, an index out of range, a
 ///        non-finite position, a normal that is not unit length (glTF requires unit normals;
 ///        tolerance 1e-4), a colour outside [0, 1] or of the wrong length, or a material colour
-///        outside [0, 1] or negative shininess;
+///        outside [0, 1] or negative shininess, an attribute that is not TEXCOORD_n (2 values)
+///        or COLOR_n (3 or 4), of the wrong length, given twice or not finite, COLOR_0 both in
+///        the mesh and in `opts.colors`;
 ///        core::IOError naming the path when writing fails (nothing is then left behind).
 void write_gltf(const std::filesystem::path& path, const core::MeshBuffers& mesh,
                 const GltfWriteOptions& opts = {});
+
+/// Throws what write_gltf throws for `path` itself (an extension other than .glb/.gltf, no
+/// file name), writing nothing: for commands that check a request before working on it.
+void check_gltf_path(const std::filesystem::path& path);
 
 /// How read_gltf_mesh reads a file.
 struct GltfReadOptions {
@@ -61,7 +68,7 @@ struct GltfReadOptions {
 struct GltfWarning {
     /// NORMAL_NOT_UNIT (renormalised on read), POSITION_WITHOUT_BOUNDS, MIN_MISMATCH,
     /// MAX_MISMATCH, PRIMITIVE_SKIPPED (points or lines), SKIN_NOT_APPLIED, NORMALS_DROPPED
-    /// (some primitives have none).
+    /// (some primitives have none), ATTRIBUTE_DROPPED (a TEXCOORD_n or COLOR_n some have).
     std::string code;
     std::string message;
 };
@@ -73,7 +80,8 @@ struct GltfPrimitiveReport {
     std::size_t mesh = 0, primitive = 0;
     std::string mode;                     // "triangles", "triangle strip", "lines", …
     bool read = false;                    // false: skipped (no triangles in it)
-    std::size_t triangles = 0;
+    std::size_t triangles = 0;            // read ones: the next `triangles` of the merged mesh
+    int material = -1;                    // the primitive's material index (-1: none)
     std::vector<std::string> attributes;  // the attributes read, e.g. "POSITION", "NORMAL"
     std::vector<std::string> ignored;     // attributes, targets, skins, extensions not used
 };
@@ -93,7 +101,10 @@ struct GltfMesh {
 /// GltfReadOptions; all meshes untransformed when there is no scene), with node transforms
 /// applied to positions and the normal matrix to normals (renormalized).
 /// Accepts `.glb` and `.gltf` (told apart by content), indexed or not, uint8/16/32 indices,
-/// float32 POSITION and NORMAL. The file is checked against the glTF 2.0 structure before
+/// float32 POSITION and NORMAL (or quantized), and keeps TEXCOORD_n (float32, normalized
+/// uint8/uint16, quantized integers) and COLOR_n (vec3/vec4 of float32 or normalized
+/// uint8/uint16) converted to float32 in `buffers.attributes`, in the file's name order; a
+/// TEXCOORD_n or COLOR_n that not every primitive has is dropped with a warning. The file is checked against the glTF 2.0 structure before
 /// tinygltf parses it (see gltf_validate.cpp).
 /// What the file gets wrong but can be read is a warning (GltfWarning): normals that are not
 /// unit length (|n| − 1 beyond the Khronos validator's 0.00674; renormalised), POSITION without

@@ -163,6 +163,76 @@ struct Reader {
     std::set<std::pair<int, std::string>> reported;  // (accessor, warning code) said once
     std::vector<std::string> with_normals, without_normals;
     bool material_seen = false;
+    // TEXCOORD_n and COLOR_n of each primitive read, merged by merge_attributes.
+    std::vector<std::vector<core::VertexAttribute>> attributes;
+    std::vector<std::size_t> attribute_vertices;
+
+    static bool is_kept_attribute(const std::string& name) {
+        for (const char* prefix : {"TEXCOORD_", "COLOR_"}) {
+            const std::string p = prefix;
+            if (name.size() > p.size() && name.compare(0, p.size(), p) == 0 &&
+                name.find_first_not_of("0123456789", p.size()) == std::string::npos)
+                return true;
+        }
+        return false;
+    }
+
+    // TEXCOORD_n: vec2 of float32, normalized uint8/uint16, or (KHR_mesh_quantization) other
+    // 8/16-bit integers; COLOR_n: vec3 or vec4 of float32 or normalized uint8/uint16 (§3.7.2.1).
+    core::VertexAttribute read_kept_attribute(const std::string& name, int index, const std::string& what) {
+        const auto& acc = checked_accessor(index, what + " " + name);
+        const std::string full = what + " " + name;
+        const bool colour = name.rfind("COLOR_", 0) == 0;
+        std::size_t width = 2;
+        if (colour) {
+            width = acc.type == TINYGLTF_TYPE_VEC4 ? 4 : 3;
+            const bool ok_type = acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT ||
+                                 ((acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                                   acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) &&
+                                  acc.normalized);
+            if (!ok_type)
+                error(accessor_name(index, full), " is ", component_name(acc.componentType),
+                      acc.normalized ? " normalized" : "",
+                      "; colours must be float32 or normalized uint8/uint16");
+        }
+        return {name, width, read_attribute(index, width, full)};
+    }
+
+    // The attributes every primitive read has, in the first one's order (a COLOR_n of 3
+    // components widened to 4 with alpha 1 where others have 4); the rest dropped with a
+    // warning, as normals are.
+    void merge_attributes() {
+        if (attributes.empty()) return;
+        std::vector<std::string> dropped;
+        const auto find = [](const std::vector<core::VertexAttribute>& list, const std::string& name) {
+            return std::find_if(list.begin(), list.end(), [&](const auto& a) { return a.name == name; });
+        };
+        for (const auto& list : attributes)
+            for (const auto& a : list) {
+                bool everywhere = true;
+                for (const auto& other : attributes) everywhere = everywhere && find(other, a.name) != other.end();
+                if (!everywhere && std::find(dropped.begin(), dropped.end(), a.name) == dropped.end())
+                    dropped.push_back(a.name);
+            }
+        for (const auto& first : attributes.front()) {
+            if (std::find(dropped.begin(), dropped.end(), first.name) != dropped.end()) continue;
+            core::VertexAttribute merged{first.name, 0, {}};
+            for (const auto& list : attributes) merged.width = std::max(merged.width, find(list, first.name)->width);
+            for (std::size_t p = 0; p < attributes.size(); ++p) {
+                const auto& a = *find(attributes[p], first.name);
+                for (std::size_t v = 0; v < attribute_vertices[p]; ++v)
+                    for (std::size_t c = 0; c < merged.width; ++c)
+                        merged.values.push_back(c < a.width ? a.values[v * a.width + c] : 1.0f);
+            }
+            out.buffers.attributes.push_back(std::move(merged));
+        }
+        if (!dropped.empty()) {
+            std::string names;
+            for (const auto& d : dropped) names += (names.empty() ? "" : ", ") + d;
+            warn(-1, "ATTRIBUTE_DROPPED", "some triangle primitives have ", names,
+                 " and some do not; the merged mesh keeps none of them");
+        }
+    }
 
     template <class... Parts>
     [[noreturn]] void error(Parts&&... parts) const {
@@ -425,9 +495,18 @@ struct Reader {
             check_unit(normals, it->second, what + " NORMAL");
             report.attributes.push_back("NORMAL");
         }
+        std::vector<core::VertexAttribute> extra;
         for (const auto& [name, index] : prim.attributes) {
-            (void)index;
-            if (name != "POSITION" && name != "NORMAL") report.ignored.push_back(name);
+            if (name == "POSITION" || name == "NORMAL") continue;
+            if (!is_kept_attribute(name)) {
+                report.ignored.push_back(name);
+                continue;
+            }
+            extra.push_back(read_kept_attribute(name, index, what));
+            if (extra.back().values.size() != nv * extra.back().width)
+                error(what, " has ", extra.back().values.size() / extra.back().width, " ", name, " values for ", nv,
+                      " positions");
+            report.attributes.push_back(name);
         }
         morph(prim, mesh, node_weights, positions, normals, what, report);
 
@@ -447,14 +526,17 @@ struct Reader {
         transform(world, positions, normals, what);
         out.buffers.positions.insert(out.buffers.positions.end(), positions.begin(), positions.end());
         out.buffers.normals.insert(out.buffers.normals.end(), normals.begin(), normals.end());
+        attributes.push_back(std::move(extra));
+        attribute_vertices.push_back(nv);
         for (auto i : indices) out.buffers.indices.push_back(static_cast<std::uint32_t>(base + i));
+        if (prim.material >= 0 && static_cast<std::size_t>(prim.material) >= model.materials.size())
+            error(what, " refers to material ", prim.material, " of ", model.materials.size());
         report.read = true;
         report.triangles = indices.size() / 3;
+        report.material = prim.material;
         out.primitives.push_back(std::move(report));
 
         if (!material_seen && prim.material >= 0) {
-            if (static_cast<std::size_t>(prim.material) >= model.materials.size())
-                error(what, " refers to material ", prim.material, " of ", model.materials.size());
             out.material = phong_from_extras(model.materials[static_cast<std::size_t>(prim.material)]);
             material_seen = true;
         }
@@ -628,7 +710,7 @@ bool walk_default_scene(
 GltfMesh read_model(const tinygltf::Model& model, const fs::path& path, bool require_triangles,
                     const GltfReadOptions& opts) {
     GltfMesh out;
-    Reader reader{model, path, out, {}, {}, {}, false};
+    Reader reader{model, path, out, {}, {}, {}, false, {}, {}};
     const bool has_scene = walk_default_scene(
         model, path, "read_gltf",
         [&](std::size_t index, const tinygltf::Node& n, const Mat4& world) {
@@ -652,6 +734,7 @@ GltfMesh read_model(const tinygltf::Model& model, const fs::path& path, bool req
     }
     if (require_triangles && out.buffers.triangle_count() == 0)
         core::fail<core::IOError>("read_gltf: ", path, ": the file holds no triangles");
+    reader.merge_attributes();
     if (!reader.with_normals.empty() && !reader.without_normals.empty()) {
         reader.warn(-1, "NORMALS_DROPPED", reader.without_normals.size(), " triangle primitive(s) (",
                     reader.without_normals.front(), reader.without_normals.size() > 1 ? ", …" : "",
@@ -669,7 +752,7 @@ GltfMesh read_model(const tinygltf::Model& model, const fs::path& path, bool req
 GltfMesh read_mesh_untransformed(const tinygltf::Model& model, const fs::path& path,
                                  std::size_t mesh_index, int& material) {
     GltfMesh out;
-    Reader reader{model, path, out, {}, {}, {}, false};
+    Reader reader{model, path, out, {}, {}, {}, false, {}, {}};
     material = -1;
     const auto& mesh = model.meshes.at(mesh_index);
     for (std::size_t p = 0; p < mesh.primitives.size(); ++p) {
@@ -678,6 +761,7 @@ GltfMesh read_mesh_untransformed(const tinygltf::Model& model, const fs::path& p
     }
     if (out.buffers.triangle_count() == 0)
         core::fail<core::IOError>("read_gltf: ", path, ": mesh ", mesh_index, " holds no triangles");
+    reader.merge_attributes();
     if (!reader.with_normals.empty() && !reader.without_normals.empty())
         core::fail<core::IOError>("read_gltf: ", path, ": mesh ", mesh_index,
                                   ": some triangle primitives have normals and some do not");

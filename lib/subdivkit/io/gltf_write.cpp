@@ -6,8 +6,9 @@
 // Layout of what we write: one buffer holding POSITION (float32 vec3), then NORMAL (float32
 // vec3, if any), then the indices (uint16 when every index is below 65535, else uint32), each
 // in its own buffer view starting on a 4-byte boundary; one mesh with one triangle primitive,
-// one node, one scene, and one material (mapped in gltf_material.cpp). With colours, COLOR_0
-// (float32 vec3) follows NORMAL; an unlit material is KHR_materials_unlit over white.
+// one node, one scene, and one material (mapped in gltf_material.cpp). The mesh's TEXCOORD_n
+// and COLOR_n (float32) follow NORMAL. With colours in the options, COLOR_0 (float32 vec3)
+// follows them; an unlit material is KHR_materials_unlit over white.
 
 #include "subdivkit/io/gltf.h"
 
@@ -112,6 +113,27 @@ void detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path)
                 core::fail<core::InvalidInput>("write_gltf: ", path, ": normal ", v,
                                                " has length ", len, ", glTF needs unit normals");
         }
+    for (std::size_t a = 0; a < mesh.attributes.size(); ++a) {
+        const auto& attr = mesh.attributes[a];
+        const bool texcoord = attr.name.rfind("TEXCOORD_", 0) == 0, colour = attr.name.rfind("COLOR_", 0) == 0;
+        const auto digits = attr.name.substr(texcoord ? 9 : 6);
+        if ((!texcoord && !colour) || digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": attribute '", attr.name,
+                                           "' is not TEXCOORD_n or COLOR_n");
+        if (texcoord ? attr.width != 2 : attr.width != 3 && attr.width != 4)
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " has ", attr.width,
+                                           " components (TEXCOORD_n has 2, COLOR_n 3 or 4)");
+        if (attr.values.size() != attr.width * mesh.vertex_count())
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " has ", attr.values.size(),
+                                           " values for ", mesh.vertex_count(), " vertices");
+        for (std::size_t b = 0; b < a; ++b)
+            if (mesh.attributes[b].name == attr.name)
+                core::fail<core::InvalidInput>("write_gltf: ", path, ": attribute ", attr.name, " is given twice");
+        for (std::size_t i = 0; i < attr.values.size(); ++i)
+            if (!std::isfinite(attr.values[i]))
+                core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " of vertex ", i / attr.width,
+                                               " is not finite");
+    }
     std::uint32_t largest = 0;
     for (const std::uint32_t i : mesh.indices) largest = std::max(largest, i);
     if (largest >= mesh.vertex_count())
@@ -165,6 +187,19 @@ int add_vec3_accessor(tinygltf::Model& model, detail::BinaryLayout& layout, std:
         }
     acc.minValues.assign(lo.begin(), lo.end());
     acc.maxValues.assign(hi.begin(), hi.end());
+    model.accessors.push_back(acc);
+    return static_cast<int>(model.accessors.size() - 1);
+}
+
+// A float accessor of `width` components (TEXCOORD_n, COLOR_n), no bounds.
+int add_float_accessor(tinygltf::Model& model, detail::BinaryLayout& layout, std::span<const float> values,
+                       std::size_t width) {
+    tinygltf::Accessor acc;
+    acc.bufferView = add_view(model, layout, values.data(), values.size() * sizeof(float),
+                              TINYGLTF_TARGET_ARRAY_BUFFER);
+    acc.componentType = kComponentFloat;
+    acc.type = width == 2 ? TINYGLTF_TYPE_VEC2 : width == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4;
+    acc.count = values.size() / width;
     model.accessors.push_back(acc);
     return static_cast<int>(model.accessors.size() - 1);
 }
@@ -369,6 +404,8 @@ tinygltf::Primitive add_primitive(tinygltf::Model& model, BinaryLayout& layout, 
     prim.attributes["POSITION"] = add_vec3_accessor(model, layout, mesh.positions);
     if (mesh.has_normals())
         prim.attributes["NORMAL"] = add_vec3_accessor(model, layout, mesh.normals);
+    for (const auto& a : mesh.attributes)
+        prim.attributes[a.name] = add_float_accessor(model, layout, a.values, a.width);
     prim.indices = add_index_accessor(model, layout, mesh.indices);
     return prim;
 }
@@ -430,10 +467,17 @@ void write_model(const fs::path& path, tinygltf::Model& model, const BinaryLayou
 
 }  // namespace detail
 
+void check_gltf_path(const fs::path& path) { detail::check_path(path); }
+
 void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfWriteOptions& opts) {
     detail::check_path(path);
     detail::check_writable(mesh, path);
     if (opts.material && !opts.unlit) check_material(*opts.material, path);
+    if (!opts.colors.empty())
+        for (const auto& a : mesh.attributes)
+            if (a.name == "COLOR_0")
+                core::fail<core::InvalidInput>("write_gltf: ", path,
+                                               ": the mesh has COLOR_0 and the options give colours too");
     if (!opts.colors.empty() && opts.colors.size() != mesh.positions.size())
         core::fail<core::InvalidInput>("write_gltf: ", path, ": ", opts.colors.size(), " colour values for ",
                                        mesh.positions.size(), " position values");
