@@ -60,5 +60,7 @@ subdivkit_module(radiosity SOURCES subdivkit/radiosity/form_factors.cpp subdivki
                  subdivkit/radiosity/output.cpp
                  DEPS subdivkit::assembly subdivkit::lighting subdivkit::rays subdivkit::raster
                       subdivkit::trace subdivkit::io Threads::Threads)
+subdivkit_module(convert SOURCES subdivkit/convert/subdivide_model.cpp
+                 DEPS subdivkit::io subdivkit::subdiv subdivkit::normals)
 subdivkit_module(render SOURCES subdivkit/render/scene_render.cpp subdivkit/render/scene_export.cpp
                  DEPS subdivkit::assembly subdivkit::raster subdivkit::trace subdivkit::radiosity)

@@ -23,7 +23,7 @@ add_executable(subdivkit_cli
 set_target_properties(subdivkit_cli PROPERTIES OUTPUT_NAME subdivkit
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR})
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::shapes subdivkit::subdiv subdivkit::normals
-                      subdivkit::io vendor::cli11 vendor::fmt vendor::stb vendor::json)
+                      subdivkit::io subdivkit::convert vendor::cli11 vendor::fmt vendor::stb vendor::json)
 subdivkit_target_warnings(subdivkit_cli)
 target_link_libraries(subdivkit_cli PRIVATE subdivkit::sphere subdivkit::memory
                       subdivkit::large_pages_new)  # huge-page operator new
