@@ -106,7 +106,7 @@ void run_render(RenderArgs& args) {
     // scene glTF (`subdivkit scene`) brings its objects instead of one merged mesh.
     const io::GltfReadOptions read_options = args.input.options();
     const auto from_gltf = args.model.empty() ? scene::Scene{} : io::read_gltf_scene(args.model, {}, read_options);
-    const bool model_is_scene = !from_gltf.objects.empty();
+    bool model_is_scene = !from_gltf.objects.empty();
     auto s = load_scene(args.scene, args.overrides, from_gltf);
     if (!args.model.empty())
         if (const auto note = io::fit_gltf_camera_aspect(s, from_gltf.camera.aspect))
@@ -123,7 +123,14 @@ void run_render(RenderArgs& args) {
     if (!args.model.empty() && !model_is_scene) {
         auto read = io::read_gltf_mesh(args.model, read_options);
         print_gltf_warnings(args.model, read.warnings);
-        mesh = std::move(read.buffers);
+        // Several materials: one object (one draw) per material, the model as those objects.
+        auto parts = io::gltf_material_objects(args.model, read, s);
+        if (parts.empty()) {
+            mesh = std::move(read.buffers);
+        } else {
+            for (auto& o : parts) s.objects.push_back(std::move(o));
+            model_is_scene = true;
+        }
     }
     if (args.adaptive.enabled) mesh = adaptive_sphere_buffers(args.adaptive, s, 1.0);
     const bool have_mesh = (!args.model.empty() && !model_is_scene) || args.adaptive.enabled;

@@ -8,6 +8,7 @@
 #include "subdivkit/io/gltf_scene.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <cmath>
 #include <optional>
@@ -187,13 +188,11 @@ scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base,
     if (!found.lights.empty()) s.lights = found.lights;
     if (found.camera) s.camera = *found.camera;
 
-    // The first material a triangle primitive uses: PBR values (when no Phong extras) and sidedness.
+    // The first material a drawn triangle primitive uses (not the first in file order: that
+    // one may belong to a mesh the scene hides): PBR values (when no Phong extras), sidedness.
     const tinygltf::Material* first = [&]() -> const tinygltf::Material* {
-        for (const auto& gm : model.meshes)
-            for (const auto& prim : gm.primitives)
-                if (prim.material >= 0 &&
-                    static_cast<std::size_t>(prim.material) < model.materials.size())
-                    return &model.materials[static_cast<std::size_t>(prim.material)];
+        for (const auto& r : mesh.primitives)
+            if (r.read && r.material >= 0) return &model.materials[static_cast<std::size_t>(r.material)];
         return nullptr;
     }();
     if (exported) {
@@ -209,6 +208,67 @@ scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base,
     }
     validate_or_fail(s, p);
     return s;
+}
+
+std::vector<scene::SceneObject> gltf_material_objects(const fs::path& path, const GltfMesh& mesh,
+                                                      const scene::Scene& s) {
+    // Material index per triangle of the merged mesh, from the primitive reports.
+    std::vector<int> order;  // materials in first-drawn order
+    std::vector<int> of_triangle;
+    of_triangle.reserve(mesh.buffers.triangle_count());
+    for (const auto& r : mesh.primitives) {
+        if (!r.read) continue;
+        of_triangle.insert(of_triangle.end(), r.triangles, r.material);
+        if (std::find(order.begin(), order.end(), r.material) == order.end()) order.push_back(r.material);
+    }
+    if (of_triangle.size() != mesh.buffers.triangle_count())
+        core::fail<core::InvalidInput>("gltf_material_objects: ", path, ": the primitive reports count ",
+                                       of_triangle.size(), " triangles of ", mesh.buffers.triangle_count());
+    if (order.size() < 2) return {};
+    const detail::LoadedModel loaded = detail::load_model(path, "read_gltf");
+    const auto& materials = loaded.model.materials;
+    std::vector<scene::SceneObject> objects;
+    const auto& in = mesh.buffers;
+    for (const int material : order) {
+        auto part = std::make_shared<core::MeshBuffers>();
+        for (const auto& a : in.attributes) part->attributes.push_back({a.name, a.width, {}});
+        std::vector<std::uint32_t> remap(in.vertex_count(), UINT32_MAX);
+        for (std::size_t t = 0; t < of_triangle.size(); ++t) {
+            if (of_triangle[t] != material) continue;
+            for (std::size_t k = 0; k < 3; ++k) {
+                const std::uint32_t v = in.indices[3 * t + k];
+                if (remap[v] == UINT32_MAX) {
+                    remap[v] = static_cast<std::uint32_t>(part->vertex_count());
+                    const float* p = in.positions.data() + 3 * std::size_t{v};
+                    part->positions.insert(part->positions.end(), p, p + 3);
+                    if (in.has_normals()) {
+                        const float* n = in.normals.data() + 3 * std::size_t{v};
+                        part->normals.insert(part->normals.end(), n, n + 3);
+                    }
+                    for (std::size_t a = 0; a < in.attributes.size(); ++a) {
+                        const auto& src = in.attributes[a];
+                        const float* x = src.values.data() + v * src.width;
+                        part->attributes[a].values.insert(part->attributes[a].values.end(), x, x + src.width);
+                    }
+                }
+                part->indices.push_back(remap[v]);
+            }
+        }
+        scene::SceneObject o;
+        o.key_path = "materials[" + std::to_string(material) + "]";
+        o.geometry = scene::MeshGeometry{path, std::move(part)};
+        o.material = s.material;
+        if (material >= 0 && static_cast<std::size_t>(material) < materials.size()) {
+            const auto& gm = materials[static_cast<std::size_t>(material)];
+            const auto exact = detail::phong_from_extras(gm);
+            o.material = exact ? *exact : detail::phong_from_pbr(gm, scene::specular_model(s), s.material);
+            o.back_material = detail::phong_back_from_extras(gm);
+        } else if (material < 0) {
+            o.key_path = "no material";
+        }
+        objects.push_back(std::move(o));
+    }
+    return objects;
 }
 
 std::optional<std::string> fit_gltf_camera_aspect(scene::Scene& s, std::optional<double> gltf_aspect) {

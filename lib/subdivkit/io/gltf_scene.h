@@ -1,6 +1,6 @@
 #pragma once
 // The render scene a glTF file describes: its KHR_lights_punctual lights, its first perspective
-// camera and its first material, mapped onto the lecture's model (docs/SCENE_FORMAT.md, "glTF
+// camera and its first drawn material (and the others, per primitive), mapped onto the lecture's model (docs/SCENE_FORMAT.md, "glTF
 // scenes"). A scene file read on top of it (scene::read_scene(path, base)) overrides any key.
 
 #include "subdivkit/core/buffers.h"
@@ -29,7 +29,7 @@ namespace subdivkit::io {
 /// - camera: the first node with a perspective camera: eye = node origin, target = eye + node
 ///   −Z, up = node +Y, fovy = yfov in degrees, aspect = aspectRatio (null when absent),
 ///   near = znear, far = zfar (base's far when absent: infinite projections are not supported);
-/// - material: our Phong extras when present, else from PBR: kd = baseColorFactor.rgb,
+/// - material: the first drawn primitive's; our Phong extras when present, else from PBR: kd = baseColorFactor.rgb,
 ///   ks = KHR_materials_specular specularColorFactor · specularFactor (base's ks without the
 ///   extension), shininess = 2 / roughness⁴ − 2 (the inverse of what write_gltf stores),
 ///   ke = emissiveFactor, ka = base's; doubleSided sets two_sided and cull "none".
@@ -38,6 +38,17 @@ namespace subdivkit::io {
 ///        index out of range); the scene is validated as scene::validate does.
 scene::Scene read_gltf_scene(const std::filesystem::path& path, const scene::Scene& base = {},
                              const GltfReadOptions& opts = {});
+
+/// `mesh` (read_gltf_mesh of `path`) split by the material its primitives use: one object
+/// per material, in the order the scene first draws them, each holding its triangles in world
+/// space (only the vertices they use; normals and attributes kept) and its material mapped as
+/// read_gltf_scene maps the first one (Phong extras, else from PBR over `s.material`, under
+/// `s`'s specular model); triangles without a material get `s.material`. Empty when every
+/// drawn primitive has the same material (the merged mesh and `s.material` say it all).
+/// Rendered as scene objects, each is one draw with its own material.
+/// 	hrow core::IOError as read_gltf_mesh does for `path`.
+std::vector<scene::SceneObject> gltf_material_objects(const std::filesystem::path& path, const GltfMesh& mesh,
+                                                      const scene::Scene& s);
 
 /// One object of a scene to export: its mesh (not owned; must outlive the call) in the space
 /// of its node, the node's matrix, its materials.
