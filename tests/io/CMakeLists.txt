@@ -60,7 +60,7 @@ gtest_discover_tests(bad_input_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
 # (tools/three_reference.mjs; tools/setup.sh --tests installs three). Fails, never skips,
 # without node.
 add_executable(khronos_test khronos_test.cpp)
-target_link_libraries(khronos_test PRIVATE subdivkit::io subdivkit::raster vendor::json vendor::glm
+target_link_libraries(khronos_test PRIVATE subdivkit::io subdivkit::raster subdivkit::render vendor::json vendor::glm
                       subdivkit_test_support GTest::gtest_main)
 target_compile_definitions(khronos_test PRIVATE
                            SUBDIVKIT_NODE_EXE="$<IF:$<BOOL:${SUBDIVKIT_NODE}>,${SUBDIVKIT_NODE},node>"

@@ -10,13 +10,16 @@
 #include "subdivkit/io/gltf.h"
 #include "subdivkit/io/gltf_scene.h"
 #include "subdivkit/raster/render.h"
+#include "subdivkit/render/scene_render.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -131,44 +134,116 @@ TEST(KhronosSamples, WarningsAreExactlyTheListedOnes) {
     }
 }
 
-TEST(KhronosSamples, RendersShowTheModel) {
-    // Each model framed by a camera on +z looking at its bounding box's centre (the file's own
-    // camera, if any, applies first and is replaced here), 64 × 64: the model covers pixels,
-    // and stays inside the frame (no covered pixel on the border).
-    for (const auto& [name, entry] : models().items()) {
-        const auto file = khronos() / name;
-        const auto mesh = io::read_gltf(file);
-        const auto s = io::summarize_gltf(file);
-        auto sc = io::read_gltf_scene(file);
-        sc.image.width = sc.image.height = 64;
-        sc.image.background = {0, 0, 0};
-        sc.cull = scene::Cull::none;
-        sc.two_sided = true;
-        sc.material.ka = {0.3, 0.3, 0.3};
-        sc.material.ke = {0.2, 0.2, 0.2};  // every covered pixel is lit, whatever the light
-        const glm::dvec3 lo(s.min[0], s.min[1], s.min[2]), hi(s.max[0], s.max[1], s.max[2]);
-        const glm::dvec3 centre = (lo + hi) / 2.0;
-        const double radius = glm::length(hi - lo) / 2.0;
-        sc.camera.target = centre;
-        sc.camera.up = {0, 1, 0};
-        sc.camera.fovy = 45;
-        sc.camera.aspect = std::nullopt;
-        sc.camera.eye = centre + glm::dvec3(0, 0, 1.3 * radius / std::tan(glm::radians(22.5)));
-        sc.camera.near = 0.01 * radius;
-        sc.camera.far = 10 * radius + 10;
-        const auto image = raster::render(mesh, sc, {.threads = 1});
-        std::size_t covered = 0, border = 0;
-        for (int y = 0; y < 64; ++y)
-            for (int x = 0; x < 64; ++x) {
-                const auto* p = &image.rgb[static_cast<std::size_t>(3 * (y * 64 + x))];
-                if (p[0] || p[1] || p[2]) {
-                    ++covered;
-                    if (x == 0 || y == 0 || x == 63 || y == 63) ++border;
-                }
+namespace {
+
+/// `name` framed by a camera on +z looking at its bounding box's centre (the file's own camera,
+/// if any, applies first and is replaced here), 64 × 64 on black, every covered pixel lit
+/// whatever the light; each material drawn as `render` draws it (one draw per material).
+/// `shift` moves the camera sideways by that fraction of the model's radius (for controls).
+raster::Image framed_render(const std::string& name, double shift = 0.0) {
+    const auto file = khronos() / name;
+    const auto read = io::read_gltf_mesh(file);
+    const auto s = io::summarize_gltf(file);
+    auto sc = io::read_gltf_scene(file);
+    sc.image.width = sc.image.height = 64;
+    sc.image.background = {0, 0, 0};
+    sc.cull = scene::Cull::none;
+    sc.two_sided = true;
+    const glm::dvec3 lo(s.min[0], s.min[1], s.min[2]), hi(s.max[0], s.max[1], s.max[2]);
+    const double radius = glm::length(hi - lo) / 2.0;
+    const glm::dvec3 centre = (lo + hi) / 2.0 + glm::dvec3(shift * radius, 0, 0);
+    sc.camera.target = centre;
+    sc.camera.up = {0, 1, 0};
+    sc.camera.fovy = 45;
+    sc.camera.aspect = std::nullopt;
+    sc.camera.eye = centre + glm::dvec3(0, 0, 1.3 * radius / std::tan(glm::radians(22.5)));
+    sc.camera.near = 0.01 * radius;
+    sc.camera.far = 10 * radius + 10;
+    const auto lit = [](scene::Material& m) {
+        m.ka = {0.3, 0.3, 0.3};
+        m.ke = {0.2, 0.2, 0.2};
+    };
+    lit(sc.material);
+    sc.objects = io::gltf_material_objects(file, read, sc);
+    for (auto& o : sc.objects) lit(o.material);
+    return render::render_scene(sc, sc.objects.empty() ? &read.buffers : nullptr, {.threads = 1});
+}
+
+std::size_t covered_pixels(const raster::Image& image, std::size_t* border = nullptr) {
+    std::size_t covered = 0;
+    if (border) *border = 0;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const auto* p = &image.rgb[static_cast<std::size_t>(3 * (y * image.width + x))];
+            if (p[0] || p[1] || p[2]) {
+                ++covered;
+                if (border && (x == 0 || y == 0 || x == image.width - 1 || y == image.height - 1)) ++*border;
             }
+        }
+    return covered;
+}
+
+/// Pixels where some channel differs by more than 16 of 255.
+std::size_t pixels_apart(const raster::Image& a, const raster::Image& b) {
+    if (a.width != b.width || a.height != b.height) return static_cast<std::size_t>(a.width * a.height);
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < a.rgb.size(); i += 3) {
+        bool apart = false;
+        for (std::size_t k = 0; k < 3; ++k) apart = apart || std::abs(int{a.rgb[i + k]} - int{b.rgb[i + k]}) > 16;
+        n += apart;
+    }
+    return n;
+}
+
+fs::path golden(const std::string& name) {
+    return khronos() / "golden" / (fs::path(name).stem().string() + ".png");
+}
+
+}  // namespace
+
+TEST(KhronosSamples, RendersShowTheModel) {
+    // Each model covers the number of pixels models.json states ("covered": [min, max], the
+    // counts this renderer gave ±10 %), and stays inside the frame (no covered pixel on the
+    // border).
+    for (const auto& [name, entry] : models().items()) {
+        std::size_t border = 0;
+        const std::size_t covered = covered_pixels(framed_render(name), &border);
         RecordProperty(name + "_covered_pixels", static_cast<int>(covered));
-        EXPECT_GE(covered, 200u) << name;
+        ASSERT_TRUE(entry.contains("covered")) << name;
+        EXPECT_GE(covered, entry["covered"][0].get<std::size_t>()) << name;
+        EXPECT_LE(covered, entry["covered"][1].get<std::size_t>()) << name;
         EXPECT_EQ(border, 0u) << name;
+    }
+}
+
+TEST(KhronosSamples, RendersMatchTheirGoldenImages) {
+    // tests/data/khronos/golden/<model>.png: framed_render as this renderer draws it. At most
+    // 8 of the 4096 pixels may differ by more than 16/255 (0 differ on the machine that made
+    // them; the margin is for other compilers' rounding of the shading). The negative control
+    // renders each model with the camera moved sideways by 10 % of its radius (about 3 pixels),
+    // which must differ from the golden image in more than 40 pixels.
+    // Regenerate (after a deliberate change of the renderer or the models):
+    //   SUBDIVKIT_UPDATE_GOLDEN=1 build/tests/io/khronos_test --gtest_filter='*GoldenImages'
+    const bool update = std::getenv("SUBDIVKIT_UPDATE_GOLDEN") != nullptr;
+    std::vector<std::string> names;
+    std::vector<raster::Image> renders;
+    for (const auto& [name, entry] : models().items()) {
+        names.push_back(name);
+        renders.push_back(framed_render(name));
+        if (update) {
+            fs::create_directories(golden(name).parent_path());
+            raster::write_png(golden(name), renders.back());
+        }
+    }
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        ASSERT_TRUE(fs::exists(golden(names[i]))) << golden(names[i]);
+        const auto want = raster::read_png(golden(names[i]));
+        const std::size_t apart = pixels_apart(renders[i], want);
+        RecordProperty(names[i] + "_pixels_apart", static_cast<int>(apart));
+        EXPECT_LE(apart, 8u) << names[i];
+        const std::size_t moved = pixels_apart(framed_render(names[i], 0.1), want);
+        RecordProperty(names[i] + "_pixels_apart_moved", static_cast<int>(moved));
+        EXPECT_GT(moved, 40u) << names[i];
     }
 }
 
@@ -296,4 +371,269 @@ TEST(SubdivideCli, BadRequestsExitTwoAndWriteNothing) {
     const auto r = test::run(SUBDIVKIT_EXE, {"subdivide", "missing.glb", "-o", "out.glb"}, dir, dir);
     EXPECT_EQ(r.status, 3) << r.err;
     EXPECT_TRUE(test::entries(dir).empty());
+}
+
+// ---------------------------------------------------------------------------------------------
+// UVs and colours through `subdivide`: seams kept, values interpolated inside their own face
+// ---------------------------------------------------------------------------------------------
+
+namespace {
+
+/// The values of attribute `name` of triangle t's corners (width 2 or more; the first two).
+std::array<std::array<double, 2>, 3> corner_uvs(const core::MeshBuffers& m, const std::string& name, std::size_t t) {
+    const auto it = std::find_if(m.attributes.begin(), m.attributes.end(), [&](const auto& a) { return a.name == name; });
+    EXPECT_NE(it, m.attributes.end()) << name;
+    std::array<std::array<double, 2>, 3> out{};
+    if (it == m.attributes.end()) return out;
+    for (std::size_t k = 0; k < 3; ++k) {
+        const auto v = m.indices[3 * t + k];
+        out[k] = {it->values[v * it->width], it->values[v * it->width + 1]};
+    }
+    return out;
+}
+
+double cross2(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c) {
+    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+/// Corners of `out` whose UV lies outside the UV triangle of their source face (t / fan) of
+/// `in`, to float rounding.
+std::size_t uvs_outside_source(const core::MeshBuffers& in, const core::MeshBuffers& out, std::size_t fan) {
+    std::size_t bad = 0;
+    for (std::size_t t = 0; t < out.triangle_count(); ++t) {
+        const auto hull = corner_uvs(in, "TEXCOORD_0", t / fan);
+        const double s = cross2(hull[0], hull[1], hull[2]) >= 0 ? 1.0 : -1.0;
+        for (const auto& p : corner_uvs(out, "TEXCOORD_0", t)) {
+            bool inside = true;
+            for (int k = 0; k < 3; ++k) inside = inside && s * cross2(hull[k], hull[(k + 1) % 3], p) >= -1e-6;
+            bad += !inside;
+        }
+    }
+    return bad;
+}
+
+/// Boundary edges of the surface welded by position (seams are not boundaries).
+std::size_t welded_boundary_edges(const core::MeshBuffers& m) {
+    std::map<std::array<float, 3>, std::uint32_t> ids;
+    core::MeshBuffers w;
+    for (auto v : m.indices) {
+        const std::array<float, 3> p{m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]};
+        w.indices.push_back(ids.emplace(p, static_cast<std::uint32_t>(ids.size())).first->second);
+    }
+    return boundary_edges(w);
+}
+
+}  // namespace
+
+TEST(SubdivideCli, TexturedBoxKeepsItsUvSeams) {
+    // BoxTextured: 24 corners on 8 positions, every cube edge a UV seam. Every output corner's
+    // UV lies in its source face's UV triangle (nothing stretched across a seam), the welded
+    // surface stays closed, and 1→4 gives 4^N times the faces. (The negative control, UVs
+    // welded with the positions, is CornerAttributes.NegativeControlWeldedUvsStretchAcrossSeams.)
+    const auto dir = test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "subdivide_uv");
+    const auto file = khronos() / "BoxTextured.gltf";
+    const auto in = io::read_gltf(file);
+    ASSERT_EQ(in.attributes.size(), 1u);
+    ASSERT_EQ(in.attributes[0].name, "TEXCOORD_0");
+    for (const auto& [scheme, fan_base] : {std::pair{"midpoint", 4u}, std::pair{"incenter", 3u}}) {
+        for (int levels : {1, 2}) {
+            const auto out = std::string(scheme) + std::to_string(levels) + ".glb";
+            const auto r = test::run(SUBDIVKIT_EXE, {"subdivide", file.string(), "--scheme", scheme, "--levels",
+                                                     std::to_string(levels), "--normals", "keep", "-o", out}, dir, dir);
+            ASSERT_EQ(r.status, 0) << r.err;
+            EXPECT_NE(r.out.find("per corner: NORMAL, TEXCOORD_0"), std::string::npos) << r.out;
+            const auto got = io::read_gltf(dir / out);
+            const std::size_t fan = levels == 1 ? fan_base : fan_base * fan_base;
+            EXPECT_EQ(got.triangle_count(), 12 * fan) << out;
+            EXPECT_EQ(welded_boundary_edges(got), 0u) << out;
+            EXPECT_EQ(uvs_outside_source(in, got, fan), 0u) << out;
+            // Kept normals: a cube's sides stay flat, so every normal is one of the six axes.
+            for (std::size_t i = 0; i < got.normals.size(); ++i)
+                EXPECT_TRUE(got.normals[i] == 0.0f || std::abs(got.normals[i]) == 1.0f) << out << " " << i;
+        }
+    }
+}
+
+TEST(SubdivideCli, VertexColoursStayTheLinearFunctionTheyWere) {
+    // BoxVertexColors' colour is its position (README: the vertex at (1, 1, 0) is yellow), a
+    // linear function, which the midpoint and centroid rules reproduce exactly at every new
+    // corner: colour = position at every output vertex, to float rounding.
+    const auto dir = test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "subdivide_colour");
+    const auto file = khronos() / "BoxVertexColors.gltf";
+    for (const char* scheme : {"midpoint", "centroid", "sqrt3"}) {
+        const auto out = std::string(scheme) + ".gltf";
+        const auto r = test::run(SUBDIVKIT_EXE, {"subdivide", file.string(), "--scheme", scheme, "--levels", "2", "-o", out},
+                                 dir, dir);
+        ASSERT_EQ(r.status, 0) << r.err;
+        const auto got = io::read_gltf(dir / out);
+        ASSERT_EQ(got.attributes.size(), 1u);
+        const auto& c = got.attributes[0];
+        ASSERT_EQ(c.name, "COLOR_0");
+        ASSERT_EQ(c.width, 3u);
+        std::size_t off = 0;
+        for (std::size_t v = 0; v < got.vertex_count(); ++v)
+            for (std::size_t k = 0; k < 3; ++k) off += std::abs(c.values[3 * v + k] - got.positions[3 * v + k]) > 1e-6f;
+        EXPECT_EQ(off, 0u) << scheme;
+        EXPECT_EQ(welded_boundary_edges(got), 0u) << scheme;
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Round trip: read → write → read keeps every value bit for bit
+// ---------------------------------------------------------------------------------------------
+
+TEST(GltfRoundTrip, EverySampleModelComesBackBitForBit) {
+    // Each sample model read (transforms and morphs applied), written as .glb and .gltf, read
+    // again: positions, normals, UVs and colours equal as float32 bit patterns, indices equal.
+    // The written files are under SUBDIVKIT_GLTF_OUT, which the Khronos validator checks.
+    const auto dir = test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "round_trip");
+    const auto same_bits = [](const std::vector<float>& a, const std::vector<float>& b) {
+        return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+    };
+    std::size_t with_attributes = 0;
+    for (const auto& [name, entry] : models().items()) {
+        const auto first = io::read_gltf(khronos() / name);
+        with_attributes += !first.attributes.empty();
+        for (const char* ext : {".glb", ".gltf"}) {
+            const auto out = dir / (fs::path(name).stem().string() + ext);
+            io::write_gltf(out, first, {.material = scene::Material{}});
+            const auto again = io::read_gltf_mesh(out, {.strict = true, .scene = std::nullopt}).buffers;
+            EXPECT_TRUE(same_bits(first.positions, again.positions)) << out;
+            EXPECT_TRUE(same_bits(first.normals, again.normals)) << out;
+            EXPECT_EQ(first.indices, again.indices) << out;
+            ASSERT_EQ(first.attributes.size(), again.attributes.size()) << out;
+            for (std::size_t a = 0; a < first.attributes.size(); ++a) {
+                EXPECT_EQ(first.attributes[a].name, again.attributes[a].name) << out;
+                EXPECT_EQ(first.attributes[a].width, again.attributes[a].width) << out;
+                EXPECT_TRUE(same_bits(first.attributes[a].values, again.attributes[a].values)) << out << " " << a;
+            }
+        }
+    }
+    EXPECT_GE(with_attributes, 2u);  // the textured and the coloured box
+}
+
+TEST(GltfRoundTrip, NormalizedAndQuantizedAttributesAreRead) {
+    // COLOR_0 as normalized uint8 vec4 and uint16 vec3, TEXCOORD_0 as normalized uint16 and as
+    // sparse float: read as the specification maps them (c / 255, c / 65535).
+    const auto dir = test::test_dir("attributes_quantized");
+    core::MeshBuffers tri;
+    tri.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    tri.indices = {0, 1, 2};
+    io::write_gltf(dir / "t.gltf", tri, {.material = std::nullopt, .embed_buffers = true});
+    auto doc = nlohmann::json::parse(test::slurp(dir / "t.gltf"));
+    // Extra data appended to buffer 0 as a second buffer (data URI).
+    const unsigned char bytes[] = {255, 0, 51, 255, 0, 255, 0, 128, 0, 0, 255, 0,   // uint8 rgba ×3
+                                   0xFF, 0xFF, 0, 0, 0, 0x80, 0, 0, 0xFF, 0xFF, 0, 0,  // uint16 uv ×3
+                                   0, 0};                                              // padding
+    static constexpr char b64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string enc;
+    for (std::size_t i = 0; i < sizeof bytes; i += 3) {
+        const unsigned n = (bytes[i] << 16) | ((i + 1 < sizeof bytes ? bytes[i + 1] : 0) << 8) |
+                           (i + 2 < sizeof bytes ? bytes[i + 2] : 0);
+        enc += b64[(n >> 18) & 63];
+        enc += b64[(n >> 12) & 63];
+        enc += i + 1 < sizeof bytes ? b64[(n >> 6) & 63] : '=';
+        enc += i + 2 < sizeof bytes ? b64[n & 63] : '=';
+    }
+    doc["buffers"].push_back({{"byteLength", sizeof bytes}, {"uri", "data:application/octet-stream;base64," + enc}});
+    const int buffer = static_cast<int>(doc["buffers"].size()) - 1;
+    doc["bufferViews"].push_back({{"buffer", buffer}, {"byteOffset", 0}, {"byteLength", 12}});
+    doc["bufferViews"].push_back({{"buffer", buffer}, {"byteOffset", 12}, {"byteLength", 12}});
+    const int view = static_cast<int>(doc["bufferViews"].size()) - 2;
+    doc["accessors"].push_back({{"bufferView", view}, {"componentType", 5121}, {"normalized", true}, {"count", 3}, {"type", "VEC4"}});
+    doc["accessors"].push_back({{"bufferView", view + 1}, {"componentType", 5123}, {"normalized", true}, {"count", 3}, {"type", "VEC2"}});
+    const int acc = static_cast<int>(doc["accessors"].size()) - 2;
+    doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = acc;
+    doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = acc + 1;
+    std::ofstream(dir / "q.gltf") << doc.dump();
+    const auto got = io::read_gltf(dir / "q.gltf");
+    ASSERT_EQ(got.attributes.size(), 2u);
+    EXPECT_EQ(got.attributes[0].name, "COLOR_0");  // the file's name order
+    EXPECT_EQ(got.attributes[0].width, 4u);
+    EXPECT_EQ(got.attributes[0].values, (std::vector<float>{1.0f, 0.0f, 51 / 255.0f, 1.0f, 0.0f, 1.0f, 0.0f,
+                                                            128 / 255.0f, 0.0f, 0.0f, 1.0f, 0.0f}));
+    EXPECT_EQ(got.attributes[1].name, "TEXCOORD_0");
+    EXPECT_EQ(got.attributes[1].values, (std::vector<float>{1.0f, 0.0f, 0x8000 / 65535.0f, 0.0f, 1.0f, 0.0f}));
+    // A colour of non-normalized integers is refused, naming the accessor.
+    doc["accessors"][static_cast<std::size_t>(acc)]["normalized"] = false;
+    std::ofstream(dir / "bad.gltf") << doc.dump();
+    try {
+        (void)io::read_gltf(dir / "bad.gltf");
+        ADD_FAILURE() << "accepted a non-normalized uint8 colour";
+    } catch (const core::IOError& e) {
+        EXPECT_NE(std::string(e.what()).find("colours must be float32 or normalized uint8/uint16"), std::string::npos)
+            << e.what();
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Several materials per mesh: each primitive drawn with its own
+// ---------------------------------------------------------------------------------------------
+
+TEST(GltfMaterials, EachPrimitiveIsDrawnWithItsOwnMaterial) {
+    // One mesh, two primitives side by side facing the default camera: the left one red, the
+    // right one green (base colours). Rendered as `render` does (one object, one draw, per
+    // material), the left half is red and the right half green. The negative control draws
+    // the merged mesh with the first material only (what the renderer did before): no green.
+    const auto dir = test::test_dir("two_materials");
+    core::MeshBuffers quads;
+    quads.positions = {-1, -0.5f, 0, 0, -0.5f, 0, 0, 0.5f, 0, -1, 0.5f, 0,
+                       0,  -0.5f, 0, 1, -0.5f, 0, 1, 0.5f, 0, 0,  0.5f, 0};
+    quads.normals.assign(24, 0.0f);
+    for (std::size_t v = 0; v < 8; ++v) quads.normals[3 * v + 2] = 1.0f;
+    quads.indices = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
+    io::write_gltf(dir / "one.gltf", quads, {.material = std::nullopt, .embed_buffers = true});
+    auto doc = nlohmann::json::parse(test::slurp(dir / "one.gltf"));
+    auto& prim = doc["meshes"][0]["primitives"][0];
+    const int indices = prim["indices"].get<int>();
+    auto second_half = doc["accessors"][static_cast<std::size_t>(indices)];
+    doc["accessors"][static_cast<std::size_t>(indices)]["count"] = 6;
+    second_half["count"] = 6;
+    second_half["byteOffset"] = 12;  // six uint16 indices further
+    doc["accessors"].push_back(second_half);
+    auto green = prim;
+    green["indices"] = static_cast<int>(doc["accessors"].size()) - 1;
+    green["material"] = 1;
+    prim["material"] = 0;
+    doc["meshes"][0]["primitives"].push_back(green);
+    doc["materials"] = {{{"name", "red"}, {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}, {"metallicFactor", 0}}}},
+                        {{"name", "green"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0, 1, 0, 1}}, {"metallicFactor", 0}}}}};
+    std::ofstream(dir / "two.gltf") << doc.dump();
+
+    const auto file = dir / "two.gltf";
+    const auto read = io::read_gltf_mesh(file);
+    ASSERT_EQ(read.primitives.size(), 2u);
+    EXPECT_EQ(read.primitives[1].material, 1);
+    auto s = io::read_gltf_scene(file);
+    s.image.width = s.image.height = 64;
+    s.camera.eye = {0, 0, 3};
+    s.camera.target = {0, 0, 0};
+    const auto halves = [](const raster::Image& image, int& red_left, int& green_right) {
+        red_left = green_right = 0;
+        for (int y = 0; y < 64; ++y)
+            for (int x = 0; x < 64; ++x) {
+                const auto* p = &image.rgb[static_cast<std::size_t>(3 * (y * 64 + x))];
+                if (x < 30) red_left += p[0] > p[1] + 40;
+                if (x > 33) green_right += p[1] > p[0] + 40;
+            }
+    };
+    auto per_material = s;
+    per_material.objects = io::gltf_material_objects(file, read, s);
+    ASSERT_EQ(per_material.objects.size(), 2u);
+    int red = 0, green_px = 0;
+    halves(render::render_scene(per_material, nullptr, {.threads = 1}), red, green_px);
+    RecordProperty("red_left", red);
+    RecordProperty("green_right", green_px);
+    EXPECT_GE(red, 200);
+    EXPECT_GE(green_px, 200);
+    // Negative control: one material for the whole mesh.
+    halves(raster::render(read.buffers, s, {.threads = 1}), red, green_px);
+    EXPECT_GE(red, 200);
+    EXPECT_EQ(green_px, 0);
+    // One material: no split (the merged mesh says it all).
+    EXPECT_TRUE(io::gltf_material_objects(khronos() / "Box.gltf", io::read_gltf_mesh(khronos() / "Box.gltf"), s).empty());
+    // The CLI draws the two as two objects.
+    const auto r = test::run(SUBDIVKIT_EXE, {"render", file.string(), "--size", "32x32", "-o", "two.png"}, dir, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.out.find("2 object(s)"), std::string::npos) << r.out;
 }

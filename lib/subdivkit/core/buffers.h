@@ -33,7 +33,7 @@ struct MeshBuffers {
     std::vector<float> positions;
     std::vector<float> normals;
     std::vector<std::uint32_t> indices;
-    std::vector<VertexAttribute> attributes;
+    std::vector<VertexAttribute> attributes = {};
 
     std::size_t vertex_count() const { return positions.size() / 3; }
     std::size_t triangle_count() const { return indices.size() / 3; }
