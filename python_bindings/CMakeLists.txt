@@ -34,6 +34,9 @@ foreach(module io metrics raster sweep compare stress view)
     if(module STREQUAL "raster")
       list(APPEND deps subdivkit::render)  # render() dispatches on the scene's method
     endif()
+    if(module STREQUAL "io")
+      list(APPEND deps subdivkit::convert)  # subdivide_model(), what `subdivkit subdivide` runs
+    endif()
     string(TOUPPER ${module} upper)
     list(APPEND have SUBDIVKIT_PY_HAVE_${upper}=1)
     list(APPEND bound ${module})

@@ -13,6 +13,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "subdivkit/core/buffers.h"
+#include "subdivkit/convert/subdivide_model.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
 #include "subdivkit/scene/scene.h"
@@ -55,6 +56,40 @@ void emit_warnings(const std::filesystem::path& path, const std::vector<io::Gltf
         const std::string text = path.string() + ": " + w.message;
         if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1) != 0) throw py::error_already_set();
     }
+}
+
+/// `subdivkit subdivide INPUT -o OUTPUT …` (convert::subdivide_model, the same request and
+/// checks, the same bytes); the reader's warnings become UserWarnings; returns the summary.
+py::dict subdivide_model(const std::filesystem::path& input, const std::filesystem::path& output,
+                         const std::string& scheme, int levels, const std::string& project,
+                         const std::string& normals, bool strict, std::optional<std::size_t> scene) {
+    convert::SubdivideRequest req;
+    req.input = input;
+    req.output = output;
+    req.scheme = scheme;
+    req.levels = levels;
+    req.project = project;
+    req.normals = normals;
+    req.read = read_options(strict, scene);
+    convert::SubdivideReport r;
+    {
+        py::gil_scoped_release release;
+        r = convert::subdivide_model(req);
+    }
+    emit_warnings(input, r.warnings);
+    py::dict d;
+    d["file_vertices"] = r.file_vertices;
+    d["file_triangles"] = r.file_triangles;
+    d["welded_vertices"] = r.welded_vertices;
+    d["merged"] = r.merged;
+    d["vertices"] = r.out_vertices;
+    d["triangles"] = r.out_triangles;
+    d["boundary_edges"] = r.boundary_edges;
+    d["closed"] = r.boundary_edges == 0;
+    d["per_corner"] = r.attributes;
+    d["ms"] = py::dict(py::arg("read") = r.read_ms, py::arg("subdivide") = r.subdivide_ms,
+                       py::arg("normals") = r.normals_ms, py::arg("write") = r.write_ms);
+    return d;
 }
 
 /// The file's triangles as a Mesh: positions and normals widened from float32 to double,
@@ -164,6 +199,9 @@ void bind_io(py::module_& m) {
               return io::read_gltf_mesh(path).material;
           },
           py::arg("path"));
+    m.def("subdivide_model", &subdivide_model, py::arg("input"), py::arg("output"), py::kw_only(),
+          py::arg("scheme") = "midpoint", py::arg("levels") = 1, py::arg("project") = "none",
+          py::arg("normals") = "angle", py::arg("strict") = false, py::arg("scene") = std::nullopt);
     m.def("gltf_info", &gltf_info, py::arg("path"), py::kw_only(), py::arg("strict") = false,
           py::arg("scene") = std::nullopt);
 }

@@ -195,7 +195,24 @@ if hasattr(_core, "write_gltf"):
         primitive what was read and what was skipped or ignored."""
         return _core.gltf_info(path, strict=strict, scene=scene)
 
-    __all__ += ["Material", "write_gltf", "read_gltf", "read_gltf_material", "gltf_info"]
+    def subdivide_model(input: PathLike, output: PathLike, *, scheme: str = "midpoint", levels: int = 1,
+                        project: str = "none", normals: str = "angle", strict: bool = False,
+                        scene: Optional[int] = None) -> dict:
+        """What ``subdivkit subdivide INPUT -o OUTPUT --scheme ... --levels ... --project ...
+        --normals ...`` does, with the same checks and the same bytes written: the model's
+        triangles welded by position, refined by ``scheme`` (midpoint, centroid, incenter or
+        sqrt3) ``levels`` times with UVs and colours carried per corner (seams kept),
+        optionally projected (``"sphere"`` or ``"sphere:cx,cy,cz,r"``), given ``normals``
+        (uniform, area, angle, max, ``keep`` the file's per corner, or none) and written to
+        ``output``. Returns the counts (``triangles``, ``vertices``, ``closed``, ...), what was
+        carried per corner and the times in ms.
+
+        Raises :class:`ValueError` for a bad request (nothing is written) and :class:`OSError`
+        for an unreadable input or a failed write."""
+        return _core.subdivide_model(input, output, scheme=scheme, levels=levels, project=project,
+                                     normals=normals, strict=strict, scene=scene)
+
+    __all__ += ["Material", "write_gltf", "read_gltf", "read_gltf_material", "gltf_info", "subdivide_model"]
 
 
 # --- rendering (present when the library's raster module was built) ------------------------

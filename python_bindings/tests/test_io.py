@@ -159,3 +159,33 @@ def test_reader_warnings_are_user_warnings_and_strict_makes_them_errors(source_d
     assert subdivkit.gltf_info(bad / "valid" / "tetra.gltf")["warnings"] == []
     with pytest.raises(ValueError, match="scene 3 does not exist"):
         subdivkit.read_gltf(bad / "valid" / "tetra.gltf", scene=3)
+
+
+@pytest.mark.parametrize("args", [
+    dict(scheme="midpoint", levels=2, normals="keep"),
+    dict(scheme="incenter", levels=1, project="sphere:0,0,0,0.9"),
+    dict(scheme="sqrt3", levels=2, normals="area"),
+])
+def test_subdivide_model_writes_the_cli_bytes(tmp_path, source_dir, run_cli, args):
+    """subdivide_model() is `subdivkit subdivide` with the same request: the same bytes."""
+    model = source_dir / "tests" / "data" / "khronos" / "BoxTextured.gltf"
+    ours = subdivkit.subdivide_model(model, tmp_path / "py.glb", **args)
+    flags = [f"--{k}={v}" for k, v in args.items()]
+    run_cli("subdivide", str(model), *flags, "-o", str(tmp_path / "cli.glb"))
+    assert (tmp_path / "py.glb").read_bytes() == (tmp_path / "cli.glb").read_bytes()
+    fan = {"midpoint": 4, "incenter": 3, "sqrt3": 3}[args["scheme"]] ** args["levels"]
+    assert ours["triangles"] == 12 * fan and ours["closed"]
+    assert "TEXCOORD_0" in ours["per_corner"]
+
+
+def test_subdivide_model_refuses_bad_requests_and_writes_nothing(tmp_path, source_dir):
+    model = source_dir / "tests" / "data" / "khronos" / "Box.gltf"
+    for bad in (dict(scheme="loop"), dict(levels=-1), dict(levels=30), dict(project="cube"),
+                dict(normals="magic")):
+        with pytest.raises(ValueError):
+            subdivkit.subdivide_model(model, tmp_path / "out.glb", **bad)
+    with pytest.raises(ValueError):
+        subdivkit.subdivide_model(model, tmp_path / "out.obj")
+    with pytest.raises(OSError):
+        subdivkit.subdivide_model(tmp_path / "missing.glb", tmp_path / "out.glb")
+    assert list(tmp_path.iterdir()) == []
