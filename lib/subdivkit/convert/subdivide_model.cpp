@@ -120,7 +120,7 @@ SubdivideReport subdivide_model(const SubdivideRequest& req) {
         refine(mesh, req.scheme, req.levels, subdiv::NoProjection{}, &corners);
     }
     report.subdivide_ms = clock.lap();
-    std::vector<normals::Vec3> vertex_normals;
+    std::vector<core::Vec3> vertex_normals;
     if (weighting) vertex_normals = normals::vertex_normals(mesh, *weighting);
     const auto out = core::to_corner_buffers(mesh, corners, vertex_normals);
     report.normals_ms = clock.lap();

@@ -23,7 +23,7 @@ concept FaceRule = requires(const R& rule, const core::Vec3& a) {
 /// A face rule that also says its point's barycentric weights, so that the kernels can give
 /// the new vertex's corner attributes (UVs, colours: core/corners.h) by the same rule.
 template <class R>
-concept WeightedFaceRule = FaceRule<R> && requires(const R& rule, const Vec3& a) {
+concept WeightedFaceRule = FaceRule<R> && requires(const R& rule, const core::Vec3& a) {
     { rule.weights(a, a, a) } -> std::convertible_to<std::array<double, 3>>;
 };
 
@@ -39,7 +39,7 @@ struct Centroid {
     core::Vec3 operator()(const core::Vec3& a, const core::Vec3& b, const core::Vec3& c) const {
         return a + ((b - a) + (c - a)) / 3.0;
     }
-    std::array<double, 3> weights(const Vec3&, const Vec3&, const Vec3&) const {
+    std::array<double, 3> weights(const core::Vec3&, const core::Vec3&, const core::Vec3&) const {
         return {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
     }
 };
@@ -61,7 +61,7 @@ struct Incenter {
         return a + (lb * ab + lc * ac) / perimeter;
     }
     /// (|BC|, |CA|, |AB|) / perimeter; same error as operator().
-    std::array<double, 3> weights(const Vec3& a, const Vec3& b, const Vec3& c) const {
+    std::array<double, 3> weights(const core::Vec3& a, const core::Vec3& b, const core::Vec3& c) const {
         const double la = (c - b).norm(), lb = (c - a).norm(), lc = (b - a).norm();
         const double perimeter = la + lb + lc;
         if (!(perimeter > 0.0))
