@@ -5,6 +5,7 @@
 #include "subdivkit/core/corners.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/stopwatch.h"
+#include "subdivkit/io/gltf_scene.h"
 #include "subdivkit/normals/face_average.h"
 #include "subdivkit/subdiv/sqrt3.h"
 #include "subdivkit/subdiv/subdivide.h"
@@ -124,7 +125,10 @@ SubdivideReport subdivide_model(const SubdivideRequest& req) {
     if (weighting) vertex_normals = normals::vertex_normals(mesh, *weighting);
     const auto out = core::to_corner_buffers(mesh, corners, vertex_normals);
     report.normals_ms = clock.lap();
-    io::write_gltf(req.output, out, {.material = read.material.value_or(scene::Material{}), .embed_buffers = false});
+    // The material as `render` shows the input: our Phong extras, else the first drawn
+    // primitive's PBR material mapped to Phong (not a default white).
+    const scene::Material material = read.material ? *read.material : io::read_gltf_scene(req.input, {}, req.read).material;
+    io::write_gltf(req.output, out, {.material = material, .embed_buffers = false});
     report.write_ms = clock.lap();
     report.out_vertices = out.vertex_count();
     report.out_triangles = out.triangle_count();

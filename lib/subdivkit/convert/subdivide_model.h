@@ -45,7 +45,8 @@ inline constexpr std::uint64_t kMaxTriangles = std::uint64_t{1} << 26;
 /// operators must see one connected surface, so a closed model stays closed), carries UVs,
 /// colours and (with normals "keep") normals per corner through `levels` steps of `scheme`,
 /// optionally projects new vertices on a sphere, and writes `output` (through a temporary
-/// file: whole or not at all) with the first drawn primitive's material.
+/// file: whole or not at all) with the first drawn primitive's material as `render` maps it
+/// (Phong extras, else from PBR).
 /// \throw core::InvalidInput for a bad request or a result above kMaxTriangles;
 ///        core::IOError (InvalidInput, TopologyError) as read_gltf_mesh, the kernels and
 ///        write_gltf throw them. Nothing is written then.
