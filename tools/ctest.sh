@@ -4,6 +4,13 @@
 #   tools/ctest.sh BUILD_DIR [ctest args...]
 set -euo pipefail
 dir=$1; shift
+# A fresh build folder has no cost data: seed it from tools/test_costs.txt, so ctest -j starts
+# the slowest tests first (ctest updates the file with its own figures after each run).
+costs="$dir/Testing/Temporary/CTestCostData.txt"
+if [ ! -s "$costs" ]; then
+    mkdir -p "$(dirname "$costs")"
+    awk '!/^#/ && NF == 2 {print $1, 1, $2}' "$(dirname "$0")/test_costs.txt" >"$costs"
+fi
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 status=0
