@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -112,9 +113,31 @@ TEST(BadScene, EveryFileIsRejectedWithItsKeyPath) {
     }
 }
 
-TEST(BadInputCli, InfoAndRenderRejectEveryGltfCleanly) {
+// The CLI's handling of a reader error (exit 3, the reader's message, no output file) on the
+// first and last file of every corpus folder (uri, bounds, glb, geometry, json, refs): 24
+// launches instead of 198, which took 55 s under ASan. Every file goes through both readers
+// the CLI calls (read_gltf for `render`, summarize_gltf for `info`) in-process in
+// BadGltf.EveryFileIsRejectedWithItsReason, and a crash there fails that test alike.
+namespace {
+std::vector<std::string> cli_sample() {
+    std::map<std::string, std::vector<std::string>> by_folder;
+    for (const auto& [name, expected] : manifest()["gltf"].items())
+        by_folder[name.substr(0, name.find('/'))].push_back(name);
+    std::vector<std::string> sample;
+    for (const auto& [folder, names] : by_folder) {
+        sample.push_back(names.front());
+        if (names.size() > 1) sample.push_back(names.back());
+    }
+    return sample;
+}
+}  // namespace
+
+TEST(BadInputCli, InfoAndRenderRejectEveryKindOfGltfCleanly) {
     const auto dir = test::test_dir("bad_input");
-    for (const auto& [name, expected] : manifest()["gltf"].items()) {
+    const auto sample = cli_sample();
+    EXPECT_GE(sample.size(), 12u);  // two of each of the six folders
+    for (const auto& name : sample) {
+        const auto& expected = manifest()["gltf"][name];
         const auto file = (corpus() / name).string();
         const auto want = expected.get<std::string>();
         const auto info = test::run(SUBDIVKIT_EXE, {"info", file}, dir, dir);

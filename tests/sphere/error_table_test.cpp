@@ -77,17 +77,29 @@ TEST(LevelErrorTable, LevelZeroIsOneMinusTheInradius) {
     }
 }
 
-TEST(LevelErrorTable, TableMatchesTheGeneratedMeshes) {
-    for (Scheme scheme : {Scheme::midpoint, Scheme::centroid, Scheme::incenter})
-        for (Base base : {Base::tetrahedron, Base::octahedron, Base::icosahedron})
-            for (int level = 0; level <= (scheme == Scheme::midpoint ? 4 : 5); ++level) {
-                SCOPED_TRACE(testing::Message() << subdiv::to_string(scheme) << " "
-                                                << shapes::to_string(base) << " " << level);
-                const auto want = measured(scheme, base, level);
-                const auto got = sphere::level_error(scheme, base, level);
-                EXPECT_NEAR(got.radial, want.radial, 1e-9 * want.radial);
-                EXPECT_NEAR(got.normal_deg, want.normal_deg, 1e-7);
-            }
+namespace {
+// One test per scheme (about 15 s each under ASan), so that ctest -j spreads them.
+void expect_table_matches_the_generated_meshes(Scheme scheme) {
+    for (Base base : {Base::tetrahedron, Base::octahedron, Base::icosahedron})
+        for (int level = 0; level <= (scheme == Scheme::midpoint ? 4 : 5); ++level) {
+            SCOPED_TRACE(testing::Message() << subdiv::to_string(scheme) << " "
+                                            << shapes::to_string(base) << " " << level);
+            const auto want = measured(scheme, base, level);
+            const auto got = sphere::level_error(scheme, base, level);
+            EXPECT_NEAR(got.radial, want.radial, 1e-9 * want.radial);
+            EXPECT_NEAR(got.normal_deg, want.normal_deg, 1e-7);
+        }
+}
+}  // namespace
+
+TEST(LevelErrorTable, TableMatchesTheGeneratedMidpointMeshes) {
+    expect_table_matches_the_generated_meshes(Scheme::midpoint);
+}
+TEST(LevelErrorTable, TableMatchesTheGeneratedCentroidMeshes) {
+    expect_table_matches_the_generated_meshes(Scheme::centroid);
+}
+TEST(LevelErrorTable, TableMatchesTheGeneratedIncenterMeshes) {
+    expect_table_matches_the_generated_meshes(Scheme::incenter);
 }
 
 TEST(LevelErrorTable, MidpointExtrapolationFollowsTheMeasuredAsymptote) {
