@@ -11,16 +11,22 @@
 # (bad_input_test then checks it in every test run).
 #   tools/fuzz.sh                  # after tools/setup.sh --tests
 #   FUZZ_SECONDS=600 tools/fuzz.sh # a longer, unseeded search
+#   tools/fuzz.sh --build          # only build (tools/run-tests.sh builds while other suites run)
+#   tools/fuzz.sh --run            # only run what was built
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir=${FUZZ_DIR:-build-fuzz}
 seconds=${FUZZ_SECONDS:-}
+step=${1:-all}
 
 config=(-DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DSUBDIVKIT_FUZZ=ON
         -DSUBDIVKIT_BUILD_TESTS=ON -DSUBDIVKIT_BUILD_BENCH=OFF -DSUBDIVKIT_BUILD_PYTHON=OFF)
 command -v ccache >/dev/null && config+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S . -B "$dir" -G Ninja "${config[@]}" >/dev/null
-cmake --build "$dir" -j"$(nproc)" --target gltf_fuzz scene_fuzz
+if [ "$step" != "--run" ]; then
+    cmake -S . -B "$dir" -G Ninja "${config[@]}" >/dev/null
+    cmake --build "$dir" -j"$(nproc)" --target gltf_fuzz scene_fuzz
+fi
+[ "$step" = "--build" ] && exit 0
 
 rm -rf "$dir/corpus" "$dir/work" "$dir/findings"
 mkdir -p "$dir/corpus/gltf" "$dir/corpus/scene" "$dir/work" "$dir/findings"
