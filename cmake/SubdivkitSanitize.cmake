@@ -1,7 +1,7 @@
 # Sanitizer and fuzzing builds (see tools/run-tests.sh, which runs both).
 #
 # SUBDIVKIT_SANITIZE=ON: everything built in this tree (our libraries, the CLI, the tests) with
-#   AddressSanitizer and UndefinedBehaviorSanitizer at -O1, every UB report fatal. Vendor
+#   AddressSanitizer and UndefinedBehaviorSanitizer at -Og, every UB report fatal. Vendor
 #   libraries come from Debian and stay uninstrumented.
 # SUBDIVKIT_FUZZ=ON: the libFuzzer targets in tests/fuzz (clang only): our code is compiled with
 #   -fsanitize=fuzzer-no-link,address,undefined, the targets link -fsanitize=fuzzer.
@@ -32,7 +32,9 @@ if(SUBDIVKIT_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SUBDIVKIT_FUZZ needs clang (configure with -DCMAKE_CXX_COMPILER=clang++)")
   endif()
+  # -gline-tables-only (clang's -g1): file:line in every report without full debug
+  # information, as -g1 in the sanitizer tree.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-                      -fno-omit-frame-pointer -O1 -g)
+                      -fno-omit-frame-pointer -O1 -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
