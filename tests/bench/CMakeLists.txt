@@ -3,7 +3,8 @@
 # huge-page operator new (subdivkit::large_pages_new), so that ours and the peers allocate
 # alike, and bench/<name>_small_pages without it, to measure what huge pages buy.
 # Each also gets a ctest entry, bench.<name>, that runs every benchmark once (one iteration, no
-# figures): a benchmark that no longer builds or runs fails the tests instead of rotting.
+# figures; SUBDIVKIT_BENCH_SMOKE tells a suite, see smoke.h): a benchmark that no longer builds
+# or runs fails the tests instead of rotting.
 find_package(benchmark REQUIRED)
 
 function(subdivkit_bench name)
@@ -23,7 +24,7 @@ function(subdivkit_bench name)
   endforeach()
   add_test(NAME bench.${name} COMMAND ${name} --benchmark_min_time=0 --benchmark_format=console)
   set_tests_properties(bench.${name} PROPERTIES TIMEOUT 300
-                       ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                       ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR};SUBDIVKIT_BENCH_SMOKE=1")
 endfunction()
 
 subdivkit_bench(split_bench SOURCES split_bench.cpp DEPS subdivkit::subdiv subdivkit::shapes)
@@ -56,4 +57,3 @@ subdivkit_bench(adaptive_bench SOURCES adaptive_bench.cpp
 # Radiosity: solve time and memory against patches, the form-factor rays against the engine
 # alone, schemes compared by the room's radiosity, and the hemicube alternative's cost.
 subdivkit_bench(radiosity_bench SOURCES radiosity_bench.cpp DEPS subdivkit::radiosity subdivkit::raster)
-set_property(TEST bench.radiosity_bench APPEND PROPERTY ENVIRONMENT SUBDIVKIT_BENCH_SMOKE=1)

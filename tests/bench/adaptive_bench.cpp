@@ -16,6 +16,7 @@
 #include "subdivkit/raster/render.h"
 #include "subdivkit/view/sphere_view.h"
 #include "support/sphere_outline.h"
+#include "smoke.h"
 
 #include <benchmark/benchmark.h>
 
@@ -110,7 +111,7 @@ void views(benchmark::internal::Benchmark* b) {
     for (int v = 0; v < 5; ++v)
         for (int m = 0; m < 3; ++m) b->Args({m, v});
 }
-BENCHMARK(BM_Sphere)->Apply(views)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_Sphere)->Apply(views)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(subdivkit::bench::min_time(0.5));
 
 }  // namespace
 

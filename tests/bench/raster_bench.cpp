@@ -10,6 +10,7 @@
 #include "subdivkit/raster/render.h"
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/subdivide.h"
+#include "smoke.h"
 
 #include <benchmark/benchmark.h>
 
@@ -77,7 +78,7 @@ void modes(benchmark::internal::Benchmark* b) {
         for (int skip : {1, 0}) b->Args({mode, 1, skip, 1});
 }
 
-BENCHMARK(BM_Render)->Apply(modes)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(0.5);
+BENCHMARK(BM_Render)->Apply(modes)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(subdivkit::bench::min_time(0.5));
 
 }  // namespace
 
