@@ -16,6 +16,7 @@
 #include <CGAL/Surface_mesh.h>
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 using namespace subdivkit;
@@ -60,27 +61,39 @@ double cgal_two_sided(const core::TriMesh& mesh) {
 
 }  // namespace
 
-TEST(HausdorffAgainstCgal, BaseSolidsAndRefinedSpheres) {
-    std::vector<core::TriMesh> meshes;
-    for (auto b : {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron})
-        meshes.push_back(shapes::make_solid(b));
-    auto m = shapes::tetrahedron();
-    subdiv::subdivide(m, subdiv::Scheme::incenter, 3, subdiv::SphereProjection());
-    meshes.push_back(m);
-    auto n = shapes::octahedron();
-    subdiv::subdivide(n, subdiv::Scheme::midpoint, 2, subdiv::SphereProjection());
-    meshes.push_back(n);
-    for (std::size_t i = 0; i < meshes.size(); ++i) {
-        const auto tris = metrics::triangles_of(meshes[i]);
-        const double ours = metrics::hausdorff_to_sphere(tris, core::unit_sphere()).distance();
-        // CGAL samples both surfaces (a lower bound each way) and measures to the fine mesh,
-        // which is within 5e-5 of the sphere: agreement to a few thousandths at 3000 samples
-        // per unit area.
-        const double cgal = cgal_two_sided(meshes[i]);
-        EXPECT_NEAR(ours, cgal, 5e-3) << "mesh " << i;
-        EXPECT_GT(cgal, 0.5 * ours) << "mesh " << i;  // not vacuous: both measure something
-    }
+// The base solids and two refined spheres, one test each (together 60-85 s under ASan), so that
+// ctest -j spreads them.
+struct MeshCase {
+    const char* name;
+    shapes::Base base;
+    subdiv::Scheme scheme;
+    int level;
+};
+
+class HausdorffAgainstCgalMesh : public testing::TestWithParam<MeshCase> {};
+
+TEST_P(HausdorffAgainstCgalMesh, AgreesOnTheSphere) {
+    const MeshCase& c = GetParam();
+    auto mesh = shapes::make_solid(c.base);
+    subdiv::subdivide(mesh, c.scheme, c.level, subdiv::SphereProjection());
+    const auto tris = metrics::triangles_of(mesh);
+    const double ours = metrics::hausdorff_to_sphere(tris, core::unit_sphere()).distance();
+    // CGAL samples both surfaces (a lower bound each way) and measures to the fine mesh,
+    // which is within 5e-5 of the sphere: agreement to a few thousandths at 3000 samples
+    // per unit area.
+    const double cgal = cgal_two_sided(mesh);
+    EXPECT_NEAR(ours, cgal, 5e-3);
+    EXPECT_GT(cgal, 0.5 * ours);  // not vacuous: both measure something
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    BaseSolidsAndRefinedSpheres, HausdorffAgainstCgalMesh,
+    testing::Values(MeshCase{"tetrahedron", shapes::Base::tetrahedron, subdiv::Scheme::midpoint, 0},
+                    MeshCase{"octahedron", shapes::Base::octahedron, subdiv::Scheme::midpoint, 0},
+                    MeshCase{"icosahedron", shapes::Base::icosahedron, subdiv::Scheme::midpoint, 0},
+                    MeshCase{"tetrahedron_incenter_3", shapes::Base::tetrahedron, subdiv::Scheme::incenter, 3},
+                    MeshCase{"octahedron_midpoint_2", shapes::Base::octahedron, subdiv::Scheme::midpoint, 2}),
+    [](const testing::TestParamInfo<MeshCase>& info) { return std::string(info.param.name); });
 
 // A mesh that is not a sphere output: the cube [−0.8, 0.8]³ crosses the unit sphere (its
 // corners are 1.386 out, its face centres 0.2 in), so both sides of the distance matter.
