@@ -93,7 +93,7 @@ INSTANTIATE_TEST_SUITE_P(
                     MeshCase{"icosahedron", shapes::Base::icosahedron, subdiv::Scheme::midpoint, 0},
                     MeshCase{"tetrahedron_incenter_3", shapes::Base::tetrahedron, subdiv::Scheme::incenter, 3},
                     MeshCase{"octahedron_midpoint_2", shapes::Base::octahedron, subdiv::Scheme::midpoint, 2}),
-    [](const testing::TestParamInfo<MeshCase>& info) { return std::string(info.param.name); });
+    [](const testing::TestParamInfo<MeshCase>& p) { return std::string(p.param.name); });
 
 // A mesh that is not a sphere output: the cube [−0.8, 0.8]³ crosses the unit sphere (its
 // corners are 1.386 out, its face centres 0.2 in), so both sides of the distance matter.
