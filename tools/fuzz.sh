@@ -20,7 +20,8 @@ seconds=${FUZZ_SECONDS:-}
 step=${1:-all}
 
 config=(-DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DSUBDIVKIT_FUZZ=ON
-        -DSUBDIVKIT_BUILD_TESTS=ON -DSUBDIVKIT_BUILD_BENCH=OFF -DSUBDIVKIT_BUILD_PYTHON=OFF)
+        -DCMAKE_UNITY_BUILD=ON -DSUBDIVKIT_BUILD_TESTS=ON -DSUBDIVKIT_BUILD_BENCH=OFF
+        -DSUBDIVKIT_BUILD_PYTHON=OFF)
 command -v ccache >/dev/null && config+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 if [ "$step" != "--run" ]; then
     cmake -S . -B "$dir" -G Ninja "${config[@]}" >/dev/null
