@@ -43,9 +43,11 @@ void Progress::report(std::string_view stage, std::uint64_t done, std::uint64_t 
     if (!enabled_) return;
     const std::lock_guard lock(mutex_);
     const auto now = std::chrono::steady_clock::now();
-    const bool restart = stage != stage_ || done < last_done_;
+    // A live detail after the separator is part of the line, not of the stage's name.
+    const std::string_view name = stage.substr(0, stage.find(core::progress_detail_separator));
+    const bool restart = name != stage_ || done < last_done_;
     if (restart) {
-        stage_ = stage;
+        stage_ = name;
         stage_start_ = now;
     }
     last_done_ = done;
@@ -54,19 +56,21 @@ void Progress::report(std::string_view stage, std::uint64_t done, std::uint64_t 
     last_draw_ = now;
     drawn_ = true;
     const double elapsed = std::chrono::duration<double>(now - stage_start_).count();
-    std::fprintf(stderr, "\r\033[K%s", line(command_, stage_, done, total, elapsed).c_str());
+    std::fprintf(stderr, "\r\033[K%s", line(command_, stage, done, total, elapsed).c_str());
     std::fflush(stderr);
 }
 
 std::string Progress::line(std::string_view command, std::string_view stage, std::uint64_t done,
                            std::uint64_t total, double elapsed_s) {
-    std::string out = fmt::format("{}: {} {}/{}", command, stage, done, total);
+    const auto tab = stage.find(core::progress_detail_separator);
+    std::string out = fmt::format("{}: {} {}/{}", command, stage.substr(0, tab), done, total);
     if (total > 0) out += fmt::format(", {} %", done * 100 / total);
     // The time left at the rate so far, once there is a rate to go by.
     if (done > 0 && done < total && elapsed_s > 0.0)
         out += ", about " +
                format_duration(elapsed_s / static_cast<double>(done) * static_cast<double>(total - done)) +
                " left";
+    if (tab != std::string_view::npos) out += fmt::format(", {}", stage.substr(tab + 1));
     return out;
 }
 

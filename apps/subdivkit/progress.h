@@ -3,6 +3,7 @@
 // is being done, how far it is (done / total) and the time left at the stage's rate so far:
 //   compare: meshes 14/27, 52 %, about 1 min 10 s left
 //   render: tiles traced 40/256, 15 %, about 3 s left
+//   radiosity: solve 23/40, 57 %, about 2 s left, iteration 12, residual 3.2e-03, unshot 1.1e-02
 // Only when stderr is a terminal (isatty); silent for pipes and files, so scripts, logs and the
 // tests see nothing. Redrawn at most 10 times a second (a stage's start and end always); the
 // line is cleared by finish() or when the Progress ends: call finish() before printing to
@@ -46,7 +47,8 @@ public:
     /// Clears the line; later reports draw it again.
     void finish();
 
-    /// The line as drawn for `done` of `total` after `elapsed_s` seconds in the stage.
+    /// The line as drawn for `done` of `total` after `elapsed_s` seconds in the stage (its
+    /// detail, after core::progress_detail_separator, at the end).
     static std::string line(std::string_view command, std::string_view stage, std::uint64_t done,
                             std::uint64_t total, double elapsed_s);
 

@@ -1,11 +1,13 @@
 // subdivkit radiosity: a scene of objects solved for radiosity (SCENE_FORMAT.md Part 2,
 // `method: radiosity`, whatever the file's own method), written as a glTF with the radiosity
 // baked in as COLOR_0 (KHR_materials_unlit), and optionally a PNG preview from the scene's
-// camera. Progress (iteration, residual, energy still unshot) goes to stderr on a terminal.
+// camera. Progress (iteration, residual, energy still unshot) goes to stderr on a terminal,
+// through cli::Progress.
 
 #include "commands.h"
 #include "interrupt.h"
 #include "preview.h"
+#include "progress.h"
 #include "radiosity_report.h"
 
 #include "subdivkit/core/error.h"
@@ -44,9 +46,10 @@ void run_radiosity(RadiosityArgs& args) {
     radiosity::SolveOptions opts;
     opts.threads = args.threads;
     opts.memory_budget = static_cast<std::uint64_t>(args.budget_mib * 1024.0 * 1024.0);
-    opts.progress = progress_printer();
+    Progress progress("radiosity");
+    opts.progress = progress.sink();
     const auto solution = radiosity::solve_scene(s, nullptr, opts);
-    end_progress();
+    progress.finish();
     {
         const PendingOutput pending(args.output);
         radiosity::write_gltf(solution, args.output);

@@ -2,14 +2,7 @@
 
 #include <fmt/core.h>
 
-#include <cstdio>
-#include <unistd.h>
-
 namespace subdivkit::cli {
-
-namespace {
-bool progress_drawn = false;
-}
 
 void print_radiosity_stats(const radiosity::SolveStats& st) {
     const auto& f = st.form_factors;
@@ -26,21 +19,6 @@ void print_radiosity_stats(const radiosity::SolveStats& st) {
                "{:.3f} ms + balance {:.3f} ms, solve {:.3f} ms; total {:.3f} ms\n",
                st.assembly_ms, st.build_ms, st.direct_ms, st.shadow_rays, f.trace_ms, f.balance_ms, st.solve_ms,
                st.total_ms());
-}
-
-std::function<void(const radiosity::Iteration&)> progress_printer() {
-    if (!isatty(fileno(stderr))) return {};
-    return [](const radiosity::Iteration& it) {
-        fmt::print(stderr, "\r  iteration {:5d}  residual {:.3e}  unshot {:.3e}", it.iteration, it.residual,
-                   it.unshot);
-        std::fflush(stderr);
-        progress_drawn = true;
-    };
-}
-
-void end_progress() {
-    if (progress_drawn) fmt::print(stderr, "\n");
-    progress_drawn = false;
 }
 
 }  // namespace subdivkit::cli

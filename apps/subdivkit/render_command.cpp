@@ -136,13 +136,12 @@ void run_render(RenderArgs& args) {
     const bool have_mesh = (!args.model.empty() && !model_is_scene) || args.adaptive.enabled;
     render::SceneRenderStats st;
     render::SceneRenderOptions render_opts{.threads = args.threads, .stats = &st};
-    render_opts.radiosity.progress = progress_printer();
     stage_reached("rendering");
     Progress progress("render");
     render_opts.progress = progress.sink();
+    render_opts.radiosity.progress = progress.sink();
     const auto image = render::render_scene(s, have_mesh ? &mesh : nullptr, render_opts);
     progress.finish();
-    end_progress();
     // After the render (which checks everything) and before the PNG: a failure leaves neither.
     if (!args.export_gltf.empty()) export_scene_gltf(args.export_gltf, s, have_mesh ? &mesh : nullptr, false);
     {

@@ -683,6 +683,9 @@ TEST(CliProgress, LineSaysWhatHowFarAndTimeLeft) {
               "stress: configurations 1/100, 1 %, about 2 h 28 min left");
     EXPECT_EQ(Progress::line("sheet", "tiles", 0, 6, 0.0), "sheet: tiles 0/6, 0 %");
     EXPECT_EQ(Progress::line("sheet", "tiles", 6, 6, 2.0), "sheet: tiles 6/6, 100 %");
+    // A stage's live detail (after core::progress_detail_separator) comes after the count.
+    EXPECT_EQ(Progress::line("radiosity", "solve\titeration 12, residual 3.20e-03", 23, 40, 3.0),
+              "radiosity: solve 23/40, 57 %, about 2 s left, iteration 12, residual 3.20e-03");
 }
 
 namespace {

@@ -213,6 +213,38 @@ TEST(RadiositySolve, ResidualFallsEveryIteration) {
     EXPECT_NEAR(sol.stats.iterations, std::ceil(std::log(1e-4 / (0.2 + 1e-4)) / std::log(0.8)), 1);
 }
 
+// The solve's progress through core::ProgressFn: stage "solve", counting tenths of a decade of
+// residual from the first (1 at B = 0) to the tolerance 1e-4, so 40 in all; strictly rising,
+// the end once, the last detail naming the last iteration and its residual.
+TEST(RadiositySolve, ReportsProgressInDecadesOfResidual) {
+    struct Call {
+        std::string stage;
+        std::uint64_t done, total;
+    };
+    std::vector<Call> calls;
+    radiosity::SolveOptions opts;
+    opts.progress = [&](std::string_view stage, std::uint64_t done, std::uint64_t total) {
+        calls.push_back({std::string(stage), done, total});
+    };
+    const auto sol = radiosity::solve_scene(furnace(0.2, 0.8), nullptr, opts);
+    ASSERT_GE(calls.size(), 3u);
+    EXPECT_EQ(calls.front().done, 0u);
+    for (std::size_t k = 0; k < calls.size(); ++k) {
+        EXPECT_EQ(calls[k].stage.substr(0, 6), std::string("solve") + core::progress_detail_separator) << calls[k].stage;
+        EXPECT_EQ(calls[k].total, 40u) << calls[k].stage;
+        if (k > 0) {
+            EXPECT_GT(calls[k].done, calls[k - 1].done) << k << " " << calls[k].stage << " after " << calls[k - 1].stage;
+        }
+    }
+    EXPECT_EQ(calls.back().done, 40u);
+    char last[64];
+    std::snprintf(last, sizeof last, "iteration %d, residual %.2e", sol.stats.iterations, sol.stats.residual);
+    EXPECT_NE(calls.back().stage.find(last), std::string::npos) << calls.back().stage << " vs " << last;
+    // ρ = 0.8 gains log10(1/0.8) ≈ 0.1 decade an iteration: about one report per iteration, not
+    // one per residual only at the ends (negative control of the rising count).
+    EXPECT_GT(calls.size(), sol.stats.history.size() / 2);
+}
+
 constexpr const char* lone_sphere = R"({"shading": "flat", "image": {"width": 96, "height": 96},
     "material": {"ka": [0,0,0], "ks": [0,0,0], "kd": [0.7, 0.5, 0.3], "ke": [0.05, 0, 0]},
     "lights": [{"position": [2, 3, 4, 1], "diffuse": [1, 0.9, 0.8]},

@@ -26,7 +26,13 @@ namespace subdivkit::core {
 /// concurrently), `done` rising from 0 to `total`; the last call of a stage that ran to its end
 /// has done == total. A callback must not throw and should return quickly (it may be called
 /// from a worker thread).
+/// A stage whose size is not a count of units (an iterative solve) counts what it has gained
+/// of what it needs (a solve to a tolerance: tenths of a decade of residual) and may add a live
+/// detail to the stage after progress_detail_separator ("solve\titeration 12, residual
+/// 3.2e-03"): the text before it names the stage, the text after it is shown with the count.
 using ProgressFn = std::function<void(std::string_view stage, std::uint64_t done, std::uint64_t total)>;
+
+inline constexpr char progress_detail_separator = '\t';
 
 /// One stage's counter over a ProgressFn; advance() is safe from several threads. Reports
 /// 0/total when made, and then after each advance, except that an advance finding another

@@ -21,6 +21,7 @@
 
 #include "subdivkit/assembly/assembly.h"
 #include "subdivkit/core/buffers.h"
+#include "subdivkit/core/progress.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/rays/engine.h"
 #include "subdivkit/scene/scene.h"
@@ -148,8 +149,8 @@ struct SolveOptions {
     /// Memory the solve may use; a scene with more patches than fit is refused before its
     /// form factors (or its meshes, when the assembly can tell) are allocated.
     std::uint64_t memory_budget = std::uint64_t{1} << 30;
-    /// Called after each residual is computed (progress on a terminal).
-    std::function<void(const Iteration&)> progress = {};
+    /// The solve's progress (see solve_system); empty: none.
+    core::ProgressFn progress = {};
 };
 
 /// A solved scene: its objects, patches and the radiosity of each patch.
@@ -177,6 +178,10 @@ Solution solve_scene(const scene::Scene& scene, const core::MeshBuffers* model =
 
 /// The Jacobi iteration alone on given form factors: B for patch areas `area` (for the unshot
 /// energy), emission `e`, reflectance `rho`, direct light `d` (per patch). Fills stats.iterations, residual, history.
+/// Reports to `progress` after each residual, as stage "solve" counting tenths of a decade of
+/// residual gained from the first residual towards `tolerance` (Jacobi converges
+/// geometrically, so the count grows about linearly in time), with the iteration, residual
+/// and unshot energy as the stage's detail (core::progress_detail_separator).
 /// \throw core::InvalidInput for arrays of different lengths or a residual above `tolerance`
 ///        after `max_iterations`.
 std::vector<glm::dvec3> solve_system(const FormFactors& f, std::span<const double> area,
@@ -184,7 +189,7 @@ std::vector<glm::dvec3> solve_system(const FormFactors& f, std::span<const doubl
                                      std::span<const glm::dvec3> d,
                                      double tolerance, int max_iterations, int threads,
                                      SolveStats& stats,
-                                     const std::function<void(const Iteration&)>& progress = {});
+                                     const core::ProgressFn& progress = {});
 
 /// Where the power of solution `b` goes under form factors `f` (arrays as solve_system's).
 EnergyBalance energy_balance(const FormFactors& f, std::span<const double> area, std::span<const glm::dvec3> e,

@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <thread>
 #include <utility>
@@ -78,7 +79,7 @@ double EnergyBalance::relative_error() const {
 
 std::vector<dvec3> solve_system(const FormFactors& f, std::span<const double> area, std::span<const dvec3> e,
                                 std::span<const dvec3> rho, std::span<const dvec3> d, double tolerance, int max_iterations, int threads,
-                                SolveStats& stats, const std::function<void(const Iteration&)>& progress) {
+                                SolveStats& stats, const core::ProgressFn& progress) {
     const std::size_t n = f.patches();
     if (area.size() != n || e.size() != n || rho.size() != n || d.size() != n)
         core::fail<core::InvalidInput>("radiosity::solve_system: ", n, " rows but ", area.size(), " areas, ",
@@ -90,6 +91,29 @@ std::vector<dvec3> solve_system(const FormFactors& f, std::span<const double> ar
     const std::size_t chunks = (n + grain - 1) / grain;
     std::vector<double> chunk_r(chunks), chunk_b(chunks), chunk_unshot(chunks);
     stats.history.clear();
+    // Progress: tenths of a decade gained from the first residual towards the tolerance,
+    // reported when the count rises (and at the first and last residual).
+    std::uint64_t total = 1, done = 0;
+    const auto report = [&](const Iteration& step, bool converged) {
+        if (!progress) return;
+        const double first = stats.history.front().residual;
+        std::uint64_t now = 0;
+        if (converged) now = total;
+        else if (step.residual > 0.0 && first > step.residual)
+            now = std::min(total - 1, static_cast<std::uint64_t>(10.0 * std::log10(first / step.residual)));
+        if (step.iteration == 0) {
+            total = first > tolerance ? static_cast<std::uint64_t>(std::ceil(10.0 * std::log10(first / tolerance))) : 1;
+            now = converged ? total : 0;
+        } else if (now <= done) {
+            return;
+        }
+        done = now;
+        char stage[96];
+        const int len = std::snprintf(stage, sizeof stage, "solve%citeration %d, residual %.2e, unshot %.2e",
+                                      core::progress_detail_separator, step.iteration, step.residual, step.unshot);
+        progress(std::string_view(stage, static_cast<std::size_t>(std::clamp(len, 0, int(sizeof stage) - 1))), done,
+                 total);
+    };
     for (int it = 0;; ++it) {
         core::parallel_for(n, grain, workers, [&](std::size_t begin, std::size_t end) {
             double worst = 0.0, largest = 0.0, unshot = 0.0;
@@ -122,7 +146,7 @@ std::vector<dvec3> solve_system(const FormFactors& f, std::span<const double> ar
         stats.iterations = it;
         stats.residual = step.residual;
         if (step.residual <= tolerance) {
-            if (progress) progress(step);
+            report(step, true);
             return b;
         }
         if (it >= max_iterations)
@@ -130,7 +154,7 @@ std::vector<dvec3> solve_system(const FormFactors& f, std::span<const double> ar
                                            " iterations, above radiosity.tolerance ", tolerance,
                                            " (raise radiosity.max_iterations, or lower a reflectance of 1)");
         for (std::size_t i = 0; i < n; ++i) b[i] += r[i];
-        if (progress) progress(step);
+        report(step, false);
     }
 }
 
