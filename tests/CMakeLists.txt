@@ -67,7 +67,8 @@ add_executable(radiosity_cli_test radiosity/radiosity_cli_test.cpp)
 target_link_libraries(radiosity_cli_test PRIVATE subdivkit::io subdivkit::raster vendor::json
                       subdivkit_test_support GTest::gtest_main)
 target_compile_definitions(radiosity_cli_test PRIVATE SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF_OUT}"
-                           SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
+                           SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>"
+                           SUBDIVKIT_NODE_EXE="$<IF:$<BOOL:${SUBDIVKIT_NODE}>,${SUBDIVKIT_NODE},node>")
 add_dependencies(radiosity_cli_test subdivkit_cli)
 subdivkit_target_warnings(radiosity_cli_test)
 # Writes into the validator's folder: a writer of the gltf_out fixture (tests/io).

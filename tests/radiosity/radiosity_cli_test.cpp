@@ -1,7 +1,8 @@
 // End to end: `subdivkit radiosity SCENE -o lit.glb --preview lit.png` and `subdivkit render
 // --scene` with method radiosity. The glTF goes to ${SUBDIVKIT_GLTF_OUT}/radiosity, which the
 // Khronos validator checks afterwards (tests/io, gltf_validate); here it is read back: COLOR_0
-// per vertex, KHR_materials_unlit. Bad input is one line on stderr, exit 2, no file written.
+// per vertex, KHR_materials_unlit, and the .glb through three.js's GLTFLoader in Node
+// (tools/three_reference.mjs). Bad input is one line on stderr, exit 2, no file written.
 
 #include "subdivkit/io/gltf.h"
 #include "subdivkit/raster/image.h"
@@ -13,12 +14,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "support/process.h"
 #include "support/test_dirs.h"
 
+#ifndef SUBDIVKIT_NODE_EXE
+#error "SUBDIVKIT_NODE_EXE must name node"
+#endif
 #ifndef SUBDIVKIT_EXE
 #error "SUBDIVKIT_EXE must name the subdivkit executable"
 #endif
@@ -65,6 +70,40 @@ TEST(RadiosityCli, WritesAValidUnlitGltfAndAPreview) {
     ASSERT_EQ(r2.status, 0) << r2.err;
     EXPECT_NE(r2.out.find("method radiosity"), std::string::npos) << r2.out;
     EXPECT_EQ(subdivkit::raster::read_png(dir / "render.png").rgb, png.rgb);
+}
+
+// The baked .glb as three.js loads it: every triangle, a colour on every vertex equal to the
+// furnace's B = e / (1 − ρ) = 0.4 (three.js reads COLOR_0 as linear, as written), and the
+// material turned into MeshBasicMaterial by KHR_materials_unlit. Control: the same room
+// exported lit (render --export-gltf), which three.js must read with neither.
+TEST(RadiosityCli, ThreeJsLoadsTheBakedGlbUnlitWithItsColours) {
+    const auto dir = fs::absolute(subdivkit::test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "radiosity_glb"));
+    std::ofstream(dir / "room.json") << furnace;
+    const auto r = cli({"radiosity", "room.json", "-o", "lit.glb"}, dir);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto lit = cli({"render", "--scene", "room.json", "-o", "lit.png", "--export-gltf", "plain.glb"}, dir);
+    ASSERT_EQ(lit.status, 0) << lit.err;
+    const auto three = subdivkit::test::run(
+        SUBDIVKIT_NODE_EXE,
+        {(subdivkit::test::source_dir() / "tools" / "three_reference.mjs").string(), "lit.glb", "plain.glb"}, dir, dir);
+    ASSERT_EQ(three.status, 0) << "three_reference.mjs failed (tools/setup.sh --tests installs three): " << three.err;
+    std::istringstream lines(three.out);
+    std::string line;
+    ASSERT_TRUE(std::getline(lines, line));
+    const auto baked = nlohmann::json::parse(line);
+    EXPECT_EQ(baked.at("triangles"), 48);
+    EXPECT_GT(baked.at("vertices").get<int>(), 0);
+    EXPECT_EQ(baked.at("colored_vertices"), baked.at("vertices"));
+    for (std::size_t c = 0; c < 3; ++c) {
+        EXPECT_NEAR(baked.at("color_min").at(c).get<double>(), 0.4, 1e-4) << c;
+        EXPECT_NEAR(baked.at("color_max").at(c).get<double>(), 0.4, 1e-4) << c;
+    }
+    EXPECT_EQ(baked.at("unlit_meshes"), 1);
+    ASSERT_TRUE(std::getline(lines, line));
+    const auto plain = nlohmann::json::parse(line);
+    EXPECT_EQ(plain.at("triangles"), 48);
+    EXPECT_EQ(plain.at("colored_vertices"), 0);
+    EXPECT_EQ(plain.at("unlit_meshes"), 0);
 }
 
 TEST(RadiosityCli, BadInputIsOneLineWithExitTwoAndNoOutput) {
