@@ -3,7 +3,6 @@
 #include "subdivkit/core/stopwatch.h"
 
 #include "subdivkit/core/error.h"
-#include "subdivkit/normals/analytic.h"
 #include "subdivkit/view/sphere_view.h"
 
 #include <fmt/core.h>
@@ -20,6 +19,9 @@ void add_adaptive_options(CLI::App* cmd, AdaptiveArgs& args) {
     cmd->add_option("--interior-pixel-error", args.interior_pixel_error,
                     "--adaptive: error allowed off the silhouette, pixels (default: "
                     "--max-pixel-error)");
+    cmd->add_option("--interior-shading-error", args.interior_shading_error,
+                    "--adaptive: a face off the silhouette is also done when the shading it "
+                    "shows may be off by at most this many 8-bit levels (Phong / Blinn-Phong)");
     cmd->add_option("--adaptive-normal-angle", args.max_normal_angle,
                     "--adaptive: also refine while a face's normals spread by more (degrees)");
     cmd->add_option("--max-adaptive-level", args.max_level, "--adaptive: deepest level")
@@ -33,27 +35,31 @@ core::MeshBuffers adaptive_sphere_buffers(const AdaptiveArgs& args, const scene:
                                        " is outside 0 ... 20");
     core::Stopwatch clock;
     const core::Sphere sphere{{0, 0, 0}, radius};
-    auto a = view::adaptive_sphere(
-        scene, {.base = shapes::Base::icosahedron,
-                .sphere = sphere,
-                .target = {.max_pixel_error = args.max_pixel_error,
-                           .interior_pixel_error = args.interior_pixel_error,
-                           .max_normal_angle_deg = args.max_normal_angle},
-                .max_level = args.max_level});
+    const view::AdaptiveSphereOptions opts{
+        .base = shapes::Base::icosahedron,
+        .sphere = sphere,
+        .target = {.max_pixel_error = args.max_pixel_error,
+                   .interior_pixel_error = args.interior_pixel_error,
+                   .interior_shading_error = args.interior_shading_error,
+                   .max_normal_angle_deg = args.max_normal_angle},
+        .max_level = args.max_level};
+    auto a = view::adaptive_sphere_buffers(scene, opts);
     const double t_refine = clock.lap();
-    auto buffers = core::to_indexed_buffers(
-        a.mesh, normals::analytic_normals(a.mesh, subdiv::SphereProjection(sphere)));
-    const double t_buffers = clock.lap();
+    const auto error = view::view_error(view::triangles_of(a.buffers), view::SphereView(scene, sphere, opts.target));
+    const double t_error = clock.lap();
     fmt::print("adaptive: {} faces, {} vertices ({} split as selected, {} forced, {} green), "
                "deepest level {}, for {}x{}\n",
-               a.mesh.n_faces(), a.mesh.n_vertices(), a.stats.selected, a.stats.forced,
+               a.buffers.triangle_count(), a.buffers.vertex_count(), a.stats.selected, a.stats.forced,
                a.stats.green, a.stats.deepest, scene.image.width, scene.image.height);
     fmt::print("  error:  worst screen-space {:.3f} px (silhouette {:.3f} px) over {} visible "
                "faces, target {} px\n",
-               a.error.worst_pixel_error, a.error.worst_silhouette_pixel_error,
-               a.error.visible_faces, args.max_pixel_error);
-    fmt::print("  time:   refine {:.3f} ms, buffers {:.3f} ms\n", t_refine, t_buffers);
-    return buffers;
+               error.worst_pixel_error, error.worst_silhouette_pixel_error,
+               error.visible_faces, args.max_pixel_error);
+    if (args.interior_shading_error)
+        fmt::print("  shading: worst bound off the silhouette {:.3f}/255, target {}/255\n",
+                   error.worst_shading_error, *args.interior_shading_error);
+    fmt::print("  time:   refine to buffers {:.3f} ms (measuring the error {:.3f} ms)\n", t_refine, t_error);
+    return std::move(a.buffers);
 }
 
 }  // namespace subdivkit::cli

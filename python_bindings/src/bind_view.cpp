@@ -19,7 +19,7 @@ namespace {
 
 py::tuple adaptive_sphere(const py::object& scene_arg, double max_pixel_error,
                           std::optional<double> interior_pixel_error, double radius,
-                          int max_level) {
+                          int max_level, std::optional<double> interior_shading_error) {
     const auto s = make_scene(scene_arg, scene::Scene{});
     if (!(radius > 0.0) || !std::isfinite(radius))
         core::fail<core::InvalidInput>("adaptive_sphere: radius ", radius, " is not a positive number");
@@ -33,6 +33,7 @@ py::tuple adaptive_sphere(const py::object& scene_arg, double max_pixel_error,
                 .sphere = sphere,
                 .target = {.max_pixel_error = max_pixel_error,
                            .interior_pixel_error = interior_pixel_error,
+                           .interior_shading_error = interior_shading_error,
                            .max_normal_angle_deg = {}},
                 .max_level = max_level});
         normals = normals::analytic_normals(a.mesh, subdiv::SphereProjection(sphere));
@@ -44,6 +45,7 @@ py::tuple adaptive_sphere(const py::object& scene_arg, double max_pixel_error,
     stats["deepest"] = a.stats.deepest;
     stats["worst_pixel_error"] = a.error.worst_pixel_error;
     stats["worst_silhouette_pixel_error"] = a.error.worst_silhouette_pixel_error;
+    stats["worst_shading_error"] = a.error.worst_shading_error;
     stats["visible_faces"] = a.error.visible_faces;
     return py::make_tuple(Mesh(std::move(a.mesh), std::move(normals)), stats);
 }
@@ -53,7 +55,7 @@ py::tuple adaptive_sphere(const py::object& scene_arg, double max_pixel_error,
 void bind_view(py::module_& m) {
     m.def("adaptive_sphere", &adaptive_sphere, py::arg("scene"), py::arg("max_pixel_error") = 0.5,
           py::arg("interior_pixel_error") = py::none(), py::arg("radius") = 1.0,
-          py::arg("max_level") = 12);
+          py::arg("max_level") = 12, py::arg("interior_shading_error") = py::none());
 }
 
 }  // namespace subdivkit::python

@@ -280,20 +280,25 @@ if hasattr(_core, "adaptive_sphere"):
 
     def adaptive_sphere(scene: Union[None, dict, PathLike], max_pixel_error: float = 0.5,
                         interior_pixel_error: Optional[float] = None, radius: float = 1.0,
-                        max_level: int = 12) -> tuple[Mesh, dict]:
+                        max_level: int = 12,
+                        interior_shading_error: Optional[float] = None) -> tuple[Mesh, dict]:
         """A sphere refined only where ``scene``'s camera needs it (icosahedron base, midpoint
         rule, red-green closure; analytic normals), as ``subdivkit sphere --adaptive`` makes it.
 
         ``scene`` is taken as :func:`render` takes it. A face is refined while it is in the
         frustum, faces the eye or touches the silhouette, and its screen-space error
         (deviation from the sphere x sin(normal, view ray), in pixels at its depth) exceeds
-        ``max_pixel_error`` (``interior_pixel_error`` off the silhouette, when given). Returns
-        the mesh and a dict: selected, forced, green, deepest, worst_pixel_error,
-        worst_silhouette_pixel_error, visible_faces.
+        ``max_pixel_error`` (``interior_pixel_error`` off the silhouette, when given). With
+        ``interior_shading_error`` (8-bit levels), faces off the silhouette are judged instead
+        by how far the shading they show may be from the true sphere's (Phong / Blinn-Phong;
+        README, "Adaptive, view-dependent refinement"). Returns the mesh and a dict: selected,
+        forced, green, deepest, worst_pixel_error, worst_silhouette_pixel_error,
+        worst_shading_error, visible_faces.
 
         Raises :class:`ValueError` for an invalid scene or target.
         """
-        return _core.adaptive_sphere(scene, max_pixel_error, interior_pixel_error, radius, max_level)
+        return _core.adaptive_sphere(scene, max_pixel_error, interior_pixel_error, radius, max_level,
+                                     interior_shading_error)
 
     __all__ += ["adaptive_sphere"]
 

@@ -45,3 +45,16 @@ def test_bad_input_is_a_value_error():
         subdivkit.adaptive_sphere({"camera": {"fovy": 200}})
     with pytest.raises(ValueError):
         subdivkit.adaptive_sphere(scene([0, 0, 3]), radius=-1)
+
+
+def test_the_shading_criterion_coarsens_the_interior_at_4k():
+    s = scene([0, 0.3, 3], 3840, 2160)
+    geometric, _ = subdivkit.adaptive_sphere(s)
+    shaded, stats = subdivkit.adaptive_sphere(s, interior_shading_error=1.0)
+    assert len(shaded.faces) < len(geometric.faces)
+    # Green halves of accepted faces are not judged again (their bound, not monotone in the
+    # patch, measured 1.6 here), so the output's worst is near the target, not under it.
+    assert 0 < stats["worst_shading_error"] <= 2.0
+    assert stats["worst_silhouette_pixel_error"] <= 0.5
+    with pytest.raises(ValueError):
+        subdivkit.adaptive_sphere(s, interior_shading_error=0)

@@ -2,17 +2,18 @@
 // a unit sphere seen from 3 radii at 512², 1080p and 4K, and close-ups from 1.2 radii where it
 // fills the frame. For each, the uniform level `subdivkit sphere --pixels` picks (its diameter
 // on screen; the direct path, analytic normals) and the adaptive mesh for the same target
-// (0.5 px; "strict": the same bound inside the silhouette, "phong": 4 px inside, see
-// view::ViewTarget::interior_pixel_error). Time per iteration = generate + render (one render
-// thread); counters: faces, gen_ms, render_ms, err_px (the criterion's worst over visible faces,
-// for uniform meshes too), mask_px (the rendered mask against the true outline, measured
-// independently: tests/support/sphere_outline.h).
+// (0.5 px; "geometric": the same bound inside the silhouette, "shading": the interior judged by
+// the shading it shows, 1/255, see view::ViewTarget::interior_shading_error). Time per
+// iteration = generate + render (one render thread); counters: faces, gen_ms, render_ms,
+// err_px (the criterion's worst over the silhouette faces, for uniform meshes too), mask_px
+// (the rendered mask against the true outline, measured independently:
+// tests/support/sphere_outline.h), diff255 (largest difference from the uniform level's image
+// outside a one-pixel band around the outline, 8-bit levels).
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/sphere/error_table.h"
 #include "subdivkit/sphere/direct.h"
 #include "subdivkit/metrics/triangles.h"
-#include "subdivkit/normals/analytic.h"
 #include "subdivkit/raster/render.h"
 #include "subdivkit/view/sphere_view.h"
 #include "support/sphere_outline.h"
@@ -45,9 +46,9 @@ scene::Scene scene_of(const View& v) {
     return s;
 }
 
-enum Method { uniform = 0, strict = 1, phong = 2 };
+enum Method { uniform = 0, geometric = 1, shading = 2 };
 
-core::MeshBuffers generate(Method method, const scene::Scene& s, core::TriMesh* mesh_out) {
+core::MeshBuffers generate(Method method, const scene::Scene& s) {
     if (method == uniform) {
         const view::SphereView v(s, core::unit_sphere());
         sphere::ErrorTarget target;
@@ -58,24 +59,21 @@ core::MeshBuffers generate(Method method, const scene::Scene& s, core::TriMesh* 
         return sphere::direct_sphere({.base = c.base, .level = c.level, .sphere = {}, .normals = true});
     }
     view::AdaptiveSphereOptions o;
-    if (method == phong) o.target.interior_pixel_error = 4.0;
-    auto a = view::adaptive_sphere(s, o);
-    auto buffers = core::to_indexed_buffers(a.mesh, normals::analytic_normals(a.mesh, subdiv::SphereProjection()));
-    if (mesh_out) *mesh_out = std::move(a.mesh);
-    return buffers;
+    if (method == shading) o.target.interior_shading_error = 1.0;
+    return view::adaptive_sphere_buffers(s, o).buffers;
 }
 
 void BM_Sphere(benchmark::State& state) {
     const auto method = static_cast<Method>(state.range(0));
     const View& v = kViews[state.range(1)];
     const auto s = scene_of(v);
-    state.SetLabel(std::string(v.name) + (method == uniform ? " uniform" : method == strict ? " adaptive-strict" : " adaptive-phong"));
+    state.SetLabel(std::string(v.name) + (method == uniform ? " uniform" : method == geometric ? " adaptive-geometric" : " adaptive-shading"));
     double gen_ms = 0, render_ms = 0;
     std::size_t faces = 0;
     raster::Image image;
     for (auto _ : state) {
         const auto t0 = Clock::now();
-        const auto buffers = generate(method, s, nullptr);
+        const auto buffers = generate(method, s);
         const auto t1 = Clock::now();
         image = raster::render(buffers, s, {.threads = 1});
         const auto t2 = Clock::now();
@@ -91,19 +89,11 @@ void BM_Sphere(benchmark::State& state) {
     state.counters["render_ms"] = render_ms / n;
     // Errors, once, outside the timing.
     const view::SphereView view(s, core::unit_sphere());
-    std::vector<metrics::Triangle> tris;
-    const auto buffers = generate(method, s, nullptr);
-    for (std::size_t t = 0; t < buffers.triangle_count(); ++t) {
-        metrics::Triangle tri;
-        for (int k = 0; k < 3; ++k) {
-            const auto i = buffers.indices[3 * t + k];
-            tri[k] = {buffers.positions[3 * i], buffers.positions[3 * i + 1], buffers.positions[3 * i + 2]};
-        }
-        tris.push_back(tri);
-    }
-    state.counters["err_px"] = view::view_error(tris, view).worst_silhouette_pixel_error;
-    state.counters["mask_px"] =
-        test::mask_error(image, test::SphereOutline(s, core::unit_sphere()), {0, 0, 0}, 0.5).worst_px;
+    state.counters["err_px"] = view::view_error(view::triangles_of(generate(method, s)), view).worst_silhouette_pixel_error;
+    const test::SphereOutline outline(s, core::unit_sphere());
+    state.counters["mask_px"] = test::mask_error(image, outline, {0, 0, 0}, 0.5).worst_px;
+    const auto uniform_image = raster::render(generate(uniform, s), s, {.threads = 1});
+    state.counters["diff255"] = test::max_difference_off_outline(image, uniform_image, outline, 1.0);
 }
 
 void views(benchmark::internal::Benchmark* b) {

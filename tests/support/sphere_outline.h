@@ -88,4 +88,18 @@ inline MaskError mask_error(const raster::Image& image, const SphereOutline& out
     return e;
 }
 
+/// The largest difference of two renders over the channels, in 8-bit levels, at the pixels
+/// farther than `band_px` from the outline (on either side).
+inline int max_difference_off_outline(const raster::Image& a, const raster::Image& b,
+                                      const SphereOutline& outline, double band_px) {
+    int worst = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) {
+            if (std::abs(outline.at(x, y)) <= band_px) continue;
+            for (int c = 0; c < 3; ++c)
+                worst = std::max(worst, std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])));
+        }
+    return worst;
+}
+
 }  // namespace subdivkit::test

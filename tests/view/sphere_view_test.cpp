@@ -8,11 +8,13 @@
 #include "subdivkit/raster/render.h"
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/split.h"
+#include "subdivkit/subdiv/subdivide.h"
 #include "support/conformity.h"
 #include "support/sphere_outline.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -70,6 +72,57 @@ void expect_conforming(const core::TriMesh& m, const std::string& what) {
 
 }  // namespace
 
+namespace {
+
+// The first point where the ray from `eye` through `p` meets the unit sphere (p is inside it
+// or on it).
+OpenMesh::Vec3d ray_hit(const glm::dvec3& eye, const OpenMesh::Vec3d& p) {
+    const OpenMesh::Vec3d e(eye.x, eye.y, eye.z);
+    const OpenMesh::Vec3d u = (p - e).normalized();
+    const double b = OpenMesh::dot(e, u), c = OpenMesh::dot(e, e) - 1.0;
+    const double t = -b - std::sqrt(std::max(0.0, b * b - c));
+    return e + t * u;
+}
+
+glm::dvec3 g(const OpenMesh::Vec3d& v) { return {v[0], v[1], v[2]}; }
+
+// The shading a face's point P shows (position P, the interpolated analytic normal P / |P|)
+// against the true sphere's at the same pixel (the ray's hit S, normal S), 8-bit levels.
+double shading_difference(const lighting::LightingProgram& lit, const scene::Scene& s,
+                          const OpenMesh::Vec3d& p) {
+    const OpenMesh::Vec3d q = ray_hit(s.camera.eye, p);
+    const auto view_of = [&](const OpenMesh::Vec3d& x) {
+        return s.local_viewer ? glm::normalize(s.camera.eye - g(x)) : -glm::normalize(s.camera.target - s.camera.eye);
+    };
+    const glm::dvec3 a = lit.shade(g(p), glm::normalize(g(p)), view_of(p));
+    const glm::dvec3 b = lit.shade(g(q), glm::normalize(g(q)), view_of(q));
+    const glm::dvec3 d = glm::abs(a - b);
+    return 255.0 * std::max({d.x, d.y, d.z});
+}
+
+std::vector<scene::Scene> shading_scenes() {
+    std::vector<scene::Scene> scenes;
+    auto s = make_scene(512, 512, {0, 0.3, 3});  // the format's default light and material
+    scenes.push_back(s);
+    s.shading = scene::Shading::blinn_phong;  // halfway
+    s.material.shininess = 80;
+    scenes.push_back(s);
+    s = make_scene(640, 480, {1.5, 1.0, 2.2});
+    s.lights[0].position = {-2.0, 1.0, 2.0, 1.0};
+    s.lights[0].attenuation = {0.5, 0.2, 0.1};
+    scene::Light sun;
+    sun.position = {0.3, 1.0, 0.2, 0.0};
+    sun.diffuse = {0.4, 0.3, 0.2};
+    sun.specular = {0.6, 0.6, 0.6};
+    s.lights.push_back(sun);
+    s.local_viewer = false;
+    s.material.shininess = 12;
+    scenes.push_back(s);
+    return scenes;
+}
+
+}  // namespace
+
 // Seen from (0, 0, 3), the far side of the sphere needs nothing: faces there stay at the base
 // level or the level one above it (the closure's grading), while the silhouette is refined.
 TEST(SphereView, FacesTurnedAwayStayCoarse) {
@@ -103,7 +156,7 @@ TEST(SphereView, ConformingForRandomCameras) {
     for (int i = 0; i < 60; ++i) {
         const auto s = random_scene(rng, 2400);
         std::uniform_real_distribution<double> target(0.25, 2.0);
-        const view::ViewTarget vt{.max_pixel_error = target(rng), .interior_pixel_error = {}, .max_normal_angle_deg = {}};
+        const view::ViewTarget vt{.max_pixel_error = target(rng), .interior_pixel_error = {}, .interior_shading_error = {}, .max_normal_angle_deg = {}};
         const auto a = view::adaptive_sphere(s, {.target = vt});
         expect_conforming(a.mesh, "camera " + std::to_string(i));
         if (a.stats.deepest < 12) {
@@ -195,52 +248,48 @@ TEST(AdaptiveRender, NoBackgroundInsideTheSilhouette) {
 }
 
 // The adaptive render against the uniform level that meets the same target (the level
-// `--pixels` picks): at most 2/255 apart outside a one-pixel band around the true outline.
+// `--pixels` picks): at most 2/255 apart outside a one-pixel band around the true outline,
+// for the geometric criterion everywhere and for the interior judged by its shading (1/255).
 TEST(AdaptiveRender, MatchesTheUniformLevelOffTheSilhouette) {
-    const std::vector<scene::Scene> scenes = {make_scene(512, 512, {0, 0, 3}),
-                                              make_scene(960, 540, {1.5, 1.0, 2.2}),
-                                              make_scene(640, 480, {0.2, 0.1, 1.6}, {0.1, 0, 0}, 40)};
+    std::vector<scene::Scene> scenes = {make_scene(512, 512, {0, 0, 3}),
+                                        make_scene(960, 540, {1.5, 1.0, 2.2}),
+                                        make_scene(640, 480, {0.2, 0.1, 1.6}, {0.1, 0, 0}, 40)};
+    for (auto s : shading_scenes()) scenes.push_back(s);
+    const auto difference = [](const scene::Scene& s, const view::ViewTarget& target) {
+        const auto a = view::adaptive_sphere(s, {.target = target});
+        const view::SphereView v(s, core::unit_sphere());
+        const auto adaptive = raster::render(sphere_buffers(a.mesh), s);
+        const auto uniform = raster::render(uniform_for(v), s);
+        return test::max_difference_off_outline(adaptive, uniform, test::SphereOutline(s, core::unit_sphere()), 1.0);
+    };
+    int worst_relaxed = 0;
     for (std::size_t i = 0; i < scenes.size(); ++i) {
-        for (auto shading : {scene::Shading::phong, scene::Shading::blinn_phong})
-        for (double interior : {0.5}) {  // a larger interior error fails this (7/255 at 1.5 px)
+        for (auto shading : {scene::Shading::phong, scene::Shading::blinn_phong}) {
             auto s = scenes[i];
             s.shading = shading;
-            const auto a = view::adaptive_sphere(
-                s, {.target = {.max_pixel_error = 0.5, .interior_pixel_error = interior, .max_normal_angle_deg = {}}});
-            const view::SphereView v(s, core::unit_sphere());
-            const auto adaptive = raster::render(sphere_buffers(a.mesh), s);
-            const auto uniform = raster::render(uniform_for(v), s);
-            const test::SphereOutline outline(s, core::unit_sphere());
-            int worst = 0;
-            for (int y = 0; y < s.image.height; ++y)
-                for (int x = 0; x < s.image.width; ++x) {
-                    if (std::abs(outline.at(x, y)) <= 1.0) continue;
-                    for (int c = 0; c < 3; ++c)
-                        worst = std::max(worst, std::abs(int(adaptive.at(x, y)[c]) - int(uniform.at(x, y)[c])));
-                }
-            EXPECT_LE(worst, 2) << "scene " << i << " " << scene::to_string(shading) << " interior " << interior;
+            const std::string what = "scene " + std::to_string(i) + " " + std::string(scene::to_string(shading));
+            EXPECT_LE(difference(s, {}), 2) << what << ", geometric";
+            EXPECT_LE(difference(s, {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = 1.0, .max_normal_angle_deg = {}}), 2)
+                << what << ", shading 1/255";
+            // Negative control: the same criterion with eight times the budget.
+            worst_relaxed = std::max(worst_relaxed, difference(s, {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = 8.0, .max_normal_angle_deg = {}}));
         }
     }
+    EXPECT_GT(worst_relaxed, 2);
     // Negative control: the bare icosahedron is far off the uniform level's image.
     const auto& s = scenes[0];
     const auto coarse = raster::render(sphere_buffers(shapes::icosahedron()), s);
     const auto uniform = raster::render(uniform_for(view::SphereView(s, core::unit_sphere())), s);
-    const test::SphereOutline outline(s, core::unit_sphere());
-    int worst = 0;
-    for (int y = 0; y < s.image.height; ++y)
-        for (int x = 0; x < s.image.width; ++x)
-            if (std::abs(outline.at(x, y)) > 1.0)
-                for (int c = 0; c < 3; ++c)
-                    worst = std::max(worst, std::abs(int(coarse.at(x, y)[c]) - int(uniform.at(x, y)[c])));
-    EXPECT_GT(worst, 2);
+    EXPECT_GT(test::max_difference_off_outline(coarse, uniform, test::SphereOutline(s, core::unit_sphere()), 1.0), 2);
 }
 
 TEST(SphereView, RejectsBadInput) {
     const auto s = make_scene(64, 64, {0, 0, 3});
-    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = 0.0, .interior_pixel_error = {}, .max_normal_angle_deg = {}}), core::InvalidInput);
-    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = std::nan(""), .interior_pixel_error = {}, .max_normal_angle_deg = {}}), core::InvalidInput);
+    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = 0.0, .interior_pixel_error = {}, .interior_shading_error = {}, .max_normal_angle_deg = {}}), core::InvalidInput);
+    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = std::nan(""), .interior_pixel_error = {}, .interior_shading_error = {}, .max_normal_angle_deg = {}}), core::InvalidInput);
     EXPECT_THROW(view::SphereView(s, {{0, 0, 0}, -1.0}), core::InvalidInput);
-    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = 0.5, .interior_pixel_error = {}, .max_normal_angle_deg = -3.0}), core::InvalidInput);
+    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = -1.0, .max_normal_angle_deg = {}}), core::InvalidInput);
+    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = {}, .max_normal_angle_deg = -3.0}), core::InvalidInput);
     auto squashed = s;
     squashed.model_matrix[1][1] = 0.5;
     try {
@@ -265,9 +314,63 @@ TEST(SphereView, RejectsBadInput) {
 TEST(SphereView, NormalSpreadTargetRefinesTheInterior) {
     const auto s = make_scene(512, 512, {0, 0, 3});
     const auto plain = view::adaptive_sphere(s);
-    const auto shaded = view::adaptive_sphere(s, {.target = {.max_pixel_error = 0.5, .interior_pixel_error = {}, .max_normal_angle_deg = 4.0}});
+    const auto shaded = view::adaptive_sphere(s, {.target = {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = {}, .max_normal_angle_deg = 4.0}});
     EXPECT_GT(shaded.mesh.n_faces(), plain.mesh.n_faces());
     EXPECT_LE(shaded.error.worst_normal_spread_deg, 4.0);
     EXPECT_GT(plain.error.worst_normal_spread_deg, 4.0);
     expect_conforming(shaded.mesh, "shaded");
+}
+
+
+// SphereView::shading_error against the shading difference computed exactly (the ray's hit on
+// the true sphere, both points lit by the scene's own lighting program) at points over every
+// visible face off the silhouette, for uniform levels and adaptive meshes: never exceeded
+// (first order: 2 % slack), and not vacuous (somewhere within a factor 4 of the truth).
+TEST(SphereView, ShadingBoundHoldsAndIsTight) {
+    double worst_ratio = 0.0;
+    std::uint64_t faces_checked = 0;
+    for (const auto& s : shading_scenes()) {
+        const view::SphereView v(s, core::unit_sphere());
+        ASSERT_TRUE(v.shading_bound_applies());
+        const auto lit = lighting::prepare_lighting(s, s.material);
+        std::vector<core::TriMesh> meshes;
+        for (int level : {1, 2, 3}) {
+            auto m = shapes::icosahedron();
+            subdiv::subdivide(m, subdiv::Scheme::midpoint, level, subdiv::SphereProjection());
+            meshes.push_back(std::move(m));
+        }
+        meshes.push_back(view::adaptive_sphere(s, {.target = {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = 1.0, .max_normal_angle_deg = {}}}).mesh);
+        for (const auto& m : meshes)
+            for (const auto& t : metrics::triangles_of(m)) {
+                if (!v.visible(t) || v.on_silhouette(t)) continue;
+                const auto bound = v.shading_error(t);
+                if (!bound || !(*bound > 1e-3)) continue;
+                double actual = 0.0;
+                constexpr int n = 8;
+                for (int i = 0; i <= n; ++i)
+                    for (int j = 0; i + j <= n; ++j) {
+                        const double a = double(i) / n, b = double(j) / n;
+                        actual = std::max(actual, shading_difference(lit, s, a * t[0] + b * t[1] + (1 - a - b) * t[2]));
+                    }
+                ++faces_checked;
+                EXPECT_LE(actual, 1.02 * *bound) << "face " << t[0] << ", " << t[1] << ", " << t[2];
+                worst_ratio = std::max(worst_ratio, actual / *bound);
+            }
+    }
+    RecordProperty("tightest_actual_over_bound", std::to_string(worst_ratio));
+    EXPECT_GT(faces_checked, 500u);
+    // Negative control: a bound four times smaller would be exceeded.
+    EXPECT_GT(worst_ratio, 0.25);
+
+    // Where the bound does not hold, there is none: Gouraud, a spot light, screen-linear
+    // interpolation.
+    auto s = make_scene(256, 256, {0, 0, 3});
+    s.shading = scene::Shading::gouraud;
+    EXPECT_FALSE(view::SphereView(s, core::unit_sphere()).shading_bound_applies());
+    s.shading = scene::Shading::phong;
+    s.lights[0].spot_cutoff = 30;
+    EXPECT_FALSE(view::SphereView(s, core::unit_sphere()).shading_bound_applies());
+    s.lights[0].spot_cutoff = 180;
+    s.interpolation = scene::Interpolation::linear;
+    EXPECT_FALSE(view::SphereView(s, core::unit_sphere()).shading_bound_applies());
 }

@@ -10,6 +10,7 @@
 #include <array>
 #include <concepts>
 #include <cstdint>
+#include <vector>
 
 namespace subdivkit::subdiv {
 
@@ -71,6 +72,22 @@ struct AdaptiveStats {
 template <core::OpenMeshMesh Mesh, EdgeRule Rule, FaceSelector Select,
           Projector Project = NoProjection>
 AdaptiveStats adaptive_1to4(Mesh& mesh, const Rule& rule, const Select& select,
+                            const Project& project = {}, const AdaptiveOptions& opts = {});
+
+/// A triangle mesh as plain arrays: points and counter-clockwise corner triples.
+struct AdaptiveArrays {
+    std::vector<OpenMesh::Vec3d> points;
+    std::vector<std::array<int, 3>> triangles;
+};
+
+/// adaptive_1to4 on plain arrays, replaced by the refined ones (same points and triangles, in
+/// the same order, as the mesh version's output; points rounded as `Mesh` stores them): no
+/// OpenMesh mesh is built, for callers that want flat buffers. The input must be a manifold
+/// triangle mesh, as adaptive_1to4 requires; it is not checked beyond corner indices in range
+/// and at most two triangles on an edge.
+template <core::OpenMeshMesh Mesh, EdgeRule Rule, FaceSelector Select,
+          Projector Project = NoProjection>
+AdaptiveStats adaptive_1to4(AdaptiveArrays& arrays, const Rule& rule, const Select& select,
                             const Project& project = {}, const AdaptiveOptions& opts = {});
 
 /// Selective 1→3 refinement: each selected face is split into three through a new interior

@@ -101,13 +101,50 @@ public:
         : rule_(rule), select_(select), project_(project), opts_(opts), who_(who) {
         points_.who = who;
         read_adaptive_input(mesh, opts, who, points_, tris_);
+        start();
+    }
+
+    RedGreen(const AdaptiveArrays& input, const Rule& rule, const Select& select,
+             const Project& project, const AdaptiveOptions& opts, const char* who)
+        : rule_(rule), select_(select), project_(project), opts_(opts), who_(who) {
+        points_.who = who;
+        if (opts.max_level < 0)
+            core::fail<core::InvalidInput>(who, ": max_level ", opts.max_level, " is negative");
+        points_.p.reserve(input.points.size());
+        for (const auto& x : input.points) points_.add(x);
+        tris_.reserve(input.triangles.size());
+        const int n = static_cast<int>(input.points.size());
+        for (const auto& t : input.triangles) {
+            for (int v : t)
+                if (v < 0 || v >= n)
+                    core::fail<core::InvalidInput>(who, ": triangle corner ", v, " is not one of the ", n,
+                                                   " points");
+            tris_.push_back({t});
+        }
+        start();
+    }
+
+    AdaptiveStats run(Mesh& mesh) {
+        const auto out = refine();
+        write_adaptive_output(mesh, points_, out, who_);
+        return stats_;
+    }
+
+    AdaptiveStats run(AdaptiveArrays& arrays) {
+        arrays.triangles = refine();
+        arrays.points = std::move(points_.p);
+        return stats_;
+    }
+
+private:
+    void start() {
         parent_.assign(points_.p.size(), {-1, -1});
         leaves_ = tris_.size();
         on_edge_.reserve(2 * tris_.size());
         for (int t = 0; t < static_cast<int>(tris_.size()); ++t) attach(t);
     }
 
-    AdaptiveStats run(Mesh& mesh) {
+    std::vector<std::array<int, 3>> refine() {
         for (int level = 0; level < opts_.max_level; ++level) {
             const int n = static_cast<int>(tris_.size());
             for (int t = 0; t < n; ++t) {
@@ -151,11 +188,9 @@ public:
             ++stats_.green;
         }
         if (out.size() > opts_.max_faces) over_budget(out.size());
-        write_adaptive_output(mesh, points_, out, who_);
-        return stats_;
+        return out;
     }
 
-private:
     void over_budget(std::uint64_t faces) const {
         core::fail<core::InvalidInput>(who_, ": the refinement needs more than ", faces,
                                        " faces, over the budget of ", opts_.max_faces);
@@ -281,6 +316,15 @@ AdaptiveStats adaptive_1to4(Mesh& mesh, const Rule& rule, const Select& select,
     detail::RedGreen<Mesh, Rule, Select, Project> refinement(mesh, rule, select, project, opts,
                                                              who);
     return refinement.run(mesh);
+}
+
+template <core::OpenMeshMesh Mesh, EdgeRule Rule, FaceSelector Select, Projector Project>
+AdaptiveStats adaptive_1to4(AdaptiveArrays& arrays, const Rule& rule, const Select& select,
+                            const Project& project, const AdaptiveOptions& opts) {
+    const char* who = opts.name ? opts.name : "adaptive_1to4";
+    detail::RedGreen<Mesh, Rule, Select, Project> refinement(arrays, rule, select, project, opts,
+                                                             who);
+    return refinement.run(arrays);
 }
 
 template <core::OpenMeshMesh Mesh, FaceRule Rule, FaceSelector Select, Projector Project>

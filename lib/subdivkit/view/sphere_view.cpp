@@ -72,6 +72,10 @@ SphereView::SphereView(const scene::Scene& scene, const core::Sphere& sphere, co
         (!(*target.interior_pixel_error > 0.0) || !std::isfinite(*target.interior_pixel_error)))
         core::fail<core::InvalidInput>("interior pixel error ", *target.interior_pixel_error,
                                        " is not a positive number");
+    if (target.interior_shading_error &&
+        (!(*target.interior_shading_error > 0.0) || !std::isfinite(*target.interior_shading_error)))
+        core::fail<core::InvalidInput>("interior shading error ", *target.interior_shading_error,
+                                       " is not a positive number of 8-bit levels");
     if (target.max_normal_angle_deg &&
         (!(*target.max_normal_angle_deg > 0.0) || !std::isfinite(*target.max_normal_angle_deg)))
         core::fail<core::InvalidInput>("max normal angle ", *target.max_normal_angle_deg,
@@ -109,6 +113,20 @@ SphereView::SphereView(const scene::Scene& scene, const core::Sphere& sphere, co
         const double len = glm::length(glm::dvec3(planes[i]));
         for (int k = 0; k < 4; ++k) planes_[i][k] = planes[i][k] / len;
     }
+
+    // The shading bound: per-fragment lighting of the perspective-correct interpolated normal,
+    // smooth in the normal and the light direction (no spot cone edge, no step of a zero
+    // shininess).
+    lighting_ = lighting::prepare_lighting(scene, scene.material);
+    local_viewer_ = scene.local_viewer;
+    view_dir_ = -forward_;
+    shading_applies_ = (scene.shading == scene::Shading::phong ||
+                        scene.shading == scene::Shading::blinn_phong) &&
+                       scene.interpolation == scene::Interpolation::perspective;
+    for (const auto& l : lighting_.lights) {
+        if (l.spot) shading_applies_ = false;
+        if (l.specular && lighting_.constants.shininess < 1.0) shading_applies_ = false;
+    }
 }
 
 Vec3 SphereView::to_world(const Vec3& p) const {
@@ -125,39 +143,61 @@ void SphereView::patch_directions(const Triangle& t, Vec3 (&dir)[3]) const {
 }
 
 bool SphereView::in_frustum(const Triangle& t) const {
+    Vec3 dir[3];
+    patch_directions(t, dir);
+    return in_frustum(dir);
+}
+
+bool SphereView::in_frustum(const Vec3 (&dir)[3]) const {
     // The face and the sphere it stands for lie in the convex hull of that piece of sphere (for
     // corners on the sphere); it is outside a plane when its farthest point is: the centre's
     // distance plus r times the largest n·dir over the patch. Monotone: a part of a face is
-    // never inside where the face is not.
-    Vec3 dir[3];
-    patch_directions(t, dir);
+    // never inside where the face is not. A ball around the patch settles most planes first
+    // (same answer): the patch is within r·ρ of its centre point, ρ its corners' largest chord
+    // from the centre direction.
+    Vec3 nc = dir[0] + dir[1] + dir[2];
+    const double len = nc.norm();
+    double ball = 2.0 * radius_w_;
+    if (len > 0.0) {
+        nc /= len;
+        ball = 0.0;
+        for (const Vec3& k : dir) ball = std::max(ball, (k - nc).norm());
+        ball *= radius_w_;
+    }
+    const Vec3 xc = center_w_ + radius_w_ * nc;
     for (const auto& p : planes_) {
         const Vec3 n(p[0], p[1], p[2]);
+        const double at_centre = OpenMesh::dot(n, xc) + p[3];
+        if (at_centre - ball >= 0.0) continue;
+        if (at_centre + ball < 0.0) return false;
         if (OpenMesh::dot(n, center_w_) + p[3] + radius_w_ * max_dot_over_patch(dir, n) < 0.0)
             return false;
     }
     return true;
 }
 
-bool SphereView::facing(const Triangle& t) const {
+SphereView::Sides SphereView::sides(const Vec3 (&dir)[3]) const {
     const Vec3 w = eye_ - center_w_;
     const double d = w.norm();
-    if (!(d > radius_w_)) return true;  // the eye inside the sphere sees every side
+    // The eye inside the sphere sees every side, and no silhouette.
+    if (!(d > radius_w_)) return {true, false};
     // The eye sees the sphere's normals n with n·ŵ > r / d; the face stands for the spherical
     // triangle of its corners' directions.
+    const double c = radius_w_ / d;
+    const bool facing = max_dot_over_patch(dir, w / d) >= c - 1e-12;
+    return {facing, facing && -max_dot_over_patch(dir, -w / d) <= c + 1e-12};
+}
+
+bool SphereView::facing(const Triangle& t) const {
     Vec3 dir[3];
     patch_directions(t, dir);
-    return max_dot_over_patch(dir, w / d) >= radius_w_ / d - 1e-12;
+    return sides(dir).facing;
 }
 
 bool SphereView::on_silhouette(const Triangle& t) const {
-    const Vec3 w = eye_ - center_w_;
-    const double d = w.norm();
-    if (!(d > radius_w_)) return false;
     Vec3 dir[3];
     patch_directions(t, dir);
-    const double c = radius_w_ / d;
-    return max_dot_over_patch(dir, w / d) >= c - 1e-12 && -max_dot_over_patch(dir, -w / d) <= c + 1e-12;
+    return sides(dir).silhouette;
 }
 
 double SphereView::pixel_error(const Triangle& t) const {
@@ -184,12 +224,135 @@ double SphereView::normal_spread_deg(const Triangle& t) const {
     return spread * kDeg;
 }
 
+namespace {
+
+// The steepest slope of cos^s α over α ≥ alpha_lo (s ≥ 1): s·cos^(s−1)α·sin α peaks at
+// α* = atan(1 / √(s − 1)) (π/2 for s = 1) and falls after it; 0 past π/2 (the lobe is 0 there).
+double lobe_slope(double alpha_lo, double s) {
+    constexpr double half_pi = std::numbers::pi / 2;
+    if (alpha_lo >= half_pi) return 0.0;
+    const double peak = s > 1.0 ? std::atan(1.0 / std::sqrt(s - 1.0)) : half_pi;
+    const double a = std::max(alpha_lo, peak);
+    return s * std::pow(std::cos(a), s - 1.0) * std::sin(a);
+}
+
+// The largest slope sin γ of max(cos γ, 0) over γ in [lo, hi].
+double diffuse_slope(double lo, double hi) {
+    constexpr double half_pi = std::numbers::pi / 2;
+    if (lo >= half_pi) return 0.0;
+    return std::sin(std::clamp(hi, 0.0, half_pi));
+}
+
+}  // namespace
+
+std::optional<double> SphereView::shading_error(const Triangle& t) const {
+    if (!shading_applies_) return std::nullopt;
+    const Vec3 w = eye_ - center_w_;
+    const double d = w.norm(), r = radius_w_;
+    if (!(d > r)) return std::nullopt;
+    Vec3 dir[3];
+    patch_directions(t, dir);
+    const Vec3 w_hat = w / d;
+    // The smallest cos θ over the patch: cos θ grows with n·ŵ (for d > r), so it is least
+    // where n·ŵ is.
+    const double m = -max_dot_over_patch(dir, -w_hat);
+    const double h = metrics::triangle_deviation(t, sphere_) * scale_;
+    // The ray from P leaves towards the eye, not from P's radial projection R: the angle
+    // between the two directions is at most h / |E − R| ≤ h / (d − r).
+    const double cos_min = (d * m - r) / std::sqrt(d * d - 2.0 * r * d * m + r * r) - h / (d - r);
+    if (!(cos_min > 0.0)) return std::nullopt;  // on (or too near) the silhouette
+    if (!(h > 0.0)) return 0.0;
+    if (!(h < r)) return std::nullopt;
+    // In the frame of R, P's radial projection: the ray from P starts at most h below R's
+    // tangent plane and climbs cot θ per unit of tangential travel, and the sphere falls below
+    // that plane by at least s² / 2r at tangential distance s, so the ray leaves the sphere
+    // before s* (the root of s² / 2r + s cot θ − h = 0: h tan θ to first order, √(2rh) at
+    // grazing). S is then within s* of R's radial line, and within √(h² + s*²) of P.
+    const double sin_max = std::sqrt(std::max(0.0, 1.0 - cos_min * cos_min));
+    const double cot = cos_min / sin_max;
+    const double s_star = r * (std::sqrt(cot * cot + 2.0 * h / r) - cot);
+    const double dx = std::hypot(h, s_star);                    // |P − S|
+    const double dphi = std::asin(std::min(1.0, s_star / r));  // shown normal vs true normal
+
+    // The patch: centre direction, angular radius, and the radius of the ball around its
+    // centre point that holds it and the face.
+    Vec3 nc = dir[0] + dir[1] + dir[2];
+    nc.normalize();
+    double rho = 0.0;
+    for (const Vec3& k : dir) rho = std::max(rho, angle_between(nc, k));
+    const Vec3 xc = center_w_ + r * nc;
+    const double rho_x = r * rho + h;
+    const Vec3 vc = local_viewer_ ? (eye_ - xc).normalized() : view_dir_;
+    const double dv_patch = local_viewer_ ? rho_x / (d - r) : 0.0;
+
+    const auto& k = lighting_.constants;
+    glm::dvec3 err(0.0);
+    for (const auto& l : lighting_.lights) {
+        Vec3 lc;
+        double dl_patch = 0.0, dpsi = 0.0, att = 1.0, datt = 0.0;
+        if (l.positional) {
+            const Vec3 lp(l.position.x, l.position.y, l.position.z);
+            const double dist = (lp - xc).norm();
+            const double near_l = dist - rho_x - dx;
+            if (!(near_l > 0.0)) return std::nullopt;  // the light is at the face
+            lc = (lp - xc) / dist;
+            dl_patch = std::min(std::numbers::pi, rho_x / near_l);
+            dpsi = dx / near_l;
+            if (l.attenuated) {
+                const auto& a = l.attenuation;
+                const double q = a.x + a.y * near_l + a.z * near_l * near_l;
+                att = 1.0 / q;
+                datt = att * att * (a.y + 2.0 * a.z * (dist + rho_x + dx)) * dx;
+            }
+        } else {
+            lc = Vec3(l.direction.x, l.direction.y, l.direction.z);
+        }
+        // Diffuse: n·l over normals within rho + dphi of nc and lights within dl_patch + dpsi.
+        const double gamma = angle_between(nc, lc);
+        const double spread = rho + dphi + dl_patch + dpsi;
+        const double diffuse = l.diffuse ? diffuse_slope(gamma - spread, gamma + spread) * (dphi + dpsi) : 0.0;
+        double specular = 0.0;
+        if (l.specular) {
+            // A specular gate is a step where N·L = 0: no bound across it.
+            if (k.specular_gate && gamma - spread < std::numbers::pi / 2 &&
+                gamma + spread >= std::numbers::pi / 2)
+                return std::nullopt;
+            if (k.halfway) {
+                const Vec3 hs = lc + vc;
+                const double hmin = hs.norm() - (dl_patch + dpsi + dv_patch);
+                if (!(hmin > 0.0)) return std::nullopt;  // light straight behind the sphere
+                const double dh_patch = (dl_patch + dv_patch) / hmin, dh = dpsi / hmin;
+                const double alpha = angle_between(nc, hs);
+                specular = lobe_slope(alpha - rho - dphi - dh_patch - dh, k.shininess) * (dphi + dh);
+            } else {
+                const Vec3 rc = 2.0 * OpenMesh::dot(nc, lc) * nc - lc;
+                const double alpha = angle_between(rc, vc);
+                specular = lobe_slope(alpha - 2.0 * (rho + dphi) - dl_patch - dpsi - dv_patch,
+                                      k.shininess) *
+                           (2.0 * dphi + dpsi);
+            }
+        }
+        err += att * (l.kd_ld * diffuse + l.ks_ls * specular) +
+               datt * (l.kd_ld + l.ks_ls + (k.attenuate_ambient ? l.ka_la : glm::dvec3(0.0)));
+    }
+    return 255.0 * std::max({err.x, err.y, err.z});
+}
+
 bool SphereView::needs_refinement(const Triangle& t) const {
-    if (!visible(t)) return false;
-    const double limit = target_.interior_pixel_error && !on_silhouette(t)
+    // The patch once, the cheap side test before the frustum's six planes.
+    Vec3 dir[3];
+    patch_directions(t, dir);
+    const Sides side = sides(dir);
+    if (!side.facing || !in_frustum(dir)) return false;
+    const double limit = target_.interior_pixel_error && !side.silhouette
                              ? *target_.interior_pixel_error
                              : target_.max_pixel_error;
-    if (pixel_error(t) > limit) return true;
+    if (pixel_error(t) > limit) {
+        // Off the silhouette, a face the image shows within the shading target is done too.
+        if (!target_.interior_shading_error || side.silhouette) return true;
+        const auto e = shading_error(t);
+        if (!e || *e > *target_.interior_shading_error) return true;
+    }
     return target_.max_normal_angle_deg && normal_spread_deg(t) > *target_.max_normal_angle_deg;
 }
 
@@ -211,6 +374,9 @@ ViewError view_error(std::span<const Triangle> triangles, const SphereView& view
             e.worst_silhouette_pixel_error = std::max(e.worst_silhouette_pixel_error, px);
         e.worst_pixel_error = std::max(e.worst_pixel_error, px);
         e.worst_normal_spread_deg = std::max(e.worst_normal_spread_deg, view.normal_spread_deg(t));
+        if (!view.on_silhouette(t) && px > view.target().max_pixel_error)
+            if (const auto s = view.shading_error(t))
+                e.worst_shading_error = std::max(e.worst_shading_error, *s);
     }
     return e;
 }
@@ -226,6 +392,47 @@ AdaptiveSphere adaptive_sphere(const scene::Scene& scene, const AdaptiveSphereOp
         out.mesh, view, project,
         {.max_level = opts.max_level, .max_faces = opts.max_faces, .name = "adaptive_sphere"});
     out.error = view_error(metrics::triangles_of(out.mesh), view);
+    return out;
+}
+
+AdaptiveSphereBuffers adaptive_sphere_buffers(const scene::Scene& scene, const AdaptiveSphereOptions& opts) {
+    const SphereView view(scene, opts.sphere, opts.target);
+    const subdiv::SphereProjection project(opts.sphere);
+    const shapes::SolidData& base = shapes::solid_data(opts.base);
+    subdiv::AdaptiveArrays arrays;
+    arrays.points.reserve(base.vertices.size());
+    // As make_solid then the scaling in adaptive_sphere: the points go through the mesh's
+    // double precision unchanged.
+    for (const auto& p : base.vertices) arrays.points.push_back(opts.sphere.center + p * opts.sphere.radius);
+    arrays.triangles = base.triangles;
+    AdaptiveSphereBuffers out;
+    out.stats = subdiv::adaptive_1to4<core::TriMesh>(
+        arrays, subdiv::EdgeMidpoint{}, view, project,
+        {.max_level = opts.max_level, .max_faces = opts.max_faces, .name = "adaptive_sphere"});
+    auto& b = out.buffers;
+    b.positions.resize(3 * arrays.points.size());
+    b.normals.resize(3 * arrays.points.size());
+    for (std::size_t v = 0; v < arrays.points.size(); ++v) {
+        const Vec3& p = arrays.points[v];
+        const Vec3 n = project.normal(p);
+        for (int k = 0; k < 3; ++k) {
+            b.positions[3 * v + k] = static_cast<float>(p[k]);
+            b.normals[3 * v + k] = static_cast<float>(n[k]);
+        }
+    }
+    b.indices.resize(3 * arrays.triangles.size());
+    for (std::size_t t = 0; t < arrays.triangles.size(); ++t)
+        for (int k = 0; k < 3; ++k) b.indices[3 * t + k] = static_cast<std::uint32_t>(arrays.triangles[t][k]);
+    return out;
+}
+
+std::vector<Triangle> triangles_of(const core::MeshBuffers& buffers) {
+    std::vector<Triangle> out(buffers.triangle_count());
+    for (std::size_t t = 0; t < out.size(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            const std::size_t i = buffers.indices[3 * t + k];
+            out[t][k] = Vec3(buffers.positions[3 * i], buffers.positions[3 * i + 1], buffers.positions[3 * i + 2]);
+        }
     return out;
 }
 

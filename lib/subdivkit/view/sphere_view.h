@@ -2,7 +2,9 @@
 // The view-dependent refinement criterion of a sphere: which faces a camera needs finer, and
 // how far off, in pixels, each face looks. Feeds subdiv::adaptive_midpoint (see adaptive_sphere).
 
+#include "subdivkit/core/buffers.h"
 #include "subdivkit/core/mesh.h"
+#include "subdivkit/lighting/lighting.h"
 #include "subdivkit/metrics/triangles.h"
 #include "subdivkit/scene/scene.h"
 #include "subdivkit/shapes/solids.h"
@@ -13,6 +15,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <vector>
 
 namespace subdivkit::view {
 
@@ -28,6 +31,14 @@ struct ViewTarget {
     /// not within 2/255 of the uniform level (measured: up to 7/255 at 1.5 px under Phong,
     /// where the highlight is steep). Unset: max_pixel_error (the criterion as specified).
     std::optional<double> interior_pixel_error;
+    /// Also judge the faces off the silhouette by what the image shows: such a face is done
+    /// when its screen-space error is within the target, or when the shading it puts on
+    /// screen may differ from the true sphere's by at most this many 8-bit levels (of 255,
+    /// > 0; SphereView::shading_error). So it is never refined further than without this, and
+    /// the silhouette stays within max_pixel_error. The shading bound is used where it holds
+    /// (Phong or Blinn-Phong shading with perspective interpolation, no spot light, shininess
+    /// ≥ 1 where there is a specular term, no specular gate across the face's terminator).
+    std::optional<double> interior_shading_error;
     /// Also refine while the true normals over a face spread by more than this (degrees,
     /// > 0): what Gouraud shading interpolates across. Unset: no shading criterion.
     std::optional<double> max_normal_angle_deg;
@@ -68,6 +79,27 @@ public:
     /// Largest angle between the sphere's normals at the corners and at the face's deepest
     /// point, degrees.
     double normal_spread_deg(const Triangle& t) const;
+    /// How far, in 8-bit levels (of 255, largest over the channels), the shading this face puts
+    /// on screen may be from the true sphere's at the same pixels, to first order; empty where
+    /// the bound does not hold (see ViewTarget::interior_shading_error), the face is on the
+    /// silhouette, or the scene's shading is not Phong / Blinn-Phong.
+    /// With analytic normals and perspective-correct interpolation, the pixel showing point P
+    /// of the face is lit with the sphere's normal at P's radial projection R, at position P,
+    /// where the true sphere shows the point S the same ray meets. With h the face's deviation
+    /// and θ the largest angle between normal and view ray over its piece of sphere, S is
+    /// within s* of R's radial line, s* the root of s² / 2r + s·cot θ − h = 0 (the ray climbs
+    /// out of R's tangent plane, the sphere falls below it by at least s² / 2r; s* ≈ h·tan θ,
+    /// and √(2rh) at grazing), so the normals differ by Δφ ≤ asin(s* / r), the positions by
+    /// |P − S| ≤ √(h² + s*²), the light directions by Δψ ≤ |P − S| / (distance to the light),
+    /// the view directions not at all (one ray). The
+    /// shading differs by at most Σ over lights of att·(kd·Ld·sin γ·(Δφ + Δψ) + ks·Ls·g'(α)·
+    /// (2Δφ + Δψ)) + Δatt·(kd·Ld + ks·Ls + ka·La), with sin γ the largest over the patch of the
+    /// diffuse term's slope, g'(α) = s·cos^(s−1)α·sin α the steepest slope of the specular lobe
+    /// over the angles α the patch's reflections make with the view (halfway: Δφ + Δh
+    /// instead), and Δatt the attenuation's change over |P − S|.
+    std::optional<double> shading_error(const Triangle& t) const;
+    /// Whether the scene's shading lets the interior be judged by shading_error at all.
+    bool shading_bound_applies() const { return shading_applies_; }
     /// (a) and (b).
     bool needs_refinement(const Triangle& t) const;
     /// The selector for subdiv::adaptive_1to4.
@@ -85,6 +117,11 @@ public:
 private:
     core::Vec3 to_world(const core::Vec3& p) const;
     void patch_directions(const Triangle& t, core::Vec3 (&dir)[3]) const;
+    struct Sides {
+        bool facing, silhouette;
+    };
+    Sides sides(const core::Vec3 (&dir)[3]) const;
+    bool in_frustum(const core::Vec3 (&dir)[3]) const;
 
     ViewTarget target_;
     core::Sphere sphere_;        // object space
@@ -93,6 +130,10 @@ private:
     core::Vec3 center_w_, eye_, forward_;
     double radius_w_ = 1.0, near_ = 0.1, focal_ = 1.0;
     double planes_[6][4] = {};   // world space, unit normals, inside where n·p + d ≥ 0
+    lighting::LightingProgram lighting_;  // the scene's lights and front material
+    bool shading_applies_ = false;
+    bool local_viewer_ = true;
+    core::Vec3 view_dir_;        // towards the viewer, when not local_viewer
 };
 
 /// The error a mesh achieves, over the faces the view sees (SphereView::visible).
@@ -100,6 +141,11 @@ struct ViewError {
     double worst_pixel_error = 0.0;             ///< over every visible face
     double worst_silhouette_pixel_error = 0.0;  ///< over the faces on the silhouette
     double worst_normal_spread_deg = 0.0;
+    /// Over the visible faces off the silhouette over the pixel target whose shading bound
+    /// holds (SphereView::shading_error): the faces the shading criterion let through, 8-bit
+    /// levels; 0 when there are none. The green halves of accepted faces are never judged (the
+    /// bound is not monotone in the patch), so this can be a little over the target.
+    double worst_shading_error = 0.0;
     std::uint64_t visible_faces = 0;
 };
 ViewError view_error(std::span<const Triangle> triangles, const SphereView& view);
@@ -122,5 +168,20 @@ struct AdaptiveSphere {
 /// vertices projected onto the sphere) where `scene`'s camera needs it.
 /// \throw core::InvalidInput for SphereView's errors and subdiv::adaptive_1to4's.
 AdaptiveSphere adaptive_sphere(const scene::Scene& scene, const AdaptiveSphereOptions& opts = {});
+
+/// The same refinement as flat buffers for the rasterizer, with no OpenMesh mesh in between:
+/// positions, analytic normals (the sphere's, (p − c) / r) and indices, the same vertices in the
+/// same order and the same triangles as core::to_indexed_buffers of adaptive_sphere's mesh
+/// with normals::analytic_normals. The achieved error is not measured (view_error over
+/// triangles_of(buffers) does that).
+struct AdaptiveSphereBuffers {
+    core::MeshBuffers buffers;
+    subdiv::AdaptiveStats stats;
+};
+AdaptiveSphereBuffers adaptive_sphere_buffers(const scene::Scene& scene,
+                                              const AdaptiveSphereOptions& opts = {});
+
+/// The triangles of indexed buffers, in double precision.
+std::vector<Triangle> triangles_of(const core::MeshBuffers& buffers);
 
 }  // namespace subdivkit::view
