@@ -26,6 +26,12 @@ if [ "$fix" -eq 1 ]; then
     "$FORMAT" -i --style=file "$@"
     exit 0
 fi
+# One clang-format process for the whole tree first (1.4 s against 17 s for one per file);
+# only when something differs, one per file to say where and how much.
+if "$FORMAT" --dry-run -Werror --style=file "$@" 2>/dev/null; then
+    echo "check-format: all $# files formatted"
+    exit 0
+fi
 files=0
 lines=0
 for f in "$@"; do

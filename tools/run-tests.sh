@@ -6,6 +6,7 @@
 #      run of every benchmark;
 #   2. tools/sanitize.sh: every C++ suite (unit, CLI end to end, bad-input corpus, OpenGL and
 #      glTF-Validator comparisons) built and run with AddressSanitizer + UBSan;
+#   (between 1 and 2, tools/check-format.sh: every C++ file laid out as .clang-format says;)
 #   3. tools/fuzz.sh: libFuzzer on the glTF importer and the scene reader, fixed seed and count.
 # Every test has a time limit, and a skipped test fails the run: here every dependency is
 # supposed to be present.
@@ -40,6 +41,7 @@ finish_background() {  # log what: waits for it; on failure shows the end of its
 }
 
 tools/setup.sh --tests
+tools/check-format.sh | tail -n 25  # C++ layout is .clang-format's (fails the run otherwise)
 mkdir -p "$build/logs"
 in_background "$build/logs/asan-build.log" tools/sanitize.sh --build
 tools/ctest.sh "$build"

@@ -32,8 +32,8 @@ test_build_packages=(
   libosmesa6-dev libgl-dev
 )
 test_run_packages=(
-  # the fuzzing build (tools/fuzz.sh)
-  clang libclang-rt-14-dev
+  # the fuzzing build (tools/fuzz.sh); clang-format-14 checks the layout (tools/check-format.sh)
+  clang libclang-rt-14-dev clang-format-14
   # the POV-Ray reference
   povray
   # three.js's view of an exported scene (tools/threejs_render.mjs: WebGL 2 on SwiftShader)

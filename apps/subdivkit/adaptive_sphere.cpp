@@ -45,20 +45,24 @@ core::MeshBuffers adaptive_sphere_buffers(const AdaptiveArgs& args, const scene:
         .max_level = args.max_level};
     auto a = view::adaptive_sphere_buffers(scene, opts);
     const double t_refine = clock.lap();
-    const auto error = view::view_error(view::triangles_of(a.buffers), view::SphereView(scene, sphere, opts.target));
+    const auto error = view::view_error(view::triangles_of(a.buffers),
+                                        view::SphereView(scene, sphere, opts.target));
     const double t_error = clock.lap();
-    fmt::print("adaptive: {} faces, {} vertices ({} split as selected, {} forced, {} green), "
-               "deepest level {}, for {}x{}\n",
-               a.buffers.triangle_count(), a.buffers.vertex_count(), a.stats.selected, a.stats.forced,
-               a.stats.green, a.stats.deepest, scene.image.width, scene.image.height);
-    fmt::print("  error:  worst screen-space {:.3f} px (silhouette {:.3f} px) over {} visible "
-               "faces, target {} px\n",
-               error.worst_pixel_error, error.worst_silhouette_pixel_error,
-               error.visible_faces, args.max_pixel_error);
+    fmt::print(
+        "adaptive: {} faces, {} vertices ({} split as selected, {} forced, {} green), "
+        "deepest level {}, for {}x{}\n",
+        a.buffers.triangle_count(), a.buffers.vertex_count(), a.stats.selected, a.stats.forced,
+        a.stats.green, a.stats.deepest, scene.image.width, scene.image.height);
+    fmt::print(
+        "  error:  worst screen-space {:.3f} px (silhouette {:.3f} px) over {} visible "
+        "faces, target {} px\n",
+        error.worst_pixel_error, error.worst_silhouette_pixel_error, error.visible_faces,
+        args.max_pixel_error);
     if (args.interior_shading_error)
         fmt::print("  shading: worst bound off the silhouette {:.3f}/255, target {}/255\n",
                    error.worst_shading_error, *args.interior_shading_error);
-    fmt::print("  time:   refine to buffers {:.3f} ms (measuring the error {:.3f} ms)\n", t_refine, t_error);
+    fmt::print("  time:   refine to buffers {:.3f} ms (measuring the error {:.3f} ms)\n", t_refine,
+               t_error);
     return std::move(a.buffers);
 }
 

@@ -13,12 +13,12 @@
 namespace subdivkit::cli {
 
 struct AdaptiveArgs {
-    bool enabled = false;                        ///< --adaptive
-    double max_pixel_error = 0.5;                ///< --max-pixel-error
-    std::optional<double> interior_pixel_error;  ///< --interior-pixel-error
+    bool enabled = false;                          ///< --adaptive
+    double max_pixel_error = 0.5;                  ///< --max-pixel-error
+    std::optional<double> interior_pixel_error;    ///< --interior-pixel-error
     std::optional<double> interior_shading_error;  ///< --interior-shading-error
-    std::optional<double> max_normal_angle;      ///< --adaptive-normal-angle (Gouraud)
-    int max_level = 12;                          ///< --max-adaptive-level
+    std::optional<double> max_normal_angle;        ///< --adaptive-normal-angle (Gouraud)
+    int max_level = 12;                            ///< --max-adaptive-level
 };
 
 /// Registers --adaptive and its options on `cmd`.

@@ -4,9 +4,9 @@
 // configuration that meets a target error.
 
 #include "commands.h"
+#include "compare_support.h"
 #include "interrupt.h"
 #include "progress.h"
-#include "compare_support.h"
 #include "resumable.h"
 
 #include "subdivkit/compare/bench.h"
@@ -47,7 +47,9 @@ struct BenchArgs {
 
 using compare::BenchRow;
 
-double error_of(const BenchRow& c, const std::string& metric) { return compare::bench_error(c, metric); }
+double error_of(const BenchRow& c, const std::string& metric) {
+    return compare::bench_error(c, metric);
+}
 
 std::string to_csv(const std::vector<BenchRow>& rows, const std::string& metric) {
     std::string out;
@@ -71,14 +73,16 @@ void run_bench(const BenchArgs& args) {
     bench.render_size = args.render_size;
     bench.export_gltf = !args.no_export;
     compare::validate(bench);
-    if (!(args.target > 0.0)) core::fail<core::InvalidInput>("--target ", args.target, " is not positive");
+    if (!(args.target > 0.0))
+        core::fail<core::InvalidInput>("--target ", args.target, " is not positive");
     require_sweep_memory(opts);
 
     std::vector<BenchRow> configs;
     if (args.resume) {
         if (!args.plot.empty())
-            core::fail<core::InvalidInput>("--plot needs the pareto column, which --resume's "
-                                           "rows file leaves out; plot without --resume");
+            core::fail<core::InvalidInput>(
+                "--plot needs the pareto column, which --resume's "
+                "rows file leaves out; plot without --resume");
         const auto text = run_resumable(compare::bench_plan(bench), args.output, args.threads);
         configs = compare::bench_rows_from_csv(text);
     } else {
@@ -109,27 +113,31 @@ void run_bench(const BenchArgs& args) {
     fmt::print("\nPareto front ({} against total time = subdivide + normals + export + render):\n",
                args.metric);
     fmt::print("  {:<12} {:<11} {:>2} {:<8} {:>7} {:>11} {:>10} {:>10} {:>10} {:>10} {:>10}\n",
-               "scheme", "base", "L", "normals", "faces", args.metric, "total ms", "subdiv", "normals",
-               "export", "render");
+               "scheme", "base", "L", "normals", "faces", args.metric, "total ms", "subdiv",
+               "normals", "export", "render");
     std::vector<const BenchRow*> front;
     for (const BenchRow& c : configs)
         if (c.pareto) front.push_back(&c);
     std::sort(front.begin(), front.end(), [](auto* a, auto* b) { return a->total() < b->total(); });
     for (const BenchRow* c : front)
-        fmt::print("  {:<12} {:<11} {:>2} {:<8} {:>7} {:>11.4e} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} "
-                   "{:>10.3f}\n",
-                   c->scheme, c->base, c->level, c->normals, c->faces, error_of(*c, args.metric),
-                   c->total(), c->t_subdivide, c->t_normals, c->t_export, c->t_render);
+        fmt::print(
+            "  {:<12} {:<11} {:>2} {:<8} {:>7} {:>11.4e} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f} "
+            "{:>10.3f}\n",
+            c->scheme, c->base, c->level, c->normals, c->faces, error_of(*c, args.metric),
+            c->total(), c->t_subdivide, c->t_normals, c->t_export, c->t_render);
     const BenchRow* best = nullptr;
     for (const BenchRow& c : configs)
-        if (error_of(c, args.metric) <= args.target && (!best || c.total() < best->total())) best = &c;
+        if (error_of(c, args.metric) <= args.target && (!best || c.total() < best->total()))
+            best = &c;
     if (best)
-        fmt::print("\nFastest configuration with {} <= {}: {} on the {}, level {}, {} normals: "
-                   "{} faces, {} = {:.4e}, {:.3f} ms in total\n",
-                   args.metric, args.target, best->scheme, best->base, best->level, best->normals,
-                   best->faces, args.metric, error_of(*best, args.metric), best->total());
+        fmt::print(
+            "\nFastest configuration with {} <= {}: {} on the {}, level {}, {} normals: "
+            "{} faces, {} = {:.4e}, {:.3f} ms in total\n",
+            args.metric, args.target, best->scheme, best->base, best->level, best->normals,
+            best->faces, args.metric, error_of(*best, args.metric), best->total());
     else
-        fmt::print("\nNo configuration reaches {} <= {}; try deeper --levels.\n", args.metric, args.target);
+        fmt::print("\nNo configuration reaches {} <= {}; try deeper --levels.\n", args.metric,
+                   args.target);
 }
 
 }  // namespace
@@ -137,19 +145,23 @@ void run_bench(const BenchArgs& args) {
 void add_bench_command(CLI::App& app) {
     auto args = std::make_shared<BenchArgs>();
     auto* cmd = app.add_subcommand(
-        "bench", "Run time against error: median time per stage of every scheme x base x level x "
-                 "normal method, a Pareto front, and the fastest configuration for a target error");
+        "bench",
+        "Run time against error: median time per stage of every scheme x base x level x "
+        "normal method, a Pareto front, and the fastest configuration for a target error");
     cmd->add_option("--schemes", args->schemes, "As for compare (all, ours, reference, or names)")
         ->capture_default_str();
-    cmd->add_option("--bases", args->bases, "Comma-separated base solids, or all")->capture_default_str();
+    cmd->add_option("--bases", args->bases, "Comma-separated base solids, or all")
+        ->capture_default_str();
     cmd->add_option("--levels", args->levels, "N or A-B (inclusive)")->capture_default_str();
-    cmd->add_option("--normals", args->normals, "Comma-separated: uniform, area, angle, max, analytic; all")
+    cmd->add_option("--normals", args->normals,
+                    "Comma-separated: uniform, area, angle, max, analytic; all")
         ->capture_default_str();
     cmd->add_option("--repeats", args->repeats, "Timed runs per stage; the median is reported")
         ->capture_default_str();
-    cmd->add_option("--metric", args->metric,
-                    "Error the target applies to: max_dev, rms_dev, hausdorff, normal (interior max "
-                    "angle, degrees)")
+    cmd->add_option(
+           "--metric", args->metric,
+           "Error the target applies to: max_dev, rms_dev, hausdorff, normal (interior max "
+           "angle, degrees)")
         ->capture_default_str();
     cmd->add_option("--target", args->target, "Target error for the fastest-configuration answer")
         ->capture_default_str();

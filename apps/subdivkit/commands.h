@@ -26,7 +26,7 @@ void add_scene_command(CLI::App& app);
 /// Writes `s` (and `model` as one more object) as one glTF file (render::export_gltf) and
 /// prints what was written and what glTF only approximates; shared by `scene` and
 /// `render --export-gltf`.
-void export_scene_gltf(const std::string& out, const scene::Scene& s, const core::MeshBuffers* model,
-                       bool embed);
+void export_scene_gltf(const std::string& out, const scene::Scene& s,
+                       const core::MeshBuffers* model, bool embed);
 
 }  // namespace subdivkit::cli

@@ -2,9 +2,9 @@
 // or JSON, with optional plots (matplotlib) and a contact sheet (our rasterizer).
 
 #include "commands.h"
+#include "compare_support.h"
 #include "interrupt.h"
 #include "progress.h"
-#include "compare_support.h"
 #include "resumable.h"
 
 #include "subdivkit/compare/report.h"
@@ -64,7 +64,8 @@ void run_compare(const CompareArgs& args) {
         if (format != compare::Format::csv)
             core::fail<core::InvalidInput>("--resume writes CSV rows: give --format csv");
         if (!args.plot.empty() || !args.sheet.empty())
-            core::fail<core::InvalidInput>("--resume writes rows only: leave out --plot and --sheet");
+            core::fail<core::InvalidInput>(
+                "--resume writes rows only: leave out --plot and --sheet");
         run_resumable(compare::sweep_plan(opts), args.output, args.threads);
         return;
     }
@@ -119,22 +120,27 @@ void run_compare(const CompareArgs& args) {
 void add_compare_command(CLI::App& app) {
     auto args = std::make_shared<CompareArgs>();
     auto* cmd = app.add_subcommand(
-        "compare", "Measure schemes x bases x levels against the sphere: geometric error, area, "
-                   "volume, normal angles, triangle quality, time");
-    cmd->add_option("--schemes", args->schemes,
-                    "Comma-separated: midpoint, centroid, incenter, sqrt3 (ours), osd-loop, "
-                    "cgal-loop, cgal-sqrt3, om-loop, om-sqrt3, om-butterfly; or all, ours, reference")
+        "compare",
+        "Measure schemes x bases x levels against the sphere: geometric error, area, "
+        "volume, normal angles, triangle quality, time");
+    cmd->add_option(
+           "--schemes", args->schemes,
+           "Comma-separated: midpoint, centroid, incenter, sqrt3 (ours), osd-loop, "
+           "cgal-loop, cgal-sqrt3, om-loop, om-sqrt3, om-butterfly; or all, ours, reference")
         ->capture_default_str();
-    cmd->add_option("--bases", args->bases, "Comma-separated: tetrahedron, octahedron, icosahedron, or all")
+    cmd->add_option("--bases", args->bases,
+                    "Comma-separated: tetrahedron, octahedron, icosahedron, or all")
         ->capture_default_str();
     cmd->add_option("--levels", args->levels, "N or A-B (inclusive)")->capture_default_str();
-    cmd->add_option("--normals", args->normals,
-                    "Comma-separated vertex-normal methods: uniform, area, angle, max, analytic; all; none")
+    cmd->add_option(
+           "--normals", args->normals,
+           "Comma-separated vertex-normal methods: uniform, area, angle, max, analytic; all; none")
         ->capture_default_str();
     cmd->add_option("--format", args->format, "table, csv or json")->capture_default_str();
     cmd->add_option("-o,--output", args->output, "Write the report here instead of stdout");
-    cmd->add_option("--plot", args->plot,
-                    "PNG: error vs faces (log-log) and error vs time, one line per scheme (matplotlib)");
+    cmd->add_option(
+        "--plot", args->plot,
+        "PNG: error vs faces (log-log) and error vs time, one line per scheme (matplotlib)");
     cmd->add_option("--sheet", args->sheet, "PNG contact sheet of every mesh (our rasterizer)");
     cmd->add_option("--hausdorff-samples", args->hausdorff_samples,
                     "Fibonacci sphere points for the sphere-to-mesh Hausdorff side")

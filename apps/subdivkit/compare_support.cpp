@@ -28,14 +28,16 @@ void require_sweep_memory(const compare::SweepOptions& opts) {
     std::uint64_t worst = 0;
     for (const auto* s : opts.schemes)
         for (auto b : opts.bases)
-            worst = std::max(worst, compare::refined_faces(*s, shapes::solid_data(b).triangles.size(),
-                                                           opts.max_level));
+            worst = std::max(worst,
+                             compare::refined_faces(*s, shapes::solid_data(b).triangles.size(),
+                                                    opts.max_level));
     if (worst > (1ull << 30))
         core::fail<core::InvalidInput>("level ", opts.max_level, " makes ", worst,
                                        " faces, too many to measure");
     // Mesh (~200 B/face with its connectivity), the metrics' triangle copies (72 B/face), the
     // normals and points (about 50 B/face), export and render buffers: about 400 B per face.
-    memory::require_available(worst * 400, fmt::format("level {} ({} faces)", opts.max_level, worst));
+    memory::require_available(worst * 400,
+                              fmt::format("level {} ({} faces)", opts.max_level, worst));
 }
 
 std::filesystem::path plot_script_path() {
@@ -53,10 +55,11 @@ void run_plot(const std::string& mode, const std::filesystem::path& csv,
               const std::filesystem::path& png) {
     const auto script = plot_script_path();
     if (!std::filesystem::exists(script))
-        core::fail<core::IOError>("plot script '", script.string(), "' not found (set SUBDIVKIT_PLOT_SCRIPT)");
-    const std::string cmd = fmt::format("/usr/bin/python3 {} {} {} {}", shell_quote(script.string()),
-                                        shell_quote(mode), shell_quote(csv.string()),
-                                        shell_quote(png.string()));
+        core::fail<core::IOError>("plot script '", script.string(),
+                                  "' not found (set SUBDIVKIT_PLOT_SCRIPT)");
+    const std::string cmd = fmt::format("/usr/bin/python3 {} {} {} {}",
+                                        shell_quote(script.string()), shell_quote(mode),
+                                        shell_quote(csv.string()), shell_quote(png.string()));
     const int status = std::system(cmd.c_str());
     if (status != 0)
         core::fail<core::IOError>("plotting '", png.string(), "' failed (", cmd, " exited with ",

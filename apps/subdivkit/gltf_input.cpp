@@ -13,7 +13,8 @@ namespace subdivkit::cli {
 io::GltfReadOptions GltfInputArgs::options() const {
     io::GltfReadOptions o;
     o.strict = strict;
-    if (scene_index < -1) core::fail<core::InvalidInput>("--scene-index ", scene_index, " is negative");
+    if (scene_index < -1)
+        core::fail<core::InvalidInput>("--scene-index ", scene_index, " is negative");
     if (scene_index >= 0) o.scene = static_cast<std::size_t>(scene_index);
     return o;
 }
@@ -27,7 +28,8 @@ void add_gltf_input_options(CLI::App* cmd, GltfInputArgs& args) {
 }
 
 void print_gltf_warnings(const std::string& file, const std::vector<io::GltfWarning>& warnings) {
-    for (const auto& w : warnings) fmt::print(stderr, "subdivkit: warning: {}: {}\n", file, w.message);
+    for (const auto& w : warnings)
+        fmt::print(stderr, "subdivkit: warning: {}: {}\n", file, w.message);
 }
 
 }  // namespace subdivkit::cli

@@ -42,15 +42,16 @@ void print_json(const std::string& file, const io::GltfSummary& s) {
     j["version"] = s.version;
     j["file_bytes"] = s.file_bytes;
     j["external_bytes"] = s.external_bytes;
-    j["counts"] = {{"meshes", s.meshes},       {"primitives", s.primitives}, {"nodes", s.nodes},
-                   {"scenes", s.scenes},       {"materials", s.materials},   {"cameras", s.cameras},
+    j["counts"] = {{"meshes", s.meshes}, {"primitives", s.primitives}, {"nodes", s.nodes},
+                   {"scenes", s.scenes}, {"materials", s.materials},   {"cameras", s.cameras},
                    {"lights", s.lights}};
     j["vertices"] = s.vertices;
     j["triangles"] = s.triangles;
     j["index_type"] = s.index_type;
     j["has_normals"] = s.has_normals;
     j["has_phong_material"] = s.has_phong_material;
-    j["bounds"] = {{"min", {s.min[0], s.min[1], s.min[2]}}, {"max", {s.max[0], s.max[1], s.max[2]}}};
+    j["bounds"] = {{"min", {s.min[0], s.min[1], s.min[2]}},
+                   {"max", {s.max[0], s.max[1], s.max[2]}}};
     j["extensions_used"] = s.extensions_used;
     j["extensions_required"] = s.extensions_required;
     auto& prims = j["primitives"] = nlohmann::ordered_json::array();
@@ -84,11 +85,11 @@ void run_info(const InfoArgs& args) {
     if (s.external_bytes > 0)
         fmt::print("  file size:  {} bytes (+ {} bytes of external buffers)\n", s.file_bytes,
                    s.external_bytes);
-    else
-        fmt::print("  file size:  {} bytes\n", s.file_bytes);
-    fmt::print("  contents:   {} meshes, {} primitives, {} nodes, {} scenes, {} materials, {} cameras, "
-               "{} lights\n",
-               s.meshes, s.primitives, s.nodes, s.scenes, s.materials, s.cameras, s.lights);
+    else fmt::print("  file size:  {} bytes\n", s.file_bytes);
+    fmt::print(
+        "  contents:   {} meshes, {} primitives, {} nodes, {} scenes, {} materials, {} cameras, "
+        "{} lights\n",
+        s.meshes, s.primitives, s.nodes, s.scenes, s.materials, s.cameras, s.lights);
     fmt::print("  vertices:   {}\n", s.vertices);
     fmt::print("  triangles:  {}\n", s.triangles);
     fmt::print("  indices:    {}\n", s.index_type);
@@ -96,14 +97,14 @@ void run_info(const InfoArgs& args) {
     fmt::print("  phong:      {}\n", s.has_phong_material ? "yes (subdivkit extras)" : "no");
     fmt::print("  bounds:     min ({:.6g}, {:.6g}, {:.6g}), max ({:.6g}, {:.6g}, {:.6g})\n",
                s.min[0], s.min[1], s.min[2], s.max[0], s.max[1], s.max[2]);
-    fmt::print("  extensions: used {}; required {}\n", join(s.extensions_used), join(s.extensions_required));
+    fmt::print("  extensions: used {}; required {}\n", join(s.extensions_used),
+               join(s.extensions_required));
     fmt::print("  drawn:      {} primitive(s)\n", s.drawn.size());
     for (const auto& r : s.drawn) {
         if (r.read)
-            fmt::print("    {}: {}, {} triangles; read {}; ignored {}\n", where(r), r.mode, r.triangles,
-                       join(r.attributes), join(r.ignored));
-        else
-            fmt::print("    {}: {}, skipped (no triangles)\n", where(r), r.mode);
+            fmt::print("    {}: {}, {} triangles; read {}; ignored {}\n", where(r), r.mode,
+                       r.triangles, join(r.attributes), join(r.ignored));
+        else fmt::print("    {}: {}, skipped (no triangles)\n", where(r), r.mode);
     }
     fmt::print("  warnings:   {}\n", s.warnings.size());
     for (const auto& w : s.warnings) fmt::print("    {}: {}\n", w.code, w.message);

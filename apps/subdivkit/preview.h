@@ -16,7 +16,7 @@ struct SceneOverrides {
     std::optional<std::string> shading;  // flat | gouraud | phong | blinn-phong
     std::optional<std::string> size;     // "WxH"
     std::optional<int> ssaa;
-    bool wireframe = false;              // set: turn the overlay on
+    bool wireframe = false;  // set: turn the overlay on
 };
 
 /// `base` (e.g. the scene a glTF file describes), then the scene file's keys (none when

@@ -68,7 +68,8 @@ std::string Progress::line(std::string_view command, std::string_view stage, std
     // The time left at the rate so far, once there is a rate to go by.
     if (done > 0 && done < total && elapsed_s > 0.0)
         out += ", about " +
-               format_duration(elapsed_s / static_cast<double>(done) * static_cast<double>(total - done)) +
+               format_duration(elapsed_s / static_cast<double>(done) *
+                               static_cast<double>(total - done)) +
                " left";
     if (tab != std::string_view::npos) out += fmt::format(", {}", stage.substr(tab + 1));
     return out;

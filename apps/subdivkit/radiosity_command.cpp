@@ -37,9 +37,11 @@ struct RadiosityArgs {
 void run_radiosity(RadiosityArgs& args) {
     if (!args.shading.empty()) args.overrides.shading = args.shading;
     if (!args.size.empty()) args.overrides.size = args.size;
-    if (args.threads < 0) core::fail<core::InvalidInput>("--threads ", args.threads, " is negative");
+    if (args.threads < 0)
+        core::fail<core::InvalidInput>("--threads ", args.threads, " is negative");
     if (!(args.budget_mib > 0) || args.budget_mib > 1e9)
-        core::fail<core::InvalidInput>("--memory-budget ", args.budget_mib, " MiB is outside (0, 1e9]");
+        core::fail<core::InvalidInput>("--memory-budget ", args.budget_mib,
+                                       " MiB is outside (0, 1e9]");
     auto s = load_scene(args.scene, args.overrides);
     s.method = scene::Method::radiosity;
     scene::validate(s);
@@ -70,14 +72,20 @@ void run_radiosity(RadiosityArgs& args) {
 
 void add_radiosity_command(CLI::App& app) {
     auto args = std::make_shared<RadiosityArgs>();
-    auto* cmd = app.add_subcommand("radiosity", "Solve a scene of objects for radiosity and bake it into a glTF "
-                                                "(COLOR_0, KHR_materials_unlit)");
-    cmd->add_option("scene", args->scene, "Scene JSON with \"objects\" (docs/SCENE_FORMAT.md Part 2)")->required();
+    auto* cmd = app.add_subcommand("radiosity",
+                                   "Solve a scene of objects for radiosity and bake it into a glTF "
+                                   "(COLOR_0, KHR_materials_unlit)");
+    cmd->add_option("scene", args->scene,
+                    "Scene JSON with \"objects\" (docs/SCENE_FORMAT.md Part 2)")
+        ->required();
     cmd->add_option("-o,--output", args->output, "Output .glb or .gltf")->required();
-    cmd->add_option("--preview", args->preview, "Also write the scene camera's image of the solution (PNG)");
-    cmd->add_option("--shading", args->shading, "Preview: flat (each patch's B) or gouraud (vertex B)");
+    cmd->add_option("--preview", args->preview,
+                    "Also write the scene camera's image of the solution (PNG)");
+    cmd->add_option("--shading", args->shading,
+                    "Preview: flat (each patch's B) or gouraud (vertex B)");
     cmd->add_option("--size", args->size, "Preview size override, WIDTHxHEIGHT");
-    cmd->add_option("--memory-budget", args->budget_mib, "Memory the solve may use, MiB")->capture_default_str();
+    cmd->add_option("--memory-budget", args->budget_mib, "Memory the solve may use, MiB")
+        ->capture_default_str();
     cmd->add_option("--threads", args->threads, "Threads (0: one per core)")->capture_default_str();
     cmd->callback([args] { run_radiosity(*args); });
 }

@@ -7,8 +7,8 @@
 #include "gltf_input.h"
 #include "interrupt.h"
 #include "preview.h"
-#include "radiosity_report.h"
 #include "progress.h"
+#include "radiosity_report.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
@@ -20,9 +20,9 @@
 #include <fmt/core.h>
 
 #include <charconv>
-#include <utility>
 #include <memory>
 #include <string>
+#include <utility>
 
 namespace subdivkit::cli {
 
@@ -38,13 +38,15 @@ int parse_int(std::string_view text, std::string_view what) {
 
 }  // namespace
 
-scene::Scene load_scene(const std::string& scene_path, const SceneOverrides& o, const scene::Scene& base) {
+scene::Scene load_scene(const std::string& scene_path, const SceneOverrides& o,
+                        const scene::Scene& base) {
     scene::Scene s = scene_path.empty() ? base : scene::read_scene(scene_path, base);
     if (o.shading) s.shading = scene::parse_shading(*o.shading);
     if (o.size) {
         const auto x = o.size->find('x');
         if (x == std::string::npos)
-            core::fail<core::InvalidInput>("--size \"", *o.size, "\" is not WIDTHxHEIGHT, e.g. 512x512");
+            core::fail<core::InvalidInput>("--size \"", *o.size,
+                                           "\" is not WIDTHxHEIGHT, e.g. 512x512");
         s.image.width = parse_int(std::string_view(*o.size).substr(0, x), "--size width");
         s.image.height = parse_int(std::string_view(*o.size).substr(x + 1), "--size height");
     }
@@ -70,8 +72,8 @@ raster::RenderStats write_preview(const core::MeshBuffers& mesh, const scene::Sc
     raster::RenderStats stats;
     stage_reached("rendering");
     Progress progress("preview");
-    const auto image =
-        raster::render(mesh, scene, {.threads = threads, .stats = &stats, .progress = progress.sink()});
+    const auto image = raster::render(
+        mesh, scene, {.threads = threads, .stats = &stats, .progress = progress.sink()});
     progress.finish();
     const PendingOutput pending(png_path);
     raster::write_png(png_path, image);
@@ -89,7 +91,7 @@ struct RenderArgs {
     int threads = 0;
     std::string output = "preview.png";
     std::string export_gltf;  // --export-gltf: the scene as one glTF file too
-    AdaptiveArgs adaptive;  // --adaptive: no model; a sphere made for this scene's camera
+    AdaptiveArgs adaptive;    // --adaptive: no model; a sphere made for this scene's camera
     GltfInputArgs input;
 };
 
@@ -97,7 +99,8 @@ void run_render(RenderArgs& args) {
     if (!args.shading.empty()) args.overrides.shading = args.shading;
     if (!args.size.empty()) args.overrides.size = args.size;
     if (args.ssaa != 0) args.overrides.ssaa = args.ssaa;
-    if (args.threads < 0) core::fail<core::InvalidInput>("--threads ", args.threads, " is negative");
+    if (args.threads < 0)
+        core::fail<core::InvalidInput>("--threads ", args.threads, " is negative");
     if (args.adaptive.enabled && !args.model.empty())
         core::fail<core::InvalidInput>("--adaptive makes its own sphere: give no model file");
     if (args.model.empty() && args.scene.empty() && !args.adaptive.enabled)
@@ -105,7 +108,8 @@ void run_render(RenderArgs& args) {
     // The glTF file's lights, camera and material first; the scene file overrides them. A
     // scene glTF (`subdivkit scene`) brings its objects instead of one merged mesh.
     const io::GltfReadOptions read_options = args.input.options();
-    const auto from_gltf = args.model.empty() ? scene::Scene{} : io::read_gltf_scene(args.model, {}, read_options);
+    const auto from_gltf = args.model.empty() ? scene::Scene{}
+                                              : io::read_gltf_scene(args.model, {}, read_options);
     bool model_is_scene = !from_gltf.objects.empty();
     auto s = load_scene(args.scene, args.overrides, from_gltf);
     if (!args.model.empty())
@@ -143,31 +147,38 @@ void run_render(RenderArgs& args) {
     const auto image = render::render_scene(s, have_mesh ? &mesh : nullptr, render_opts);
     progress.finish();
     // After the render (which checks everything) and before the PNG: a failure leaves neither.
-    if (!args.export_gltf.empty()) export_scene_gltf(args.export_gltf, s, have_mesh ? &mesh : nullptr, false);
+    if (!args.export_gltf.empty())
+        export_scene_gltf(args.export_gltf, s, have_mesh ? &mesh : nullptr, false);
     {
         const PendingOutput pending(args.output);
         raster::write_png(args.output, image);
     }
-    fmt::print("wrote {}: {}x{}, method {}, {} shading, ssaa {}, {} object(s)\n", args.output, s.image.width,
-               s.image.height, scene::to_string(s.method), scene::to_string(s.shading), s.ssaa, st.objects);
+    fmt::print("wrote {}: {}x{}, method {}, {} shading, ssaa {}, {} object(s)\n", args.output,
+               s.image.width, s.image.height, scene::to_string(s.method),
+               scene::to_string(s.shading), s.ssaa, st.objects);
     if (s.method == scene::Method::raster) {
         const auto& r = st.raster;
-        fmt::print("  raster: {} triangles ({} culled, {} clipped, {} drawn)\n", r.triangles, r.culled,
-                   r.clipped, r.rasterized);
-        fmt::print("  time:   assembly {:.3f} ms, vertex {:.3f} ms, setup {:.3f} ms, raster {:.3f} ms, "
-                   "overlay {:.3f} ms, resolve {:.3f} ms ({} fragments)\n",
-                   st.assembly_ms, r.vertex_ms, r.setup_ms, r.raster_ms, r.overlay_ms, r.resolve_ms, r.fragments);
+        fmt::print("  raster: {} triangles ({} culled, {} clipped, {} drawn)\n", r.triangles,
+                   r.culled, r.clipped, r.rasterized);
+        fmt::print(
+            "  time:   assembly {:.3f} ms, vertex {:.3f} ms, setup {:.3f} ms, raster {:.3f} ms, "
+            "overlay {:.3f} ms, resolve {:.3f} ms ({} fragments)\n",
+            st.assembly_ms, r.vertex_ms, r.setup_ms, r.raster_ms, r.overlay_ms, r.resolve_ms,
+            r.fragments);
     } else if (s.method == scene::Method::radiosity) {
         print_radiosity_stats(st.radiosity);
         fmt::print("  image: {:.3f} ms through the rasterizer\n", st.draw_ms);
     } else {
         const auto& t = st.trace;
-        fmt::print("  rays:   {} primary, {} shadow, {} reflection ({} hits); shadow rays skipped: {} zero "
-                   "contribution, {} lone convex object\n",
-                   t.primary, t.shadow, t.reflection, t.hits, t.shadow_skipped_zero, t.shadow_skipped_convex);
-        fmt::print("  time:   assembly {:.3f} ms, build {:.3f} ms ({} triangles), trace {:.3f} ms, "
-                   "resolve {:.3f} ms\n",
-                   st.assembly_ms, t.build_ms, t.triangles, t.trace_ms, t.resolve_ms);
+        fmt::print(
+            "  rays:   {} primary, {} shadow, {} reflection ({} hits); shadow rays skipped: {} zero "
+            "contribution, {} lone convex object\n",
+            t.primary, t.shadow, t.reflection, t.hits, t.shadow_skipped_zero,
+            t.shadow_skipped_convex);
+        fmt::print(
+            "  time:   assembly {:.3f} ms, build {:.3f} ms ({} triangles), trace {:.3f} ms, "
+            "resolve {:.3f} ms\n",
+            st.assembly_ms, t.build_ms, t.triangles, t.trace_ms, t.resolve_ms);
     }
 }
 
@@ -175,19 +186,26 @@ void run_render(RenderArgs& args) {
 
 void add_render_command(CLI::App& app) {
     auto args = std::make_shared<RenderArgs>();
-    auto* cmd = app.add_subcommand("render", "Render a glTF/GLB mesh or a scene of objects to PNG "
-                                             "(software rasterizer, Whitted ray tracer or radiosity)");
-    cmd->add_option("model", args->model, "Input mesh, .glb or .gltf (optional when the scene has objects; none with --adaptive)");
+    auto* cmd = app.add_subcommand("render",
+                                   "Render a glTF/GLB mesh or a scene of objects to PNG "
+                                   "(software rasterizer, Whitted ray tracer or radiosity)");
+    cmd->add_option(
+        "model", args->model,
+        "Input mesh, .glb or .gltf (optional when the scene has objects; none with --adaptive)");
     add_adaptive_options(cmd, args->adaptive);
     add_gltf_input_options(cmd, args->input);
-    cmd->add_option("--scene", args->scene,
-                    "Scene JSON (docs/SCENE_FORMAT.md), on top of the glTF file's own lights, camera and material");
-    cmd->add_option("--method", args->method, "Override the scene's method: raster, raytrace or radiosity");
+    cmd->add_option(
+        "--scene", args->scene,
+        "Scene JSON (docs/SCENE_FORMAT.md), on top of the glTF file's own lights, camera and material");
+    cmd->add_option("--method", args->method,
+                    "Override the scene's method: raster, raytrace or radiosity");
     cmd->add_option("--shading", args->shading, "Override: flat, gouraud, phong or blinn-phong");
     cmd->add_option("--size", args->size, "Override the image size, WIDTHxHEIGHT");
     cmd->add_option("--ssaa", args->ssaa, "Override: supersampling, N x N samples per pixel (1-8)");
-    cmd->add_flag("--wireframe", args->overrides.wireframe, "Draw the triangle edges over the image");
-    cmd->add_option("--threads", args->threads, "Render threads (0: one per core)")->capture_default_str();
+    cmd->add_flag("--wireframe", args->overrides.wireframe,
+                  "Draw the triangle edges over the image");
+    cmd->add_option("--threads", args->threads, "Render threads (0: one per core)")
+        ->capture_default_str();
     cmd->add_option("-o,--output", args->output, "Output PNG")->capture_default_str();
     cmd->add_option("--export-gltf", args->export_gltf,
                     "Also write the scene as one .glb/.gltf, as `subdivkit scene` does");

@@ -32,17 +32,19 @@ std::string run_resumable(const sweep::Plan& plan, const std::string& output, in
     if (output.empty())
         core::fail<core::InvalidInput>("--resume needs -o FILE: the rows file it appends to");
     if (threads < 0) core::fail<core::InvalidInput>("--threads ", threads, " is negative");
-    const int n = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int n = threads > 0 ? threads
+                              : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const PendingOutput pending(output);
     sweep::Journal journal(plan, output, true);
     const bool tty = ::isatty(STDERR_FILENO) != 0;
     const auto failures = sweep::run_missing(plan, journal, n, [&](const sweep::Progress& p) {
         if (!tty) return;
         const double rate = p.seconds > 0 ? static_cast<double>(p.ran) / p.seconds : 0.0;
-        const std::string left =
-            rate > 0 ? format_duration(static_cast<double>(p.to_run - p.ran) / rate) : "?";
-        fmt::print(stderr, "\r{}: {}/{} done, {} failed, {:.1f}/min, {} left  ", plan.kind,
-                   p.done, p.total, p.failed, rate * 60, left);
+        const std::string left = rate > 0
+                                     ? format_duration(static_cast<double>(p.to_run - p.ran) / rate)
+                                     : "?";
+        fmt::print(stderr, "\r{}: {}/{} done, {} failed, {:.1f}/min, {} left  ", plan.kind, p.done,
+                   p.total, p.failed, rate * 60, left);
         std::fflush(stderr);
     });
     if (tty) fmt::print(stderr, "\n");

@@ -4,8 +4,8 @@
 
 #include "commands.h"
 #include "interrupt.h"
-#include "progress.h"
 #include "preview.h"
+#include "progress.h"
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
@@ -63,7 +63,8 @@ Axis parse_axis(const std::string& spec, const char* option) {
     if (spec.empty()) return {"", {""}};
     const auto eq = spec.find('=');
     if (eq == std::string::npos || eq + 1 >= spec.size())
-        core::fail<core::InvalidInput>(option, " \"", spec, "\" is not AXIS=v1,v2,… (axes: ", axis_names, ")");
+        core::fail<core::InvalidInput>(option, " \"", spec,
+                                       "\" is not AXIS=v1,v2,… (axes: ", axis_names, ")");
     Axis a{spec.substr(0, eq), {}};
     TileParams probe;
     (void)field(probe, a.name);  // checks the name
@@ -71,7 +72,8 @@ Axis parse_axis(const std::string& spec, const char* option) {
     while (start <= spec.size()) {
         const auto comma = spec.find(',', start);
         const auto end = comma == std::string::npos ? spec.size() : comma;
-        if (end == start) core::fail<core::InvalidInput>(option, " \"", spec, "\" has an empty value");
+        if (end == start)
+            core::fail<core::InvalidInput>(option, " \"", spec, "\" has an empty value");
         a.values.push_back(spec.substr(start, end - start));
         if (comma == std::string::npos) break;
         start = comma + 1;
@@ -126,7 +128,8 @@ core::MeshBuffers build_mesh(const TileParams& p) {
 void draw_label(raster::Image& img, int x0, int y0, const std::string& text, int scale) {
     std::vector<char> buffer(64 * 1024);
     std::string copy = text;
-    const int quads = stb_easy_font_print(0, 0, copy.data(), nullptr, buffer.data(), static_cast<int>(buffer.size()));
+    const int quads = stb_easy_font_print(0, 0, copy.data(), nullptr, buffer.data(),
+                                          static_cast<int>(buffer.size()));
     struct Vertex {
         float x, y, z;
         unsigned char rgba[4];
@@ -134,12 +137,15 @@ void draw_label(raster::Image& img, int x0, int y0, const std::string& text, int
     static_assert(sizeof(Vertex) == 16);
     std::vector<Vertex> v(static_cast<std::size_t>(quads) * 4);
     std::memcpy(v.data(), buffer.data(), v.size() * sizeof(Vertex));
-    for (const auto& [offset, value] : {std::pair{scale, std::uint8_t{0}}, std::pair{0, std::uint8_t{255}}})
+    for (const auto& [offset, value] :
+         {std::pair{scale, std::uint8_t{0}}, std::pair{0, std::uint8_t{255}}})
         for (int q = 0; q < quads; ++q) {
             const auto& a = v[4 * static_cast<std::size_t>(q)];
             const auto& c = v[4 * static_cast<std::size_t>(q) + 2];
-            const int xa = x0 + offset + static_cast<int>(a.x) * scale, xb = x0 + offset + static_cast<int>(c.x) * scale;
-            const int ya = y0 + offset + static_cast<int>(a.y) * scale, yb = y0 + offset + static_cast<int>(c.y) * scale;
+            const int xa = x0 + offset + static_cast<int>(a.x) * scale,
+                      xb = x0 + offset + static_cast<int>(c.x) * scale;
+            const int ya = y0 + offset + static_cast<int>(a.y) * scale,
+                      yb = y0 + offset + static_cast<int>(c.y) * scale;
             for (int y = std::max(ya, 0); y < std::min(yb, img.height); ++y)
                 for (int x = std::max(xa, 0); x < std::min(xb, img.width); ++x) {
                     auto* p = img.at(x, y);
@@ -161,11 +167,12 @@ std::string value_label(const std::string& axis, const std::string& value) {
     return value;
 }
 
-std::string describe(const Axis& rows, std::size_t r, const Axis& cols, std::size_t c, const TileParams& p,
-                     const scene::Scene& s) {
+std::string describe(const Axis& rows, std::size_t r, const Axis& cols, std::size_t c,
+                     const TileParams& p, const scene::Scene& s) {
     std::string label;
     if (!rows.name.empty()) label = value_label(rows.name, rows.values[r]);
-    if (!cols.name.empty()) label += (label.empty() ? "" : "  ") + value_label(cols.name, cols.values[c]);
+    if (!cols.name.empty())
+        label += (label.empty() ? "" : "  ") + value_label(cols.name, cols.values[c]);
     if (label.empty()) label = fmt::format("{}  level {}", scene::to_string(s.shading), p.level);
     return label;
 }
@@ -181,7 +188,8 @@ struct SheetArgs {
 
 void run_sheet(const SheetArgs& args) {
     const Axis rows = parse_axis(args.rows, "--rows"), cols = parse_axis(args.cols, "--cols");
-    if (args.tile < 16 || args.tile > 2048) core::fail<core::InvalidInput>("--tile ", args.tile, " is outside 16..2048");
+    if (args.tile < 16 || args.tile > 2048)
+        core::fail<core::InvalidInput>("--tile ", args.tile, " is outside 16..2048");
     const int width = args.tile * static_cast<int>(cols.values.size());
     const int height = args.tile * static_cast<int>(rows.values.size());
     raster::Image sheet(width, height);
@@ -204,34 +212,42 @@ void run_sheet(const SheetArgs& args) {
             stage_reached("rendering");
             auto tile = raster::render(mesh, s, {.stats = &stats});
             total_ms += stats.total_ms();
-            if (args.labels) draw_label(tile, 4, 4, describe(rows, r, cols, c, p, s), std::max(1, args.tile / 160));
+            if (args.labels)
+                draw_label(tile, 4, 4, describe(rows, r, cols, c, p, s),
+                           std::max(1, args.tile / 160));
             for (int y = 0; y < args.tile; ++y)
                 std::copy_n(tile.at(0, y), 3 * args.tile,
-                            sheet.at(static_cast<int>(c) * args.tile, static_cast<int>(r) * args.tile + y));
+                            sheet.at(static_cast<int>(c) * args.tile,
+                                     static_cast<int>(r) * args.tile + y));
             progress.report("tiles", r * cols.values.size() + c + 1, tiles);
         }
     progress.finish();
     const PendingOutput pending(args.output);
     raster::write_png(args.output, sheet);
-    fmt::print("wrote {}: {} x {} tiles of {} px, rendered in {:.1f} ms\n", args.output, rows.values.size(),
-               cols.values.size(), args.tile, total_ms);
+    fmt::print("wrote {}: {} x {} tiles of {} px, rendered in {:.1f} ms\n", args.output,
+               rows.values.size(), cols.values.size(), args.tile, total_ms);
 }
 
 }  // namespace
 
 void add_sheet_command(CLI::App& app) {
     auto args = std::make_shared<SheetArgs>();
-    auto* cmd = app.add_subcommand("sheet", "Render a labelled grid of spheres (levels x shading x normals x scenes)");
-    cmd->add_option("--rows", args->rows, fmt::format("Row axis, AXIS=v1,v2,... (axes: {})", axis_names));
+    auto* cmd = app.add_subcommand(
+        "sheet", "Render a labelled grid of spheres (levels x shading x normals x scenes)");
+    cmd->add_option("--rows", args->rows,
+                    fmt::format("Row axis, AXIS=v1,v2,... (axes: {})", axis_names));
     cmd->add_option("--cols", args->cols, "Column axis, AXIS=v1,v2,...");
     cmd->add_option("--scheme", args->defaults.scheme, "Default scheme")->capture_default_str();
     cmd->add_option("--base", args->defaults.base, "Default base solid")->capture_default_str();
     cmd->add_option("--level", args->defaults.level, "Default level")->capture_default_str();
-    cmd->add_option("--normals", args->defaults.normals, "Default normals: analytic, uniform, area, angle, max, flat, none")
+    cmd->add_option("--normals", args->defaults.normals,
+                    "Default normals: analytic, uniform, area, angle, max, flat, none")
         ->capture_default_str();
-    cmd->add_option("--shading", args->defaults.shading, "Default shading (the scene's when omitted)");
+    cmd->add_option("--shading", args->defaults.shading,
+                    "Default shading (the scene's when omitted)");
     cmd->add_option("--scene", args->defaults.scene, "Default scene JSON");
-    cmd->add_option("--open", args->defaults.open, "Drop faces whose centroid has z above this value");
+    cmd->add_option("--open", args->defaults.open,
+                    "Drop faces whose centroid has z above this value");
     cmd->add_option("--tile", args->tile, "Tile side in pixels")->capture_default_str();
     cmd->add_option("--ssaa", args->ssaa, "Override the scene's supersampling");
     cmd->add_flag("!--no-labels", args->labels, "Leave the tiles unlabelled");

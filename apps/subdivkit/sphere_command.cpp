@@ -36,8 +36,8 @@ struct SphereArgs {
     int threads = 1;
     bool generic = false;
     std::string output = "sphere.glb";
-    AdaptiveArgs adaptive;    // refinement for one camera (adaptive_sphere.h)
-    std::string scene;        // --scene: the camera --adaptive refines for
+    AdaptiveArgs adaptive;      // refinement for one camera (adaptive_sphere.h)
+    std::string scene;          // --scene: the camera --adaptive refines for
     std::string preview;        // PNG rendered from the buffers, when set
     std::string preview_scene;  // scene JSON for it; the format's defaults when empty
 };
@@ -72,10 +72,11 @@ void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
         const auto s = load_scene(args.scene, {});
         const auto buffers = adaptive_sphere_buffers(args.adaptive, s, args.radius);
         io::write_gltf(args.output, buffers);
-        fmt::print("wrote {}: adaptive midpoint sphere, radius {}, analytic normals\n",
-                   args.output, args.radius);
+        fmt::print("wrote {}: adaptive midpoint sphere, radius {}, analytic normals\n", args.output,
+                   args.radius);
         if (!args.preview.empty()) {
-            const auto st = write_preview(buffers, load_scene(args.preview_scene, {}, s), args.preview);
+            const auto st = write_preview(buffers, load_scene(args.preview_scene, {}, s),
+                                          args.preview);
             fmt::print("  preview: {} ({:.3f} ms)\n", args.preview, st.total_ms());
         }
         return;
@@ -83,11 +84,12 @@ void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
     const sphere::Plan plan = sphere::plan(to_request(args, cmd));
     const std::string scheme{subdiv::to_string(plan.scheme)}, base{shapes::to_string(plan.base)};
     if (plan.target)
-        fmt::print("target: chose {} {} level {} ({} faces): radial error {:.3g} ({:.3g} of the "
-                   "radius), facet angle {:.3g} degrees{}\n",
-                   base, scheme, plan.level, plan.target->faces,
-                   plan.target->error.radial * plan.radius, plan.target->error.radial,
-                   plan.target->error.normal_deg, plan.target->error.estimated ? " (extrapolated)" : "");
+        fmt::print(
+            "target: chose {} {} level {} ({} faces): radial error {:.3g} ({:.3g} of the "
+            "radius), facet angle {:.3g} degrees{}\n",
+            base, scheme, plan.level, plan.target->faces, plan.target->error.radial * plan.radius,
+            plan.target->error.radial, plan.target->error.normal_deg,
+            plan.target->error.estimated ? " (extrapolated)" : "");
 
     stage_reached("subdividing");
     Progress progress("sphere");
@@ -102,22 +104,24 @@ void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
                scheme, plan.level, base, sphere::to_string(plan.normals), plan.radius);
     if (plan.path == sphere::Path::direct) {
         fmt::print("  buffer: {} vertices, {} triangles (direct path, {} thread{})\n",
-                   b.vertex_count(), b.triangle_count(), plan.threads, plan.threads == 1 ? "" : "s");
+                   b.vertex_count(), b.triangle_count(), plan.threads,
+                   plan.threads == 1 ? "" : "s");
         fmt::print("  time:   buffers {:.3f} ms, write {:.3f} ms\n", result.ms.buffers, t_write);
     } else {
         fmt::print("  mesh:   {} vertices, {} faces, {} edges\n", result.mesh_counts.vertices,
                    result.mesh_counts.faces, result.mesh_counts.edges);
         fmt::print("  buffer: {} vertices, {} triangles (generic path)\n", b.vertex_count(),
                    b.triangle_count());
-        fmt::print("  time:   base {:.3f} ms, subdivide {:.3f} ms, normals {:.3f} ms, "
-                   "buffers {:.3f} ms, write {:.3f} ms\n",
-                   result.ms.base, result.ms.subdivide, result.ms.normals, result.ms.buffers,
-                   t_write);
+        fmt::print(
+            "  time:   base {:.3f} ms, subdivide {:.3f} ms, normals {:.3f} ms, "
+            "buffers {:.3f} ms, write {:.3f} ms\n",
+            result.ms.base, result.ms.subdivide, result.ms.normals, result.ms.buffers, t_write);
     }
     if (!args.preview.empty()) {
         const auto st = write_preview(b,
-                                      args.preview_scene.empty() ? default_preview_scene()
-                                                                 : load_scene(args.preview_scene, {}),
+                                      args.preview_scene.empty()
+                                          ? default_preview_scene()
+                                          : load_scene(args.preview_scene, {}),
                                       args.preview);
         fmt::print("  preview: {} ({:.3f} ms)\n", args.preview, st.total_ms());
     }
@@ -149,12 +153,14 @@ void add_sphere_command(CLI::App& app) {
         ->capture_default_str();
     cmd->add_flag("--generic", args->generic,
                   "Build through the OpenMesh operators even where the direct path applies");
-    cmd->add_option("-o,--output", args->output, "Output file, .glb or .gltf")->capture_default_str();
+    cmd->add_option("-o,--output", args->output, "Output file, .glb or .gltf")
+        ->capture_default_str();
     cmd->add_option("--preview", args->preview, "Also render the mesh to this PNG");
     cmd->add_option("--preview-scene", args->preview_scene, "Scene JSON for --preview");
     add_adaptive_options(cmd, args->adaptive);
-    cmd->add_option("--scene", args->scene, "--adaptive: scene JSON whose camera and image size "
-                                            "the sphere is refined for");
+    cmd->add_option("--scene", args->scene,
+                    "--adaptive: scene JSON whose camera and image size "
+                    "the sphere is refined for");
     cmd->callback([args, cmd] { run_sphere(*args, cmd); });
 }
 

@@ -70,13 +70,15 @@ void run_stress_command(const StressArgs& args) {
     for (const auto& c : args.centres) o.centres.push_back(parse_centre(c));
     o.rotations = args.rotations;
     o.seed = args.seed;
-    if (args.max_faces < 4) core::fail<core::InvalidInput>("--max-faces ", args.max_faces, " is below 4");
+    if (args.max_faces < 4)
+        core::fail<core::InvalidInput>("--max-faces ", args.max_faces, " is below 4");
     o.max_faces = args.max_faces;
     o.self_intersection_faces = args.self_intersection_faces;
     o.radial_tolerance = args.tolerance;
     const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
     o.threads = args.threads > 0 ? args.threads : static_cast<int>(hw);
-    if (args.threads < 0) core::fail<core::InvalidInput>("--threads ", args.threads, " is negative");
+    if (args.threads < 0)
+        core::fail<core::InvalidInput>("--threads ", args.threads, " is negative");
     if (args.max_memory_mib < 0)
         core::fail<core::InvalidInput>("--max-memory ", args.max_memory_mib, " is negative");
     // Each worker holds one configuration: by default they share half the available memory.
@@ -105,10 +107,10 @@ void run_stress_command(const StressArgs& args) {
         write_file_atomically(args.output, text);
         std::size_t stable = 0;
         for (const auto& c : report.configs) stable += c.deepest_stable >= 0 ? 1 : 0;
-        fmt::print("wrote {}: {} configurations ({} stable at level 0 or deeper), {} levels, "
-                   "{:.1f} s\n",
-                   args.output, report.configs.size(), stable, report.levels_checked,
-                   report.seconds);
+        fmt::print(
+            "wrote {}: {} configurations ({} stable at level 0 or deeper), {} levels, "
+            "{:.1f} s\n",
+            args.output, report.configs.size(), stable, report.levels_checked, report.seconds);
     }
 }
 
@@ -117,18 +119,22 @@ void run_stress_command(const StressArgs& args) {
 void add_stress_command(CLI::App& app) {
     auto a = std::make_shared<StressArgs>();
     auto* cmd = app.add_subcommand(
-        "stress", "Refine every scheme x base x precision x placement as deep as the budget "
-                  "allows and check every invariant per level");
+        "stress",
+        "Refine every scheme x base x precision x placement as deep as the budget "
+        "allows and check every invariant per level");
     cmd->add_option("--schemes", a->schemes, "Schemes: midpoint, centroid, incenter")
-        ->delimiter(',')->capture_default_str();
+        ->delimiter(',')
+        ->capture_default_str();
     cmd->add_option("--bases", a->bases, "Base solids: tetrahedron, octahedron, icosahedron")
-        ->delimiter(',')->capture_default_str();
+        ->delimiter(',')
+        ->capture_default_str();
     cmd->add_option("--precisions", a->precisions, "Mesh point types: float, double")
-        ->delimiter(',')->capture_default_str();
+        ->delimiter(',')
+        ->capture_default_str();
     cmd->add_option("--radii", a->radii, "Sphere radii")->delimiter(',')->capture_default_str();
-    cmd->add_option("--centres", a->centres,
-                    "Sphere centres: origin, far (1e6, 1e6, 1e6) or x:y:z")
-        ->delimiter(',')->capture_default_str();
+    cmd->add_option("--centres", a->centres, "Sphere centres: origin, far (1e6, 1e6, 1e6) or x:y:z")
+        ->delimiter(',')
+        ->capture_default_str();
     cmd->add_option("--rotations", a->rotations,
                     "Random rotations of the base per radius and centre, besides none")
         ->capture_default_str();
@@ -142,8 +148,8 @@ void add_stress_command(CLI::App& app) {
                     "Run CGAL's self-intersection test on levels up to this many faces")
         ->capture_default_str();
     cmd->add_option("--threads", a->threads, "Worker threads (default: all cores)");
-    cmd->add_option("--tolerance", a->tolerance,
-                    "Radial error limit, in eps * (1 + |c|inf / r)")->capture_default_str();
+    cmd->add_option("--tolerance", a->tolerance, "Radial error limit, in eps * (1 + |c|inf / r)")
+        ->capture_default_str();
     cmd->add_option("--format", a->format, "table, csv or json")->capture_default_str();
     cmd->add_flag("--levels", a->levels, "Table: one line per level as well");
     cmd->add_option("-o,--output", a->output, "Write the report to this file (atomically)");

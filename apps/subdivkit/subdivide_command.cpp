@@ -38,29 +38,37 @@ void run_subdivide(SubdivideArgs& args) {
     print_gltf_warnings(args.input, r.warnings);
     std::string carried;
     for (const auto& a : r.attributes) carried += (carried.empty() ? "" : ", ") + a;
-    fmt::print("wrote {}: {} x{}{}, {} -> {} triangles, {} -> {} vertices, {} normals, {}\n", args.output,
-               req.scheme, req.levels, req.project != "none" ? fmt::format(", projected on the sphere {}", req.project) : "",
-               r.file_triangles, r.out_triangles, r.welded_vertices, r.out_vertices, req.normals,
-               r.boundary_edges == 0 ? "closed" : fmt::format("{} boundary edges", r.boundary_edges));
-    fmt::print("  welded: {} vertices of equal position merged ({} in the file); per corner: {}\n", r.merged,
-               r.file_vertices, carried.empty() ? "nothing" : carried);
-    fmt::print("  time:   read {:.3f} ms, subdivide {:.3f} ms, normals {:.3f} ms, write {:.3f} ms\n", r.read_ms,
-               r.subdivide_ms, r.normals_ms, r.write_ms);
+    fmt::print(
+        "wrote {}: {} x{}{}, {} -> {} triangles, {} -> {} vertices, {} normals, {}\n", args.output,
+        req.scheme, req.levels,
+        req.project != "none" ? fmt::format(", projected on the sphere {}", req.project) : "",
+        r.file_triangles, r.out_triangles, r.welded_vertices, r.out_vertices, req.normals,
+        r.boundary_edges == 0 ? "closed" : fmt::format("{} boundary edges", r.boundary_edges));
+    fmt::print("  welded: {} vertices of equal position merged ({} in the file); per corner: {}\n",
+               r.merged, r.file_vertices, carried.empty() ? "nothing" : carried);
+    fmt::print(
+        "  time:   read {:.3f} ms, subdivide {:.3f} ms, normals {:.3f} ms, write {:.3f} ms\n",
+        r.read_ms, r.subdivide_ms, r.normals_ms, r.write_ms);
 }
 
 }  // namespace
 
 void add_subdivide_command(CLI::App& app) {
     auto args = std::make_shared<SubdivideArgs>();
-    auto* cmd = app.add_subcommand("subdivide", "Refine a glTF/GLB model with a subdivision operator and write it as glTF");
+    auto* cmd = app.add_subcommand(
+        "subdivide", "Refine a glTF/GLB model with a subdivision operator and write it as glTF");
     cmd->add_option("input", args->input, "Input model, .glb or .gltf")->required();
-    cmd->add_option("--scheme", args->request.scheme, "midpoint (1->4), centroid or incenter (1->3), or sqrt3")
+    cmd->add_option("--scheme", args->request.scheme,
+                    "midpoint (1->4), centroid or incenter (1->3), or sqrt3")
         ->capture_default_str();
-    cmd->add_option("--levels", args->request.levels, "Number of refinement steps")->capture_default_str();
+    cmd->add_option("--levels", args->request.levels, "Number of refinement steps")
+        ->capture_default_str();
     cmd->add_option("--project", args->request.project,
-                    "Place new vertices: none, sphere (unit sphere) or sphere:CX,CY,CZ,R")->capture_default_str();
-    cmd->add_option("--normals", args->request.normals,
-                    "Vertex normals: uniform, area, angle, max (fresh), keep (the file's, per corner), or none")
+                    "Place new vertices: none, sphere (unit sphere) or sphere:CX,CY,CZ,R")
+        ->capture_default_str();
+    cmd->add_option(
+           "--normals", args->request.normals,
+           "Vertex normals: uniform, area, angle, max (fresh), keep (the file's, per corner), or none")
         ->capture_default_str();
     cmd->add_option("-o,--output", args->output, "Output .glb or .gltf")->required();
     add_gltf_input_options(cmd, args->gltf);

@@ -22,9 +22,7 @@ std::string shape_string(const py::array& a) {
     return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
-std::string dtype_string(const py::array& a) {
-    return py::str(a.dtype()).cast<std::string>();
-}
+std::string dtype_string(const py::array& a) { return py::str(a.dtype()).cast<std::string>(); }
 
 /// `obj` as a numpy array without converting its dtype (lists become arrays).
 py::array as_array(const py::object& obj, const char* what) {
@@ -76,7 +74,8 @@ py::array_t<double, py::array::c_style> as_points(const py::object& obj, const c
     const py::array a = as_array(obj, what);
     const char kind = a.dtype().kind();
     if (kind != 'f' && kind != 'i' && kind != 'u')
-        throw py::type_error(std::string(what) + " must hold real numbers (float or integer), got dtype " +
+        throw py::type_error(std::string(what) +
+                             " must hold real numbers (float or integer), got dtype " +
                              dtype_string(a));
     require_n_by_3(a, what);
     return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
@@ -87,8 +86,8 @@ py::array_t<std::int64_t, py::array::c_style> as_triangles(const py::object& obj
     const py::array a = as_array(obj, what);
     const char kind = a.dtype().kind();
     if (kind != 'i' && kind != 'u')
-        throw py::type_error(std::string(what) + " must hold integers (vertex indices), got dtype " +
-                             dtype_string(a));
+        throw py::type_error(std::string(what) +
+                             " must hold integers (vertex indices), got dtype " + dtype_string(a));
     require_n_by_3(a, what);
     if (kind == 'u' && a.itemsize() == 8) {
         // uint64 indices above INT64_MAX would wrap on conversion; find them first.

@@ -40,7 +40,8 @@ std::string name_list(const py::object& names, const char* what) {
 
 /// Levels as the CLI takes them ("N" or "A-B"), from an int, an (A, B) pair or such a str.
 compare::LevelRange level_range(const py::object& levels) {
-    if (py::isinstance<py::str>(levels)) return compare::parse_level_range(levels.cast<std::string>());
+    if (py::isinstance<py::str>(levels))
+        return compare::parse_level_range(levels.cast<std::string>());
     if (py::isinstance<py::int_>(levels) && !py::isinstance<py::bool_>(levels)) {
         const auto n = levels.cast<long long>();
         if (n < 0) core::fail<core::InvalidInput>("compare: level ", n, " is negative");
@@ -49,7 +50,8 @@ compare::LevelRange level_range(const py::object& levels) {
     if (py::isinstance<py::sequence>(levels) && py::len(levels) == 2) {
         const auto seq = levels.cast<py::sequence>();
         const auto a = seq[0].cast<long long>(), b = seq[1].cast<long long>();
-        if (a < 0 || b < 0) core::fail<core::InvalidInput>("compare: levels (", a, ", ", b, ") are negative");
+        if (a < 0 || b < 0)
+            core::fail<core::InvalidInput>("compare: levels (", a, ", ", b, ") are negative");
         std::string text = std::to_string(a);
         text += '-';
         text += std::to_string(b);
@@ -76,9 +78,10 @@ compare::SweepOptions compare_options(const py::object& schemes, const py::objec
     return opts;
 }
 
-std::string run_compare(const py::object& schemes, const py::object& bases, const py::object& levels,
-                        const py::object& normals, int repeats, int quadrature_splits,
-                        int hausdorff_samples, int normal_density, const std::string& format) {
+std::string run_compare(const py::object& schemes, const py::object& bases,
+                        const py::object& levels, const py::object& normals, int repeats,
+                        int quadrature_splits, int hausdorff_samples, int normal_density,
+                        const std::string& format) {
     const auto opts = compare_options(schemes, bases, levels, normals, repeats, quadrature_splits,
                                       hausdorff_samples, normal_density);
     const auto fmt = compare::parse_format(format);
@@ -105,17 +108,19 @@ py::list scheme_list() {
 
 void bind_compare(py::module_& m) {
     m.def("schemes", &scheme_list);
-    m.def("refine",
-          [](const std::string& scheme, const std::string& base, int levels,
-             const core::Sphere& sphere) {
-              const auto& info = compare::find_scheme(scheme);
-              const auto b = shapes::parse_base(base);
-              if (levels < 0) core::fail<core::InvalidInput>("refine: level count ", levels, " is negative");
-              py::gil_scoped_release release;
-              return Mesh(compare::refine(info, b, levels, sphere));
-          },
-          py::arg("scheme"), py::arg("base") = "tetrahedron", py::arg("levels") = 1,
-          py::arg("sphere") = core::Sphere{});
+    m.def(
+        "refine",
+        [](const std::string& scheme, const std::string& base, int levels,
+           const core::Sphere& sphere) {
+            const auto& info = compare::find_scheme(scheme);
+            const auto b = shapes::parse_base(base);
+            if (levels < 0)
+                core::fail<core::InvalidInput>("refine: level count ", levels, " is negative");
+            py::gil_scoped_release release;
+            return Mesh(compare::refine(info, b, levels, sphere));
+        },
+        py::arg("scheme"), py::arg("base") = "tetrahedron", py::arg("levels") = 1,
+        py::arg("sphere") = core::Sphere{});
     m.def("compare", &run_compare, py::arg("schemes") = "ours", py::arg("bases") = "tetrahedron",
           py::arg("levels") = "0-5", py::arg("normals") = "all", py::arg("repeats") = 1,
           py::arg("quadrature_splits") = 2, py::arg("hausdorff_samples") = 4096,
@@ -147,21 +152,22 @@ void bind_compare(py::module_& m) {
         py::arg("schemes") = "all", py::arg("bases") = "tetrahedron", py::arg("levels") = "0-5",
         py::arg("normals") = "all", py::arg("repeats") = 5, py::arg("metric") = "max_dev",
         py::arg("render_size") = 256, py::arg("export") = true);
-    m.def("contact_sheet",
-          [](const std::vector<const Mesh*>& meshes, int columns, int cell) {
-              std::vector<const core::TriMesh*> ptrs;
-              for (const Mesh* mesh : meshes) {
-                  if (!mesh) core::fail<core::InvalidInput>("contact_sheet: a mesh is None");
-                  ptrs.push_back(&mesh->mesh());
-              }
-              raster::Image image;
-              {
-                  py::gil_scoped_release release;
-                  image = compare::contact_sheet(ptrs, columns, cell);
-              }
-              return image_array(std::move(image));
-          },
-          py::arg("meshes"), py::arg("columns") = 4, py::arg("cell") = 160);
+    m.def(
+        "contact_sheet",
+        [](const std::vector<const Mesh*>& meshes, int columns, int cell) {
+            std::vector<const core::TriMesh*> ptrs;
+            for (const Mesh* mesh : meshes) {
+                if (!mesh) core::fail<core::InvalidInput>("contact_sheet: a mesh is None");
+                ptrs.push_back(&mesh->mesh());
+            }
+            raster::Image image;
+            {
+                py::gil_scoped_release release;
+                image = compare::contact_sheet(ptrs, columns, cell);
+            }
+            return image_array(std::move(image));
+        },
+        py::arg("meshes"), py::arg("columns") = 4, py::arg("cell") = 160);
 }
 
 }  // namespace subdivkit::python

@@ -58,8 +58,8 @@ Mesh mesh_from_arrays(const py::object& vertices, const py::object& faces,
 
 std::string mesh_repr(const Mesh& self) {
     std::ostringstream os;
-    os << "<subdivkit.Mesh: " << self.mesh().n_vertices() << " vertices, "
-       << self.mesh().n_faces() << " faces" << (self.has_normals() ? ", with normals" : "") << ">";
+    os << "<subdivkit.Mesh: " << self.mesh().n_vertices() << " vertices, " << self.mesh().n_faces()
+       << " faces" << (self.has_normals() ? ", with normals" : "") << ">";
     return os.str();
 }
 
@@ -105,25 +105,27 @@ void bind_core(py::module_& m) {
                                    return vec3_view(mesh.normals().data(), mesh.normals().size(),
                                                     self);
                                })
-        .def_property_readonly("faces",
-                               [](py::object self) {
-                                   const auto& faces = self.cast<const Mesh&>().faces();
-                                   const auto rows = static_cast<py::ssize_t>(faces.size() / 3);
-                                   constexpr auto item = static_cast<py::ssize_t>(sizeof(std::int32_t));
-                                   py::array view(py::dtype::of<std::int32_t>(), {rows, py::ssize_t{3}},
-                                                  {3 * item, item}, faces.data(), self);
-                                   view.attr("setflags")(py::arg("write") = false);
-                                   return view;
-                               })
+        .def_property_readonly(
+            "faces",
+            [](py::object self) {
+                const auto& faces = self.cast<const Mesh&>().faces();
+                const auto rows = static_cast<py::ssize_t>(faces.size() / 3);
+                constexpr auto item = static_cast<py::ssize_t>(sizeof(std::int32_t));
+                py::array view(py::dtype::of<std::int32_t>(), {rows, py::ssize_t{3}},
+                               {3 * item, item}, faces.data(), self);
+                view.attr("setflags")(py::arg("write") = false);
+                return view;
+            })
         .def_property_readonly("n_vertices", [](const Mesh& s) { return s.mesh().n_vertices(); })
         .def_property_readonly("n_faces", [](const Mesh& s) { return s.mesh().n_faces(); })
         .def_property_readonly("n_edges", [](const Mesh& s) { return s.mesh().n_edges(); })
-        .def("with_normals",
-             [](const Mesh& self, const py::object& normals) {
-                 auto n = as_vec3s(normals, self.mesh().n_vertices(), "normals");
-                 return Mesh(self.mesh(), std::move(n));
-             },
-             py::arg("normals"))
+        .def(
+            "with_normals",
+            [](const Mesh& self, const py::object& normals) {
+                auto n = as_vec3s(normals, self.mesh().n_vertices(), "normals");
+                return Mesh(self.mesh(), std::move(n));
+            },
+            py::arg("normals"))
         .def("without_normals", [](const Mesh& self) { return Mesh(self.mesh()); })
         .def("euler_characteristic",
              [](const Mesh& self) { return core::euler_characteristic(self.mesh()); })

@@ -12,8 +12,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "subdivkit/core/buffers.h"
 #include "subdivkit/convert/subdivide_model.h"
+#include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
 #include "subdivkit/scene/scene.h"
@@ -40,7 +40,8 @@ void write_gltf(const std::filesystem::path& path, const Mesh& mesh,
 void write_sphere_gltf(const std::filesystem::path& path, const SphereBuffers& sphere,
                        const std::optional<scene::Material>& material, bool embed_buffers) {
     py::gil_scoped_release release;
-    io::write_gltf(path, sphere.result.buffers, {.material = material, .embed_buffers = embed_buffers});
+    io::write_gltf(path, sphere.result.buffers,
+                   {.material = material, .embed_buffers = embed_buffers});
 }
 
 io::GltfReadOptions read_options(bool strict, std::optional<std::size_t> scene) {
@@ -51,7 +52,8 @@ io::GltfReadOptions read_options(bool strict, std::optional<std::size_t> scene) 
 }
 
 /// The reader's warnings as Python UserWarnings (an error when the warnings filter says so).
-void emit_warnings(const std::filesystem::path& path, const std::vector<io::GltfWarning>& warnings) {
+void emit_warnings(const std::filesystem::path& path,
+                   const std::vector<io::GltfWarning>& warnings) {
     for (const auto& w : warnings) {
         const std::string text = path.string() + ": " + w.message;
         if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1) != 0) throw py::error_already_set();
@@ -62,7 +64,8 @@ void emit_warnings(const std::filesystem::path& path, const std::vector<io::Gltf
 /// checks, the same bytes); the reader's warnings become UserWarnings; returns the summary.
 py::dict subdivide_model(const std::filesystem::path& input, const std::filesystem::path& output,
                          const std::string& scheme, int levels, const std::string& project,
-                         const std::string& normals, bool strict, std::optional<std::size_t> scene) {
+                         const std::string& normals, bool strict,
+                         std::optional<std::size_t> scene) {
     convert::SubdivideRequest req;
     req.input = input;
     req.output = output;
@@ -114,7 +117,8 @@ Mesh read_gltf(const std::filesystem::path& path, bool strict, std::optional<std
     return Mesh(std::move(mesh), std::move(normals));
 }
 
-py::dict gltf_info(const std::filesystem::path& path, bool strict, std::optional<std::size_t> scene) {
+py::dict gltf_info(const std::filesystem::path& path, bool strict,
+                   std::optional<std::size_t> scene) {
     io::GltfSummary s;
     {
         py::gil_scoped_release release;
@@ -193,12 +197,13 @@ void bind_io(py::module_& m) {
           py::arg("material") = scene::Material{}, py::arg("embed_buffers") = false);
     m.def("read_gltf", &read_gltf, py::arg("path"), py::kw_only(), py::arg("strict") = false,
           py::arg("scene") = std::nullopt);
-    m.def("read_gltf_material",
-          [](const std::filesystem::path& path) {
-              py::gil_scoped_release release;
-              return io::read_gltf_mesh(path).material;
-          },
-          py::arg("path"));
+    m.def(
+        "read_gltf_material",
+        [](const std::filesystem::path& path) {
+            py::gil_scoped_release release;
+            return io::read_gltf_mesh(path).material;
+        },
+        py::arg("path"));
     m.def("subdivide_model", &subdivide_model, py::arg("input"), py::arg("output"), py::kw_only(),
           py::arg("scheme") = "midpoint", py::arg("levels") = 1, py::arg("project") = "none",
           py::arg("normals") = "angle", py::arg("strict") = false, py::arg("scene") = std::nullopt);

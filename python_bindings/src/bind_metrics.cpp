@@ -82,29 +82,31 @@ py::dict triangle_quality(const Mesh& mesh) {
 void bind_metrics(py::module_& m) {
     m.def("sphere_error", &sphere_error, py::arg("mesh"), py::arg("sphere") = core::Sphere{},
           py::arg("quadrature_splits") = 2, py::arg("hausdorff_samples") = 4096);
-    m.def("vertex_normal_error",
-          [](const Mesh& mesh, const py::object& normals, const core::Sphere& sphere) {
-              const auto n = normals_for(mesh, normals, "vertex_normal_error");
-              metrics::AngleStats s;
-              {
-                  py::gil_scoped_release release;
-                  s = metrics::vertex_normal_error(mesh.mesh(), n, sphere);
-              }
-              return angle_dict(s);
-          },
-          py::arg("mesh"), py::arg("normals") = py::none(), py::arg("sphere") = core::Sphere{});
-    m.def("interpolated_normal_error",
-          [](const Mesh& mesh, const py::object& normals, const core::Sphere& sphere, int density) {
-              const auto n = normals_for(mesh, normals, "interpolated_normal_error");
-              metrics::AngleStats s;
-              {
-                  py::gil_scoped_release release;
-                  s = metrics::interpolated_normal_error(mesh.mesh(), n, sphere, density);
-              }
-              return angle_dict(s);
-          },
-          py::arg("mesh"), py::arg("normals") = py::none(), py::arg("sphere") = core::Sphere{},
-          py::arg("density") = 4);
+    m.def(
+        "vertex_normal_error",
+        [](const Mesh& mesh, const py::object& normals, const core::Sphere& sphere) {
+            const auto n = normals_for(mesh, normals, "vertex_normal_error");
+            metrics::AngleStats s;
+            {
+                py::gil_scoped_release release;
+                s = metrics::vertex_normal_error(mesh.mesh(), n, sphere);
+            }
+            return angle_dict(s);
+        },
+        py::arg("mesh"), py::arg("normals") = py::none(), py::arg("sphere") = core::Sphere{});
+    m.def(
+        "interpolated_normal_error",
+        [](const Mesh& mesh, const py::object& normals, const core::Sphere& sphere, int density) {
+            const auto n = normals_for(mesh, normals, "interpolated_normal_error");
+            metrics::AngleStats s;
+            {
+                py::gil_scoped_release release;
+                s = metrics::interpolated_normal_error(mesh.mesh(), n, sphere, density);
+            }
+            return angle_dict(s);
+        },
+        py::arg("mesh"), py::arg("normals") = py::none(), py::arg("sphere") = core::Sphere{},
+        py::arg("density") = 4);
     m.def("triangle_quality", &triangle_quality, py::arg("mesh"));
 }
 

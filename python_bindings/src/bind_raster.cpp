@@ -21,8 +21,8 @@
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
 #include "subdivkit/io/gltf_scene.h"
-#include "subdivkit/raster/image.h"
 #include "subdivkit/radiosity/radiosity.h"
+#include "subdivkit/raster/image.h"
 #include "subdivkit/raster/render.h"
 #include "subdivkit/render/scene_export.h"
 #include "subdivkit/render/scene_render.h"
@@ -33,9 +33,10 @@ namespace subdivkit::python {
 py::array image_array(raster::Image&& image) {
     auto* owned = new raster::Image(std::move(image));
     py::capsule owner(owned, [](void* p) { delete static_cast<raster::Image*>(p); });
-    const auto h = static_cast<py::ssize_t>(owned->height), w = static_cast<py::ssize_t>(owned->width);
-    return py::array(py::dtype::of<std::uint8_t>(), {h, w, py::ssize_t{3}}, {3 * w, py::ssize_t{3}, py::ssize_t{1}},
-                     owned->rgb.data(), owner);
+    const auto h = static_cast<py::ssize_t>(owned->height),
+               w = static_cast<py::ssize_t>(owned->width);
+    return py::array(py::dtype::of<std::uint8_t>(), {h, w, py::ssize_t{3}},
+                     {3 * w, py::ssize_t{3}, py::ssize_t{1}}, owned->rgb.data(), owner);
 }
 
 namespace {
@@ -98,8 +99,10 @@ Input read_input(const py::object& mesh_or_path, const char* who) {
     }
     if (!py::isinstance<py::str>(mesh_or_path) &&
         !py::isinstance(mesh_or_path, py::module_::import("os").attr("PathLike")))
-        throw py::type_error(std::string(who) + ": mesh_or_path must be None, a Mesh or a path to a glTF file, got " +
-                             py::str(py::type::of(mesh_or_path).attr("__name__")).cast<std::string>());
+        throw py::type_error(
+            std::string(who) +
+            ": mesh_or_path must be None, a Mesh or a path to a glTF file, got " +
+            py::str(py::type::of(mesh_or_path).attr("__name__")).cast<std::string>());
     const auto path = mesh_or_path.cast<std::filesystem::path>();
     py::gil_scoped_release release;
     in.path = path;
@@ -129,7 +132,8 @@ py::array render(const py::object& mesh_or_path, const py::object& scene, int th
 py::tuple radiosity_solve(const py::object& scene, int threads, double memory_budget_mib) {
     if (threads < 0) core::fail<core::InvalidInput>("radiosity: threads ", threads, " is negative");
     if (!(memory_budget_mib > 0) || memory_budget_mib > 1e9)
-        core::fail<core::InvalidInput>("radiosity: memory_budget_mib ", memory_budget_mib, " is outside (0, 1e9]");
+        core::fail<core::InvalidInput>("radiosity: memory_budget_mib ", memory_budget_mib,
+                                       " is outside (0, 1e9]");
     scene::Scene s = make_scene(scene, scene::Scene{});
     s.method = scene::Method::radiosity;
     radiosity::Solution solution;
@@ -137,10 +141,12 @@ py::tuple radiosity_solve(const py::object& scene, int threads, double memory_bu
         py::gil_scoped_release release;
         solution = radiosity::solve_scene(
             s, nullptr,
-            {.threads = threads, .memory_budget = static_cast<std::uint64_t>(memory_budget_mib * 1024.0 * 1024.0)});
+            {.threads = threads,
+             .memory_budget = static_cast<std::uint64_t>(memory_budget_mib * 1024.0 * 1024.0)});
     }
     const std::size_t n = solution.radiosity.size();
-    py::array_t<double> b({n, std::size_t{3}}), d({n, std::size_t{3}}), area(static_cast<py::ssize_t>(n));
+    py::array_t<double> b({n, std::size_t{3}}), d({n, std::size_t{3}}),
+        area(static_cast<py::ssize_t>(n));
     py::array_t<std::int32_t> object(static_cast<py::ssize_t>(n));
     auto bb = b.mutable_unchecked<2>();
     auto dd = d.mutable_unchecked<2>();
@@ -173,8 +179,9 @@ py::tuple radiosity_solve(const py::object& scene, int threads, double memory_bu
     return py::make_tuple(b, info);
 }
 
-std::vector<std::string> export_gltf(const std::filesystem::path& out, const py::object& mesh_or_path,
-                                     const py::object& scene, bool embed) {
+std::vector<std::string> export_gltf(const std::filesystem::path& out,
+                                     const py::object& mesh_or_path, const py::object& scene,
+                                     bool embed) {
     Input in = read_input(mesh_or_path, "export_gltf");
     const scene::Scene s = make_scene(scene, in.base);
     py::gil_scoped_release release;
@@ -190,23 +197,25 @@ void bind_raster(py::module_& m) {
           py::arg("threads") = 0);
     m.def("export_gltf", &export_gltf, py::arg("path"), py::arg("mesh_or_path") = py::none(),
           py::arg("scene") = py::none(), py::arg("embed_buffers") = false);
-    m.def("write_png",
-          [](const std::filesystem::path& path, const py::object& image) {
-              const raster::Image img = to_image(image);
-              py::gil_scoped_release release;
-              raster::write_png(path, img);
-          },
-          py::arg("path"), py::arg("image"));
-    m.def("read_png",
-          [](const std::filesystem::path& path) {
-              raster::Image img;
-              {
-                  py::gil_scoped_release release;
-                  img = raster::read_png(path);
-              }
-              return image_array(std::move(img));
-          },
-          py::arg("path"));
+    m.def(
+        "write_png",
+        [](const std::filesystem::path& path, const py::object& image) {
+            const raster::Image img = to_image(image);
+            py::gil_scoped_release release;
+            raster::write_png(path, img);
+        },
+        py::arg("path"), py::arg("image"));
+    m.def(
+        "read_png",
+        [](const std::filesystem::path& path) {
+            raster::Image img;
+            {
+                py::gil_scoped_release release;
+                img = raster::read_png(path);
+            }
+            return image_array(std::move(img));
+        },
+        py::arg("path"));
 }
 
 }  // namespace subdivkit::python

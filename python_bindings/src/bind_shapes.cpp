@@ -9,9 +9,10 @@
 namespace subdivkit::python {
 
 void bind_shapes(py::module_& m) {
-    m.def("base_solid",
-          [](const std::string& name) { return Mesh(shapes::make_solid(shapes::parse_base(name))); },
-          py::arg("name"));
+    m.def(
+        "base_solid",
+        [](const std::string& name) { return Mesh(shapes::make_solid(shapes::parse_base(name))); },
+        py::arg("name"));
 }
 
 }  // namespace subdivkit::python

@@ -105,7 +105,9 @@ void bind_sphere(py::module_& m) {
     py::class_<SphereBuffers>(m, "SphereBuffers")
         .def_property_readonly("positions",
                                [](py::object self) {
-                                   return rows_of_three(self.cast<const SphereBuffers&>().result.buffers.positions, self);
+                                   return rows_of_three(
+                                       self.cast<const SphereBuffers&>().result.buffers.positions,
+                                       self);
                                })
         .def_property_readonly("normals",
                                [](py::object self) -> py::object {
@@ -115,14 +117,29 @@ void bind_sphere(py::module_& m) {
                                })
         .def_property_readonly("indices",
                                [](py::object self) {
-                                   return rows_of_three(self.cast<const SphereBuffers&>().result.buffers.indices, self);
+                                   return rows_of_three(
+                                       self.cast<const SphereBuffers&>().result.buffers.indices,
+                                       self);
                                })
-        .def_property_readonly("path", [](const SphereBuffers& s) { return std::string(sphere::to_string(s.result.plan.path)); })
-        .def_property_readonly("scheme", [](const SphereBuffers& s) { return std::string(subdiv::to_string(s.result.plan.scheme)); })
-        .def_property_readonly("base", [](const SphereBuffers& s) { return std::string(shapes::to_string(s.result.plan.base)); })
+        .def_property_readonly("path",
+                               [](const SphereBuffers& s) {
+                                   return std::string(sphere::to_string(s.result.plan.path));
+                               })
+        .def_property_readonly("scheme",
+                               [](const SphereBuffers& s) {
+                                   return std::string(subdiv::to_string(s.result.plan.scheme));
+                               })
+        .def_property_readonly("base",
+                               [](const SphereBuffers& s) {
+                                   return std::string(shapes::to_string(s.result.plan.base));
+                               })
         .def_property_readonly("level", [](const SphereBuffers& s) { return s.result.plan.level; })
-        .def_property_readonly("normals_method", [](const SphereBuffers& s) { return std::string(sphere::to_string(s.result.plan.normals)); })
-        .def_property_readonly("threads", [](const SphereBuffers& s) { return s.result.plan.threads; })
+        .def_property_readonly("normals_method",
+                               [](const SphereBuffers& s) {
+                                   return std::string(sphere::to_string(s.result.plan.normals));
+                               })
+        .def_property_readonly("threads",
+                               [](const SphereBuffers& s) { return s.result.plan.threads; })
         .def_property_readonly("timings",
                                [](const SphereBuffers& s) {
                                    py::dict d;

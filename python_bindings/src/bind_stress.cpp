@@ -37,13 +37,11 @@ core::Vec3 to_centre(const py::handle& c) {
 }
 
 /// The options of stress() and stress_plan(), checked.
-stress::StressOptions stress_options(const std::vector<std::string>& schemes,
-                                     const std::vector<std::string>& bases,
-                                     const std::vector<std::string>& precisions,
-                                     const std::vector<double>& radii, const py::sequence& centres,
-                                     int rotations, std::uint64_t seed, std::uint64_t max_faces,
-                                     std::uint64_t max_memory,
-                                     std::uint64_t self_intersection_faces, double tolerance) {
+stress::StressOptions stress_options(
+    const std::vector<std::string>& schemes, const std::vector<std::string>& bases,
+    const std::vector<std::string>& precisions, const std::vector<double>& radii,
+    const py::sequence& centres, int rotations, std::uint64_t seed, std::uint64_t max_faces,
+    std::uint64_t max_memory, std::uint64_t self_intersection_faces, double tolerance) {
     stress::StressOptions o;
     o.schemes.clear();
     for (const auto& s : schemes) o.schemes.push_back(subdiv::parse_scheme(s));
@@ -56,7 +54,8 @@ stress::StressOptions stress_options(const std::vector<std::string>& schemes,
     for (const auto& c : centres) o.centres.push_back(to_centre(c));
     o.rotations = rotations;
     o.seed = seed;
-    if (max_faces < 4) core::fail<core::InvalidInput>("stress: max_faces ", max_faces, " is below 4");
+    if (max_faces < 4)
+        core::fail<core::InvalidInput>("stress: max_faces ", max_faces, " is below 4");
     o.max_faces = max_faces;
     o.max_memory = max_memory;
     o.self_intersection_faces = self_intersection_faces;
@@ -64,7 +63,8 @@ stress::StressOptions stress_options(const std::vector<std::string>& schemes,
     return o;
 }
 
-std::string run_stress(const std::vector<std::string>& schemes, const std::vector<std::string>& bases,
+std::string run_stress(const std::vector<std::string>& schemes,
+                       const std::vector<std::string>& bases,
                        const std::vector<std::string>& precisions, const std::vector<double>& radii,
                        const py::sequence& centres, int rotations, std::uint64_t seed,
                        std::uint64_t max_faces, std::uint64_t max_memory,
@@ -73,12 +73,13 @@ std::string run_stress(const std::vector<std::string>& schemes, const std::vecto
     auto o = stress_options(schemes, bases, precisions, radii, centres, rotations, seed, max_faces,
                             max_memory, self_intersection_faces, tolerance);
     if (threads < 0) core::fail<core::InvalidInput>("stress: threads ", threads, " is negative");
-    o.threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    o.threads = threads > 0 ? threads
+                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     if (format != "table" && format != "csv" && format != "json")
         core::fail<core::InvalidInput>("stress: format '", format, "' is not table, csv or json");
     py::gil_scoped_release release;
     const auto report = stress::run_stress(o);
-    return format == "json" ? stress::to_json(report)
+    return format == "json"  ? stress::to_json(report)
            : format == "csv" ? stress::to_csv(report)
                              : stress::to_table(report, true);
 }
@@ -103,7 +104,8 @@ py::dict check_mesh(const Mesh& mesh, const core::Sphere& sphere, bool self_inte
             if (!t.closed_manifold || classes.degenerate)
                 core::fail<core::InvalidInput>(
                     "check_mesh: self-intersections need a closed manifold without degenerate "
-                    "faces (", t.problem.empty() ? "degenerate faces" : t.problem, ")");
+                    "faces (",
+                    t.problem.empty() ? "degenerate faces" : t.problem, ")");
             crossings = static_cast<long long>(stress::count_self_intersections(g));
         }
     }
@@ -116,7 +118,8 @@ py::dict check_mesh(const Mesh& mesh, const core::Sphere& sphere, bool self_inte
     d["max_relative_radial_error"] = radial;
     d["min_angle_deg"] = min_angle;
     d["hash"] = hash;
-    d["self_intersections"] = crossings < 0 ? py::object(py::none()) : py::object(py::int_(crossings));
+    d["self_intersections"] = crossings < 0 ? py::object(py::none())
+                                            : py::object(py::int_(crossings));
     return d;
 }
 

@@ -31,9 +31,9 @@ public:
         const py::array q = py::array::ensure(r);
         const char kind = q ? q.dtype().kind() : '?';
         if (!q || q.size() != 3 || (kind != 'f' && kind != 'i' && kind != 'u'))
-            core::fail<core::InvalidInput>(
-                "subdivide: the projector returned ", std::string(py::repr(r)), " for point (",
-                p, "); expected three numbers");
+            core::fail<core::InvalidInput>("subdivide: the projector returned ",
+                                           std::string(py::repr(r)), " for point (", p,
+                                           "); expected three numbers");
         const auto d = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(q);
         return {d.data()[0], d.data()[1], d.data()[2]};
     }
@@ -58,9 +58,10 @@ AnyProjector to_projector(const py::object& projector) {
     if (py::isinstance<core::Sphere>(projector))
         return subdiv::SphereProjection(projector.cast<core::Sphere>());
     if (PyCallable_Check(projector.ptr())) return PythonProjector(projector);
-    throw py::type_error("subdivide: projector must be 'sphere', 'none', None, a Sphere or a "
-                         "callable, got " +
-                         std::string(py::str(py::type::of(projector).attr("__name__"))));
+    throw py::type_error(
+        "subdivide: projector must be 'sphere', 'none', None, a Sphere or a "
+        "callable, got " +
+        std::string(py::str(py::type::of(projector).attr("__name__"))));
 }
 
 Mesh subdivide(const Mesh& mesh, const std::string& scheme_name, int levels,
@@ -78,18 +79,19 @@ Mesh subdivide(const Mesh& mesh, const std::string& scheme_name, int levels,
 void bind_subdiv(py::module_& m) {
     m.def("subdivide", &subdivide, py::arg("mesh"), py::arg("scheme"), py::arg("levels"),
           py::arg("projector") = py::none());
-    m.def("refined_counts",
-          [](const std::string& scheme, std::uint64_t vertices, std::uint64_t edges,
-             std::uint64_t faces, int levels) {
-              if (levels < 0)
-                  core::fail<core::InvalidInput>("refined_counts: level count ", levels,
-                                                 " is negative");
-              const auto c = subdiv::refined_counts(subdiv::parse_scheme(scheme),
-                                                    {vertices, edges, faces}, levels);
-              return py::make_tuple(c.vertices, c.edges, c.faces);
-          },
-          py::arg("scheme"), py::arg("vertices"), py::arg("edges"), py::arg("faces"),
-          py::arg("levels"));
+    m.def(
+        "refined_counts",
+        [](const std::string& scheme, std::uint64_t vertices, std::uint64_t edges,
+           std::uint64_t faces, int levels) {
+            if (levels < 0)
+                core::fail<core::InvalidInput>("refined_counts: level count ", levels,
+                                               " is negative");
+            const auto c = subdiv::refined_counts(subdiv::parse_scheme(scheme),
+                                                  {vertices, edges, faces}, levels);
+            return py::make_tuple(c.vertices, c.edges, c.faces);
+        },
+        py::arg("scheme"), py::arg("vertices"), py::arg("edges"), py::arg("faces"),
+        py::arg("levels"));
 }
 
 }  // namespace subdivkit::python

@@ -37,7 +37,8 @@ void bind_sweep(py::module_& m) {
         .def(
             "block",
             [](const sweep::Plan& p, std::size_t i, const std::vector<std::string>& rows,
-               const std::string& worker, double ms) { return sweep::block(p, i, rows, worker, ms); },
+               const std::string& worker,
+               double ms) { return sweep::block(p, i, rows, worker, ms); },
             py::arg("index"), py::arg("rows"), py::arg("worker"), py::arg("ms"));
 
     py::class_<sweep::Journal>(m, "SweepJournal")
@@ -59,8 +60,9 @@ void bind_sweep(py::module_& m) {
         for (auto c : sweep::sweep_columns()) out.emplace_back(c);
         return out;
     });
-    m.def("is_timing_column", [](const std::string& name) { return sweep::is_timing_column(name); },
-          py::arg("name"));
+    m.def(
+        "is_timing_column", [](const std::string& name) { return sweep::is_timing_column(name); },
+        py::arg("name"));
     m.def("this_worker", &sweep::this_worker);
 }
 

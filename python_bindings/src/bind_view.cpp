@@ -18,24 +18,24 @@ namespace subdivkit::python {
 namespace {
 
 py::tuple adaptive_sphere(const py::object& scene_arg, double max_pixel_error,
-                          std::optional<double> interior_pixel_error, double radius,
-                          int max_level, std::optional<double> interior_shading_error) {
+                          std::optional<double> interior_pixel_error, double radius, int max_level,
+                          std::optional<double> interior_shading_error) {
     const auto s = make_scene(scene_arg, scene::Scene{});
     if (!(radius > 0.0) || !std::isfinite(radius))
-        core::fail<core::InvalidInput>("adaptive_sphere: radius ", radius, " is not a positive number");
+        core::fail<core::InvalidInput>("adaptive_sphere: radius ", radius,
+                                       " is not a positive number");
     const core::Sphere sphere{{0, 0, 0}, radius};
     view::AdaptiveSphere a;
     std::vector<core::Vec3> normals;
     {
         py::gil_scoped_release release;
-        a = view::adaptive_sphere(
-            s, {.base = shapes::Base::icosahedron,
-                .sphere = sphere,
-                .target = {.max_pixel_error = max_pixel_error,
-                           .interior_pixel_error = interior_pixel_error,
-                           .interior_shading_error = interior_shading_error,
-                           .max_normal_angle_deg = {}},
-                .max_level = max_level});
+        a = view::adaptive_sphere(s, {.base = shapes::Base::icosahedron,
+                                      .sphere = sphere,
+                                      .target = {.max_pixel_error = max_pixel_error,
+                                                 .interior_pixel_error = interior_pixel_error,
+                                                 .interior_shading_error = interior_shading_error,
+                                                 .max_normal_angle_deg = {}},
+                                      .max_level = max_level});
         normals = normals::analytic_normals(a.mesh, subdiv::SphereProjection(sphere));
     }
     py::dict stats;

@@ -10,14 +10,14 @@
 // tests/support/sphere_outline.h), diff255 (largest difference from the uniform level's image
 // outside a one-pixel band around the outline, 8-bit levels).
 
+#include "smoke.h"
 #include "subdivkit/core/buffers.h"
-#include "subdivkit/sphere/error_table.h"
-#include "subdivkit/sphere/direct.h"
 #include "subdivkit/metrics/triangles.h"
 #include "subdivkit/raster/render.h"
+#include "subdivkit/sphere/direct.h"
+#include "subdivkit/sphere/error_table.h"
 #include "subdivkit/view/sphere_view.h"
 #include "support/sphere_outline.h"
-#include "smoke.h"
 
 #include <benchmark/benchmark.h>
 
@@ -33,8 +33,10 @@ struct View {
     int width, height;
     double distance;
 };
-constexpr View kViews[] = {{"512sq_3r", 512, 512, 3.0},     {"1080p_3r", 1920, 1080, 3.0},
-                           {"4K_3r", 3840, 2160, 3.0},      {"1080p_closeup", 1920, 1080, 1.2},
+constexpr View kViews[] = {{"512sq_3r", 512, 512, 3.0},
+                           {"1080p_3r", 1920, 1080, 3.0},
+                           {"4K_3r", 3840, 2160, 3.0},
+                           {"1080p_closeup", 1920, 1080, 1.2},
                            {"4K_closeup", 3840, 2160, 1.2}};
 
 scene::Scene scene_of(const View& v) {
@@ -54,10 +56,12 @@ core::MeshBuffers generate(Method method, const scene::Scene& s) {
         const view::SphereView v(s, core::unit_sphere());
         sphere::ErrorTarget target;
         target.pixels = v.screen_diameter();
-        const auto c = sphere::choose_refinement(target, {shapes::Base::tetrahedron, shapes::Base::octahedron,
-                                                    shapes::Base::icosahedron},
-                                           {subdiv::Scheme::midpoint}, 12);
-        return sphere::direct_sphere({.base = c.base, .level = c.level, .sphere = {}, .normals = true});
+        const auto c = sphere::choose_refinement(
+            target,
+            {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron},
+            {subdiv::Scheme::midpoint}, 12);
+        return sphere::direct_sphere(
+            {.base = c.base, .level = c.level, .sphere = {}, .normals = true});
     }
     view::AdaptiveSphereOptions o;
     if (method == shading) o.target.interior_shading_error = 1.0;
@@ -68,7 +72,9 @@ void BM_Sphere(benchmark::State& state) {
     const auto method = static_cast<Method>(state.range(0));
     const View& v = kViews[state.range(1)];
     const auto s = scene_of(v);
-    state.SetLabel(std::string(v.name) + (method == uniform ? " uniform" : method == geometric ? " adaptive-geometric" : " adaptive-shading"));
+    state.SetLabel(std::string(v.name) + (method == uniform     ? " uniform"
+                                          : method == geometric ? " adaptive-geometric"
+                                                                : " adaptive-shading"));
     double gen_ms = 0, render_ms = 0;
     std::size_t faces = 0;
     raster::Image image;
@@ -90,18 +96,24 @@ void BM_Sphere(benchmark::State& state) {
     state.counters["render_ms"] = render_ms / n;
     // Errors, once, outside the timing.
     const view::SphereView view(s, core::unit_sphere());
-    state.counters["err_px"] = view::view_error(view::triangles_of(generate(method, s)), view).worst_silhouette_pixel_error;
+    state.counters["err_px"] = view::view_error(view::triangles_of(generate(method, s)), view)
+                                   .worst_silhouette_pixel_error;
     const test::SphereOutline outline(s, core::unit_sphere());
     state.counters["mask_px"] = test::mask_error(image, outline, {0, 0, 0}, 0.5).worst_px;
     const auto uniform_image = raster::render(generate(uniform, s), s, {.threads = 1});
-    state.counters["diff255"] = test::max_difference_off_outline(image, uniform_image, outline, 1.0);
+    state.counters["diff255"] = test::max_difference_off_outline(image, uniform_image, outline,
+                                                                 1.0);
 }
 
 void views(benchmark::internal::Benchmark* b) {
     for (int v = 0; v < 5; ++v)
         for (int m = 0; m < 3; ++m) b->Args({m, v});
 }
-BENCHMARK(BM_Sphere)->Apply(views)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(subdivkit::bench::min_time(0.5));
+BENCHMARK(BM_Sphere)
+    ->Apply(views)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(subdivkit::bench::min_time(0.5));
 
 }  // namespace
 

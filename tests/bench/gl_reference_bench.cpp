@@ -170,9 +170,9 @@ raster::Image ours_into(const Case& c, const scene::Scene& s, raster::Framebuffe
     const raster::RenderOptions opts{.threads = thread_count()};
     fb.clear(s.image.background);
     if (c.kind == part2)
-        for (const auto& o : part2_scene().objects) raster::draw(o.mesh, object_scene(s, o), fb, opts);
-    else
-        raster::draw(c.kind == sphere6 ? sphere_level6() : sphere_4m(), s, fb, opts);
+        for (const auto& o : part2_scene().objects)
+            raster::draw(o.mesh, object_scene(s, o), fb, opts);
+    else raster::draw(c.kind == sphere6 ? sphere_level6() : sphere_4m(), s, fb, opts);
     return raster::resolve(fb);
 }
 
@@ -244,7 +244,8 @@ void BM_Llvmpipe(benchmark::State& state, const Case& c) {
 
 /// A case's benchmark name after BM_Ours/ or BM_Llvmpipe/: scene/size/mode.
 std::string case_name(int m, int k, int z) {
-    return std::string(kind_names[k]) + "/" + size_names[z] + "/" + std::string(scene::to_string(modes[m]));
+    return std::string(kind_names[k]) + "/" + size_names[z] + "/" +
+           std::string(scene::to_string(modes[m]));
 }
 
 /// Console output as usual, plus the real time of each run kept for the ratio table: the
@@ -269,9 +270,10 @@ public:
     }
 
     void print_ratios() const {
-        std::printf("\nours / llvmpipe, %d threads (LP_NUM_THREADS), %s real time; target: ours / "
-                    "draw only <= 0.7\n",
-                    thread_count(), medians_.empty() ? "single-run" : "median");
+        std::printf(
+            "\nours / llvmpipe, %d threads (LP_NUM_THREADS), %s real time; target: ours / "
+            "draw only <= 0.7\n",
+            thread_count(), medians_.empty() ? "single-run" : "median");
         std::printf("%-9s %-5s %-12s %10s %13s %8s %14s %11s\n", "scene", "size", "mode", "ours ms",
                     "llvmpipe ms", "ratio", "(draw only ms", "ratio)");
         for (int k = 0; k < 3; ++k)
@@ -284,9 +286,10 @@ public:
                     const auto draw = draw_ms_.find(gl->first);
                     const double draw_ms = draw == draw_ms_.end() ? 0.0 : draw->second;
                     const double ratio = draw_ms > 0.0 ? ours->second / draw_ms : 0.0;
-                    std::printf("%-9s %-5s %-12s %10.2f %13.2f %8.3f %14.2f %11.3f%s\n", kind_names[k],
-                                size_names[z], std::string(scene::to_string(modes[m])).c_str(),
-                                ours->second, gl->second, ours->second / gl->second, draw_ms, ratio,
+                    std::printf("%-9s %-5s %-12s %10.2f %13.2f %8.3f %14.2f %11.3f%s\n",
+                                kind_names[k], size_names[z],
+                                std::string(scene::to_string(modes[m])).c_str(), ours->second,
+                                gl->second, ours->second / gl->second, draw_ms, ratio,
                                 ratio > 0.7 ? "  over target" : "");
                 }
     }
@@ -309,13 +312,15 @@ void print_agreement() {
             const auto gl = reference(c, s);
             raster::Framebuffer fb(s.image.width, s.image.height);
             const raster::Image image = ours_into(c, s, fb);
-            gl_reference::RenderedImage mine{.width = image.width, .height = image.height,
-                                             .rgb = image.rgb, .covered = {}};
+            gl_reference::RenderedImage mine{
+                .width = image.width, .height = image.height, .rgb = image.rgb, .covered = {}};
             mine.covered.resize(image.rgb.size() / 3);
             for (int y = 0; y < fb.height(); ++y)
                 for (int x = 0; x < fb.width(); ++x)
-                    mine.covered[static_cast<std::size_t>(y) * fb.width() + x] = fb.depth(x, y) < 1.0f;
-            const auto cmp = gl_reference::compare_images(mine, gl, gl_reference::silhouette_band(mine, gl));
+                    mine.covered[static_cast<std::size_t>(y) * fb.width() + x] = fb.depth(x, y) <
+                                                                                 1.0f;
+            const auto cmp = gl_reference::compare_images(mine, gl,
+                                                          gl_reference::silhouette_band(mine, gl));
             std::printf("agreement %-9s %-12s PSNR %.1f dB, %zu of %zu pixels off by > 2/255%s\n",
                         kind_names[k], std::string(scene::to_string(mode)).c_str(), cmp.psnr_db,
                         cmp.differing_pixels, cmp.compared_pixels,
@@ -334,9 +339,11 @@ int main(int argc, char** argv) {
                 const std::string name = case_name(m, k, z);
                 const Case c{modes[m], static_cast<Kind>(k), z};
                 benchmark::RegisterBenchmark(("BM_Ours/" + name).c_str(), BM_Ours, c)
-                    ->Unit(benchmark::kMillisecond)->UseRealTime();
+                    ->Unit(benchmark::kMillisecond)
+                    ->UseRealTime();
                 benchmark::RegisterBenchmark(("BM_Llvmpipe/" + name).c_str(), BM_Llvmpipe, c)
-                    ->Unit(benchmark::kMillisecond)->UseRealTime();
+                    ->Unit(benchmark::kMillisecond)
+                    ->UseRealTime();
             }
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

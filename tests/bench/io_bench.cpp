@@ -60,9 +60,21 @@ void BM_ReadGltf(benchmark::State& state, const char* ext) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_WriteGltf, glb, ".glb")->DenseRange(5, 9, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_WriteGltf, gltf_bin, ".gltf")->DenseRange(5, 9, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_ReadGltf, glb, ".glb")->DenseRange(5, 9, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_ReadGltf, gltf_bin, ".gltf")->DenseRange(5, 9, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_WriteGltf, glb, ".glb")
+    ->DenseRange(5, 9, 2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_WriteGltf, gltf_bin, ".gltf")
+    ->DenseRange(5, 9, 2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_ReadGltf, glb, ".glb")
+    ->DenseRange(5, 9, 2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_ReadGltf, gltf_bin, ".gltf")
+    ->DenseRange(5, 9, 2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

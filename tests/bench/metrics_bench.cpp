@@ -26,19 +26,22 @@ core::TriMesh sphere(int level) {
 
 void BM_MaxTriangleDeviation(benchmark::State& state) {
     const auto tris = metrics::triangles_of(sphere(static_cast<int>(state.range(0))));
-    for (auto _ : state) benchmark::DoNotOptimize(metrics::max_triangle_deviation(tris, core::unit_sphere()));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(metrics::max_triangle_deviation(tris, core::unit_sphere()));
     state.SetItemsProcessed(state.iterations() * std::int64_t(tris.size()));
 }
 
 void BM_SurfaceDeviation(benchmark::State& state) {
     const auto tris = metrics::triangles_of(sphere(static_cast<int>(state.range(0))));
-    for (auto _ : state) benchmark::DoNotOptimize(metrics::surface_deviation(tris, core::unit_sphere(), 2));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(metrics::surface_deviation(tris, core::unit_sphere(), 2));
     state.SetItemsProcessed(state.iterations() * std::int64_t(tris.size()));
 }
 
 void BM_Hausdorff(benchmark::State& state) {
     const auto tris = metrics::triangles_of(sphere(static_cast<int>(state.range(0))));
-    for (auto _ : state) benchmark::DoNotOptimize(metrics::hausdorff_to_sphere(tris, core::unit_sphere(), 4096));
+    for (auto _ : state)
+        benchmark::DoNotOptimize(metrics::hausdorff_to_sphere(tris, core::unit_sphere(), 4096));
     state.SetItemsProcessed(state.iterations() * std::int64_t(tris.size()));
 }
 
@@ -47,7 +50,8 @@ void BM_InterpolatedNormalError(benchmark::State& state) {
     std::vector<OpenMesh::Vec3d> normals;
     for (auto v : mesh.vertices()) normals.push_back(mesh.point(v));
     for (auto _ : state)
-        benchmark::DoNotOptimize(metrics::interpolated_normal_error(mesh, normals, core::unit_sphere(), 4));
+        benchmark::DoNotOptimize(metrics::interpolated_normal_error(mesh, normals,
+                                                                    core::unit_sphere(), 4));
     state.SetItemsProcessed(state.iterations() * std::int64_t(mesh.n_faces()));
 }
 

@@ -10,9 +10,9 @@
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/topology.h"
-#include "subdivkit/sphere/direct.h"
 #include "subdivkit/normals/face_average.h"
 #include "subdivkit/shapes/solids.h"
+#include "subdivkit/sphere/direct.h"
 #include "subdivkit/subdiv/subdivide.h"
 
 #include <fmt/core.h>
@@ -69,8 +69,8 @@ Check check_openmesh(const Mesh& mesh, std::uint64_t want_faces) {
     c.faces = mesh.n_faces();
     c.closed = core::is_closed_manifold(mesh) && core::euler_characteristic(mesh) == 2;
     for (auto v : mesh.vertices())
-        c.max_radial_error =
-            std::max(c.max_radial_error, std::abs(core::to_vec3d(mesh.point(v)).norm() - 1.0));
+        c.max_radial_error = std::max(c.max_radial_error,
+                                      std::abs(core::to_vec3d(mesh.point(v)).norm() - 1.0));
     const double tol = std::is_same_v<typename Mesh::Point::value_type, float> ? 1e-6 : 1e-12;
     c.ok = c.closed && c.faces == want_faces && c.max_radial_error < tol;
     if (c.faces != want_faces) c.note = "wrong face count";
@@ -91,7 +91,8 @@ Contestant generic(std::string key, std::string name, subdiv::Scheme scheme) {
         subdiv::subdivide(*mesh, scheme, level, subdiv::SphereProjection(core::unit_sphere()));
     };
     c.check = [mesh, scheme](int level) {
-        return check_openmesh(*mesh, expected_faces(level, scheme == subdiv::Scheme::midpoint ? 4 : 3));
+        return check_openmesh(*mesh,
+                              expected_faces(level, scheme == subdiv::Scheme::midpoint ? 4 : 3));
     };
     c.release = [mesh] { *mesh = Mesh(); };
     return c;
@@ -129,7 +130,9 @@ Contestant face_average_normals() {
         subdiv::subdivide(*mesh, subdiv::Scheme::midpoint, level,
                           subdiv::SphereProjection(core::unit_sphere()));
     };
-    c.run = [mesh, normals](int) { *normals = normals::vertex_normals(*mesh, normals::Weighting::uniform); };
+    c.run = [mesh, normals](int) {
+        *normals = normals::vertex_normals(*mesh, normals::Weighting::uniform);
+    };
     c.check = [mesh, normals](int level) {
         Check k;
         k.faces = mesh->n_faces();
@@ -165,7 +168,8 @@ Contestant opensubdiv() {
         *st = compare::osd_refine(points, d.triangles, level, compare::OsdWeights::linear,
                                   [](std::span<compare::OsdPoint> level_points) {
                                       for (auto& p : level_points) {
-                                          const double s = 1.0 / std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+                                          const double s = 1.0 / std::sqrt(p.x * p.x + p.y * p.y +
+                                                                           p.z * p.z);
                                           p.x *= s;
                                           p.y *= s;
                                           p.z *= s;
@@ -239,8 +243,7 @@ const Contestant& find(const std::vector<Contestant>& all, const std::string& ke
         if (c.key == key) return c;
     std::string keys;
     for (const auto& c : all) keys += (keys.empty() ? "" : ", ") + c.key;
-    core::fail<core::InvalidInput>("peers: unknown contestant '", key, "' (expected ",
-                                   keys, ")");
+    core::fail<core::InvalidInput>("peers: unknown contestant '", key, "' (expected ", keys, ")");
 }
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -362,11 +365,11 @@ std::vector<Measurement> run_peers(const PeerOptions& opts) {
                 }
             }
             if (opts.progress)
-                opts.progress(fmt::format("{:<14} level {:>2}: warm {:9.3f} ms ({:9.3f} cpu), cold "
-                                          "{:9.3f} ms ({:9.3f} cpu), peak {:7.1f} MB, {}",
-                                          m.key, level, m.warm_ms, m.warm_cpu_ms, m.cold_ms,
-                                          m.cold_cpu_ms, double(m.peak_bytes) / 1e6,
-                                          m.check.ok ? "ok" : "FAILED " + m.check.note));
+                opts.progress(fmt::format(
+                    "{:<14} level {:>2}: warm {:9.3f} ms ({:9.3f} cpu), cold "
+                    "{:9.3f} ms ({:9.3f} cpu), peak {:7.1f} MB, {}",
+                    m.key, level, m.warm_ms, m.warm_cpu_ms, m.cold_ms, m.cold_cpu_ms,
+                    double(m.peak_bytes) / 1e6, m.check.ok ? "ok" : "FAILED " + m.check.note));
             rows.push_back(std::move(m));
         }
     return rows;
@@ -374,15 +377,16 @@ std::vector<Measurement> run_peers(const PeerOptions& opts) {
 
 std::string format_table(const std::vector<Measurement>& rows) {
     std::string out;
-    out += "| level | contestant | faces | warm CPU ms | warm wall ms | cold CPU ms | cold wall ms "
-           "| ns/face (warm CPU) | peak MB | check |\n";
+    out +=
+        "| level | contestant | faces | warm CPU ms | warm wall ms | cold CPU ms | cold wall ms "
+        "| ns/face (warm CPU) | peak MB | check |\n";
     out += "|---:|---|---:|---:|---:|---:|---:|---:|---:|---|\n";
     for (const auto& m : rows)
-        out += fmt::format("| {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.2f} | {:.1f} | {} |\n",
-                           m.level, m.name, m.faces, m.warm_cpu_ms, m.warm_ms, m.cold_cpu_ms,
-                           m.cold_ms, m.faces ? 1e6 * m.warm_cpu_ms / double(m.faces) : 0.0,
-                           double(m.peak_bytes) / 1e6,
-                           m.check.ok ? "ok" : "FAILED: " + m.check.note);
+        out += fmt::format(
+            "| {} | {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} | {:.2f} | {:.1f} | {} |\n",
+            m.level, m.name, m.faces, m.warm_cpu_ms, m.warm_ms, m.cold_cpu_ms, m.cold_ms,
+            m.faces ? 1e6 * m.warm_cpu_ms / double(m.faces) : 0.0, double(m.peak_bytes) / 1e6,
+            m.check.ok ? "ok" : "FAILED: " + m.check.note);
     // Ratios of the targets, from the same run.
     const auto at = [&rows](const std::string& key, int level) -> const Measurement* {
         for (const auto& m : rows)
@@ -391,7 +395,8 @@ std::string format_table(const std::vector<Measurement>& rows) {
     };
     std::vector<int> levels;
     for (const auto& m : rows)
-        if (std::find(levels.begin(), levels.end(), m.level) == levels.end()) levels.push_back(m.level);
+        if (std::find(levels.begin(), levels.end(), m.level) == levels.end())
+            levels.push_back(m.level);
     struct Ratio {
         const char* what;
         const char* ours;
@@ -418,13 +423,15 @@ std::string format_table(const std::vector<Measurement>& rows) {
     for (std::size_t i = 0; i < levels.size(); ++i) out += "---:|";
     out += "\n";
     for (const auto& r : ratios) {
-        out += fmt::format("| {} | {} |", r.what, r.target > 0 ? fmt::format("≤ {}", r.target) : "—");
+        out += fmt::format("| {} | {} |", r.what,
+                           r.target > 0 ? fmt::format("≤ {}", r.target) : "—");
         for (int l : levels) {
             const Measurement *a = at(r.ours, l), *b = at(r.peer, l);
             // CPU time, except where threads are compared (wall time).
             const bool wall = std::string(r.ours) == "direct-2t";
             const auto time_of = [&](const Measurement* m) {
-                return wall ? (r.cold ? m->cold_ms : m->warm_ms) : (r.cold ? m->cold_cpu_ms : m->warm_cpu_ms);
+                return wall ? (r.cold ? m->cold_ms : m->warm_ms)
+                            : (r.cold ? m->cold_cpu_ms : m->warm_cpu_ms);
             };
             const double ta = a ? time_of(a) : 0.0;
             const double tb = b ? time_of(b) : 0.0;
@@ -432,7 +439,8 @@ std::string format_table(const std::vector<Measurement>& rows) {
                 out += " — |";
                 continue;
             }
-            const double ratio = r.per_face ? (ta / double(a->faces)) / (tb / double(b->faces)) : ta / tb;
+            const double ratio = r.per_face ? (ta / double(a->faces)) / (tb / double(b->faces))
+                                            : ta / tb;
             out += fmt::format(" {:.2f}{} |", ratio, r.target > 0 && ratio > r.target ? " ✗" : "");
         }
         out += "\n";
@@ -445,13 +453,16 @@ std::string format_table(const std::vector<Measurement>& rows) {
     out += "\n| midpoint_1to4 (double) / OpenSubdiv | ≤ 1 |";
     for (int l : levels) {
         const Measurement *a = at("midpoint", l), *b = at("osd", l);
-        out += a && b && b->peak_bytes ? fmt::format(" {:.2f} |", double(a->peak_bytes) / double(b->peak_bytes)) : " — |";
+        out += a && b && b->peak_bytes
+                   ? fmt::format(" {:.2f} |", double(a->peak_bytes) / double(b->peak_bytes))
+                   : " — |";
     }
     out += "\n| direct path / its output bytes | ≤ 1.3 |";
     for (int l : levels) {
         const Measurement* a = at("direct", l);
         const double bytes = double(sphere::direct_size({.level = l}).output_bytes);
-        out += a && a->peak_bytes ? fmt::format(" {:.2f} |", double(a->peak_bytes) / bytes) : " — |";
+        out += a && a->peak_bytes ? fmt::format(" {:.2f} |", double(a->peak_bytes) / bytes)
+                                  : " — |";
     }
     out += "\n";
     return out;

@@ -22,9 +22,9 @@ struct Check {
 
 /// One way of producing the level-L sphere (midpoint 1→4 with normalisation unless named).
 struct Contestant {
-    std::string key;    ///< short id, used to run it in a fresh process
-    std::string name;   ///< for the table
-    std::string scheme; ///< "1to4", "1to3", "normals" or "copy": what its faces are
+    std::string key;     ///< short id, used to run it in a fresh process
+    std::string name;    ///< for the table
+    std::string scheme;  ///< "1to4", "1to3", "normals" or "copy": what its faces are
     std::function<void(int level)> prepare;  ///< untimed set-up (may be empty)
     std::function<void(int level)> run;      ///< the timed work
     std::function<Check(int level)> check;   ///< untimed verification of the last run
@@ -51,8 +51,8 @@ struct Measurement {
 struct PeerOptions {
     std::vector<int> levels{6, 8, 9, 10};
     int repeats = 5;
-    bool cold = true;               ///< also run each contestant once in a fresh process
-    std::string only;               ///< comma-separated keys; empty for all
+    bool cold = true;  ///< also run each contestant once in a fresh process
+    std::string only;  ///< comma-separated keys; empty for all
     /// argv of a fresh process that runs `key` at `level` once and prints its line
     /// (`run_cold_child`); required when `cold` is set.
     std::function<std::vector<std::string>(const std::string& key, int level)> cold_command;

@@ -73,21 +73,21 @@ int main(int argc, char** argv) {
     static const auto all = peers::contestants();
     for (const auto& c : all)
         for (int level : {6, 8, 9, 10}) {
-            benchmark::RegisterBenchmark(
-                (c.key + "/" + std::to_string(level)).c_str(),
-                [&c, level](benchmark::State& state) {
-                    for (auto _ : state) {
-                        state.PauseTiming();
-                        if (c.prepare) c.prepare(level);
-                        state.ResumeTiming();
-                        c.run(level);
-                        state.PauseTiming();
-                        c.release();
-                        state.ResumeTiming();
-                    }
-                    state.SetItemsProcessed(state.iterations() *
-                                            static_cast<std::int64_t>(c.check ? 0 : 0));
-                })
+            benchmark::RegisterBenchmark((c.key + "/" + std::to_string(level)).c_str(),
+                                         [&c, level](benchmark::State& state) {
+                                             for (auto _ : state) {
+                                                 state.PauseTiming();
+                                                 if (c.prepare) c.prepare(level);
+                                                 state.ResumeTiming();
+                                                 c.run(level);
+                                                 state.PauseTiming();
+                                                 c.release();
+                                                 state.ResumeTiming();
+                                             }
+                                             state.SetItemsProcessed(
+                                                 state.iterations() *
+                                                 static_cast<std::int64_t>(c.check ? 0 : 0));
+                                         })
                 ->Unit(benchmark::kMillisecond)
                 ->MeasureProcessCPUTime()
                 ->UseRealTime();

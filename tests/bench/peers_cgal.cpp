@@ -29,7 +29,8 @@ struct NormalisedMidpointMask {
     void edge_node(Mesh::Halfedge_index h, Point& pt) const {
         const Point& a = mesh->point(mesh->source(h));
         const Point& b = mesh->point(mesh->target(h));
-        const double x = 0.5 * (a.x() + b.x()), y = 0.5 * (a.y() + b.y()), z = 0.5 * (a.z() + b.z());
+        const double x = 0.5 * (a.x() + b.x()), y = 0.5 * (a.y() + b.y()),
+                     z = 0.5 * (a.z() + b.z());
         const double s = 1.0 / std::sqrt(x * x + y * y + z * z);
         pt = Point(x * s, y * s, z * s);
     }

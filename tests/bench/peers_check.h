@@ -37,13 +37,15 @@ Check check_indexed(std::uint64_t n_vertices, const std::vector<std::uint32_t>& 
         closed = std::binary_search(directed.begin(), directed.end(), rev);
     }
     const auto edges = static_cast<long long>(directed.size() / 2);
-    closed = closed && static_cast<long long>(n_vertices) - edges + static_cast<long long>(c.faces) == 2;
+    closed = closed &&
+             static_cast<long long>(n_vertices) - edges + static_cast<long long>(c.faces) == 2;
     c.closed = closed;
     for (std::uint64_t v = 0; v < n_vertices; ++v) {
         const auto& p = point(v);
         const double x = static_cast<double>(p[0]), y = static_cast<double>(p[1]),
                      z = static_cast<double>(p[2]);
-        c.max_radial_error = std::max(c.max_radial_error, std::abs(std::sqrt(x * x + y * y + z * z) - 1.0));
+        c.max_radial_error = std::max(c.max_radial_error,
+                                      std::abs(std::sqrt(x * x + y * y + z * z) - 1.0));
     }
     c.ok = c.closed && c.faces == want_faces && c.max_radial_error < 1e-6;
     if (c.faces != want_faces) c.note = "wrong face count";

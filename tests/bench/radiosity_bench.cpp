@@ -44,7 +44,8 @@ struct Size {
 constexpr std::array<Size, 3> sizes{{{8, 2}, {20, 4}, {80, 5}}};
 
 scene::Scene room(int box_cells, const std::string& scheme, int level) {
-    auto s = scene::parse_scene(R"({"method": "radiosity", "lights": [], "radiosity": {"tolerance": 1e-3},
+    auto s = scene::parse_scene(
+        R"({"method": "radiosity", "lights": [], "radiosity": {"tolerance": 1e-3},
         "material": {"ka": [0,0,0], "ks": [0,0,0], "kd": [0.7, 0.7, 0.7]},
         "objects": [
           {"box": {"min": [-1,-1,-1], "max": [1,1,1]}, "inward": true},
@@ -70,7 +71,8 @@ void BM_Solve(benchmark::State& state) {
     double total_ms = 0;
     for (auto _ : state) {
         const auto t0 = Clock::now();
-        auto solution = radiosity::solve_scene(s, nullptr, {.threads = threads, .memory_budget = std::uint64_t{4} << 30});
+        auto solution = radiosity::solve_scene(
+            s, nullptr, {.threads = threads, .memory_budget = std::uint64_t{4} << 30});
         total_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         st = solution.stats;
         benchmark::DoNotOptimize(solution.radiosity.data());
@@ -88,15 +90,17 @@ void BM_Solve(benchmark::State& state) {
     if (bound) {
         // The same rays again, recorded (outside the timed solve: recording costs 56 bytes a ray).
         std::vector<core::MeshBuffers> meshes;
-        for (const auto& o : radiosity::solve_scene(s, nullptr, {.threads = threads, .record = &record}).objects)
+        for (const auto& o :
+             radiosity::solve_scene(s, nullptr, {.threads = threads, .record = &record}).objects)
             meshes.push_back(o.mesh);
         const rays::Engine engine(meshes);
         std::atomic<std::uint64_t> sink{0};
         double best = 1e300;
         for (int k = 0; k < 3; ++k)
             best = std::min(best, timed_parallel(record.size(), threads, [&](std::size_t i) {
-                if (engine.nearest(record[i]).found()) sink.fetch_add(1, std::memory_order_relaxed);
-            }));
+                                if (engine.nearest(record[i]).found())
+                                    sink.fetch_add(1, std::memory_order_relaxed);
+                            }));
         benchmark::DoNotOptimize(sink.load());
         state.counters["bound_ms"] = best * 1000.0;
         state.counters["x_bound"] = total_ms / n / (best * 1000.0);
@@ -108,15 +112,16 @@ constexpr std::array<const char*, 3> schemes{"midpoint", "centroid", "incenter"}
 int reference_level = 5;  // the finest sphere (2 in a smoke run)
 
 /// The room's B (its first 12·8² patches) for a sphere of `scheme` and `level`.
-std::vector<glm::dvec3> room_radiosity(const std::string& scheme, int level, std::vector<double>* area,
-                                       double* ms) {
+std::vector<glm::dvec3> room_radiosity(const std::string& scheme, int level,
+                                       std::vector<double>* area, double* ms) {
     const auto t0 = Clock::now();
     const auto sol = radiosity::solve_scene(room(8, scheme, level), nullptr, {.threads = 2});
     if (ms) *ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     const std::size_t room_patches = sol.objects[0].mesh.triangle_count();
     if (area)
         for (std::size_t i = 0; i < room_patches; ++i) area->push_back(sol.patches[i].area);
-    return {sol.radiosity.begin(), sol.radiosity.begin() + static_cast<std::ptrdiff_t>(room_patches)};
+    return {sol.radiosity.begin(),
+            sol.radiosity.begin() + static_cast<std::ptrdiff_t>(room_patches)};
 }
 
 void BM_SchemesInRoom(benchmark::State& state) {
@@ -137,24 +142,32 @@ void BM_SchemesInRoom(benchmark::State& state) {
     state.SetLabel(scheme + " level " + std::to_string(level));
     state.counters["room_rms_rel_err"] = std::sqrt(err / total) / (mean / total);
     state.counters["solve_ms"] = ms;
-    state.counters["sphere_patches"] = 20.0 * std::pow(scheme == std::string("midpoint") ? 4.0 : 3.0, level);
+    state.counters["sphere_patches"] =
+        20.0 * std::pow(scheme == std::string("midpoint") ? 4.0 : 3.0, level);
 }
 
 void BM_HemicubeCost(benchmark::State& state) {
     const Size size = sizes[static_cast<std::size_t>(state.range(0))];
     auto s = room(size.box_cells, "midpoint", size.sphere_level);
-    const auto sol = radiosity::solve_scene([&] {
-        auto t = s;
-        t.radiosity.rays = 1;
-        return t;
-    }(), nullptr, {.threads = 1});
+    const auto sol = radiosity::solve_scene(
+        [&] {
+            auto t = s;
+            t.radiosity.rays = 1;
+            return t;
+        }(),
+        nullptr, {.threads = 1});
     // One hemicube face from the centre of a floor patch, looking up: the whole scene drawn.
     s.method = scene::Method::raster;
     s.objects.clear();
     s.shading = scene::Shading::flat;
     s.image.width = s.image.height = 128;
-    s.camera = {.eye = {0.01, -0.99, 0.01}, .target = {0.01, 0.0, 0.01}, .up = {0, 0, 1}, .fovy = 90.0,
-                .aspect = 1.0, .near = 1e-3, .far = 10.0};
+    s.camera = {.eye = {0.01, -0.99, 0.01},
+                .target = {0.01, 0.0, 0.01},
+                .up = {0, 0, 1},
+                .fovy = 90.0,
+                .aspect = 1.0,
+                .near = 1e-3,
+                .far = 10.0};
     raster::Framebuffer fb(128, 128);
     double ms = 0;
     for (auto _ : state) {
@@ -175,7 +188,9 @@ int main(int argc, char** argv) {
     const bool smoke = std::getenv("SUBDIVKIT_BENCH_SMOKE") != nullptr;
     if (smoke) reference_level = 2;
     auto* solve = benchmark::RegisterBenchmark("BM_Solve", BM_Solve);
-    solve->ArgsProduct({smoke ? std::vector<std::int64_t>{0} : std::vector<std::int64_t>{0, 1, 2}, {1, 2}})
+    solve
+        ->ArgsProduct({smoke ? std::vector<std::int64_t>{0} : std::vector<std::int64_t>{0, 1, 2},
+                       {1, 2}})
         ->ArgNames({"size", "threads"})
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
@@ -186,9 +201,15 @@ int main(int argc, char** argv) {
     } else {
         schemes_bm->ArgsProduct({{0}, {0, 1, 2, 3, 4}})->ArgsProduct({{1, 2}, {0, 2, 4, 6}});
     }
-    schemes_bm->ArgNames({"scheme", "level"})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+    schemes_bm->ArgNames({"scheme", "level"})
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(1);
     auto* hemicube = benchmark::RegisterBenchmark("BM_HemicubeCost", BM_HemicubeCost);
-    hemicube->DenseRange(0, smoke ? 0 : 1)->ArgNames({"size"})->Unit(benchmark::kMillisecond)->UseRealTime();
+    hemicube->DenseRange(0, smoke ? 0 : 1)
+        ->ArgNames({"size"})
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     benchmark::RunSpecifiedBenchmarks();

@@ -5,12 +5,12 @@
 //   BM_Render/<mode>/<threads>/<skip>: skip = 1 drops inactive lighting terms (the default),
 //   0 evaluates every term of every light (the same image, for what the skipping saves).
 
+#include "smoke.h"
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/normals/analytic.h"
 #include "subdivkit/raster/render.h"
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/subdivide.h"
-#include "smoke.h"
 
 #include <benchmark/benchmark.h>
 
@@ -36,8 +36,10 @@ scene::Scene bench_scene(scene::Shading shading, bool extra_lights) {
     if (extra_lights) {
         // Lights that cost nothing once skipped: one contributing nothing, one with no
         // specular colour, both with attenuation (1, 0, 0).
-        s.lights.push_back(scene::Light{.position = {-2, 1, 2, 1}, .diffuse = {0, 0, 0}, .specular = {0, 0, 0}});
-        s.lights.push_back(scene::Light{.position = {0, -3, 1, 0}, .diffuse = {0.2, 0.2, 0.3}, .specular = {0, 0, 0}});
+        s.lights.push_back(scene::Light{
+            .position = {-2, 1, 2, 1}, .diffuse = {0, 0, 0}, .specular = {0, 0, 0}});
+        s.lights.push_back(scene::Light{
+            .position = {0, -3, 1, 0}, .diffuse = {0.2, 0.2, 0.3}, .specular = {0, 0, 0}});
     }
     return s;
 }
@@ -51,7 +53,8 @@ void BM_Render(benchmark::State& state) {
     const auto s = bench_scene(shading, extra_lights);
     raster::RenderStats stats, sum;
     for (auto _ : state) {
-        auto image = raster::render(mesh, s, {.threads = threads, .skip_inactive_terms = skip, .stats = &stats});
+        auto image = raster::render(
+            mesh, s, {.threads = threads, .skip_inactive_terms = skip, .stats = &stats});
         benchmark::DoNotOptimize(image.rgb.data());
         sum.vertex_ms += stats.vertex_ms;
         sum.setup_ms += stats.setup_ms;
@@ -78,7 +81,11 @@ void modes(benchmark::internal::Benchmark* b) {
         for (int skip : {1, 0}) b->Args({mode, 1, skip, 1});
 }
 
-BENCHMARK(BM_Render)->Apply(modes)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(subdivkit::bench::min_time(0.5));
+BENCHMARK(BM_Render)
+    ->Apply(modes)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(subdivkit::bench::min_time(0.5));
 
 }  // namespace
 

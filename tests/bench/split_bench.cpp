@@ -30,6 +30,11 @@ void BM_Midpoint(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Midpoint<core::TriMesh>)->Arg(6)->Arg(8)->Arg(9)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Midpoint<core::TriMesh>)
+    ->Arg(6)
+    ->Arg(8)
+    ->Arg(9)
+    ->Arg(10)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Midpoint<core::TriMeshF>)->Arg(10)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

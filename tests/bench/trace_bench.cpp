@@ -33,7 +33,8 @@ namespace {
 using namespace subdivkit;
 using Clock = std::chrono::steady_clock;
 
-constexpr std::array<const char*, 3> scene_names{"shadow_floor", "mirror_spheres", "schemes_spotlight"};
+constexpr std::array<const char*, 3> scene_names{"shadow_floor", "mirror_spheres",
+                                                 "schemes_spotlight"};
 
 scene::Scene bench_scene(std::int64_t index, scene::Method method) {
     auto s = scene::read_scene(std::string(SUBDIVKIT_SOURCE_DIR) + "/data/scenes/objects/" +
@@ -63,7 +64,8 @@ void BM_RenderScene(benchmark::State& state) {
         state.counters["primary_per_s"] = static_cast<double>(t.primary) / seconds;
         state.counters["shadow_per_s"] = static_cast<double>(t.shadow) / seconds;
         state.counters["reflection_per_s"] = static_cast<double>(t.reflection) / seconds;
-        state.counters["rays_per_s"] = static_cast<double>(t.primary + t.shadow + t.reflection) / seconds;
+        state.counters["rays_per_s"] = static_cast<double>(t.primary + t.shadow + t.reflection) /
+                                       seconds;
         state.counters["build_ms"] = t.build_ms;
     }
 }
@@ -91,25 +93,32 @@ void BM_EngineBound(benchmark::State& state) {
     double primary_s = 0, shadow_s = 0, reflection_s = 0;
     for (auto _ : state) {
         primary_s += timed_parallel(record.primary.size(), threads, [&](std::size_t i) {
-            if (engine.nearest(record.primary[i], accept).found()) sink.fetch_add(1, std::memory_order_relaxed);
+            if (engine.nearest(record.primary[i], accept).found())
+                sink.fetch_add(1, std::memory_order_relaxed);
         });
         shadow_s += timed_parallel(record.shadow.size(), threads, [&](std::size_t i) {
             if (engine.occluded(record.shadow[i])) sink.fetch_add(1, std::memory_order_relaxed);
         });
         reflection_s += timed_parallel(record.reflection.size(), threads, [&](std::size_t i) {
-            if (engine.nearest(record.reflection[i]).found()) sink.fetch_add(1, std::memory_order_relaxed);
+            if (engine.nearest(record.reflection[i]).found())
+                sink.fetch_add(1, std::memory_order_relaxed);
         });
     }
     benchmark::DoNotOptimize(sink.load());
     const double n = static_cast<double>(state.iterations());
     state.SetLabel(scene_names[static_cast<std::size_t>(state.range(0))]);
     state.counters["primary_per_s"] = static_cast<double>(record.primary.size()) * n / primary_s;
-    state.counters["shadow_per_s"] = record.shadow.empty() ? 0.0 : static_cast<double>(record.shadow.size()) * n / shadow_s;
-    state.counters["reflection_per_s"] =
-        record.reflection.empty() ? 0.0 : static_cast<double>(record.reflection.size()) * n / reflection_s;
-    state.counters["rays_per_s"] =
-        static_cast<double>(record.primary.size() + record.shadow.size() + record.reflection.size()) * n /
-        (primary_s + shadow_s + reflection_s);
+    state.counters["shadow_per_s"] = record.shadow.empty()
+                                         ? 0.0
+                                         : static_cast<double>(record.shadow.size()) * n / shadow_s;
+    state.counters["reflection_per_s"] = record.reflection.empty()
+                                             ? 0.0
+                                             : static_cast<double>(record.reflection.size()) * n /
+                                                   reflection_s;
+    state.counters["rays_per_s"] = static_cast<double>(record.primary.size() +
+                                                       record.shadow.size() +
+                                                       record.reflection.size()) *
+                                   n / (primary_s + shadow_s + reflection_s);
 }
 BENCHMARK(BM_EngineBound)
     ->ArgsProduct({{0, 1, 2}, {1, 2}})

@@ -19,9 +19,9 @@
 
 #include <algorithm>
 #include <array>
-#include <cstdio>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -46,7 +46,8 @@ namespace {
 fs::path out_dir() { return test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "cli"); }
 
 fs::path scratch_dir() {
-    return test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT).parent_path() / "gltf_scratch" / "cli");
+    return test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT).parent_path() / "gltf_scratch" /
+                                "cli");
 }
 
 using test::entries;
@@ -100,17 +101,18 @@ TEST_P(CliSphere, WritesTheClosedFormCountsOnTheSphere) {
     const auto& c = GetParam();
     const auto dir = out_dir();
     const double radius = 2.5;
-    const std::string file = c.scheme + "_" + c.base + "_" + std::to_string(c.level) + "_" + c.normals + ".glb";
+    const std::string file = c.scheme + "_" + c.base + "_" + std::to_string(c.level) + "_" +
+                             c.normals + ".glb";
     const auto r = run({"sphere", "--scheme", c.scheme, "--base", c.base, "--level",
-                        std::to_string(c.level), "--normals", c.normals, "--radius", "2.5", "-o", file},
+                        std::to_string(c.level), "--normals", c.normals, "--radius", "2.5", "-o",
+                        file},
                        dir, dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
     EXPECT_EQ(entries(dir), std::vector<std::string>{file});
 
     // F = F0·4^L (1→4) or F0·3^L (1→3); closed surface of genus 0: V = 2 + F/2.
-    const std::size_t faces =
-        base_faces(c.base) * power(c.scheme == "midpoint" ? 4 : 3, c.level);
+    const std::size_t faces = base_faces(c.base) * power(c.scheme == "midpoint" ? 4 : 3, c.level);
     const bool flat = c.normals == "flat";
     const auto mesh = io::read_gltf(dir / file);
     EXPECT_EQ(mesh.triangle_count(), faces);
@@ -118,11 +120,13 @@ TEST_P(CliSphere, WritesTheClosedFormCountsOnTheSphere) {
     ASSERT_TRUE(mesh.has_normals());
     for (std::size_t v = 0; v < mesh.vertex_count(); ++v) {
         const float* p = &mesh.positions[3 * v];
-        const double len = std::sqrt(double{p[0]} * p[0] + double{p[1]} * p[1] + double{p[2]} * p[2]);
+        const double len = std::sqrt(double{p[0]} * p[0] + double{p[1]} * p[1] +
+                                     double{p[2]} * p[2]);
         ASSERT_NEAR(len, radius, 1e-6) << "vertex " << v;
         if (c.normals == "analytic") {
             // The true sphere normal is p / r (to float rounding).
-            for (int k = 0; k < 3; ++k) EXPECT_NEAR(mesh.normals[3 * v + static_cast<std::size_t>(k)], p[k] / radius, 1e-6);
+            for (int k = 0; k < 3; ++k)
+                EXPECT_NEAR(mesh.normals[3 * v + static_cast<std::size_t>(k)], p[k] / radius, 1e-6);
         }
     }
     if (!flat) {
@@ -147,7 +151,8 @@ std::vector<SphereCase> sphere_cases() {
 INSTANTIATE_TEST_SUITE_P(SchemesAndBases, CliSphere, ::testing::ValuesIn(sphere_cases()),
                          [](const auto& param_info) {
                              return param_info.param.scheme + "_" + param_info.param.base + "_L" +
-                                    std::to_string(param_info.param.level) + "_" + param_info.param.normals;
+                                    std::to_string(param_info.param.level) + "_" +
+                                    param_info.param.normals;
                          });
 
 TEST(CliSphere, GltfOutputGetsItsSidecar) {
@@ -161,7 +166,8 @@ TEST(CliSphere, GltfOutputGetsItsSidecar) {
     EXPECT_NE(info.out.find("file size:  " + std::to_string(fs::file_size(dir / "s.gltf")) +
                             " bytes (+ " + std::to_string(fs::file_size(dir / "s.bin")) +
                             " bytes of external buffers)"),
-              std::string::npos) << info.out;
+              std::string::npos)
+        << info.out;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -185,7 +191,8 @@ FileError measure_file(const fs::path& file, double radius) {
         for (int k = 0; k < 3; ++k) {
             const std::size_t v = mesh.indices[3 * t + static_cast<std::size_t>(k)];
             for (int c = 0; c < 3; ++c)
-                p[k][static_cast<std::size_t>(c)] = mesh.positions[3 * v + static_cast<std::size_t>(c)];
+                p[k][static_cast<std::size_t>(c)] =
+                    mesh.positions[3 * v + static_cast<std::size_t>(c)];
         }
         least = std::min(least, test::inscribed_nearest_distance(p[0], p[1], p[2]));
         least_cos = std::min(least_cos, test::facet_least_cos(p[0], p[1], p[2]));
@@ -265,31 +272,37 @@ INSTANTIATE_TEST_SUITE_P(
         TargetCase{"max_error_radius_1", {"--max-error", "1e-3"}, 1.0, 1e-3, none},
         TargetCase{"max_error_radius_4", {"--max-error", "1e-3"}, 4.0, 1e-3, none},
         TargetCase{"max_error_octahedron_midpoint",
-                   {"--max-error", "2e-4", "--base", "octahedron", "--scheme", "midpoint"}, 2.5,
-                   2e-4, none},
+                   {"--max-error", "2e-4", "--base", "octahedron", "--scheme", "midpoint"},
+                   2.5,
+                   2e-4,
+                   none},
         // --pixels: under half a pixel on a sphere this many pixels across, i.e. radial < r / px
         // whatever the radius.
         TargetCase{"pixels_1080_radius_1", {"--pixels", "1080"}, 1.0, 1.0 / 1080, none},
         TargetCase{"pixels_1080_radius_7", {"--pixels", "1080"}, 7.0, 7.0 / 1080, none},
         TargetCase{"max_normal_angle_2", {"--max-normal-angle", "2"}, 1.0, none, 2.0},
         TargetCase{"max_normal_angle_2_radius_3", {"--max-normal-angle", "2"}, 3.0, none, 2.0},
-        TargetCase{"all_three", {"--max-error", "0.01", "--pixels", "256", "--max-normal-angle", "5"},
-                   2.0, std::min(0.01, 2.0 / 256), 5.0}),
+        TargetCase{"all_three",
+                   {"--max-error", "0.01", "--pixels", "256", "--max-normal-angle", "5"},
+                   2.0,
+                   std::min(0.01, 2.0 / 256),
+                   5.0}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
 
 // The radius scales --max-error but not --pixels or --max-normal-angle.
 TEST(CliSphereTarget, RadiusScalesOnlyTheModelUnitTarget) {
     const auto dir = scratch_dir();
     auto level_for = [&](std::vector<std::string> target, const char* radius) {
-        std::vector<std::string> args{"sphere", "--radius", radius, "-o", "t.glb", "--base",
-                                      "icosahedron", "--scheme", "midpoint"};
+        std::vector<std::string> args{"sphere", "--radius",    radius,     "-o",      "t.glb",
+                                      "--base", "icosahedron", "--scheme", "midpoint"};
         args.insert(args.end(), target.begin(), target.end());
         const auto r = run(args, dir, dir);
         EXPECT_EQ(r.status, 0) << r.err;
         return chosen(r.out).level;
     };
     // Radial error falls 4× per level: a radius 16× larger needs two levels more.
-    EXPECT_EQ(level_for({"--max-error", "1e-3"}, "16"), level_for({"--max-error", "1e-3"}, "1") + 2);
+    EXPECT_EQ(level_for({"--max-error", "1e-3"}, "16"),
+              level_for({"--max-error", "1e-3"}, "1") + 2);
     EXPECT_EQ(level_for({"--pixels", "512"}, "16"), level_for({"--pixels", "512"}, "1"));
     EXPECT_EQ(level_for({"--max-normal-angle", "1"}, "16"),
               level_for({"--max-normal-angle", "1"}, "1"));
@@ -298,7 +311,8 @@ TEST(CliSphereTarget, RadiusScalesOnlyTheModelUnitTarget) {
 TEST(CliSphereTarget, UnreachableOrBadTargetsExitWith2) {
     const auto dir = scratch_dir();
     const BadTarget cases[] = {
-        {{"--max-error", "0.1", "--scheme", "centroid", "--base", "octahedron"}, "meets the target"},
+        {{"--max-error", "0.1", "--scheme", "centroid", "--base", "octahedron"},
+         "meets the target"},
         {{"--max-error", "-1"}, "max error -1"},
         {{"--pixels", "0"}, "pixel size 0"},
         {{"--max-normal-angle", "1", "--level", "3"}, "level cannot be combined"}};
@@ -338,8 +352,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"UnknownScheme", {"sphere", "--scheme", "loop", "-o", "s.glb"}, "loop"},
         BadCase{"UnknownBase", {"sphere", "--base", "cube", "-o", "s.glb"}, "cube"},
         BadCase{"NegativeLevel", {"sphere", "--level", "-1", "-o", "s.glb"}, "-1"},
-        BadCase{"MidpointLevel14TooLarge", {"sphere", "--scheme", "midpoint", "--level", "14", "-o", "s.glb"}, "14"},
-        BadCase{"UnwritableFolder", {"sphere", "--level", "1", "-o", "no/such/folder/s.glb"}, "no/such/folder/s.glb"},
+        BadCase{"MidpointLevel14TooLarge",
+                {"sphere", "--scheme", "midpoint", "--level", "14", "-o", "s.glb"},
+                "14"},
+        BadCase{"UnwritableFolder",
+                {"sphere", "--level", "1", "-o", "no/such/folder/s.glb"},
+                "no/such/folder/s.glb"},
         BadCase{"ObjExtension", {"sphere", "--level", "1", "-o", "x.obj"}, "x.obj"},
         BadCase{"ZeroRadius", {"sphere", "--radius", "0", "-o", "s.glb"}, "radius"}),
     [](const auto& param_info) { return std::string(param_info.param.name); });
@@ -374,17 +392,22 @@ TEST(Cli, VersionNamesTheProjectVersion) {
 TEST(CliInfo, PrintsTheCountsOfAWrittenFile) {
     const auto dir = out_dir();
     ASSERT_EQ(run({"sphere", "--scheme", "centroid", "--base", "octahedron", "--level", "2", "-o",
-                   "s.glb"}, dir, dir).status, 0);
+                   "s.glb"},
+                  dir, dir)
+                  .status,
+              0);
     const auto r = run({"info", "s.glb"}, dir, dir);
     ASSERT_EQ(r.status, 0) << r.err;
     // 8·3² = 72 triangles, 2 + 36 = 38 vertices.
     EXPECT_NE(r.out.find("triangles:  72\n"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("vertices:   38\n"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("generator:  subdivkit " SUBDIVKIT_VERSION "\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("generator:  subdivkit " SUBDIVKIT_VERSION "\n"), std::string::npos)
+        << r.out;
     EXPECT_NE(r.out.find("indices:    uint16\n"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("normals:    yes\n"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("file size:  " + std::to_string(fs::file_size(dir / "s.glb")) + " bytes"),
-              std::string::npos) << r.out;
+              std::string::npos)
+        << r.out;
     EXPECT_TRUE(r.err.empty()) << r.err;
 }
 
@@ -412,8 +435,8 @@ TEST(CliInfo, FailsCleanlyOnAMissingOrGarbageFile) {
 namespace {
 
 struct Drawn {
-    std::size_t pixels = 0;        // not the background colour
-    double farthest = 0.0;         // from the image centre, pixels
+    std::size_t pixels = 0;  // not the background colour
+    double farthest = 0.0;   // from the image centre, pixels
 };
 
 /// Pixels of `image` (or of its tile at (x0, y0), side w × h) that are not `background`, and
@@ -463,7 +486,8 @@ std::size_t pixels_differing(const raster::Image& a, const raster::Image& b) {
 TEST(CliRender, SizeGivesTheImageAndTheSphereFillsItsView) {
     const auto dir = scratch_dir();
     make_model(dir);
-    for (const auto& [size, w, h] : {std::tuple{"80x60", 80, 60}, std::tuple{"200x100", 200, 100}}) {
+    for (const auto& [size, w, h] :
+         {std::tuple{"80x60", 80, 60}, std::tuple{"200x100", 200, 100}}) {
         const auto r = run({"render", "m.glb", "--size", size, "-o", "r.png"}, dir, dir);
         ASSERT_EQ(r.status, 0) << r.err;
         const auto im = raster::read_png(dir / "r.png");
@@ -479,7 +503,8 @@ TEST(CliRender, EveryShadingDrawsTheSphereDifferently) {
     std::vector<raster::Image> images;
     for (const char* shading : {"flat", "gouraud", "phong", "blinn-phong"}) {
         const auto r = run({"render", "m.glb", "--size", "96x96", "--shading", shading, "-o",
-                            std::string(shading) + ".png"}, dir, dir);
+                            std::string(shading) + ".png"},
+                           dir, dir);
         ASSERT_EQ(r.status, 0) << r.err;
         images.push_back(raster::read_png(dir / (std::string(shading) + ".png")));
         expect_default_sphere(drawn_pixels(images.back()), 96, shading);
@@ -497,9 +522,20 @@ TEST(CliRender, EveryShadingDrawsTheSphereDifferently) {
 TEST(CliRender, SsaaSmoothsTheOutlineAndWireframeAddsLines) {
     const auto dir = scratch_dir();
     make_model(dir);
-    ASSERT_EQ(run({"render", "m.glb", "--size", "96x96", "--shading", "gouraud", "-o", "one.png"}, dir, dir).status, 0);
-    ASSERT_EQ(run({"render", "m.glb", "--size", "96x96", "--shading", "gouraud", "--ssaa", "4", "-o", "four.png"}, dir, dir).status, 0);
-    ASSERT_EQ(run({"render", "m.glb", "--size", "96x96", "--shading", "gouraud", "--wireframe", "-o", "wire.png"}, dir, dir).status, 0);
+    ASSERT_EQ(run({"render", "m.glb", "--size", "96x96", "--shading", "gouraud", "-o", "one.png"},
+                  dir, dir)
+                  .status,
+              0);
+    ASSERT_EQ(run({"render", "m.glb", "--size", "96x96", "--shading", "gouraud", "--ssaa", "4",
+                   "-o", "four.png"},
+                  dir, dir)
+                  .status,
+              0);
+    ASSERT_EQ(run({"render", "m.glb", "--size", "96x96", "--shading", "gouraud", "--wireframe",
+                   "-o", "wire.png"},
+                  dir, dir)
+                  .status,
+              0);
     const auto one = raster::read_png(dir / "one.png"), four = raster::read_png(dir / "four.png"),
                wire = raster::read_png(dir / "wire.png");
     ASSERT_EQ(four.width, 96);
@@ -524,17 +560,22 @@ TEST(CliRender, SsaaSmoothsTheOutlineAndWireframeAddsLines) {
 
 TEST(CliSheet, EveryAxisGivesOneTileAValueWithTheSphereInIt) {
     const auto dir = scratch_dir();
-    const std::string scenes = (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes").string();
+    const std::string scenes =
+        (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes").string();
     const std::vector<std::pair<std::string, std::string>> axes = {
-        {"scheme", "midpoint,centroid"}, {"base", "octahedron,icosahedron"},
-        {"level", "1,3"}, {"normals", "analytic,flat"}, {"shading", "flat,phong"},
+        {"scheme", "midpoint,centroid"},
+        {"base", "octahedron,icosahedron"},
+        {"level", "1,3"},
+        {"normals", "analytic,flat"},
+        {"shading", "flat,phong"},
         {"scene", scenes + "/white_point_light.json," + scenes + "/lecture_point_light.json"},
         {"open", "0.5,2"}};
     const int tile = 64;
     for (const auto& [axis, values] : axes) {
         SCOPED_TRACE(axis);
         const auto r = run({"sheet", "--rows", axis + "=" + values, "--tile", std::to_string(tile),
-                            "--no-labels", "-o", "s.png"}, dir, dir);
+                            "--no-labels", "-o", "s.png"},
+                           dir, dir);
         ASSERT_EQ(r.status, 0) << r.err;
         const auto im = raster::read_png(dir / "s.png");
         ASSERT_EQ(im.width, tile);
@@ -560,10 +601,17 @@ TEST(CliSheet, EveryAxisGivesOneTileAValueWithTheSphereInIt) {
 TEST(CliSheet, TileColsAndLabels) {
     const auto dir = scratch_dir();
     ASSERT_EQ(run({"sheet", "--rows", "level=0,1,2", "--cols", "shading=flat,gouraud", "--tile",
-                   "48", "-o", "labelled.png"}, dir, dir).status, 0);
+                   "48", "-o", "labelled.png"},
+                  dir, dir)
+                  .status,
+              0);
     ASSERT_EQ(run({"sheet", "--rows", "level=0,1,2", "--cols", "shading=flat,gouraud", "--tile",
-                   "48", "--no-labels", "-o", "plain.png"}, dir, dir).status, 0);
-    const auto labelled = raster::read_png(dir / "labelled.png"), plain = raster::read_png(dir / "plain.png");
+                   "48", "--no-labels", "-o", "plain.png"},
+                  dir, dir)
+                  .status,
+              0);
+    const auto labelled = raster::read_png(dir / "labelled.png"),
+               plain = raster::read_png(dir / "plain.png");
     EXPECT_EQ(plain.width, 2 * 48);
     EXPECT_EQ(plain.height, 3 * 48);
     // Labels are drawn at the top left of every tile and nowhere else.
@@ -589,9 +637,17 @@ TEST(CliSheet, TileColsAndLabels) {
 // sphere's worth of surface.
 TEST(CliSheet, OpenCutsTheSphere) {
     const auto dir = scratch_dir();
-    ASSERT_EQ(run({"sheet", "--rows", "level=3", "--tile", "96", "--no-labels", "-o", "closed.png"}, dir, dir).status, 0);
-    ASSERT_EQ(run({"sheet", "--rows", "level=3", "--tile", "96", "--no-labels", "--open", "0.3", "-o", "open.png"}, dir, dir).status, 0);
-    const auto closed = raster::read_png(dir / "closed.png"), open = raster::read_png(dir / "open.png");
+    ASSERT_EQ(run({"sheet", "--rows", "level=3", "--tile", "96", "--no-labels", "-o", "closed.png"},
+                  dir, dir)
+                  .status,
+              0);
+    ASSERT_EQ(run({"sheet", "--rows", "level=3", "--tile", "96", "--no-labels", "--open", "0.3",
+                   "-o", "open.png"},
+                  dir, dir)
+                  .status,
+              0);
+    const auto closed = raster::read_png(dir / "closed.png"),
+               open = raster::read_png(dir / "open.png");
     EXPECT_GT(pixels_differing(closed, open), 200u);
 }
 
@@ -612,16 +668,19 @@ TEST(CliSpherePreview, DefaultAndSceneFilePreviews) {
     EXPECT_GE(static_cast<double>(d.pixels), 0.97 * std::numbers::pi * radius * radius);
     EXPECT_EQ(io::read_gltf(dir / "s.glb").triangle_count(), 4u * 1024u);
 
-    const std::string spot =
-        (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes" / "spotlight.json").string();
+    const std::string spot = (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes" /
+                              "spotlight.json")
+                                 .string();
     const auto s = run({"sphere", "--level", "3", "-o", "s2.glb", "--preview", "q.png",
-                        "--preview-scene", spot}, dir, dir);
+                        "--preview-scene", spot},
+                       dir, dir);
     ASSERT_EQ(s.status, 0) << s.err;
     const auto q = raster::read_png(dir / "q.png");
     EXPECT_EQ(q.width, 512);
     EXPECT_GT(pixels_differing(p, q), 1000u);  // another light: another picture
     const auto bad = run({"sphere", "--level", "1", "-o", "s3.glb", "--preview", "x.png",
-                          "--preview-scene", "missing.json"}, dir, dir);
+                          "--preview-scene", "missing.json"},
+                         dir, dir);
     EXPECT_NE(bad.status, 0);
     expect_one_line_error(bad, "missing.json");
 }
@@ -632,13 +691,18 @@ TEST(CliSpherePreview, DefaultAndSceneFilePreviews) {
 TEST(CliSphere, GenericAndThreadsGiveTheSameFile) {
     const auto dir = scratch_dir();
     ASSERT_EQ(run({"sphere", "--level", "4", "-o", "direct.glb"}, dir, dir).status, 0);
-    ASSERT_EQ(run({"sphere", "--level", "4", "--generic", "-o", "generic.glb"}, dir, dir).status, 0);
+    ASSERT_EQ(run({"sphere", "--level", "4", "--generic", "-o", "generic.glb"}, dir, dir).status,
+              0);
     const auto agree = test::agreement(io::read_gltf(dir / "direct.glb"),
                                        io::read_gltf(dir / "generic.glb"));
     EXPECT_TRUE(agree.ok()) << agree.max_normal_ulps << " ulp, " << agree.normals_differing
                             << " normal components differ";
-    const auto one = run({"sphere", "--base", "octahedron", "--level", "8", "--threads", "1", "-o", "t1.glb"}, dir, dir);
-    const auto two = run({"sphere", "--base", "octahedron", "--level", "8", "--threads", "2", "-o", "t2.glb"}, dir, dir);
+    const auto one =
+        run({"sphere", "--base", "octahedron", "--level", "8", "--threads", "1", "-o", "t1.glb"},
+            dir, dir);
+    const auto two =
+        run({"sphere", "--base", "octahedron", "--level", "8", "--threads", "2", "-o", "t2.glb"},
+            dir, dir);
     ASSERT_EQ(one.status, 0) << one.err;
     ASSERT_EQ(two.status, 0) << two.err;
     EXPECT_NE(two.out.find("2 threads"), std::string::npos) << two.out;
@@ -655,12 +719,15 @@ TEST(CliSphere, GenericAndThreadsGiveTheSameFile) {
 TEST(CliSphere, OverTheMemoryBudgetExitsWith2) {
     const auto dir = scratch_dir();
     const std::pair<std::vector<std::string>, std::string> cases[] = {
-        {{"sphere", "--base", "icosahedron", "--level", "14", "-o", "big.glb"}, "MiB are available"},
+        {{"sphere", "--base", "icosahedron", "--level", "14", "-o", "big.glb"},
+         "MiB are available"},
         {{"sphere", "--base", "icosahedron", "--level", "13", "--normals", "area", "-o", "big.glb"},
          "exceeds OpenMesh's int handles"},
         // compare and bench hold the deepest level's mesh: level 13, 100 GiB.
-        {{"compare", "--schemes", "midpoint", "--levels", "0-13", "-o", "big.csv"}, "MiB are available"},
-        {{"bench", "--schemes", "midpoint", "--levels", "0-13", "-o", "big.csv"}, "MiB are available"}};
+        {{"compare", "--schemes", "midpoint", "--levels", "0-13", "-o", "big.csv"},
+         "MiB are available"},
+        {{"bench", "--schemes", "midpoint", "--levels", "0-13", "-o", "big.csv"},
+         "MiB are available"}};
     for (const auto& [args, message] : cases) {
         const auto r = run(args, dir, dir);
         EXPECT_EQ(r.status, 2) << r.err;
@@ -692,7 +759,8 @@ namespace {
 
 /// Runs `subdivkit args...` with stdin, stdout and stderr on a new pseudo-terminal; returns
 /// everything it wrote there, and its exit status in `status`.
-std::string run_on_terminal(const std::vector<std::string>& args, const fs::path& cwd, int& status) {
+std::string run_on_terminal(const std::vector<std::string>& args, const fs::path& cwd,
+                            int& status) {
     int master = -1;
     const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
     if (pid == 0) {
@@ -757,35 +825,56 @@ TEST_P(CliProgressOnATerminal, ShowsItThereAndNowhereElse) {
     }
 }
 
-std::string scene_path(const char* name) { return (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes" / name).string(); }
+std::string scene_path(const char* name) {
+    return (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes" / name).string();
+}
 
 INSTANTIATE_TEST_SUITE_P(
     Commands, CliProgressOnATerminal,
     ::testing::Values(
-        TerminalCase{"sheet", {}, {"sheet", "--rows", "level=0,1", "--cols", "shading=flat,phong", "--tile", "32", "-o", "s.png"},
+        TerminalCase{"sheet",
+                     {},
+                     {"sheet", "--rows", "level=0,1", "--cols", "shading=flat,phong", "--tile",
+                      "32", "-o", "s.png"},
                      {"sheet: tiles 0/4, 0 %", "sheet: tiles 4/4, 100 %"}},
-        TerminalCase{"compare", {}, {"compare", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels", "0-2",
-                                     "--format", "csv", "-o", "c.csv"},
+        TerminalCase{"compare",
+                     {},
+                     {"compare", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels",
+                      "0-2", "--format", "csv", "-o", "c.csv"},
                      {"compare: meshes 0/3, 0 %", "compare: meshes 3/3, 100 %"}},
-        TerminalCase{"bench", {}, {"bench", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels", "0-1",
-                                   "--normals", "analytic", "--repeats", "1", "--render-size", "32", "-o", "b.csv"},
+        TerminalCase{"bench",
+                     {},
+                     {"bench", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels", "0-1",
+                      "--normals", "analytic", "--repeats", "1", "--render-size", "32", "-o",
+                      "b.csv"},
                      {"bench: meshes 0/2, 0 %", "bench: meshes 2/2, 100 %"}},
-        TerminalCase{"stress", {}, {"stress", "--schemes", "midpoint", "--bases", "tetrahedron", "--precisions", "double",
-                                    "--radii", "1", "--centres", "origin", "--rotations", "0", "--max-faces", "256",
-                                    "--threads", "1", "-o", "r.txt"},
-                     {"stress: configurations 1/1, 100 %", "stress: configurations rerun 1/1, 100 %"}},
+        TerminalCase{"stress",
+                     {},
+                     {"stress", "--schemes", "midpoint", "--bases", "tetrahedron", "--precisions",
+                      "double", "--radii", "1", "--centres", "origin", "--rotations", "0",
+                      "--max-faces", "256", "--threads", "1", "-o", "r.txt"},
+                     {"stress: configurations 1/1, 100 %",
+                      "stress: configurations rerun 1/1, 100 %"}},
         // Tetrahedron level 6: 4·(4 + 16 + … + 4096) = 21840 faces made on either path.
-        TerminalCase{"sphere_direct", {}, {"sphere", "--level", "6", "-o", "s.glb"},
+        TerminalCase{"sphere_direct",
+                     {},
+                     {"sphere", "--level", "6", "-o", "s.glb"},
                      {"sphere: faces made 0/21840, 0 %", "sphere: faces made 21840/21840, 100 %"}},
-        TerminalCase{"sphere_generic_and_preview", {}, {"sphere", "--level", "6", "--generic", "-o", "s.glb", "--preview", "p.png"},
-                     {"sphere: faces made 21840/21840, 100 %", "preview: triangles set up 16384/16384, 100 %",
+        TerminalCase{"sphere_generic_and_preview",
+                     {},
+                     {"sphere", "--level", "6", "--generic", "-o", "s.glb", "--preview", "p.png"},
+                     {"sphere: faces made 21840/21840, 100 %",
+                      "preview: triangles set up 16384/16384, 100 %",
                       "preview: tiles filled 64/64, 100 %"}},
         // 200 × 100 with ssaa 2: 400 × 200 samples, 7 × 4 tiles of 64.
-        TerminalCase{"render_raster", {"sphere", "--level", "3", "-o", "m.glb"},
+        TerminalCase{"render_raster",
+                     {"sphere", "--level", "3", "-o", "m.glb"},
                      {"render", "m.glb", "--size", "200x100", "--ssaa", "2", "-o", "r.png"},
-                     {"render: triangles set up 256/256, 100 %", "render: tiles filled 28/28, 100 %"}},
+                     {"render: triangles set up 256/256, 100 %",
+                      "render: tiles filled 28/28, 100 %"}},
         // The ray tracer's 32-sample tiles: 192 × 96 gives 6 × 3.
-        TerminalCase{"render_raytrace", {"sphere", "--level", "3", "-o", "m.glb"},
+        TerminalCase{"render_raytrace",
+                     {"sphere", "--level", "3", "-o", "m.glb"},
                      {"render", "m.glb", "--method", "raytrace", "--size", "192x96", "-o", "r.png"},
                      {"render: tiles traced 0/18, 0 %", "render: tiles traced 18/18, 100 %"}}),
     [](const auto& param_info) { return std::string(param_info.param.name); });

@@ -30,9 +30,23 @@ namespace {
 
 std::vector<std::string> one_config(const std::string& max_faces,
                                     const std::string& precisions = "double") {
-    return {"stress", "--schemes", "midpoint", "--bases", "tetrahedron", "--precisions", precisions,
-            "--radii", "1", "--centres", "origin", "--rotations", "0", "--max-faces", max_faces,
-            "--threads", "1"};
+    return {"stress",
+            "--schemes",
+            "midpoint",
+            "--bases",
+            "tetrahedron",
+            "--precisions",
+            precisions,
+            "--radii",
+            "1",
+            "--centres",
+            "origin",
+            "--rotations",
+            "0",
+            "--max-faces",
+            max_faces,
+            "--threads",
+            "1"};
 }
 
 bool has_temporary(const fs::path& dir, const std::string& target) {
@@ -112,7 +126,9 @@ TEST(StressCommand, BadOptionsGiveAClearErrorAndNoFile) {
 /// Sets SUBDIVKIT_TEST_STOP_AT for the children spawned while in scope.
 class StopAt {
 public:
-    explicit StopAt(const std::string& stage) { setenv("SUBDIVKIT_TEST_STOP_AT", stage.c_str(), 1); }
+    explicit StopAt(const std::string& stage) {
+        setenv("SUBDIVKIT_TEST_STOP_AT", stage.c_str(), 1);
+    }
     ~StopAt() { unsetenv("SUBDIVKIT_TEST_STOP_AT"); }
     StopAt(const StopAt&) = delete;
     StopAt& operator=(const StopAt&) = delete;
@@ -134,11 +150,11 @@ bool wait_until_stopped(pid_t pid, const fs::path& io_dir, const std::string& st
 
 struct StopCase {
     const char* name;
-    std::vector<std::string> setup;   // a command run first (to completion), or empty
-    std::vector<std::string> args;    // the command interrupted
+    std::vector<std::string> setup;  // a command run first (to completion), or empty
+    std::vector<std::string> args;   // the command interrupted
     const char* stage;
-    const char* temporary_of;         // the target whose temporary must exist at the stop, or ""
-    std::vector<std::string> after;   // what the folder holds after the signal
+    const char* temporary_of;        // the target whose temporary must exist at the stop, or ""
+    std::vector<std::string> after;  // what the folder holds after the signal
 };
 
 void PrintTo(const StopCase& c, std::ostream* os) { *os << c.name; }
@@ -170,38 +186,89 @@ TEST_P(InterruptAt, LeavesOnlyWholeFiles) {
 }
 
 const StopCase stop_cases[] = {
-    {"SphereDirectPathSubdividing", {}, {"sphere", "--level", "6", "-o", "out.glb"}, "subdividing",
-     "", {}},
-    {"SphereWritingGlb", {}, {"sphere", "--level", "3", "-o", "out.glb"}, "writing-glb", "out.glb",
+    {"SphereDirectPathSubdividing",
+     {},
+     {"sphere", "--level", "6", "-o", "out.glb"},
+     "subdividing",
+     "",
+     {}},
+    {"SphereWritingGlb",
+     {},
+     {"sphere", "--level", "3", "-o", "out.glb"},
+     "writing-glb",
+     "out.glb",
      {}},
     // .gltf + .bin: both temporaries are whole before either is renamed; either stop leaves none.
-    {"SphereGltfWritingBin", {}, {"sphere", "--level", "3", "-o", "out.gltf"}, "writing-bin",
-     "out.bin", {}},
-    {"SphereGltfWritingGltf", {}, {"sphere", "--level", "3", "-o", "out.gltf"}, "writing-gltf",
-     "out.gltf", {}},
-    {"SphereGenericSubdividing", {}, {"sphere", "--level", "4", "--normals", "area", "-o", "out.glb"},
-     "subdividing", "", {}},
-    {"SpherePreviewRendering", {},
+    {"SphereGltfWritingBin",
+     {},
+     {"sphere", "--level", "3", "-o", "out.gltf"},
+     "writing-bin",
+     "out.bin",
+     {}},
+    {"SphereGltfWritingGltf",
+     {},
+     {"sphere", "--level", "3", "-o", "out.gltf"},
+     "writing-gltf",
+     "out.gltf",
+     {}},
+    {"SphereGenericSubdividing",
+     {},
+     {"sphere", "--level", "4", "--normals", "area", "-o", "out.glb"},
+     "subdividing",
+     "",
+     {}},
+    {"SpherePreviewRendering",
+     {},
      {"sphere", "--level", "2", "--normals", "area", "-o", "s.glb", "--preview", "p.png"},
-     "rendering", "", {"s.glb"}},
-    {"SpherePreviewWritingPng", {},
+     "rendering",
+     "",
+     {"s.glb"}},
+    {"SpherePreviewWritingPng",
+     {},
      {"sphere", "--level", "2", "--normals", "area", "-o", "s.glb", "--preview", "p.png"},
-     "writing-png", "p.png", {"s.glb"}},
-    {"RenderRendering", {"sphere", "--level", "2", "-o", "m.glb"},
-     {"render", "m.glb", "-o", "out.png"}, "rendering", "", {"m.glb"}},
-    {"RenderWritingPng", {"sphere", "--level", "2", "-o", "m.glb"},
-     {"render", "m.glb", "-o", "out.png"}, "writing-png", "out.png", {"m.glb"}},
-    {"SheetRendering", {}, {"sheet", "--rows", "level=1,2", "--cols", "shading=flat,phong", "--tile",
-                            "32", "-o", "sheet.png"}, "rendering", "", {}},
-    {"SheetWritingPng", {}, {"sheet", "--rows", "level=1,2", "--cols", "shading=flat,phong",
-                             "--tile", "32", "-o", "sheet.png"}, "writing-png", "sheet.png", {}},
-    {"CompareWritingReport", {}, {"compare", "--schemes", "midpoint", "--bases", "tetrahedron",
-                                  "--levels", "1-2", "--format", "csv", "-o", "report.csv"},
-     "writing-report", "report.csv", {}},
-    {"BenchWritingReport", {}, {"bench", "--schemes", "midpoint", "--bases", "tetrahedron",
-                                "--levels", "1", "--normals", "analytic", "--repeats", "1",
-                                "--no-export", "-o", "bench.csv"},
-     "writing-report", "bench.csv", {}},
+     "writing-png",
+     "p.png",
+     {"s.glb"}},
+    {"RenderRendering",
+     {"sphere", "--level", "2", "-o", "m.glb"},
+     {"render", "m.glb", "-o", "out.png"},
+     "rendering",
+     "",
+     {"m.glb"}},
+    {"RenderWritingPng",
+     {"sphere", "--level", "2", "-o", "m.glb"},
+     {"render", "m.glb", "-o", "out.png"},
+     "writing-png",
+     "out.png",
+     {"m.glb"}},
+    {"SheetRendering",
+     {},
+     {"sheet", "--rows", "level=1,2", "--cols", "shading=flat,phong", "--tile", "32", "-o",
+      "sheet.png"},
+     "rendering",
+     "",
+     {}},
+    {"SheetWritingPng",
+     {},
+     {"sheet", "--rows", "level=1,2", "--cols", "shading=flat,phong", "--tile", "32", "-o",
+      "sheet.png"},
+     "writing-png",
+     "sheet.png",
+     {}},
+    {"CompareWritingReport",
+     {},
+     {"compare", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels", "1-2", "--format",
+      "csv", "-o", "report.csv"},
+     "writing-report",
+     "report.csv",
+     {}},
+    {"BenchWritingReport",
+     {},
+     {"bench", "--schemes", "midpoint", "--bases", "tetrahedron", "--levels", "1", "--normals",
+      "analytic", "--repeats", "1", "--no-export", "-o", "bench.csv"},
+     "writing-report",
+     "bench.csv",
+     {}},
 };
 
 INSTANTIATE_TEST_SUITE_P(
@@ -215,7 +282,8 @@ INSTANTIATE_TEST_SUITE_P(
 // The old file survives an interrupted overwrite byte for byte.
 TEST(InterruptAt, ExistingPngSurvivesAnInterruptedOverwrite) {
     const auto dir = test::test_dir("interrupt");
-    ASSERT_EQ(test::run(SUBDIVKIT_EXE, {"sphere", "--level", "2", "-o", "m.glb"}, dir, dir).status, 0);
+    ASSERT_EQ(test::run(SUBDIVKIT_EXE, {"sphere", "--level", "2", "-o", "m.glb"}, dir, dir).status,
+              0);
     ASSERT_EQ(test::run(SUBDIVKIT_EXE, {"render", "m.glb", "-o", "out.png"}, dir, dir).status, 0);
     const std::string before = test::slurp(dir / "out.png");
     pid_t pid = 0;
@@ -234,8 +302,9 @@ TEST(InterruptAt, ExistingPngSurvivesAnInterruptedOverwrite) {
 // Without the variable the hook does nothing: the same command runs to the end.
 TEST(InterruptAt, UnsetStopsNowhere) {
     const auto dir = test::test_dir("interrupt");
-    const auto r = test::run(SUBDIVKIT_EXE, {"sheet", "--rows", "level=1", "--tile", "32", "-o",
-                                             "sheet.png"}, dir, dir);
+    const auto r = test::run(SUBDIVKIT_EXE,
+                             {"sheet", "--rows", "level=1", "--tile", "32", "-o", "sheet.png"}, dir,
+                             dir);
     EXPECT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err.find("stopped at"), std::string::npos);
     EXPECT_EQ(entries(dir), std::vector<std::string>{"sheet.png"});
@@ -246,12 +315,15 @@ TEST(InterruptAt, ExistingGltfAndBinSurviveAnInterruptedOverwrite) {
     for (const char* stage : {"writing-bin", "writing-gltf"}) {
         SCOPED_TRACE(stage);
         const auto dir = test::test_dir("interrupt");
-        ASSERT_EQ(test::run(SUBDIVKIT_EXE, {"sphere", "--level", "1", "-o", "out.gltf"}, dir, dir).status, 0);
+        ASSERT_EQ(
+            test::run(SUBDIVKIT_EXE, {"sphere", "--level", "1", "-o", "out.gltf"}, dir, dir).status,
+            0);
         const std::string gltf = test::slurp(dir / "out.gltf"), bin = test::slurp(dir / "out.bin");
         pid_t pid = 0;
         {
             const StopAt stop(stage);
-            pid = test::spawn(SUBDIVKIT_EXE, {"sphere", "--level", "3", "-o", "out.gltf"}, dir, dir);
+            pid = test::spawn(SUBDIVKIT_EXE, {"sphere", "--level", "3", "-o", "out.gltf"}, dir,
+                              dir);
         }
         ASSERT_TRUE(wait_until_stopped(pid, dir, stage));
         EXPECT_TRUE(has_temporary(dir, "out.gltf"));
@@ -262,13 +334,15 @@ TEST(InterruptAt, ExistingGltfAndBinSurviveAnInterruptedOverwrite) {
         EXPECT_EQ(entries(dir), (std::vector<std::string>{"out.bin", "out.gltf"}));
         EXPECT_EQ(test::slurp(dir / "out.gltf"), gltf);
         EXPECT_EQ(test::slurp(dir / "out.bin"), bin);
-        EXPECT_EQ(io::read_gltf(dir / "out.gltf").triangle_count(), 16u);  // the old level 1: 4 · 4 faces
+        EXPECT_EQ(io::read_gltf(dir / "out.gltf").triangle_count(),
+                  16u);  // the old level 1: 4 · 4 faces
     }
 }
 
 TEST(InterruptAt, ExistingGlbSurvivesAnInterruptedOverwrite) {
     const auto dir = test::test_dir("interrupt");
-    ASSERT_EQ(test::run(SUBDIVKIT_EXE, {"sphere", "--level", "1", "-o", "out.glb"}, dir, dir).status, 0);
+    ASSERT_EQ(
+        test::run(SUBDIVKIT_EXE, {"sphere", "--level", "1", "-o", "out.glb"}, dir, dir).status, 0);
     const std::string before = test::slurp(dir / "out.glb");
     pid_t pid = 0;
     {

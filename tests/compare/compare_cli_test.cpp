@@ -37,7 +37,8 @@ std::string slurp(const fs::path& p) {
 
 /// Runs the executable with `args` (already shell-safe), stdout to `out`; returns the status.
 int run(const std::string& args, const fs::path& out) {
-    const std::string cmd = std::string("'") + SUBDIVKIT_EXE + "' " + args + " > '" + out.string() + "' 2>&1";
+    const std::string cmd = std::string("'") + SUBDIVKIT_EXE + "' " + args + " > '" + out.string() +
+                            "' 2>&1";
     return std::system(cmd.c_str());
 }
 
@@ -66,10 +67,11 @@ int column(const std::vector<std::string>& header, const std::string& name) {
 
 TEST(CompareCommand, WritesCsvPlotAndSheet) {
     const auto dir = work_dir();
-    const int status = run("compare --schemes midpoint,sqrt3,cgal-loop --levels 0-2 --format csv -o '" +
-                               (dir / "rows.csv").string() + "' --plot '" + (dir / "plot.png").string() +
-                               "' --sheet '" + (dir / "sheet.png").string() + "' --hausdorff-samples 256",
-                           dir / "log.txt");
+    const int status =
+        run("compare --schemes midpoint,sqrt3,cgal-loop --levels 0-2 --format csv -o '" +
+                (dir / "rows.csv").string() + "' --plot '" + (dir / "plot.png").string() +
+                "' --sheet '" + (dir / "sheet.png").string() + "' --hausdorff-samples 256",
+            dir / "log.txt");
     ASSERT_EQ(status, 0) << slurp(dir / "log.txt");
     const auto rows = read_csv(dir / "rows.csv");
     ASSERT_EQ(rows.size(), 1u + 3 * 3);
@@ -95,9 +97,12 @@ TEST(CompareCommand, WritesCsvPlotAndSheet) {
 
 TEST(CompareCommand, WritesJsonAndTable) {
     const auto dir = work_dir();
-    ASSERT_EQ(run("compare --schemes om-butterfly,osd-loop --bases octahedron --levels 1-2 --format json "
-                  "--normals max,analytic -o '" + (dir / "rows.json").string() + "'",
-                  dir / "log.txt"), 0)
+    ASSERT_EQ(
+        run("compare --schemes om-butterfly,osd-loop --bases octahedron --levels 1-2 --format json "
+            "--normals max,analytic -o '" +
+                (dir / "rows.json").string() + "'",
+            dir / "log.txt"),
+        0)
         << slurp(dir / "log.txt");
     const auto j = nlohmann::json::parse(slurp(dir / "rows.json"));
     ASSERT_EQ(j["rows"].size(), 4u);
@@ -114,16 +119,18 @@ TEST(CompareCommand, RejectsBadOptionsWithAClearError) {
     EXPECT_NE(run("compare --schemes nope", dir / "e1.txt"), 0);
     EXPECT_NE(slurp(dir / "e1.txt").find("unknown scheme 'nope'"), std::string::npos);
     EXPECT_NE(run("compare --levels 5-2", dir / "e2.txt"), 0);
-    EXPECT_NE(run("compare --levels 0-14 --schemes midpoint --bases icosahedron", dir / "e3.txt"), 0);
+    EXPECT_NE(run("compare --levels 0-14 --schemes midpoint --bases icosahedron", dir / "e3.txt"),
+              0);
     EXPECT_NE(slurp(dir / "e3.txt").find("faces"), std::string::npos);
 }
 
 TEST(BenchCommand, WritesCsvParetoPlotAndAnswer) {
     const auto dir = work_dir();
-    const int status = run("bench --schemes midpoint,om-loop --levels 0-3 --normals area,analytic --repeats 3 "
-                           "--render-size 64 --target 0.05 -o '" + (dir / "bench.csv").string() +
-                               "' --plot '" + (dir / "pareto.png").string() + "'",
-                           dir / "log.txt");
+    const int status =
+        run("bench --schemes midpoint,om-loop --levels 0-3 --normals area,analytic --repeats 3 "
+            "--render-size 64 --target 0.05 -o '" +
+                (dir / "bench.csv").string() + "' --plot '" + (dir / "pareto.png").string() + "'",
+            dir / "log.txt");
     const auto log = slurp(dir / "log.txt");
     ASSERT_EQ(status, 0) << log;
     const auto rows = read_csv(dir / "bench.csv");

@@ -17,7 +17,8 @@ const compare::SchemeInfo& scheme(const char* name) { return compare::find_schem
 
 metrics::SphereError error_of(const char* name, shapes::Base base, int level) {
     const auto mesh = compare::refine(scheme(name), base, level);
-    return metrics::sphere_error(mesh, core::unit_sphere(), {.quadrature_splits = 2, .hausdorff_samples = 256});
+    return metrics::sphere_error(mesh, core::unit_sphere(),
+                                 {.quadrature_splits = 2, .hausdorff_samples = 256});
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ std::string slurp(const fs::path& p) {
 }
 
 std::size_t entries(const fs::path& dir) {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir),
+                                                  fs::directory_iterator()));
 }
 
 }  // namespace

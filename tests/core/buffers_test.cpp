@@ -34,14 +34,19 @@ TEST(Buffers, UnweldedHasThreeVerticesPerFace) {
 
 TEST(Buffers, FromArraysRejectsBadInput) {
     const std::vector<double> xyz = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-    EXPECT_THROW(core::from_arrays(std::span<const double>(xyz), std::span<const int>(std::vector<int>{0, 1, 3})),
+    EXPECT_THROW(core::from_arrays(std::span<const double>(xyz),
+                                   std::span<const int>(std::vector<int>{0, 1, 3})),
                  core::InvalidInput);
-    EXPECT_THROW(core::from_arrays(std::span<const double>(xyz), std::span<const int>(std::vector<int>{0, 1})),
+    EXPECT_THROW(core::from_arrays(std::span<const double>(xyz),
+                                   std::span<const int>(std::vector<int>{0, 1})),
                  core::InvalidInput);
-    EXPECT_THROW(core::from_arrays(std::span<const double>(xyz), std::span<const int>(std::vector<int>{0, 1, 1})),
+    EXPECT_THROW(core::from_arrays(std::span<const double>(xyz),
+                                   std::span<const int>(std::vector<int>{0, 1, 1})),
                  core::InvalidInput);
-    const std::vector<double> bad = {0, 0, 0, 1, 0, 0, 0, std::numeric_limits<double>::infinity(), 0};
-    EXPECT_THROW(core::from_arrays(std::span<const double>(bad), std::span<const int>(std::vector<int>{0, 1, 2})),
+    const std::vector<double> bad = {0, 0, 0, 1, 0, 0, 0, std::numeric_limits<double>::infinity(),
+                                     0};
+    EXPECT_THROW(core::from_arrays(std::span<const double>(bad),
+                                   std::span<const int>(std::vector<int>{0, 1, 2})),
                  core::InvalidInput);
 }
 

@@ -49,8 +49,8 @@ TEST(ParallelFor, EveryIndexRunsExactlyOnce) {
                     for (std::size_t i = begin; i < end; ++i) hits[i].fetch_add(1);
                 });
                 for (std::size_t i = 0; i < n; ++i)
-                    ASSERT_EQ(hits[i].load(), 1) << "n " << n << " grain " << grain
-                                                 << " threads " << threads << " index " << i;
+                    ASSERT_EQ(hits[i].load(), 1) << "n " << n << " grain " << grain << " threads "
+                                                 << threads << " index " << i;
             }
 }
 
@@ -59,7 +59,8 @@ TEST(ParallelFor, PerChunkSumsCombineToTheSameBitsOnAnyThreadCount) {
     // it must be the same double for every thread count.
     const std::size_t n = 100000, grain = 997;
     std::vector<double> x(n);
-    for (std::size_t i = 0; i < n; ++i) x[i] = 1.0 / static_cast<double>(i + 1) * ((i % 3) ? 1 : -1e-3);
+    for (std::size_t i = 0; i < n; ++i)
+        x[i] = 1.0 / static_cast<double>(i + 1) * ((i % 3) ? 1 : -1e-3);
     auto sum = [&](int threads) {
         std::vector<double> partial((n + grain - 1) / grain, 0.0);
         core::parallel_for(n, grain, threads, [&](std::size_t begin, std::size_t end) {

@@ -2,8 +2,8 @@
 // then rising counts, the end exactly once, never two calls at a time — from one thread and
 // from parallel_for's workers.
 
-#include "subdivkit/core/parallel.h"
 #include "subdivkit/core/progress.h"
+#include "subdivkit/core/parallel.h"
 
 #include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
@@ -90,7 +90,8 @@ TEST(ProgressStage, WorkersNeverReportAtOnceAndTheEndComesLast) {
         const std::uint64_t n = 20000;
         {
             core::ProgressStage stage(r.fn(), "items", n);
-            core::parallel_for(n, 7, threads, [&](std::size_t b, std::size_t e) { stage.advance(e - b); });
+            core::parallel_for(n, 7, threads,
+                               [&](std::size_t b, std::size_t e) { stage.advance(e - b); });
         }
         expect_well_formed(r.calls, n);
         EXPECT_EQ(r.most_inside, 1);
@@ -108,7 +109,8 @@ TEST(ProgressStage, TheCheckCatchesBadSequences) {
         ::testing::TestPartResultArray failures;
         {
             ::testing::ScopedFakeTestPartResultReporter reporter(
-                ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
+                ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD,
+                &failures);
             expect_well_formed(calls, 3);
         }
         EXPECT_GT(failures.size(), 0);

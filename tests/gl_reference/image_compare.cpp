@@ -106,9 +106,8 @@ RenderedImage difference_image(const RenderedImage& a, const RenderedImage& b,
         const bool ignored = !ignore.empty() && ignore[p] != 0;
         for (int c = 0; c < 3; ++c) {
             const int d = std::abs(int{a.rgb[3 * p + c]} - int{b.rgb[3 * p + c]});
-            out.rgb[3 * p + c] =
-                ignored ? static_cast<std::uint8_t>(c == 2 ? 64 : 0)
-                        : static_cast<std::uint8_t>(std::min(255, d * gain));
+            out.rgb[3 * p + c] = ignored ? static_cast<std::uint8_t>(c == 2 ? 64 : 0)
+                                         : static_cast<std::uint8_t>(std::min(255, d * gain));
         }
     }
     return out;

@@ -18,22 +18,22 @@ namespace subdivkit::gl_reference {
 std::vector<std::uint8_t> silhouette_band(const RenderedImage& a, const RenderedImage& b);
 
 struct Comparison {
-    double psnr_db = 0.0;             // 10·log10(255² / MSE) over every channel compared; +inf if equal
-    std::size_t compared_pixels = 0;  // pixels outside the silhouette band
-    std::size_t band_pixels = 0;      // pixels ignored
-    std::size_t differing_pixels = 0; // compared pixels with some channel off by > tolerance
-    int max_difference = 0;           // largest channel difference among compared pixels, 0…255
+    double psnr_db = 0.0;  // 10·log10(255² / MSE) over every channel compared; +inf if equal
+    std::size_t compared_pixels = 0;   // pixels outside the silhouette band
+    std::size_t band_pixels = 0;       // pixels ignored
+    std::size_t differing_pixels = 0;  // compared pixels with some channel off by > tolerance
+    int max_difference = 0;            // largest channel difference among compared pixels, 0…255
     /// The same PSNR over the compared pixels that `a` or `b` marks as covered and that agree
     /// within `tolerance` (those that do not are `differing_pixels`, judged by their count):
     /// the background, equal in both by construction, does not dilute the error, and one
     /// pixel off by 80 does not hide (or stand for) the agreement of the other 20 000;
     /// +inf if equal or if no such pixel.
     double covered_psnr_db = 0.0;
-    std::size_t covered_pixels = 0;   // compared pixels covered in a or in b and within tolerance
+    std::size_t covered_pixels = 0;  // compared pixels covered in a or in b and within tolerance
     double differing_fraction() const {
-        return compared_pixels == 0 ? 0.0
-                                    : static_cast<double>(differing_pixels) /
-                                          static_cast<double>(compared_pixels);
+        return compared_pixels == 0
+                   ? 0.0
+                   : static_cast<double>(differing_pixels) / static_cast<double>(compared_pixels);
     }
 };
 

@@ -15,8 +15,8 @@
 #include "subdivkit/raster/render.h"
 #include "subdivkit/scene/scene.h"
 
-#include <gtest/gtest.h>
 #include "support/test_dirs.h"
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
@@ -90,8 +90,8 @@ gl_reference::RenderedImage render_ours(const core::MeshBuffers& mesh, const sce
 }
 
 struct Case {
-    std::string name;       // test name: scene stem + mode
-    fs::path scene_file;    // empty for the built-in cases
+    std::string name;     // test name: scene stem + mode
+    fs::path scene_file;  // empty for the built-in cases
     scene::Shading shading;
 };
 
@@ -129,17 +129,19 @@ void compare_and_report(const std::string& name, const core::MeshBuffers& mesh,
 
     std::size_t covered = 0;
     for (auto v : gl.covered) covered += v;
-    EXPECT_GT(covered, gl.covered.size() / 100) << name << ": the mesh should fill some of the view";
+    EXPECT_GT(covered, gl.covered.size() / 100)
+        << name << ": the mesh should fill some of the view";
 
     const bool ok = passes(c);
     EXPECT_GE(c.covered_psnr_db, min_covered_psnr_db) << name << ": PSNR on covered pixels";
     EXPECT_LE(c.differing_pixels, max_differing_pixels)
         << name << ": " << c.differing_pixels << " of " << c.compared_pixels
         << " pixels differ by more than " << tolerance << "/255 (max " << c.max_difference << ")";
-    std::printf("[ compare  ] %-48s covered PSNR %7.2f dB (%6zu px)  >2/255: %zu px  max %3d  "
-                "band %zu px\n",
-                name.c_str(), c.covered_psnr_db, c.covered_pixels, c.differing_pixels,
-                c.max_difference, c.band_pixels);
+    std::printf(
+        "[ compare  ] %-48s covered PSNR %7.2f dB (%6zu px)  >2/255: %zu px  max %3d  "
+        "band %zu px\n",
+        name.c_str(), c.covered_psnr_db, c.covered_pixels, c.differing_pixels, c.max_difference,
+        c.band_pixels);
     ::testing::Test::RecordProperty("covered_psnr_db", std::to_string(c.covered_psnr_db));
     ::testing::Test::RecordProperty("differing_pixels", std::to_string(c.differing_pixels));
     const char* keep = std::getenv("SUBDIVKIT_GL_KEEP_IMAGES");  // set: write passing images too
@@ -152,9 +154,9 @@ void compare_and_report(const std::string& name, const core::MeshBuffers& mesh,
         gl_reference::write_png(stem.string() + "_diff.png",
                                 gl_reference::difference_image(ours, gl, band));
         if (!ok)
-            ADD_FAILURE() << name << ": covered PSNR " << c.covered_psnr_db << " dB, " << c.differing_pixels
-                          << " differing pixels, max difference " << c.max_difference
-                          << "; images written to " << stem.string()
+            ADD_FAILURE() << name << ": covered PSNR " << c.covered_psnr_db << " dB, "
+                          << c.differing_pixels << " differing pixels, max difference "
+                          << c.max_difference << "; images written to " << stem.string()
                           << "_{ours,opengl,diff}.png (diff ×16, silhouette band in blue)";
     }
 }
@@ -163,7 +165,9 @@ void compare_and_report(const std::string& name, const core::MeshBuffers& mesh,
 
 TEST(ExampleScenes, ExistAndParse) {
     const auto files = example_scenes();
-    ASSERT_FALSE(files.empty()) << "no scene files in " << (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes");
+    ASSERT_FALSE(files.empty()) << "no scene files in "
+                                << (test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" /
+                                    "scenes");
     for (const auto& f : files) EXPECT_NO_THROW(scene::read_scene(f)) << f;
 }
 
@@ -209,8 +213,8 @@ TEST_P(RasterVsOpenGLFeatures, MatchesWithinPsnrAndPixelTolerance) {
     s.image.height = 192;
     s.shading = mode;
     f.adjust(s);
-    const core::MeshBuffers mesh =
-        f.open_mesh ? gl_reference::open_bowl() : gl_reference::lecture_sphere(5);
+    const core::MeshBuffers mesh = f.open_mesh ? gl_reference::open_bowl()
+                                               : gl_reference::lecture_sphere(5);
     compare_and_report(std::string(f.name) + "_" + mode_name(mode), mesh, s);
 }
 
@@ -270,8 +274,11 @@ const FeatureCase feature_cases[] = {
      [](scene::Scene& s) {
          s.cull = scene::Cull::none;
          s.two_sided = true;
-         s.back_material = scene::Material{.ka = {0.2, 0.1, 0.1}, .kd = {0.9, 0.4, 0.2},
-                                           .ks = {0.3, 0.3, 0.3}, .shininess = 16.0, .ke = {}};
+         s.back_material = scene::Material{.ka = {0.2, 0.1, 0.1},
+                                           .kd = {0.9, 0.4, 0.2},
+                                           .ks = {0.3, 0.3, 0.3},
+                                           .shininess = 16.0,
+                                           .ke = {}};
          s.lights[0].ambient = {0.2, 0.2, 0.2};
      },
      true},
@@ -286,8 +293,11 @@ const FeatureCase feature_cases[] = {
          s.camera.fovy = 90.0;
          s.cull = scene::Cull::none;
          s.two_sided = true;
-         s.back_material = scene::Material{.ka = {0.3, 0.1, 0.1}, .kd = {0.7, 0.2, 0.2},
-                                           .ks = {0.2, 0.2, 0.2}, .shininess = 8.0, .ke = {}};
+         s.back_material = scene::Material{.ka = {0.3, 0.1, 0.1},
+                                           .kd = {0.7, 0.2, 0.2},
+                                           .ks = {0.2, 0.2, 0.2},
+                                           .shininess = 8.0,
+                                           .ke = {}};
          s.lights[0].position = {0.5, 0.5, 0.8, 1.0};
      }},
     {"far_plane_cuts_the_sphere",
@@ -299,13 +309,13 @@ const FeatureCase feature_cases[] = {
 };
 }  // namespace
 
-INSTANTIATE_TEST_SUITE_P(
-    Features, RasterVsOpenGLFeatures,
-    ::testing::Combine(::testing::ValuesIn(feature_cases), ::testing::ValuesIn(all_modes)),
-    [](const auto& test_info) {
-        return std::string(std::get<0>(test_info.param).name) + "_" +
-               mode_name(std::get<1>(test_info.param));
-    });
+INSTANTIATE_TEST_SUITE_P(Features, RasterVsOpenGLFeatures,
+                         ::testing::Combine(::testing::ValuesIn(feature_cases),
+                                            ::testing::ValuesIn(all_modes)),
+                         [](const auto& test_info) {
+                             return std::string(std::get<0>(test_info.param).name) + "_" +
+                                    mode_name(std::get<1>(test_info.param));
+                         });
 
 // The gate has teeth: small mistakes a renderer could make must fail it. Each control renders
 // the same scene twice, ours as it is and OpenGL with one deliberate mistake in the reference
@@ -336,8 +346,8 @@ TEST_P(GateCatches, ASmallRendererMistake) {
     s.image.height = 192;
     s.shading = mode;
     f.adjust(s);
-    const core::MeshBuffers mesh =
-        f.open_mesh ? gl_reference::open_bowl() : gl_reference::lecture_sphere(5);
+    const core::MeshBuffers mesh = f.open_mesh ? gl_reference::open_bowl()
+                                               : gl_reference::lecture_sphere(5);
     const auto gl = opengl().render(mesh, s, control.perturbation);
     const auto ours = render_ours(mesh, s);
     const auto c = gl_reference::compare_images(ours, gl, gl_reference::silhouette_band(ours, gl),
@@ -370,8 +380,9 @@ const Control controls[] = {
      perturbed([](gl_reference::Perturbation& p) { p.light_position_scale = 1.01; })},
     // 0.005 (issue 14's figure) gives 63.3–65.5 dB, between the gate and the worst agreement
     // measured (67.9 dB): not caught. Four times that is.
-    {"eye_moved_0_02", "defaults",
-     perturbed([](gl_reference::Perturbation& p) { p.eye_offset = {0.02, 0.0, 0.0}; })},
+    {"eye_moved_0_02", "defaults", perturbed([](gl_reference::Perturbation& p) {
+         p.eye_offset = {0.02, 0.0, 0.0};
+     })},
     {"attenuation_distance_1_percent", "spot_and_attenuation",
      perturbed([](gl_reference::Perturbation& p) { p.distance_scale = 1.01; })},
     {"spot_cone_half_degree_wider", "spot_and_attenuation",
@@ -387,13 +398,13 @@ const Control controls[] = {
 };
 }  // namespace
 
-INSTANTIATE_TEST_SUITE_P(
-    Perturbations, GateCatches,
-    ::testing::Combine(::testing::ValuesIn(controls), ::testing::ValuesIn(all_modes)),
-    [](const auto& test_info) {
-        return std::string(std::get<0>(test_info.param).name) + "_" +
-               mode_name(std::get<1>(test_info.param));
-    });
+INSTANTIATE_TEST_SUITE_P(Perturbations, GateCatches,
+                         ::testing::Combine(::testing::ValuesIn(controls),
+                                            ::testing::ValuesIn(all_modes)),
+                         [](const auto& test_info) {
+                             return std::string(std::get<0>(test_info.param).name) + "_" +
+                                    mode_name(std::get<1>(test_info.param));
+                         });
 
 // Mistakes in what our renderer is told rather than in how it renders: OpenGL draws one scene
 // and ours a slightly different copy (a model or a value misread).
@@ -417,8 +428,8 @@ TEST_P(ComparisonCatches, ASmallMistake) {
     const auto ours = render_ours(mesh, wrong);
     const auto c = gl_reference::compare_images(ours, gl, gl_reference::silhouette_band(ours, gl),
                                                 tolerance);
-    EXPECT_FALSE(passes(c)) << GetParam().name << ": covered PSNR " << c.covered_psnr_db
-                            << " dB, " << c.differing_pixels
+    EXPECT_FALSE(passes(c)) << GetParam().name << ": covered PSNR " << c.covered_psnr_db << " dB, "
+                            << c.differing_pixels
                             << " differing pixels pass a comparison they should fail";
 }
 
@@ -428,10 +439,11 @@ INSTANTIATE_TEST_SUITE_P(
         Mistake{"shininess_32_as_33", [](scene::Scene& s) { s.material.shininess = 33.0; }},
         Mistake{"halfway_for_reflect",
                 [](scene::Scene& s) { s.specular = scene::SpecularModel::halfway; }},
-        Mistake{"viewer_at_infinity",
-                [](scene::Scene& s) { s.local_viewer = false; }},
+        Mistake{"viewer_at_infinity", [](scene::Scene& s) { s.local_viewer = false; }},
         Mistake{"light_moved_by_1_percent",
-                [](scene::Scene& s) { s.lights[0].position = {1.01, 2.0, 3.0, 1.0}; }},
+                [](scene::Scene& s) {
+                    s.lights[0].position = {1.01, 2.0, 3.0, 1.0};
+                }},
         Mistake{"kd_off_by_one_percent", [](scene::Scene& s) { s.material.kd *= 1.01; }},
         Mistake{"gouraud_for_phong", [](scene::Scene& s) { s.shading = scene::Shading::gouraud; }}),
     [](const auto& test_info) { return std::string(test_info.param.name); });
@@ -446,9 +458,9 @@ INSTANTIATE_TEST_SUITE_P(
 namespace {
 
 struct LineComparison {
-    std::size_t ours = 0, opengl = 0;           // line pixels
+    std::size_t ours = 0, opengl = 0;  // line pixels
     std::size_t ours_unmatched = 0, opengl_unmatched = 0;
-    gl_reference::Comparison elsewhere;         // the rest of the image
+    gl_reference::Comparison elsewhere;                 // the rest of the image
     std::array<gl_reference::RenderedImage, 3> images;  // ours, OpenGL's, the line masks
     double unmatched_fraction() const {
         const std::size_t all = ours + opengl;
@@ -490,7 +502,8 @@ LineComparison compare_lines(const core::MeshBuffers& mesh, const scene::Scene& 
     scene::Scene plain = s;
     plain.wireframe = false;
     const auto ours = render_ours(mesh, s), ours_plain = render_ours(mesh, plain);
-    const auto gl = opengl().render(mesh, s, perturb), gl_plain = opengl().render(mesh, plain, perturb);
+    const auto gl = opengl().render(mesh, s, perturb),
+               gl_plain = opengl().render(mesh, plain, perturb);
     const auto ours_lines = changed_pixels(ours, ours_plain);
     const auto gl_lines = changed_pixels(gl, gl_plain);
     const auto ours_near = dilated(ours_lines, ours.width, ours.height);
@@ -508,8 +521,10 @@ LineComparison compare_lines(const core::MeshBuffers& mesh, const scene::Scene& 
     out.images = {ours, gl, ours};
     for (std::size_t p = 0; p < ours_lines.size(); ++p)  // red: ours only, green: OpenGL only
         for (int c = 0; c < 3; ++c)
-            out.images[2].rgb[3 * p + static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(
-                c == 0 ? 255 * ours_lines[p] : c == 1 ? 255 * gl_lines[p] : 0);
+            out.images[2].rgb[3 * p + static_cast<std::size_t>(c)] =
+                static_cast<std::uint8_t>(c == 0   ? 255 * ours_lines[p]
+                                          : c == 1 ? 255 * gl_lines[p]
+                                                   : 0);
     return out;
 }
 
@@ -535,11 +550,12 @@ bool lines_pass(const LineComparison& c) {
 }
 
 void print_lines(const std::string& name, const LineComparison& c) {
-    std::printf("[ lines    ] %-40s line px ours %6zu OpenGL %6zu, unmatched %4zu + %4zu (%.3f %%); "
-                "elsewhere PSNR %.2f dB, >2/255 %zu -> %s\n",
-                name.c_str(), c.ours, c.opengl, c.ours_unmatched, c.opengl_unmatched,
-                100.0 * c.unmatched_fraction(), c.elsewhere.covered_psnr_db,
-                c.elsewhere.differing_pixels, lines_pass(c) ? "passes" : "fails");
+    std::printf(
+        "[ lines    ] %-40s line px ours %6zu OpenGL %6zu, unmatched %4zu + %4zu (%.3f %%); "
+        "elsewhere PSNR %.2f dB, >2/255 %zu -> %s\n",
+        name.c_str(), c.ours, c.opengl, c.ours_unmatched, c.opengl_unmatched,
+        100.0 * c.unmatched_fraction(), c.elsewhere.covered_psnr_db, c.elsewhere.differing_pixels,
+        lines_pass(c) ? "passes" : "fails");
 }
 
 struct WireCase {
@@ -561,16 +577,25 @@ scene::Scene wire_scene(const WireCase& c) {
 }
 
 const WireCase wire_cases[] = {
-    {"example_file_lines_only", [](scene::Scene& s) {
-         s = scene::read_scene(test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes" / "wireframe.json");
-     }, 1},
+    {"example_file_lines_only",
+     [](scene::Scene& s) {
+         s = scene::read_scene(test::source_dir(SUBDIVKIT_SOURCE_DIR_FALLBACK) / "data" / "scenes" /
+                               "wireframe.json");
+     },
+     1},
     {"over_phong_back_culled", [](scene::Scene& s) { s.shading = scene::Shading::phong; }, 3},
     {"over_gouraud_no_culling_hidden_edges_hidden",
      [](scene::Scene& s) {
          s.shading = scene::Shading::gouraud;
          s.cull = scene::Cull::none;
-     }, 3},
-    {"over_flat_ssaa_2", [](scene::Scene& s) { s.shading = scene::Shading::flat; s.ssaa = 2; }, 2},
+     },
+     3},
+    {"over_flat_ssaa_2",
+     [](scene::Scene& s) {
+         s.shading = scene::Shading::flat;
+         s.ssaa = 2;
+     },
+     2},
     {"front_culled", [](scene::Scene& s) { s.cull = scene::Cull::front; }, 2},
 };
 

@@ -14,8 +14,8 @@
 #include <string_view>
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/glcorearb.h>
+#include <GL/osmesa.h>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -155,10 +155,19 @@ void validate_input(const core::MeshBuffers& mesh, const scene::Scene& scene) {
 }
 
 void validate_perturbation(const Perturbation& p) {
-    const double values[] = {p.color_scale, p.back_color_scale, p.shininess_offset,
-                             p.spot_exponent_offset, p.spot_cutoff_offset_deg, p.distance_scale,
-                             p.directional_tilt_deg, p.light_position_scale, p.eye_offset.x,
-                             p.eye_offset.y, p.eye_offset.z, p.near_clip_scale, p.pixel_shift_x,
+    const double values[] = {p.color_scale,
+                             p.back_color_scale,
+                             p.shininess_offset,
+                             p.spot_exponent_offset,
+                             p.spot_cutoff_offset_deg,
+                             p.distance_scale,
+                             p.directional_tilt_deg,
+                             p.light_position_scale,
+                             p.eye_offset.x,
+                             p.eye_offset.y,
+                             p.eye_offset.z,
+                             p.near_clip_scale,
+                             p.pixel_shift_x,
                              p.line_shift_x};
     for (const double v : values)
         if (!std::isfinite(v))
@@ -224,8 +233,8 @@ struct ReferenceRenderer::Context {
         const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
         if (status != GL_FRAMEBUFFER_COMPLETE)
             core::fail<GlError>("gl_reference: a ", width, "x", height,
-                                " RGBA32F + DEPTH32F framebuffer is incomplete (status ",
-                                status, ")");
+                                " RGBA32F + DEPTH32F framebuffer is incomplete (status ", status,
+                                ")");
         fb_width = width;
         fb_height = height;
     }
@@ -254,19 +263,23 @@ void ReferenceRenderer::Context::draw_wireframe(const core::MeshBuffers& mesh,
     for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
         glm::dvec4 c[3];
         for (int k = 0; k < 3; ++k)
-            c[k] = mvp * glm::dvec4(position_of(mesh, mesh.indices[3 * t + static_cast<std::size_t>(k)]), 1.0);
+            c[k] = mvp *
+                   glm::dvec4(position_of(mesh, mesh.indices[3 * t + static_cast<std::size_t>(k)]),
+                              1.0);
         const double det = glm::determinant(glm::dmat3(glm::dvec3(c[0].x, c[0].y, c[0].w),
                                                        glm::dvec3(c[1].x, c[1].y, c[1].w),
                                                        glm::dvec3(c[2].x, c[2].y, c[2].w)));
         if (det == 0.0) continue;
         const bool back = det < 0.0;
-        if ((scene.cull == scene::Cull::back && back) || (scene.cull == scene::Cull::front && !back))
+        if ((scene.cull == scene::Cull::back && back) ||
+            (scene.cull == scene::Cull::front && !back))
             continue;
         for (int k = 0; k < 3; ++k)
             for (const int corner : {k, (k + 1) % 3})
                 for (int a = 0; a < 3; ++a)
-                    ends.push_back(mesh.positions[3 * mesh.indices[3 * t + static_cast<std::size_t>(corner)] +
-                                                  static_cast<std::size_t>(a)]);
+                    ends.push_back(
+                        mesh.positions[3 * mesh.indices[3 * t + static_cast<std::size_t>(corner)] +
+                                       static_cast<std::size_t>(a)]);
     }
     if (ctx.line_program == 0) ctx.line_program = link_line_program();
     const GLuint program = ctx.line_program;
@@ -315,11 +328,21 @@ ReferenceRenderer::ReferenceRenderer() : context_(std::make_unique<Context>()) {
     if (driver != "llvmpipe" && driver != "softpipe")
         core::fail<GlError>("gl_reference: GALLIUM_DRIVER=", driver,
                             " cannot drive OSMesa; use llvmpipe (the default) or softpipe");
-    const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0,
-                              OSMESA_STENCIL_BITS, 0, OSMESA_ACCUM_BITS, 0,
-                              OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                              OSMESA_CONTEXT_MAJOR_VERSION, 3,
-                              OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              0,
+                              OSMESA_STENCIL_BITS,
+                              0,
+                              OSMESA_ACCUM_BITS,
+                              0,
+                              OSMESA_PROFILE,
+                              OSMESA_CORE_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION,
+                              3,
+                              OSMESA_CONTEXT_MINOR_VERSION,
+                              3,
+                              0};
     context_->osmesa = OSMesaCreateContextAttribs(attributes, nullptr);
     if (context_->osmesa == nullptr)
         core::fail<GlError>(
@@ -379,8 +402,7 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     const int width = scene.image.width * ssaa, height = scene.image.height * ssaa;
     ctx.ensure_framebuffer(width, height);
 
-    const ProgramKey key{scene.shading, scene.interpolation,
-                         static_cast<int>(scene.lights.size())};
+    const ProgramKey key{scene.shading, scene.interpolation, static_cast<int>(scene.lights.size())};
     const GLuint program = ctx.program(key);
     glUseProgram(program);
 
@@ -458,7 +480,8 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     const glm::mat4 mvp(perturb.pixel_shift_x == 0.0 ? scene::model_view_projection(scene)
                                                      : shift * scene::model_view_projection(scene));
     const glm::mat4 model_f(model);
-    const glm::mat3 normal_matrix = unweld ? glm::mat3(1.0f) : glm::mat3(scene::normal_matrix(scene));
+    const glm::mat3 normal_matrix = unweld ? glm::mat3(1.0f)
+                                           : glm::mat3(scene::normal_matrix(scene));
     glUniformMatrix4fv(loc("u_model_view_projection"), 1, GL_FALSE, glm::value_ptr(mvp));
     glUniformMatrix4fv(loc("u_model"), 1, GL_FALSE, glm::value_ptr(model_f));
     glUniformMatrix3fv(loc("u_normal_matrix"), 1, GL_FALSE, glm::value_ptr(normal_matrix));
@@ -487,8 +510,7 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
         glm::dvec4 position = light.position;
         if (position.w == 0.0)
             position = glm::dvec4(tilted(glm::dvec3(position), perturb.directional_tilt_deg), 0.0);
-        else
-            position = glm::dvec4(glm::dvec3(position) * perturb.light_position_scale, position.w);
+        else position = glm::dvec4(glm::dvec3(position) * perturb.light_position_scale, position.w);
         glUniform4fv(loc(name + ".position"), 1, glm::value_ptr(glm::vec4(position)));
         glUniform3fv(loc(name + ".ambient"), 1, glm::value_ptr(to_float(light.ambient)));
         glUniform3fv(loc(name + ".diffuse"), 1, glm::value_ptr(to_float(light.diffuse)));
@@ -497,8 +519,8 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
         const glm::dvec3 direction = glm::normalize(light.spot_direction);
         glUniform3fv(loc(name + ".spot_direction"), 1, glm::value_ptr(to_float(direction)));
         glUniform1f(loc(name + ".spot_cos_cutoff"),
-                    static_cast<float>(std::cos(
-                        glm::radians(light.spot_cutoff + perturb.spot_cutoff_offset_deg))));
+                    static_cast<float>(std::cos(glm::radians(light.spot_cutoff +
+                                                             perturb.spot_cutoff_offset_deg))));
         glUniform1f(loc(name + ".spot_exponent"), static_cast<float>(light.spot_exponent));
         glUniform1i(loc(name + ".is_spot"), light.is_spot() ? 1 : 0);
     }
@@ -524,13 +546,17 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     glDepthMask(GL_TRUE);
     glDepthRange(0.0, 1.0);
     glFrontFace(GL_CCW);
-    if (perturb.near_clip_scale != 1.0)
-        glEnable(GL_CLIP_DISTANCE0);
-    else
-        glDisable(GL_CLIP_DISTANCE0);
+    if (perturb.near_clip_scale != 1.0) glEnable(GL_CLIP_DISTANCE0);
+    else glDisable(GL_CLIP_DISTANCE0);
     switch (scene.cull) {
-        case scene::Cull::back: glEnable(GL_CULL_FACE); glCullFace(GL_BACK); break;
-        case scene::Cull::front: glEnable(GL_CULL_FACE); glCullFace(GL_FRONT); break;
+        case scene::Cull::back:
+            glEnable(GL_CULL_FACE);
+            glCullFace(GL_BACK);
+            break;
+        case scene::Cull::front:
+            glEnable(GL_CULL_FACE);
+            glCullFace(GL_FRONT);
+            break;
         case scene::Cull::none: glDisable(GL_CULL_FACE); break;
     }
     const auto t_draw = Clock::now();
@@ -538,10 +564,8 @@ RenderedImage ReferenceRenderer::render(const core::MeshBuffers& mesh, const sce
     glClearDepth(1.0);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     if (draw_count > 0 && scene.fill) {  // fill = false (without wireframe): background only
-        if (unweld)
-            glDrawArrays(GL_TRIANGLES, 0, draw_count);
-        else
-            glDrawElements(GL_TRIANGLES, draw_count, GL_UNSIGNED_INT, nullptr);
+        if (unweld) glDrawArrays(GL_TRIANGLES, 0, draw_count);
+        else glDrawElements(GL_TRIANGLES, draw_count, GL_UNSIGNED_INT, nullptr);
     }
     if (scene.wireframe) ctx.draw_wireframe(mesh, scene, perturb);
     glFinish();

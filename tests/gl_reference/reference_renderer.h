@@ -52,19 +52,19 @@ struct ReferenceTimings {
 /// in a renderer would. Every default leaves the image bit-identical to an unperturbed render
 /// (each default is an exact ×1 or +0 in the shader, or switches the step off).
 struct Perturbation {
-    double color_scale = 1.0;            // every lit colour ×, before the clamp (both sides)
-    double back_color_scale = 1.0;       // back faces lit with the back material (two-sided) ×
-    double shininess_offset = 0.0;       // added to the specular exponent of both materials
-    double spot_exponent_offset = 0.0;   // added to every spot exponent
-    double spot_cutoff_offset_deg = 0.0; // added to every cone half-angle, in degrees
-    double distance_scale = 1.0;         // the light distance d in 1/(a + b·d + c·d²) ×
-    double directional_tilt_deg = 0.0;   // directional lights turned by this about an axis ⊥
-    double light_position_scale = 1.0;   // positional lights' position (world) × about the origin
-    glm::dvec3 eye_offset{0.0};          // added to the eye the lighting sees (not the camera)
-    double near_clip_scale = 1.0;        // ≥ 1: triangles clipped at near × this (depth as before)
-    double pixel_shift_x = 0.0;          // the whole image moved right by this many pixels
-    double line_shift_x = 0.0;           // the wireframe only, moved right by this many pixels
-    bool show_hidden_lines = false;      // the wireframe without its depth test
+    double color_scale = 1.0;             // every lit colour ×, before the clamp (both sides)
+    double back_color_scale = 1.0;        // back faces lit with the back material (two-sided) ×
+    double shininess_offset = 0.0;        // added to the specular exponent of both materials
+    double spot_exponent_offset = 0.0;    // added to every spot exponent
+    double spot_cutoff_offset_deg = 0.0;  // added to every cone half-angle, in degrees
+    double distance_scale = 1.0;          // the light distance d in 1/(a + b·d + c·d²) ×
+    double directional_tilt_deg = 0.0;    // directional lights turned by this about an axis ⊥
+    double light_position_scale = 1.0;    // positional lights' position (world) × about the origin
+    glm::dvec3 eye_offset{0.0};           // added to the eye the lighting sees (not the camera)
+    double near_clip_scale = 1.0;    // ≥ 1: triangles clipped at near × this (depth as before)
+    double pixel_shift_x = 0.0;      // the whole image moved right by this many pixels
+    double line_shift_x = 0.0;       // the wireframe only, moved right by this many pixels
+    bool show_hidden_lines = false;  // the wireframe without its depth test
 };
 
 /// Draws MeshBuffers under a scene::Scene with OpenGL 3.3 core on Mesa's llvmpipe.

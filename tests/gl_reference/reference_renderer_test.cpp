@@ -48,14 +48,12 @@ dvec3 expected_color(const scene::Scene& s, dvec3 p, dvec3 n, bool back_face) {
             const dvec3 at = dvec3(light.position) / light.position.w;
             const double d = glm::length(at - p);
             l = (at - p) / d;
-            att = 1.0 / (light.attenuation.x + light.attenuation.y * d +
-                         light.attenuation.z * d * d);
+            att = 1.0 /
+                  (light.attenuation.x + light.attenuation.y * d + light.attenuation.z * d * d);
             if (light.spot_cutoff < 180.0) {
                 const double sdot = glm::dot(-l, glm::normalize(light.spot_direction));
-                if (sdot < std::cos(light.spot_cutoff * M_PI / 180.0))
-                    spot = 0.0;
-                else
-                    spot = light.spot_exponent == 0.0 ? 1.0 : std::pow(sdot, light.spot_exponent);
+                if (sdot < std::cos(light.spot_cutoff * M_PI / 180.0)) spot = 0.0;
+                else spot = light.spot_exponent == 0.0 ? 1.0 : std::pow(sdot, light.spot_exponent);
             }
         }
         const double n_dot_l = glm::dot(n, l);
@@ -65,7 +63,8 @@ dvec3 expected_color(const scene::Scene& s, dvec3 p, dvec3 n, bool back_face) {
         if (s.specular_gate && n_dot_l <= 0.0) spec = 0.0;
         const double ambient_scale = s.attenuate_ambient ? att * spot : 1.0;
         c += m.ka * light.ambient * ambient_scale +
-             att * spot * (m.kd * light.diffuse * std::max(n_dot_l, 0.0) + m.ks * light.specular * spec);
+             att * spot *
+                 (m.kd * light.diffuse * std::max(n_dot_l, 0.0) + m.ks * light.specular * spec);
     }
     return glm::clamp(c, 0.0, 1.0);
 }
@@ -190,15 +189,16 @@ TEST_P(PlaneLighting, EveryPixelMatchesTheEquationAtItsRayHit) {
     int checked = 0, off_by_one = 0;
     for (int y = 0; y < im.height; ++y)
         for (int x = 0; x < im.width; ++x) {
-            ASSERT_TRUE(im.is_covered(x, y)) << "the square fills the view; pixel " << x << "," << y;
+            ASSERT_TRUE(im.is_covered(x, y))
+                << "the square fills the view; pixel " << x << "," << y;
             const dvec3 p = pixel_on_plane(s, x, y, q_world, n_world);
             const bool back = glm::dot(n_world, s.camera.eye - p) < 0.0;
             const dvec3 e = expected_color(s, p, n_world, back);
             for (int k = 0; k < 3; ++k) {
                 const int d = std::abs(im.at(x, y, k) - to_byte(e[k]));
                 ASSERT_LE(d, 1) << c.name << ": pixel " << x << "," << y << " channel " << k
-                                << " is " << int{im.at(x, y, k)} << ", expected "
-                                << to_byte(e[k]) << " (" << e[k] << ")";
+                                << " is " << int{im.at(x, y, k)} << ", expected " << to_byte(e[k])
+                                << " (" << e[k] << ")";
                 off_by_one += d;
             }
             ++checked;
@@ -284,7 +284,10 @@ const PlaneCase plane_cases[] = {
              s.lights.push_back(l);
          }
      }},
-    {"saturating_light", [](scene::Scene& s) { s.lights[0].diffuse = {3.0, 1.0, 0.2}; }},
+    {"saturating_light",
+     [](scene::Scene& s) {
+         s.lights[0].diffuse = {3.0, 1.0, 0.2};
+     }},
     {"rotated_model",
      [](scene::Scene& s) {
          // Turned 35° about y and moved back: normals go through the inverse transpose.
@@ -303,8 +306,11 @@ const PlaneCase plane_cases[] = {
          s.camera.eye = {0.5, -0.3, -3.0};
          s.cull = scene::Cull::none;
          s.two_sided = true;
-         s.back_material = scene::Material{.ka = {0.1, 0.1, 0.1}, .kd = {0.2, 0.7, 0.4},
-                                           .ks = {0.9, 0.3, 0.1}, .shininess = 12.0, .ke = {}};
+         s.back_material = scene::Material{.ka = {0.1, 0.1, 0.1},
+                                           .kd = {0.2, 0.7, 0.4},
+                                           .ks = {0.9, 0.3, 0.1},
+                                           .shininess = 12.0,
+                                           .ke = {}};
          s.lights[0].position = {-1.0, 1.0, -2.0, 1.0};
      }},
     {"seen_from_behind_one_sided",
@@ -346,7 +352,8 @@ TEST(ReferenceRenderer, GouraudInterpolatesVertexColoursPerspectiveOrLinear) {
     const double zs[3] = {1.0, 0.5, 0.0};
     for (double z : zs) {
         const double xy = std::sqrt(1.0 - z * z);
-        tri.normals.insert(tri.normals.end(), {static_cast<float>(xy), 0.0f, static_cast<float>(z)});
+        tri.normals.insert(tri.normals.end(),
+                           {static_cast<float>(xy), 0.0f, static_cast<float>(z)});
     }
     tri.indices = {0, 1, 2};
     scene::Scene s = small_scene(scene::Shading::gouraud);
@@ -422,8 +429,8 @@ TEST(ReferenceRenderer, TwoSidedLightsBackFacesWithFlippedNormalAndBackMaterial)
     scene::Scene s = small_scene(scene::Shading::flat);
     s.cull = scene::Cull::none;
     s.two_sided = true;
-    s.back_material = scene::Material{.ka = {}, .kd = {0.2, 0.6, 0.4}, .ks = {0.3, 0.0, 0.1},
-                                      .shininess = 4.0, .ke = {}};
+    s.back_material = scene::Material{
+        .ka = {}, .kd = {0.2, 0.6, 0.4}, .ks = {0.3, 0.0, 0.1}, .shininess = 4.0, .ke = {}};
     const RenderedImage im = renderer().render(tri, s);
     const double n_dot_l = 3.0 / std::sqrt(14.0);
     const double spec = std::pow((n_dot_l + 1.0) / std::sqrt(2.0 + 2.0 * n_dot_l), 4.0);
@@ -496,7 +503,8 @@ TEST(ReferenceRenderer, SsaaAveragesClampedSamples) {
     right_half.positions = {0, -8, 0, 8, -8, 0, 8, 8, 0, 0, 8, 0};
     right_half.indices = {0, 1, 2, 0, 2, 3};
     scene::Scene s = small_scene(scene::Shading::flat);
-    s.material = scene::Material{.ka = {}, .kd = {}, .ks = {}, .shininess = 1, .ke = {3.0, 1.0, 0.0}};
+    s.material =
+        scene::Material{.ka = {}, .kd = {}, .ks = {}, .shininess = 1, .ke = {3.0, 1.0, 0.0}};
     s.image.background = {0.0, 0.0, 1.0};
     s.ssaa = 2;
     const RenderedImage im = renderer().render(right_half, s);

@@ -12,8 +12,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -29,9 +29,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path corpus() {
-    return test::source_dir() / "tests" / "data" / "bad";
-}
+fs::path corpus() { return test::source_dir() / "tests" / "data" / "bad"; }
 
 const nlohmann::json& manifest() {
     static const nlohmann::json m = nlohmann::json::parse(test::slurp(corpus() / "expected.json"));
@@ -64,7 +62,9 @@ TEST(BadGltf, CorpusIsLargeAndUpToDate) {
 TEST(BadGltf, ValidFilesReadAsTheTetrahedron) {
     // The lecture's tetrahedron, rounded to float: the corpus' base files are correct.
     const double s2 = std::sqrt(2.0), s6 = std::sqrt(6.0);
-    const double expected[4][3] = {{0, 0, -1}, {0, 2 * s2 / 3, 1.0 / 3}, {-s6 / 3, -s2 / 3, 1.0 / 3},
+    const double expected[4][3] = {{0, 0, -1},
+                                   {0, 2 * s2 / 3, 1.0 / 3},
+                                   {-s6 / 3, -s2 / 3, 1.0 / 3},
                                    {s6 / 3, -s2 / 3, 1.0 / 3}};
     for (const auto& name : manifest()["valid"]) {
         const auto file = corpus() / name.get<std::string>();
@@ -89,7 +89,8 @@ TEST(BadGltf, EveryFileIsRejectedWithItsReason) {
         const auto file = corpus() / name;
         const auto want = expected.get<std::string>();
         const auto msg = error_of<core::IOError>([&] { io::read_gltf(file); });
-        EXPECT_NE(msg.find(want), std::string::npos) << name << ": expected '" << want << "', got: " << msg;
+        EXPECT_NE(msg.find(want), std::string::npos)
+            << name << ": expected '" << want << "', got: " << msg;
         EXPECT_NE(msg.find(file.filename().string()), std::string::npos) << name << ": " << msg;
         // summarize_gltf reads the file through the same checks; it may describe a well-formed
         // file whose geometry read_gltf cannot take (geometry/), but never crash on it.
@@ -108,7 +109,8 @@ TEST(BadScene, EveryFileIsRejectedWithItsKeyPath) {
         const auto file = corpus() / name;
         const auto want = expected.get<std::string>();
         const auto msg = error_of<core::InvalidInput>([&] { scene::read_scene(file); });
-        EXPECT_NE(msg.find(want), std::string::npos) << name << ": expected '" << want << "', got: " << msg;
+        EXPECT_NE(msg.find(want), std::string::npos)
+            << name << ": expected '" << want << "', got: " << msg;
         EXPECT_NE(msg.find(file.filename().string()), std::string::npos) << name << ": " << msg;
     }
 }
@@ -160,9 +162,9 @@ TEST(BadInputCli, RenderRejectsEveryBadSceneCleanly) {
     const auto model = (corpus() / "valid" / "tetra.glb").string();
     for (const auto& [name, expected] : manifest()["scene"].items()) {
         const auto want = expected.get<std::string>();
-        const auto r = test::run(SUBDIVKIT_EXE,
-                                 {"render", model, "--scene", (corpus() / name).string(), "-o", "out.png"},
-                                 dir, dir);
+        const auto r = test::run(
+            SUBDIVKIT_EXE,
+            {"render", model, "--scene", (corpus() / name).string(), "-o", "out.png"}, dir, dir);
         EXPECT_EQ(r.signal, 0) << name << " crashed `subdivkit render`";
         EXPECT_EQ(r.status, 2) << name << ": " << r.err;
         EXPECT_NE(r.err.find(want), std::string::npos) << name << ": " << r.err;
@@ -170,8 +172,8 @@ TEST(BadInputCli, RenderRejectsEveryBadSceneCleanly) {
     }
     // The valid scene renders: the rejections above are the defects, not the command.
     const auto ok = test::run(SUBDIVKIT_EXE,
-                              {"render", model, "--scene", (corpus() / "valid" / "scene.json").string(),
-                               "-o", "out.png"},
+                              {"render", model, "--scene",
+                               (corpus() / "valid" / "scene.json").string(), "-o", "out.png"},
                               dir, dir);
     EXPECT_EQ(ok.status, 0) << ok.err;
     EXPECT_TRUE(fs::exists(dir / "out.png"));
@@ -234,7 +236,8 @@ TEST(GltfWarnings, EachCorpusFileGivesExactlyItsWarnings) {
         // summarize_gltf reports the same warnings.
         EXPECT_EQ(codes_of(io::summarize_gltf(file).warnings), expected_codes(expected)) << name;
         // With strict, the first warning is the error, naming the file.
-        const auto msg = error_of<core::IOError>([&] { io::read_gltf(file, {.strict = true, .scene = {}}); });
+        const auto msg =
+            error_of<core::IOError>([&] { io::read_gltf(file, {.strict = true, .scene = {}}); });
         EXPECT_NE(msg.find(want), std::string::npos) << name << ": " << msg;
         EXPECT_NE(msg.find(file.filename().string()), std::string::npos) << name << ": " << msg;
         EXPECT_NE(msg.find("strict"), std::string::npos) << name << ": " << msg;
@@ -276,7 +279,8 @@ TEST(BadInputCli, InfoJsonAndStrictReportTheWarnings) {
         std::vector<std::string> codes;
         for (const auto& w : doc["warnings"]) codes.push_back(w["code"].get<std::string>());
         EXPECT_EQ(codes, expected_codes(expected)) << name;
-        EXPECT_NE(doc["warnings"][0]["message"].get<std::string>().find(want), std::string::npos) << name;
+        EXPECT_NE(doc["warnings"][0]["message"].get<std::string>().find(want), std::string::npos)
+            << name;
         EXPECT_EQ(doc["triangles"], 4) << name;
 
         const auto strict = test::run(SUBDIVKIT_EXE, {"info", "--strict", file}, dir, dir);
@@ -286,12 +290,15 @@ TEST(BadInputCli, InfoJsonAndStrictReportTheWarnings) {
 
         // render reads the file, saying what is wrong on stderr; with --strict it refuses it
         // and writes nothing.
-        const auto render = test::run(SUBDIVKIT_EXE, {"render", file, "--size", "32x32", "-o", "out.png"}, dir, dir);
+        const auto render = test::run(SUBDIVKIT_EXE,
+                                      {"render", file, "--size", "32x32", "-o", "out.png"}, dir,
+                                      dir);
         EXPECT_EQ(render.status, 0) << name << ": " << render.err;
         EXPECT_NE(render.err.find("subdivkit: warning: " + file + ": " + want), std::string::npos)
             << name << ": " << render.err;
         fs::remove(dir / "out.png");
-        const auto refused = test::run(SUBDIVKIT_EXE, {"render", "--strict", file, "-o", "out.png"}, dir, dir);
+        const auto refused = test::run(SUBDIVKIT_EXE, {"render", "--strict", file, "-o", "out.png"},
+                                       dir, dir);
         EXPECT_EQ(refused.status, 3) << name << ": " << refused.err;
         EXPECT_NE(refused.err.find(want), std::string::npos) << name << ": " << refused.err;
         EXPECT_TRUE(test::entries(dir).empty()) << name << " left a file behind";

@@ -18,21 +18,24 @@ constexpr double kPi = std::numbers::pi;
 
 // glTF's specular lobe for a light of intensity `intensity` along the normal-plane direction
 // making angle `theta_l` with N, viewed at `theta_v` (both in the same plane), F0 given.
-double gltf_specular(double roughness, double f0, double theta_l, double theta_v, double intensity) {
+double gltf_specular(double roughness, double f0, double theta_l, double theta_v,
+                     double intensity) {
     const double a = roughness * roughness, a2 = a * a;
     const double nl = std::cos(theta_l), nv = std::cos(theta_v);
     const double th = (theta_l + theta_v) / 2.0;  // H bisects L and V in the plane
     const double nh = std::cos(th), vh = std::cos((theta_l - theta_v) / 2.0);
     const double dd = nh * nh * (a2 - 1.0) + 1.0;
     const double d = a2 / (kPi * dd * dd);
-    const double v = 0.5 / (nl * std::sqrt(nv * nv * (1 - a2) + a2) + nv * std::sqrt(nl * nl * (1 - a2) + a2));
+    const double v = 0.5 / (nl * std::sqrt(nv * nv * (1 - a2) + a2) +
+                            nv * std::sqrt(nl * nl * (1 - a2) + a2));
     const double f = f0 + (1.0 - f0) * std::pow(1.0 - vh, 5.0);
     return f * d * v * intensity * nl;
 }
 
 // Our specular term for the same configuration, light of radiance 1.
 double phong_specular(double ks, double n, SpecularModel model, double theta_l, double theta_v) {
-    if (model == SpecularModel::halfway) return ks * std::pow(std::cos((theta_l + theta_v) / 2.0), n);
+    if (model == SpecularModel::halfway)
+        return ks * std::pow(std::cos((theta_l + theta_v) / 2.0), n);
     return ks * std::pow(std::cos(theta_l + theta_v), n);  // R at −theta_l, V at theta_v
 }
 
@@ -58,7 +61,8 @@ TEST(PbrMapping, HighlightPeakOfTheViewerEqualsOurs) {
             const auto p = io::phong_to_pbr(m, model);
             const auto f0 = io::pbr_f0(p);
             for (int k = 0; k < 3; ++k)
-                EXPECT_NEAR(gltf_specular(p.roughness, f0[k], 0.0, 0.0, kPi), m.ks[k], 1e-9 * m.ks[k])
+                EXPECT_NEAR(gltf_specular(p.roughness, f0[k], 0.0, 0.0, kPi), m.ks[k],
+                            1e-9 * m.ks[k])
                     << "n " << n << " channel " << k;
             EXPECT_EQ(p.metallic, 0.0);
             EXPECT_EQ(p.base_color, m.kd);
@@ -99,8 +103,12 @@ TEST(PbrMapping, PhongToPbrToPhongKeepsTheMaterial) {
         for (const double n : {16.0, 32.0, 128.0, 5000.0})
             for (const scene::Color ks : {scene::Color{0.5, 0.5, 0.5}, scene::Color{0.9, 0.2, 0.0},
                                           scene::Color{0.0, 0.0, 0.0}}) {
-                const scene::Material m{.ka = {0.3, 0.2, 0.1}, .kd = {0.7, 0.1, 0.4}, .ks = ks,
-                                        .shininess = n, .ke = {0.05, 0.0, 0.1}, .kr = {0.2, 0.2, 0.2}};
+                const scene::Material m{.ka = {0.3, 0.2, 0.1},
+                                        .kd = {0.7, 0.1, 0.4},
+                                        .ks = ks,
+                                        .shininess = n,
+                                        .ke = {0.05, 0.0, 0.1},
+                                        .kr = {0.2, 0.2, 0.2}};
                 const auto p = io::phong_to_pbr(m, model);
                 ASSERT_LT(max3(io::pbr_f0(p)), 1.0) << "a case of the F0 cap, tested below";
                 // A ks of 0 has no highlight at all (specularFactor 0) and no exponent to keep.

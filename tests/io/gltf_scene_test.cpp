@@ -21,7 +21,8 @@ namespace fs = std::filesystem;
 
 fs::path temp_dir(const std::string& name) {
     const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    auto dir = fs::temp_directory_path() / ("subdivkit_" + std::string(info->test_suite_name()) + "_" + info->name());
+    auto dir = fs::temp_directory_path() /
+               ("subdivkit_" + std::string(info->test_suite_name()) + "_" + info->name());
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir / name;
@@ -37,7 +38,8 @@ core::MeshBuffers one_triangle() {
 
 /// Writes a .gltf with write_gltf, then adds `extra` nodes (children of the scene) and the
 /// document-level keys given.
-fs::path gltf_with(const std::string& name, const nlohmann::json& nodes, const nlohmann::json& top) {
+fs::path gltf_with(const std::string& name, const nlohmann::json& nodes,
+                   const nlohmann::json& top) {
     const auto path = temp_dir(name);
     io::write_gltf(path, one_triangle());
     nlohmann::json doc;
@@ -83,7 +85,9 @@ TEST(ReadGltfScene, PunctualLightsAndCameraFollowTheirNodes) {
              {{{"type", "point"}, {"color", {1, 0.5, 0.25}}, {"intensity", 2}},
               {{"type", "directional"}},
               {{"type", "spot"}, {"spot", {{"outerConeAngle", M_PI / 6}}}}}}}}}},
-        {"cameras", {{{"type", "perspective"}, {"perspective", {{"yfov", M_PI / 4}, {"znear", 0.5}, {"zfar", 50}}}}}}};
+        {"cameras",
+         {{{"type", "perspective"},
+           {"perspective", {{"yfov", M_PI / 4}, {"znear", 0.5}, {"zfar", 50}}}}}}};
     const auto s = io::read_gltf_scene(gltf_with("l.gltf", nodes, top));
     ASSERT_EQ(s.lights.size(), 3u);
     EXPECT_EQ(s.lights[0].position, glm::dvec4(1, 2, 3, 1));

@@ -45,7 +45,8 @@ fs::path out_dir() { return test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / 
 
 /// A fresh folder for this test's files that are not meant to be valid glTF.
 fs::path scratch_dir() {
-    const fs::path dir = fs::path(SUBDIVKIT_GLTF_OUT).parent_path() / "gltf_scratch" / "io" / test::current_test_name();
+    const fs::path dir = fs::path(SUBDIVKIT_GLTF_OUT).parent_path() / "gltf_scratch" / "io" /
+                         test::current_test_name();
     std::error_code ec;
     fs::permissions(dir, fs::perms::owner_all, fs::perm_options::add, ec);
     fs::remove_all(dir);
@@ -72,7 +73,8 @@ void spill(const fs::path& path, const std::string& bytes) {
 
 std::uint32_t le32(const std::string& b, std::size_t at) {
     std::uint32_t v = 0;
-    for (int k = 3; k >= 0; --k) v = (v << 8) | static_cast<unsigned char>(b[at + static_cast<std::size_t>(k)]);
+    for (int k = 3; k >= 0; --k)
+        v = (v << 8) | static_cast<unsigned char>(b[at + static_cast<std::size_t>(k)]);
     return v;
 }
 
@@ -122,7 +124,8 @@ core::MeshBuffers grid(std::uint32_t nx, std::uint32_t ny) {
     core::MeshBuffers b;
     for (std::uint32_t j = 0; j < ny; ++j)
         for (std::uint32_t i = 0; i < nx; ++i) {
-            b.positions.insert(b.positions.end(), {static_cast<float>(i), static_cast<float>(j), 0.f});
+            b.positions.insert(b.positions.end(),
+                               {static_cast<float>(i), static_cast<float>(j), 0.f});
             b.normals.insert(b.normals.end(), {0.f, 0.f, 1.f});
         }
     for (std::uint32_t j = 0; j + 1 < ny; ++j)
@@ -182,7 +185,9 @@ TEST_P(GltfRoundTrip, ReadBackEqualsWrittenBitForBit) {
         EXPECT_GE(parsed.bin.size(), buffers[0].at("byteLength").get<std::size_t>());
         EXPECT_FALSE(fs::exists(bin));
     } else if (c.embed) {
-        EXPECT_EQ(buffers[0].at("uri").get<std::string>().rfind("data:application/octet-stream;base64,", 0), 0u);
+        EXPECT_EQ(buffers[0].at("uri").get<std::string>().rfind(
+                      "data:application/octet-stream;base64,", 0),
+                  0u);
         EXPECT_FALSE(fs::exists(bin));
     } else {
         EXPECT_TRUE(fs::exists(bin));
@@ -195,23 +200,22 @@ TEST_P(GltfRoundTrip, ReadBackEqualsWrittenBitForBit) {
     EXPECT_EQ(entries(path.parent_path()), expected);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Containers, GltfRoundTrip,
-    ::testing::Values(RoundTripCase{"sphere.glb", false, false, true},
-                      RoundTripCase{"sphere.gltf", false, false, true},
-                      RoundTripCase{"sphere.gltf", true, false, true},
-                      RoundTripCase{"flat.glb", false, true, true},
-                      RoundTripCase{"flat.gltf", false, true, true},
-                      RoundTripCase{"bare.glb", false, false, false},
-                      RoundTripCase{"bare.gltf", true, false, false},
-                      RoundTripCase{"my sphere #1.gltf", false, false, true},
-                      RoundTripCase{"UPPER.GLB", false, false, true}),
-    [](const auto& param_info) {
-        std::string n = param_info.param.file;
-        for (auto& ch : n)
-            if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-        return n + (param_info.param.embed ? "_embedded" : "");
-    });
+INSTANTIATE_TEST_SUITE_P(Containers, GltfRoundTrip,
+                         ::testing::Values(RoundTripCase{"sphere.glb", false, false, true},
+                                           RoundTripCase{"sphere.gltf", false, false, true},
+                                           RoundTripCase{"sphere.gltf", true, false, true},
+                                           RoundTripCase{"flat.glb", false, true, true},
+                                           RoundTripCase{"flat.gltf", false, true, true},
+                                           RoundTripCase{"bare.glb", false, false, false},
+                                           RoundTripCase{"bare.gltf", true, false, false},
+                                           RoundTripCase{"my sphere #1.gltf", false, false, true},
+                                           RoundTripCase{"UPPER.GLB", false, false, true}),
+                         [](const auto& param_info) {
+                             std::string n = param_info.param.file;
+                             for (auto& ch : n)
+                                 if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+                             return n + (param_info.param.embed ? "_embedded" : "");
+                         });
 
 TEST(GltfWrite, SameInputGivesIdenticalBytes) {
     const auto mesh = sphere(shapes::Base::octahedron, subdiv::Scheme::incenter, 2);
@@ -219,15 +223,15 @@ TEST(GltfWrite, SameInputGivesIdenticalBytes) {
     for (const char* ext : {".glb", ".gltf"}) {
         io::write_gltf(dir / (std::string("a") + ext), mesh);
         io::write_gltf(dir / (std::string("b") + ext), mesh);
-        EXPECT_EQ(slurp(dir / (std::string("a") + ext)),
-                  ext == std::string(".glb") ? slurp(dir / "b.glb")
-                                             : [&] {
-                                                   // The .gltf names its own sidecar; compare with
-                                                   // that one name swapped.
-                                                   auto t = slurp(dir / "b.gltf");
-                                                   t.replace(t.find("\"b.bin\""), 7, "\"a.bin\"");
-                                                   return t;
-                                               }());
+        EXPECT_EQ(
+            slurp(dir / (std::string("a") + ext)),
+            ext == std::string(".glb") ? slurp(dir / "b.glb") : [&] {
+                // The .gltf names its own sidecar; compare with
+                // that one name swapped.
+                auto t = slurp(dir / "b.gltf");
+                t.replace(t.find("\"b.bin\""), 7, "\"a.bin\"");
+                return t;
+            }());
     }
     EXPECT_EQ(slurp(dir / "a.bin"), slurp(dir / "b.bin"));
 }
@@ -238,14 +242,16 @@ TEST(GltfWrite, SameInputGivesIdenticalBytes) {
 
 TEST(GltfWrite, MinMaxAreTheWrittenFloatValues) {
     // Radius 1/3 makes every coordinate inexact in float; min/max must be the rounded values.
-    const auto mesh = sphere(shapes::Base::icosahedron, subdiv::Scheme::midpoint, 2, false, 1.0 / 3.0);
+    const auto mesh = sphere(shapes::Base::icosahedron, subdiv::Scheme::midpoint, 2, false,
+                             1.0 / 3.0);
     const fs::path path = out_dir() / "third.gltf";
     io::write_gltf(path, mesh);
     const auto doc = parse_file(path).doc;
     const auto& prim = doc.at("meshes").at(0).at("primitives").at(0);
     for (const auto& [semantic, values] :
          {std::pair{"POSITION", &mesh.positions}, std::pair{"NORMAL", &mesh.normals}}) {
-        const auto& acc = doc.at("accessors").at(prim.at("attributes").at(semantic).get<std::size_t>());
+        const auto& acc =
+            doc.at("accessors").at(prim.at("attributes").at(semantic).get<std::size_t>());
         EXPECT_EQ(acc.at("componentType"), 5126) << semantic;
         EXPECT_EQ(acc.at("type"), "VEC3") << semantic;
         EXPECT_EQ(acc.at("count").get<std::size_t>(), mesh.vertex_count()) << semantic;
@@ -314,7 +320,8 @@ TEST_P(GltfIndexWidth, Uint16OnlyWhenEveryIndexIsBelow65535) {
     ASSERT_EQ(view.at("byteLength").get<std::size_t>(), width * mesh.indices.size());
 
     // Decode the indices from the BIN chunk by hand.
-    const std::size_t at = view.value("byteOffset", std::size_t{0}) + acc.value("byteOffset", std::size_t{0});
+    const std::size_t at = view.value("byteOffset", std::size_t{0}) +
+                           acc.value("byteOffset", std::size_t{0});
     std::vector<std::uint32_t> decoded(mesh.indices.size());
     for (std::size_t i = 0; i < decoded.size(); ++i) {
         std::uint32_t v = 0;
@@ -363,13 +370,15 @@ TEST(GltfMaterial, PbrFieldsFollowTheDocumentedMapping) {
                             .shininess = 30.0,
                             .ke = {0.1, 0.2, 0.0}};
     const fs::path path = out_dir() / "pbr.gltf";
-    io::write_gltf(path, sphere(shapes::Base::tetrahedron, subdiv::Scheme::midpoint, 1), {.material = m});
+    io::write_gltf(path, sphere(shapes::Base::tetrahedron, subdiv::Scheme::midpoint, 1),
+                   {.material = m});
     const auto doc = parse_file(path).doc;
     ASSERT_EQ(doc.at("materials").size(), 1u);
     const auto& mat = doc.at("materials").at(0);
     EXPECT_EQ(doc.at("meshes").at(0).at("primitives").at(0).at("material"), 0);
     const auto& pbr = mat.at("pbrMetallicRoughness");
-    for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(pbr.at("baseColorFactor").at(k).get<double>(), m.kd[static_cast<int>(k)]);
+    for (std::size_t k = 0; k < 3; ++k)
+        EXPECT_EQ(pbr.at("baseColorFactor").at(k).get<double>(), m.kd[static_cast<int>(k)]);
     EXPECT_EQ(pbr.at("baseColorFactor").at(3).get<double>(), 1.0);
     EXPECT_EQ(pbr.at("metallicFactor").get<double>(), 0.0);
     // The mapping itself is checked against the GGX lobe in gltf_material_test.cpp; here, that
@@ -387,7 +396,8 @@ TEST(GltfMaterial, PbrFieldsFollowTheDocumentedMapping) {
         EXPECT_NEAR(spec.at("specularColorFactor").at(k).get<double>() * f0_ior,
                     4.0 * a2 * m.ks[static_cast<int>(k)], 1e-12);
         EXPECT_EQ(mat.at("emissiveFactor").at(k).get<double>(), m.ke[static_cast<int>(k)]);
-        EXPECT_EQ(mat.at("extras").at("phong").at("ka").at(k).get<double>(), m.ka[static_cast<int>(k)]);
+        EXPECT_EQ(mat.at("extras").at("phong").at("ka").at(k).get<double>(),
+                  m.ka[static_cast<int>(k)]);
     }
     EXPECT_EQ(mat.at("extras").at("phong").at("shininess").get<double>(), 30.0);
     const auto& used = doc.at("extensionsUsed");
@@ -477,7 +487,8 @@ TEST(GltfWrite, MissingFolderThrowsAndCreatesNothing) {
             io::write_gltf(dir / name, mesh);
             ADD_FAILURE() << name << " was written";
         } catch (const core::IOError& e) {
-            EXPECT_NE(std::string(e.what()).find((dir / name).string()), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find((dir / name).string()), std::string::npos)
+                << e.what();
         }
     }
     EXPECT_TRUE(entries(dir).empty());
@@ -487,7 +498,8 @@ TEST(GltfWrite, ReadOnlyFolderThrowsAndLeavesNoTemporaryFile) {
     const auto dir = scratch_dir();
     const auto mesh = sphere(shapes::Base::tetrahedron, subdiv::Scheme::midpoint, 1);
     fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
-                             fs::perms::group_exec | fs::perms::others_read | fs::perms::others_exec);
+                             fs::perms::group_exec | fs::perms::others_read |
+                             fs::perms::others_exec);
     // Root ignores permission bits, so the write runs in a child that drops to `nobody` first.
     for (const char* name : {"s.glb", "s.gltf"}) {
         const pid_t pid = fork();
@@ -498,7 +510,8 @@ TEST(GltfWrite, ReadOnlyFolderThrowsAndLeavesNoTemporaryFile) {
                 io::write_gltf(dir / name, mesh);
                 _exit(11);  // written: wrong
             } catch (const core::IOError& e) {
-                _exit(std::string(e.what()).find((dir / name).string()) != std::string::npos ? 0 : 12);
+                _exit(std::string(e.what()).find((dir / name).string()) != std::string::npos ? 0
+                                                                                             : 12);
             } catch (...) {
                 _exit(13);
             }
@@ -506,8 +519,9 @@ TEST(GltfWrite, ReadOnlyFolderThrowsAndLeavesNoTemporaryFile) {
         int status = 0;
         ASSERT_EQ(waitpid(pid, &status, 0), pid);
         ASSERT_TRUE(WIFEXITED(status));
-        EXPECT_EQ(WEXITSTATUS(status), 0) << name << " (10: cannot drop privileges, 11: written, "
-                                                     "12: message without the path, 13: other error)";
+        EXPECT_EQ(WEXITSTATUS(status), 0) << name
+                                          << " (10: cannot drop privileges, 11: written, "
+                                             "12: message without the path, 13: other error)";
     }
     EXPECT_TRUE(entries(dir).empty());
     fs::permissions(dir, fs::perms::owner_all, fs::perm_options::add);
@@ -572,14 +586,17 @@ struct HandGltf {
 
     int view(const void* data, std::size_t bytes, int target) {
         while (bin.size() % 4) bin.push_back('\0');
-        json v = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes}, {"target", target}};
+        json v = {
+            {"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", bytes}, {"target", target}};
         bin.append(static_cast<const char*>(data), bytes);
         doc["bufferViews"].push_back(v);
         return static_cast<int>(doc["bufferViews"].size() - 1);
     }
     int vec3(const std::vector<float>& xyz) {
         json acc = {{"bufferView", view(xyz.data(), 4 * xyz.size(), 34962)},
-                    {"componentType", 5126}, {"count", xyz.size() / 3}, {"type", "VEC3"}};
+                    {"componentType", 5126},
+                    {"count", xyz.size() / 3},
+                    {"type", "VEC3"}};
         std::vector<float> lo(xyz.begin(), xyz.begin() + 3), hi = lo;
         for (std::size_t i = 0; i < xyz.size(); ++i) {
             lo[i % 3] = std::min(lo[i % 3], xyz[i]);
@@ -593,8 +610,10 @@ struct HandGltf {
     /// Any accessor over `count` elements of the given bytes; `extra` merged into its JSON.
     int accessor(const void* data, std::size_t bytes, int component, const char* type,
                  std::size_t count, const json& extra = json::object()) {
-        json acc = {{"bufferView", view(data, bytes, 34962)}, {"componentType", component},
-                    {"count", count}, {"type", type}};
+        json acc = {{"bufferView", view(data, bytes, 34962)},
+                    {"componentType", component},
+                    {"count", count},
+                    {"type", type}};
         acc.update(extra);
         doc["accessors"].push_back(acc);
         return static_cast<int>(doc["accessors"].size() - 1);
@@ -602,15 +621,19 @@ struct HandGltf {
     template <class I>
     int indices(const std::vector<I>& idx) {
         json acc = {{"bufferView", view(idx.data(), sizeof(I) * idx.size(), 34963)},
-                    {"componentType", sizeof(I) == 1 ? 5121 : sizeof(I) == 2 ? 5123 : 5125},
-                    {"count", idx.size()}, {"type", "SCALAR"}};
+                    {"componentType", sizeof(I) == 1   ? 5121
+                                      : sizeof(I) == 2 ? 5123
+                                                       : 5125},
+                    {"count", idx.size()},
+                    {"type", "SCALAR"}};
         doc["accessors"].push_back(acc);
         return static_cast<int>(doc["accessors"].size() - 1);
     }
     void save(const fs::path& path) {
         while (bin.size() % 4) bin.push_back('\0');
         const auto bin_path = fs::path(path).replace_extension(".bin");
-        doc["buffers"] = json::array({{{"byteLength", bin.size()}, {"uri", bin_path.filename().string()}}});
+        doc["buffers"] =
+            json::array({{{"byteLength", bin.size()}, {"uri", bin_path.filename().string()}}});
         spill(bin_path, bin);
         spill(path, doc.dump(1));
     }
@@ -642,10 +665,10 @@ TEST(GltfRead, NodeTransformsApplyToPositionsAndNormals) {
     g.doc["meshes"] = json::array(
         {{{"primitives", json::array({{{"attributes", {{"POSITION", pos}, {"NORMAL", nor}}},
                                        {"indices", idx}}})}}});
-    g.doc["nodes"] = json::array({{{"translation", {1, 2, 3}}, {"children", {1}}},
-                                  {{"scale", {2, 1, 1}}, {"mesh", 0}},
-                                  {{"matrix", {0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}},
-                                   {"mesh", 0}}});
+    g.doc["nodes"] =
+        json::array({{{"translation", {1, 2, 3}}, {"children", {1}}},
+                     {{"scale", {2, 1, 1}}, {"mesh", 0}},
+                     {{"matrix", {0, 1, 0, 0, -1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}}, {"mesh", 0}}});
     g.doc["scenes"] = json::array({{{"nodes", {0, 2}}}});
     g.doc["scene"] = 0;
     const fs::path path = out_dir() / "transforms.gltf";
@@ -671,7 +694,8 @@ TEST(GltfRead, NodeTransformsApplyToPositionsAndNormals) {
 TEST(GltfRead, RotationQuaternionAndSceneChoice) {
     HandGltf g;
     const int pos = g.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0});
-    g.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", pos}}}}})}}});
+    g.doc["meshes"] =
+        json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", pos}}}}})}}});
     // 90° about x: (x, y, z) -> (x, −z, y). Quaternion (sin 45°, 0, 0, cos 45°).
     const double h = std::sqrt(0.5);
     g.doc["nodes"] = json::array({{{"rotation", {h, 0, 0, h}}, {"mesh", 0}}, {{"mesh", 0}}});
@@ -698,10 +722,10 @@ TEST(GltfRead, MergesTrianglePrimitivesAndSkipsOthers) {
     const int quad_idx = g.indices(std::vector<std::uint8_t>{0, 1, 2, 0, 2, 3});
     const int soup = g.vec3({0, 0, 1, 1, 0, 1, 0, 1, 1, 5, 5, 5, 6, 5, 5, 5, 6, 5});
     const int line = g.vec3({0, 0, 0, 9, 9, 9});
-    g.doc["meshes"] = json::array({{{"primitives",
-                                     json::array({{{"attributes", {{"POSITION", quad}}}, {"indices", quad_idx}},
-                                                  {{"attributes", {{"POSITION", soup}}}, {"mode", 4}},
-                                                  {{"attributes", {{"POSITION", line}}}, {"mode", 1}}})}}});
+    g.doc["meshes"] = json::array(
+        {{{"primitives", json::array({{{"attributes", {{"POSITION", quad}}}, {"indices", quad_idx}},
+                                      {{"attributes", {{"POSITION", soup}}}, {"mode", 4}},
+                                      {{"attributes", {{"POSITION", line}}}, {"mode", 1}}})}}});
     g.doc["nodes"] = json::array({{{"mesh", 0}}});
     g.doc["scenes"] = json::array({{{"nodes", {0}}}});
     const fs::path path = out_dir() / "merged.gltf";
@@ -715,7 +739,8 @@ TEST(GltfRead, MergesTrianglePrimitivesAndSkipsOthers) {
     ASSERT_EQ(read.warnings.size(), 1u);
     EXPECT_EQ(read.warnings[0].code, "PRIMITIVE_SKIPPED");
     EXPECT_NE(read.warnings[0].message.find("meshes[0].primitives[2] (nodes[0]) is lines (mode 1)"),
-              std::string::npos) << read.warnings[0].message;
+              std::string::npos)
+        << read.warnings[0].message;
     ASSERT_EQ(read.primitives.size(), 3u);
     EXPECT_TRUE(read.primitives[0].read);
     EXPECT_EQ(read.primitives[1].triangles, 2u);
@@ -739,10 +764,16 @@ TEST(GltfRead, Uint32IndicesWithByteStrideAndOffsets) {
     const std::vector<float> interleaved = {7, 7, 7, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0};
     const int v = g.view(interleaved.data(), 4 * interleaved.size(), 34962);
     g.doc["bufferViews"][static_cast<std::size_t>(v)]["byteStride"] = 16;
-    g.doc["accessors"].push_back({{"bufferView", v}, {"byteOffset", 16}, {"componentType", 5126},
-                                  {"count", 3}, {"type", "VEC3"}, {"min", {0, 0, 0}}, {"max", {1, 1, 0}}});
+    g.doc["accessors"].push_back({{"bufferView", v},
+                                  {"byteOffset", 16},
+                                  {"componentType", 5126},
+                                  {"count", 3},
+                                  {"type", "VEC3"},
+                                  {"min", {0, 0, 0}},
+                                  {"max", {1, 1, 0}}});
     const int idx = g.indices(std::vector<std::uint32_t>{2, 1, 0});
-    g.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", 0}}}, {"indices", idx}}})}}});
+    g.doc["meshes"] = json::array(
+        {{{"primitives", json::array({{{"attributes", {{"POSITION", 0}}}, {"indices", idx}}})}}});
     g.doc["nodes"] = json::array({{{"mesh", 0}}});
     g.doc["scenes"] = json::array({{{"nodes", {0}}}});
     const fs::path path = out_dir() / "strided.gltf";
@@ -772,7 +803,8 @@ void expect_read_error(const fs::path& path, const std::string& reason) {
 HandGltf one_triangle() {
     HandGltf g;
     const int pos = g.vec3({0, 0, 0, 1, 0, 0, 0, 1, 0});
-    g.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", pos}}}}})}}});
+    g.doc["meshes"] =
+        json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", pos}}}}})}}});
     g.doc["nodes"] = json::array({{{"mesh", 0}}});
     g.doc["scenes"] = json::array({{{"nodes", {0}}}});
     return g;
@@ -793,7 +825,8 @@ TEST(GltfRead, RejectsWhatItCannotRead) {
     spill(dir / "cut.glb", whole.substr(0, whole.size() / 2));
     expect_read_error(dir / "cut.glb", "not a readable glTF file");
 
-    io::write_gltf(dir / "nobin.gltf", sphere(shapes::Base::tetrahedron, subdiv::Scheme::midpoint, 1));
+    io::write_gltf(dir / "nobin.gltf",
+                   sphere(shapes::Base::tetrahedron, subdiv::Scheme::midpoint, 1));
     fs::remove(dir / "nobin.bin");
     expect_read_error(dir / "nobin.gltf", "not a readable glTF file");
 
@@ -814,7 +847,8 @@ TEST(GltfRead, RejectsWhatItCannotRead) {
     expect_read_error(dir / "vec2.gltf", "only float32 vec3");
 
     auto bad_index = one_triangle();
-    bad_index.doc["meshes"][0]["primitives"][0]["indices"] = bad_index.indices(std::vector<std::uint16_t>{0, 1, 3});
+    bad_index.doc["meshes"][0]["primitives"][0]["indices"] =
+        bad_index.indices(std::vector<std::uint16_t>{0, 1, 3});
     bad_index.save(dir / "index.gltf");
     expect_read_error(dir / "index.gltf", "index 2 is 3");
 
@@ -822,7 +856,6 @@ TEST(GltfRead, RejectsWhatItCannotRead) {
     cycle.doc["nodes"] = json::array({{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}});
     cycle.save(dir / "cycle.gltf");
     expect_read_error(dir / "cycle.gltf", "node");
-
 }
 
 TEST(GltfRead, NormalsOnSomePrimitivesOnlyAreDroppedWithAWarning) {
@@ -845,7 +878,8 @@ TEST(GltfRead, NormalsOnSomePrimitivesOnlyAreDroppedWithAWarning) {
 TEST(GltfSummary, AFileWithoutTrianglesIsEmptyNotAnError) {
     HandGltf g;
     const int line = g.vec3({0, 0, 0, 1, 2, 3});
-    g.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", line}}}, {"mode", 1}}})}}});
+    g.doc["meshes"] = json::array(
+        {{{"primitives", json::array({{{"attributes", {{"POSITION", line}}}, {"mode", 1}}})}}});
     g.doc["nodes"] = json::array({{{"mesh", 0}}});
     g.doc["scenes"] = json::array({{{"nodes", {0}}}});
     const fs::path path = out_dir() / "lines.gltf";
@@ -879,7 +913,8 @@ TEST(GltfSummary, DescribesWhatWasWritten) {
     EXPECT_EQ(s.external_bytes, 0u);
     const fs::path text = out_dir() / "summary.gltf";
     io::write_gltf(text, mesh);
-    EXPECT_EQ(io::summarize_gltf(text).external_bytes, fs::file_size(fs::path(text).replace_extension(".bin")));
+    EXPECT_EQ(io::summarize_gltf(text).external_bytes,
+              fs::file_size(fs::path(text).replace_extension(".bin")));
     // The icosahedron (0, ±1, ±φ) and its cyclic permutations has the edge from (0, 1, φ) to
     // (0, −1, φ), whose midpoint projects onto the pole (0, 0, r); likewise in every axis and
     // both directions, so the level-2 bounding box is [−r, r]³ with r = 2.
@@ -915,7 +950,8 @@ std::vector<double> normal_z(const core::MeshBuffers& m) {
         const float* a = &m.positions[3 * m.indices[3 * t]];
         const float* b = &m.positions[3 * m.indices[3 * t + 1]];
         const float* c = &m.positions[3 * m.indices[3 * t + 2]];
-        out.push_back((double{b[0]} - a[0]) * (double{c[1]} - a[1]) - (double{b[1]} - a[1]) * (double{c[0]} - a[0]));
+        out.push_back((double{b[0]} - a[0]) * (double{c[1]} - a[1]) -
+                      (double{b[1]} - a[1]) * (double{c[0]} - a[0]));
     }
     return out;
 }
@@ -933,7 +969,8 @@ TEST(GltfConformance, StripsAndFansBecomeTrianglesWithTheSpecWinding) {
     for (double z : normal_z(got)) EXPECT_GT(z, 0);
 
     // The same strip indexed backwards from a shuffled vertex order: same triangles.
-    one_primitive({0, 2, 0, 1, 1, 0, 0, 1, 0, 1, 0, 0, 0, 0, 0}, 5, {4, 3, 2, 1, 0}).save(dir / "strip_idx.gltf");
+    one_primitive({0, 2, 0, 1, 1, 0, 0, 1, 0, 1, 0, 0, 0, 0, 0}, 5, {4, 3, 2, 1, 0})
+        .save(dir / "strip_idx.gltf");
     got = io::read_gltf(dir / "strip_idx.gltf");
     EXPECT_EQ(got.indices, (std::vector<std::uint32_t>{4, 3, 2, 3, 1, 2, 2, 1, 0}));
     for (double z : normal_z(got)) EXPECT_GT(z, 0);
@@ -945,7 +982,8 @@ TEST(GltfConformance, StripsAndFansBecomeTrianglesWithTheSpecWinding) {
     for (double z : normal_z(got)) EXPECT_GT(z, 0);
 
     // Negative control: reading the strip as a list of triangles would flip every other one.
-    one_primitive({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, 4, {}).save(dir / "list.gltf");
+    one_primitive({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, 4, {})
+        .save(dir / "list.gltf");
     EXPECT_GT(normal_z(io::read_gltf(dir / "list.gltf"))[1], 0);
     std::vector<double> naive;
     for (std::size_t i = 0; i + 2 < 5; ++i) {
@@ -968,9 +1006,11 @@ TEST(GltfConformance, PointsAndLineModesAreSkippedByName) {
         const auto got = io::read_gltf_mesh(path);
         EXPECT_EQ(got.buffers.triangle_count(), 1u) << mode;
         ASSERT_EQ(got.warnings.size(), 1u) << mode;
-        EXPECT_NE(got.warnings[0].message.find("meshes[0].primitives[0] (nodes[0]) is"), std::string::npos)
+        EXPECT_NE(got.warnings[0].message.find("meshes[0].primitives[0] (nodes[0]) is"),
+                  std::string::npos)
             << got.warnings[0].message;
-        EXPECT_NE(got.warnings[0].message.find("(mode " + std::to_string(mode) + ")"), std::string::npos);
+        EXPECT_NE(got.warnings[0].message.find("(mode " + std::to_string(mode) + ")"),
+                  std::string::npos);
         EXPECT_THROW(io::read_gltf(path, {.strict = true, .scene = {}}), core::IOError) << mode;
     }
 }
@@ -986,19 +1026,29 @@ TEST(GltfConformance, SparseAccessorsReplaceTheirElements) {
     const int v_at = g.view(at.data(), at.size(), 0);
     const int v_values = g.view(values.data(), 4 * values.size(), 0);
     for (auto& v : g.doc["bufferViews"]) v.erase("target");
-    g.doc["accessors"].push_back({{"bufferView", v_dense}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"},
-                                  {"min", {0, 0, 0}}, {"max", {1, 1, 0}},
-                                  {"sparse", {{"count", 2}, {"indices", {{"bufferView", v_at}, {"componentType", 5121}}},
-                                              {"values", {{"bufferView", v_values}}}}}});
+    g.doc["accessors"].push_back({{"bufferView", v_dense},
+                                  {"componentType", 5126},
+                                  {"count", 4},
+                                  {"type", "VEC3"},
+                                  {"min", {0, 0, 0}},
+                                  {"max", {1, 1, 0}},
+                                  {"sparse",
+                                   {{"count", 2},
+                                    {"indices", {{"bufferView", v_at}, {"componentType", 5121}}},
+                                    {"values", {{"bufferView", v_values}}}}}});
     const std::vector<std::uint16_t> n_at = {0, 1, 2, 3};
     const std::vector<float> n_values = {0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1};
     const int v_nat = g.view(n_at.data(), 2 * n_at.size(), 0);
     const int v_nval = g.view(n_values.data(), 4 * n_values.size(), 0);
     g.doc["bufferViews"][static_cast<std::size_t>(v_nat)].erase("target");
     g.doc["bufferViews"][static_cast<std::size_t>(v_nval)].erase("target");
-    g.doc["accessors"].push_back({{"componentType", 5126}, {"count", 4}, {"type", "VEC3"},
-                                  {"sparse", {{"count", 4}, {"indices", {{"bufferView", v_nat}, {"componentType", 5123}}},
-                                              {"values", {{"bufferView", v_nval}, {"byteOffset", 0}}}}}});
+    g.doc["accessors"].push_back({{"componentType", 5126},
+                                  {"count", 4},
+                                  {"type", "VEC3"},
+                                  {"sparse",
+                                   {{"count", 4},
+                                    {"indices", {{"bufferView", v_nat}, {"componentType", 5123}}},
+                                    {"values", {{"bufferView", v_nval}, {"byteOffset", 0}}}}}});
     // Indices 0 1 2 0 0 0, sparse: elements 4, 5 become 2, 3.
     const std::vector<std::uint16_t> idx = {0, 1, 2, 0, 0, 0};
     const std::vector<std::uint32_t> i_at = {4, 5};
@@ -1006,12 +1056,19 @@ TEST(GltfConformance, SparseAccessorsReplaceTheirElements) {
     const int v_idx = g.view(idx.data(), 2 * idx.size(), 0);
     const int v_iat = g.view(i_at.data(), 4 * i_at.size(), 0);
     const int v_ival = g.view(i_val.data(), 2 * i_val.size(), 0);
-    for (int v : {v_idx, v_iat, v_ival}) g.doc["bufferViews"][static_cast<std::size_t>(v)].erase("target");
-    g.doc["accessors"].push_back({{"bufferView", v_idx}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"},
-                                  {"sparse", {{"count", 2}, {"indices", {{"bufferView", v_iat}, {"componentType", 5125}}},
-                                              {"values", {{"bufferView", v_ival}}}}}});
-    g.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}},
-                                                                 {"indices", 2}}})}}});
+    for (int v : {v_idx, v_iat, v_ival})
+        g.doc["bufferViews"][static_cast<std::size_t>(v)].erase("target");
+    g.doc["accessors"].push_back({{"bufferView", v_idx},
+                                  {"componentType", 5123},
+                                  {"count", 6},
+                                  {"type", "SCALAR"},
+                                  {"sparse",
+                                   {{"count", 2},
+                                    {"indices", {{"bufferView", v_iat}, {"componentType", 5125}}},
+                                    {"values", {{"bufferView", v_ival}}}}}});
+    g.doc["meshes"] = json::array(
+        {{{"primitives",
+           json::array({{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}, {"indices", 2}}})}}});
     g.doc["nodes"] = json::array({{{"mesh", 0}}});
     g.doc["scenes"] = json::array({{{"nodes", {0}}}});
     const auto path = scratch_dir() / "sparse.gltf";
@@ -1035,21 +1092,30 @@ TEST(GltfConformance, SparseAccessorsReplaceTheirElements) {
 // normals, uint16 normalized positions; min/max in the stored integers.
 TEST(GltfConformance, QuantizedAndNormalizedAttributes) {
     HandGltf g;
-    const std::vector<std::int16_t> pos = {0, 0, 0, 0, 100, 0, 0, 0, 0, 100, 0, 0, 0, 100, 0, 0};  // stride 8
+    const std::vector<std::int16_t> pos = {0, 0,   0, 0, 100, 0,   0, 0,
+                                           0, 100, 0, 0, 0,   100, 0, 0};  // stride 8
     const int v = g.view(pos.data(), 2 * pos.size(), 34962);
     g.doc["bufferViews"][static_cast<std::size_t>(v)]["byteStride"] = 8;
-    g.doc["accessors"].push_back({{"bufferView", v}, {"componentType", 5122}, {"count", 3}, {"type", "VEC3"},
-                                  {"min", {0, 0, 0}}, {"max", {100, 100, 0}}});
+    g.doc["accessors"].push_back({{"bufferView", v},
+                                  {"componentType", 5122},
+                                  {"count", 3},
+                                  {"type", "VEC3"},
+                                  {"min", {0, 0, 0}},
+                                  {"max", {100, 100, 0}}});
     const std::vector<std::int8_t> nor = {0, 0, 127, 0, -128, 0, 0, 0, 0, 127, 0, 0};  // stride 4
     const int vn = g.view(nor.data(), nor.size(), 34962);
     g.doc["bufferViews"][static_cast<std::size_t>(vn)]["byteStride"] = 4;
-    g.doc["accessors"].push_back({{"bufferView", vn}, {"componentType", 5120}, {"normalized", true},
-                                  {"count", 3}, {"type", "VEC3"}});
+    g.doc["accessors"].push_back({{"bufferView", vn},
+                                  {"componentType", 5120},
+                                  {"normalized", true},
+                                  {"count", 3},
+                                  {"type", "VEC3"}});
     const std::vector<std::uint16_t> upos = {0, 0, 0, 65535, 0, 0, 0, 65535, 0};
     g.accessor(upos.data(), 2 * upos.size(), 5123, "VEC3", 3,
                {{"normalized", true}, {"min", {0, 0, 0}}, {"max", {65535, 65535, 0}}});
-    g.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}},
-                                                                {{"attributes", {{"POSITION", 2}}}}})}}});
+    g.doc["meshes"] = json::array(
+        {{{"primitives", json::array({{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}}},
+                                      {{"attributes", {{"POSITION", 2}}}}})}}});
     g.doc["nodes"] = json::array({{{"mesh", 0}, {"scale", {0.01, 0.01, 0.01}}}});
     g.doc["scenes"] = json::array({{{"nodes", {0}}}});
     g.doc["extensionsUsed"] = {"KHR_mesh_quantization"};
@@ -1092,7 +1158,8 @@ TEST(GltfConformance, SceneIndexChoosesAScene) {
         io::read_gltf(path, {.strict = false, .scene = 2});
         ADD_FAILURE() << "scene 2 was read";
     } catch (const core::InvalidInput& e) {
-        EXPECT_NE(std::string(e.what()).find("scene 2 does not exist (the file has 2 scenes)"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("scene 2 does not exist (the file has 2 scenes)"),
+                  std::string::npos)
             << e.what();
     }
 }
@@ -1102,14 +1169,15 @@ TEST(GltfConformance, SceneIndexChoosesAScene) {
 TEST(GltfConformance, MorphTargetsTakeTheirDefaultWeights) {
     HandGltf g;
     const int base = g.vec3({0, 0, 0, 1, 0, 0, 0.5f, 0.5f, 0});
-    const int t0 = g.vec3({0, 0, 0, 0, 0, 0, 0, 1, 0});   // moves the apex up by 1
-    const int t1 = g.vec3({0, 0, 0, 1, 0, 0, 0, 0, 0});   // moves the second vertex right by 1
+    const int t0 = g.vec3({0, 0, 0, 0, 0, 0, 0, 1, 0});  // moves the apex up by 1
+    const int t1 = g.vec3({0, 0, 0, 1, 0, 0, 0, 0, 0});  // moves the second vertex right by 1
     const int nor = g.vec3({0, 0, 1, 0, 0, 1, 0, 0, 1});
-    const int dn = g.vec3({1, 0, 0, 1, 0, 0, 1, 0, 0});   // tilts the normals towards +x
-    g.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", base}, {"NORMAL", nor}}},
-                                                                 {"targets", json::array({{{"POSITION", t0}, {"NORMAL", dn}},
-                                                                                          {{"POSITION", t1}}})}}})},
-                                    {"weights", {0.5, 0.5}}}});
+    const int dn = g.vec3({1, 0, 0, 1, 0, 0, 1, 0, 0});  // tilts the normals towards +x
+    g.doc["meshes"] = json::array(
+        {{{"primitives", json::array({{{"attributes", {{"POSITION", base}, {"NORMAL", nor}}},
+                                       {"targets", json::array({{{"POSITION", t0}, {"NORMAL", dn}},
+                                                                {{"POSITION", t1}}})}}})},
+          {"weights", {0.5, 0.5}}}});
     g.doc["nodes"] = json::array({{{"mesh", 0}}});
     g.doc["scenes"] = json::array({{{"nodes", {0}}}});
     const auto path = scratch_dir() / "morph.gltf";
@@ -1134,7 +1202,8 @@ TEST(GltfConformance, MorphTargetsTakeTheirDefaultWeights) {
 
 TEST(GltfConformance, SkinsAreNotAppliedAndSaySo) {
     auto g = one_primitive({0, 0, 0, 1, 0, 0, 0, 1, 0}, 4);
-    g.doc["nodes"] = json::array({{{"mesh", 0}, {"skin", 0}, {"translation", {0, 0, 2}}}, json::object()});
+    g.doc["nodes"] =
+        json::array({{{"mesh", 0}, {"skin", 0}, {"translation", {0, 0, 2}}}, json::object()});
     g.doc["scenes"] = json::array({{{"nodes", {0, 1}}}});
     g.doc["skins"] = json::array({{{"joints", {1}}}});
     const auto path = scratch_dir() / "skin.gltf";
@@ -1142,7 +1211,8 @@ TEST(GltfConformance, SkinsAreNotAppliedAndSaySo) {
     const auto got = io::read_gltf_mesh(path);
     ASSERT_EQ(got.warnings.size(), 1u);
     EXPECT_EQ(got.warnings[0].code, "SKIN_NOT_APPLIED");
-    EXPECT_NE(got.warnings[0].message.find("nodes[0] has skins[0]"), std::string::npos) << got.warnings[0].message;
+    EXPECT_NE(got.warnings[0].message.find("nodes[0] has skins[0]"), std::string::npos)
+        << got.warnings[0].message;
     EXPECT_EQ(got.buffers.positions[2], 2.0f);
 }
 
@@ -1158,8 +1228,8 @@ TEST(GltfConformance, CompressionIsRefusedOtherRequiredExtensionsAreListed) {
     auto g = one_primitive({0, 0, 0, 1, 0, 0, 0, 1, 0}, 4);
     g.doc["extensionsUsed"] = {"KHR_texture_transform", "KHR_materials_unlit"};
     g.doc["extensionsRequired"] = {"KHR_texture_transform"};
-    g.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = g.accessor(
-        std::vector<float>{0, 0, 1, 0, 0, 1}.data(), 24, 5126, "VEC2", 3);
+    g.doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] =
+        g.accessor(std::vector<float>{0, 0, 1, 0, 0, 1}.data(), 24, 5126, "VEC2", 3);
     g.save(dir / "texture_transform.gltf");
     const auto s = io::summarize_gltf(dir / "texture_transform.gltf");
     EXPECT_EQ(s.triangles, 1u);

@@ -50,7 +50,8 @@ std::map<std::string, nlohmann::json> three_read(const std::vector<std::string>&
     std::vector<std::string> args{(test::source_dir() / "tools" / "three_reference.mjs").string()};
     args.insert(args.end(), files.begin(), files.end());
     const auto r = test::run(SUBDIVKIT_NODE_EXE, args, dir, dir);
-    EXPECT_EQ(r.status, 0) << "three_reference.mjs failed (tools/setup.sh --tests installs three): " << r.err;
+    EXPECT_EQ(r.status, 0) << "three_reference.mjs failed (tools/setup.sh --tests installs three): "
+                           << r.err;
     std::map<std::string, nlohmann::json> out;
     std::istringstream lines(r.out);
     for (std::string line; std::getline(lines, line);) {
@@ -74,7 +75,8 @@ TEST(KhronosSamples, CorpusIsCompleteAndSmall) {
     for (const auto& [name, entry] : models().items()) {
         ASSERT_TRUE(fs::exists(khronos() / name)) << name;
         bytes += fs::file_size(khronos() / name);
-        for (const char* key : {"source", "commit", "licence"}) EXPECT_TRUE(entry.contains(key)) << name << key;
+        for (const char* key : {"source", "commit", "licence"})
+            EXPECT_TRUE(entry.contains(key)) << name << key;
     }
     EXPECT_LT(bytes, 2u << 20);
 }
@@ -125,10 +127,12 @@ TEST(KhronosSamples, WarningsAreExactlyTheListedOnes) {
     for (const auto& [name, entry] : models().items()) {
         const auto got = io::read_gltf_mesh(khronos() / name);
         const auto& want = entry["warnings"];
-        ASSERT_EQ(got.warnings.size(), want.size()) << name << (got.warnings.empty() ? "" : ": " + got.warnings[0].message);
+        ASSERT_EQ(got.warnings.size(), want.size())
+            << name << (got.warnings.empty() ? "" : ": " + got.warnings[0].message);
         for (std::size_t i = 0; i < want.size(); ++i) {
             EXPECT_EQ(got.warnings[i].code, want[i][0].get<std::string>()) << name << " " << i;
-            EXPECT_NE(got.warnings[i].message.find(want[i][1].get<std::string>()), std::string::npos)
+            EXPECT_NE(got.warnings[i].message.find(want[i][1].get<std::string>()),
+                      std::string::npos)
                 << name << " " << i << ": " << got.warnings[i].message;
         }
     }
@@ -177,7 +181,8 @@ std::size_t covered_pixels(const raster::Image& image, std::size_t* border = nul
             const auto* p = &image.rgb[static_cast<std::size_t>(3 * (y * image.width + x))];
             if (p[0] || p[1] || p[2]) {
                 ++covered;
-                if (border && (x == 0 || y == 0 || x == image.width - 1 || y == image.height - 1)) ++*border;
+                if (border && (x == 0 || y == 0 || x == image.width - 1 || y == image.height - 1))
+                    ++*border;
             }
         }
     return covered;
@@ -185,11 +190,13 @@ std::size_t covered_pixels(const raster::Image& image, std::size_t* border = nul
 
 /// Pixels where some channel differs by more than 16 of 255.
 std::size_t pixels_apart(const raster::Image& a, const raster::Image& b) {
-    if (a.width != b.width || a.height != b.height) return static_cast<std::size_t>(a.width * a.height);
+    if (a.width != b.width || a.height != b.height)
+        return static_cast<std::size_t>(a.width * a.height);
     std::size_t n = 0;
     for (std::size_t i = 0; i < a.rgb.size(); i += 3) {
         bool apart = false;
-        for (std::size_t k = 0; k < 3; ++k) apart = apart || std::abs(int{a.rgb[i + k]} - int{b.rgb[i + k]}) > 16;
+        for (std::size_t k = 0; k < 3; ++k)
+            apart = apart || std::abs(int{a.rgb[i + k]} - int{b.rgb[i + k]}) > 16;
         n += apart;
     }
     return n;
@@ -255,10 +262,12 @@ TEST(GltfCamera, AnAspectRatioOtherThanTheImagesIsNotStretched) {
     core::MeshBuffers square;
     square.positions = {-0.5f, -0.5f, 0, 0.5f, -0.5f, 0, 0.5f, 0.5f, 0, -0.5f, 0.5f, 0};
     square.indices = {0, 1, 2, 0, 2, 3};
-    io::write_gltf(dir / "square.gltf", square, {.material = scene::Material{}, .embed_buffers = true});
+    io::write_gltf(dir / "square.gltf", square,
+                   {.material = scene::Material{}, .embed_buffers = true});
     auto doc = nlohmann::json::parse(test::slurp(dir / "square.gltf"));
-    doc["cameras"] = {{{"type", "perspective"},
-                       {"perspective", {{"aspectRatio", 1.5}, {"yfov", 0.6}, {"znear", 0.1}, {"zfar", 10}}}}};
+    doc["cameras"] = {
+        {{"type", "perspective"},
+         {"perspective", {{"aspectRatio", 1.5}, {"yfov", 0.6}, {"znear", 0.1}, {"zfar", 10}}}}};
     doc["nodes"].push_back({{"camera", 0}, {"translation", {0, 0, 3}}});
     doc["scenes"][0]["nodes"].push_back(1);
     std::ofstream(dir / "square.gltf") << doc.dump();
@@ -274,7 +283,8 @@ TEST(GltfCamera, AnAspectRatioOtherThanTheImagesIsNotStretched) {
         for (int y = 0; y < 64; ++y)
             for (int x = 0; x < 64; ++x)
                 if (image.rgb[static_cast<std::size_t>(3 * (y * 64 + x))]) {
-                    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+                    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y),
+                    y1 = std::max(y1, y);
                 }
         return static_cast<double>(x1 - x0 + 1) / (y1 - y0 + 1);
     };
@@ -282,7 +292,8 @@ TEST(GltfCamera, AnAspectRatioOtherThanTheImagesIsNotStretched) {
     fitted.image.width = fitted.image.height = 64;
     const auto note = io::fit_gltf_camera_aspect(fitted, base.camera.aspect);
     ASSERT_TRUE(note.has_value());
-    EXPECT_NE(note->find("aspectRatio 1.5 differs from the image's 64x64"), std::string::npos) << *note;
+    EXPECT_NE(note->find("aspectRatio 1.5 differs from the image's 64x64"), std::string::npos)
+        << *note;
     EXPECT_FALSE(fitted.camera.aspect.has_value());
     EXPECT_NEAR(silhouette(fitted), 1.0, 0.05);
     EXPECT_NEAR(silhouette(base), 1 / 1.5, 0.05);  // negative control: stretched
@@ -307,10 +318,12 @@ std::size_t boundary_edges(const core::MeshBuffers& m) {
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> uses;
     for (std::size_t t = 0; t < m.triangle_count(); ++t)
         for (int k = 0; k < 3; ++k) {
-            auto a = m.indices[3 * t + static_cast<std::size_t>(k)], b = m.indices[3 * t + static_cast<std::size_t>((k + 1) % 3)];
+            auto a = m.indices[3 * t + static_cast<std::size_t>(k)],
+                 b = m.indices[3 * t + static_cast<std::size_t>((k + 1) % 3)];
             ++uses[{std::min(a, b), std::max(a, b)}];
         }
-    return static_cast<std::size_t>(std::count_if(uses.begin(), uses.end(), [](const auto& u) { return u.second == 1; }));
+    return static_cast<std::size_t>(std::count_if(uses.begin(), uses.end(),
+                                                  [](const auto& u) { return u.second == 1; }));
 }
 
 }  // namespace
@@ -320,7 +333,9 @@ TEST(SubdivideCli, BoxStaysClosedWithFourToTheNTriangles) {
     const auto box = (khronos() / "Box.gltf").string();
     for (int levels : {1, 2, 3}) {
         const auto out = "box" + std::to_string(levels) + ".glb";
-        const auto r = test::run(SUBDIVKIT_EXE, {"subdivide", box, "--levels", std::to_string(levels), "-o", out}, dir, dir);
+        const auto r = test::run(SUBDIVKIT_EXE,
+                                 {"subdivide", box, "--levels", std::to_string(levels), "-o", out},
+                                 dir, dir);
         ASSERT_EQ(r.status, 0) << r.err;
         EXPECT_NE(r.out.find("closed"), std::string::npos) << r.out;
         const auto got = io::read_gltf(dir / out);
@@ -329,11 +344,15 @@ TEST(SubdivideCli, BoxStaysClosedWithFourToTheNTriangles) {
         EXPECT_TRUE(got.has_normals());
     }
     // Projected onto a sphere of radius 0.8: every vertex on it (to float rounding).
-    auto r = test::run(SUBDIVKIT_EXE, {"subdivide", box, "--levels", "3", "--project", "sphere:0,0,0,0.8", "-o", "ball.gltf"}, dir, dir);
+    auto r = test::run(SUBDIVKIT_EXE,
+                       {"subdivide", box, "--levels", "3", "--project", "sphere:0,0,0,0.8", "-o",
+                        "ball.gltf"},
+                       dir, dir);
     ASSERT_EQ(r.status, 0) << r.err;
     const auto ball = io::read_gltf(dir / "ball.gltf");
     for (std::size_t v = 0; v < ball.vertex_count(); ++v) {
-        const double x = ball.positions[3 * v], y = ball.positions[3 * v + 1], z = ball.positions[3 * v + 2];
+        const double x = ball.positions[3 * v], y = ball.positions[3 * v + 1],
+                     z = ball.positions[3 * v + 2];
         const double len = std::sqrt(x * x + y * y + z * z);
         // The box's corners (radius √3/2 ≈ 0.866) are old vertices and never move.
         if (std::abs(len - std::sqrt(0.75)) > 1e-6) {
@@ -342,14 +361,20 @@ TEST(SubdivideCli, BoxStaysClosedWithFourToTheNTriangles) {
     }
     // 1→3 and √3: 3^N.
     for (const char* scheme : {"centroid", "incenter", "sqrt3"}) {
-        r = test::run(SUBDIVKIT_EXE, {"subdivide", box, "--scheme", scheme, "--levels", "2", "-o", std::string(scheme) + ".glb"}, dir, dir);
+        r = test::run(SUBDIVKIT_EXE,
+                      {"subdivide", box, "--scheme", scheme, "--levels", "2", "-o",
+                       std::string(scheme) + ".glb"},
+                      dir, dir);
         ASSERT_EQ(r.status, 0) << r.err;
         const auto got = io::read_gltf(dir / (std::string(scheme) + ".glb"));
         EXPECT_EQ(got.triangle_count(), 12u * 9u) << scheme;
         EXPECT_EQ(boundary_edges(got), 0u) << scheme;
     }
     // Negative control of the closedness check: an open model stays open.
-    r = test::run(SUBDIVKIT_EXE, {"subdivide", (khronos() / "TriangleWithoutIndices.gltf").string(), "-o", "open.glb"}, dir, dir);
+    r = test::run(SUBDIVKIT_EXE,
+                  {"subdivide", (khronos() / "TriangleWithoutIndices.gltf").string(), "-o",
+                   "open.glb"},
+                  dir, dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(boundary_edges(io::read_gltf(dir / "open.glb")), 6u);  // 3 sides, each halved
 }
@@ -358,8 +383,9 @@ TEST(SubdivideCli, BadRequestsExitTwoAndWriteNothing) {
     const auto dir = test::test_dir("subdivide_bad");
     const auto box = (khronos() / "Box.gltf").string();
     const std::vector<std::vector<std::string>> bad = {
-        {"--scheme", "loop"}, {"--levels", "-1"}, {"--levels", "30"}, {"--project", "sphere:1,2"},
-        {"--project", "cube"}, {"--normals", "magic"}, {"--scene-index", "4"}};
+        {"--scheme", "loop"},        {"--levels", "-1"},    {"--levels", "30"},
+        {"--project", "sphere:1,2"}, {"--project", "cube"}, {"--normals", "magic"},
+        {"--scene-index", "4"}};
     for (const auto& extra : bad) {
         std::vector<std::string> args{"subdivide", box, "-o", "out.glb"};
         args.insert(args.end(), extra.begin(), extra.end());
@@ -368,7 +394,8 @@ TEST(SubdivideCli, BadRequestsExitTwoAndWriteNothing) {
         EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
         EXPECT_TRUE(test::entries(dir).empty()) << extra[0];
     }
-    const auto r = test::run(SUBDIVKIT_EXE, {"subdivide", "missing.glb", "-o", "out.glb"}, dir, dir);
+    const auto r = test::run(SUBDIVKIT_EXE, {"subdivide", "missing.glb", "-o", "out.glb"}, dir,
+                             dir);
     EXPECT_EQ(r.status, 3) << r.err;
     EXPECT_TRUE(test::entries(dir).empty());
 }
@@ -380,8 +407,10 @@ TEST(SubdivideCli, BadRequestsExitTwoAndWriteNothing) {
 namespace {
 
 /// The values of attribute `name` of triangle t's corners (width 2 or more; the first two).
-std::array<std::array<double, 2>, 3> corner_uvs(const core::MeshBuffers& m, const std::string& name, std::size_t t) {
-    const auto it = std::find_if(m.attributes.begin(), m.attributes.end(), [&](const auto& a) { return a.name == name; });
+std::array<std::array<double, 2>, 3> corner_uvs(const core::MeshBuffers& m, const std::string& name,
+                                                std::size_t t) {
+    const auto it = std::find_if(m.attributes.begin(), m.attributes.end(),
+                                 [&](const auto& a) { return a.name == name; });
     EXPECT_NE(it, m.attributes.end()) << name;
     std::array<std::array<double, 2>, 3> out{};
     if (it == m.attributes.end()) return out;
@@ -392,20 +421,23 @@ std::array<std::array<double, 2>, 3> corner_uvs(const core::MeshBuffers& m, cons
     return out;
 }
 
-double cross2(const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c) {
+double cross2(const std::array<double, 2>& a, const std::array<double, 2>& b,
+              const std::array<double, 2>& c) {
     return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
 }
 
 /// Corners of `out` whose UV lies outside the UV triangle of their source face (t / fan) of
 /// `in`, to float rounding.
-std::size_t uvs_outside_source(const core::MeshBuffers& in, const core::MeshBuffers& out, std::size_t fan) {
+std::size_t uvs_outside_source(const core::MeshBuffers& in, const core::MeshBuffers& out,
+                               std::size_t fan) {
     std::size_t bad = 0;
     for (std::size_t t = 0; t < out.triangle_count(); ++t) {
         const auto hull = corner_uvs(in, "TEXCOORD_0", t / fan);
         const double s = cross2(hull[0], hull[1], hull[2]) >= 0 ? 1.0 : -1.0;
         for (const auto& p : corner_uvs(out, "TEXCOORD_0", t)) {
             bool inside = true;
-            for (int k = 0; k < 3; ++k) inside = inside && s * cross2(hull[k], hull[(k + 1) % 3], p) >= -1e-6;
+            for (int k = 0; k < 3; ++k)
+                inside = inside && s * cross2(hull[k], hull[(k + 1) % 3], p) >= -1e-6;
             bad += !inside;
         }
     }
@@ -417,7 +449,8 @@ std::size_t welded_boundary_edges(const core::MeshBuffers& m) {
     std::map<std::array<float, 3>, std::uint32_t> ids;
     core::MeshBuffers w;
     for (auto v : m.indices) {
-        const std::array<float, 3> p{m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]};
+        const std::array<float, 3> p{m.positions[3 * v], m.positions[3 * v + 1],
+                                     m.positions[3 * v + 2]};
         w.indices.push_back(ids.emplace(p, static_cast<std::uint32_t>(ids.size())).first->second);
     }
     return boundary_edges(w);
@@ -438,8 +471,10 @@ TEST(SubdivideCli, TexturedBoxKeepsItsUvSeams) {
     for (const auto& [scheme, fan_base] : {std::pair{"midpoint", 4u}, std::pair{"incenter", 3u}}) {
         for (int levels : {1, 2}) {
             const auto out = std::string(scheme) + std::to_string(levels) + ".glb";
-            const auto r = test::run(SUBDIVKIT_EXE, {"subdivide", file.string(), "--scheme", scheme, "--levels",
-                                                     std::to_string(levels), "--normals", "keep", "-o", out}, dir, dir);
+            const auto r = test::run(SUBDIVKIT_EXE,
+                                     {"subdivide", file.string(), "--scheme", scheme, "--levels",
+                                      std::to_string(levels), "--normals", "keep", "-o", out},
+                                     dir, dir);
             ASSERT_EQ(r.status, 0) << r.err;
             EXPECT_NE(r.out.find("per corner: NORMAL, TEXCOORD_0"), std::string::npos) << r.out;
             const auto got = io::read_gltf(dir / out);
@@ -449,7 +484,8 @@ TEST(SubdivideCli, TexturedBoxKeepsItsUvSeams) {
             EXPECT_EQ(uvs_outside_source(in, got, fan), 0u) << out;
             // Kept normals: a cube's sides stay flat, so every normal is one of the six axes.
             for (std::size_t i = 0; i < got.normals.size(); ++i)
-                EXPECT_TRUE(got.normals[i] == 0.0f || std::abs(got.normals[i]) == 1.0f) << out << " " << i;
+                EXPECT_TRUE(got.normals[i] == 0.0f || std::abs(got.normals[i]) == 1.0f)
+                    << out << " " << i;
         }
     }
 }
@@ -462,8 +498,9 @@ TEST(SubdivideCli, VertexColoursStayTheLinearFunctionTheyWere) {
     const auto file = khronos() / "BoxVertexColors.gltf";
     for (const char* scheme : {"midpoint", "centroid", "sqrt3"}) {
         const auto out = std::string(scheme) + ".gltf";
-        const auto r = test::run(SUBDIVKIT_EXE, {"subdivide", file.string(), "--scheme", scheme, "--levels", "2", "-o", out},
-                                 dir, dir);
+        const auto r = test::run(
+            SUBDIVKIT_EXE,
+            {"subdivide", file.string(), "--scheme", scheme, "--levels", "2", "-o", out}, dir, dir);
         ASSERT_EQ(r.status, 0) << r.err;
         const auto got = io::read_gltf(dir / out);
         ASSERT_EQ(got.attributes.size(), 1u);
@@ -472,7 +509,8 @@ TEST(SubdivideCli, VertexColoursStayTheLinearFunctionTheyWere) {
         ASSERT_EQ(c.width, 3u);
         std::size_t off = 0;
         for (std::size_t v = 0; v < got.vertex_count(); ++v)
-            for (std::size_t k = 0; k < 3; ++k) off += std::abs(c.values[3 * v + k] - got.positions[3 * v + k]) > 1e-6f;
+            for (std::size_t k = 0; k < 3; ++k)
+                off += std::abs(c.values[3 * v + k] - got.positions[3 * v + k]) > 1e-6f;
         EXPECT_EQ(off, 0u) << scheme;
         EXPECT_EQ(welded_boundary_edges(got), 0u) << scheme;
     }
@@ -488,7 +526,8 @@ TEST(GltfRoundTrip, EverySampleModelComesBackBitForBit) {
     // The written files are under SUBDIVKIT_GLTF_OUT, which the Khronos validator checks.
     const auto dir = test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "round_trip");
     const auto same_bits = [](const std::vector<float>& a, const std::vector<float>& b) {
-        return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+        return a.size() == b.size() &&
+               (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
     };
     std::size_t with_attributes = 0;
     for (const auto& [name, entry] : models().items()) {
@@ -497,7 +536,8 @@ TEST(GltfRoundTrip, EverySampleModelComesBackBitForBit) {
         for (const char* ext : {".glb", ".gltf"}) {
             const auto out = dir / (fs::path(name).stem().string() + ext);
             io::write_gltf(out, first, {.material = scene::Material{}});
-            const auto again = io::read_gltf_mesh(out, {.strict = true, .scene = std::nullopt}).buffers;
+            const auto again =
+                io::read_gltf_mesh(out, {.strict = true, .scene = std::nullopt}).buffers;
             EXPECT_TRUE(same_bits(first.positions, again.positions)) << out;
             EXPECT_TRUE(same_bits(first.normals, again.normals)) << out;
             EXPECT_EQ(first.indices, again.indices) << out;
@@ -505,7 +545,8 @@ TEST(GltfRoundTrip, EverySampleModelComesBackBitForBit) {
             for (std::size_t a = 0; a < first.attributes.size(); ++a) {
                 EXPECT_EQ(first.attributes[a].name, again.attributes[a].name) << out;
                 EXPECT_EQ(first.attributes[a].width, again.attributes[a].width) << out;
-                EXPECT_TRUE(same_bits(first.attributes[a].values, again.attributes[a].values)) << out << " " << a;
+                EXPECT_TRUE(same_bits(first.attributes[a].values, again.attributes[a].values))
+                    << out << " " << a;
             }
         }
     }
@@ -522,10 +563,13 @@ TEST(GltfRoundTrip, NormalizedAndQuantizedAttributesAreRead) {
     io::write_gltf(dir / "t.gltf", tri, {.material = std::nullopt, .embed_buffers = true});
     auto doc = nlohmann::json::parse(test::slurp(dir / "t.gltf"));
     // Extra data appended to buffer 0 as a second buffer (data URI).
-    const unsigned char bytes[] = {255, 0, 51, 255, 0, 255, 0, 128, 0, 0, 255, 0,   // uint8 rgba ×3
-                                   0xFF, 0xFF, 0, 0, 0, 0x80, 0, 0, 0xFF, 0xFF, 0, 0,  // uint16 uv ×3
-                                   0, 0};                                              // padding
-    static constexpr char b64[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const unsigned char bytes[] = {255,  0,    51,   255,  0,   255,
+                                   0,    128,  0,    0,    255, 0,  // uint8 rgba ×3
+                                   0xFF, 0xFF, 0,    0,    0,   0x80,
+                                   0,    0,    0xFF, 0xFF, 0,   0,  // uint16 uv ×3
+                                   0,    0};                        // padding
+    static constexpr char b64[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string enc;
     for (std::size_t i = 0; i < sizeof bytes; i += 3) {
         const unsigned n = (bytes[i] << 16) | ((i + 1 < sizeof bytes ? bytes[i + 1] : 0) << 8) |
@@ -535,13 +579,22 @@ TEST(GltfRoundTrip, NormalizedAndQuantizedAttributesAreRead) {
         enc += i + 1 < sizeof bytes ? b64[(n >> 6) & 63] : '=';
         enc += i + 2 < sizeof bytes ? b64[n & 63] : '=';
     }
-    doc["buffers"].push_back({{"byteLength", sizeof bytes}, {"uri", "data:application/octet-stream;base64," + enc}});
+    doc["buffers"].push_back({{"byteLength", sizeof bytes},
+                              {"uri", "data:application/octet-stream;base64," + enc}});
     const int buffer = static_cast<int>(doc["buffers"].size()) - 1;
     doc["bufferViews"].push_back({{"buffer", buffer}, {"byteOffset", 0}, {"byteLength", 12}});
     doc["bufferViews"].push_back({{"buffer", buffer}, {"byteOffset", 12}, {"byteLength", 12}});
     const int view = static_cast<int>(doc["bufferViews"].size()) - 2;
-    doc["accessors"].push_back({{"bufferView", view}, {"componentType", 5121}, {"normalized", true}, {"count", 3}, {"type", "VEC4"}});
-    doc["accessors"].push_back({{"bufferView", view + 1}, {"componentType", 5123}, {"normalized", true}, {"count", 3}, {"type", "VEC2"}});
+    doc["accessors"].push_back({{"bufferView", view},
+                                {"componentType", 5121},
+                                {"normalized", true},
+                                {"count", 3},
+                                {"type", "VEC4"}});
+    doc["accessors"].push_back({{"bufferView", view + 1},
+                                {"componentType", 5123},
+                                {"normalized", true},
+                                {"count", 3},
+                                {"type", "VEC2"}});
     const int acc = static_cast<int>(doc["accessors"].size()) - 2;
     doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = acc;
     doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_0"] = acc + 1;
@@ -550,10 +603,12 @@ TEST(GltfRoundTrip, NormalizedAndQuantizedAttributesAreRead) {
     ASSERT_EQ(got.attributes.size(), 2u);
     EXPECT_EQ(got.attributes[0].name, "COLOR_0");  // the file's name order
     EXPECT_EQ(got.attributes[0].width, 4u);
-    EXPECT_EQ(got.attributes[0].values, (std::vector<float>{1.0f, 0.0f, 51 / 255.0f, 1.0f, 0.0f, 1.0f, 0.0f,
-                                                            128 / 255.0f, 0.0f, 0.0f, 1.0f, 0.0f}));
+    EXPECT_EQ(got.attributes[0].values,
+              (std::vector<float>{1.0f, 0.0f, 51 / 255.0f, 1.0f, 0.0f, 1.0f, 0.0f, 128 / 255.0f,
+                                  0.0f, 0.0f, 1.0f, 0.0f}));
     EXPECT_EQ(got.attributes[1].name, "TEXCOORD_0");
-    EXPECT_EQ(got.attributes[1].values, (std::vector<float>{1.0f, 0.0f, 0x8000 / 65535.0f, 0.0f, 1.0f, 0.0f}));
+    EXPECT_EQ(got.attributes[1].values,
+              (std::vector<float>{1.0f, 0.0f, 0x8000 / 65535.0f, 0.0f, 1.0f, 0.0f}));
     // A colour of non-normalized integers is refused, naming the accessor.
     doc["accessors"][static_cast<std::size_t>(acc)]["normalized"] = false;
     std::ofstream(dir / "bad.gltf") << doc.dump();
@@ -561,7 +616,8 @@ TEST(GltfRoundTrip, NormalizedAndQuantizedAttributesAreRead) {
         (void)io::read_gltf(dir / "bad.gltf");
         ADD_FAILURE() << "accepted a non-normalized uint8 colour";
     } catch (const core::IOError& e) {
-        EXPECT_NE(std::string(e.what()).find("colours must be float32 or normalized uint8/uint16"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("colours must be float32 or normalized uint8/uint16"),
+                  std::string::npos)
             << e.what();
     }
 }
@@ -596,8 +652,11 @@ TEST(GltfMaterials, EachPrimitiveIsDrawnWithItsOwnMaterial) {
     green["material"] = 1;
     prim["material"] = 0;
     doc["meshes"][0]["primitives"].push_back(green);
-    doc["materials"] = {{{"name", "red"}, {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}, {"metallicFactor", 0}}}},
-                        {{"name", "green"}, {"pbrMetallicRoughness", {{"baseColorFactor", {0, 1, 0, 1}}, {"metallicFactor", 0}}}}};
+    doc["materials"] = {
+        {{"name", "red"},
+         {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}, {"metallicFactor", 0}}}},
+        {{"name", "green"},
+         {"pbrMetallicRoughness", {{"baseColorFactor", {0, 1, 0, 1}}, {"metallicFactor", 0}}}}};
     std::ofstream(dir / "two.gltf") << doc.dump();
 
     const auto file = dir / "two.gltf";
@@ -631,9 +690,13 @@ TEST(GltfMaterials, EachPrimitiveIsDrawnWithItsOwnMaterial) {
     EXPECT_GE(red, 200);
     EXPECT_EQ(green_px, 0);
     // One material: no split (the merged mesh says it all).
-    EXPECT_TRUE(io::gltf_material_objects(khronos() / "Box.gltf", io::read_gltf_mesh(khronos() / "Box.gltf"), s).empty());
+    EXPECT_TRUE(io::gltf_material_objects(khronos() / "Box.gltf",
+                                          io::read_gltf_mesh(khronos() / "Box.gltf"), s)
+                    .empty());
     // The CLI draws the two as two objects.
-    const auto r = test::run(SUBDIVKIT_EXE, {"render", file.string(), "--size", "32x32", "-o", "two.png"}, dir, dir);
+    const auto r = test::run(SUBDIVKIT_EXE,
+                             {"render", file.string(), "--size", "32x32", "-o", "two.png"}, dir,
+                             dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("2 object(s)"), std::string::npos) << r.out;
 }

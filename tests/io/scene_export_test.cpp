@@ -3,15 +3,15 @@
 // format maps them, and our reader renders it back to the scene's own image. The files go to
 // SUBDIVKIT_GLTF_OUT, which the Khronos validator checks (ctest gltf_validate).
 
+#include "subdivkit/render/scene_export.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf.h"
 #include "subdivkit/io/gltf_scene.h"
-#include "subdivkit/render/scene_export.h"
 #include "subdivkit/render/scene_render.h"
 #include "subdivkit/scene/scene.h"
 
-#include <gtest/gtest.h>
 #include "support/test_dirs.h"
+#include <gtest/gtest.h>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
@@ -42,8 +42,8 @@ fs::path out_dir() {
 }
 
 struct Diff {
-    int max = 0;                // largest channel difference, 8-bit levels
-    std::size_t pixels = 0;     // pixels with any channel differing
+    int max = 0;             // largest channel difference, 8-bit levels
+    std::size_t pixels = 0;  // pixels with any channel differing
 };
 
 Diff compare(const raster::Image& a, const raster::Image& b) {
@@ -52,11 +52,13 @@ Diff compare(const raster::Image& a, const raster::Image& b) {
     Diff d;
     for (std::size_t p = 0; p + 2 < std::min(a.rgb.size(), b.rgb.size()); p += 3) {
         int m = 0;
-        for (std::size_t k = 0; k < 3; ++k) m = std::max(m, std::abs(int{a.rgb[p + k]} - int{b.rgb[p + k]}));
+        for (std::size_t k = 0; k < 3; ++k)
+            m = std::max(m, std::abs(int{a.rgb[p + k]} - int{b.rgb[p + k]}));
         d.max = std::max(d.max, m);
         d.pixels += m > 0 ? 1 : 0;
     }
-    std::printf("  measured: worst channel %d levels, %zu of %d pixels differ\n", d.max, d.pixels, a.width * a.height);
+    std::printf("  measured: worst channel %d levels, %zu of %d pixels differ\n", d.max, d.pixels,
+                a.width * a.height);
     return d;
 }
 
@@ -82,7 +84,8 @@ struct RoundTrip {
     scene::Scene read;
 };
 
-RoundTrip round_trip(const scene::Scene& s, const fs::path& path, const core::MeshBuffers* model = nullptr) {
+RoundTrip round_trip(const scene::Scene& s, const fs::path& path,
+                     const core::MeshBuffers* model = nullptr) {
     RoundTrip r;
     r.direct = render::render_scene(s, model);
     render::export_gltf(path, s, model);
@@ -93,11 +96,15 @@ RoundTrip round_trip(const scene::Scene& s, const fs::path& path, const core::Me
 
 TEST(SceneExport, ExampleScenesRenderBackToTheSameImage) {
     for (const char* name : {"shadow_floor", "mirror_spheres", "schemes_spotlight"}) {
-        const auto s = small(scene::read_scene(test::source_dir() / "data/scenes/objects" / (std::string(name) + ".json")), 96, 64);
+        const auto s = small(scene::read_scene(test::source_dir() / "data/scenes/objects" /
+                                               (std::string(name) + ".json")),
+                             96, 64);
         for (const auto method : {scene::Method::raytrace, scene::Method::raster}) {
             auto m = s;
             m.method = method;
-            const auto r = round_trip(m, out_dir() / (std::string(name) + "_" + std::string(scene::to_string(method)) + ".glb"));
+            const auto r = round_trip(m,
+                                      out_dir() / (std::string(name) + "_" +
+                                                   std::string(scene::to_string(method)) + ".glb"));
             ASSERT_EQ(r.read.objects.size(), s.objects.size());
             EXPECT_EQ(r.read.method, method);
             const Diff d = compare(r.direct, r.back);
@@ -134,7 +141,8 @@ scene::Scene transformed_scene() {
     s.lights = {point, spot, sun};
     scene::SceneObject ball;
     ball.geometry = scene::SphereGeometry{.level = 3, .center = {0.5, 0.0, 0.0}, .radius = 0.8};
-    ball.model_matrix = glm::scale(glm::translate(glm::dmat4(1.0), {-0.6, 0.2, 0.0}), {1.0, 1.3, 1.0});
+    ball.model_matrix = glm::scale(glm::translate(glm::dmat4(1.0), {-0.6, 0.2, 0.0}),
+                                   {1.0, 1.3, 1.0});
     ball.material.kd = {0.8, 0.3, 0.2};
     ball.material.kr = {0.3, 0.3, 0.3};
     ball.key_path = "objects[0]";
@@ -146,7 +154,8 @@ scene::Scene transformed_scene() {
     sheared.back_material = scene::Material{.kd = {0.9, 0.9, 0.1}};
     sheared.key_path = "objects[1]";
     scene::SceneObject floor;
-    floor.geometry = scene::QuadGeometry{{glm::dvec3(-4, -1, 4), glm::dvec3(4, -1, 4), glm::dvec3(4, -1, -4), glm::dvec3(-4, -1, -4)}};
+    floor.geometry = scene::QuadGeometry{{glm::dvec3(-4, -1, 4), glm::dvec3(4, -1, 4),
+                                          glm::dvec3(4, -1, -4), glm::dvec3(-4, -1, -4)}};
     floor.subdivisions = 4;
     floor.material.ks = {0.0, 0.0, 0.0};
     floor.key_path = "objects[2]";
@@ -171,7 +180,8 @@ TEST(SceneExport, TransformsLightsAndCameraSurviveTheRoundTrip) {
     // Negative control: the same file with one node moved by 0.05 renders visibly differently,
     // so the comparison above can fail.
     auto moved = r.read;
-    moved.objects[0].model_matrix = glm::translate(glm::dmat4(1.0), {0.05, 0.0, 0.0}) * moved.objects[0].model_matrix;
+    moved.objects[0].model_matrix = glm::translate(glm::dmat4(1.0), {0.05, 0.0, 0.0}) *
+                                    moved.objects[0].model_matrix;
     const Diff control = compare(r.direct, render::render_scene(moved));
     EXPECT_GT(control.pixels, 20u);
     EXPECT_GT(control.max, 20);
@@ -195,7 +205,8 @@ TEST(SceneExport, TheGltfHoldsWhatTheFormatMaps) {
     const glm::dmat4 m = s.model_matrix * s.objects[0].model_matrix;
     const auto& n0 = doc.at("nodes").at(0);
     for (int c = 0; c < 4; ++c)
-        for (int k = 0; k < 4; ++k) EXPECT_NEAR(n0.at("matrix").at(c * 4 + k).get<double>(), m[c][k], 1e-15);
+        for (int k = 0; k < 4; ++k)
+            EXPECT_NEAR(n0.at("matrix").at(c * 4 + k).get<double>(), m[c][k], 1e-15);
     EXPECT_FALSE(doc.at("nodes").at(1).contains("matrix")) << "the shear is baked";
     // The camera.
     const auto& cam = doc.at("cameras").at(0).at("perspective");
@@ -217,13 +228,15 @@ TEST(SceneExport, TheGltfHoldsWhatTheFormatMaps) {
     EXPECT_NEAR(lights.at(1).at("color").at(2).get<double>(), 0.4 / 0.6, 1e-15);
     const auto& sun = doc.at("nodes").at(6).at("matrix");
     const glm::dvec3 towards = glm::normalize(glm::dvec3(-1.0, 1.0, 2.0));
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(sun.at(8 + k).get<double>(), towards[k], 1e-12);  // +Z column
+    for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(sun.at(8 + k).get<double>(), towards[k], 1e-12);  // +Z column
     const auto& spot_node = doc.at("nodes").at(5).at("matrix");
     EXPECT_NEAR(spot_node.at(12).get<double>(), -1.0, 1e-15);
     EXPECT_NEAR(spot_node.at(13).get<double>(), 2.5, 1e-15);
     // The notes name what glTF approximates.
     const auto has = [&](const std::string& what) {
-        return std::any_of(notes.begin(), notes.end(), [&](const std::string& n) { return n.find(what) != std::string::npos; });
+        return std::any_of(notes.begin(), notes.end(),
+                           [&](const std::string& n) { return n.find(what) != std::string::npos; });
     };
     EXPECT_TRUE(has("lights[0]: attenuation"));
     EXPECT_TRUE(has("lights[1]: spot_exponent"));
@@ -256,7 +269,8 @@ TEST(SceneExport, BadInputThrowsAndWritesNothing) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     scene::Scene s;
-    EXPECT_THROW(render::export_gltf(dir / "none.glb", s), core::InvalidInput);  // nothing to export
+    EXPECT_THROW(render::export_gltf(dir / "none.glb", s),
+                 core::InvalidInput);  // nothing to export
     s.objects.push_back(object(scene::SphereGeometry{.level = 1}, "objects[0]"));
     EXPECT_THROW(render::export_gltf(dir / "scene.obj", s), core::InvalidInput);
     s.objects.push_back(object(scene::MeshGeometry{dir / "missing.glb", nullptr}, "objects[1]"));

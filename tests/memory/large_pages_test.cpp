@@ -22,7 +22,8 @@ long huge_kb_at(const void* p) {
     bool inside = false;
     while (std::getline(in, line)) {
         unsigned long lo = 0, hi = 0;
-        if (std::sscanf(line.c_str(), "%lx-%lx ", &lo, &hi) == 2 && line.find(':') > line.find('-')) {
+        if (std::sscanf(line.c_str(), "%lx-%lx ", &lo, &hi) == 2 &&
+            line.find(':') > line.find('-')) {
             inside = lo <= at && at < hi;
             continue;
         }

@@ -54,8 +54,10 @@ const SurfaceMesh& fine_sphere() {
 double cgal_two_sided(const core::TriMesh& mesh) {
     const SurfaceMesh sm = to_cgal(mesh);
     const auto np = PMP::parameters::number_of_points_per_area_unit(3000);
-    const double a = PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(sm, fine_sphere(), np);
-    const double b = PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(fine_sphere(), sm, np);
+    const double a = PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(sm, fine_sphere(),
+                                                                               np);
+    const double b = PMP::approximate_Hausdorff_distance<CGAL::Sequential_tag>(fine_sphere(), sm,
+                                                                               np);
     return std::max(a, b);
 }
 
@@ -88,11 +90,12 @@ TEST_P(HausdorffAgainstCgalMesh, AgreesOnTheSphere) {
 
 INSTANTIATE_TEST_SUITE_P(
     BaseSolidsAndRefinedSpheres, HausdorffAgainstCgalMesh,
-    testing::Values(MeshCase{"tetrahedron", shapes::Base::tetrahedron, subdiv::Scheme::midpoint, 0},
-                    MeshCase{"octahedron", shapes::Base::octahedron, subdiv::Scheme::midpoint, 0},
-                    MeshCase{"icosahedron", shapes::Base::icosahedron, subdiv::Scheme::midpoint, 0},
-                    MeshCase{"tetrahedron_incenter_3", shapes::Base::tetrahedron, subdiv::Scheme::incenter, 3},
-                    MeshCase{"octahedron_midpoint_2", shapes::Base::octahedron, subdiv::Scheme::midpoint, 2}),
+    testing::Values(
+        MeshCase{"tetrahedron", shapes::Base::tetrahedron, subdiv::Scheme::midpoint, 0},
+        MeshCase{"octahedron", shapes::Base::octahedron, subdiv::Scheme::midpoint, 0},
+        MeshCase{"icosahedron", shapes::Base::icosahedron, subdiv::Scheme::midpoint, 0},
+        MeshCase{"tetrahedron_incenter_3", shapes::Base::tetrahedron, subdiv::Scheme::incenter, 3},
+        MeshCase{"octahedron_midpoint_2", shapes::Base::octahedron, subdiv::Scheme::midpoint, 2}),
     [](const testing::TestParamInfo<MeshCase>& p) { return std::string(p.param.name); });
 
 // A mesh that is not a sphere output: the cube [−0.8, 0.8]³ crosses the unit sphere (its

@@ -106,7 +106,8 @@ TEST(NormalError, CountsZeroNormalsAsUndefinedAndRejectsBadInput) {
     EXPECT_EQ(s.undefined, 1u);
     EXPECT_LT(s.max, 1e-15);
     normals.pop_back();
-    EXPECT_THROW(metrics::vertex_normal_error(mesh, normals, core::unit_sphere()), core::InvalidInput);
+    EXPECT_THROW(metrics::vertex_normal_error(mesh, normals, core::unit_sphere()),
+                 core::InvalidInput);
     normals.push_back(Vec3(1, 0, 0));
     EXPECT_THROW(metrics::interpolated_normal_error(mesh, normals, core::unit_sphere(), 0),
                  core::InvalidInput);

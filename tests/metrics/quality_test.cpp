@@ -10,8 +10,8 @@
 #include <numbers>
 
 using namespace subdivkit;
-using metrics::Triangle;
 using core::Vec3;
+using metrics::Triangle;
 
 TEST(TriangleShape, EquilateralIsOne) {
     const Triangle t{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, std::sqrt(3.0) / 2, 0)};

@@ -12,9 +12,9 @@
 #include <random>
 
 using namespace subdivkit;
+using core::Vec3;
 using metrics::SurfaceDeviation;
 using metrics::Triangle;
-using core::Vec3;
 
 namespace {
 
@@ -80,7 +80,8 @@ TEST(TriangleDeviation, MatchesDenseSamplingOnRandomTriangles) {
         const core::Sphere s{random_point(rng, 1.5), 0.3 + std::abs(random_point(rng, 1)[0])};
         const auto exact = metrics::distance_range(s.center, t);
         const auto sampled = sampled_range(s.center, t, n);
-        const double h = std::max({(t[1] - t[0]).norm(), (t[2] - t[1]).norm(), (t[0] - t[2]).norm()}) / n;
+        const double h =
+            std::max({(t[1] - t[0]).norm(), (t[2] - t[1]).norm(), (t[0] - t[2]).norm()}) / n;
         // The exact range contains the sampled one, and is at most one lattice step wider.
         EXPECT_LE(exact.nearest, sampled.nearest + 1e-14) << trial;
         EXPECT_GE(exact.nearest, sampled.nearest - h) << trial;
@@ -109,15 +110,17 @@ class BaseSolid : public ::testing::TestWithParam<SolidCase> {};
 // 1 − inradius, area and volume follow from the edge length a.
 INSTANTIATE_TEST_SUITE_P(
     ClosedForms, BaseSolid,
-    ::testing::Values(
-        SolidCase{shapes::Base::tetrahedron, 2.0 / 3.0, 8.0 / std::sqrt(3.0), 8.0 * std::sqrt(3.0) / 27.0},
-        SolidCase{shapes::Base::octahedron, 1.0 - 1.0 / std::sqrt(3.0), 4.0 * std::sqrt(3.0), 4.0 / 3.0},
-        [] {
-            const double a = 4.0 / std::sqrt(10.0 + 2.0 * std::sqrt(5.0));
-            return SolidCase{shapes::Base::icosahedron,
-                             1.0 - std::sqrt((5.0 + 2.0 * std::sqrt(5.0)) / 15.0),
-                             5.0 * std::sqrt(3.0) * a * a, 5.0 * (3.0 + std::sqrt(5.0)) * a * a * a / 12.0};
-        }()));
+    ::testing::Values(SolidCase{shapes::Base::tetrahedron, 2.0 / 3.0, 8.0 / std::sqrt(3.0),
+                                8.0 * std::sqrt(3.0) / 27.0},
+                      SolidCase{shapes::Base::octahedron, 1.0 - 1.0 / std::sqrt(3.0),
+                                4.0 * std::sqrt(3.0), 4.0 / 3.0},
+                      [] {
+                          const double a = 4.0 / std::sqrt(10.0 + 2.0 * std::sqrt(5.0));
+                          return SolidCase{shapes::Base::icosahedron,
+                                           1.0 - std::sqrt((5.0 + 2.0 * std::sqrt(5.0)) / 15.0),
+                                           5.0 * std::sqrt(3.0) * a * a,
+                                           5.0 * (3.0 + std::sqrt(5.0)) * a * a * a / 12.0};
+                      }()));
 
 TEST_P(BaseSolid, DeviationAreaAndVolumeAreExact) {
     const auto& c = GetParam();
@@ -144,8 +147,10 @@ SurfaceDeviation midpoint_rule(const Triangle& t, const core::Sphere& s, int n) 
     for (int i = 0; i < n; ++i)
         for (int j = 0; i + j < n; ++j)
             for (int flip = 0; flip < (i + j + 1 < n ? 2 : 1); ++flip) {
-                const double u = (i + (flip ? 2.0 : 1.0) / 3.0) / n, v = (j + (flip ? 2.0 : 1.0) / 3.0) / n;
-                const double dev = ((1 - u - v) * t[0] + u * t[1] + v * t[2] - s.center).norm() - s.radius;
+                const double u = (i + (flip ? 2.0 : 1.0) / 3.0) / n,
+                             v = (j + (flip ? 2.0 : 1.0) / 3.0) / n;
+                const double dev = ((1 - u - v) * t[0] + u * t[1] + v * t[2] - s.center).norm() -
+                                   s.radius;
                 sum_abs += std::abs(dev);
                 sum_sq += dev * dev;
                 ++count;
@@ -184,7 +189,8 @@ TEST(SphereError, RotatedAndTranslatedSphereMeasuresTheSame) {
     const auto at_origin = metrics::sphere_error(mesh, core::unit_sphere());
     const Vec3 axis = Vec3(1, 2, 3).normalized(), shift(5, -7, 11);
     auto moved = mesh;
-    for (auto v : moved.vertices()) moved.set_point(v, rigid(mesh.point(v) * 2.5, axis, 0.7, shift));
+    for (auto v : moved.vertices())
+        moved.set_point(v, rigid(mesh.point(v) * 2.5, axis, 0.7, shift));
     const auto e = metrics::sphere_error(moved, {shift, 2.5});
     EXPECT_NEAR(e.max_vertex_deviation, 0.0, 1e-13);
     EXPECT_NEAR(e.max_deviation, 2.5 * at_origin.max_deviation, 1e-13);
@@ -242,7 +248,8 @@ TEST(Hausdorff, TreeSearchAgreesWithBruteForce) {
     const double golden = pi * (3.0 - std::sqrt(5.0));
     for (int i = 0; i < 500; ++i) {
         const double z = 1.0 - (2.0 * i + 1.0) / 500, rho = std::sqrt(1 - z * z);
-        const Vec3 q = s.center + 1.3 * Vec3(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
+        const Vec3 q = s.center +
+                       1.3 * Vec3(rho * std::cos(golden * i), rho * std::sin(golden * i), z);
         worst = std::max(worst, metrics::distance_to_triangles(q, tris));
     }
     EXPECT_GE(h.sphere_to_mesh, worst - 1e-15);

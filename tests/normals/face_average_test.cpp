@@ -37,12 +37,14 @@ TEST(FaceNormals, RightTriangleFacesPlusZ) {
 TEST(VertexNormals, FlatPatchGivesPlusZForEveryWeighting) {
     const auto m = test::grid_patch<core::TriMesh>();
     for (auto w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max})
-        for (const auto& n : normals::vertex_normals(m, w)) EXPECT_NEAR((n - OpenMesh::Vec3d(0, 0, 1)).norm(), 0, 1e-15);
+        for (const auto& n : normals::vertex_normals(m, w))
+            EXPECT_NEAR((n - OpenMesh::Vec3d(0, 0, 1)).norm(), 0, 1e-15);
 }
 
 // On a symmetric solid every vertex sees its faces symmetrically: all weightings are exact.
 TEST(VertexNormals, RegularSolidsAreExactForEveryWeighting) {
-    for (auto b : {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron}) {
+    for (auto b :
+         {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron}) {
         const auto m = shapes::make_solid(b);
         for (auto w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max}) {
             const auto n = normals::vertex_normals(m, w);
@@ -96,7 +98,8 @@ TEST(VertexNormals, MaxWeightsExactForRandomNeighboursOnASphere) {
     for (int i = 0; i < k; ++i) {
         const double phi = 2 * M_PI * (i + 0.5 + jitter(rng)) / k, th = polar(rng);
         ring.push_back(m.add_vertex(c + OpenMesh::Vec3d(std::sin(th) * std::cos(phi),
-                                                        std::sin(th) * std::sin(phi), std::cos(th))));
+                                                        std::sin(th) * std::sin(phi),
+                                                        std::cos(th))));
     }
     for (int i = 0; i < k; ++i) m.add_face(apex, ring[i], ring[(i + 1) % k]);
     const auto n = normals::vertex_normals(m, Weighting::max);

@@ -44,7 +44,8 @@ constexpr const char* furnace = R"({"lights": [], "image": {"width": 24, "height
     "objects": [{"box": {"min": [-1,-1,-1], "max": [1,1,1]}, "inward": true, "subdivisions": 2}]})";
 
 TEST(RadiosityCli, WritesAValidUnlitGltfAndAPreview) {
-    const auto dir = fs::absolute(subdivkit::test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "radiosity"));
+    const auto dir =
+        fs::absolute(subdivkit::test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "radiosity"));
     std::ofstream(dir / "room.json") << furnace;
     const auto r = cli({"radiosity", "room.json", "-o", "lit.gltf", "--preview", "lit.png"}, dir);
     ASSERT_EQ(r.status, 0) << r.err;
@@ -54,11 +55,13 @@ TEST(RadiosityCli, WritesAValidUnlitGltfAndAPreview) {
     const auto& prim = doc.at("meshes").at(std::size_t{0}).at("primitives").at(std::size_t{0});
     ASSERT_TRUE(prim.at("attributes").contains("COLOR_0"));
     const auto& colors = doc.at("accessors").at(prim.at("attributes").at("COLOR_0").get<int>());
-    EXPECT_EQ(colors.at("count"), doc.at("accessors").at(prim.at("attributes").at("POSITION").get<int>()).at("count"));
+    EXPECT_EQ(colors.at("count"),
+              doc.at("accessors").at(prim.at("attributes").at("POSITION").get<int>()).at("count"));
     // The furnace: every vertex B = e / (1 − ρ) = 0.4.
     EXPECT_NEAR(colors.at("min").at(std::size_t{0}).get<double>(), 0.4, 1e-4);
     EXPECT_NEAR(colors.at("max").at(std::size_t{0}).get<double>(), 0.4, 1e-4);
-    EXPECT_TRUE(doc.at("materials").at(std::size_t{0}).at("extensions").contains("KHR_materials_unlit"));
+    EXPECT_TRUE(
+        doc.at("materials").at(std::size_t{0}).at("extensions").contains("KHR_materials_unlit"));
     const auto used = doc.at("extensionsUsed").get<std::vector<std::string>>();
     EXPECT_NE(std::find(used.begin(), used.end(), "KHR_materials_unlit"), used.end());
     EXPECT_EQ(subdivkit::io::read_gltf(dir / "lit.gltf").triangle_count(), 48u);
@@ -66,7 +69,8 @@ TEST(RadiosityCli, WritesAValidUnlitGltfAndAPreview) {
     EXPECT_EQ(png.width, 24);
     for (const auto p : png.rgb) ASSERT_EQ(p, 102);  // round(255 · 0.4)
     // The same image by render --scene with the method overridden.
-    const auto r2 = cli({"render", "--scene", "room.json", "--method", "radiosity", "-o", "render.png"}, dir);
+    const auto r2 =
+        cli({"render", "--scene", "room.json", "--method", "radiosity", "-o", "render.png"}, dir);
     ASSERT_EQ(r2.status, 0) << r2.err;
     EXPECT_NE(r2.out.find("method radiosity"), std::string::npos) << r2.out;
     EXPECT_EQ(subdivkit::raster::read_png(dir / "render.png").rgb, png.rgb);
@@ -77,16 +81,21 @@ TEST(RadiosityCli, WritesAValidUnlitGltfAndAPreview) {
 // material turned into MeshBasicMaterial by KHR_materials_unlit. Control: the same room
 // exported lit (render --export-gltf), which three.js must read with neither.
 TEST(RadiosityCli, ThreeJsLoadsTheBakedGlbUnlitWithItsColours) {
-    const auto dir = fs::absolute(subdivkit::test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "radiosity_glb"));
+    const auto dir = fs::absolute(subdivkit::test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) /
+                                                                  "radiosity_glb"));
     std::ofstream(dir / "room.json") << furnace;
     const auto r = cli({"radiosity", "room.json", "-o", "lit.glb"}, dir);
     ASSERT_EQ(r.status, 0) << r.err;
-    const auto lit = cli({"render", "--scene", "room.json", "-o", "lit.png", "--export-gltf", "plain.glb"}, dir);
+    const auto lit =
+        cli({"render", "--scene", "room.json", "-o", "lit.png", "--export-gltf", "plain.glb"}, dir);
     ASSERT_EQ(lit.status, 0) << lit.err;
     const auto three = subdivkit::test::run(
         SUBDIVKIT_NODE_EXE,
-        {(subdivkit::test::source_dir() / "tools" / "three_reference.mjs").string(), "lit.glb", "plain.glb"}, dir, dir);
-    ASSERT_EQ(three.status, 0) << "three_reference.mjs failed (tools/setup.sh --tests installs three): " << three.err;
+        {(subdivkit::test::source_dir() / "tools" / "three_reference.mjs").string(), "lit.glb",
+         "plain.glb"},
+        dir, dir);
+    ASSERT_EQ(three.status, 0)
+        << "three_reference.mjs failed (tools/setup.sh --tests installs three): " << three.err;
     std::istringstream lines(three.out);
     std::string line;
     ASSERT_TRUE(std::getline(lines, line));
@@ -107,18 +116,25 @@ TEST(RadiosityCli, ThreeJsLoadsTheBakedGlbUnlitWithItsColours) {
 }
 
 TEST(RadiosityCli, BadInputIsOneLineWithExitTwoAndNoOutput) {
-    const auto dir = fs::absolute(subdivkit::test::fresh_test_dir(fs::current_path() / "work" / "radiosity_cli"));
+    const auto dir = fs::absolute(subdivkit::test::fresh_test_dir(fs::current_path() / "work" /
+                                                                  "radiosity_cli"));
     struct Case {
         const char* json;
         std::vector<std::string> extra;
         const char* message;
     };
     const Case cases[] = {
-        {R"({"objects": [{"sphere": {}, "material": {"kd": [1.5, 0, 0]}}]})", {}, "objects[0].material.kd"},
-        {R"({"objects": [{"sphere": {"level": 8}}]})", {"--memory-budget", "16"}, "memory budget of 16 MiB"},
+        {R"({"objects": [{"sphere": {}, "material": {"kd": [1.5, 0, 0]}}]})",
+         {},
+         "objects[0].material.kd"},
+        {R"({"objects": [{"sphere": {"level": 8}}]})",
+         {"--memory-budget", "16"},
+         "memory budget of 16 MiB"},
         {R"({"radiosity": {"rays": 0}, "objects": [{"sphere": {}}]})", {}, "radiosity.rays"},
         {R"({"radiosity": {"max_iterations": 3}, "lights": [], "objects": [{"box": {}, "inward": true,
-            "material": {"kd": [1, 1, 1], "ke": [1, 1, 1]}}]})", {}, "residual is still"},
+            "material": {"kd": [1, 1, 1], "ke": [1, 1, 1]}}]})",
+         {},
+         "residual is still"},
         {R"({"lights": []})", {}, "nothing to solve"},
         {R"({"objects": [{"sphere": {}}]})", {"--memory-budget", "-1"}, "--memory-budget"},
     };
@@ -138,8 +154,10 @@ TEST(RadiosityCli, BadInputIsOneLineWithExitTwoAndNoOutput) {
 }
 
 TEST(RadiosityCli, TheExampleRoomRenders) {
-    const auto dir = fs::absolute(subdivkit::test::fresh_test_dir(fs::current_path() / "work" / "radiosity_room"));
-    const fs::path scene = subdivkit::test::source_dir() / "data/scenes/objects/radiosity_room.json";
+    const auto dir = fs::absolute(subdivkit::test::fresh_test_dir(fs::current_path() / "work" /
+                                                                  "radiosity_room"));
+    const fs::path scene = subdivkit::test::source_dir() /
+                           "data/scenes/objects/radiosity_room.json";
     // Smaller than the gallery's: the same room at a quarter of the patches and a small image.
     std::ifstream scene_file(scene);
     auto doc = nlohmann::json::parse(scene_file);

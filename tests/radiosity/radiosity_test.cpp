@@ -51,7 +51,9 @@ double perpendicular_rectangles(double w, double h, double l) {
     const double a = (1 + w2) * (1 + h2) / (1 + w2 + h2);
     const double b = std::pow(w2 * (1 + w2 + h2) / ((1 + w2) * (w2 + h2)), w2);
     const double c = std::pow(h2 * (1 + h2 + w2) / ((1 + h2) * (h2 + w2)), h2);
-    return 1.0 / (pi * W) * (W * std::atan(1 / W) + H * std::atan(1 / H) - s * std::atan(1 / s) + 0.25 * std::log(a * b * c));
+    return 1.0 / (pi * W) *
+           (W * std::atan(1 / W) + H * std::atan(1 / H) - s * std::atan(1 / s) +
+            0.25 * std::log(a * b * c));
 }
 
 /// Everything a form-factor check needs: the scene's patches, engine and form factors.
@@ -70,13 +72,15 @@ Cast cast_scene(const std::string& json, int rays = 256) {
     std::vector<core::MeshBuffers> meshes;
     for (const auto& o : s.objects) meshes.push_back(o.mesh);
     const rays::Engine engine(meshes);
-    s.raw = radiosity::cast_form_factors(engine, s.patches, {.rays = rays, .epsilon = 1e-5, .stats = &s.stats});
+    s.raw = radiosity::cast_form_factors(engine, s.patches,
+                                         {.rays = rays, .epsilon = 1e-5, .stats = &s.stats});
     s.f = radiosity::reciprocal_form_factors(s.raw, s.patches, &s.stats);
     return s;
 }
 
 /// F from object `from` to object `to`: Σ_{i∈from} A_i Σ_{j∈to} F_ij / Σ_{i∈from} A_i.
-double object_factor(const Cast& s, const radiosity::FormFactors& f, std::uint32_t from, std::uint32_t to) {
+double object_factor(const Cast& s, const radiosity::FormFactors& f, std::uint32_t from,
+                     std::uint32_t to) {
     double num = 0.0, area = 0.0;
     for (std::size_t i = 0; i < s.patches.size(); ++i) {
         if (s.patches[i].object != from) continue;
@@ -108,7 +112,8 @@ TEST(RadiosityFormFactors, ParallelSquaresMatchHowellC11) {
                 object_factor(s, s.raw, 0, 1));
     EXPECT_NEAR(f01, exact, closed_form_tolerance);
     EXPECT_NEAR(f10, exact, closed_form_tolerance);
-    EXPECT_NEAR(object_factor(s, s.raw, 0, 1), exact, closed_form_tolerance);  // before balancing too
+    EXPECT_NEAR(object_factor(s, s.raw, 0, 1), exact,
+                closed_form_tolerance);  // before balancing too
     // Negative control: the same comparison against the squares 1.1 apart fails.
     EXPECT_GT(std::abs(f01 - parallel_rectangles(1, 1, 1.1)), closed_form_tolerance);
 }
@@ -154,14 +159,17 @@ TEST(RadiosityFormFactors, ClosedRoomIsReciprocalAndClosed) {
         EXPECT_NEAR(s.raw.row_sum(i), 1.0, 1e-12);
         for (std::uint64_t k = s.f.rows[i]; k < s.f.rows[i + 1]; ++k) {
             const std::size_t j = s.f.columns[k];
-            const double aij = s.patches[i].area * s.f.values[k], aji = s.patches[j].area * s.f.at(j, i);
+            const double aij = s.patches[i].area * s.f.values[k],
+                         aji = s.patches[j].area * s.f.at(j, i);
             worst_reciprocity = std::max(worst_reciprocity, std::abs(aij - aji) / aij);
-            raw_reciprocity = std::max(raw_reciprocity, std::abs(s.patches[i].area * s.raw.at(i, j) -
-                                                                 s.patches[j].area * s.raw.at(j, i)) / aij);
+            raw_reciprocity = std::max(raw_reciprocity,
+                                       std::abs(s.patches[i].area * s.raw.at(i, j) -
+                                                s.patches[j].area * s.raw.at(j, i)) /
+                                           aij);
         }
     }
-    std::printf("closed room: closure %.3g, reciprocity %.3g, raw reciprocity %.3g\n", worst_closure,
-                worst_reciprocity, raw_reciprocity);
+    std::printf("closed room: closure %.3g, reciprocity %.3g, raw reciprocity %.3g\n",
+                worst_closure, worst_reciprocity, raw_reciprocity);
     EXPECT_LT(worst_closure, 1e-10);
     EXPECT_LT(worst_reciprocity, 1e-10);
     EXPECT_LT(s.stats.closure_error, 1e-10);
@@ -192,12 +200,14 @@ TEST(RadiositySolve, WhiteFurnaceGivesEOverOneMinusRho) {
     EXPECT_LT(worst, bound);
     EXPECT_LE(sol.stats.residual, scene.radiosity.tolerance);
     // Negative control: the same room without its ceiling (light escapes) is no furnace.
-    auto open = scene::parse_scene(R"({"lights": [], "material": {"ke": [0.2,0.2,0.2], "kd": [0.5,0.5,0.5]},
+    auto open =
+        scene::parse_scene(R"({"lights": [], "material": {"ke": [0.2,0.2,0.2], "kd": [0.5,0.5,0.5]},
       "objects": [{"quad": [[-1,-1,-1],[-1,-1,1],[1,-1,1],[1,-1,-1]], "subdivisions": 3},
                   {"quad": [[-1,-1,-1],[-1,1,-1],[-1,1,1],[-1,-1,1]], "subdivisions": 3}]})");
     const auto leaky = radiosity::solve_scene(open);
     double leaky_worst = 0.0;
-    for (const auto& b : leaky.radiosity) leaky_worst = std::max(leaky_worst, std::abs(b.x - e / (1 - rho)));
+    for (const auto& b : leaky.radiosity)
+        leaky_worst = std::max(leaky_worst, std::abs(b.x - e / (1 - rho)));
     EXPECT_GT(leaky_worst, bound);
 }
 
@@ -230,16 +240,21 @@ TEST(RadiositySolve, ReportsProgressInDecadesOfResidual) {
     ASSERT_GE(calls.size(), 3u);
     EXPECT_EQ(calls.front().done, 0u);
     for (std::size_t k = 0; k < calls.size(); ++k) {
-        EXPECT_EQ(calls[k].stage.substr(0, 6), std::string("solve") + core::progress_detail_separator) << calls[k].stage;
+        EXPECT_EQ(calls[k].stage.substr(0, 6),
+                  std::string("solve") + core::progress_detail_separator)
+            << calls[k].stage;
         EXPECT_EQ(calls[k].total, 40u) << calls[k].stage;
         if (k > 0) {
-            EXPECT_GT(calls[k].done, calls[k - 1].done) << k << " " << calls[k].stage << " after " << calls[k - 1].stage;
+            EXPECT_GT(calls[k].done, calls[k - 1].done)
+                << k << " " << calls[k].stage << " after " << calls[k - 1].stage;
         }
     }
     EXPECT_EQ(calls.back().done, 40u);
     char last[64];
-    std::snprintf(last, sizeof last, "iteration %d, residual %.2e", sol.stats.iterations, sol.stats.residual);
-    EXPECT_NE(calls.back().stage.find(last), std::string::npos) << calls.back().stage << " vs " << last;
+    std::snprintf(last, sizeof last, "iteration %d, residual %.2e", sol.stats.iterations,
+                  sol.stats.residual);
+    EXPECT_NE(calls.back().stage.find(last), std::string::npos)
+        << calls.back().stage << " vs " << last;
     // ρ = 0.8 gains log10(1/0.8) ≈ 0.1 decade an iteration: about one report per iteration, not
     // one per residual only at the ends (negative control of the rising count).
     EXPECT_GT(calls.size(), sol.stats.history.size() / 2);
@@ -278,7 +293,8 @@ TEST(RadiositySolve, ConvexObjectGivesTheFlatRasterImage) {
     EXPECT_GT(max_difference(lit, render::render_scene(scene)), 10);
 }
 
-constexpr const char* bleeding_room = R"({"lights": [{"position": [0.3, 0.6, 0.4, 1], "attenuation": [1, 0, 0.5]}],
+constexpr const char* bleeding_room =
+    R"({"lights": [{"position": [0.3, 0.6, 0.4, 1], "attenuation": [1, 0, 0.5]}],
     "material": {"kd": [0.7, 0.7, 0.7]},
     "objects": [
       {"box": {"min": [-1,-1,-1], "max": [1,1,1]}, "inward": true, "subdivisions": 4},
@@ -301,7 +317,8 @@ TEST(RadiositySolve, EnergyBalancesToTheTolerance) {
         max_b = std::max({max_b, sol.radiosity[i].x, sol.radiosity[i].y, sol.radiosity[i].z});
         total_area += sol.patches[i].area;
     }
-    const double in = std::min({eb.emitted.x + eb.direct.x, eb.emitted.y + eb.direct.y, eb.emitted.z + eb.direct.z});
+    const double in = std::min({eb.emitted.x + eb.direct.x, eb.emitted.y + eb.direct.y,
+                                eb.emitted.z + eb.direct.z});
     EXPECT_LT(eb.relative_error(), scene.radiosity.tolerance * max_b * total_area / in);
     EXPECT_LT(eb.relative_error(), 1e-3);
     // Negative control: the raw (non-reciprocal) form factors do not conserve energy.
@@ -319,13 +336,18 @@ TEST(RadiositySolve, EnergyBalancesToTheTolerance) {
     // Both solved to 1e-6: the reciprocal form factors balance to that, the raw ones do not.
     const auto reciprocal = radiosity::reciprocal_form_factors(raw, sol.patches);
     radiosity::SolveStats st;
-    const auto b = radiosity::solve_system(reciprocal, area, e, rho, sol.direct, 1e-6, 10000, 0, st);
+    const auto b = radiosity::solve_system(reciprocal, area, e, rho, sol.direct, 1e-6, 10000, 0,
+                                           st);
     const double fine_bound = 1e-6 * max_b * total_area / in;
-    const double balanced = radiosity::energy_balance(reciprocal, area, e, rho, sol.direct, b).relative_error();
+    const double balanced =
+        radiosity::energy_balance(reciprocal, area, e, rho, sol.direct, b).relative_error();
     const auto b_raw = radiosity::solve_system(raw, area, e, rho, sol.direct, 1e-6, 10000, 0, st);
-    const double unbalanced = radiosity::energy_balance(raw, area, e, rho, sol.direct, b_raw).relative_error();
-    std::printf("energy gap: %.3g at tolerance 1e-4 (bound %.3g); at 1e-6: %.3g reciprocal, %.3g raw\n",
-                eb.relative_error(), scene.radiosity.tolerance * max_b * total_area / in, balanced, unbalanced);
+    const double unbalanced =
+        radiosity::energy_balance(raw, area, e, rho, sol.direct, b_raw).relative_error();
+    std::printf(
+        "energy gap: %.3g at tolerance 1e-4 (bound %.3g); at 1e-6: %.3g reciprocal, %.3g raw\n",
+        eb.relative_error(), scene.radiosity.tolerance * max_b * total_area / in, balanced,
+        unbalanced);
     EXPECT_LT(balanced, fine_bound);
     EXPECT_GT(unbalanced, 10 * fine_bound);
 }
@@ -348,12 +370,14 @@ TEST(RadiositySolve, SameForEveryThreadCount) {
     const auto one = radiosity::solve_scene(scene, nullptr, {.threads = 1});
     const auto three = radiosity::solve_scene(scene, nullptr, {.threads = 3});
     ASSERT_EQ(one.radiosity.size(), three.radiosity.size());
-    for (std::size_t i = 0; i < one.radiosity.size(); ++i) ASSERT_EQ(one.radiosity[i], three.radiosity[i]) << i;
+    for (std::size_t i = 0; i < one.radiosity.size(); ++i)
+        ASSERT_EQ(one.radiosity[i], three.radiosity[i]) << i;
 }
 
 TEST(RadiositySolve, DirectLightHonoursShadows) {
     // A floor under a small blocker, the light straight above: floor patches under it are dark.
-    const auto sol = radiosity::solve_scene(scene::parse_scene(R"({"lights": [{"position": [0, 2, 0, 1]}],
+    const auto sol =
+        radiosity::solve_scene(scene::parse_scene(R"({"lights": [{"position": [0, 2, 0, 1]}],
         "objects": [{"quad": [[-1,0,-1],[-1,0,1],[1,0,1],[1,0,-1]], "subdivisions": 8},
                     {"quad": [[-0.3,1,-0.3],[0.3,1,-0.3],[0.3,1,0.3],[-0.3,1,0.3]]}]})"));
     int shadowed = 0, lit = 0;
@@ -389,21 +413,27 @@ TEST(RadiositySolve, BadInputIsRefusedWithItsReason) {
     EXPECT_EQ(error_of(R"({"objects": [{"sphere": {}, "material": {"kd": [1.2, 0, 0]}}]})")
                   .rfind("objects[0].material.kd: ", 0),
               0u);
-    const std::string budget = error_of(R"({"objects": [{"sphere": {"level": 9}}]})", {.memory_budget = 64 << 20});
+    const std::string budget = error_of(R"({"objects": [{"sphere": {"level": 9}}]})",
+                                        {.memory_budget = 64 << 20});
     EXPECT_NE(budget.find("5242880 triangles"), std::string::npos) << budget;
     EXPECT_NE(budget.find("memory budget of 64 MiB"), std::string::npos) << budget;
-    const std::string many = error_of(R"({"objects": [{"box": {}, "subdivisions": 40}]})", {.memory_budget = 1 << 20});
+    const std::string many = error_of(R"({"objects": [{"box": {}, "subdivisions": 40}]})",
+                                      {.memory_budget = 1 << 20});
     EXPECT_NE(many.find("19200"), std::string::npos) << many;
     EXPECT_NE(many.find("1 MiB"), std::string::npos) << many;
     // A white closed room with a light source never converges.
-    const std::string stuck = error_of(R"({"lights": [], "radiosity": {"max_iterations": 50}, "objects": [
+    const std::string stuck =
+        error_of(R"({"lights": [], "radiosity": {"max_iterations": 50}, "objects": [
         {"box": {}, "inward": true, "material": {"kd": [1, 1, 1], "ke": [1, 1, 1]}}]})");
     EXPECT_EQ(stuck.rfind("radiosity: the residual is still", 0), 0u) << stuck;
-    EXPECT_NE(error_of(R"({"radiosity": {"tolerance": 0}, "objects": [{"sphere": {}}]})").find("radiosity.tolerance"),
+    EXPECT_NE(error_of(R"({"radiosity": {"tolerance": 0}, "objects": [{"sphere": {}}]})")
+                  .find("radiosity.tolerance"),
               std::string::npos);
-    EXPECT_NE(error_of(R"({"radiosity": {"rays": 0}, "objects": [{"sphere": {}}]})").find("radiosity.rays"),
+    EXPECT_NE(error_of(R"({"radiosity": {"rays": 0}, "objects": [{"sphere": {}}]})")
+                  .find("radiosity.rays"),
               std::string::npos);
-    EXPECT_NE(error_of(R"({"radiosity": {"iterations": 3}, "objects": [{"sphere": {}}]})").find("radiosity.iterations"),
+    EXPECT_NE(error_of(R"({"radiosity": {"iterations": 3}, "objects": [{"sphere": {}}]})")
+                  .find("radiosity.iterations"),
               std::string::npos);
     EXPECT_EQ(error_of(R"({})").rfind("radiosity: nothing to solve", 0), 0u);
 }

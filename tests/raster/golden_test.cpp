@@ -12,8 +12,8 @@
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/subdivide.h"
 
-#include <gtest/gtest.h>
 #include "support/test_dirs.h"
+#include <gtest/gtest.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -30,9 +30,9 @@ core::MeshBuffers sphere(int level) {
 }
 
 struct GoldenCase {
-    std::string name;       // data/golden/<name>.png
-    std::string scene;      // data/scenes/<scene>
-    std::string shading;    // overrides the scene's
+    std::string name;     // data/golden/<name>.png
+    std::string scene;    // data/scenes/<scene>
+    std::string shading;  // overrides the scene's
     int level;
 };
 
@@ -49,7 +49,8 @@ TEST_P(Golden, RenderMatchesTheStoredImage) {
         raster::write_png(path, image);
         GTEST_SKIP() << "regenerated " << path;
     }
-    ASSERT_TRUE(std::filesystem::exists(path)) << path << " is missing (SUBDIVKIT_UPDATE_GOLDEN=1 makes it)";
+    ASSERT_TRUE(std::filesystem::exists(path))
+        << path << " is missing (SUBDIVKIT_UPDATE_GOLDEN=1 makes it)";
     const auto golden = raster::read_png(path);
     ASSERT_EQ(golden.width, image.width);
     ASSERT_EQ(golden.height, image.height);
@@ -57,7 +58,8 @@ TEST_P(Golden, RenderMatchesTheStoredImage) {
     std::size_t differing = 0;
     for (std::size_t i = 0; i < image.rgb.size(); i += 3) {
         int d = 0;
-        for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(int{image.rgb[i + k]} - int{golden.rgb[i + k]}));
+        for (int k = 0; k < 3; ++k)
+            d = std::max(d, std::abs(int{image.rgb[i + k]} - int{golden.rgb[i + k]}));
         worst = std::max(worst, d);
         differing += d > 0;
     }

@@ -64,7 +64,8 @@ scene::Scene emissive_scene(int size) {
     scene::Scene s;
     s.image.width = s.image.height = size;
     s.cull = scene::Cull::none;
-    s.material = {.ka = dvec3(0.0), .kd = dvec3(0.0), .ks = dvec3(0.0), .shininess = 1.0, .ke = dvec3(1.0)};
+    s.material = {
+        .ka = dvec3(0.0), .kd = dvec3(0.0), .ks = dvec3(0.0), .shininess = 1.0, .ke = dvec3(1.0)};
     s.lights.clear();
     return s;
 }
@@ -127,9 +128,12 @@ TEST(Render, NearerTriangleWinsWhateverTheDrawOrder) {
     s.material.kd = dvec3(0.5);
     s.material.ks = dvec3(0.25);
     s.lights[0].position = {0, 0, 1, 0};
-    const auto near_first = make_buffers(concat(near_p, far_p), concat(near_n, far_n), {0, 1, 2, 3, 4, 5});
-    const auto far_first = make_buffers(concat(far_p, near_p), concat(far_n, near_n), {0, 1, 2, 3, 4, 5});
-    for (const auto shading : {scene::Shading::flat, scene::Shading::gouraud, scene::Shading::phong}) {
+    const auto near_first = make_buffers(concat(near_p, far_p), concat(near_n, far_n),
+                                         {0, 1, 2, 3, 4, 5});
+    const auto far_first = make_buffers(concat(far_p, near_p), concat(far_n, near_n),
+                                        {0, 1, 2, 3, 4, 5});
+    for (const auto shading :
+         {scene::Shading::flat, scene::Shading::gouraud, scene::Shading::phong}) {
         s.shading = shading;
         const auto a = raster::render(near_first, s), b = raster::render(far_first, s);
         EXPECT_EQ(a, b) << scene::to_string(shading);
@@ -184,8 +188,10 @@ TEST(Render, SpotlightConeEdgeLandsWhereTheCutoffSays) {
     s.image.width = s.image.height = size;
     s.camera.eye = {0, 0, d};
     s.camera.fovy = fovy;
-    s.material = {.ka = dvec3(0.0), .kd = dvec3(1.0), .ks = dvec3(0.0), .shininess = 1.0, .ke = dvec3(0.0)};
-    s.lights[0] = scene::Light{.position = {0, 0, h, 1}, .spot_direction = {0, 0, -1}, .spot_cutoff = cutoff};
+    s.material = {
+        .ka = dvec3(0.0), .kd = dvec3(1.0), .ks = dvec3(0.0), .shininess = 1.0, .ke = dvec3(0.0)};
+    s.lights[0] =
+        scene::Light{.position = {0, 0, h, 1}, .spot_direction = {0, 0, -1}, .spot_cutoff = cutoff};
     const auto img = raster::render(planar_grid(8, 4.0), s);
     const double radius = h * std::tan(glm::radians(cutoff));
     const double pixel_size = world_at(1.0, size, d, fovy) - world_at(0.0, size, d, fovy);
@@ -195,7 +201,8 @@ TEST(Render, SpotlightConeEdgeLandsWhereTheCutoffSays) {
         const double rho = std::abs(world_at(x + 0.5, size, d, fovy));
         if (std::abs(rho - radius) < 0.01 * pixel_size) continue;  // too close to call
         const bool lit = pixel(img, x, row).x > 0;
-        EXPECT_EQ(lit, rho < radius) << "x " << x << " at " << rho << " from the axis, edge at " << radius;
+        EXPECT_EQ(lit, rho < radius)
+            << "x " << x << " at " << rho << " from the axis, edge at " << radius;
         ++checked;
     }
     EXPECT_GT(checked, size - 3);
@@ -266,7 +273,8 @@ TEST(Render, ClosedMeshHasNoCracksAndNoPixelDrawnTwice) {
     const auto sphere = sphere_buffers(2, shapes::Base::icosahedron);
     auto s = emissive_scene(96);
     s.cull = scene::Cull::back;
-    s.model_matrix = glm::rotate(glm::rotate(glm::dmat4(1.0), 0.7, dvec3(1, 0, 0)), 0.4, dvec3(0, 1, 1));
+    s.model_matrix = glm::rotate(glm::rotate(glm::dmat4(1.0), 0.7, dvec3(1, 0, 0)), 0.4,
+                                 dvec3(0, 1, 1));
     const auto whole = raster::render(sphere, s);
     std::vector<int> count(96 * 96, 0);
     for (std::size_t t = 0; t < sphere.triangle_count(); ++t) {
@@ -292,7 +300,8 @@ TEST(Render, TriangleCrossingTheNearPlaneIsClippedNotDropped) {
     // camera. Rows well below the horizon see it; rows above the horizon do not.
     const int size = 64;
     auto s = emissive_scene(size);
-    const auto floor = make_buffers({-10, -1, -10, 10, -1, -10, 10, -1, 10, -10, -1, 10}, {}, {0, 3, 2, 0, 2, 1});
+    const auto floor = make_buffers({-10, -1, -10, 10, -1, -10, 10, -1, 10, -10, -1, 10}, {},
+                                    {0, 3, 2, 0, 2, 1});
     raster::RenderStats stats;
     const auto img = raster::render(floor, s, {.stats = &stats});
     EXPECT_EQ(stats.clipped, 2u);
@@ -316,9 +325,11 @@ TEST(Render, PerspectiveCorrectColourMatchesTheWorldPointUnderThePixel) {
     scene::Scene s;
     s.image.width = s.image.height = size;
     s.shading = scene::Shading::gouraud;
-    s.material = {.ka = dvec3(0.0), .kd = dvec3(0.8), .ks = dvec3(0.0), .shininess = 1.0, .ke = dvec3(0.0)};
+    s.material = {
+        .ka = dvec3(0.0), .kd = dvec3(0.8), .ks = dvec3(0.0), .shininess = 1.0, .ke = dvec3(0.0)};
     s.lights[0].position = {0, 0, 1, 0};
-    const auto tri = make_buffers({-1, -1, 1, 1, -1, 1, 0, 1, -6}, {0, 0, 1, 1, 0, 0, 0, 1, 0}, {0, 1, 2});
+    const auto tri = make_buffers({-1, -1, 1, 1, -1, 1, 0, 1, -6}, {0, 0, 1, 1, 0, 0, 0, 1, 0},
+                                  {0, 1, 2});
     const auto persp = raster::render(tri, s);
     s.interpolation = scene::Interpolation::linear;
     const auto linear = raster::render(tri, s);
@@ -326,7 +337,8 @@ TEST(Render, PerspectiveCorrectColourMatchesTheWorldPointUnderThePixel) {
     int checked = 0, linear_off = 0;
     for (int y = 0; y < size; y += 3)
         for (int x = 0; x < size; x += 3) {
-            const dvec3 dir(world_at(x + 0.5, size, 1.0, 45.0), -world_at(y + 0.5, size, 1.0, 45.0), -1.0);
+            const dvec3 dir(world_at(x + 0.5, size, 1.0, 45.0), -world_at(y + 0.5, size, 1.0, 45.0),
+                            -1.0);
             const double t = glm::dot(a - eye, normal) / glm::dot(dir, normal);
             const dvec3 p = eye + t * dir;
             // Barycentric weight of A at p: area(p, B, C) / area(A, B, C).
@@ -353,9 +365,13 @@ TEST(Render, TwoSidedLightingUsesTheBackMaterialAndTheFlippedNormal) {
     s.local_viewer = false;
     s.global_ambient = {0.4, 0.4, 0.4};
     s.lights[0].position = {0, 0, -1, 0};
-    s.material = {.ka = dvec3(0.2), .kd = dvec3(0.9), .ks = dvec3(0.9), .shininess = 8.0, .ke = dvec3(0.0)};
-    s.back_material = scene::Material{.ka = dvec3(0.0), .kd = {0.4, 0.1, 0.1}, .ks = dvec3(0.25),
-                                      .shininess = 8.0, .ke = dvec3(0.0)};
+    s.material = {
+        .ka = dvec3(0.2), .kd = dvec3(0.9), .ks = dvec3(0.9), .shininess = 8.0, .ke = dvec3(0.0)};
+    s.back_material = scene::Material{.ka = dvec3(0.0),
+                                      .kd = {0.4, 0.1, 0.1},
+                                      .ks = dvec3(0.25),
+                                      .shininess = 8.0,
+                                      .ke = dvec3(0.0)};
     const auto grid = planar_grid(2, 1.0);
     s.two_sided = true;
     EXPECT_EQ(pixel(raster::render(grid, s), 16, 16),
@@ -377,11 +393,15 @@ TEST(Render, SkippingInactiveTermsGivesTheIdenticalImage) {
     s.global_ambient = {0.05, 0.05, 0.05};
     s.material.ks = dvec3(0.0);
     s.back_material = scene::Material{};
-    s.lights = {scene::Light{.position = {1, 2, 3, 1}, .ambient = dvec3(0.1)},
-                scene::Light{.position = {0, 0, 5, 1}, .diffuse = dvec3(0.0), .specular = dvec3(0.0)},
-                scene::Light{.position = {-1, 1, 2, 0}, .diffuse = {0.2, 0.3, 0.9}},
-                scene::Light{.position = {0, 2, 2, 1}, .attenuation = {0.5, 0.2, 0.1},
-                             .spot_direction = {0, -1, -1}, .spot_cutoff = 25, .spot_exponent = 4}};
+    s.lights = {
+        scene::Light{.position = {1, 2, 3, 1}, .ambient = dvec3(0.1)},
+        scene::Light{.position = {0, 0, 5, 1}, .diffuse = dvec3(0.0), .specular = dvec3(0.0)},
+        scene::Light{.position = {-1, 1, 2, 0}, .diffuse = {0.2, 0.3, 0.9}},
+        scene::Light{.position = {0, 2, 2, 1},
+                     .attenuation = {0.5, 0.2, 0.1},
+                     .spot_direction = {0, -1, -1},
+                     .spot_cutoff = 25,
+                     .spot_exponent = 4}};
     s.model_matrix = glm::translate(glm::dmat4(1.0), dvec3(0, 0, 1.2));  // the camera sees inside
     for (const auto shading : {scene::Shading::flat, scene::Shading::gouraud, scene::Shading::phong,
                                scene::Shading::blinn_phong}) {
@@ -446,10 +466,12 @@ TEST(Render, TileByTileRenderEqualsDrawThenResolve) {
             fb.clear(s.image.background);
             raster::draw(sphere, s, fb, {.threads = 1});
             const raster::Image reference = raster::resolve(fb, ssaa);
-            for (const auto& [threads, tile] : {std::pair{1, 64}, std::pair{2, 8}, std::pair{3, 64}})
-                EXPECT_EQ(raster::render(sphere, s, {.threads = threads, .tile_size = tile}), reference)
-                    << scene::to_string(shading) << ", ssaa " << ssaa << ", " << threads << " threads, tile "
-                    << tile;
+            for (const auto& [threads, tile] :
+                 {std::pair{1, 64}, std::pair{2, 8}, std::pair{3, 64}})
+                EXPECT_EQ(raster::render(sphere, s, {.threads = threads, .tile_size = tile}),
+                          reference)
+                    << scene::to_string(shading) << ", ssaa " << ssaa << ", " << threads
+                    << " threads, tile " << tile;
         }
 }
 
@@ -467,7 +489,8 @@ TEST(Render, SeveralDrawsTileByTileEqualOneFramebuffer) {
     scene::Scene b = a;
     b.model_matrix = glm::translate(glm::dmat4(1.0), dvec3(0.4, 0.1, 0.2));
     b.material.kd = {0.9, 0.2, 0.1};
-    for (const auto shading : {scene::Shading::flat, scene::Shading::gouraud, scene::Shading::blinn_phong})
+    for (const auto shading :
+         {scene::Shading::flat, scene::Shading::gouraud, scene::Shading::blinn_phong})
         for (const int ssaa : {1, 2}) {
             a.shading = shading;
             a.ssaa = b.ssaa = ssaa;
@@ -478,8 +501,10 @@ TEST(Render, SeveralDrawsTileByTileEqualOneFramebuffer) {
             raster::draw(sphere, b, fb, {.threads = 1});
             const raster::Image reference = raster::resolve(fb, ssaa);
             for (const int threads : {1, 3})
-                EXPECT_EQ(raster::render({{&sphere, a}, {&sphere, b}}, {.threads = threads}), reference)
-                    << scene::to_string(shading) << ", ssaa " << ssaa << ", " << threads << " threads";
+                EXPECT_EQ(raster::render({{&sphere, a}, {&sphere, b}}, {.threads = threads}),
+                          reference)
+                    << scene::to_string(shading) << ", ssaa " << ssaa << ", " << threads
+                    << " threads";
             EXPECT_NE(raster::render({{&sphere, a}}), reference) << "the control";
         }
 }
@@ -515,20 +540,23 @@ TEST(Render, WireframeOnlyDrawsTheEdgesOfTheTetrahedron) {
     const auto img = raster::render(tet, s);
     const glm::dmat4 mvp = scene::model_view_projection(s);
     for (std::size_t v = 0; v < tet.vertex_count(); ++v) {
-        const glm::dvec4 c = mvp * glm::dvec4(tet.positions[3 * v], tet.positions[3 * v + 1], tet.positions[3 * v + 2], 1);
-        const int x = static_cast<int>((c.x / c.w * 0.5 + 0.5) * 64), y = static_cast<int>((0.5 - c.y / c.w * 0.5) * 64);
+        const glm::dvec4 c = mvp * glm::dvec4(tet.positions[3 * v], tet.positions[3 * v + 1],
+                                              tet.positions[3 * v + 2], 1);
+        const int x = static_cast<int>((c.x / c.w * 0.5 + 0.5) * 64),
+                  y = static_cast<int>((0.5 - c.y / c.w * 0.5) * 64);
         if (x < 0 || y < 0 || x >= 64 || y >= 64) continue;
         EXPECT_EQ(pixel(img, x, y), glm::u8vec3(255, 0, 0)) << "vertex " << v;
     }
     int red = 0;
     for (int i = 0; i < 64 * 64; ++i) red += img.rgb[3 * i] == 255;
-    EXPECT_GT(red, 64);            // lines were drawn
+    EXPECT_GT(red, 64);           // lines were drawn
     EXPECT_LT(red, 64 * 64 / 4);  // and nothing was filled
 }
 
 TEST(Render, BadBuffersAreRejectedWithAClearError) {
     const scene::Scene s;
-    EXPECT_THROW(raster::render(make_buffers({0, 0, 0, 1, 0, 0, 0, 1, 0}, {}, {0, 1, 3}), s), core::InvalidInput);
+    EXPECT_THROW(raster::render(make_buffers({0, 0, 0, 1, 0, 0, 0, 1, 0}, {}, {0, 1, 3}), s),
+                 core::InvalidInput);
     EXPECT_THROW(raster::render(make_buffers({0, 0, 0, 1, 0}, {}, {}), s), core::InvalidInput);
     EXPECT_THROW(raster::render(make_buffers({0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 1}, {0, 1, 2}), s),
                  core::InvalidInput);
@@ -551,14 +579,17 @@ TEST(Render, ProgressCountsTrianglesThenTilesAndChangesNothing) {
     for (int threads : {1, 3}) {
         std::vector<std::pair<std::string, std::uint64_t>> calls;
         std::uint64_t tiles = 0;
-        const auto image = raster::render(
-            mesh, s, {.threads = threads, .progress = [&](std::string_view stage, std::uint64_t d, std::uint64_t t) {
-                          calls.emplace_back(std::string(stage), d);
-                          if (stage == "tiles filled") tiles = t;
-                      }});
+        const auto image = raster::render(mesh, s,
+                                          {.threads = threads,
+                                           .progress = [&](std::string_view stage, std::uint64_t d,
+                                                           std::uint64_t t) {
+                                               calls.emplace_back(std::string(stage), d);
+                                               if (stage == "tiles filled") tiles = t;
+                                           }});
         ASSERT_GE(calls.size(), 4u);
         EXPECT_EQ(calls[0], (std::pair<std::string, std::uint64_t>{"triangles set up", 0}));
-        EXPECT_EQ(calls[1], (std::pair<std::string, std::uint64_t>{"triangles set up", mesh.triangle_count()}));
+        EXPECT_EQ(calls[1], (std::pair<std::string, std::uint64_t>{"triangles set up",
+                                                                   mesh.triangle_count()}));
         EXPECT_EQ(calls[2], (std::pair<std::string, std::uint64_t>{"tiles filled", 0}));
         EXPECT_EQ(tiles, 48u);
         EXPECT_EQ(calls.back(), (std::pair<std::string, std::uint64_t>{"tiles filled", 48}));

@@ -48,7 +48,8 @@ double worst_pow_error(const std::vector<double>& x, double y, double y_referenc
     double worst = 0.0;
     for (std::size_t i = 0; i < x.size(); ++i) {
         const double want = std::pow(x[i], y_reference);
-        const double bound = (4.0 + std::fabs(y * std::log(x[i]))) * DBL_EPSILON * std::max(want, DBL_MIN);
+        const double bound = (4.0 + std::fabs(y * std::log(x[i]))) * DBL_EPSILON *
+                             std::max(want, DBL_MIN);
         worst = std::max(worst, std::fabs(got[i] - want) / bound);
     }
     return worst;
@@ -96,10 +97,15 @@ scene::Scene every_term_scene() {
     s.back_material = scene::Material{.kd = {0.2, 0.7, 0.3}};
     s.lights = {scene::Light{.position = {1, 2, 3, 1}, .ambient = dvec3(0.1)},
                 scene::Light{.position = {-1, 1, 2, 0}, .diffuse = {0.2, 0.3, 0.9}},
-                scene::Light{.position = {0, 2, 2, 1}, .attenuation = {0.5, 0.2, 0.1},
-                             .spot_direction = {0, -1, -1}, .spot_cutoff = 25, .spot_exponent = 4},
-                scene::Light{.position = {0.3, -0.2, 2, 1}, .ambient = dvec3(0.05),
-                             .spot_direction = {0, 0, -1}, .spot_cutoff = 30}};
+                scene::Light{.position = {0, 2, 2, 1},
+                             .attenuation = {0.5, 0.2, 0.1},
+                             .spot_direction = {0, -1, -1},
+                             .spot_cutoff = 25,
+                             .spot_exponent = 4},
+                scene::Light{.position = {0.3, -0.2, 2, 1},
+                             .ambient = dvec3(0.05),
+                             .spot_direction = {0, 0, -1},
+                             .spot_cutoff = 30}};
     s.model_matrix = glm::translate(glm::dmat4(1.0), dvec3(0, 0, 1.2));  // the camera sees inside
     return s;
 }
@@ -161,7 +167,8 @@ TEST(RasterSimd, DeferredPhongIsWithinAFloatUlpOfTheScalarShading) {
     auto colours = [&](const scene::Scene& scene, bool skip) {
         raster::Framebuffer fb(scene.image.width, scene.image.height);
         fb.clear(scene.image.background);
-        raster::draw(sphere, scene, fb, {.threads = 2, .tile_size = 16, .skip_inactive_terms = skip});
+        raster::draw(sphere, scene, fb,
+                     {.threads = 2, .tile_size = 16, .skip_inactive_terms = skip});
         std::vector<glm::vec3> out;
         for (int y = 0; y < fb.height(); ++y)
             for (int x = 0; x < fb.width(); ++x) out.push_back(fb.color(x, y));
@@ -180,14 +187,17 @@ TEST(RasterSimd, DeferredPhongIsWithinAFloatUlpOfTheScalarShading) {
             s.specular_gate = (bits & 1) != 0;
             s.local_viewer = (bits & 2) == 0;
             s.attenuate_ambient = (bits & 4) == 0;
-            s.interpolation = (bits & 8) ? scene::Interpolation::linear : scene::Interpolation::perspective;
+            s.interpolation = (bits & 8) ? scene::Interpolation::linear
+                                         : scene::Interpolation::perspective;
             const auto simd = colours(s, true);
-            EXPECT_LE(max_difference(simd, colours(s, false)), 0x1p-24) << scene::to_string(shading) << " variant " << bits;
+            EXPECT_LE(max_difference(simd, colours(s, false)), 0x1p-24)
+                << scene::to_string(shading) << " variant " << bits;
             ++variants;
             if (bits == 0) {
                 scene::Scene control = s;
                 control.material.shininess *= 1.0 + 1e-4;
-                EXPECT_GT(max_difference(colours(control, true), simd), 0x1p-24) << "the control: " << scene::to_string(shading);
+                EXPECT_GT(max_difference(colours(control, true), simd), 0x1p-24)
+                    << "the control: " << scene::to_string(shading);
             }
         }
     EXPECT_EQ(variants, 32);
@@ -212,7 +222,8 @@ TEST(RasterSimd, KernelShadesOddCountsAndScatteredSamplesAsTheScalarProgram) {
                                  plane[3].data(), plane[4].data(), plane[5].data()};
     for (std::size_t count = 1; count <= 11; ++count) {
         std::vector<std::uint32_t> sample;
-        for (std::size_t i = 0; i < count; ++i) sample.push_back(static_cast<std::uint32_t>((7 * i + 3) % n));
+        for (std::size_t i = 0; i < count; ++i)
+            sample.push_back(static_cast<std::uint32_t>((7 * i + 3) % n));
         std::vector<std::vector<glm::vec3>> by_level;
         for (const detail::Simd level : levels()) {
             const SimdChoice choice(level);
@@ -223,11 +234,13 @@ TEST(RasterSimd, KernelShadesOddCountsAndScatteredSamplesAsTheScalarProgram) {
                 const dvec3 p(plane[0][j], plane[1][j], plane[2][j]);
                 const dvec3 nn = glm::normalize(dvec3(plane[3][j], plane[4][j], plane[5][j]));
                 const glm::vec3 want(program.shade(p, nn, glm::normalize(ctx.eye - p)));
-                for (int k = 0; k < 3; ++k) EXPECT_NEAR(out[i][k], want[k], 0x1p-40) << count << " " << i;
+                for (int k = 0; k < 3; ++k)
+                    EXPECT_NEAR(out[i][k], want[k], 0x1p-40) << count << " " << i;
             }
             by_level.push_back(out);
         }
-        for (std::size_t l = 1; l < by_level.size(); ++l) EXPECT_EQ(by_level[l], by_level[0]) << count;
+        for (std::size_t l = 1; l < by_level.size(); ++l)
+            EXPECT_EQ(by_level[l], by_level[0]) << count;
     }
 }
 
@@ -235,9 +248,16 @@ TEST(RasterSimd, ResolveConvertsEveryValueAsTo8bit) {
     // Values at and around each level's rounding boundary (k + ½) / 255, the clamps, −0, NaN,
     // infinities: the SSE2 conversion of a row (four channels at a time, then the tail) must
     // give to_8bit's byte for each. A row of 7 pixels: 21 channels, one tail of 1.
-    std::vector<float> values{0.0f, -0.0f, -1.0f, 1.0f, 2.0f, std::numeric_limits<float>::quiet_NaN(),
-                              std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
-                              1e-30f, 0.99999994f};
+    std::vector<float> values{0.0f,
+                              -0.0f,
+                              -1.0f,
+                              1.0f,
+                              2.0f,
+                              std::numeric_limits<float>::quiet_NaN(),
+                              std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity(),
+                              1e-30f,
+                              0.99999994f};
     for (int k = 0; k < 255; ++k) {
         const float boundary = static_cast<float>((k + 0.5) / 255.0);
         values.push_back(boundary);
@@ -254,13 +274,15 @@ TEST(RasterSimd, ResolveConvertsEveryValueAsTo8bit) {
         }
     const raster::Image image = raster::resolve(fb);
     std::size_t wrong = 0;
-    for (std::size_t i = 0; i < values.size(); ++i) wrong += image.rgb[i] != raster::to_8bit(values[i]);
+    for (std::size_t i = 0; i < values.size(); ++i)
+        wrong += image.rgb[i] != raster::to_8bit(values[i]);
     EXPECT_EQ(wrong, 0u);
     // The control: the values tell conversions apart; rounding in float arithmetic instead
     // of double differs from to_8bit at some of them.
     std::size_t float_differs = 0;
     for (const float v : values)
-        if (v > 0.0f && v < 1.0f) float_differs += static_cast<std::uint8_t>(255.0f * v + 0.5f) != raster::to_8bit(v);
+        if (v > 0.0f && v < 1.0f)
+            float_differs += static_cast<std::uint8_t>(255.0f * v + 0.5f) != raster::to_8bit(v);
     EXPECT_GT(float_differs, 0u);
 }
 

@@ -98,8 +98,9 @@ TEST(ParseScene, SpecularDefaultsToHalfwayUnlessPhong) {
               scene::SpecularModel::halfway);
     EXPECT_EQ(scene::specular_model(scene::parse_scene(R"({"shading": "phong"})")),
               scene::SpecularModel::reflect);
-    EXPECT_EQ(scene::specular_model(scene::parse_scene(R"({"shading": "phong", "specular": "halfway"})")),
-              scene::SpecularModel::halfway);
+    EXPECT_EQ(
+        scene::specular_model(scene::parse_scene(R"({"shading": "phong", "specular": "halfway"})")),
+        scene::SpecularModel::halfway);
 }
 
 TEST(ParseScene, ModelMatrixIsColumnMajorAsInGltf) {
@@ -125,30 +126,38 @@ TEST(ParseScene, KeysPresentOverrideTheBaseScene) {
 }
 
 TEST(ParseScene, ErrorsNameTheKeyPath) {
-    EXPECT_EQ(error_of(R"({"lights": [{"position": [0,0,1,1]}, {"position": [0,0,1,1], "spot_cutoff": 95}]})"),
-              "lights[1].spot_cutoff: 95 is outside [0, 90] or 180");
+    EXPECT_EQ(
+        error_of(
+            R"({"lights": [{"position": [0,0,1,1]}, {"position": [0,0,1,1], "spot_cutoff": 95}]})"),
+        "lights[1].spot_cutoff: 95 is outside [0, 90] or 180");
     EXPECT_NE(error_of(R"({"camera": {"fovy": 180}})").find("camera.fovy: 180"), std::string::npos);
     EXPECT_NE(error_of(R"({"image": {"width": 0}})").find("image.width"), std::string::npos);
     EXPECT_NE(error_of(R"({"image": {"width": 2.5}})").find("image.width: expected an integer"),
               std::string::npos);
-    EXPECT_NE(error_of(R"({"material": {"kd": [1, 1]}})").find("material.kd: expected an array of 3"),
+    EXPECT_NE(
+        error_of(R"({"material": {"kd": [1, 1]}})").find("material.kd: expected an array of 3"),
+        std::string::npos);
+    EXPECT_NE(error_of(R"({"shading": "toon"})").find("shading: \"toon\" is not one of"),
               std::string::npos);
-    EXPECT_NE(error_of(R"({"shading": "toon"})").find("shading: \"toon\" is not one of"), std::string::npos);
-    EXPECT_NE(error_of(R"({"lights": [{"diffuse": [1,1,1]}]})").find("lights[0]: a light needs a \"position\""),
+    EXPECT_NE(error_of(R"({"lights": [{"diffuse": [1,1,1]}]})")
+                  .find("lights[0]: a light needs a \"position\""),
               std::string::npos);
     EXPECT_NE(error_of(R"({"lights": [{"position": [0,0,0,0]}]})").find("lights[0].position"),
               std::string::npos);
     EXPECT_NE(error_of(R"({"lights": [{"position": [0,0,1,1], "attenuation": [0,0,0]}]})")
                   .find("lights[0].attenuation"),
               std::string::npos);
-    EXPECT_NE(error_of(R"({"camera": {"near": 1, "far": 0.5}})").find("camera.far"), std::string::npos);
+    EXPECT_NE(error_of(R"({"camera": {"near": 1, "far": 0.5}})").find("camera.far"),
+              std::string::npos);
     EXPECT_NE(error_of(R"({"camera": {"up": [0, 0, 5]}})").find("camera.up"), std::string::npos);
 }
 
 TEST(ParseScene, UnknownKeysAreRejectedAtEveryLevel) {
     EXPECT_NE(error_of(R"({"shadng": "flat"})").find("shadng: unknown key"), std::string::npos);
-    EXPECT_NE(error_of(R"({"camera": {"fov": 30}})").find("camera.fov: unknown key"), std::string::npos);
-    EXPECT_NE(error_of(R"({"material": {"kd": [1,1,1], "Kd": [1,1,1]}})").find("material.Kd: unknown key"),
+    EXPECT_NE(error_of(R"({"camera": {"fov": 30}})").find("camera.fov: unknown key"),
+              std::string::npos);
+    EXPECT_NE(error_of(R"({"material": {"kd": [1,1,1], "Kd": [1,1,1]}})")
+                  .find("material.Kd: unknown key"),
               std::string::npos);
     EXPECT_NE(error_of(R"({"lights": [{"position": [0,0,1,1], "colour": [1,1,1]}]})")
                   .find("lights[0].colour: unknown key"),
@@ -163,8 +172,10 @@ TEST(ParseScene, NonFiniteNumbersAreRejected) {
 
 TEST(ParseScene, MoreThanEightLightsAreRejected) {
     std::string lights;
-    for (int i = 0; i < 9; ++i) lights += std::string(i ? "," : "") + R"({"position": [0, 0, 1, 1]})";
-    EXPECT_EQ(error_of(R"({"lights": [)" + lights + "]}"), "lights: 9 lights, at most 8 are allowed");
+    for (int i = 0; i < 9; ++i)
+        lights += std::string(i ? "," : "") + R"({"position": [0, 0, 1, 1]})";
+    EXPECT_EQ(error_of(R"({"lights": [)" + lights + "]}"),
+              "lights: 9 lights, at most 8 are allowed");
     lights = R"({"position": [0, 0, 1, 1]})";
     for (int i = 1; i < 8; ++i) lights += R"(,{"position": [0, 0, 1, 1]})";
     EXPECT_EQ(scene::parse_scene(R"({"lights": [)" + lights + "]}").lights.size(), 8u);
@@ -206,8 +217,9 @@ TEST_P(ExampleScene, Parses) {
 
 INSTANTIATE_TEST_SUITE_P(DataScenes, ExampleScene,
                          testing::Values("lecture_point_light.json", "white_point_light.json",
-                                         "directional.json", "spotlight.json", "several_lights.json",
-                                         "two_sided_open.json", "wireframe.json"));
+                                         "directional.json", "spotlight.json",
+                                         "several_lights.json", "two_sided_open.json",
+                                         "wireframe.json"));
 
 TEST(ReadScene, AMissingFileIsAnIOErrorNamingIt) {
     try {

@@ -55,7 +55,9 @@ std::size_t expect_agreement(const core::MeshBuffers& direct, const core::MeshBu
     return g.normals_differing;
 }
 
-std::uint64_t base_faces(Base b) { return b == Base::tetrahedron ? 4 : b == Base::octahedron ? 8 : 20; }
+std::uint64_t base_faces(Base b) {
+    return b == Base::tetrahedron ? 4 : b == Base::octahedron ? 8 : 20;
+}
 
 }  // namespace
 
@@ -93,7 +95,8 @@ TEST(DirectSphere, AgreementCatchesTwoUlpNormalsAndOneUlpPositions) {
     EXPECT_FALSE(test::agreement(worse, want).ok());
     EXPECT_EQ(test::float_ulps(0.0f, -0.0f), 0u);
     EXPECT_EQ(test::float_ulps(-std::numeric_limits<float>::denorm_min(),
-                               std::numeric_limits<float>::denorm_min()), 2u);
+                               std::numeric_limits<float>::denorm_min()),
+              2u);
 }
 
 TEST_P(DirectSphereLevels, TwoThreadsGiveTheSameBitsAsOne) {
@@ -135,15 +138,16 @@ TEST(DirectSphere, OffCentreSphereMatchesTheGenericOperator) {
     const core::Sphere s{{1.5, -2.0, 0.25}, 0.75};
     for (int level : {1, 4}) {
         const auto want = generic_sphere(Base::icosahedron, level, s, true);
-        const auto got = sphere::direct_sphere({.base = Base::icosahedron, .level = level, .sphere = s,
-                                            .threads = 2});
+        const auto got = sphere::direct_sphere(
+            {.base = Base::icosahedron, .level = level, .sphere = s, .threads = 2});
         expect_agreement(got, want);
     }
 }
 
 TEST(DirectSphere, WithoutNormalsWritesNone) {
     const auto want = generic_sphere(Base::octahedron, 4, core::unit_sphere(), false);
-    const auto got = sphere::direct_sphere({.base = Base::octahedron, .level = 4, .normals = false});
+    const auto got =
+        sphere::direct_sphere({.base = Base::octahedron, .level = 4, .normals = false});
     EXPECT_TRUE(got.normals.empty());
     expect_identical(got, want);
 }
@@ -171,6 +175,8 @@ TEST(DirectSphere, LimitsAreEnforced) {
     EXPECT_EQ(sphere::max_direct_level(Base::icosahedron), 14);  // V = 2 + 10·4^L
     EXPECT_THROW(sphere::direct_sphere({.level = -1}), core::InvalidInput);
     EXPECT_THROW(sphere::direct_sphere({.level = 16}), core::InvalidInput);
-    EXPECT_THROW(sphere::direct_sphere({.level = 2, .sphere = {{0, 0, 0}, 0.0}}), core::InvalidInput);
-    EXPECT_THROW(sphere::direct_sphere({.level = 2, .sphere = {{0, NAN, 0}, 1.0}}), core::InvalidInput);
+    EXPECT_THROW(sphere::direct_sphere({.level = 2, .sphere = {{0, 0, 0}, 0.0}}),
+                 core::InvalidInput);
+    EXPECT_THROW(sphere::direct_sphere({.level = 2, .sphere = {{0, NAN, 0}, 1.0}}),
+                 core::InvalidInput);
 }

@@ -126,11 +126,12 @@ TEST_P(ErrorTable, EveryRowMatchesASecondComputationAndTheExtrapolationOneLevelD
     const auto guess = sphere::level_error(scheme, base, last + 1);
     const auto& deeper = real[static_cast<std::size_t>(last) + 1];
     EXPECT_TRUE(guess.estimated);
-    std::printf("[ extrap.  ] %-22s level %2d: radial real %.9e extrapolated %.9e (%+.4f %%), "
-                "angle real %.9f extrapolated %.9f deg (%+.4f %%)\n",
-                name_of(scheme, base).c_str(), last + 1, deeper.radial, guess.radial,
-                100.0 * (guess.radial / deeper.radial - 1.0), deeper.normal_deg, guess.normal_deg,
-                100.0 * (guess.normal_deg / deeper.normal_deg - 1.0));
+    std::printf(
+        "[ extrap.  ] %-22s level %2d: radial real %.9e extrapolated %.9e (%+.4f %%), "
+        "angle real %.9f extrapolated %.9f deg (%+.4f %%)\n",
+        name_of(scheme, base).c_str(), last + 1, deeper.radial, guess.radial,
+        100.0 * (guess.radial / deeper.radial - 1.0), deeper.normal_deg, guess.normal_deg,
+        100.0 * (guess.normal_deg / deeper.normal_deg - 1.0));
     if (scheme == Scheme::midpoint) {
         // The asymptote (÷4 radial, ÷2 angle per level): measured one level on, the guess is
         // 0.0017 % (tetrahedron), 0.0004 % (octahedron), 0.0001 % (icosahedron) under the real
@@ -150,7 +151,9 @@ INSTANTIATE_TEST_SUITE_P(
     EveryRow, ErrorTable,
     ::testing::Combine(::testing::Values(Scheme::midpoint, Scheme::centroid, Scheme::incenter),
                        ::testing::Values(Base::tetrahedron, Base::octahedron, Base::icosahedron)),
-    [](const auto& param_info) { return name_of(std::get<0>(param_info.param), std::get<1>(param_info.param)); });
+    [](const auto& param_info) {
+        return name_of(std::get<0>(param_info.param), std::get<1>(param_info.param));
+    });
 
 // The per-triangle generator makes the triangles subdiv::subdivide makes: at level 3 the
 // measured extremes over subdivide's mesh equal the generator's (the same vertices; a face may
@@ -190,7 +193,8 @@ TEST(InscribedTriangle, NearestDistanceHandCases) {
     const test::Point p{h * std::cos(t), h * std::cos(t), std::sin(t)};
     for (int turn = 0; turn < 3; ++turn) {  // whichever corner is the obtuse one
         const test::Point q[3] = {a, b, p};
-        const auto d = test::inscribed_nearest_distance(q[turn], q[(turn + 1) % 3], q[(turn + 2) % 3]);
+        const auto d = test::inscribed_nearest_distance(q[turn], q[(turn + 1) % 3],
+                                                        q[(turn + 2) % 3]);
         EXPECT_NEAR(d, std::sqrt(0.5), 1e-15) << turn;
         EXPECT_GT(d, std::abs(test::dot(test::unit_normal(a, b, p), a)));  // the plane is nearer
     }

@@ -54,8 +54,9 @@ sphere::LevelError measured(Scheme scheme, Base base, int level) {
         e.radial = std::max(e.radial, 1.0 - least_distance(p[0], p[1], p[2]));
         const V n = OpenMesh::cross(p[1] - p[0], p[2] - p[0]).normalized();
         for (const auto& q : p)
-            e.normal_deg = std::max(e.normal_deg, std::acos(std::min(1.0, OpenMesh::dot(n, q.normalized()))) *
-                                                      180.0 / std::numbers::pi);
+            e.normal_deg = std::max(e.normal_deg,
+                                    std::acos(std::min(1.0, OpenMesh::dot(n, q.normalized()))) *
+                                        180.0 / std::numbers::pi);
     }
     return e;
 }
@@ -67,8 +68,9 @@ TEST(LevelErrorTable, LevelZeroIsOneMinusTheInradius) {
     // √((5 + 2√5)/15). The facet angle at a corner is the angle between the face's normal and
     // the corner: cos θ = inradius.
     const double ico = std::sqrt((5 + 2 * std::sqrt(5.0)) / 15);
-    const std::pair<Base, double> cases[] = {
-        {Base::tetrahedron, 1.0 / 3}, {Base::octahedron, 1 / std::sqrt(3.0)}, {Base::icosahedron, ico}};
+    const std::pair<Base, double> cases[] = {{Base::tetrahedron, 1.0 / 3},
+                                             {Base::octahedron, 1 / std::sqrt(3.0)},
+                                             {Base::icosahedron, ico}};
     for (const auto& [base, inradius] : cases) {
         const auto e = sphere::level_error(Scheme::midpoint, base, 0);
         EXPECT_NEAR(e.radial, 1 - inradius, 1e-15) << shapes::to_string(base);
@@ -121,9 +123,10 @@ TEST(ChooseRefinement, PicksTheFewestFacesThatMeetThePixelTarget) {
     const std::vector<Base> bases{Base::tetrahedron, Base::octahedron, Base::icosahedron};
     const std::vector<Scheme> schemes{Scheme::midpoint, Scheme::centroid, Scheme::incenter};
     for (double pixels : {64.0, 256.0, 1080.0, 4096.0}) {
-        const auto c = sphere::choose_refinement({.max_radial = {}, .max_normal_deg = {}, .pixels = pixels}, bases, schemes, 15);
-        SCOPED_TRACE(testing::Message() << pixels << " px: " << shapes::to_string(c.base) << " "
-                                        << c.level);
+        const auto c = sphere::choose_refinement(
+            {.max_radial = {}, .max_normal_deg = {}, .pixels = pixels}, bases, schemes, 15);
+        SCOPED_TRACE(testing::Message()
+                     << pixels << " px: " << shapes::to_string(c.base) << " " << c.level);
         // Half a pixel: the silhouette error r·radial·(pixels / 2r) must be under 0.5.
         EXPECT_LT(c.error.radial * pixels / 2, 0.5);
         // Nothing with fewer faces meets it (checked by brute force over the table).
@@ -131,9 +134,13 @@ TEST(ChooseRefinement, PicksTheFewestFacesThatMeetThePixelTarget) {
             for (Scheme s : schemes)
                 for (int level = 0; level <= 15; ++level) {
                     const auto& d = shapes::solid_data(b);
-                    const auto f = subdiv::refined_counts(
-                        s, {d.vertices.size(), core::genus0_edges(d.vertices.size(), d.triangles.size()), d.triangles.size()},
-                        level).faces;
+                    const auto f = subdiv::refined_counts(s,
+                                                          {d.vertices.size(),
+                                                           core::genus0_edges(d.vertices.size(),
+                                                                              d.triangles.size()),
+                                                           d.triangles.size()},
+                                                          level)
+                                       .faces;
                     if (f < c.faces) {
                         EXPECT_GE(sphere::level_error(s, b, level).radial * pixels, 1.0);
                     }
@@ -142,21 +149,26 @@ TEST(ChooseRefinement, PicksTheFewestFacesThatMeetThePixelTarget) {
 }
 
 TEST(ChooseRefinement, MeetsEveryConstraintAtOnce) {
-    const auto c = sphere::choose_refinement({.max_radial = 1e-2, .max_normal_deg = 1.0, .pixels = {}},
-                                       {Base::octahedron}, {Scheme::midpoint}, 15);
+    const auto c =
+        sphere::choose_refinement({.max_radial = 1e-2, .max_normal_deg = 1.0, .pixels = {}},
+                                  {Base::octahedron}, {Scheme::midpoint}, 15);
     EXPECT_LT(c.error.radial, 1e-2);
     EXPECT_LT(c.error.normal_deg, 1.0);
     EXPECT_GE(sphere::level_error(Scheme::midpoint, Base::octahedron, c.level - 1).normal_deg, 1.0);
 }
 
 TEST(ChooseRefinement, RejectsBadOrUnreachableTargets) {
-    EXPECT_THROW(sphere::choose_refinement({.max_radial = 0.0, .max_normal_deg = {}, .pixels = {}}, {Base::octahedron}, {Scheme::midpoint}, 10),
+    EXPECT_THROW(sphere::choose_refinement({.max_radial = 0.0, .max_normal_deg = {}, .pixels = {}},
+                                           {Base::octahedron}, {Scheme::midpoint}, 10),
                  core::InvalidInput);
-    EXPECT_THROW(sphere::choose_refinement({.max_radial = {}, .max_normal_deg = {}, .pixels = -3}, {Base::octahedron}, {Scheme::midpoint}, 10),
+    EXPECT_THROW(sphere::choose_refinement({.max_radial = {}, .max_normal_deg = {}, .pixels = -3},
+                                           {Base::octahedron}, {Scheme::midpoint}, 10),
                  core::InvalidInput);
     // The 1→3 schemes cannot get under 0.29 from the octahedron at any level.
-    EXPECT_THROW(sphere::choose_refinement({.max_radial = 0.1, .max_normal_deg = {}, .pixels = {}}, {Base::octahedron}, {Scheme::centroid}, 15),
+    EXPECT_THROW(sphere::choose_refinement({.max_radial = 0.1, .max_normal_deg = {}, .pixels = {}},
+                                           {Base::octahedron}, {Scheme::centroid}, 15),
                  core::InvalidInput);
-    EXPECT_THROW(sphere::choose_refinement({.max_radial = 1e-9, .max_normal_deg = {}, .pixels = {}}, {Base::octahedron}, {Scheme::midpoint}, 5),
+    EXPECT_THROW(sphere::choose_refinement({.max_radial = 1e-9, .max_normal_deg = {}, .pixels = {}},
+                                           {Base::octahedron}, {Scheme::midpoint}, 5),
                  core::InvalidInput);
 }

@@ -57,13 +57,17 @@ core::MeshBuffers by_hand(Scheme scheme, Base base, int level, Normals n, double
         case Normals::analytic:
             return core::to_indexed_buffers(mesh, normals::analytic_normals(mesh, project));
         case Normals::uniform:
-            return core::to_indexed_buffers(mesh, normals::vertex_normals(mesh, normals::Weighting::uniform));
+            return core::to_indexed_buffers(
+                mesh, normals::vertex_normals(mesh, normals::Weighting::uniform));
         case Normals::area:
-            return core::to_indexed_buffers(mesh, normals::vertex_normals(mesh, normals::Weighting::area));
+            return core::to_indexed_buffers(
+                mesh, normals::vertex_normals(mesh, normals::Weighting::area));
         case Normals::angle:
-            return core::to_indexed_buffers(mesh, normals::vertex_normals(mesh, normals::Weighting::angle));
+            return core::to_indexed_buffers(
+                mesh, normals::vertex_normals(mesh, normals::Weighting::angle));
         case Normals::max:
-            return core::to_indexed_buffers(mesh, normals::vertex_normals(mesh, normals::Weighting::max));
+            return core::to_indexed_buffers(mesh,
+                                            normals::vertex_normals(mesh, normals::Weighting::max));
     }
     return {};
 }
@@ -105,8 +109,9 @@ TEST(SpherePipeline, DirectAndGenericPathsAgree) {
         for (int level : {0, 1, 3, 5})
             for (Normals n : {Normals::analytic, Normals::none})
                 for (double radius : {1.0, 2.5, 1e-3}) {
-                    SCOPED_TRACE(testing::Message() << shapes::to_string(base) << " level " << level
-                                                    << " " << sphere::to_string(n) << " r " << radius);
+                    SCOPED_TRACE(testing::Message()
+                                 << shapes::to_string(base) << " level " << level << " "
+                                 << sphere::to_string(n) << " r " << radius);
                     sphere::Request r{.base = base, .level = level, .normals = n, .radius = radius};
                     const auto direct = sphere::run(r);
                     r.force_generic = true;
@@ -133,14 +138,19 @@ TEST(SpherePipeline, GenericPathIsTheOperatorsCalledByHand) {
                           Case{Scheme::midpoint, Base::tetrahedron, 3, Normals::area, 1.0},
                           Case{Scheme::centroid, Base::tetrahedron, 3, Normals::analytic, 7.0},
                           Case{Scheme::midpoint, Base::octahedron, 4, Normals::analytic, 1.0}}) {
-        SCOPED_TRACE(testing::Message() << subdiv::to_string(c.scheme) << " "
-                                        << sphere::to_string(c.normals));
-        const auto got = sphere::run({.scheme = c.scheme, .base = c.base, .level = c.level,
-                                        .normals = c.normals, .radius = c.radius});
-        EXPECT_TRUE(same_buffers(got.buffers, by_hand(c.scheme, c.base, c.level, c.normals, c.radius)));
-        const auto counts = subdiv::refined_counts(
-            c.scheme, {shapes::solid_data(c.base).vertices.size(), 0, shapes::solid_data(c.base).triangles.size()},
-            c.level);
+        SCOPED_TRACE(testing::Message()
+                     << subdiv::to_string(c.scheme) << " " << sphere::to_string(c.normals));
+        const auto got = sphere::run({.scheme = c.scheme,
+                                      .base = c.base,
+                                      .level = c.level,
+                                      .normals = c.normals,
+                                      .radius = c.radius});
+        EXPECT_TRUE(same_buffers(got.buffers,
+                                 by_hand(c.scheme, c.base, c.level, c.normals, c.radius)));
+        const auto counts = subdiv::refined_counts(c.scheme,
+                                                   {shapes::solid_data(c.base).vertices.size(), 0,
+                                                    shapes::solid_data(c.base).triangles.size()},
+                                                   c.level);
         EXPECT_EQ(got.buffers.triangle_count(), counts.faces);
     }
 }
@@ -247,15 +257,20 @@ TEST(SpherePipeline, ProgressCountsTheFacesMadeAndChangesNothing) {
         std::uint64_t want = 0;
         const auto& solid = shapes::solid_data(plan.base);
         for (int level = 1; level <= c.level; ++level)
-            want += subdiv::refined_counts(c.scheme, {solid.vertices.size(), solid.vertices.size() + solid.triangles.size() - 2,
-                                                      solid.triangles.size()}, level).faces;
+            want += subdiv::refined_counts(c.scheme,
+                                           {solid.vertices.size(),
+                                            solid.vertices.size() + solid.triangles.size() - 2,
+                                            solid.triangles.size()},
+                                           level)
+                        .faces;
         std::vector<std::uint64_t> done;
         std::uint64_t total = 0;
-        const auto with = sphere::build(plan, [&](std::string_view stage, std::uint64_t d, std::uint64_t t) {
-            EXPECT_EQ(stage, "faces made");
-            done.push_back(d);
-            total = t;
-        });
+        const auto with =
+            sphere::build(plan, [&](std::string_view stage, std::uint64_t d, std::uint64_t t) {
+                EXPECT_EQ(stage, "faces made");
+                done.push_back(d);
+                total = t;
+            });
         EXPECT_EQ(total, want);
         ASSERT_GE(done.size(), 2u);
         EXPECT_EQ(done.front(), 0u);

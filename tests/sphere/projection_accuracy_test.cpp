@@ -4,8 +4,8 @@
 // radius (2⁻⁵²·r for positions, 2⁻⁵² for unit normals); the bounds are what the measured
 // maximum needs with a margin of about 2×.
 
-#include "subdivkit/sphere/direct.h"
 #include "subdivkit/shapes/solids.h"
+#include "subdivkit/sphere/direct.h"
 #include "subdivkit/subdiv/projectors.h"
 #include "subdivkit/subdiv/subdivide.h"
 
@@ -36,7 +36,8 @@ Exact exact(const V& q, const core::Sphere& s) {
     Exact e{};
     for (int k = 0; k < 3; ++k) {
         e.n[k] = d[k] / len;
-        e.p[k] = static_cast<long double>(s.center[k]) + static_cast<long double>(s.radius) * e.n[k];
+        e.p[k] = static_cast<long double>(s.center[k]) +
+                 static_cast<long double>(s.radius) * e.n[k];
     }
     return e;
 }
@@ -58,12 +59,16 @@ Worst measure(const Points& points, const core::Sphere& s) {
         const Exact en = exact(p, s);
         long double len2 = 0;
         for (int k = 0; k < 3; ++k) {
-            w.position = std::max(w.position, double(std::fabs(static_cast<long double>(p[k]) - e.p[k]) /
-                                                     static_cast<long double>(s.radius)) / kUlp);
-            w.normal = std::max(w.normal, double(std::fabs(static_cast<long double>(n[k]) - en.n[k])) / kUlp);
+            w.position = std::max(w.position,
+                                  double(std::fabs(static_cast<long double>(p[k]) - e.p[k]) /
+                                         static_cast<long double>(s.radius)) /
+                                      kUlp);
+            w.normal = std::max(w.normal,
+                                double(std::fabs(static_cast<long double>(n[k]) - en.n[k])) / kUlp);
             len2 += static_cast<long double>(n[k]) * n[k];
         }
-        w.normal_length = std::max(w.normal_length, double(std::fabs(std::sqrt(len2) - 1.0L)) / kUlp);
+        w.normal_length = std::max(w.normal_length,
+                                   double(std::fabs(std::sqrt(len2) - 1.0L)) / kUlp);
     }
     return w;
 }

@@ -1,8 +1,8 @@
 // The stress checks on hand-made meshes with known answers, and the runner against closed-form
 // counts and bounds and against a second implementation (subdivide).
 
-#include "subdivkit/stress/checks.h"
 #include "subdivkit/stress/stress.h"
+#include "subdivkit/stress/checks.h"
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/shapes/solids.h"
@@ -15,8 +15,8 @@
 #include <string>
 
 using namespace subdivkit;
-using stress::Geometry;
 using core::Vec3;
+using stress::Geometry;
 
 namespace {
 
@@ -129,7 +129,8 @@ TEST(StressChecks, RadialErrorOfAKnownPoint) {
     // √(x²) is good to about 2^-64.
     EXPECT_NEAR(stress::max_relative_radial_error(points, core::Sphere{}), x - 1.0, 1e-18);
     const std::vector<Vec3> far{{1e6 + 3.0, 1e6, 1e6}};
-    EXPECT_DOUBLE_EQ(stress::max_relative_radial_error(far, core::Sphere{{1e6, 1e6, 1e6}, 2.0}), 0.5);
+    EXPECT_DOUBLE_EQ(stress::max_relative_radial_error(far, core::Sphere{{1e6, 1e6, 1e6}, 2.0}),
+                     0.5);
 }
 
 TEST(StressChecks, MinAngleOfThe345Triangle) {
@@ -223,7 +224,8 @@ TEST(StressRun, SameBytesOnOneAndOnTwoThreads) {
 }
 
 TEST(StressRun, FloatRoundingOfTheBaseIsHalfAnUlpPerCoordinate) {
-    auto o = one_config(subdiv::Scheme::midpoint, shapes::Base::icosahedron, 1.0, Vec3(0, 0, 0), 20);
+    auto o = one_config(subdiv::Scheme::midpoint, shapes::Base::icosahedron, 1.0, Vec3(0, 0, 0),
+                        20);
     o.precisions = {stress::Precision::single, stress::Precision::double_};
     const auto report = stress::run_stress(o);
     ASSERT_EQ(report.configs.size(), 2u);
@@ -255,8 +257,8 @@ TEST(StressRun, OneToThreeSplitsThinTheirTriangles) {
     // The 1→3 schemes degrade by nature: they keep every old edge and split each old corner in
     // two, so the smallest angle falls at every level (and the report must show it).
     for (auto scheme : {subdiv::Scheme::centroid, subdiv::Scheme::incenter}) {
-        const auto r = stress::run_stress(
-            one_config(scheme, shapes::Base::tetrahedron, 1.0, Vec3(0, 0, 0), 30'000));
+        const auto r = stress::run_stress(one_config(scheme, shapes::Base::tetrahedron, 1.0,
+                                                     Vec3(0, 0, 0), 30'000));
         const auto& levels = r.configs.at(0).levels;
         ASSERT_GE(levels.size(), 8u);
         for (std::size_t l = 1; l < levels.size(); ++l)

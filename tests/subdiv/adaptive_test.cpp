@@ -83,7 +83,8 @@ std::multiset<std::array<double, 9>> face_set(const Mesh& m) {
 // ulp for float meshes (observed: 1-ulp differences in the rounded midpoints, depending on how
 // the compiler vectorises the header-instantiated projection at -O2 and above).
 template <class Mesh>
-constexpr double point_tolerance = std::is_same_v<typename Mesh::Point::value_type, float> ? 2.5e-7 : 0.0;
+constexpr double point_tolerance = std::is_same_v<typename Mesh::Point::value_type, float> ? 2.5e-7
+                                                                                           : 0.0;
 
 template <class Mesh>
 void expect_points_within(const Mesh& adaptive, const Mesh& uniform, const std::string& what) {
@@ -92,9 +93,10 @@ void expect_points_within(const Mesh& adaptive, const Mesh& uniform, const std::
         if (all.contains(p)) continue;
         double best = 1e9;
         for (const auto& q : all)
-            best = std::min(best, std::max({std::abs(p[0] - q[0]), std::abs(p[1] - q[1]), std::abs(p[2] - q[2])}));
-        EXPECT_LE(best, point_tolerance<Mesh>) << what << ": (" << p[0] << ", " << p[1] << ", " << p[2]
-                                               << ") is not a uniform vertex";
+            best = std::min(best, std::max({std::abs(p[0] - q[0]), std::abs(p[1] - q[1]),
+                                            std::abs(p[2] - q[2])}));
+        EXPECT_LE(best, point_tolerance<Mesh>)
+            << what << ": (" << p[0] << ", " << p[1] << ", " << p[2] << ") is not a uniform vertex";
     }
 }
 
@@ -107,7 +109,8 @@ double min_angle_deg(const Mesh& m) {
         for (auto v : m.fv_range(f)) c[k++] = core::to_vec3d(m.point(v));
         for (int i = 0; i < 3; ++i) {
             const auto a = c[(i + 1) % 3] - c[i], b = c[(i + 2) % 3] - c[i];
-            worst = std::min(worst, std::acos(std::clamp(OpenMesh::dot(a, b) / (a.norm() * b.norm()), -1.0, 1.0)) *
+            worst = std::min(worst, std::acos(std::clamp(
+                                        OpenMesh::dot(a, b) / (a.norm() * b.norm()), -1.0, 1.0)) *
                                         180.0 / std::numbers::pi);
         }
     }
@@ -141,7 +144,8 @@ TYPED_TEST_SUITE(Adaptive, MeshTypes);
 TYPED_TEST(Adaptive, OneRedFaceClosesItsNeighboursGreen) {
     auto m = shapes::tetrahedron<TypeParam>();
     const auto base = m;
-    const auto first = core::to_vec3d(m.point(m.from_vertex_handle(m.halfedge_handle(m.face_handle(0)))));
+    const auto first =
+        core::to_vec3d(m.point(m.from_vertex_handle(m.halfedge_handle(m.face_handle(0)))));
     const auto stats = subdiv::adaptive_midpoint(
         m, [&](const CandidateFace& f) { return f.level == 0 && f.corners[0] == first; }, {},
         {.max_level = 1});
@@ -164,8 +168,9 @@ TYPED_TEST(Adaptive, SelectingEverythingIsTheUniformLevel) {
         auto adaptive = shapes::icosahedron<TypeParam>();
         auto uniform = adaptive;
         const SphereProjection sphere;
-        const auto stats = subdiv::adaptive_midpoint(
-            adaptive, [](const CandidateFace&) { return true; }, sphere, {.max_level = level});
+        const auto stats = subdiv::adaptive_midpoint(adaptive,
+                                                     [](const CandidateFace&) { return true; },
+                                                     sphere, {.max_level = level});
         subdiv::subdivide(uniform, subdiv::Scheme::midpoint, level, sphere);
         EXPECT_EQ(stats.green, 0u);
         EXPECT_EQ(stats.forced, 0u);
@@ -187,8 +192,8 @@ TYPED_TEST(Adaptive, PartialRefinementUsesTheUniformVerticesAndKeepsItsAngles) {
     for (std::uint64_t seed = 1; seed <= 6; ++seed) {
         auto m = shapes::icosahedron<TypeParam>();
         auto uniform = m;
-        const auto stats =
-            subdiv::adaptive_midpoint(m, HashSelector{0.4, seed}, sphere, {.max_level = 4});
+        const auto stats = subdiv::adaptive_midpoint(m, HashSelector{0.4, seed}, sphere,
+                                                     {.max_level = 4});
         subdiv::subdivide(uniform, subdiv::Scheme::midpoint, 4, sphere);
         EXPECT_GT(stats.selected, 0u);
         EXPECT_LE(stats.deepest, 4);
@@ -261,7 +266,8 @@ TYPED_TEST(Adaptive, DeepLocalRefinementIsGraded) {
     const auto near_target = [&](const CandidateFace& f) {
         const auto g = (f.corners[0] + f.corners[1] + f.corners[2]) / 3.0;
         double longest = 0;
-        for (int k = 0; k < 3; ++k) longest = std::max(longest, (f.corners[(k + 1) % 3] - f.corners[k]).norm());
+        for (int k = 0; k < 3; ++k)
+            longest = std::max(longest, (f.corners[(k + 1) % 3] - f.corners[k]).norm());
         return (g - target).norm() < 1.5 * longest;
     };
     auto uniform = shapes::icosahedron<TypeParam>();
@@ -269,7 +275,8 @@ TYPED_TEST(Adaptive, DeepLocalRefinementIsGraded) {
     const double uniform_min = min_angle_deg(uniform);
     for (int level : {2, 5, 8}) {
         auto m = shapes::icosahedron<TypeParam>();
-        const auto stats = subdiv::adaptive_midpoint(m, near_target, SphereProjection(), {.max_level = level});
+        const auto stats = subdiv::adaptive_midpoint(m, near_target, SphereProjection(),
+                                                     {.max_level = level});
         EXPECT_EQ(stats.deepest, level);
         EXPECT_GT(stats.forced, 0u) << "level " << level;
         expect_conforming_sphere(m, "level " + std::to_string(level));
@@ -315,10 +322,13 @@ TYPED_TEST(Adaptive, FailureLeavesTheMeshUnchanged) {
     EXPECT_EQ(face_set(m), face_set(base));
     EXPECT_EQ(m.n_vertices(), base.n_vertices());
 
-    EXPECT_THROW(subdiv::adaptive_midpoint(m, [](const CandidateFace& f) -> bool {
-                     if (f.level == 2) throw std::runtime_error("selector failed");
-                     return true;
-                 }, SphereProjection(), {.max_level = 3}),
+    EXPECT_THROW(subdiv::adaptive_midpoint(m,
+                                           [](const CandidateFace& f) -> bool {
+                                               if (f.level == 2)
+                                                   throw std::runtime_error("selector failed");
+                                               return true;
+                                           },
+                                           SphereProjection(), {.max_level = 3}),
                  std::runtime_error);
     EXPECT_EQ(face_set(m), face_set(base));
 

@@ -7,8 +7,8 @@
 // surface stays closed, and the 1→4 face count is 4^N × the input's. The negative control
 // interpolates one UV per welded vertex, which a box cannot have, and must break the hull.
 
-#include "subdivkit/core/buffers.h"
 #include "subdivkit/core/corners.h"
+#include "subdivkit/core/buffers.h"
 #include "subdivkit/core/topology.h"
 #include "subdivkit/subdiv/sqrt3.h"
 #include "subdivkit/subdiv/subdivide.h"
@@ -62,7 +62,8 @@ Welded weld(const core::MeshBuffers& b) {
     std::vector<float> xyz;
     Welded w;
     for (auto v : b.indices) {
-        const std::array<float, 3> p{b.positions[3 * v], b.positions[3 * v + 1], b.positions[3 * v + 2]};
+        const std::array<float, 3> p{b.positions[3 * v], b.positions[3 * v + 1],
+                                     b.positions[3 * v + 2]};
         const auto [it, added] = ids.emplace(p, static_cast<std::uint32_t>(ids.size()));
         if (added) xyz.insert(xyz.end(), p.begin(), p.end());
         w.corner_vertex.push_back(it->second);
@@ -99,7 +100,8 @@ bool in_hull(const UV& p, const std::array<UV, 3>& t) {
 }
 
 /// Output corners outside their source face's UV triangle (source of face i: i / `fan`).
-std::size_t corners_outside(const core::MeshBuffers& in, const core::MeshBuffers& out, std::size_t fan) {
+std::size_t corners_outside(const core::MeshBuffers& in, const core::MeshBuffers& out,
+                            std::size_t fan) {
     std::size_t bad = 0;
     for (std::size_t t = 0; t < out.triangle_count(); ++t) {
         const auto hull = face_uvs(in, t / fan);
@@ -124,11 +126,13 @@ std::size_t boundary_edges(const core::TriMesh& m) {
 }
 
 /// Distinct UVs at each position of `b` (the seams).
-std::map<std::array<float, 3>, std::set<std::array<float, 2>>> uvs_by_position(const core::MeshBuffers& b) {
+std::map<std::array<float, 3>, std::set<std::array<float, 2>>> uvs_by_position(
+    const core::MeshBuffers& b) {
     std::map<std::array<float, 3>, std::set<std::array<float, 2>>> out;
     const auto& uv = b.attributes.at(0).values;
     for (std::size_t v = 0; v < b.vertex_count(); ++v)
-        out[{b.positions[3 * v], b.positions[3 * v + 1], b.positions[3 * v + 2]}].insert({uv[2 * v], uv[2 * v + 1]});
+        out[{b.positions[3 * v], b.positions[3 * v + 1], b.positions[3 * v + 2]}].insert(
+            {uv[2 * v], uv[2 * v + 1]});
     return out;
 }
 
@@ -155,7 +159,8 @@ TEST(CornerAttributes, RoundTripThroughTheMeshKeepsTheSeams) {
 TEST(CornerAttributes, SplitKernelsKeepUvSeams) {
     const auto box = textured_box();
     const double area = signed_uv_area(box);
-    for (auto scheme : {subdiv::Scheme::midpoint, subdiv::Scheme::centroid, subdiv::Scheme::incenter}) {
+    for (auto scheme :
+         {subdiv::Scheme::midpoint, subdiv::Scheme::centroid, subdiv::Scheme::incenter}) {
         for (int levels : {1, 3}) {
             SCOPED_TRACE(std::string(subdiv::to_string(scheme)) + " x" + std::to_string(levels));
             auto w = weld(box);
@@ -270,7 +275,8 @@ TEST(CornerAttributes, NegativeControlWeldedUvsStretchAcrossSeams) {
 
 TEST(CornerAttributes, RuleWithoutWeightsIsRefused) {
     struct Lopsided {
-        OpenMesh::Vec3d operator()(const OpenMesh::Vec3d& a, const OpenMesh::Vec3d&, const OpenMesh::Vec3d&) const {
+        OpenMesh::Vec3d operator()(const OpenMesh::Vec3d& a, const OpenMesh::Vec3d&,
+                                   const OpenMesh::Vec3d&) const {
             return a * 0.5;
         }
     };
@@ -278,7 +284,8 @@ TEST(CornerAttributes, RuleWithoutWeightsIsRefused) {
     auto w = weld(box);
     const auto corners = core::add_corner_attributes(w.mesh, box, w.corner_vertex, false);
     const auto faces = w.mesh.n_faces();
-    EXPECT_THROW(subdiv::split_1to3(w.mesh, Lopsided{}, subdiv::NoProjection{}, {.corners = &corners}),
+    EXPECT_THROW(subdiv::split_1to3(w.mesh, Lopsided{}, subdiv::NoProjection{},
+                                    {.corners = &corners}),
                  core::InvalidInput);
     EXPECT_EQ(w.mesh.n_faces(), faces);
 }

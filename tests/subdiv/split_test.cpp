@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <algorithm>
 #include <set>
 
 using namespace subdivkit;
@@ -20,7 +20,8 @@ namespace {
 template <class Mesh>
 std::vector<OpenMesh::Vec3d> corners(const Mesh& m, int f) {
     std::vector<OpenMesh::Vec3d> out;
-    for (auto v : m.fv_range(typename Mesh::FaceHandle(f))) out.push_back(core::to_vec3d(m.point(v)));
+    for (auto v : m.fv_range(typename Mesh::FaceHandle(f)))
+        out.push_back(core::to_vec3d(m.point(v)));
     return out;
 }
 
@@ -110,7 +111,8 @@ TYPED_TEST(SplitKernel, TetrahedronLevelOneMidpointsAreNormalisedEdgeMidpoints) 
         int matches = 0;
         for (int i = 0; i < 4; ++i)
             for (int j = i + 1; j < 4; ++j)
-                if ((p - (d.vertices[i] + d.vertices[j]) * (std::sqrt(3.0) / 2.0)).norm() < 10 * tol) {
+                if ((p - (d.vertices[i] + d.vertices[j]) * (std::sqrt(3.0) / 2.0)).norm() <
+                    10 * tol) {
                     ++matches;
                     edges.insert({i, j});
                 }
@@ -206,13 +208,15 @@ TYPED_TEST(SplitKernel, VertexAtTheProjectionCentreIsRejected) {
     auto a = m.add_vertex(P(-1, 0, 0)), b = m.add_vertex(P(1, 0, 0)), c = m.add_vertex(P(0, 1, 0));
     m.add_face(a, b, c);
     const auto before = m;
-    EXPECT_THROW(subdiv::midpoint_1to4(m, SphereProjection(core::unit_sphere())), core::InvalidInput);
+    EXPECT_THROW(subdiv::midpoint_1to4(m, SphereProjection(core::unit_sphere())),
+                 core::InvalidInput);
     expect_same(m, before);
 }
 
 TYPED_TEST(SplitKernel, NonFiniteCoordinateIsRejected) {
     auto m = shapes::tetrahedron<TypeParam>();
-    m.set_point(m.vertex_handle(2), typename TypeParam::Point(std::numeric_limits<float>::quiet_NaN(), 0, 0));
+    m.set_point(m.vertex_handle(2),
+                typename TypeParam::Point(std::numeric_limits<float>::quiet_NaN(), 0, 0));
     const auto before = m;
     EXPECT_THROW(subdiv::midpoint_1to4(m), core::InvalidInput);
     EXPECT_THROW(subdiv::centroid_1to3(m), core::InvalidInput);

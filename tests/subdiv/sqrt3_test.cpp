@@ -60,7 +60,8 @@ TYPED_TEST(Sqrt3, NewVerticesAreTheCentroidsWithoutProjection) {
     for (auto f : base.faces()) {
         OpenMesh::Vec3d c(0.0);
         for (auto v : base.fv_range(f)) c += core::to_vec3d(base.point(v)) / 3.0;
-        const auto p = core::to_vec3d(m.point(typename TypeParam::VertexHandle(int(base.n_vertices()) + f.idx())));
+        const auto p = core::to_vec3d(
+            m.point(typename TypeParam::VertexHandle(int(base.n_vertices()) + f.idx())));
         EXPECT_NEAR((p - c).norm(), 0.0, 1e-7) << "face " << f.idx();
     }
 }

@@ -11,12 +11,14 @@
 #include <tuple>
 
 using namespace subdivkit;
-using subdiv::Scheme;
 using shapes::Base;
+using subdiv::Scheme;
 
 namespace {
 
-std::uint64_t base_faces(Base b) { return b == Base::tetrahedron ? 4 : b == Base::octahedron ? 8 : 20; }
+std::uint64_t base_faces(Base b) {
+    return b == Base::tetrahedron ? 4 : b == Base::octahedron ? 8 : 20;
+}
 
 template <class Mesh>
 void check_sphere_level(Scheme scheme, Base base, int level) {
@@ -24,8 +26,9 @@ void check_sphere_level(Scheme scheme, Base base, int level) {
                                     << " level " << level);
     auto mesh = shapes::make_solid<Mesh>(base);
     subdiv::subdivide(mesh, scheme, level, subdiv::SphereProjection(core::unit_sphere()));
-    const std::uint64_t f = base_faces(base) * static_cast<std::uint64_t>(
-        std::pow(scheme == Scheme::midpoint ? 4 : 3, level));
+    const std::uint64_t f =
+        base_faces(base) *
+        static_cast<std::uint64_t>(std::pow(scheme == Scheme::midpoint ? 4 : 3, level));
     ASSERT_EQ(mesh.n_faces(), f);
     ASSERT_EQ(mesh.n_vertices(), 2 + f / 2);
     ASSERT_EQ(mesh.n_edges(), 3 * f / 2);
@@ -38,7 +41,8 @@ void check_sphere_level(Scheme scheme, Base base, int level) {
         auto h = mesh.halfedge_handle(fh);
         const auto a = core::to_vec3d(mesh.point(mesh.from_vertex_handle(h)));
         const auto b = core::to_vec3d(mesh.point(mesh.to_vertex_handle(h)));
-        const auto c = core::to_vec3d(mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))));
+        const auto c =
+            core::to_vec3d(mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))));
         if (OpenMesh::dot(OpenMesh::cross(b - a, c - a), a + b + c) <= 0) ++inward;
     }
     EXPECT_EQ(inward, 0);
@@ -132,8 +136,7 @@ TEST(Subdivide, SphereOffCentreAndScaled) {
     // Points are stored in absolute coordinates (|p| ≈ 2236), so the best any method can do is
     // a few ulps of the coordinates: ulp(2236) ≈ 4.5e-13, i.e. 4.5e-10 relative to the radius.
     const double tol = 4 * test::ulp_of<double>(s.center.norm());
-    for (auto v : m.vertices())
-        EXPECT_NEAR((m.point(v) - s.center).norm(), s.radius, tol);
+    for (auto v : m.vertices()) EXPECT_NEAR((m.point(v) - s.center).norm(), s.radius, tol);
 }
 
 TEST(RefinedCounts, MatchClosedForms) {

@@ -29,7 +29,7 @@ inline std::uint32_t float_ulps(float a, float b) {
 
 struct Agreement {
     bool same_indices = false;
-    bool same_positions = false;      // bit for bit
+    bool same_positions = false;  // bit for bit
     bool same_normal_count = false;
     std::uint32_t max_normal_ulps = 0;
     std::size_t normals_differing = 0;  // components not bit-identical

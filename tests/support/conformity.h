@@ -31,7 +31,7 @@ struct Conformity {
 };
 
 struct ConformityOptions {
-    bool closed = true;          ///< every directed edge must have its reverse
+    bool closed = true;                 ///< every directed edge must have its reverse
     bool geometric_t_junctions = true;  ///< look for vertices on other edges (grid search)
     double on_edge_tolerance = 1e-9;    ///< distance to the edge, relative to its length
 };
@@ -45,8 +45,10 @@ inline Conformity check_conformity(const std::vector<OpenMesh::Vec3d>& points,
         if (c.problems.size() < 8) c.problems.push_back(s);
     };
     const int nv = static_cast<int>(points.size());
-    const auto key = [](int a, int b) { return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b); };
-    std::unordered_map<std::uint64_t, int> directed;  // (a, b) → count
+    const auto key = [](int a, int b) {
+        return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
+    };
+    std::unordered_map<std::uint64_t, int> directed;                  // (a, b) → count
     std::vector<std::vector<std::array<int, 2>>> fan(points.size());  // per vertex: (next, prev)
     std::vector<char> used(points.size(), 0);
     for (std::size_t f = 0; f < triangles.size(); ++f) {

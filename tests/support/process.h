@@ -43,7 +43,8 @@ inline pid_t spawn(const std::string& exe, const std::vector<std::string>& args,
     if (pid == 0) {
         const int o = open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         const int e = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (o < 0 || e < 0 || dup2(o, 1) < 0 || dup2(e, 2) < 0 || chdir(cwd.c_str()) != 0) _exit(127);
+        if (o < 0 || e < 0 || dup2(o, 1) < 0 || dup2(e, 2) < 0 || chdir(cwd.c_str()) != 0)
+            _exit(127);
         std::vector<std::string> copy = args;
         std::string exe_copy = exe;
         std::vector<char*> argv{exe_copy.data()};

@@ -2,9 +2,9 @@
 // The true outline of a sphere in a scene's image, computed from the camera alone (no mesh,
 // no rasterizer), and what a rendered mask gets wrong against it.
 
+#include "subdivkit/core/mesh.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/scene/scene.h"
-#include "subdivkit/core/mesh.h"
 
 #include <glm/glm.hpp>
 
@@ -23,8 +23,7 @@ namespace subdivkit::test {
 class SphereOutline {
 public:
     SphereOutline(const scene::Scene& s, const core::Sphere& sphere)
-        : width_(s.image.width), height_(s.image.height), sphere_(sphere),
-          eye_(s.camera.eye),
+        : width_(s.image.width), height_(s.image.height), sphere_(sphere), eye_(s.camera.eye),
           unproject_(glm::inverse(scene::projection_matrix(s) * scene::view_matrix(s.camera))) {
         dist_.resize(std::size_t(width_) * height_);
         for (int y = 0; y < height_; ++y)
@@ -45,7 +44,8 @@ public:
 private:
     // d − r for the ray through window point (px, py).
     double gap(double px, double py) const {
-        const glm::dvec4 far = unproject_ * glm::dvec4(2.0 * px / width_ - 1.0, 1.0 - 2.0 * py / height_, 1.0, 1.0);
+        const glm::dvec4 far = unproject_ * glm::dvec4(2.0 * px / width_ - 1.0,
+                                                       1.0 - 2.0 * py / height_, 1.0, 1.0);
         const glm::dvec3 dir = glm::normalize(glm::dvec3(far) / far.w - eye_);
         const glm::dvec3 c(sphere_.center[0], sphere_.center[1], sphere_.center[2]);
         const glm::dvec3 to_c = c - eye_;
@@ -63,10 +63,10 @@ private:
 
 /// How a render's coverage (pixels not of the background colour) compares with the outline.
 struct MaskError {
-    double worst_px = 0.0;             ///< largest |distance| of a pixel covered on one side only
-    std::uint64_t mismatched = 0;      ///< pixels covered by the mesh or the sphere, not both
-    std::uint64_t holes = 0;           ///< background pixels deeper inside than `inside_px`
-    std::uint64_t covered = 0;         ///< pixels the mesh covers
+    double worst_px = 0.0;         ///< largest |distance| of a pixel covered on one side only
+    std::uint64_t mismatched = 0;  ///< pixels covered by the mesh or the sphere, not both
+    std::uint64_t holes = 0;       ///< background pixels deeper inside than `inside_px`
+    std::uint64_t covered = 0;     ///< pixels the mesh covers
 };
 
 inline MaskError mask_error(const raster::Image& image, const SphereOutline& outline,
@@ -75,7 +75,8 @@ inline MaskError mask_error(const raster::Image& image, const SphereOutline& out
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x) {
             const auto* p = image.at(x, y);
-            const bool mesh = !(p[0] == background.r && p[1] == background.g && p[2] == background.b);
+            const bool mesh = !(p[0] == background.r && p[1] == background.g &&
+                                p[2] == background.b);
             const double d = outline.at(x, y);
             const bool sphere = d < 0.0;
             if (mesh) ++e.covered;

@@ -13,7 +13,8 @@ namespace subdivkit::test {
 /// The source tree: $SUBDIVKIT_SOURCE_DIR (ctest sets it) when set and not empty, else `fallback`.
 inline std::filesystem::path source_dir(const char* fallback = ".") {
     const char* env = std::getenv("SUBDIVKIT_SOURCE_DIR");
-    return env != nullptr && *env != '\0' ? std::filesystem::path(env) : std::filesystem::path(fallback);
+    return env != nullptr && *env != '\0' ? std::filesystem::path(env)
+                                          : std::filesystem::path(fallback);
 }
 
 /// "Suite.Name" of the running test, with '/' (parameterised tests) replaced by '_'.

@@ -56,8 +56,10 @@ TEST(Assembly, SphereIsPlacedThenObjectMatrixThenSceneMatrix) {
 
 TEST(Assembly, BoxNormalsPointOutwardOrInward) {
     for (const bool inward : {false, true}) {
-        const auto s = scene::parse_scene(std::string(R"({"objects": [{"box": {"min": [-1, 0, -2], "max": [3, 1, 2]},
-            "subdivisions": 3, "inward": )") + (inward ? "true" : "false") + "}]}");
+        const auto s = scene::parse_scene(
+            std::string(R"({"objects": [{"box": {"min": [-1, 0, -2], "max": [3, 1, 2]},
+            "subdivisions": 3, "inward": )") +
+            (inward ? "true" : "false") + "}]}");
         const auto objects = assembly::assemble(s);
         const auto& m = objects[0].mesh;
         EXPECT_EQ(m.triangle_count(), 6u * 2u * 9u);
@@ -88,8 +90,10 @@ TEST(Assembly, QuadIsAGridWithTheFrontNormal) {
 }
 
 TEST(Assembly, CommandLineMeshIsOneMoreObjectWithTheTopLevelMaterial) {
-    const auto s = scene::parse_scene(R"({"material": {"kd": [0, 1, 0]}, "objects": [{"sphere": {"level": 0}}]})");
-    const core::MeshBuffers model{.positions = {0, 0, 0, 1, 0, 0, 0, 1, 0}, .normals = {}, .indices = {0, 1, 2}};
+    const auto s = scene::parse_scene(
+        R"({"material": {"kd": [0, 1, 0]}, "objects": [{"sphere": {"level": 0}}]})");
+    const core::MeshBuffers model{
+        .positions = {0, 0, 0, 1, 0, 0, 0, 1, 0}, .normals = {}, .indices = {0, 1, 2}};
     const auto objects = assembly::assemble(s, &model);
     ASSERT_EQ(objects.size(), 2u);
     EXPECT_EQ(objects[1].key_path, "model");
@@ -98,13 +102,23 @@ TEST(Assembly, CommandLineMeshIsOneMoreObjectWithTheTopLevelMaterial) {
 }
 
 TEST(Assembly, ErrorsNameTheObjectsKeyPath) {
-    EXPECT_EQ(error_of(R"({"objects": [{"quad": [[0,0,0],[1,0,0],[1,1,0],[0,1,0]]}, {"mesh": "no/such/file.glb"}]})")
-                  .rfind("objects[1].mesh: ", 0),
+    EXPECT_EQ(
+        error_of(
+            R"({"objects": [{"quad": [[0,0,0],[1,0,0],[1,1,0],[0,1,0]]}, {"mesh": "no/such/file.glb"}]})")
+            .rfind("objects[1].mesh: ", 0),
+        0u);
+    EXPECT_EQ(error_of(R"({"objects": [{"sphere": {"level": 14}}]})")
+                  .rfind("objects[0].sphere.level: level 14 gives ", 0),
               0u);
-    EXPECT_EQ(error_of(R"({"objects": [{"sphere": {"level": 14}}]})").rfind("objects[0].sphere.level: level 14 gives ", 0), 0u);
-    EXPECT_EQ(error_of(R"({"objects": [{"sphere": {"scheme": "loop"}}]})").rfind("objects[0].sphere.scheme: ", 0), 0u);
-    EXPECT_EQ(error_of(R"({"objects": [{"sphere": {"base": "cube"}}]})").rfind("objects[0].sphere.base: ", 0), 0u);
-    EXPECT_EQ(error_of(R"({"objects": [{"sphere": {"normals": "magic"}}]})").rfind("objects[0].sphere.normals: ", 0), 0u);
+    EXPECT_EQ(error_of(R"({"objects": [{"sphere": {"scheme": "loop"}}]})")
+                  .rfind("objects[0].sphere.scheme: ", 0),
+              0u);
+    EXPECT_EQ(error_of(R"({"objects": [{"sphere": {"base": "cube"}}]})")
+                  .rfind("objects[0].sphere.base: ", 0),
+              0u);
+    EXPECT_EQ(error_of(R"({"objects": [{"sphere": {"normals": "magic"}}]})")
+                  .rfind("objects[0].sphere.normals: ", 0),
+              0u);
     EXPECT_EQ(error_of(R"({"objects": [{"sphere": {"level": 2}}]})"), "(no error)");  // the control
 }
 

@@ -38,8 +38,11 @@ TEST(RayEngine, MissesOutsideTheTriangleAndBeyondTMax) {
     const std::vector<core::MeshBuffers> meshes{one_triangle()};
     const rays::Engine engine(meshes);
     EXPECT_FALSE(engine.nearest({.origin = {0.75, 0.75, 2.0}, .direction = {0, 0, -1}}).found());
-    EXPECT_FALSE(engine.nearest({.origin = {0.25, 0.25, 2.0}, .direction = {0, 0, -1}, .t_max = 1.9}).found());
-    EXPECT_TRUE(engine.nearest({.origin = {0.25, 0.25, 2.0}, .direction = {0, 0, -1}, .t_max = 2.1}).found());
+    EXPECT_FALSE(engine
+                     .nearest({.origin = {0.25, 0.25, 2.0}, .direction = {0, 0, -1}, .t_max = 1.9})
+                     .found());
+    EXPECT_TRUE(engine.nearest({.origin = {0.25, 0.25, 2.0}, .direction = {0, 0, -1}, .t_max = 2.1})
+                    .found());
 }
 
 TEST(RayEngine, FacingFilterLetsTheRayContinueToTheNextSurface) {
@@ -58,8 +61,10 @@ TEST(RayEngine, FacingFilterLetsTheRayContinueToTheNextSurface) {
 TEST(RayEngine, OccludedSeesOnlyTheSegment) {
     const std::vector<core::MeshBuffers> meshes{one_triangle()};
     const rays::Engine engine(meshes);
-    EXPECT_TRUE(engine.occluded({.origin = {0.2, 0.2, 1.0}, .direction = {0, 0, -1}, .t_max = 2.0}));
-    EXPECT_FALSE(engine.occluded({.origin = {0.2, 0.2, 1.0}, .direction = {0, 0, -1}, .t_max = 0.5}));
+    EXPECT_TRUE(
+        engine.occluded({.origin = {0.2, 0.2, 1.0}, .direction = {0, 0, -1}, .t_max = 2.0}));
+    EXPECT_FALSE(
+        engine.occluded({.origin = {0.2, 0.2, 1.0}, .direction = {0, 0, -1}, .t_max = 0.5}));
     EXPECT_FALSE(engine.occluded({.origin = {0.2, 0.2, 1.0}, .direction = {0, 0, 1}}));
 }
 

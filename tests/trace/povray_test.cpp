@@ -49,29 +49,32 @@ std::string v3(const glm::dvec3& v) {
 }
 
 /// The scene as POV-Ray source; `shadows` false makes the light shadowless (the control).
-std::string to_pov(const scene::Scene& s, const std::vector<assembly::Object>& objects, bool shadows) {
+std::string to_pov(const scene::Scene& s, const std::vector<assembly::Object>& objects,
+                   bool shadows) {
     std::string pov = "#version 3.7;\nglobal_settings { assumed_gamma 1.0 ambient_light rgb " +
                       v3(s.lights[0].ambient) + " max_trace_level 1 }\n";
     pov += "background { rgb " + v3(s.image.background) + " }\n";
     const double aspect = double(s.image.width) / s.image.height;
     const double angle_h = 2.0 * std::atan(std::tan(glm::radians(s.camera.fovy) / 2.0) * aspect);
     // right = −x·aspect turns POV-Ray's left-handed frame into the format's right-handed one.
-    pov += "camera { perspective location " + v3(s.camera.eye) + " sky " + v3(s.camera.up) + " up y right -x*" +
-           std::to_string(aspect) + " angle " + std::to_string(glm::degrees(angle_h)) + " look_at " +
-           v3(s.camera.target) + " }\n";
-    pov += "light_source { " + v3(glm::dvec3(s.lights[0].position)) + " color rgb " + v3(s.lights[0].diffuse) +
-           (shadows ? "" : " shadowless") + " }\n";
+    pov += "camera { perspective location " + v3(s.camera.eye) + " sky " + v3(s.camera.up) +
+           " up y right -x*" + std::to_string(aspect) + " angle " +
+           std::to_string(glm::degrees(angle_h)) + " look_at " + v3(s.camera.target) + " }\n";
+    pov += "light_source { " + v3(glm::dvec3(s.lights[0].position)) + " color rgb " +
+           v3(s.lights[0].diffuse) + (shadows ? "" : " shadowless") + " }\n";
     for (const auto& o : objects) {
         const auto& m = o.mesh;
         pov += "mesh2 {\n vertex_vectors { " + std::to_string(m.vertex_count());
         for (std::size_t i = 0; i < m.vertex_count(); ++i)
-            pov += ",\n  " + v3({m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]});
+            pov += ",\n  " +
+                   v3({m.positions[3 * i], m.positions[3 * i + 1], m.positions[3 * i + 2]});
         pov += " }\n normal_vectors { " + std::to_string(m.vertex_count());
         for (std::size_t i = 0; i < m.vertex_count(); ++i)
             pov += ",\n  " + v3({m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2]});
         pov += " }\n face_indices { " + std::to_string(m.triangle_count());
         for (std::size_t t = 0; t < m.triangle_count(); ++t)
-            pov += ",\n  <" + std::to_string(m.indices[3 * t]) + ", " + std::to_string(m.indices[3 * t + 1]) + ", " +
+            pov += ",\n  <" + std::to_string(m.indices[3 * t]) + ", " +
+                   std::to_string(m.indices[3 * t + 1]) + ", " +
                    std::to_string(m.indices[3 * t + 2]) + ">";
         const auto& mat = o.material;
         pov += " }\n texture { pigment { rgb " + v3(mat.kd) + " } finish { ambient " +
@@ -80,17 +83,19 @@ std::string to_pov(const scene::Scene& s, const std::vector<assembly::Object>& o
     return pov;
 }
 
-raster::Image povray(const scene::Scene& s, const std::vector<assembly::Object>& objects, bool shadows,
-                     const fs::path& dir) {
+raster::Image povray(const scene::Scene& s, const std::vector<assembly::Object>& objects,
+                     bool shadows, const fs::path& dir) {
     const auto pov = dir / (shadows ? "scene.pov" : "shadowless.pov");
     const auto png = dir / (shadows ? "povray.png" : "povray_shadowless.png");
     std::ofstream(pov) << to_pov(s, objects, shadows);
     const std::string cmd = "povray +I'" + pov.string() + "' +O'" + png.string() + "' +W" +
                             std::to_string(s.image.width) + " +H" + std::to_string(s.image.height) +
-                            " -A +FN -D -V -GA File_Gamma=1.0 Display_Gamma=1.0 > '" + (dir / "povray.log").string() +
-                            "' 2>&1";
+                            " -A +FN -D -V -GA File_Gamma=1.0 Display_Gamma=1.0 > '" +
+                            (dir / "povray.log").string() + "' 2>&1";
     const int status = std::system(cmd.c_str());
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << cmd << "\n(see " << dir / "povray.log" << ")";
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        << cmd << "\n(see " << dir / "povray.log"
+        << ")";
     return raster::read_png(png);
 }
 
@@ -110,7 +115,8 @@ Comparison compare(const raster::Image& ours, const raster::Image& ref) {
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx)
                     for (int k = 0; k < 3; ++k)
-                        edge = edge || std::abs(int(ours.at(x + dx, y + dy)[k]) - int(ours.at(x, y)[k])) > 8;
+                        edge = edge || std::abs(int(ours.at(x + dx, y + dy)[k]) -
+                                                int(ours.at(x, y)[k])) > 8;
             if (edge) continue;
             ++c.compared;
             for (int k = 0; k < 3; ++k) {
@@ -143,7 +149,8 @@ TEST(PovRayReference, DiffuseSceneWithShadowsMatchesOffEdges) {
     EXPECT_LE(c.worst, 1);
     EXPECT_LT(c.mean, 0.1);
     int far_apart = 0;
-    for (std::size_t i = 0; i < ours.rgb.size(); ++i) far_apart += std::abs(int(ours.rgb[i]) - int(ref.rgb[i])) > 1;
+    for (std::size_t i = 0; i < ours.rgb.size(); ++i)
+        far_apart += std::abs(int(ours.rgb[i]) - int(ref.rgb[i])) > 1;
     EXPECT_LE(far_apart, ours.width * ours.height / 100);
 
     // Negative control: POV-Ray without shadows differs inside our shadows.

@@ -8,10 +8,10 @@
 //  - determinism over thread counts, and the rays it skips.
 // Each check has a negative control that makes the same comparison fail.
 
+#include "subdivkit/trace/whitted.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/render/scene_render.h"
 #include "subdivkit/scene/scene.h"
-#include "subdivkit/trace/whitted.h"
 
 #include "subdivkit/core/error.h"
 
@@ -33,8 +33,10 @@ namespace {
 
 using glm::dvec3;
 
-raster::Image render(const std::string& json, render::SceneRenderStats* stats = nullptr, int threads = 0) {
-    return render::render_scene(scene::parse_scene(json), nullptr, {.threads = threads, .stats = stats});
+raster::Image render(const std::string& json, render::SceneRenderStats* stats = nullptr,
+                     int threads = 0) {
+    return render::render_scene(scene::parse_scene(json), nullptr,
+                                {.threads = threads, .stats = stats});
 }
 
 /// The primary ray through pixel (x, y)'s centre by unprojecting the near and far points with
@@ -44,8 +46,10 @@ struct PixelRay {
 };
 PixelRay pixel_ray(const scene::Scene& s, int x, int y) {
     const glm::dmat4 inv = glm::inverse(scene::projection_matrix(s) * scene::view_matrix(s.camera));
-    const double nx = 2.0 * (x + 0.5) / s.image.width - 1.0, ny = 1.0 - 2.0 * (y + 0.5) / s.image.height;
-    const glm::dvec4 a = inv * glm::dvec4(nx, ny, -1.0, 1.0), b = inv * glm::dvec4(nx, ny, 1.0, 1.0);
+    const double nx = 2.0 * (x + 0.5) / s.image.width - 1.0,
+                 ny = 1.0 - 2.0 * (y + 0.5) / s.image.height;
+    const glm::dvec4 a = inv * glm::dvec4(nx, ny, -1.0, 1.0),
+                     b = inv * glm::dvec4(nx, ny, 1.0, 1.0);
     const dvec3 pa = dvec3(a) / a.w, pb = dvec3(b) / b.w;
     return {s.camera.eye, glm::normalize(pb - pa)};
 }
@@ -78,7 +82,8 @@ Agreement agree(const Classes& cls, int w, int h, const std::function<int(int, i
             bool interior = true;
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx)
-                    interior = interior && cls[static_cast<std::size_t>((y + dy) * w + x + dx)] == c;
+                    interior = interior &&
+                               cls[static_cast<std::size_t>((y + dy) * w + x + dx)] == c;
             if (!interior) continue;
             ++out.checked;
             out.mismatched += shown(x, y) != c ? 1 : 0;
@@ -92,7 +97,8 @@ std::string shadow_scene(bool shadows) {
     return std::string(R"({
       "image": {"width": 200, "height": 200, "background": [0, 0, 1]},
       "camera": {"eye": [0, 4, 5], "target": [0, -1, 0], "fovy": 50},
-      "method": "raytrace", "raytrace": {"shadows": )") + (shadows ? "true" : "false") + R"(},
+      "method": "raytrace", "raytrace": {"shadows": )") +
+           (shadows ? "true" : "false") + R"(},
       "lights": [{"position": [1.5, 4, 1, 1], "ambient": [0.4, 0.4, 0.4]}],
       "objects": [
         {"sphere": {"level": 5, "center": [0, 0, 0], "radius": 1}, "material": {"kd": [0.8, 0, 0]}},
@@ -126,11 +132,13 @@ ShadowCheck check_shadow(bool shadows) {
             const bool in_shadow = blocker && *blocker < dist;
             cls[static_cast<std::size_t>(y * w + x)] = in_shadow ? 1 : 0;
             // SCENE_FORMAT.md with ks = 0, att = spot = 1: ka·La + [lit] kd·Ld·max(N·L, 0), N = +y.
-            expected[static_cast<std::size_t>(y * w + x)] = 0.5 * 0.4 + (in_shadow ? 0.0 : 0.6 * to_light.y / dist);
+            expected[static_cast<std::size_t>(y * w + x)] =
+                0.5 * 0.4 + (in_shadow ? 0.0 : 0.6 * to_light.y / dist);
         }
     ShadowCheck out;
     const std::uint8_t ambient_level = raster::to_8bit(0.2);
-    out.shadow_class = agree(cls, w, h, [&](int x, int y) { return image.at(x, y)[1] == ambient_level ? 1 : 0; });
+    out.shadow_class =
+        agree(cls, w, h, [&](int x, int y) { return image.at(x, y)[1] == ambient_level ? 1 : 0; });
     for (int y = 1; y + 1 < h; ++y)
         for (int x = 1; x + 1 < w; ++x) {
             const auto i = static_cast<std::size_t>(y * w + x);
@@ -138,9 +146,12 @@ ShadowCheck check_shadow(bool shadows) {
             out.shadow_pixels += cls[i];
             bool interior = true;
             for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) interior = interior && cls[i + dy * w + dx] == cls[i];
+                for (int dx = -1; dx <= 1; ++dx)
+                    interior = interior && cls[i + dy * w + dx] == cls[i];
             if (interior)
-                out.worst_level = std::max(out.worst_level, std::abs(int(image.at(x, y)[1]) - int(raster::to_8bit(expected[i]))));
+                out.worst_level =
+                    std::max(out.worst_level,
+                             std::abs(int(image.at(x, y)[1]) - int(raster::to_8bit(expected[i]))));
         }
     return out;
 }
@@ -190,7 +201,8 @@ Agreement check_mirror(double kr) {
             const dvec3 p = r.origin + t * r.direction;
             if (!(t > 0.0) || std::abs(p.x) > 5.0 || std::abs(p.z) > 5.0) continue;
             // Behind the mirror, the ray carries on straight into the mirror image of the sphere.
-            cls[static_cast<std::size_t>(y * w + x)] = hit_sphere(r.origin, r.direction, mirrored, 0.6) ? 1 : 0;
+            cls[static_cast<std::size_t>(y * w + x)] =
+                hit_sphere(r.origin, r.direction, mirrored, 0.6) ? 1 : 0;
         }
     return agree(cls, w, h, [&](int x, int y) { return image.at(x, y)[0] > 128 ? 1 : 0; });
 }
@@ -222,10 +234,13 @@ Difference off_edge_difference(const raster::Image& reference, const raster::Ima
             for (int dy = -1; dy <= 1 && !edge; ++dy)
                 for (int dx = -1; dx <= 1 && !edge; ++dx)
                     for (int k = 0; k < 3; ++k)
-                        edge = edge || std::abs(int(reference.at(x + dx, y + dy)[k]) - int(reference.at(x, y)[k])) > 8;
+                        edge = edge || std::abs(int(reference.at(x + dx, y + dy)[k]) -
+                                                int(reference.at(x, y)[k])) > 8;
             if (edge) continue;
             ++d.compared;
-            for (int k = 0; k < 3; ++k) d.worst = std::max(d.worst, std::abs(int(reference.at(x, y)[k]) - int(other.at(x, y)[k])));
+            for (int k = 0; k < 3; ++k)
+                d.worst = std::max(d.worst,
+                                   std::abs(int(reference.at(x, y)[k]) - int(other.at(x, y)[k])));
         }
     return d;
 }
@@ -246,7 +261,8 @@ TEST(WhittedInvariants, OneConvexObjectWithoutKrIsThePhongRasterImage) {
     for (const char* shading : {"phong", "blinn-phong"}) {
         const std::string mode = std::string(R"("shading": ")") + shading + "\", ";
         render::SceneRenderStats st;
-        const auto traced = render(with_method(lone_sphere, mode + R"("method": "raytrace",)"), &st);
+        const auto traced = render(with_method(lone_sphere, mode + R"("method": "raytrace",)"),
+                                   &st);
         const auto drawn = render(with_method(lone_sphere, mode + R"("method": "raster",)"));
         const auto d = off_edge_difference(drawn, traced);
         EXPECT_GT(d.compared, 15000) << shading;
@@ -270,7 +286,9 @@ constexpr const char* three_objects = R"({
 
 TEST(WhittedInvariants, ShadowsOffIsTheRasterImageOfEveryObject) {
     render::SceneRenderStats st;
-    const auto traced = render(with_method(three_objects, R"("method": "raytrace", "raytrace": {"shadows": false},)"), &st);
+    const auto traced = render(
+        with_method(three_objects, R"("method": "raytrace", "raytrace": {"shadows": false},)"),
+        &st);
     const auto drawn = render(with_method(three_objects, R"("method": "raster",)"));
     const auto d = off_edge_difference(drawn, traced);
     EXPECT_GT(d.compared, 20000);
@@ -292,7 +310,8 @@ std::string mirrors(int depth, double kr) {
     return R"({"image": {"width": 96, "height": 96}, "method": "raytrace", "raytrace": {"max_depth": )" +
            std::to_string(depth) + R"(}, "camera": {"eye": [0, 0.5, 5]},
       "objects": [
-        {"sphere": {"level": 3, "center": [-0.7, 0, 0], "radius": 0.6}, "material": {"kr": [)" + k + "," + k + "," + k + R"(]}},
+        {"sphere": {"level": 3, "center": [-0.7, 0, 0], "radius": 0.6}, "material": {"kr": [)" +
+           k + "," + k + "," + k + R"(]}},
         {"sphere": {"level": 3, "center": [0.7, 0, 0], "radius": 0.6}, "material": {"kd": [0.1, 0.3, 0.8], "kr": [)" +
            k + "," + k + "," + k + R"(]}}]})";
 }

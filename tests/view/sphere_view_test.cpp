@@ -2,11 +2,11 @@
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
-#include "subdivkit/sphere/error_table.h"
-#include "subdivkit/sphere/direct.h"
 #include "subdivkit/normals/analytic.h"
 #include "subdivkit/raster/render.h"
 #include "subdivkit/shapes/solids.h"
+#include "subdivkit/sphere/direct.h"
+#include "subdivkit/sphere/error_table.h"
 #include "subdivkit/subdiv/split.h"
 #include "subdivkit/subdiv/subdivide.h"
 #include "support/conformity.h"
@@ -24,7 +24,8 @@ namespace {
 
 const glm::u8vec3 kMagenta{255, 0, 255};
 
-scene::Scene make_scene(int w, int h, glm::dvec3 eye, glm::dvec3 target = {0, 0, 0}, double fovy = 45) {
+scene::Scene make_scene(int w, int h, glm::dvec3 eye, glm::dvec3 target = {0, 0, 0},
+                        double fovy = 45) {
     scene::Scene s;
     s.image.width = w;
     s.image.height = h;
@@ -32,7 +33,8 @@ scene::Scene make_scene(int w, int h, glm::dvec3 eye, glm::dvec3 target = {0, 0,
     s.camera.eye = eye;
     s.camera.target = target;
     s.camera.fovy = fovy;
-    s.camera.up = std::abs(glm::normalize(target - eye).y) > 0.99 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
+    s.camera.up = std::abs(glm::normalize(target - eye).y) > 0.99 ? glm::dvec3(1, 0, 0)
+                                                                  : glm::dvec3(0, 1, 0);
     s.lights[0].ambient = {0.2, 0.2, 0.2};
     return s;
 }
@@ -46,9 +48,9 @@ core::MeshBuffers sphere_buffers(const core::TriMesh& mesh) {
 core::MeshBuffers uniform_for(const view::SphereView& v) {
     sphere::ErrorTarget target;
     target.pixels = v.screen_diameter();
-    const auto c = sphere::choose_refinement(target, {shapes::Base::tetrahedron, shapes::Base::octahedron,
-                                                shapes::Base::icosahedron},
-                                       {subdiv::Scheme::midpoint}, 12);
+    const auto c = sphere::choose_refinement(
+        target, {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron},
+        {subdiv::Scheme::midpoint}, 12);
     return sphere::direct_sphere({.base = c.base, .level = c.level, .sphere = {}, .normals = true});
 }
 
@@ -92,7 +94,8 @@ double shading_difference(const lighting::LightingProgram& lit, const scene::Sce
                           const OpenMesh::Vec3d& p) {
     const OpenMesh::Vec3d q = ray_hit(s.camera.eye, p);
     const auto view_of = [&](const OpenMesh::Vec3d& x) {
-        return s.local_viewer ? glm::normalize(s.camera.eye - g(x)) : -glm::normalize(s.camera.target - s.camera.eye);
+        return s.local_viewer ? glm::normalize(s.camera.eye - g(x))
+                              : -glm::normalize(s.camera.target - s.camera.eye);
     };
     const glm::dvec3 a = lit.shade(g(p), glm::normalize(g(p)), view_of(p));
     const glm::dvec3 b = lit.shade(g(q), glm::normalize(g(q)), view_of(q));
@@ -128,14 +131,16 @@ std::vector<scene::Scene> shading_scenes() {
 TEST(SphereView, FacesTurnedAwayStayCoarse) {
     const auto s = make_scene(1920, 1080, {0, 0, 3});
     const auto a = view::adaptive_sphere(s);
-    const double base_edge = (shapes::icosahedron_data().vertices[0] - shapes::icosahedron_data().vertices[1]).norm();
+    const double base_edge =
+        (shapes::icosahedron_data().vertices[0] - shapes::icosahedron_data().vertices[1]).norm();
     double far_side_shortest = 1e9, silhouette_shortest = 1e9;
     for (const auto& t : metrics::triangles_of(a.mesh)) {
         const auto g = (t[0] + t[1] + t[2]) / 3.0;
         double shortest = 1e9;
         for (int k = 0; k < 3; ++k) shortest = std::min(shortest, (t[(k + 1) % 3] - t[k]).norm());
         if (g[2] < -0.6) far_side_shortest = std::min(far_side_shortest, shortest);
-        if (std::abs(g[2] - 1.0 / 3.0) < 0.05) silhouette_shortest = std::min(silhouette_shortest, shortest);
+        if (std::abs(g[2] - 1.0 / 3.0) < 0.05)
+            silhouette_shortest = std::min(silhouette_shortest, shortest);
     }
     // Nothing finer than a green half of a level-1 face there: its shortest side is a quarter
     // of a base edge, lengthened by the projection (measured 0.297 of a base edge; bound 0.27).
@@ -156,7 +161,10 @@ TEST(SphereView, ConformingForRandomCameras) {
     for (int i = 0; i < 60; ++i) {
         const auto s = random_scene(rng, 2400);
         std::uniform_real_distribution<double> target(0.25, 2.0);
-        const view::ViewTarget vt{.max_pixel_error = target(rng), .interior_pixel_error = {}, .interior_shading_error = {}, .max_normal_angle_deg = {}};
+        const view::ViewTarget vt{.max_pixel_error = target(rng),
+                                  .interior_pixel_error = {},
+                                  .interior_shading_error = {},
+                                  .max_normal_angle_deg = {}};
         const auto a = view::adaptive_sphere(s, {.target = vt});
         expect_conforming(a.mesh, "camera " + std::to_string(i));
         if (a.stats.deepest < 12) {
@@ -189,7 +197,9 @@ TEST(AdaptiveRender, SilhouetteErrorIsWithinTheTarget) {
     // Negative control: the bare icosahedron misses the outline by many pixels.
     const auto& s = scenes[0];
     const auto image = raster::render(sphere_buffers(shapes::icosahedron()), s);
-    EXPECT_GT(test::mask_error(image, test::SphereOutline(s, core::unit_sphere()), kMagenta, 0.5).worst_px, 5.0);
+    EXPECT_GT(test::mask_error(image, test::SphereOutline(s, core::unit_sphere()), kMagenta, 0.5)
+                  .worst_px,
+              5.0);
 }
 
 // Crack-free on screen: against a magenta background, no pixel deeper inside the true outline
@@ -206,7 +216,8 @@ TEST(AdaptiveRender, NoBackgroundInsideTheSilhouette) {
             si.shading = shading;
             const auto a = view::adaptive_sphere(si);
             const auto image = raster::render(sphere_buffers(a.mesh), si);
-            const auto e = test::mask_error(image, test::SphereOutline(si, core::unit_sphere()), kMagenta, 0.52);
+            const auto e = test::mask_error(image, test::SphereOutline(si, core::unit_sphere()),
+                                            kMagenta, 0.52);
             EXPECT_EQ(e.holes, 0u) << "scene " << i << " " << scene::to_string(shading);
         }
     }
@@ -243,7 +254,8 @@ TEST(AdaptiveRender, NoBackgroundInsideTheSilhouette) {
         for (int v : tri) b.indices.push_back(static_cast<std::uint32_t>(v));
     const auto image = raster::render(b, s);
     // The icosahedron itself is 40 px inside the outline here; only the cracks are deeper.
-    const auto e = test::mask_error(image, test::SphereOutline(s, core::unit_sphere()), kMagenta, 0.52);
+    const auto e = test::mask_error(image, test::SphereOutline(s, core::unit_sphere()), kMagenta,
+                                    0.52);
     EXPECT_GT(e.holes, 100u);
 }
 
@@ -260,19 +272,28 @@ TEST(AdaptiveRender, MatchesTheUniformLevelOffTheSilhouette) {
         const view::SphereView v(s, core::unit_sphere());
         const auto adaptive = raster::render(sphere_buffers(a.mesh), s);
         const auto uniform = raster::render(uniform_for(v), s);
-        return test::max_difference_off_outline(adaptive, uniform, test::SphereOutline(s, core::unit_sphere()), 1.0);
+        return test::max_difference_off_outline(adaptive, uniform,
+                                                test::SphereOutline(s, core::unit_sphere()), 1.0);
     };
     int worst_relaxed = 0;
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         for (auto shading : {scene::Shading::phong, scene::Shading::blinn_phong}) {
             auto s = scenes[i];
             s.shading = shading;
-            const std::string what = "scene " + std::to_string(i) + " " + std::string(scene::to_string(shading));
+            const std::string what = "scene " + std::to_string(i) + " " +
+                                     std::string(scene::to_string(shading));
             EXPECT_LE(difference(s, {}), 2) << what << ", geometric";
-            EXPECT_LE(difference(s, {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = 1.0, .max_normal_angle_deg = {}}), 2)
+            EXPECT_LE(difference(s, {.max_pixel_error = 0.5,
+                                     .interior_pixel_error = {},
+                                     .interior_shading_error = 1.0,
+                                     .max_normal_angle_deg = {}}),
+                      2)
                 << what << ", shading 1/255";
             // Negative control: the same criterion with eight times the budget.
-            worst_relaxed = std::max(worst_relaxed, difference(s, {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = 8.0, .max_normal_angle_deg = {}}));
+            worst_relaxed = std::max(worst_relaxed, difference(s, {.max_pixel_error = 0.5,
+                                                                   .interior_pixel_error = {},
+                                                                   .interior_shading_error = 8.0,
+                                                                   .max_normal_angle_deg = {}}));
         }
     }
     EXPECT_GT(worst_relaxed, 2);
@@ -280,16 +301,38 @@ TEST(AdaptiveRender, MatchesTheUniformLevelOffTheSilhouette) {
     const auto& s = scenes[0];
     const auto coarse = raster::render(sphere_buffers(shapes::icosahedron()), s);
     const auto uniform = raster::render(uniform_for(view::SphereView(s, core::unit_sphere())), s);
-    EXPECT_GT(test::max_difference_off_outline(coarse, uniform, test::SphereOutline(s, core::unit_sphere()), 1.0), 2);
+    EXPECT_GT(test::max_difference_off_outline(coarse, uniform,
+                                               test::SphereOutline(s, core::unit_sphere()), 1.0),
+              2);
 }
 
 TEST(SphereView, RejectsBadInput) {
     const auto s = make_scene(64, 64, {0, 0, 3});
-    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = 0.0, .interior_pixel_error = {}, .interior_shading_error = {}, .max_normal_angle_deg = {}}), core::InvalidInput);
-    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = std::nan(""), .interior_pixel_error = {}, .interior_shading_error = {}, .max_normal_angle_deg = {}}), core::InvalidInput);
+    EXPECT_THROW(view::SphereView(s, core::unit_sphere(),
+                                  {.max_pixel_error = 0.0,
+                                   .interior_pixel_error = {},
+                                   .interior_shading_error = {},
+                                   .max_normal_angle_deg = {}}),
+                 core::InvalidInput);
+    EXPECT_THROW(view::SphereView(s, core::unit_sphere(),
+                                  {.max_pixel_error = std::nan(""),
+                                   .interior_pixel_error = {},
+                                   .interior_shading_error = {},
+                                   .max_normal_angle_deg = {}}),
+                 core::InvalidInput);
     EXPECT_THROW(view::SphereView(s, {{0, 0, 0}, -1.0}), core::InvalidInput);
-    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = -1.0, .max_normal_angle_deg = {}}), core::InvalidInput);
-    EXPECT_THROW(view::SphereView(s, core::unit_sphere(), {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = {}, .max_normal_angle_deg = -3.0}), core::InvalidInput);
+    EXPECT_THROW(view::SphereView(s, core::unit_sphere(),
+                                  {.max_pixel_error = 0.5,
+                                   .interior_pixel_error = {},
+                                   .interior_shading_error = -1.0,
+                                   .max_normal_angle_deg = {}}),
+                 core::InvalidInput);
+    EXPECT_THROW(view::SphereView(s, core::unit_sphere(),
+                                  {.max_pixel_error = 0.5,
+                                   .interior_pixel_error = {},
+                                   .interior_shading_error = {},
+                                   .max_normal_angle_deg = -3.0}),
+                 core::InvalidInput);
     auto squashed = s;
     squashed.model_matrix[1][1] = 0.5;
     try {
@@ -314,7 +357,10 @@ TEST(SphereView, RejectsBadInput) {
 TEST(SphereView, NormalSpreadTargetRefinesTheInterior) {
     const auto s = make_scene(512, 512, {0, 0, 3});
     const auto plain = view::adaptive_sphere(s);
-    const auto shaded = view::adaptive_sphere(s, {.target = {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = {}, .max_normal_angle_deg = 4.0}});
+    const auto shaded = view::adaptive_sphere(s, {.target = {.max_pixel_error = 0.5,
+                                                             .interior_pixel_error = {},
+                                                             .interior_shading_error = {},
+                                                             .max_normal_angle_deg = 4.0}});
     EXPECT_GT(shaded.mesh.n_faces(), plain.mesh.n_faces());
     EXPECT_LE(shaded.error.worst_normal_spread_deg, 4.0);
     EXPECT_GT(plain.error.worst_normal_spread_deg, 4.0);
@@ -339,7 +385,11 @@ TEST(SphereView, ShadingBoundHoldsAndIsTight) {
             subdiv::subdivide(m, subdiv::Scheme::midpoint, level, subdiv::SphereProjection());
             meshes.push_back(std::move(m));
         }
-        meshes.push_back(view::adaptive_sphere(s, {.target = {.max_pixel_error = 0.5, .interior_pixel_error = {}, .interior_shading_error = 1.0, .max_normal_angle_deg = {}}}).mesh);
+        meshes.push_back(view::adaptive_sphere(s, {.target = {.max_pixel_error = 0.5,
+                                                              .interior_pixel_error = {},
+                                                              .interior_shading_error = 1.0,
+                                                              .max_normal_angle_deg = {}}})
+                             .mesh);
         for (const auto& m : meshes)
             for (const auto& t : metrics::triangles_of(m)) {
                 if (!v.visible(t) || v.on_silhouette(t)) continue;
@@ -350,7 +400,9 @@ TEST(SphereView, ShadingBoundHoldsAndIsTight) {
                 for (int i = 0; i <= n; ++i)
                     for (int j = 0; i + j <= n; ++j) {
                         const double a = double(i) / n, b = double(j) / n;
-                        actual = std::max(actual, shading_difference(lit, s, a * t[0] + b * t[1] + (1 - a - b) * t[2]));
+                        actual = std::max(
+                            actual,
+                            shading_difference(lit, s, a * t[0] + b * t[1] + (1 - a - b) * t[2]));
                     }
                 ++faces_checked;
                 EXPECT_LE(actual, 1.02 * *bound) << "face " << t[0] << ", " << t[1] << ", " << t[2];

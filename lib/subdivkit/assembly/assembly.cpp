@@ -52,12 +52,15 @@ core::MeshBuffers unit_sphere(const scene::SphereGeometry& g, const std::string&
                               std::uint64_t budget) {
     const auto scheme = at_key(path + ".scheme", [&] { return subdiv::parse_scheme(g.scheme); });
     const auto base = at_key(path + ".base", [&] { return shapes::parse_base(g.base); });
-    const bool flat = g.normals == "flat", analytic = g.normals == "analytic", none = g.normals == "none";
+    const bool flat = g.normals == "flat", analytic = g.normals == "analytic",
+               none = g.normals == "none";
     const auto weighting = flat || analytic || none
                                ? normals::Weighting::uniform
-                               : at_key(path + ".normals", [&] { return normals::parse_weighting(g.normals); });
+                               : at_key(path + ".normals",
+                                        [&] { return normals::parse_weighting(g.normals); });
     const auto& solid = shapes::solid_data(base);
-    const subdiv::Counts c0{solid.vertices.size(), solid.vertices.size() + solid.triangles.size() - 2,
+    const subdiv::Counts c0{solid.vertices.size(),
+                            solid.vertices.size() + solid.triangles.size() - 2,
                             solid.triangles.size()};
     check_budget(subdiv::refined_counts(scheme, c0, g.level).faces, budget, path + ".level",
                  "level " + std::to_string(g.level));
@@ -67,7 +70,8 @@ core::MeshBuffers unit_sphere(const scene::SphereGeometry& g, const std::string&
     subdiv::subdivide(mesh, scheme, g.level, sphere);
     if (flat) return core::to_unwelded_buffers(mesh, normals::face_normals(mesh));
     if (none) return core::to_indexed_buffers(mesh);
-    const auto vn = analytic ? normals::analytic_normals(mesh, sphere) : normals::vertex_normals(mesh, weighting);
+    const auto vn = analytic ? normals::analytic_normals(mesh, sphere)
+                             : normals::vertex_normals(mesh, weighting);
     return core::to_indexed_buffers(mesh, vn);
 }
 
@@ -81,7 +85,8 @@ void append_grid(core::MeshBuffers& out, const std::array<dvec3, 4>& c, int n) {
     for (int j = 0; j <= n; ++j)
         for (int i = 0; i <= n; ++i) {
             const double u = static_cast<double>(i) / n, v = static_cast<double>(j) / n;
-            const dvec3 p = (1 - u) * (1 - v) * c[0] + u * (1 - v) * c[1] + u * v * c[2] + (1 - u) * v * c[3];
+            const dvec3 p = (1 - u) * (1 - v) * c[0] + u * (1 - v) * c[1] + u * v * c[2] +
+                            (1 - u) * v * c[3];
             for (int k = 0; k < 3; ++k) {
                 out.positions.push_back(static_cast<float>(p[k]));
                 out.normals.push_back(static_cast<float>(normal[k]));
@@ -90,7 +95,8 @@ void append_grid(core::MeshBuffers& out, const std::array<dvec3, 4>& c, int n) {
     const auto row = static_cast<std::uint32_t>(n + 1);
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) {
-            const std::uint32_t a = first + static_cast<std::uint32_t>(j) * row + static_cast<std::uint32_t>(i);
+            const std::uint32_t a = first + static_cast<std::uint32_t>(j) * row +
+                                    static_cast<std::uint32_t>(i);
             const std::uint32_t b = a + 1, d = a + row, e = d + 1;
             out.indices.insert(out.indices.end(), {a, b, e, a, e, d});
         }
@@ -131,22 +137,29 @@ core::MeshBuffers quad_buffers(const scene::QuadGeometry& g, int n) {
 void transform(core::MeshBuffers& mesh, const glm::dmat4& m, const std::string& path) {
     const glm::dmat3 nm = glm::transpose(glm::inverse(glm::dmat3(m)));
     for (std::size_t i = 0; i + 2 < mesh.positions.size(); i += 3) {
-        const glm::dvec4 p = m * glm::dvec4(mesh.positions[i], mesh.positions[i + 1], mesh.positions[i + 2], 1.0);
-        if (!(p.w != 0.0) || !std::isfinite(p.x / p.w) || !std::isfinite(p.y / p.w) || !std::isfinite(p.z / p.w))
-            core::fail<core::InvalidInput>(path, ": vertex ", i / 3, " leaves the finite range under the model matrices");
-        for (int k = 0; k < 3; ++k) mesh.positions[i + static_cast<std::size_t>(k)] = static_cast<float>(p[k] / p.w);
+        const glm::dvec4 p = m * glm::dvec4(mesh.positions[i], mesh.positions[i + 1],
+                                            mesh.positions[i + 2], 1.0);
+        if (!(p.w != 0.0) || !std::isfinite(p.x / p.w) || !std::isfinite(p.y / p.w) ||
+            !std::isfinite(p.z / p.w))
+            core::fail<core::InvalidInput>(path, ": vertex ", i / 3,
+                                           " leaves the finite range under the model matrices");
+        for (int k = 0; k < 3; ++k)
+            mesh.positions[i + static_cast<std::size_t>(k)] = static_cast<float>(p[k] / p.w);
     }
     for (std::size_t i = 0; i + 2 < mesh.normals.size(); i += 3) {
         const dvec3 n = nm * dvec3(mesh.normals[i], mesh.normals[i + 1], mesh.normals[i + 2]);
         const double len = glm::length(n);
         for (int k = 0; k < 3; ++k)
-            mesh.normals[i + static_cast<std::size_t>(k)] = len > 0.0 ? static_cast<float>(n[k] / len) : 0.0f;
+            mesh.normals[i + static_cast<std::size_t>(k)] = len > 0.0
+                                                                ? static_cast<float>(n[k] / len)
+                                                                : 0.0f;
     }
 }
 
 }  // namespace
 
-Object assemble_object(const scene::SceneObject& o, const scene::Scene& scene, const AssemblyOptions& opts) {
+Object assemble_object(const scene::SceneObject& o, const scene::Scene& scene,
+                       const AssemblyOptions& opts) {
     const std::string& path = o.key_path.empty() ? std::string("objects[?]") : o.key_path;
     Object out;
     out.material = o.material;
@@ -159,17 +172,21 @@ Object assemble_object(const scene::SceneObject& o, const scene::Scene& scene, c
         placement = glm::scale(glm::translate(glm::dmat4(1.0), s->center), dvec3(s->radius));
         out.convex = true;
     } else if (const auto* q = std::get_if<scene::QuadGeometry>(&o.geometry)) {
-        check_budget(2 * n * n, opts.max_triangles, path + ".subdivisions", "a quad of " + std::to_string(n) + "²");
+        check_budget(2 * n * n, opts.max_triangles, path + ".subdivisions",
+                     "a quad of " + std::to_string(n) + "²");
         out.mesh = quad_buffers(*q, o.subdivisions);
         out.convex = true;
     } else if (const auto* b = std::get_if<scene::BoxGeometry>(&o.geometry)) {
-        check_budget(12 * n * n, opts.max_triangles, path + ".subdivisions", "a box of 6 × " + std::to_string(n) + "²");
+        check_budget(12 * n * n, opts.max_triangles, path + ".subdivisions",
+                     "a box of 6 × " + std::to_string(n) + "²");
         out.mesh = box_buffers(*b, o.subdivisions);
         out.convex = !b->inward;
     } else {
         const auto& m = std::get<scene::MeshGeometry>(o.geometry);
-        out.mesh = m.buffers ? *m.buffers : at_key(path + ".mesh", [&] { return io::read_gltf(m.path); });
-        check_budget(out.mesh.triangle_count(), opts.max_triangles, path + ".mesh", m.path.string());
+        out.mesh = m.buffers ? *m.buffers
+                             : at_key(path + ".mesh", [&] { return io::read_gltf(m.path); });
+        check_budget(out.mesh.triangle_count(), opts.max_triangles, path + ".mesh",
+                     m.path.string());
     }
     transform(out.mesh, scene.model_matrix * o.model_matrix * placement, path);
     return out;

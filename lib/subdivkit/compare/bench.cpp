@@ -28,7 +28,8 @@ namespace subdivkit::compare {
 namespace {
 
 double stage_ms(std::chrono::steady_clock::time_point since) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+        .count();
 }
 
 /// Removes the file when it goes out of scope.
@@ -111,8 +112,8 @@ std::vector<BenchRow> run_bench(const BenchOptions& bench) {
             c.t_subdivide = row.subdivide_ms;
             c.t_normals = n.ms;
             c.t_metrics = median(metric_ms);
-            const auto buffers =
-                core::to_indexed_buffers(mesh, all_normals[&n - row.normals.data()]);
+            const auto buffers = core::to_indexed_buffers(mesh,
+                                                          all_normals[&n - row.normals.data()]);
             std::vector<double> export_ms, render_ms;
             for (int r = 0; r < repeats; ++r) {
                 if (bench.export_gltf) {
@@ -141,7 +142,8 @@ void mark_pareto(std::vector<BenchRow>& configs, std::string_view metric) {
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
         const double ta = configs[a].total(), tb = configs[b].total();
-        return ta != tb ? ta < tb : bench_error(configs[a], metric) < bench_error(configs[b], metric);
+        return ta != tb ? ta < tb
+                        : bench_error(configs[a], metric) < bench_error(configs[b], metric);
     });
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i : order) {
@@ -154,22 +156,24 @@ void mark_pareto(std::vector<BenchRow>& configs, std::string_view metric) {
 }
 
 std::vector<std::string> bench_csv_columns(bool with_pareto) {
-    std::vector<std::string> c{"scheme",         "family",       "base",         "level",
-                               "normals",        "vertices",     "faces",        "max_dev",
-                               "rms_dev",        "hausdorff",    "normal_max_deg",
-                               "normal_interior_max_deg",        "t_subdivide_ms",
-                               "t_normals_ms",   "t_metrics_ms", "t_export_ms",  "t_render_ms",
-                               "t_total_ms",     "metric",       "error"};
+    std::vector<std::string> c{"scheme",         "family",         "base",
+                               "level",          "normals",        "vertices",
+                               "faces",          "max_dev",        "rms_dev",
+                               "hausdorff",      "normal_max_deg", "normal_interior_max_deg",
+                               "t_subdivide_ms", "t_normals_ms",   "t_metrics_ms",
+                               "t_export_ms",    "t_render_ms",    "t_total_ms",
+                               "metric",         "error"};
     if (with_pareto) c.push_back("pareto");
     return c;
 }
 
 std::string bench_csv_row(const BenchRow& c, std::string_view metric, bool with_pareto) {
-    std::string line = fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", c.scheme, c.family, c.base,
-        c.level, c.normals, c.vertices, c.faces, c.max_dev, c.rms_dev, c.hausdorff,
-        c.normal_max_deg, c.normal_interior_deg, c.t_subdivide, c.t_normals, c.t_metrics,
-        c.t_export, c.t_render, c.total(), metric, bench_error(c, metric));
+    std::string line = fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                                   c.scheme, c.family, c.base, c.level, c.normals, c.vertices,
+                                   c.faces, c.max_dev, c.rms_dev, c.hausdorff, c.normal_max_deg,
+                                   c.normal_interior_deg, c.t_subdivide, c.t_normals, c.t_metrics,
+                                   c.t_export, c.t_render, c.total(), metric,
+                                   bench_error(c, metric));
     if (with_pareto) line += c.pareto ? ",1" : ",0";
     return line;
 }
@@ -198,9 +202,16 @@ std::vector<BenchRow> bench_rows_from_csv(std::string_view text) {
                       base = column("base", true), level = column("level", true),
                       normals = column("normals", true), vertices = column("vertices", true),
                       faces = column("faces", true), pareto = column("pareto", false);
-    const char* numbers[] = {"max_dev", "rms_dev", "hausdorff", "normal_max_deg",
-                             "normal_interior_max_deg", "t_subdivide_ms", "t_normals_ms",
-                             "t_metrics_ms", "t_export_ms", "t_render_ms"};
+    const char* numbers[] = {"max_dev",
+                             "rms_dev",
+                             "hausdorff",
+                             "normal_max_deg",
+                             "normal_interior_max_deg",
+                             "t_subdivide_ms",
+                             "t_normals_ms",
+                             "t_metrics_ms",
+                             "t_export_ms",
+                             "t_render_ms"};
     std::vector<std::size_t> at;
     for (const char* n : numbers) at.push_back(column(n, true));
     for (++pos; pos < text.size();) {
@@ -227,9 +238,9 @@ std::vector<BenchRow> bench_rows_from_csv(std::string_view text) {
         r.level = static_cast<int>(number(level));
         r.vertices = static_cast<std::size_t>(number(vertices));
         r.faces = static_cast<std::size_t>(number(faces));
-        double* fields[] = {&r.max_dev,     &r.rms_dev,   &r.hausdorff, &r.normal_max_deg,
-                            &r.normal_interior_deg, &r.t_subdivide, &r.t_normals, &r.t_metrics,
-                            &r.t_export,    &r.t_render};
+        double* fields[] = {
+            &r.max_dev,     &r.rms_dev,   &r.hausdorff, &r.normal_max_deg, &r.normal_interior_deg,
+            &r.t_subdivide, &r.t_normals, &r.t_metrics, &r.t_export,       &r.t_render};
         for (std::size_t k = 0; k < at.size(); ++k) *fields[k] = number(at[k]);
         r.pareto = pareto < header.size() && f[pareto] == "1";
         rows.push_back(std::move(r));
@@ -258,13 +269,14 @@ sweep::Plan bench_plan(const BenchOptions& opts) {
     shared->sweep.on_row = nullptr;
     plan.run = [pairs, shared](std::size_t i) {
         if (i >= pairs->size())
-            core::fail<core::InvalidInput>("bench sweep: configuration ", i, " of ",
-                                           pairs->size(), " does not exist");
+            core::fail<core::InvalidInput>("bench sweep: configuration ", i, " of ", pairs->size(),
+                                           " does not exist");
         BenchOptions one = *shared;
         one.sweep.schemes = {(*pairs)[i].scheme};
         one.sweep.bases = {(*pairs)[i].base};
         std::vector<std::string> rows;
-        for (const BenchRow& r : run_bench(one)) rows.push_back(bench_csv_row(r, one.metric, false));
+        for (const BenchRow& r : run_bench(one))
+            rows.push_back(bench_csv_row(r, one.metric, false));
         return rows;
     };
     return plan;

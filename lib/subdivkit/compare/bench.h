@@ -16,10 +16,10 @@
 namespace subdivkit::compare {
 
 struct BenchOptions {
-    SweepOptions sweep;               ///< schemes, bases, levels, normals, repeats (of every stage)
-    std::string metric = "max_dev";   ///< max_dev, rms_dev, hausdorff or normal
-    int render_size = 256;            ///< render stage image side; 0: no render stage
-    bool export_gltf = true;          ///< time a GLB export (to a temporary file)
+    SweepOptions sweep;              ///< schemes, bases, levels, normals, repeats (of every stage)
+    std::string metric = "max_dev";  ///< max_dev, rms_dev, hausdorff or normal
+    int render_size = 256;           ///< render stage image side; 0: no render stage
+    bool export_gltf = true;         ///< time a GLB export (to a temporary file)
 };
 
 /// One configuration: scheme × base × level × normal method.

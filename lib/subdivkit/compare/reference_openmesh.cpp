@@ -49,7 +49,7 @@ void om_sqrt3_step(core::TriMesh& mesh, const core::Sphere& sphere) {
 
 void om_butterfly_step(core::TriMesh& mesh, const core::Sphere& sphere) {
     run<OpenMesh::Subdivider::Uniform::ModifiedButterflyT<core::TriMesh, double>>(mesh, sphere,
-                                                                                "om-butterfly");
+                                                                                  "om-butterfly");
 }
 
 }  // namespace detail

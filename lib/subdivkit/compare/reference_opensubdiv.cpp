@@ -7,8 +7,8 @@
 #include "subdivkit/compare/references.h"
 
 #include "subdivkit/compare/schemes.h"
-#include "subdivkit/core/error.h"
 #include "subdivkit/core/buffers.h"
+#include "subdivkit/core/error.h"
 #include "subdivkit/subdiv/projectors.h"
 
 #include <opensubdiv/far/primvarRefiner.h>
@@ -70,7 +70,8 @@ OsdRefinement osd_refine(std::span<const std::array<double, 3>> vertices,
     out.topology = std::make_unique<OsdTopology>();
     auto& refiner = out.topology->refiner;
     refiner.reset(Factory::Create(desc, Factory::Options(Sdc::SCHEME_LOOP, sdc)));
-    if (!refiner) core::fail<core::TopologyError>("osd-loop: OpenSubdiv rejected the mesh topology");
+    if (!refiner)
+        core::fail<core::TopologyError>("osd-loop: OpenSubdiv rejected the mesh topology");
     refiner->RefineUniform(Far::TopologyRefiner::UniformOptions(levels));
     out.levels = levels;
     out.points.resize(static_cast<std::size_t>(refiner->GetNumVerticesTotal()));

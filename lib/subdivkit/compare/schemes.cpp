@@ -34,13 +34,12 @@ constexpr std::array<SchemeInfo, 10> kSchemes{{
      ours_step<subdiv::Scheme::centroid>},
     {"incenter", "ours", "lecture: face incenter, 1->3", 3, true,
      ours_step<subdiv::Scheme::incenter>},
-    {"sqrt3", "ours", "centroid 1->3 then flip old edges (Kobbelt topology, no smoothing)", 3,
-     true, sqrt3_step},
-    {"osd-loop", "opensubdiv", "Loop, OpenSubdiv Far TopologyRefiner + PrimvarRefiner", 4,
-     false, detail::osd_loop_step},
+    {"sqrt3", "ours", "centroid 1->3 then flip old edges (Kobbelt topology, no smoothing)", 3, true,
+     sqrt3_step},
+    {"osd-loop", "opensubdiv", "Loop, OpenSubdiv Far TopologyRefiner + PrimvarRefiner", 4, false,
+     detail::osd_loop_step},
     {"cgal-loop", "cgal", "Loop, CGAL Subdivision_method_3", 4, false, detail::cgal_loop_step},
-    {"cgal-sqrt3", "cgal", "sqrt(3), CGAL Subdivision_method_3", 3, false,
-     detail::cgal_sqrt3_step},
+    {"cgal-sqrt3", "cgal", "sqrt(3), CGAL Subdivision_method_3", 3, false, detail::cgal_sqrt3_step},
     {"om-loop", "openmesh", "Loop, OpenMesh Subdivider::Uniform::LoopT", 4, false,
      detail::om_loop_step},
     {"om-sqrt3", "openmesh", "sqrt(3), OpenMesh Subdivider::Uniform::Sqrt3T", 3, false,
@@ -99,7 +98,8 @@ std::vector<shapes::Base> parse_base_list(std::string_view list) {
     std::vector<shapes::Base> out;
     for (std::string_view item : split_list(list)) {
         if (item == "all") {
-            for (auto b : {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron})
+            for (auto b :
+                 {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron})
                 if (std::find(out.begin(), out.end(), b) == out.end()) out.push_back(b);
             continue;
         }
@@ -138,7 +138,8 @@ LevelRange parse_level_range(std::string_view text, int limit) {
     if (r.min > r.max)
         core::fail<core::InvalidInput>("levels '", text, "': ", r.min, " is above ", r.max);
     if (r.max > limit)
-        core::fail<core::InvalidInput>("levels '", text, "': level ", r.max, " is above the limit ", limit);
+        core::fail<core::InvalidInput>("levels '", text, "': level ", r.max, " is above the limit ",
+                                       limit);
     return r;
 }
 

@@ -2,9 +2,9 @@
 
 #include "subdivkit/compare/sheet.h"
 
+#include "subdivkit/compare/sweep.h"
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
-#include "subdivkit/compare/sweep.h"
 #include "subdivkit/raster/render.h"
 #include "subdivkit/scene/scene.h"
 
@@ -13,7 +13,8 @@
 
 namespace subdivkit::compare {
 
-raster::Image contact_sheet(const std::vector<const core::TriMesh*>& meshes, int columns, int cell) {
+raster::Image contact_sheet(const std::vector<const core::TriMesh*>& meshes, int columns,
+                            int cell) {
     if (columns < 1) core::fail<core::InvalidInput>("contact_sheet: ", columns, " columns");
     if (cell < 8) core::fail<core::InvalidInput>("contact_sheet: cell size ", cell, " is below 8");
     if (meshes.empty()) core::fail<core::InvalidInput>("contact_sheet: no meshes");
@@ -42,7 +43,8 @@ raster::Image contact_sheet(const std::vector<const core::TriMesh*>& meshes, int
         const raster::Image img = raster::render(buffers, sc);
         const int x0 = gap + (i % columns) * (cell + gap), y0 = gap + (i / columns) * (cell + gap);
         for (int y = 0; y < img.height; ++y)
-            std::memcpy(sheet.at(x0, y0 + y), img.at(0, y), 3 * static_cast<std::size_t>(img.width));
+            std::memcpy(sheet.at(x0, y0 + y), img.at(0, y),
+                        3 * static_cast<std::size_t>(img.width));
     }
     return sheet;
 }

@@ -15,7 +15,8 @@ namespace subdivkit::compare {
 namespace {
 
 double elapsed_ms(std::chrono::steady_clock::time_point since) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+        .count();
 }
 
 constexpr NormalMethod kMethods[] = {NormalMethod::uniform, NormalMethod::area, NormalMethod::angle,
@@ -60,7 +61,8 @@ std::vector<NormalMethod> parse_normal_list(std::string_view list) {
 std::vector<OpenMesh::Vec3d> compute_normals(const core::TriMesh& mesh, NormalMethod method,
                                              const core::Sphere& sphere) {
     switch (method) {
-        case NormalMethod::uniform: return normals::vertex_normals(mesh, normals::Weighting::uniform);
+        case NormalMethod::uniform:
+            return normals::vertex_normals(mesh, normals::Weighting::uniform);
         case NormalMethod::area: return normals::vertex_normals(mesh, normals::Weighting::area);
         case NormalMethod::angle: return normals::vertex_normals(mesh, normals::Weighting::angle);
         case NormalMethod::max: return normals::vertex_normals(mesh, normals::Weighting::max);

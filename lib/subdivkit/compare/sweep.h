@@ -51,8 +51,9 @@ struct SweepOptions {
     std::vector<const SchemeInfo*> schemes;
     std::vector<shapes::Base> bases{shapes::Base::tetrahedron};
     int min_level = 0, max_level = 4;
-    std::vector<NormalMethod> normals{NormalMethod::uniform, NormalMethod::area, NormalMethod::angle,
-                                      NormalMethod::max, NormalMethod::analytic};
+    std::vector<NormalMethod> normals{NormalMethod::uniform, NormalMethod::area,
+                                      NormalMethod::angle, NormalMethod::max,
+                                      NormalMethod::analytic};
     int repeats = 1;                    ///< timed runs of each stage; the median is reported
     metrics::SphereErrorOptions error;  ///< quadrature and Hausdorff sampling
     int normal_density = 4;             ///< interpolated-normal samples: density² per triangle

@@ -28,8 +28,9 @@ std::optional<core::Sphere> parse_projection(const std::string& text) {
     if (text == "sphere") return core::unit_sphere();
     constexpr std::string_view prefix = "sphere:";
     const auto bad = [&] {
-        core::fail<core::InvalidInput>("--project \"", text,
-                                       "\" is not none, sphere or sphere:CX,CY,CZ,R (e.g. sphere:0,0,0,2)");
+        core::fail<core::InvalidInput>(
+            "--project \"", text,
+            "\" is not none, sphere or sphere:CX,CY,CZ,R (e.g. sphere:0,0,0,2)");
     };
     if (text.rfind(prefix, 0) != 0) bad();
     std::array<double, 4> v{};
@@ -66,8 +67,10 @@ core::MeshBuffers weld_positions(const core::MeshBuffers& in, std::size_t& merge
     out.indices.reserve(in.indices.size());
     for (auto v : in.indices) {
         if (remap[v] == unset) {
-            const std::array<float, 3> p{in.positions[3 * v], in.positions[3 * v + 1], in.positions[3 * v + 2]};
-            const auto [it, added] = index.emplace(p, static_cast<std::uint32_t>(out.vertex_count()));
+            const std::array<float, 3> p{in.positions[3 * v], in.positions[3 * v + 1],
+                                         in.positions[3 * v + 2]};
+            const auto [it, added] = index.emplace(p,
+                                                   static_cast<std::uint32_t>(out.vertex_count()));
             if (added) out.positions.insert(out.positions.end(), p.begin(), p.end());
             remap[v] = it->second;
             ++used;
@@ -79,7 +82,8 @@ core::MeshBuffers weld_positions(const core::MeshBuffers& in, std::size_t& merge
 }
 
 SubdivideReport subdivide_model(const SubdivideRequest& req) {
-    if (req.output.empty()) core::fail<core::InvalidInput>("subdivide: give the output file with -o");
+    if (req.output.empty())
+        core::fail<core::InvalidInput>("subdivide: give the output file with -o");
     if (req.levels < 0) core::fail<core::InvalidInput>("--levels ", req.levels, " is negative");
     if (req.scheme != "sqrt3") (void)subdiv::parse_scheme(req.scheme);  // names the accepted ones
     const auto projection = parse_projection(req.project);
@@ -95,7 +99,8 @@ SubdivideReport subdivide_model(const SubdivideRequest& req) {
     report.file_vertices = read.buffers.vertex_count();
     report.file_triangles = read.buffers.triangle_count();
     if (keep_normals && !read.buffers.has_normals())
-        core::fail<core::InvalidInput>("subdivide: --normals keep, but ", req.input, " has no normals");
+        core::fail<core::InvalidInput>("subdivide: --normals keep, but ", req.input,
+                                       " has no normals");
     const auto surface = weld_positions(read.buffers, report.merged);
     report.welded_vertices = surface.vertex_count();
     report.read_ms = clock.lap();
@@ -106,14 +111,16 @@ SubdivideReport subdivide_model(const SubdivideRequest& req) {
     const std::uint64_t factor = req.scheme == "midpoint" ? 4 : 3;
     for (int l = 0; l < req.levels; ++l) {
         if (faces_out > kMaxTriangles / factor)
-            core::fail<core::InvalidInput>("subdivide: ", req.levels, " levels of ", req.scheme, " turn ", faces_in,
-                                           " triangles into more than ", kMaxTriangles, ", the command's limit");
+            core::fail<core::InvalidInput>("subdivide: ", req.levels, " levels of ", req.scheme,
+                                           " turn ", faces_in, " triangles into more than ",
+                                           kMaxTriangles, ", the command's limit");
         faces_out *= factor;
     }
 
     auto mesh = core::from_arrays<core::TriMesh>(std::span<const float>(surface.positions),
                                                  std::span<const std::uint32_t>(surface.indices));
-    const auto corners = core::add_corner_attributes(mesh, read.buffers, surface.indices, keep_normals);
+    const auto corners = core::add_corner_attributes(mesh, read.buffers, surface.indices,
+                                                     keep_normals);
     for (const auto& a : corners) report.attributes.push_back(a.name);
     if (projection) {
         refine(mesh, req.scheme, req.levels, subdiv::SphereProjection(*projection), &corners);
@@ -127,7 +134,9 @@ SubdivideReport subdivide_model(const SubdivideRequest& req) {
     report.normals_ms = clock.lap();
     // The material as `render` shows the input: our Phong extras, else the first drawn
     // primitive's PBR material mapped to Phong (not a default white).
-    const scene::Material material = read.material ? *read.material : io::read_gltf_scene(req.input, {}, req.read).material;
+    const scene::Material material = read.material
+                                         ? *read.material
+                                         : io::read_gltf_scene(req.input, {}, req.read).material;
     io::write_gltf(req.output, out, {.material = material, .embed_buffers = false});
     report.write_ms = clock.lap();
     report.out_vertices = out.vertex_count();

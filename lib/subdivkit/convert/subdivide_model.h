@@ -19,7 +19,7 @@ struct SubdivideRequest {
     std::filesystem::path input, output;
     std::string scheme = "midpoint";  // midpoint, centroid, incenter or sqrt3
     int levels = 1;
-    std::string project = "none";     // none, sphere or sphere:CX,CY,CZ,R
+    std::string project = "none";  // none, sphere or sphere:CX,CY,CZ,R
     /// uniform, area, angle, max (fresh vertex normals on the welded surface), keep (the
     /// file's normals per corner, interpolated like the UVs: hard edges stay hard) or none.
     std::string normals = "angle";
@@ -32,8 +32,8 @@ struct SubdivideReport {
     std::size_t file_vertices = 0, file_triangles = 0;
     std::size_t welded_vertices = 0, merged = 0;  // vertices of equal position merged
     std::size_t out_vertices = 0, out_triangles = 0;
-    std::size_t boundary_edges = 0;               // of the welded, refined surface
-    std::vector<std::string> attributes;          // the corner attributes carried
+    std::size_t boundary_edges = 0;       // of the welded, refined surface
+    std::vector<std::string> attributes;  // the corner attributes carried
     double read_ms = 0, subdivide_ms = 0, normals_ms = 0, write_ms = 0;
 };
 

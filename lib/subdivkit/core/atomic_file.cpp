@@ -77,8 +77,8 @@ void write_file_atomically(const fs::path& target, std::string_view bytes) {
     if (ec) {
         std::error_code ignored;
         fs::remove(tmp, ignored);
-        fail<IOError>(target.string(), ": cannot move the temporary file into place: ",
-                      ec.message());
+        fail<IOError>(target.string(),
+                      ": cannot move the temporary file into place: ", ec.message());
     }
 }
 

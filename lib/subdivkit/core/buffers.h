@@ -4,9 +4,9 @@
 #include "subdivkit/core/mesh.h"
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cmath>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -156,8 +156,8 @@ Mesh from_arrays(std::span<const Real> xyz, std::span<const Index> triangles) {
             bool negative = false;
             if constexpr (std::is_signed_v<Index>) negative = i < 0;
             if (negative || static_cast<std::size_t>(i) >= nv)
-                fail<InvalidInput>("from_arrays: triangle ", t, " refers to vertex ", +i,
-                                   " of ", nv);
+                fail<InvalidInput>("from_arrays: triangle ", t, " refers to vertex ", +i, " of ",
+                                   nv);
             vh[k] = typename Mesh::VertexHandle(static_cast<int>(i));
         }
         if (vh[0] == vh[1] || vh[1] == vh[2] || vh[0] == vh[2])

@@ -54,18 +54,19 @@ template <OpenMeshMesh Mesh>
 CornerAttributes add_corner_attributes(Mesh& mesh, const MeshBuffers& source,
                                        std::span<const std::uint32_t> welded, bool normals) {
     if (welded.size() != source.indices.size() || mesh.n_faces() != source.triangle_count())
-        fail<InvalidInput>("add_corner_attributes: ", mesh.n_faces(), " faces for ", source.triangle_count(),
-                           " triangles");
+        fail<InvalidInput>("add_corner_attributes: ", mesh.n_faces(), " faces for ",
+                           source.triangle_count(), " triangles");
     struct Source {
         const float* values;
         std::size_t width;
     };
     std::vector<Source> sources;
     CornerAttributes out;
-    const auto add = [&](const std::string& name, const std::vector<float>& values, std::size_t width) {
+    const auto add = [&](const std::string& name, const std::vector<float>& values,
+                         std::size_t width) {
         if (width == 0 || values.size() != width * source.vertex_count())
-            fail<InvalidInput>("add_corner_attributes: ", name, " has ", values.size(), " values for ",
-                               source.vertex_count(), " vertices of width ", width);
+            fail<InvalidInput>("add_corner_attributes: ", name, " has ", values.size(),
+                               " values for ", source.vertex_count(), " vertices of width ", width);
         CornerAttribute a{name, std::vector<OpenMesh::HPropHandleT<float>>(width)};
         for (auto& ph : a.channels) mesh.add_property(ph);
         out.push_back(std::move(a));
@@ -79,11 +80,14 @@ CornerAttributes add_corner_attributes(Mesh& mesh, const MeshBuffers& source,
             const auto v = static_cast<std::uint32_t>(mesh.to_vertex_handle(h).idx());
             std::size_t k = 0;
             while (k < 3 && welded[3 * t + k] != v) ++k;
-            if (k == 3) fail<InvalidInput>("add_corner_attributes: face ", t, " does not match its triangle");
+            if (k == 3)
+                fail<InvalidInput>("add_corner_attributes: face ", t,
+                                   " does not match its triangle");
             const std::size_t sv = source.indices[3 * t + k];
             for (std::size_t a = 0; a < out.size(); ++a)
                 for (std::size_t c = 0; c < sources[a].width; ++c)
-                    mesh.property(out[a].channels[c], h) = sources[a].values[sv * sources[a].width + c];
+                    mesh.property(out[a].channels[c],
+                                  h) = sources[a].values[sv * sources[a].width + c];
         }
     }
     return out;
@@ -100,8 +104,8 @@ template <OpenMeshMesh Mesh>
 MeshBuffers to_corner_buffers(const Mesh& mesh, const CornerAttributes& corners,
                               std::span<const OpenMesh::Vec3d> vertex_normals = {}) {
     if (!vertex_normals.empty() && vertex_normals.size() != mesh.n_vertices())
-        fail<InvalidInput>("to_corner_buffers: ", vertex_normals.size(), " normals for ", mesh.n_vertices(),
-                           " vertices");
+        fail<InvalidInput>("to_corner_buffers: ", vertex_normals.size(), " normals for ",
+                           mesh.n_vertices(), " vertices");
     MeshBuffers out;
     int normal_attribute = -1;
     for (std::size_t a = 0; a < corners.size(); ++a) {
@@ -128,7 +132,8 @@ MeshBuffers to_corner_buffers(const Mesh& mesh, const CornerAttributes& corners,
             for (auto s : seen) {
                 bool same = true;
                 for (std::size_t c = 0; c < width && same; ++c)
-                    same = std::bit_cast<std::uint32_t>(values[s * width + c]) == std::bit_cast<std::uint32_t>(key[c]);
+                    same = std::bit_cast<std::uint32_t>(values[s * width + c]) ==
+                           std::bit_cast<std::uint32_t>(key[c]);
                 if (same) {
                     id = s;
                     found = true;
@@ -153,15 +158,20 @@ MeshBuffers to_corner_buffers(const Mesh& mesh, const CornerAttributes& corners,
     std::size_t offset = 0, next = 0;
     for (std::size_t a = 0; a < corners.size(); ++a) {
         const std::size_t w = corners[a].channels.size();
-        std::vector<float>& dst = static_cast<int>(a) == normal_attribute ? out.normals : out.attributes[next].values;
+        std::vector<float>& dst = static_cast<int>(a) == normal_attribute
+                                      ? out.normals
+                                      : out.attributes[next].values;
         dst.resize(nv * w);
         for (std::size_t v = 0; v < nv; ++v)
             for (std::size_t c = 0; c < w; ++c) dst[v * w + c] = values[v * width + offset + c];
         if (static_cast<int>(a) == normal_attribute) {
             for (std::size_t v = 0; v < nv; ++v) {
                 float* n = &dst[3 * v];
-                const double len = std::sqrt(double{n[0]} * n[0] + double{n[1]} * n[1] + double{n[2]} * n[2]);
-                if (!(len > 0)) fail<InvalidInput>("to_corner_buffers: the normal of vertex ", v, " has length 0");
+                const double len = std::sqrt(double{n[0]} * n[0] + double{n[1]} * n[1] +
+                                             double{n[2]} * n[2]);
+                if (!(len > 0))
+                    fail<InvalidInput>("to_corner_buffers: the normal of vertex ", v,
+                                       " has length 0");
                 for (int c = 0; c < 3; ++c) n[c] = static_cast<float>(n[c] / len);
             }
         } else {

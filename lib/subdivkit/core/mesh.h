@@ -29,7 +29,8 @@ concept OpenMeshMesh = requires(M& m, const M& cm, typename M::VertexHandle v) {
     { cm.point(v) } -> std::convertible_to<typename M::Point>;
     { m.n_faces() } -> std::convertible_to<std::size_t>;
     m.resize(std::size_t{}, std::size_t{}, std::size_t{});
-} && M::Point::size_ == 3;
+}
+&&M::Point::size_ == 3;
 
 /// A sphere: centre and radius (> 0).
 struct Sphere {

@@ -30,7 +30,8 @@ namespace subdivkit::core {
 /// of what it needs (a solve to a tolerance: tenths of a decade of residual) and may add a live
 /// detail to the stage after progress_detail_separator ("solve\titeration 12, residual
 /// 3.2e-03"): the text before it names the stage, the text after it is shown with the count.
-using ProgressFn = std::function<void(std::string_view stage, std::uint64_t done, std::uint64_t total)>;
+using ProgressFn =
+    std::function<void(std::string_view stage, std::uint64_t done, std::uint64_t total)>;
 
 inline constexpr char progress_detail_separator = '\t';
 

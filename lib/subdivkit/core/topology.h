@@ -54,10 +54,10 @@ void require_triangle_manifold(const Mesh& mesh, const char* who) {
     }
     for (auto v : mesh.vertices()) {
         const auto& p = mesh.point(v);
-        if (!std::isfinite(static_cast<double>(p[0])) || !std::isfinite(static_cast<double>(p[1])) ||
-            !std::isfinite(static_cast<double>(p[2])))
-            fail<InvalidInput>(who, ": vertex ", v.idx(), " has a non-finite coordinate (",
-                               p[0], ", ", p[1], ", ", p[2], ")");
+        if (!std::isfinite(static_cast<double>(p[0])) ||
+            !std::isfinite(static_cast<double>(p[1])) || !std::isfinite(static_cast<double>(p[2])))
+            fail<InvalidInput>(who, ": vertex ", v.idx(), " has a non-finite coordinate (", p[0],
+                               ", ", p[1], ", ", p[2], ")");
     }
     for (auto f : mesh.faces()) {
         const auto h0 = mesh.halfedge_handle(f);
@@ -76,8 +76,8 @@ void require_triangle_manifold(const Mesh& mesh, const char* who) {
     }
     for (auto v : mesh.vertices()) {
         if (boundary[v.idx()] > 1)
-            fail<TopologyError>(who, ": vertex ", v.idx(), " is non-manifold (",
-                                boundary[v.idx()], " boundary gaps meet there)");
+            fail<TopologyError>(who, ": vertex ", v.idx(), " is non-manifold (", boundary[v.idx()],
+                                " boundary gaps meet there)");
         if (mesh.is_isolated(v)) continue;
         const auto start = mesh.halfedge_handle(v);
         auto h = start;

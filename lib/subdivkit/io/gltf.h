@@ -127,13 +127,13 @@ struct GltfSummary {
     std::size_t vertices = 0, triangles = 0;
     bool has_normals = false;
     bool has_phong_material = false;  // read_gltf_mesh finds our Phong extras
-    std::string index_type;  // "uint16", "uint32", … or "none"
+    std::string index_type;           // "uint16", "uint32", … or "none"
     OpenMesh::Vec3d min{0.0}, max{0.0};
     std::size_t file_bytes = 0;      // the .gltf or .glb itself
     std::size_t external_bytes = 0;  // buffers in other files (a .gltf's sidecar .bin)
     std::vector<std::string> extensions_used, extensions_required;
-    std::vector<GltfWarning> warnings;             // as read_gltf_mesh gives them
-    std::vector<GltfPrimitiveReport> drawn;        // as read_gltf_mesh gives them
+    std::vector<GltfWarning> warnings;       // as read_gltf_mesh gives them
+    std::vector<GltfPrimitiveReport> drawn;  // as read_gltf_mesh gives them
 };
 /// Counts come from the file; vertices, triangles, normals, the bounding box, the warnings and
 /// the primitive reports are those of `read_gltf_mesh(path, opts)`. A valid file without

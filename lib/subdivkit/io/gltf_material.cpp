@@ -119,7 +119,8 @@ PbrMaterial phong_to_pbr(const scene::Material& m, scene::SpecularModel model) {
     return out;
 }
 
-scene::Material pbr_to_phong(const PbrMaterial& m, scene::SpecularModel model, const scene::Material& base) {
+scene::Material pbr_to_phong(const PbrMaterial& m, scene::SpecularModel model,
+                             const scene::Material& base) {
     scene::Material out = base;
     out.kd = m.base_color * (1.0 - m.metallic);
     out.ke = m.emissive;
@@ -230,14 +231,17 @@ PbrMaterial pbr_from_gltf(const tinygltf::Material& mat) {
     if (mat.emissiveFactor.size() == 3)
         out.emissive = {mat.emissiveFactor[0], mat.emissiveFactor[1], mat.emissiveFactor[2]};
     const auto number = [](const tinygltf::Value& obj, const char* name, double fallback) {
-        return obj.Has(name) && obj.Get(name).IsNumber() ? obj.Get(name).GetNumberAsDouble() : fallback;
+        return obj.Has(name) && obj.Get(name).IsNumber() ? obj.Get(name).GetNumberAsDouble()
+                                                         : fallback;
     };
     if (const auto ior = mat.extensions.find("KHR_materials_ior"); ior != mat.extensions.end())
         out.ior = number(ior->second, "ior", out.ior);
-    if (const auto spec = mat.extensions.find("KHR_materials_specular"); spec != mat.extensions.end()) {
+    if (const auto spec = mat.extensions.find("KHR_materials_specular");
+        spec != mat.extensions.end()) {
         out.specular_factor = number(spec->second, "specularFactor", out.specular_factor);
         if (spec->second.Has("specularColorFactor"))
-            if (const auto c = value_vec3(spec->second.Get("specularColorFactor"))) out.specular_color = *c;
+            if (const auto c = value_vec3(spec->second.Get("specularColorFactor")))
+                out.specular_color = *c;
     }
     return out;
 }

@@ -20,9 +20,9 @@ struct PbrMaterial {
     double metallic = 1.0;                   // glTF's defaults
     double roughness = 1.0;
     scene::Color emissive{0.0, 0.0, 0.0};
-    double ior = 1.5;                              // KHR_materials_ior
-    scene::Color specular_color{1.0, 1.0, 1.0};    // KHR_materials_specular.specularColorFactor
-    double specular_factor = 1.0;                  // KHR_materials_specular.specularFactor
+    double ior = 1.5;                            // KHR_materials_ior
+    scene::Color specular_color{1.0, 1.0, 1.0};  // KHR_materials_specular.specularColorFactor
+    double specular_factor = 1.0;                // KHR_materials_specular.specularFactor
 };
 
 /// The dielectric F0 per channel the glTF BRDF gives `m`, metallic blend included:

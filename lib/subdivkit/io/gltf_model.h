@@ -15,10 +15,10 @@
 
 #include <array>
 #include <cstddef>
-#include <filesystem>
-#include <functional>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
+#include <functional>
 #include <list>
 #include <optional>
 #include <ostream>
@@ -51,7 +51,7 @@ struct BinaryLayout {
     };
     std::vector<Piece> pieces;
     std::list<std::vector<std::uint16_t>> narrow_indices;  // one per mesh; a list never moves them
-    std::size_t size = 0;  // a multiple of 4
+    std::size_t size = 0;                                  // a multiple of 4
 
     std::size_t add(const void* data, std::size_t bytes) {
         const std::size_t offset = size;
@@ -90,13 +90,14 @@ tinygltf::Model empty_model();
 
 /// POSITION, NORMAL (if any) and indices of `mesh` as accessors over `layout`, in a triangle
 /// primitive (no material).
-tinygltf::Primitive add_primitive(tinygltf::Model& model, BinaryLayout& layout, const core::MeshBuffers& mesh);
+tinygltf::Primitive add_primitive(tinygltf::Model& model, BinaryLayout& layout,
+                                  const core::MeshBuffers& mesh);
 
 /// Writes `model` with buffer 0 holding `layout`: GLB or JSON by the extension, a sidecar or
 /// embedded buffer for .gltf, through temporary files renamed into place.
 /// \throw core::IOError naming `path`; nothing is left behind.
-void write_model(const std::filesystem::path& path, tinygltf::Model& model, const BinaryLayout& layout,
-                 bool embed_buffers);
+void write_model(const std::filesystem::path& path, tinygltf::Model& model,
+                 const BinaryLayout& layout, bool embed_buffers);
 
 /// Column-major 4x4, as glTF stores it.
 using Mat4 = std::array<double, 16>;
@@ -108,8 +109,8 @@ Mat4 multiply(const Mat4& a, const Mat4& b);
 /// A node's matrix, or T·R·S from its translation, rotation (normalized) and scale.
 /// \throw core::IOError for a matrix that is not 16 numbers, a TRS part of the wrong size or
 ///        a zero quaternion.
-Mat4 local_matrix(const tinygltf::Node& node, const std::filesystem::path& path,
-                  std::size_t index, const char* who);
+Mat4 local_matrix(const tinygltf::Node& node, const std::filesystem::path& path, std::size_t index,
+                  const char* who);
 
 /// Calls `visit(index, node, world)` for every node reachable from the default scene (scene 0
 /// when none is named), parents before children, `world` the product of the local matrices

@@ -139,9 +139,9 @@ std::array<double, 9> normal_matrix(const Mat4& m, const fs::path& path) {
     if (!(std::abs(det) > 0) || !std::isfinite(det))
         core::fail<core::IOError>("read_gltf: ", path, ": a node transform is singular");
     // inverse = adj / det; its transpose is the cofactor matrix / det.
-    return {(e * i - f * h) / det, -(d * i - f * g) / det, (d * h - e * g) / det,
-            -(b * i - c * h) / det, (a * i - c * g) / det, -(a * h - b * g) / det,
-            (b * f - c * e) / det, -(a * f - c * d) / det, (a * e - b * d) / det};
+    return {(e * i - f * h) / det,  -(d * i - f * g) / det, (d * h - e * g) / det,
+            -(b * i - c * h) / det, (a * i - c * g) / det,  -(a * h - b * g) / det,
+            (b * f - c * e) / det,  -(a * f - c * d) / det, (a * e - b * d) / det};
 }
 
 // An accessor's elements, `width` components each, as stored (integers not yet normalized).
@@ -179,7 +179,8 @@ struct Reader {
 
     // TEXCOORD_n: vec2 of float32, normalized uint8/uint16, or (KHR_mesh_quantization) other
     // 8/16-bit integers; COLOR_n: vec3 or vec4 of float32 or normalized uint8/uint16 (§3.7.2.1).
-    core::VertexAttribute read_kept_attribute(const std::string& name, int index, const std::string& what) {
+    core::VertexAttribute read_kept_attribute(const std::string& name, int index,
+                                              const std::string& what) {
         const auto& acc = checked_accessor(index, what + " " + name);
         const std::string full = what + " " + name;
         const bool colour = name.rfind("COLOR_", 0) == 0;
@@ -204,20 +205,25 @@ struct Reader {
     void merge_attributes() {
         if (attributes.empty()) return;
         std::vector<std::string> dropped;
-        const auto find = [](const std::vector<core::VertexAttribute>& list, const std::string& name) {
-            return std::find_if(list.begin(), list.end(), [&](const auto& a) { return a.name == name; });
+        const auto find = [](const std::vector<core::VertexAttribute>& list,
+                             const std::string& name) {
+            return std::find_if(list.begin(), list.end(),
+                                [&](const auto& a) { return a.name == name; });
         };
         for (const auto& list : attributes)
             for (const auto& a : list) {
                 bool everywhere = true;
-                for (const auto& other : attributes) everywhere = everywhere && find(other, a.name) != other.end();
-                if (!everywhere && std::find(dropped.begin(), dropped.end(), a.name) == dropped.end())
+                for (const auto& other : attributes)
+                    everywhere = everywhere && find(other, a.name) != other.end();
+                if (!everywhere &&
+                    std::find(dropped.begin(), dropped.end(), a.name) == dropped.end())
                     dropped.push_back(a.name);
             }
         for (const auto& first : attributes.front()) {
             if (std::find(dropped.begin(), dropped.end(), first.name) != dropped.end()) continue;
             core::VertexAttribute merged{first.name, 0, {}};
-            for (const auto& list : attributes) merged.width = std::max(merged.width, find(list, first.name)->width);
+            for (const auto& list : attributes)
+                merged.width = std::max(merged.width, find(list, first.name)->width);
             for (std::size_t p = 0; p < attributes.size(); ++p) {
                 const auto& a = *find(attributes[p], first.name);
                 for (std::size_t v = 0; v < attribute_vertices[p]; ++v)
@@ -259,7 +265,8 @@ struct Reader {
             error(what, ": buffer view ", index, " refers to buffer ", view.buffer, " of ",
                   model.buffers.size());
         const auto& buffer = model.buffers[static_cast<std::size_t>(view.buffer)];
-        if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset)
+        if (view.byteOffset > buffer.data.size() ||
+            view.byteLength > buffer.data.size() - view.byteOffset)
             error(what, ": buffer view ", index, " (offset ", view.byteOffset, ", length ",
                   view.byteLength, ") runs past its buffer of ", buffer.data.size(), " bytes");
         return view;
@@ -272,12 +279,15 @@ struct Reader {
                                        const std::string& what) const {
         const auto& view = checked_view(view_index, what);
         if (stride < element)
-            error(what, ": byte stride ", stride, " is smaller than an element (", element, " bytes)");
+            error(what, ": byte stride ", stride, " is smaller than an element (", element,
+                  " bytes)");
         const std::size_t room = offset > view.byteLength ? 0 : view.byteLength - offset;
-        if (count > 0 && (offset > view.byteLength || room < element || (count - 1) > (room - element) / stride))
+        if (count > 0 &&
+            (offset > view.byteLength || room < element || (count - 1) > (room - element) / stride))
             error(what, ": ", count, " elements from offset ", offset, " run past buffer view ",
                   view_index, " of ", view.byteLength, " bytes");
-        return model.buffers[static_cast<std::size_t>(view.buffer)].data.data() + view.byteOffset + offset;
+        return model.buffers[static_cast<std::size_t>(view.buffer)].data.data() + view.byteOffset +
+               offset;
     }
 
     const tinygltf::Accessor& checked_accessor(int index, const std::string& what) const {
@@ -293,7 +303,8 @@ struct Reader {
         const auto& acc = checked_accessor(index, what);
         const std::string name = accessor_name(index, what);
         Raw<T> raw;
-        raw.width = static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type)));
+        raw.width = static_cast<std::size_t>(
+            tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type)));
         raw.component = acc.componentType;
         raw.normalized = acc.normalized;
         const std::size_t bytes = component_bytes(acc.componentType);
@@ -308,7 +319,8 @@ struct Reader {
                                                       element, stride, name);
             for (std::size_t i = 0; i < acc.count; ++i)
                 for (std::size_t k = 0; k < raw.width; ++k)
-                    raw.values[i * raw.width + k] = decode<T>(base + i * stride + k * bytes, acc.componentType);
+                    raw.values[i * raw.width + k] = decode<T>(base + i * stride + k * bytes,
+                                                              acc.componentType);
         } else if (!acc.sparse.isSparse) {
             error(name, " has neither a buffer view nor sparse values");
         }
@@ -334,13 +346,15 @@ struct Reader {
                                                     n, element, element, sname + " values");
             std::uint64_t previous = 0;
             for (std::size_t j = 0; j < n; ++j) {
-                const std::uint32_t at = decode<std::uint32_t>(ip + j * ibytes, sp.indices.componentType);
+                const std::uint32_t at = decode<std::uint32_t>(ip + j * ibytes,
+                                                               sp.indices.componentType);
                 if (at >= acc.count || (j > 0 && at <= previous))
-                    error(sname, ": index ", j, " is ", at, "; sparse indices must increase and stay below ",
-                          acc.count);
+                    error(sname, ": index ", j, " is ", at,
+                          "; sparse indices must increase and stay below ", acc.count);
                 previous = at;
                 for (std::size_t k = 0; k < raw.width; ++k)
-                    raw.values[at * raw.width + k] = decode<T>(vp + j * element + k * bytes, acc.componentType);
+                    raw.values[at * raw.width + k] = decode<T>(vp + j * element + k * bytes,
+                                                               acc.componentType);
             }
         }
         check_bounds(acc, index, raw.values.data(), raw.width, name);
@@ -360,7 +374,8 @@ struct Reader {
                 lo[k] = std::min(lo[k], v);
                 hi[k] = std::max(hi[k], v);
             }
-        const auto differs = [&](const std::vector<double>& declared, const std::vector<float>& actual) {
+        const auto differs = [&](const std::vector<double>& declared,
+                                 const std::vector<float>& actual) {
             if (declared.size() != width) return true;
             for (std::size_t k = 0; k < width; ++k)
                 if (static_cast<float>(declared[k]) != actual[k]) return true;
@@ -379,24 +394,28 @@ struct Reader {
     std::vector<float> read_attribute(int index, std::size_t width, const std::string& what) {
         const auto& acc = checked_accessor(index, what);
         const std::string name = accessor_name(index, what);
-        const std::size_t n = static_cast<std::size_t>(tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type)));
+        const std::size_t n = static_cast<std::size_t>(
+            tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(acc.type)));
         const bool is_float = acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
-        if (n != width || (!is_float && (acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ||
-                                         component_bytes(acc.componentType) == 0)))
+        if (n != width ||
+            (!is_float && (acc.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT ||
+                           component_bytes(acc.componentType) == 0)))
             error(name, " is ", component_name(acc.componentType), " with ", n,
-                  " components; only float32 vec", width,
-                  " (or int8/int16 vec", width, " with KHR_mesh_quantization) is supported");
+                  " components; only float32 vec", width, " (or int8/int16 vec", width,
+                  " with KHR_mesh_quantization) is supported");
         if (is_float && acc.normalized) error(name, " is float32 marked normalized");
         auto raw = read_raw<float>(index, what);
         if (raw.normalized)
             for (auto& v : raw.values) v = dequantize(v, raw.component);
         for (std::size_t i = 0; i < raw.values.size(); ++i)
             if (!std::isfinite(raw.values[i]))
-                error(name, ": element ", i / width, " has a non-finite coordinate (", raw.values[i], ")");
+                error(name, ": element ", i / width, " has a non-finite coordinate (",
+                      raw.values[i], ")");
         return std::move(raw.values);
     }
 
-    std::vector<std::uint32_t> read_indices(int index, std::size_t vertices, const std::string& what) {
+    std::vector<std::uint32_t> read_indices(int index, std::size_t vertices,
+                                            const std::string& what) {
         const auto& acc = checked_accessor(index, what);
         const std::string name = accessor_name(index, what);
         if (acc.type != TINYGLTF_TYPE_SCALAR) error(name, " are not scalars");
@@ -408,8 +427,8 @@ struct Reader {
         auto raw = read_raw<std::uint32_t>(index, what);
         for (std::size_t i = 0; i < raw.values.size(); ++i)
             if (raw.values[i] >= vertices)
-                error(name, ": index ", i, " is ", raw.values[i], " but the primitive has ", vertices,
-                      " vertices");
+                error(name, ": index ", i, " is ", raw.values[i], " but the primitive has ",
+                      vertices, " vertices");
         return std::move(raw.values);
     }
 
@@ -421,7 +440,8 @@ struct Reader {
         double worst = 0;
         for (std::size_t v = 0; v < normals.size() / 3; ++v) {
             float* n = &normals[3 * v];
-            const double len = std::sqrt(double{n[0]} * n[0] + double{n[1]} * n[1] + double{n[2]} * n[2]);
+            const double len = std::sqrt(double{n[0]} * n[0] + double{n[1]} * n[1] +
+                                         double{n[2]} * n[2]);
             if (std::abs(len - 1.0) <= tolerance) continue;
             if (!(len > 0)) error(accessor_name(index, what), ": normal ", v, " has length 0");
             if (off == 0 || std::abs(len - 1.0) > std::abs(worst)) {
@@ -433,8 +453,9 @@ struct Reader {
         }
         if (off > 0)
             warn(index, "NORMAL_NOT_UNIT", accessor_name(index, what), ": ", off, " of ",
-                 normals.size() / 3, " normals are not unit length (worst |n| - 1 = ",
-                 std::setprecision(6), worst, ", element ", worst_at, "); renormalised on read");
+                 normals.size() / 3,
+                 " normals are not unit length (worst |n| - 1 = ", std::setprecision(6), worst,
+                 ", element ", worst_at, "); renormalised on read");
     }
 
     // Triangles of a strip or fan in the specification's order (§3.7.2.1), so that their
@@ -462,17 +483,20 @@ struct Reader {
     void primitive(const tinygltf::Mesh& mesh, std::size_t m, std::size_t p, const Mat4& world,
                    std::optional<std::size_t> node, const std::vector<double>& node_weights) {
         const tinygltf::Primitive& prim = mesh.primitives[p];
-        const std::string what = "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "]";
+        const std::string what = "meshes[" + std::to_string(m) + "].primitives[" +
+                                 std::to_string(p) + "]";
         const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
         GltfPrimitiveReport report;
         report.node = node;
         report.mesh = m;
         report.primitive = p;
         report.mode = mode_name(mode);
-        for (const auto& [name, ext] : prim.extensions) report.ignored.push_back("extension " + name);
+        for (const auto& [name, ext] : prim.extensions)
+            report.ignored.push_back("extension " + name);
         if (mode < TINYGLTF_MODE_TRIANGLES) {
-            warn(-1, "PRIMITIVE_SKIPPED", what, node ? " (nodes[" + std::to_string(*node) + "])" : "",
-                 " is ", mode_name(mode), " (mode ", mode, "), which holds no triangles; skipped");
+            warn(-1, "PRIMITIVE_SKIPPED", what,
+                 node ? " (nodes[" + std::to_string(*node) + "])" : "", " is ", mode_name(mode),
+                 " (mode ", mode, "), which holds no triangles; skipped");
             out.primitives.push_back(std::move(report));
             return;
         }
@@ -481,7 +505,8 @@ struct Reader {
         {
             const auto& acc = checked_accessor(pos_it->second, what + " POSITION");
             if (acc.minValues.empty() || acc.maxValues.empty())
-                warn(pos_it->second, "POSITION_WITHOUT_BOUNDS", accessor_name(pos_it->second, what + " POSITION"),
+                warn(pos_it->second, "POSITION_WITHOUT_BOUNDS",
+                     accessor_name(pos_it->second, what + " POSITION"),
                      " has no min/max (glTF requires both on POSITION)");
         }
         auto positions = read_attribute(pos_it->second, 3, what + " POSITION");
@@ -504,8 +529,8 @@ struct Reader {
             }
             extra.push_back(read_kept_attribute(name, index, what));
             if (extra.back().values.size() != nv * extra.back().width)
-                error(what, " has ", extra.back().values.size() / extra.back().width, " ", name, " values for ", nv,
-                      " positions");
+                error(what, " has ", extra.back().values.size() / extra.back().width, " ", name,
+                      " values for ", nv, " positions");
             report.attributes.push_back(name);
         }
         morph(prim, mesh, node_weights, positions, normals, what, report);
@@ -524,7 +549,8 @@ struct Reader {
 
         (normals.empty() ? without_normals : with_normals).push_back(what);
         transform(world, positions, normals, what);
-        out.buffers.positions.insert(out.buffers.positions.end(), positions.begin(), positions.end());
+        out.buffers.positions.insert(out.buffers.positions.end(), positions.begin(),
+                                     positions.end());
         out.buffers.normals.insert(out.buffers.normals.end(), normals.begin(), normals.end());
         attributes.push_back(std::move(extra));
         attribute_vertices.push_back(nv);
@@ -537,7 +563,8 @@ struct Reader {
         out.primitives.push_back(std::move(report));
 
         if (!material_seen && prim.material >= 0) {
-            out.material = phong_from_extras(model.materials[static_cast<std::size_t>(prim.material)]);
+            out.material =
+                phong_from_extras(model.materials[static_cast<std::size_t>(prim.material)]);
             material_seen = true;
         }
     }
@@ -549,24 +576,27 @@ struct Reader {
         if (prim.targets.empty()) return;
         const auto& weights = node_weights.empty() ? mesh.weights : node_weights;
         if (!weights.empty() && weights.size() != prim.targets.size())
-            error(what, " has ", prim.targets.size(), " morph targets but ", weights.size(), " weights");
-        std::vector<double> pos(positions.begin(), positions.end()), nor(normals.begin(), normals.end());
+            error(what, " has ", prim.targets.size(), " morph targets but ", weights.size(),
+                  " weights");
+        std::vector<double> pos(positions.begin(), positions.end()),
+            nor(normals.begin(), normals.end());
         bool moved = false;
         for (std::size_t t = 0; t < prim.targets.size(); ++t) {
             const double w = weights.empty() ? 0.0 : weights[t];
             if (!std::isfinite(w)) error(what, " morph weight ", t, " is not finite");
             const std::string tw = what + " targets[" + std::to_string(t) + "]";
             for (const auto& [name, index] : prim.targets[t]) {
-                std::vector<double>* dst = name == "POSITION"                        ? &pos
-                                          : (name == "NORMAL" && !normals.empty()) ? &nor
-                                                                                   : nullptr;
+                std::vector<double>* dst = name == "POSITION"                       ? &pos
+                                           : (name == "NORMAL" && !normals.empty()) ? &nor
+                                                                                    : nullptr;
                 if (!dst) {
                     report.ignored.push_back("targets[" + std::to_string(t) + "]." + name);
                     continue;
                 }
                 const auto d = read_attribute(index, 3, tw + " " + name);
                 if (d.size() != dst->size())
-                    error(tw, " ", name, " has ", d.size() / 3, " elements for ", dst->size() / 3, " vertices");
+                    error(tw, " ", name, " has ", d.size() / 3, " elements for ", dst->size() / 3,
+                          " vertices");
                 if (w == 0) continue;
                 for (std::size_t i = 0; i < d.size(); ++i) (*dst)[i] += w * d[i];
                 moved = true;
@@ -574,7 +604,8 @@ struct Reader {
         }
         std::ostringstream note;
         note << prim.targets.size() << " morph target(s), weights";
-        for (std::size_t t = 0; t < prim.targets.size(); ++t) note << ' ' << (weights.empty() ? 0.0 : weights[t]);
+        for (std::size_t t = 0; t < prim.targets.size(); ++t)
+            note << ' ' << (weights.empty() ? 0.0 : weights[t]);
         report.attributes.push_back(note.str());
         if (!moved) return;
         for (std::size_t i = 0; i < pos.size(); ++i) positions[i] = static_cast<float>(pos[i]);
@@ -582,10 +613,12 @@ struct Reader {
             const double len = std::sqrt(nor[3 * v] * nor[3 * v] + nor[3 * v + 1] * nor[3 * v + 1] +
                                          nor[3 * v + 2] * nor[3 * v + 2]);
             if (!(len > 0)) error(what, ": morphed normal ", v, " has length 0");
-            for (std::size_t k = 0; k < 3; ++k) normals[3 * v + k] = static_cast<float>(nor[3 * v + k] / len);
+            for (std::size_t k = 0; k < 3; ++k)
+                normals[3 * v + k] = static_cast<float>(nor[3 * v + k] / len);
         }
         for (std::size_t i = 0; i < positions.size(); ++i)
-            if (!std::isfinite(positions[i])) error(what, " POSITION: element ", i / 3, " is not finite after morphing");
+            if (!std::isfinite(positions[i]))
+                error(what, " POSITION: element ", i / 3, " is not finite after morphing");
     }
 
     void transform(const Mat4& world, std::vector<float>& positions, std::vector<float>& normals,
@@ -595,7 +628,8 @@ struct Reader {
             float* p = &positions[3 * v];
             const double x = p[0], y = p[1], z = p[2];
             for (std::size_t r = 0; r < 3; ++r)
-                p[r] = static_cast<float>(world[r] * x + world[4 + r] * y + world[8 + r] * z + world[12 + r]);
+                p[r] = static_cast<float>(world[r] * x + world[4 + r] * y + world[8 + r] * z +
+                                          world[12 + r]);
         }
         if (!normals.empty()) {
             const auto nm = normal_matrix(world, path);
@@ -603,9 +637,11 @@ struct Reader {
                 float* n = &normals[3 * v];
                 const double x = n[0], y = n[1], z = n[2];
                 double t[3];
-                for (std::size_t r = 0; r < 3; ++r) t[r] = nm[3 * r] * x + nm[3 * r + 1] * y + nm[3 * r + 2] * z;
+                for (std::size_t r = 0; r < 3; ++r)
+                    t[r] = nm[3 * r] * x + nm[3 * r + 1] * y + nm[3 * r + 2] * z;
                 const double len = std::sqrt(t[0] * t[0] + t[1] * t[1] + t[2] * t[2]);
-                for (std::size_t r = 0; r < 3; ++r) n[r] = static_cast<float>(len > 0 ? t[r] / len : t[r]);
+                for (std::size_t r = 0; r < 3; ++r)
+                    n[r] = static_cast<float>(len > 0 ? t[r] / len : t[r]);
             }
         }
         for (std::size_t i = 0; i < positions.size(); ++i)
@@ -622,8 +658,9 @@ Mat4 multiply(const Mat4& a, const Mat4& b) {
     for (int col = 0; col < 4; ++col)
         for (int row = 0; row < 4; ++row) {
             double s = 0;
-            for (int k = 0; k < 4; ++k) s += a[static_cast<std::size_t>(k * 4 + row)] *
-                                             b[static_cast<std::size_t>(col * 4 + k)];
+            for (int k = 0; k < 4; ++k)
+                s += a[static_cast<std::size_t>(k * 4 + row)] *
+                     b[static_cast<std::size_t>(col * 4 + k)];
             c[static_cast<std::size_t>(col * 4 + row)] = s;
         }
     return c;
@@ -659,10 +696,22 @@ Mat4 local_matrix(const tinygltf::Node& node, const fs::path& path, std::size_t 
             core::fail<core::IOError>(who, ": ", path, ": node ", index,
                                       " rotation is not a unit quaternion");
         x /= len, y /= len, z /= len, w /= len;
-        r = {1 - 2 * (y * y + z * z), 2 * (x * y + z * w),     2 * (x * z - y * w),     0,
-             2 * (x * y - z * w),     1 - 2 * (x * x + z * z), 2 * (y * z + x * w),     0,
-             2 * (x * z + y * w),     2 * (y * z - x * w),     1 - 2 * (x * x + y * y), 0,
-             0,                       0,                       0,                       1};
+        r = {1 - 2 * (y * y + z * z),
+             2 * (x * y + z * w),
+             2 * (x * z - y * w),
+             0,
+             2 * (x * y - z * w),
+             1 - 2 * (x * x + z * z),
+             2 * (y * z + x * w),
+             0,
+             2 * (x * z + y * w),
+             2 * (y * z - x * w),
+             1 - 2 * (x * x + y * y),
+             0,
+             0,
+             0,
+             0,
+             1};
     }
     if (!node.scale.empty()) {
         if (node.scale.size() != 3)
@@ -680,10 +729,13 @@ bool walk_default_scene(
     const std::function<void(std::size_t, const tinygltf::Node&, const Mat4&)>& visit,
     std::optional<std::size_t> scene) {
     if (scene && *scene >= model.scenes.size())
-        core::fail<core::InvalidInput>(who, ": ", path, ": scene ", *scene, " does not exist (the file has ",
-                                       model.scenes.size(), " scenes)");
+        core::fail<core::InvalidInput>(who, ": ", path, ": scene ", *scene,
+                                       " does not exist (the file has ", model.scenes.size(),
+                                       " scenes)");
     if (model.scenes.empty()) return false;
-    const std::size_t s = scene ? *scene : model.defaultScene >= 0 ? static_cast<std::size_t>(model.defaultScene) : 0;
+    const std::size_t s = scene                     ? *scene
+                          : model.defaultScene >= 0 ? static_cast<std::size_t>(model.defaultScene)
+                                                    : 0;
     if (s >= model.scenes.size())
         core::fail<core::IOError>(who, ": ", path, ": default scene ", s, " does not exist (",
                                   model.scenes.size(), " scenes)");
@@ -716,7 +768,8 @@ GltfMesh read_model(const tinygltf::Model& model, const fs::path& path, bool req
         [&](std::size_t index, const tinygltf::Node& n, const Mat4& world) {
             if (n.mesh < 0) return;
             if (static_cast<std::size_t>(n.mesh) >= model.meshes.size())
-                reader.error("node ", index, " refers to mesh ", n.mesh, " of ", model.meshes.size());
+                reader.error("node ", index, " refers to mesh ", n.mesh, " of ",
+                             model.meshes.size());
             if (n.skin >= 0)
                 reader.warn(-1, "SKIN_NOT_APPLIED", "nodes[", index, "] has skins[", n.skin,
                             "], which is not applied: meshes[", n.mesh,
@@ -736,10 +789,10 @@ GltfMesh read_model(const tinygltf::Model& model, const fs::path& path, bool req
         core::fail<core::IOError>("read_gltf: ", path, ": the file holds no triangles");
     reader.merge_attributes();
     if (!reader.with_normals.empty() && !reader.without_normals.empty()) {
-        reader.warn(-1, "NORMALS_DROPPED", reader.without_normals.size(), " triangle primitive(s) (",
-                    reader.without_normals.front(), reader.without_normals.size() > 1 ? ", …" : "",
-                    ") have no NORMAL and ", reader.with_normals.size(),
-                    " have; the merged mesh keeps none");
+        reader.warn(-1, "NORMALS_DROPPED", reader.without_normals.size(),
+                    " triangle primitive(s) (", reader.without_normals.front(),
+                    reader.without_normals.size() > 1 ? ", …" : "", ") have no NORMAL and ",
+                    reader.with_normals.size(), " have; the merged mesh keeps none");
         out.buffers.normals.clear();
     }
     if (opts.strict && !out.warnings.empty())
@@ -760,7 +813,8 @@ GltfMesh read_mesh_untransformed(const tinygltf::Model& model, const fs::path& p
         if (material < 0) material = mesh.primitives[p].material;
     }
     if (out.buffers.triangle_count() == 0)
-        core::fail<core::IOError>("read_gltf: ", path, ": mesh ", mesh_index, " holds no triangles");
+        core::fail<core::IOError>("read_gltf: ", path, ": mesh ", mesh_index,
+                                  " holds no triangles");
     reader.merge_attributes();
     if (!reader.with_normals.empty() && !reader.without_normals.empty())
         core::fail<core::IOError>("read_gltf: ", path, ": mesh ", mesh_index,
@@ -815,7 +869,8 @@ GltfSummary summarize_gltf(const fs::path& path, const GltfReadOptions& opts) {
         const auto& p = model.meshes[r.mesh].primitives[r.primitive];
         std::string t = "none";
         if (p.indices >= 0 && static_cast<std::size_t>(p.indices) < model.accessors.size())
-            t = detail::component_name(model.accessors[static_cast<std::size_t>(p.indices)].componentType);
+            t = detail::component_name(
+                model.accessors[static_cast<std::size_t>(p.indices)].componentType);
         if (std::find(types.begin(), types.end(), t) == types.end()) types.push_back(t);
     }
     for (const auto& t : types) s.index_type += (s.index_type.empty() ? "" : ", ") + t;

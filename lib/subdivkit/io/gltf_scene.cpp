@@ -8,9 +8,9 @@
 #include "subdivkit/io/gltf_scene.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
-#include <cmath>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -42,7 +42,8 @@ nlohmann::json to_json(const tinygltf::Value& v) {
     if (v.IsString()) return v.Get<std::string>();
     if (v.IsArray()) {
         nlohmann::json a = nlohmann::json::array();
-        for (std::size_t i = 0; i < v.ArrayLen(); ++i) a.push_back(to_json(v.Get(static_cast<int>(i))));
+        for (std::size_t i = 0; i < v.ArrayLen(); ++i)
+            a.push_back(to_json(v.Get(static_cast<int>(i))));
         return a;
     }
     if (v.IsObject()) {
@@ -61,7 +62,8 @@ void exact_light(const tinygltf::Light& gl, scene::Light& l, const fs::path& pat
     const glm::dvec4 position = l.position;
     const glm::dvec3 direction = l.spot_direction;
     try {
-        const auto s = scene::parse_scene(nlohmann::json{{"lights", nlohmann::json::array({j})}}.dump());
+        const auto s =
+            scene::parse_scene(nlohmann::json{{"lights", nlohmann::json::array({j})}}.dump());
         l = s.lights.at(0);
     } catch (const core::InvalidInput& e) {
         core::fail<core::IOError>("read_gltf_scene: ", path.string(), ": light ", index,
@@ -133,22 +135,26 @@ void validate_or_fail(const scene::Scene& s, const std::string& p) {
 
 // A scene export: the node's mesh as an object of its own, with its world matrix.
 void add_object(const tinygltf::Model& model, const fs::path& path, std::size_t index,
-                const tinygltf::Node& n, const glm::dmat4& world, Found& found, const scene::Scene& s) {
+                const tinygltf::Node& n, const glm::dmat4& world, Found& found,
+                const scene::Scene& s) {
     if (n.mesh < 0) return;
     if (static_cast<std::size_t>(n.mesh) >= model.meshes.size())
-        core::fail<core::IOError>("read_gltf_scene: ", path.string(), ": node ", index, " refers to mesh ",
-                                  n.mesh, " of ", model.meshes.size());
+        core::fail<core::IOError>("read_gltf_scene: ", path.string(), ": node ", index,
+                                  " refers to mesh ", n.mesh, " of ", model.meshes.size());
     int material = -1;
-    auto mesh = detail::read_mesh_untransformed(model, path, static_cast<std::size_t>(n.mesh), material);
+    auto mesh = detail::read_mesh_untransformed(model, path, static_cast<std::size_t>(n.mesh),
+                                                material);
     scene::SceneObject o;
     o.key_path = "objects[" + std::to_string(found.objects.size()) + "]";
-    o.geometry = scene::MeshGeometry{path, std::make_shared<const core::MeshBuffers>(std::move(mesh.buffers))};
+    o.geometry = scene::MeshGeometry{
+        path, std::make_shared<const core::MeshBuffers>(std::move(mesh.buffers))};
     o.model_matrix = world;
     o.material = s.material;
     if (material >= 0 && static_cast<std::size_t>(material) < model.materials.size()) {
         const auto& gm = model.materials[static_cast<std::size_t>(material)];
         const auto exact = detail::phong_from_extras(gm);
-        o.material = exact ? *exact : detail::phong_from_pbr(gm, scene::specular_model(s), s.material);
+        o.material = exact ? *exact
+                           : detail::phong_from_pbr(gm, scene::specular_model(s), s.material);
         o.back_material = detail::phong_back_from_extras(gm);
     }
     found.objects.push_back(std::move(o));
@@ -169,7 +175,8 @@ scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base,
         try {
             s = scene::parse_scene(to_json(model.extras.Get("subdivkit_scene")).dump(), base);
         } catch (const core::InvalidInput& e) {
-            core::fail<core::IOError>("read_gltf_scene: ", p, ": extras.subdivkit_scene: ", e.what());
+            core::fail<core::IOError>("read_gltf_scene: ", p,
+                                      ": extras.subdivkit_scene: ", e.what());
         }
         s.model_matrix = glm::dmat4(1.0);  // the nodes hold it
         s.lights.clear();                  // the file's lights, or none
@@ -192,7 +199,8 @@ scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base,
     // one may belong to a mesh the scene hides): PBR values (when no Phong extras), sidedness.
     const tinygltf::Material* first = [&]() -> const tinygltf::Material* {
         for (const auto& r : mesh.primitives)
-            if (r.read && r.material >= 0) return &model.materials[static_cast<std::size_t>(r.material)];
+            if (r.read && r.material >= 0)
+                return &model.materials[static_cast<std::size_t>(r.material)];
         return nullptr;
     }();
     if (exported) {
@@ -201,7 +209,8 @@ scene::Scene read_gltf_scene(const fs::path& path, const scene::Scene& base,
         return s;
     }
     if (mesh.material) s.material = *mesh.material;
-    else if (first) s.material = detail::phong_from_pbr(*first, scene::specular_model(s), s.material);
+    else if (first)
+        s.material = detail::phong_from_pbr(*first, scene::specular_model(s), s.material);
     if (first && first->doubleSided) {
         s.two_sided = true;
         s.cull = scene::Cull::none;
@@ -219,11 +228,13 @@ std::vector<scene::SceneObject> gltf_material_objects(const fs::path& path, cons
     for (const auto& r : mesh.primitives) {
         if (!r.read) continue;
         of_triangle.insert(of_triangle.end(), r.triangles, r.material);
-        if (std::find(order.begin(), order.end(), r.material) == order.end()) order.push_back(r.material);
+        if (std::find(order.begin(), order.end(), r.material) == order.end())
+            order.push_back(r.material);
     }
     if (of_triangle.size() != mesh.buffers.triangle_count())
-        core::fail<core::InvalidInput>("gltf_material_objects: ", path, ": the primitive reports count ",
-                                       of_triangle.size(), " triangles of ", mesh.buffers.triangle_count());
+        core::fail<core::InvalidInput>("gltf_material_objects: ", path,
+                                       ": the primitive reports count ", of_triangle.size(),
+                                       " triangles of ", mesh.buffers.triangle_count());
     if (order.size() < 2) return {};
     const detail::LoadedModel loaded = detail::load_model(path, "read_gltf");
     const auto& materials = loaded.model.materials;
@@ -248,7 +259,8 @@ std::vector<scene::SceneObject> gltf_material_objects(const fs::path& path, cons
                     for (std::size_t a = 0; a < in.attributes.size(); ++a) {
                         const auto& src = in.attributes[a];
                         const float* x = src.values.data() + v * src.width;
-                        part->attributes[a].values.insert(part->attributes[a].values.end(), x, x + src.width);
+                        part->attributes[a].values.insert(part->attributes[a].values.end(), x,
+                                                          x + src.width);
                     }
                 }
                 part->indices.push_back(remap[v]);
@@ -261,7 +273,8 @@ std::vector<scene::SceneObject> gltf_material_objects(const fs::path& path, cons
         if (material >= 0 && static_cast<std::size_t>(material) < materials.size()) {
             const auto& gm = materials[static_cast<std::size_t>(material)];
             const auto exact = detail::phong_from_extras(gm);
-            o.material = exact ? *exact : detail::phong_from_pbr(gm, scene::specular_model(s), s.material);
+            o.material = exact ? *exact
+                               : detail::phong_from_pbr(gm, scene::specular_model(s), s.material);
             o.back_material = detail::phong_back_from_extras(gm);
         } else if (material < 0) {
             o.key_path = "no material";
@@ -271,7 +284,8 @@ std::vector<scene::SceneObject> gltf_material_objects(const fs::path& path, cons
     return objects;
 }
 
-std::optional<std::string> fit_gltf_camera_aspect(scene::Scene& s, std::optional<double> gltf_aspect) {
+std::optional<std::string> fit_gltf_camera_aspect(scene::Scene& s,
+                                                  std::optional<double> gltf_aspect) {
     if (!gltf_aspect || !s.camera.aspect || *s.camera.aspect != *gltf_aspect) return std::nullopt;
     const double image = static_cast<double>(s.image.width) / s.image.height;
     if (std::abs(*gltf_aspect - image) <= 1e-6 * image) return std::nullopt;

@@ -47,8 +47,8 @@ scene::Scene read_gltf_scene(const std::filesystem::path& path, const scene::Sce
 /// drawn primitive has the same material (the merged mesh and `s.material` say it all).
 /// Rendered as scene objects, each is one draw with its own material.
 /// 	hrow core::IOError as read_gltf_mesh does for `path`.
-std::vector<scene::SceneObject> gltf_material_objects(const std::filesystem::path& path, const GltfMesh& mesh,
-                                                      const scene::Scene& s);
+std::vector<scene::SceneObject> gltf_material_objects(const std::filesystem::path& path,
+                                                      const GltfMesh& mesh, const scene::Scene& s);
 
 /// One object of a scene to export: its mesh (not owned; must outlive the call) in the space
 /// of its node, the node's matrix, its materials.
@@ -68,7 +68,8 @@ struct GltfSceneObject {
 /// "lights[0]: attenuation (1, 0, 0) is glTF's 1/d² only at d = 3.2 …".
 /// \throw core::InvalidInput for an invalid scene, no objects, an unknown extension, an object
 ///        whose mesh write_gltf would refuse (named); core::IOError when writing fails.
-std::vector<std::string> write_gltf_scene(const std::filesystem::path& path, const scene::Scene& scene,
+std::vector<std::string> write_gltf_scene(const std::filesystem::path& path,
+                                          const scene::Scene& scene,
                                           const std::vector<GltfSceneObject>& objects,
                                           bool embed_buffers = false);
 /// A glTF camera's `aspectRatio` is the frame its author chose; an image of another aspect
@@ -77,6 +78,7 @@ std::vector<std::string> write_gltf_scene(const std::filesystem::path& path, con
 /// option replaced it) and differs from the image's width / height by more than 1e-6
 /// relatively, the camera takes the image's aspect (null) with its vertical field of view kept,
 /// and the returned note says so; otherwise `s` is unchanged and the note empty.
-std::optional<std::string> fit_gltf_camera_aspect(scene::Scene& s, std::optional<double> gltf_aspect);
+std::optional<std::string> fit_gltf_camera_aspect(scene::Scene& s,
+                                                  std::optional<double> gltf_aspect);
 
 }  // namespace subdivkit::io

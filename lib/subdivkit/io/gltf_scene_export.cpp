@@ -73,7 +73,10 @@ json vec(const glm::dvec4& v) { return json::array({v.x, v.y, v.z, v.w}); }
 // The scene's keys glTF has no place for, as the scene file writes them.
 json scene_settings(const scene::Scene& s) {
     json j = {
-        {"image", {{"width", s.image.width}, {"height", s.image.height}, {"background", vec(s.image.background)}}},
+        {"image",
+         {{"width", s.image.width},
+          {"height", s.image.height},
+          {"background", vec(s.image.background)}}},
         {"shading", std::string(scene::to_string(s.shading))},
         {"specular_gate", s.specular_gate},
         {"local_viewer", s.local_viewer},
@@ -100,7 +103,8 @@ bool is_trs(const glm::dmat4& m) {
     for (int i = 0; i < 3; ++i) {
         if (!(glm::length(c[i]) > 0.0)) return false;
         for (int k = i + 1; k < 3; ++k)
-            if (std::abs(glm::dot(c[i], c[k])) > 1e-9 * glm::length(c[i]) * glm::length(c[k])) return false;
+            if (std::abs(glm::dot(c[i], c[k])) > 1e-9 * glm::length(c[i]) * glm::length(c[k]))
+                return false;
     }
     return true;
 }
@@ -128,12 +132,16 @@ core::MeshBuffers baked(const core::MeshBuffers& mesh, const glm::dmat4& m) {
     core::MeshBuffers out = mesh;
     const glm::dmat3 nm = glm::transpose(glm::inverse(glm::dmat3(m)));
     for (std::size_t i = 0; i + 2 < out.positions.size(); i += 3) {
-        const glm::dvec4 p = m * glm::dvec4(out.positions[i], out.positions[i + 1], out.positions[i + 2], 1.0);
-        for (std::size_t k = 0; k < 3; ++k) out.positions[i + k] = static_cast<float>(p[static_cast<int>(k)] / p.w);
+        const glm::dvec4 p = m * glm::dvec4(out.positions[i], out.positions[i + 1],
+                                            out.positions[i + 2], 1.0);
+        for (std::size_t k = 0; k < 3; ++k)
+            out.positions[i + k] = static_cast<float>(p[static_cast<int>(k)] / p.w);
     }
     for (std::size_t i = 0; i + 2 < out.normals.size(); i += 3) {
-        const glm::dvec3 n = glm::normalize(nm * glm::dvec3(out.normals[i], out.normals[i + 1], out.normals[i + 2]));
-        for (std::size_t k = 0; k < 3; ++k) out.normals[i + k] = static_cast<float>(n[static_cast<int>(k)]);
+        const glm::dvec3 n =
+            glm::normalize(nm * glm::dvec3(out.normals[i], out.normals[i + 1], out.normals[i + 2]));
+        for (std::size_t k = 0; k < 3; ++k)
+            out.normals[i + k] = static_cast<float>(n[static_cast<int>(k)]);
     }
     return out;
 }
@@ -143,10 +151,12 @@ std::string fmt3(const glm::dvec3& v) { return fmt::format("({:g}, {:g}, {:g})",
 }  // namespace
 
 std::vector<std::string> write_gltf_scene(const fs::path& path, const scene::Scene& s,
-                                          const std::vector<GltfSceneObject>& objects, bool embed_buffers) {
+                                          const std::vector<GltfSceneObject>& objects,
+                                          bool embed_buffers) {
     detail::check_path(path);
     scene::validate(s);
-    if (objects.empty()) core::fail<core::InvalidInput>("write_gltf_scene: ", path, ": the scene has no objects");
+    if (objects.empty())
+        core::fail<core::InvalidInput>("write_gltf_scene: ", path, ": the scene has no objects");
     std::vector<std::string> notes;
     const auto model_spec = scene::specular_model(s);
 
@@ -155,7 +165,8 @@ std::vector<std::string> write_gltf_scene(const fs::path& path, const scene::Sce
     model.extensionsUsed = {"KHR_materials_specular", "KHR_materials_ior"};
     tinygltf::Scene root;
     std::list<core::MeshBuffers> baked_meshes;  // keeps the pieces `layout` points into alive
-    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()),
+        hi(-std::numeric_limits<double>::infinity());
 
     for (std::size_t i = 0; i < objects.size(); ++i) {
         const auto& o = objects[i];
@@ -165,8 +176,10 @@ std::vector<std::string> write_gltf_scene(const fs::path& path, const scene::Sce
         if (!is_trs(matrix)) {
             mesh = &baked_meshes.emplace_back(baked(*o.mesh, matrix));
             matrix = glm::dmat4(1.0);
-            notes.push_back(name + ": its model matrix is not a translation-rotation-scale, so it is baked "
-                                   "into the vertices (the node has none)");
+            notes.push_back(
+                name +
+                ": its model matrix is not a translation-rotation-scale, so it is baked "
+                "into the vertices (the node has none)");
         }
         try {
             detail::check_writable(*mesh, path);
@@ -174,19 +187,23 @@ std::vector<std::string> write_gltf_scene(const fs::path& path, const scene::Sce
             core::fail<core::InvalidInput>(name, ": ", e.what());
         }
         for (std::size_t v = 0; v + 2 < mesh->positions.size(); v += 3) {
-            const glm::dvec3 p(matrix * glm::dvec4(mesh->positions[v], mesh->positions[v + 1], mesh->positions[v + 2], 1.0));
+            const glm::dvec3 p(matrix * glm::dvec4(mesh->positions[v], mesh->positions[v + 1],
+                                                   mesh->positions[v + 2], 1.0));
             lo = glm::min(lo, p);
             hi = glm::max(hi, p);
         }
         tinygltf::Primitive prim = detail::add_primitive(model, layout, *mesh);
-        model.materials.push_back(detail::to_gltf_material(o.material, model_spec, o.back_material));
+        model.materials.push_back(detail::to_gltf_material(o.material, model_spec,
+                                                           o.back_material));
         model.materials.back().name = name;
         prim.material = static_cast<int>(model.materials.size() - 1);
         const scene::Material& m = o.material;
         if (std::max({m.kd.r, m.kd.g, m.kd.b, m.ke.r, m.ke.g, m.ke.b}) > 1.0)
-            notes.push_back(name + ": kd or ke beyond 1 is clamped to 1 in the PBR fields (extras keep it)");
+            notes.push_back(
+                name + ": kd or ke beyond 1 is clamped to 1 in the PBR fields (extras keep it)");
         if (std::max({m.kr.r, m.kr.g, m.kr.b}) > 0.0)
-            notes.push_back(name + ": kr " + fmt3(m.kr) + " (mirror reflection) is kept in extras only");
+            notes.push_back(name + ": kr " + fmt3(m.kr) +
+                            " (mirror reflection) is kept in extras only");
         tinygltf::Mesh gm;
         gm.name = name;
         gm.primitives.push_back(std::move(prim));
@@ -235,16 +252,20 @@ std::vector<std::string> write_gltf_scene(const fs::path& path, const scene::Sce
             } else {
                 const double d0 = std::max(glm::length(centre - at), 1e-6);
                 falloff = d0 * d0 / (a.x + a.y * d0 + a.z * d0 * d0);
-                notes.push_back(fmt::format("{}: attenuation {} is glTF's 1/d² only at d = {:.3g} (the distance "
-                                            "to the scene's centre)", name, fmt3(a), d0));
+                notes.push_back(fmt::format(
+                    "{}: attenuation {} is glTF's 1/d² only at d = {:.3g} (the distance "
+                    "to the scene's centre)",
+                    name, fmt3(a), d0));
             }
             if (l.is_spot()) {
                 const double outer = std::max(glm::radians(std::min(l.spot_cutoff, 90.0)), 1e-6);
                 gl.spot.outerConeAngle = outer;
                 gl.spot.innerConeAngle = l.spot_exponent == 0.0 ? 0.999 * outer : 0.0;
                 if (l.spot_exponent != 0.0)
-                    notes.push_back(fmt::format("{}: spot_exponent {:g} becomes glTF's smooth ramp over the "
-                                                "whole cone", name, l.spot_exponent));
+                    notes.push_back(
+                        fmt::format("{}: spot_exponent {:g} becomes glTF's smooth ramp over the "
+                                    "whole cone",
+                                    name, l.spot_exponent));
             }
         }
         const double peak = std::max({l.diffuse.r, l.diffuse.g, l.diffuse.b});
@@ -255,28 +276,36 @@ std::vector<std::string> write_gltf_scene(const fs::path& path, const scene::Sce
             gl.intensity = kPi * peak * falloff;
         }
         if (l.specular != l.diffuse)
-            notes.push_back(name + ": its specular colour " + fmt3(l.specular) + " differs from its diffuse; "
-                                   "glTF lights have one colour (the diffuse)");
+            notes.push_back(name + ": its specular colour " + fmt3(l.specular) +
+                            " differs from its diffuse; "
+                            "glTF lights have one colour (the diffuse)");
         if (l.ambient != glm::dvec3(0.0))
-            notes.push_back(name + ": its ambient " + fmt3(l.ambient) + " has no glTF counterpart (extras)");
+            notes.push_back(name + ": its ambient " + fmt3(l.ambient) +
+                            " has no glTF counterpart (extras)");
         gl.extras = to_value(json{{"subdivkit_light",
-                                   {{"position", vec(l.position)}, {"ambient", vec(l.ambient)},
-                                    {"diffuse", vec(l.diffuse)}, {"specular", vec(l.specular)},
-                                    {"attenuation", vec(l.attenuation)}, {"spot_direction", vec(l.spot_direction)},
-                                    {"spot_cutoff", l.spot_cutoff}, {"spot_exponent", l.spot_exponent}}}});
+                                   {{"position", vec(l.position)},
+                                    {"ambient", vec(l.ambient)},
+                                    {"diffuse", vec(l.diffuse)},
+                                    {"specular", vec(l.specular)},
+                                    {"attenuation", vec(l.attenuation)},
+                                    {"spot_direction", vec(l.spot_direction)},
+                                    {"spot_cutoff", l.spot_cutoff},
+                                    {"spot_exponent", l.spot_exponent}}}});
         model.lights.push_back(std::move(gl));
         tinygltf::Node node;
         node.name = name;
         node.matrix = matrix_values(frame);
-        node.extensions["KHR_lights_punctual"] = tinygltf::Value(
-            tinygltf::Value::Object{{"light", tinygltf::Value(static_cast<int>(model.lights.size() - 1))}});
+        node.extensions["KHR_lights_punctual"] = tinygltf::Value(tinygltf::Value::Object{
+            {"light", tinygltf::Value(static_cast<int>(model.lights.size() - 1))}});
         model.nodes.push_back(std::move(node));
         root.nodes.push_back(static_cast<int>(model.nodes.size() - 1));
     }
     if (s.global_ambient != glm::dvec3(0.0))
-        notes.push_back("global_ambient " + fmt3(s.global_ambient) + " has no glTF counterpart (extras)");
+        notes.push_back("global_ambient " + fmt3(s.global_ambient) +
+                        " has no glTF counterpart (extras)");
     if (s.method == scene::Method::raytrace)
-        notes.push_back("method raytrace (shadows, reflections) is a renderer setting: kept in extras");
+        notes.push_back(
+            "method raytrace (shadows, reflections) is a renderer setting: kept in extras");
 
     model.scenes.push_back(std::move(root));
     model.defaultScene = 0;

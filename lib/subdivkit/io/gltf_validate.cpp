@@ -34,7 +34,8 @@ namespace {
 // Extensions that compress geometry; a file that requires one cannot be read here. Any other
 // required extension (KHR_mesh_quantization is read; material and texture extensions do not
 // change the triangles) is read past and listed by `subdivkit info`.
-void check_required_extensions(const tinygltf::Model& model, const fs::path& path, const char* who) {
+void check_required_extensions(const tinygltf::Model& model, const fs::path& path,
+                               const char* who) {
     static constexpr std::string_view geometry[] = {
         "KHR_draco_mesh_compression", "EXT_meshopt_compression", "KHR_meshopt_compression"};
     for (const auto& ext : model.extensionsRequired)
@@ -52,8 +53,8 @@ using Json = nlohmann::json;
 
 template <class... Parts>
 [[noreturn]] void unreadable(const char* who, const fs::path& path, Parts&&... parts) {
-    core::fail<core::IOError>(who, ": ", path, ": not a readable glTF file: ",
-                              std::forward<Parts>(parts)...);
+    core::fail<core::IOError>(who, ": ", path,
+                              ": not a readable glTF file: ", std::forward<Parts>(parts)...);
 }
 
 std::uint32_t le32(std::string_view bytes, std::size_t at) {
@@ -73,8 +74,8 @@ std::string read_capped(const fs::path& path, const char* who, const fs::path& f
     std::string bytes(static_cast<std::size_t>(size), '\0');
     std::ifstream in(path, std::ios::binary);
     if (!in || !in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
-        core::fail<core::IOError>(who, ": ", file_for_errors, ": cannot read ", path.filename(), ": ",
-                                  std::strerror(errno));
+        core::fail<core::IOError>(who, ": ", file_for_errors, ": cannot read ", path.filename(),
+                                  ": ", std::strerror(errno));
     return bytes;
 }
 
@@ -104,8 +105,8 @@ GlbChunks split_glb(std::string_view file, const char* who, const fs::path& path
                        file.size() - at, " of 8 header bytes)");
         const std::uint32_t chunk_length = le32(file, at), type = le32(file, at + 4);
         if (chunk_length > file.size() - at - 8)
-            unreadable(who, path, "GLB chunk ", index, " says ", chunk_length,
-                       " bytes but only ", file.size() - at - 8, " follow (truncated)");
+            unreadable(who, path, "GLB chunk ", index, " says ", chunk_length, " bytes but only ",
+                       file.size() - at - 8, " follow (truncated)");
         if (chunk_length % 4 != 0)
             unreadable(who, path, "GLB chunk ", index, " length ", chunk_length,
                        " is not a multiple of 4");
@@ -114,9 +115,11 @@ GlbChunks split_glb(std::string_view file, const char* who, const fs::path& path
         if (index == 0 && type != kJson)
             unreadable(who, path, "the first GLB chunk is not JSON (type 0x", std::hex, type, ")");
         if (index == 0) out.json = data;
-        else if (type == kJson) unreadable(who, path, "GLB chunk ", index, " is a second JSON chunk");
+        else if (type == kJson)
+            unreadable(who, path, "GLB chunk ", index, " is a second JSON chunk");
         else if (type == kBin && index == 1) out.bin = data;
-        else if (type == kBin) unreadable(who, path, "GLB chunk ", index, " is a BIN chunk, allowed only second");
+        else if (type == kBin)
+            unreadable(who, path, "GLB chunk ", index, " is a BIN chunk, allowed only second");
         at += 8 + std::size_t{chunk_length};
     }
     if (at == 12) unreadable(who, path, "the GLB has no JSON chunk");
@@ -135,7 +138,8 @@ std::optional<std::uint64_t> index_field(const Json& obj, const char* key, const
     const bool ok = it->is_number_unsigned() ||
                     (it->is_number_integer() && it->get<std::int64_t>() >= 0);
     if (!ok || it->get<std::uint64_t>() > max)
-        unreadable(who, path, where, ".", key, " = ", it->dump(), " is not an integer in [0, ", max, "]");
+        unreadable(who, path, where, ".", key, " = ", it->dump(), " is not an integer in [0, ", max,
+                   "]");
     return it->get<std::uint64_t>();
 }
 
@@ -244,16 +248,18 @@ std::uint64_t element_bytes(std::uint64_t component_type, const std::string& typ
         case TINYGLTF_COMPONENT_TYPE_FLOAT: size = 4; break;
         default: return 0;
     }
-    static constexpr std::pair<std::string_view, int> types[] = {
-        {"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT2", 4}, {"MAT3", 9}, {"MAT4", 16}};
+    static constexpr std::pair<std::string_view, int> types[] = {{"SCALAR", 1}, {"VEC2", 2},
+                                                                 {"VEC3", 3},   {"VEC4", 4},
+                                                                 {"MAT2", 4},   {"MAT3", 9},
+                                                                 {"MAT4", 16}};
     for (const auto& [name, n] : types)
         if (name == type) return size * static_cast<std::uint64_t>(n);
     return 0;
 }
 
 // The document's structure, every reference and every stated size, before tinygltf sees it.
-void check_document(const Json& doc, std::optional<std::string_view> bin, bool glb,
-                    const char* who, const fs::path& path) {
+void check_document(const Json& doc, std::optional<std::string_view> bin, bool glb, const char* who,
+                    const fs::path& path) {
     if (!doc.is_object()) unreadable(who, path, "the JSON is not an object");
     const auto asset = doc.find("asset");
     if (asset == doc.end()) unreadable(who, path, "missing asset (required by glTF 2.0)");
@@ -281,8 +287,8 @@ void check_document(const Json& doc, std::optional<std::string_view> bin, bool g
         if (it == obj.end()) return;
         if (n == 0 || !it->is_number_integer() || it->get<std::int64_t>() < 0 ||
             it->get<std::uint64_t>() >= n)
-            unreadable(who, path, where, ".", key, " = ", it->dump(), " refers to no ",
-                       target_name, " (there are ", n, ")");
+            unreadable(who, path, where, ".", key, " = ", it->dump(), " refers to no ", target_name,
+                       " (there are ", n, ")");
     };
 
     std::vector<std::uint64_t> buffer_bytes;
@@ -295,7 +301,8 @@ void check_document(const Json& doc, std::optional<std::string_view> bin, bool g
         if (uri == b.end()) {
             if (!glb || i != 0)
                 unreadable(who, path, where, " has no uri (only a GLB's first buffer may omit it)");
-            if (!bin) unreadable(who, path, where, " refers to the GLB's BIN chunk, which is missing");
+            if (!bin)
+                unreadable(who, path, where, " refers to the GLB's BIN chunk, which is missing");
             if (bin->size() < length)
                 unreadable(who, path, "the BIN chunk has ", bin->size(), " bytes, ", where,
                            ".byteLength says ", length);
@@ -306,7 +313,8 @@ void check_document(const Json& doc, std::optional<std::string_view> bin, bool g
         if (u.rfind("data:", 0) == 0) {
             const auto decoded = check_data_uri(u, where + ".uri", false, who, path);
             if (decoded < length)
-                unreadable(who, path, where, ".uri holds ", decoded, " bytes, byteLength says ", length);
+                unreadable(who, path, where, ".uri holds ", decoded, " bytes, byteLength says ",
+                           length);
             continue;
         }
         const fs::path file = check_file_uri(u, where + ".uri", who, path);
@@ -336,8 +344,10 @@ void check_document(const Json& doc, std::optional<std::string_view> bin, bool g
         // Images are not decoded, but tinygltf still reads the file: it must be a small one.
         const fs::path file = check_file_uri(u, where + ".uri", who, path);
         std::error_code ec;
-        if (fs::exists(file, ec) && (!fs::is_regular_file(file, ec) || fs::file_size(file, ec) > kMaxFileBytes))
-            unreadable(who, path, where, ".uri '", u, "' is not a regular file within the size cap");
+        if (fs::exists(file, ec) &&
+            (!fs::is_regular_file(file, ec) || fs::file_size(file, ec) > kMaxFileBytes))
+            unreadable(who, path, where, ".uri '", u,
+                       "' is not a regular file within the size cap");
     }
     std::vector<std::pair<std::uint64_t, std::uint64_t>> view_bytes;  // length, stride (0 = packed)
     for (std::size_t i = 0; views && i < views->size(); ++i) {
@@ -347,11 +357,13 @@ void check_document(const Json& doc, std::optional<std::string_view> bin, bool g
         if (buffer >= buffer_bytes.size())
             unreadable(who, path, where, ".buffer = ", buffer, " refers to no buffer (there are ",
                        buffer_bytes.size(), ")");
-        const auto offset = index_field(v, "byteOffset", where, kMaxFileBytes, who, path).value_or(0);
+        const auto offset =
+            index_field(v, "byteOffset", where, kMaxFileBytes, who, path).value_or(0);
         const auto length = *index_field(v, "byteLength", where, kMaxFileBytes, who, path, true);
         const auto stride = index_field(v, "byteStride", where, 252, who, path).value_or(0);
         if (v.contains("byteStride") && (stride < 4 || stride % 4 != 0))
-            unreadable(who, path, where, ".byteStride ", stride, " is not a multiple of 4 in [4, 252]");
+            unreadable(who, path, where, ".byteStride ", stride,
+                       " is not a multiple of 4 in [4, 252]");
         if (offset + length > buffer_bytes[buffer])  // both ≤ 2 GiB: no overflow
             unreadable(who, path, where, " (offset ", offset, ", length ", length,
                        ") runs past the end of buffers[", buffer, "] (", buffer_bytes[buffer],
@@ -362,15 +374,16 @@ void check_document(const Json& doc, std::optional<std::string_view> bin, bool g
         const auto& a = (*accessors)[i];
         const std::string where = "accessors[" + std::to_string(i) + "]";
         const auto n = *index_field(a, "count", where, kMaxCount, who, path, true);
-        const auto offset = index_field(a, "byteOffset", where, kMaxFileBytes, who, path).value_or(0);
+        const auto offset =
+            index_field(a, "byteOffset", where, kMaxFileBytes, who, path).value_or(0);
         const auto component = *index_field(a, "componentType", where, kMaxCount, who, path, true);
         const auto type = a.find("type");
         if (type == a.end() || !type->is_string())
             unreadable(who, path, where, ".type is missing or not a string");
         const auto bytes = element_bytes(component, type->get<std::string>());
         if (bytes == 0)
-            unreadable(who, path, where, ": componentType ", component, " with type ",
-                       type->dump(), " is not a glTF accessor type");
+            unreadable(who, path, where, ": componentType ", component, " with type ", type->dump(),
+                       " is not a glTF accessor type");
         if (n == 0) unreadable(who, path, where, ".count is 0 (glTF requires at least 1)");
         ref(a, "bufferView", where, views, "buffer view");
         const auto view = index_field(a, "bufferView", where, kMaxCount, who, path);
@@ -440,8 +453,7 @@ void check_document(const Json& doc, std::optional<std::string_view> bin, bool g
 
 LoadedModel load_model(const fs::path& path, const char* who) {
     std::error_code ec;
-    if (!fs::exists(path, ec))
-        core::fail<core::IOError>(who, ": ", path, ": no such file");
+    if (!fs::exists(path, ec)) core::fail<core::IOError>(who, ": ", path, ": no such file");
     if (!fs::is_regular_file(path, ec))
         core::fail<core::IOError>(who, ": ", path, ": not a regular file");
     LoadedModel out;
@@ -458,13 +470,12 @@ LoadedModel load_model(const fs::path& path, const char* who) {
         // Nesting is bounded before anything recurses over the document (tinygltf's extras
         // parser, error messages): deep brackets must be an error, not a stack overflow.
         constexpr int max_depth = 64;
-        doc = Json::parse(chunks.json.begin(), chunks.json.end(),
-                          [&](int depth, Json::parse_event_t, Json&) {
-                              if (depth > max_depth)
-                                  unreadable(who, path, "the JSON nests deeper than ", max_depth,
-                                             " levels");
-                              return true;
-                          });
+        doc = Json::parse(
+            chunks.json.begin(), chunks.json.end(), [&](int depth, Json::parse_event_t, Json&) {
+                if (depth > max_depth)
+                    unreadable(who, path, "the JSON nests deeper than ", max_depth, " levels");
+                return true;
+            });
     } catch (const Json::exception& e) {
         unreadable(who, path, "invalid JSON: ", e.what());
     }
@@ -472,10 +483,9 @@ LoadedModel load_model(const fs::path& path, const char* who) {
 
     tinygltf::TinyGLTF gltf;
     // Geometry only: images are neither decoded nor required to exist.
-    gltf.SetImageLoader(
-        [](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*,
-           int, void*) { return true; },
-        nullptr);
+    gltf.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                           const unsigned char*, int, void*) { return true; },
+                        nullptr);
     std::string err, warn;
     const std::string base_dir = path.parent_path().string();
     bool ok = false;

@@ -23,8 +23,8 @@
 #include <fstream>
 #include <limits>
 #include <random>
-#include <sstream>
 #include <span>
+#include <sstream>
 #include <system_error>
 #include <utility>
 
@@ -110,37 +110,42 @@ void detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path)
             const double len = std::sqrt(double{m[0]} * m[0] + double{m[1]} * m[1] +
                                          double{m[2]} * m[2]);
             if (!std::isfinite(len) || std::abs(len - 1.0) > 1e-4)
-                core::fail<core::InvalidInput>("write_gltf: ", path, ": normal ", v,
-                                               " has length ", len, ", glTF needs unit normals");
+                core::fail<core::InvalidInput>("write_gltf: ", path, ": normal ", v, " has length ",
+                                               len, ", glTF needs unit normals");
         }
     for (std::size_t a = 0; a < mesh.attributes.size(); ++a) {
         const auto& attr = mesh.attributes[a];
-        const bool texcoord = attr.name.rfind("TEXCOORD_", 0) == 0, colour = attr.name.rfind("COLOR_", 0) == 0;
+        const bool texcoord = attr.name.rfind("TEXCOORD_", 0) == 0,
+                   colour = attr.name.rfind("COLOR_", 0) == 0;
         const auto digits = attr.name.substr(texcoord ? 9 : 6);
-        if ((!texcoord && !colour) || digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+        if ((!texcoord && !colour) || digits.empty() ||
+            digits.find_first_not_of("0123456789") != std::string::npos)
             core::fail<core::InvalidInput>("write_gltf: ", path, ": attribute '", attr.name,
                                            "' is not TEXCOORD_n or COLOR_n");
         if (texcoord ? attr.width != 2 : attr.width != 3 && attr.width != 4)
-            core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " has ", attr.width,
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " has ",
+                                           attr.width,
                                            " components (TEXCOORD_n has 2, COLOR_n 3 or 4)");
         if (attr.values.size() != attr.width * mesh.vertex_count())
-            core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " has ", attr.values.size(),
-                                           " values for ", mesh.vertex_count(), " vertices");
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " has ",
+                                           attr.values.size(), " values for ", mesh.vertex_count(),
+                                           " vertices");
         for (std::size_t b = 0; b < a; ++b)
             if (mesh.attributes[b].name == attr.name)
-                core::fail<core::InvalidInput>("write_gltf: ", path, ": attribute ", attr.name, " is given twice");
+                core::fail<core::InvalidInput>("write_gltf: ", path, ": attribute ", attr.name,
+                                               " is given twice");
         for (std::size_t i = 0; i < attr.values.size(); ++i)
             if (!std::isfinite(attr.values[i]))
-                core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " of vertex ", i / attr.width,
-                                               " is not finite");
+                core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " of vertex ",
+                                               i / attr.width, " is not finite");
     }
     std::uint32_t largest = 0;
     for (const std::uint32_t i : mesh.indices) largest = std::max(largest, i);
     if (largest >= mesh.vertex_count())
         for (std::size_t i = 0; i < mesh.indices.size(); ++i)
             if (mesh.indices[i] >= mesh.vertex_count())
-                core::fail<core::InvalidInput>("write_gltf: ", path, ": index ", i,
-                                               " of triangle ", i / 3, " is ", mesh.indices[i],
+                core::fail<core::InvalidInput>("write_gltf: ", path, ": index ", i, " of triangle ",
+                                               i / 3, " is ", mesh.indices[i],
                                                " but there are only ", mesh.vertex_count(),
                                                " vertices");
 }
@@ -156,12 +161,12 @@ void check_material(const scene::Material& m, const fs::path& path) {
                 core::fail<core::InvalidInput>("write_gltf: ", path, ": material ", name, "[", k,
                                                "] = ", (*c)[k], " is outside [0, 1]");
     if (!(m.shininess >= 0.0) || !std::isfinite(m.shininess))
-        core::fail<core::InvalidInput>("write_gltf: ", path, ": material shininess ",
-                                       m.shininess, " is not a non-negative number");
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": material shininess ", m.shininess,
+                                       " is not a non-negative number");
 }
 
-int add_view(tinygltf::Model& model, detail::BinaryLayout& layout, const void* bytes, std::size_t size,
-             int target) {
+int add_view(tinygltf::Model& model, detail::BinaryLayout& layout, const void* bytes,
+             std::size_t size, int target) {
     tinygltf::BufferView view;
     view.buffer = 0;
     view.byteOffset = layout.add(bytes, size);
@@ -172,7 +177,8 @@ int add_view(tinygltf::Model& model, detail::BinaryLayout& layout, const void* b
 }
 
 // A float vec3 accessor with min/max taken from the float values themselves.
-int add_vec3_accessor(tinygltf::Model& model, detail::BinaryLayout& layout, std::span<const float> xyz) {
+int add_vec3_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
+                      std::span<const float> xyz) {
     tinygltf::Accessor acc;
     acc.bufferView = add_view(model, layout, xyz.data(), xyz.size() * sizeof(float),
                               TINYGLTF_TARGET_ARRAY_BUFFER);
@@ -192,13 +198,15 @@ int add_vec3_accessor(tinygltf::Model& model, detail::BinaryLayout& layout, std:
 }
 
 // A float accessor of `width` components (TEXCOORD_n, COLOR_n), no bounds.
-int add_float_accessor(tinygltf::Model& model, detail::BinaryLayout& layout, std::span<const float> values,
-                       std::size_t width) {
+int add_float_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
+                       std::span<const float> values, std::size_t width) {
     tinygltf::Accessor acc;
     acc.bufferView = add_view(model, layout, values.data(), values.size() * sizeof(float),
                               TINYGLTF_TARGET_ARRAY_BUFFER);
     acc.componentType = kComponentFloat;
-    acc.type = width == 2 ? TINYGLTF_TYPE_VEC2 : width == 3 ? TINYGLTF_TYPE_VEC3 : TINYGLTF_TYPE_VEC4;
+    acc.type = width == 2   ? TINYGLTF_TYPE_VEC2
+               : width == 3 ? TINYGLTF_TYPE_VEC3
+                            : TINYGLTF_TYPE_VEC4;
     acc.count = values.size() / width;
     model.accessors.push_back(acc);
     return static_cast<int>(model.accessors.size() - 1);
@@ -352,8 +360,10 @@ public:
                 fs::remove(f.target, undo);
             }
         }
-        core::fail<core::IOError>("write_gltf: ", failed, ": cannot move the temporary file into "
-                                  "place: ", why);
+        core::fail<core::IOError>("write_gltf: ", failed,
+                                  ": cannot move the temporary file into "
+                                  "place: ",
+                                  why);
     }
 
 private:
@@ -382,8 +392,8 @@ void write_file(const fs::path& tmp, const fs::path& path, const Fill& fill) {
     fill(out);
     out.close();
     if (!out)
-        core::fail<core::IOError>("write_gltf: ", path, ": writing ", tmp.filename(), " failed: ",
-                                  std::strerror(errno));
+        core::fail<core::IOError>("write_gltf: ", path, ": writing ", tmp.filename(),
+                                  " failed: ", std::strerror(errno));
 }
 
 }  // namespace
@@ -398,7 +408,8 @@ tinygltf::Model empty_model() {
     return model;
 }
 
-tinygltf::Primitive add_primitive(tinygltf::Model& model, BinaryLayout& layout, const core::MeshBuffers& mesh) {
+tinygltf::Primitive add_primitive(tinygltf::Model& model, BinaryLayout& layout,
+                                  const core::MeshBuffers& mesh) {
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
     prim.attributes["POSITION"] = add_vec3_accessor(model, layout, mesh.positions);
@@ -416,11 +427,13 @@ void check_path(const fs::path& path) {
         core::fail<core::InvalidInput>("write_gltf: ", path, ": not a file name");
 }
 
-void write_model(const fs::path& path, tinygltf::Model& model, const BinaryLayout& layout, bool embed_buffers) {
+void write_model(const fs::path& path, tinygltf::Model& model, const BinaryLayout& layout,
+                 bool embed_buffers) {
     static_assert(std::endian::native == std::endian::little,
                   "glTF buffers are little-endian; this writer copies memory as it is");
     const Container container = container_for(path);
-    if (container == Container::glb && layout.size > std::numeric_limits<std::uint32_t>::max() - (1u << 20))
+    if (container == Container::glb &&
+        layout.size > std::numeric_limits<std::uint32_t>::max() - (1u << 20))
         core::fail<core::InvalidInput>("write_gltf: ", path, ": ", layout.size,
                                        " bytes of data do not fit in a GLB file (4 GiB)");
 
@@ -476,15 +489,17 @@ void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfW
     if (!opts.colors.empty())
         for (const auto& a : mesh.attributes)
             if (a.name == "COLOR_0")
-                core::fail<core::InvalidInput>("write_gltf: ", path,
-                                               ": the mesh has COLOR_0 and the options give colours too");
+                core::fail<core::InvalidInput>(
+                    "write_gltf: ", path,
+                    ": the mesh has COLOR_0 and the options give colours too");
     if (!opts.colors.empty() && opts.colors.size() != mesh.positions.size())
-        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", opts.colors.size(), " colour values for ",
-                                       mesh.positions.size(), " position values");
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", opts.colors.size(),
+                                       " colour values for ", mesh.positions.size(),
+                                       " position values");
     for (std::size_t i = 0; i < opts.colors.size(); ++i)
         if (!(opts.colors[i] >= 0.0f && opts.colors[i] <= 1.0f))
-            core::fail<core::InvalidInput>("write_gltf: ", path, ": colour ", i / 3, " component ", i % 3, " is ",
-                                           opts.colors[i], ", outside [0, 1]");
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": colour ", i / 3, " component ",
+                                           i % 3, " is ", opts.colors[i], ", outside [0, 1]");
     detail::BinaryLayout layout;
     tinygltf::Model model = make_model(mesh, opts, layout);
     detail::write_model(path, model, layout, opts.embed_buffers);

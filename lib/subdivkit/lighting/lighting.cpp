@@ -22,7 +22,7 @@ bool is_zero(const dvec3& v) { return v.x == 0.0 && v.y == 0.0 && v.z == 0.0; }
 
 /// Everything, every time: the reference reading of the equation.
 LightTerms generic_light(const PreparedLight& l, const LightingConstants& k, const dvec3& p,
-                    const dvec3& n, const dvec3& v) {
+                         const dvec3& n, const dvec3& v) {
     dvec3 to_light;
     double att = 1.0, spot = 1.0;
     if (l.positional) {
@@ -32,7 +32,8 @@ LightTerms generic_light(const PreparedLight& l, const LightingConstants& k, con
         att = 1.0 / (l.attenuation.x + l.attenuation.y * d + l.attenuation.z * d * d);
         if (l.spot) {
             const double s = glm::dot(-to_light, l.spot_direction);
-            spot = s < l.cos_cutoff ? 0.0 : (l.spot_exponent == 0.0 ? 1.0 : std::pow(s, l.spot_exponent));
+            spot = s < l.cos_cutoff ? 0.0
+                                    : (l.spot_exponent == 0.0 ? 1.0 : std::pow(s, l.spot_exponent));
         }
     } else {
         to_light = l.direction;
@@ -52,7 +53,7 @@ LightTerms generic_light(const PreparedLight& l, const LightingConstants& k, con
 template <bool Positional, bool Attenuated, bool Spot, bool Diffuse, bool Specular, bool Halfway,
           bool Gate, bool AttenuateAmbient>
 LightTerms special_light(const PreparedLight& l, const LightingConstants& k, const dvec3& p,
-                    const dvec3& n, const dvec3& v) {
+                         const dvec3& n, const dvec3& v) {
     dvec3 to_light;
     double f = 1.0;
     if constexpr (Positional) {
@@ -63,8 +64,9 @@ LightTerms special_light(const PreparedLight& l, const LightingConstants& k, con
             f = 1.0 / (l.attenuation.x + l.attenuation.y * d + l.attenuation.z * d * d);
         if constexpr (Spot) {
             const double s = glm::dot(-to_light, l.spot_direction);
-            const double spot =
-                s < l.cos_cutoff ? 0.0 : (l.spot_exponent == 0.0 ? 1.0 : std::pow(s, l.spot_exponent));
+            const double spot = s < l.cos_cutoff
+                                    ? 0.0
+                                    : (l.spot_exponent == 0.0 ? 1.0 : std::pow(s, l.spot_exponent));
             f = f * spot;
         }
     } else {
@@ -131,8 +133,8 @@ LightingProgram prepare_lighting(const scene::Scene& scene, const scene::Materia
         }
         if (!l.diffuse && !l.specular && is_zero(l.ka_la)) continue;  // contributes nothing
         if (!l.positional) l.attenuated = l.spot = false;
-        const std::size_t index = (l.positional ? 1 : 0) | (l.attenuated ? 2 : 0) | (l.spot ? 4 : 0) |
-                                  (l.diffuse ? 8 : 0) | (l.specular ? 16 : 0) |
+        const std::size_t index = (l.positional ? 1 : 0) | (l.attenuated ? 2 : 0) |
+                                  (l.spot ? 4 : 0) | (l.diffuse ? 8 : 0) | (l.specular ? 16 : 0) |
                                   (prog.constants.halfway ? 32 : 0) |
                                   (prog.constants.specular_gate ? 64 : 0) |
                                   (prog.constants.attenuate_ambient ? 128 : 0);

@@ -21,13 +21,13 @@ namespace subdivkit::lighting {
 
 /// One light with the material folded in (products ka·La, kd·Ld, ks·Ls), in world space.
 struct PreparedLight {
-    bool positional = true;    // w ≠ 0
-    bool attenuated = false;   // attenuation ≠ (1, 0, 0)
-    bool spot = false;         // positional and cutoff < 180
-    bool diffuse = true;       // kd·Ld ≠ 0
-    bool specular = true;      // ks·Ls ≠ 0
-    glm::dvec3 position{0.0};  // xyz / w, for positional lights
-    glm::dvec3 direction{0.0}; // normalize(xyz), towards the light, for directional lights
+    bool positional = true;     // w ≠ 0
+    bool attenuated = false;    // attenuation ≠ (1, 0, 0)
+    bool spot = false;          // positional and cutoff < 180
+    bool diffuse = true;        // kd·Ld ≠ 0
+    bool specular = true;       // ks·Ls ≠ 0
+    glm::dvec3 position{0.0};   // xyz / w, for positional lights
+    glm::dvec3 direction{0.0};  // normalize(xyz), towards the light, for directional lights
     glm::dvec3 attenuation{1.0, 0.0, 0.0};
     glm::dvec3 spot_direction{0.0, 0.0, -1.0};  // normalised
     double cos_cutoff = -1.0;
@@ -50,15 +50,15 @@ struct LightTerms {
     glm::dvec3 direct{0.0};
 };
 
-using LightFunction = LightTerms (*)(const PreparedLight&, const LightingConstants&, const glm::dvec3& p,
-                                     const glm::dvec3& n, const glm::dvec3& v);
+using LightFunction = LightTerms (*)(const PreparedLight&, const LightingConstants&,
+                                     const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& v);
 
 /// The lighting equation for one material, ready to evaluate at many points.
 struct LightingProgram {
     glm::dvec3 base{0.0};  // ke + global_ambient · ka
     LightingConstants constants;
-    std::vector<PreparedLight> lights;        // the lights kept, in scene order
-    std::vector<LightFunction> functions;     // one per kept light
+    std::vector<PreparedLight> lights;     // the lights kept, in scene order
+    std::vector<LightFunction> functions;  // one per kept light
 
     /// c at point `p` (world), unit normal `n`, unit vector towards the viewer `v`, clamped to
     /// [0, 1] componentwise.

@@ -22,8 +22,7 @@ std::uint64_t available_bytes() {
             break;
         }
     rlimit lim{};
-    if (getrlimit(RLIMIT_AS, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY &&
-        lim.rlim_cur < bytes)
+    if (getrlimit(RLIMIT_AS, &lim) == 0 && lim.rlim_cur != RLIM_INFINITY && lim.rlim_cur < bytes)
         bytes = lim.rlim_cur;
     return bytes;
 }

@@ -180,7 +180,9 @@ void* operator new[](std::size_t bytes, const std::nothrow_t&) noexcept {
         return nullptr;
     }
 }
-void* operator new(std::size_t bytes, std::align_val_t align) { return allocate_aligned(bytes, align); }
+void* operator new(std::size_t bytes, std::align_val_t align) {
+    return allocate_aligned(bytes, align);
+}
 void* operator new[](std::size_t bytes, std::align_val_t align) {
     return allocate_aligned(bytes, align);
 }

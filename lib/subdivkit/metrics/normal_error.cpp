@@ -75,7 +75,8 @@ AngleStats interpolated_normal_error(std::span<const Vec3> points,
                                                points.size());
         const Vec3 a = points[faces[f][0]] - sphere.center, b = points[faces[f][1]] - sphere.center,
                    c = points[faces[f][2]] - sphere.center;
-        const Vec3 &na = normals[faces[f][0]], &nb = normals[faces[f][1]], &nc = normals[faces[f][2]];
+        const Vec3 &na = normals[faces[f][0]], &nb = normals[faces[f][1]],
+                   &nc = normals[faces[f][2]];
         const double w = 0.5 * OpenMesh::cross(b - a, c - a).norm() / (s * s);
         const auto sample = [&](double u, double v) {  // barycentric weights of b and c
             const double t = 1.0 - u - v;

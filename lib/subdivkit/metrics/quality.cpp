@@ -42,7 +42,8 @@ Quality triangle_quality(std::span<const Triangle> triangles) {
     constexpr double deg = 180.0 / std::numbers::pi;
     Quality q;
     if (triangles.empty()) return q;
-    double lo = std::numeric_limits<double>::infinity(), hi = 0.0, sum_aspect = 0.0, sum_ratio = 0.0;
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0, sum_aspect = 0.0,
+           sum_ratio = 0.0;
     std::size_t counted = 0;
     for (const Triangle& t : triangles) {
         const TriangleShape s = triangle_shape(t);

@@ -23,7 +23,7 @@ struct Quality {
     double min_angle = 0, max_angle = 0;  ///< smallest and largest interior angle, degrees
     double max_aspect = 0, mean_aspect = 0;
     double max_edge_ratio = 0, mean_edge_ratio = 0;
-    std::size_t degenerate = 0;  ///< triangles of zero area (left out of the means)
+    std::size_t degenerate = 0;          ///< triangles of zero area (left out of the means)
     std::map<int, std::size_t> valence;  ///< vertex valence (edges at the vertex) → vertex count
 };
 

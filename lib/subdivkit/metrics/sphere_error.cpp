@@ -96,8 +96,12 @@ SurfaceDeviation surface_deviation(std::span<const Triangle> triangles, const co
     constexpr double a1 = 0.059715871789770, b1 = 0.470142064105115, w1 = 0.132394152788506;
     constexpr double a2 = 0.797426985353087, b2 = 0.101286507323456, w2 = 0.125939180544827;
     constexpr Node rule[7] = {{1.0 / 3, 1.0 / 3, 1.0 / 3, 0.225},
-                              {a1, b1, b1, w1}, {b1, a1, b1, w1}, {b1, b1, a1, w1},
-                              {a2, b2, b2, w2}, {b2, a2, b2, w2}, {b2, b2, a2, w2}};
+                              {a1, b1, b1, w1},
+                              {b1, a1, b1, w1},
+                              {b1, b1, a1, w1},
+                              {a2, b2, b2, w2},
+                              {b2, a2, b2, w2},
+                              {b2, b2, a2, w2}};
     double sum_abs = 0.0, sum_sq = 0.0, area = 0.0;
     const double s = splits;
     for (const Triangle& t : triangles) {
@@ -126,7 +130,8 @@ SurfaceDeviation surface_deviation(std::span<const Triangle> triangles, const co
 
 double distance_to_triangles(const Vec3& p, std::span<const Triangle> triangles) {
     double best = std::numeric_limits<double>::infinity();
-    for (const Triangle& t : triangles) best = std::min(best, (closest_point_on_triangle(p, t) - p).sqrnorm());
+    for (const Triangle& t : triangles)
+        best = std::min(best, (closest_point_on_triangle(p, t) - p).sqrnorm());
     return std::sqrt(best);
 }
 
@@ -212,7 +217,9 @@ private:
             return index;
         }
         const Vec3 extent = chi - clo;
-        const int axis = extent[0] >= extent[1] && extent[0] >= extent[2] ? 0 : extent[1] >= extent[2] ? 1 : 2;
+        const int axis = extent[0] >= extent[1] && extent[0] >= extent[2] ? 0
+                         : extent[1] >= extent[2]                         ? 1
+                                                                          : 2;
         const std::uint32_t mid = begin + (end - begin) / 2;
         std::nth_element(order_.begin() + begin, order_.begin() + mid, order_.begin() + end,
                          [&](std::uint32_t x, std::uint32_t y) {
@@ -239,7 +246,8 @@ Hausdorff hausdorff_to_sphere(std::span<const Triangle> triangles, const core::S
     if (triangles.empty())
         core::fail<core::InvalidInput>("hausdorff_to_sphere: the mesh has no triangles");
     if (samples < 0)
-        core::fail<core::InvalidInput>("hausdorff_to_sphere: sample count ", samples, " is negative");
+        core::fail<core::InvalidInput>("hausdorff_to_sphere: sample count ", samples,
+                                       " is negative");
     Hausdorff h;
     h.mesh_to_sphere = max_triangle_deviation(triangles, sphere);
 
@@ -292,7 +300,8 @@ SphereError sphere_error(std::span<const Vec3> points, std::span<const Triangle>
     e.max_vertex_deviation = max_vertex_deviation(points, sphere);
     e.max_deviation = max_triangle_deviation(triangles, sphere);
     e.surface = surface_deviation(triangles, sphere, opts.quadrature_splits);
-    if (!triangles.empty()) e.hausdorff = hausdorff_to_sphere(triangles, sphere, opts.hausdorff_samples);
+    if (!triangles.empty())
+        e.hausdorff = hausdorff_to_sphere(triangles, sphere, opts.hausdorff_samples);
     e.area_volume = area_volume(triangles, sphere);
     return e;
 }

@@ -49,7 +49,9 @@ SurfaceDeviation surface_deviation(std::span<const Triangle> triangles, const co
 struct Hausdorff {
     double mesh_to_sphere = 0;  ///< max over x ∈ M of d(x, S): exact (max_triangle_deviation)
     double sphere_to_mesh = 0;  ///< max over sampled q ∈ S of d(q, M): a lower bound, see below
-    double distance() const { return mesh_to_sphere > sphere_to_mesh ? mesh_to_sphere : sphere_to_mesh; }
+    double distance() const {
+        return mesh_to_sphere > sphere_to_mesh ? mesh_to_sphere : sphere_to_mesh;
+    }
 };
 /// The sphere side is the maximum of the exact distance d(q, M) (nearest point over all
 /// triangles, found with a bounding-volume hierarchy) over a set of sphere points: `samples`
@@ -67,9 +69,9 @@ double distance_to_triangles(const core::Vec3& p, std::span<const Triangle> tria
 /// Area and enclosed volume against the sphere's 4πr² and 4/3·πr³.
 struct AreaVolume {
     double area = 0;
-    double volume = 0;          ///< signed: positive when the faces point outwards
-    double area_error = 0;      ///< (area − 4πr²) / 4πr²
-    double volume_error = 0;    ///< (volume − 4/3·πr³) / (4/3·πr³)
+    double volume = 0;        ///< signed: positive when the faces point outwards
+    double area_error = 0;    ///< (area − 4πr²) / 4πr²
+    double volume_error = 0;  ///< (volume − 4/3·πr³) / (4/3·πr³)
 };
 /// The volume is Σ (a − c) · ((b − c) × (d − c)) / 6 over the triangles, relative to the
 /// sphere's centre; it is the enclosed volume for a closed, consistently oriented mesh.
@@ -85,7 +87,7 @@ struct SphereError {
 };
 
 struct SphereErrorOptions {
-    int quadrature_splits = 2;  ///< see surface_deviation
+    int quadrature_splits = 2;     ///< see surface_deviation
     int hausdorff_samples = 4096;  ///< see hausdorff_to_sphere
 };
 

@@ -12,9 +12,9 @@ namespace subdivkit::normals {
 enum class Weighting {
     uniform,  ///< every face's unit normal counts once
     area,     ///< unit normal × face area (the plain sum of corner cross products)
-    angle,    ///< unit normal × the face's interior angle at the vertex (Thürmer & Wüthrich 1998)
-    max,      ///< e₁×e₂ / (‖e₁‖²‖e₂‖²) per corner (Max 1999): exact when the neighbours lie on a
-              ///< common sphere through the vertex
+    angle,  ///< unit normal × the face's interior angle at the vertex (Thürmer & Wüthrich 1998)
+    max,  ///< e₁×e₂ / (‖e₁‖²‖e₂‖²) per corner (Max 1999): exact when the neighbours lie on a
+          ///< common sphere through the vertex
 };
 
 std::string_view to_string(Weighting w);
@@ -90,9 +90,13 @@ template <core::OpenMeshMesh Mesh>
 std::vector<core::Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
     std::vector<core::Vec3> sum(mesh.n_vertices(), core::Vec3(0.0));
     switch (weighting) {
-        case Weighting::uniform: detail::accumulate_vertex_normals<Weighting::uniform>(mesh, sum); break;
+        case Weighting::uniform:
+            detail::accumulate_vertex_normals<Weighting::uniform>(mesh, sum);
+            break;
         case Weighting::area: detail::accumulate_vertex_normals<Weighting::area>(mesh, sum); break;
-        case Weighting::angle: detail::accumulate_vertex_normals<Weighting::angle>(mesh, sum); break;
+        case Weighting::angle:
+            detail::accumulate_vertex_normals<Weighting::angle>(mesh, sum);
+            break;
         case Weighting::max: detail::accumulate_vertex_normals<Weighting::max>(mesh, sum); break;
     }
     for (auto& n : sum) {

@@ -67,7 +67,8 @@ void basis(const dvec3& n, dvec3& t, dvec3& b) {
 }
 
 int ray_threads(int threads) {
-    return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    return threads > 0 ? threads
+                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 }  // namespace
@@ -88,7 +89,9 @@ double FormFactors::at(std::size_t i, std::size_t j) const {
 std::vector<Patch> make_patches(std::span<const assembly::Object> objects) {
     std::size_t n = 0;
     for (const auto& o : objects) n += o.mesh.triangle_count();
-    if (n >= back_hit) core::fail<core::InvalidInput>("radiosity: ", n, " patches do not fit 32-bit patch numbers");
+    if (n >= back_hit)
+        core::fail<core::InvalidInput>("radiosity: ", n,
+                                       " patches do not fit 32-bit patch numbers");
     std::vector<Patch> out;
     out.reserve(n);
     for (std::size_t k = 0; k < objects.size(); ++k) {
@@ -114,7 +117,9 @@ std::vector<Patch> make_patches(std::span<const assembly::Object> objects) {
 
 FormFactors cast_form_factors(const rays::Engine& engine, std::span<const Patch> patches,
                               const FormFactorOptions& opts) {
-    if (opts.rays < 1) core::fail<core::InvalidInput>("radiosity: ", opts.rays, " rays a patch; at least 1 is needed");
+    if (opts.rays < 1)
+        core::fail<core::InvalidInput>("radiosity: ", opts.rays,
+                                       " rays a patch; at least 1 is needed");
     core::Stopwatch clock;
     const std::size_t n = patches.size();
     const auto k_rays = static_cast<std::size_t>(opts.rays);
@@ -132,49 +137,52 @@ FormFactors cast_form_factors(const rays::Engine& engine, std::span<const Patch>
     constexpr double g = 1.1673039782614187;
     const double alpha[4] = {1.0 / g, 1.0 / (g * g), 1.0 / (g * g * g), 1.0 / (g * g * g * g)};
     constexpr std::size_t grain = 64;
-    core::parallel_for(n, grain, ray_threads(opts.threads), [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-            const Patch& p = patches[i];
-            if (p.area == 0.0) continue;
-            dvec3 t, b;
-            basis(p.normal, t, b);
-            double shift[4];
-            std::uint64_t state = splitmix64(static_cast<std::uint64_t>(i) + 0x5EEDull);
-            for (double& s : shift) s = unit(state = splitmix64(state));
-            for (std::size_t r = 0; r < k_rays; ++r) {
-                double u[4];
-                for (int d = 0; d < 4; ++d) {
-                    const double x = shift[d] + static_cast<double>(r + 1) * alpha[d];
-                    u[d] = x - std::floor(x);
+    core::parallel_for(
+        n, grain, ray_threads(opts.threads), [&](std::size_t begin, std::size_t end) {
+            for (std::size_t i = begin; i < end; ++i) {
+                const Patch& p = patches[i];
+                if (p.area == 0.0) continue;
+                dvec3 t, b;
+                basis(p.normal, t, b);
+                double shift[4];
+                std::uint64_t state = splitmix64(static_cast<std::uint64_t>(i) + 0x5EEDull);
+                for (double& s : shift) s = unit(state = splitmix64(state));
+                for (std::size_t r = 0; r < k_rays; ++r) {
+                    double u[4];
+                    for (int d = 0; d < 4; ++d) {
+                        const double x = shift[d] + static_cast<double>(r + 1) * alpha[d];
+                        u[d] = x - std::floor(x);
+                    }
+                    // A uniform point on the triangle (the folded unit square) ...
+                    if (u[0] + u[1] > 1.0) {
+                        u[0] = 1.0 - u[0];
+                        u[1] = 1.0 - u[1];
+                    }
+                    const dvec3 origin = p.p0 + u[0] * (p.p1 - p.p0) + u[1] * (p.p2 - p.p0);
+                    // ... and a cosine-weighted direction about the normal (Malley).
+                    double x, y;
+                    concentric_disc(u[2], u[3], x, y);
+                    const double z = std::sqrt(std::max(0.0, 1.0 - x * x - y * y));
+                    rays::Ray ray;
+                    ray.direction = x * t + y * b + z * p.normal;
+                    ray.origin = origin + opts.epsilon * p.normal;
+                    if (opts.record) (*opts.record)[i * k_rays + r] = ray;
+                    const rays::Hit h = engine.nearest(ray);
+                    if (!h.found()) continue;
+                    const std::uint64_t j = first[h.mesh] + h.triangle;
+                    hit[i * k_rays + r] = glm::dot(patches[j].normal, ray.direction) < 0.0
+                                              ? static_cast<std::uint32_t>(j)
+                                              : back_hit;
                 }
-                // A uniform point on the triangle (the folded unit square) ...
-                if (u[0] + u[1] > 1.0) {
-                    u[0] = 1.0 - u[0];
-                    u[1] = 1.0 - u[1];
-                }
-                const dvec3 origin = p.p0 + u[0] * (p.p1 - p.p0) + u[1] * (p.p2 - p.p0);
-                // ... and a cosine-weighted direction about the normal (Malley).
-                double x, y;
-                concentric_disc(u[2], u[3], x, y);
-                const double z = std::sqrt(std::max(0.0, 1.0 - x * x - y * y));
-                rays::Ray ray;
-                ray.direction = x * t + y * b + z * p.normal;
-                ray.origin = origin + opts.epsilon * p.normal;
-                if (opts.record) (*opts.record)[i * k_rays + r] = ray;
-                const rays::Hit h = engine.nearest(ray);
-                if (!h.found()) continue;
-                const std::uint64_t j = first[h.mesh] + h.triangle;
-                hit[i * k_rays + r] =
-                    glm::dot(patches[j].normal, ray.direction) < 0.0 ? static_cast<std::uint32_t>(j) : back_hit;
+                // The hits of this patch sorted (front hits first, by receiver), receivers counted.
+                auto* h = hit.data() + i * k_rays;
+                std::sort(h, h + k_rays);
+                std::uint64_t count = 0;
+                for (std::size_t r = 0; r < k_rays && h[r] < back_hit; ++r)
+                    count += r == 0 || h[r] != h[r - 1];
+                distinct[i] = count;
             }
-            // The hits of this patch sorted (front hits first, by receiver), receivers counted.
-            auto* h = hit.data() + i * k_rays;
-            std::sort(h, h + k_rays);
-            std::uint64_t count = 0;
-            for (std::size_t r = 0; r < k_rays && h[r] < back_hit; ++r) count += r == 0 || h[r] != h[r - 1];
-            distinct[i] = count;
-        }
-    });
+        });
     // Rows: each patch's hits sorted, counted per receiver.
     FormFactors f;
     f.rows.assign(n + 1, 0);
@@ -189,20 +197,21 @@ FormFactors cast_form_factors(const rays::Engine& engine, std::span<const Patch>
     f.columns.resize(f.rows[n]);
     f.values.resize(f.rows[n]);
     const double w = 1.0 / static_cast<double>(k_rays);
-    core::parallel_for(n, grain, ray_threads(opts.threads), [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-            const auto* h = hit.data() + i * k_rays;
-            std::uint64_t k = f.rows[i];
-            for (std::size_t r = 0; r < k_rays && h[r] < back_hit; ++r) {
-                if (r > 0 && h[r] == h[r - 1]) {
-                    f.values[k - 1] += w;
-                } else {
-                    f.columns[k] = h[r];
-                    f.values[k++] = w;
-                }
-            }
-        }
-    });
+    core::parallel_for(n, grain, ray_threads(opts.threads),
+                       [&](std::size_t begin, std::size_t end) {
+                           for (std::size_t i = begin; i < end; ++i) {
+                               const auto* h = hit.data() + i * k_rays;
+                               std::uint64_t k = f.rows[i];
+                               for (std::size_t r = 0; r < k_rays && h[r] < back_hit; ++r) {
+                                   if (r > 0 && h[r] == h[r - 1]) {
+                                       f.values[k - 1] += w;
+                                   } else {
+                                       f.columns[k] = h[r];
+                                       f.values[k++] = w;
+                                   }
+                               }
+                           }
+                       });
     stats.trace_ms = clock.lap();
     if (opts.stats) *opts.stats = stats;
     return f;
@@ -213,7 +222,8 @@ FormFactors reciprocal_form_factors(const FormFactors& raw, std::span<const Patc
     core::Stopwatch clock;
     const std::size_t n = raw.patches();
     if (patches.size() != n)
-        core::fail<core::InvalidInput>("radiosity: ", n, " form-factor rows for ", patches.size(), " patches");
+        core::fail<core::InvalidInput>("radiosity: ", n, " form-factor rows for ", patches.size(),
+                                       " patches");
     // The transpose of A·F̂ (counting sort by column): row j holds A_i F̂_ij for every i.
     std::vector<std::uint64_t> t_rows(n + 1, 0);
     for (const auto c : raw.columns) ++t_rows[c + 1];
@@ -292,7 +302,9 @@ FormFactors reciprocal_form_factors(const FormFactors& raw, std::span<const Patc
         double worst = 0.0;
         for (std::size_t i = 0; i < n; ++i)
             if (patches[i].area > 0.0)
-                worst = std::max(worst, std::abs(s[i] * (off_diagonal(i) + diag[i] * s[i]) - target[i]) / patches[i].area);
+                worst = std::max(worst,
+                                 std::abs(s[i] * (off_diagonal(i) + diag[i] * s[i]) - target[i]) /
+                                     patches[i].area);
         return worst;
     };
     constexpr int max_balance_iterations = 1000;
@@ -306,9 +318,11 @@ FormFactors reciprocal_form_factors(const FormFactors& raw, std::span<const Patc
         for (std::size_t i = 0; i < n; ++i) {
             const double r = off_diagonal(i);
             if (patches[i].area > 0.0)
-                error = std::max(error, std::abs(s[i] * (r + diag[i] * s[i]) - target[i]) / patches[i].area);
+                error = std::max(error, std::abs(s[i] * (r + diag[i] * s[i]) - target[i]) /
+                                            patches[i].area);
             if (target[i] == 0.0) s[i] = 0.0;
-            else if (diag[i] > 0.0) s[i] = (-r + std::sqrt(r * r + 4.0 * diag[i] * target[i])) / (2.0 * diag[i]);
+            else if (diag[i] > 0.0)
+                s[i] = (-r + std::sqrt(r * r + 4.0 * diag[i] * target[i])) / (2.0 * diag[i]);
             else if (r > 0.0) s[i] = target[i] / r;
         }
         ++iterations;
@@ -322,7 +336,9 @@ FormFactors reciprocal_form_factors(const FormFactors& raw, std::span<const Patc
     error = closure_error();
     for (std::size_t i = 0; i < n; ++i)
         for (std::uint64_t k = g.rows[i]; k < g.rows[i + 1]; ++k)
-            g.values[k] = patches[i].area > 0.0 ? s[i] * g.values[k] * s[g.columns[k]] / patches[i].area : 0.0;
+            g.values[k] = patches[i].area > 0.0
+                              ? s[i] * g.values[k] * s[g.columns[k]] / patches[i].area
+                              : 0.0;
     if (stats) {
         stats->raw_reciprocity_error = total > 0.0 ? asym / total : 0.0;
         stats->closure_error = error;
@@ -332,7 +348,8 @@ FormFactors reciprocal_form_factors(const FormFactors& raw, std::span<const Patc
     return g;
 }
 
-FormFactors form_factors(const rays::Engine& engine, std::span<const Patch> patches, const FormFactorOptions& opts) {
+FormFactors form_factors(const rays::Engine& engine, std::span<const Patch> patches,
+                         const FormFactorOptions& opts) {
     FormFactorStats stats;
     FormFactorOptions inner = opts;
     inner.stats = &stats;

@@ -17,10 +17,11 @@ namespace {
 /// The first patch of every object (and one past the last).
 std::vector<std::size_t> first_patches(const Solution& s) {
     std::vector<std::size_t> first(s.objects.size() + 1, 0);
-    for (std::size_t k = 0; k < s.objects.size(); ++k) first[k + 1] = first[k] + s.objects[k].mesh.triangle_count();
+    for (std::size_t k = 0; k < s.objects.size(); ++k)
+        first[k + 1] = first[k] + s.objects[k].mesh.triangle_count();
     if (first.back() != s.radiosity.size())
-        core::fail<core::InvalidInput>("radiosity: ", s.radiosity.size(), " radiosities for ", first.back(),
-                                       " patches");
+        core::fail<core::InvalidInput>("radiosity: ", s.radiosity.size(), " radiosities for ",
+                                       first.back(), " patches");
     return first;
 }
 
@@ -31,7 +32,8 @@ float clamp01(double x) { return static_cast<float>(std::clamp(x, 0.0, 1.0)); }
 std::vector<float> vertex_colors(const Solution& s, std::size_t k) {
     const auto first = first_patches(s);
     if (k >= s.objects.size())
-        core::fail<core::InvalidInput>("radiosity::vertex_colors: object ", k, " of ", s.objects.size());
+        core::fail<core::InvalidInput>("radiosity::vertex_colors: object ", k, " of ",
+                                       s.objects.size());
     const auto& m = s.objects[k].mesh;
     std::vector<glm::dvec3> sum(m.vertex_count(), glm::dvec3(0.0));
     std::vector<double> weight(m.vertex_count(), 0.0);
@@ -47,7 +49,8 @@ std::vector<float> vertex_colors(const Solution& s, std::size_t k) {
     std::vector<float> out(3 * m.vertex_count(), 0.0f);
     for (std::size_t v = 0; v < m.vertex_count(); ++v)
         if (weight[v] > 0.0)
-            for (int c = 0; c < 3; ++c) out[3 * v + static_cast<std::size_t>(c)] = clamp01(sum[v][c] / weight[v]);
+            for (int c = 0; c < 3; ++c)
+                out[3 * v + static_cast<std::size_t>(c)] = clamp01(sum[v][c] / weight[v]);
     return out;
 }
 

@@ -40,7 +40,7 @@ namespace subdivkit::radiosity {
 /// One patch: a triangle of an assembled object, in world space, front side only.
 struct Patch {
     glm::dvec3 p0{0.0}, p1{0.0}, p2{0.0};  // counter-clockwise seen from the front
-    glm::dvec3 normal{0.0};               // unit geometric normal (zero for a degenerate one)
+    glm::dvec3 normal{0.0};                // unit geometric normal (zero for a degenerate one)
     double area = 0.0;
     std::uint32_t object = 0;  // index into the objects
     glm::dvec3 centroid() const { return (p0 + p1 + p2) / 3.0; }
@@ -65,10 +65,10 @@ struct FormFactors {
 
 /// What casting and balancing the form factors did.
 struct FormFactorStats {
-    std::uint64_t rays = 0;         // cast
-    std::uint64_t front_hits = 0;   // rays whose nearest hit is a patch's front
-    std::uint64_t back_hits = 0;    // ... a patch's back (absorbed: no light leaves a back)
-    std::uint64_t misses = 0;       // ... nothing (escaped)
+    std::uint64_t rays = 0;        // cast
+    std::uint64_t front_hits = 0;  // rays whose nearest hit is a patch's front
+    std::uint64_t back_hits = 0;   // ... a patch's back (absorbed: no light leaves a back)
+    std::uint64_t misses = 0;      // ... nothing (escaped)
     double trace_ms = 0, balance_ms = 0;
     /// Of the raw ray estimate F̂: Σ_ij |A_i F̂_ij − A_j F̂_ji| / Σ_ij A_i F̂_ij (0 for exact form
     /// factors; the Monte Carlo error that making them reciprocal removes).
@@ -80,8 +80,8 @@ struct FormFactorStats {
 };
 
 struct FormFactorOptions {
-    int rays = 256;      // per patch, ≥ 1
-    int threads = 0;     // 0: one per core
+    int rays = 256;   // per patch, ≥ 1
+    int threads = 0;  // 0: one per core
     /// Ray origins leave the patch by this much along its normal (world units).
     double epsilon = 1e-5;
     FormFactorStats* stats = nullptr;
@@ -129,9 +129,9 @@ struct EnergyBalance {
 
 struct SolveStats {
     std::size_t objects = 0, patches = 0;
-    std::uint64_t nonzeros = 0;       // stored form factors
-    std::uint64_t memory_bytes = 0;   // the estimate checked against the budget
-    std::uint64_t shadow_rays = 0;    // direct light
+    std::uint64_t nonzeros = 0;      // stored form factors
+    std::uint64_t memory_bytes = 0;  // the estimate checked against the budget
+    std::uint64_t shadow_rays = 0;   // direct light
     double assembly_ms = 0, build_ms = 0, direct_ms = 0, solve_ms = 0;
     FormFactorStats form_factors;
     int iterations = 0;
@@ -139,12 +139,13 @@ struct SolveStats {
     std::vector<Iteration> history;  // one entry per residual computed
     EnergyBalance energy;
     double total_ms() const {
-        return assembly_ms + build_ms + direct_ms + form_factors.trace_ms + form_factors.balance_ms + solve_ms;
+        return assembly_ms + build_ms + direct_ms + form_factors.trace_ms +
+               form_factors.balance_ms + solve_ms;
     }
 };
 
 struct SolveOptions {
-    int threads = 0;  // 0: one per core
+    int threads = 0;                           // 0: one per core
     std::vector<rays::Ray>* record = nullptr;  // the form-factor rays (FormFactorOptions::record)
     /// Memory the solve may use; a scene with more patches than fit is refused before its
     /// form factors (or its meshes, when the assembly can tell) are allocated.
@@ -186,15 +187,14 @@ Solution solve_scene(const scene::Scene& scene, const core::MeshBuffers* model =
 ///        after `max_iterations`.
 std::vector<glm::dvec3> solve_system(const FormFactors& f, std::span<const double> area,
                                      std::span<const glm::dvec3> e, std::span<const glm::dvec3> rho,
-                                     std::span<const glm::dvec3> d,
-                                     double tolerance, int max_iterations, int threads,
-                                     SolveStats& stats,
+                                     std::span<const glm::dvec3> d, double tolerance,
+                                     int max_iterations, int threads, SolveStats& stats,
                                      const core::ProgressFn& progress = {});
 
 /// Where the power of solution `b` goes under form factors `f` (arrays as solve_system's).
-EnergyBalance energy_balance(const FormFactors& f, std::span<const double> area, std::span<const glm::dvec3> e,
-                             std::span<const glm::dvec3> rho, std::span<const glm::dvec3> d,
-                             std::span<const glm::dvec3> b);
+EnergyBalance energy_balance(const FormFactors& f, std::span<const double> area,
+                             std::span<const glm::dvec3> e, std::span<const glm::dvec3> rho,
+                             std::span<const glm::dvec3> d, std::span<const glm::dvec3> b);
 
 /// Object `k`'s vertex colours (rgb triples): each vertex the area-weighted mean B of the
 /// patches around it, clamped to [0, 1].

@@ -50,7 +50,8 @@ void clip_polygon(Polygon& poly, unsigned planes, double guard) {
         for (int i = 0; i < poly.n; ++i) {
             const ClipVertex& a = poly.v[i];
             const ClipVertex& b = poly.v[(i + 1) % poly.n];
-            const double da = plane_distance(a.p_clip, plane, g), db = plane_distance(b.p_clip, plane, g);
+            const double da = plane_distance(a.p_clip, plane, g),
+                         db = plane_distance(b.p_clip, plane, g);
             if (da >= 0.0) out.v[out.n++] = a;
             if ((da >= 0.0) != (db >= 0.0)) out.v[out.n++] = intersect(a, b, da, db);
         }

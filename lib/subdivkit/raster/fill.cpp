@@ -25,9 +25,10 @@ struct Tile {
 /// world point and normal a plane a coordinate, as shade_phong reads them.
 struct Pending {
     std::vector<const LightingProgram*> program;
-    std::vector<double> px, py, pz, nx, ny, nz;  // world point, interpolated normal (not normalised)
-    std::size_t stride = 0;   // samples per row of the tile
-    int x0 = 0, y0 = 0;       // the tile's first sample
+    std::vector<double> px, py, pz, nx, ny,
+        nz;                  // world point, interpolated normal (not normalised)
+    std::size_t stride = 0;  // samples per row of the tile
+    int x0 = 0, y0 = 0;      // the tile's first sample
     std::size_t at(int x, int y) const {
         return static_cast<std::size_t>(y - y0) * stride + static_cast<std::size_t>(x - x0);
     }
@@ -36,7 +37,9 @@ struct Pending {
         program.assign(n, nullptr);
         for (auto* a : {&px, &py, &pz, &nx, &ny, &nz}) a->resize(n);
     }
-    PhongInputs inputs() const { return {px.data(), py.data(), pz.data(), nx.data(), ny.data(), nz.data()}; }
+    PhongInputs inputs() const {
+        return {px.data(), py.data(), pz.data(), nx.data(), ny.data(), nz.data()};
+    }
 };
 
 /// Colour and depth of the samples of one tile, wherever they live: the framebuffer (draw())
@@ -101,21 +104,29 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
                             b2 *= s;
                         }
                         if constexpr (M == Mode::gouraud) {
-                            fb.color[i] = glm::vec3(b0 * t.color[0] + b1 * t.color[1] + b2 * t.color[2]);
+                            fb.color[i] = glm::vec3(b0 * t.color[0] + b1 * t.color[1] +
+                                                    b2 * t.color[2]);
                         } else if constexpr (Deferred) {
                             Pending& pending = *fb.pending;
                             const std::size_t j = pending.at(x, y);
                             pending.program[j] = t.program;
-                            pending.px[j] = (b0 * t.p_world[0].x + b1 * t.p_world[1].x) + b2 * t.p_world[2].x;
-                            pending.py[j] = (b0 * t.p_world[0].y + b1 * t.p_world[1].y) + b2 * t.p_world[2].y;
-                            pending.pz[j] = (b0 * t.p_world[0].z + b1 * t.p_world[1].z) + b2 * t.p_world[2].z;
-                            pending.nx[j] = (b0 * t.n_world[0].x + b1 * t.n_world[1].x) + b2 * t.n_world[2].x;
-                            pending.ny[j] = (b0 * t.n_world[0].y + b1 * t.n_world[1].y) + b2 * t.n_world[2].y;
-                            pending.nz[j] = (b0 * t.n_world[0].z + b1 * t.n_world[1].z) + b2 * t.n_world[2].z;
+                            pending.px[j] = (b0 * t.p_world[0].x + b1 * t.p_world[1].x) +
+                                            b2 * t.p_world[2].x;
+                            pending.py[j] = (b0 * t.p_world[0].y + b1 * t.p_world[1].y) +
+                                            b2 * t.p_world[2].y;
+                            pending.pz[j] = (b0 * t.p_world[0].z + b1 * t.p_world[1].z) +
+                                            b2 * t.p_world[2].z;
+                            pending.nx[j] = (b0 * t.n_world[0].x + b1 * t.n_world[1].x) +
+                                            b2 * t.n_world[2].x;
+                            pending.ny[j] = (b0 * t.n_world[0].y + b1 * t.n_world[1].y) +
+                                            b2 * t.n_world[2].y;
+                            pending.nz[j] = (b0 * t.n_world[0].z + b1 * t.n_world[1].z) +
+                                            b2 * t.n_world[2].z;
                         } else {
-                            const dvec3 p = b0 * t.p_world[0] + b1 * t.p_world[1] + b2 * t.p_world[2];
-                            const dvec3 n =
-                                safe_normalize(b0 * t.n_world[0] + b1 * t.n_world[1] + b2 * t.n_world[2]);
+                            const dvec3 p = b0 * t.p_world[0] + b1 * t.p_world[1] +
+                                            b2 * t.p_world[2];
+                            const dvec3 n = safe_normalize(b0 * t.n_world[0] + b1 * t.n_world[1] +
+                                                           b2 * t.n_world[2]);
                             dvec3 v;
                             if constexpr (LocalViewer) v = safe_normalize(ctx.eye - p);
                             else v = ctx.v_infinite;
@@ -131,7 +142,8 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
     return fragments;
 }
 
-using FillFunction = std::uint64_t (*)(const ScreenTriangle&, const Tile&, const DrawContext&, const Target&);
+using FillFunction = std::uint64_t (*)(const ScreenTriangle&, const Tile&, const DrawContext&,
+                                       const Target&);
 
 FillFunction choose_fill(const DrawContext& c) {
     switch (c.mode) {
@@ -154,7 +166,8 @@ FillFunction choose_fill(const DrawContext& c) {
 
 /// Deferred Phong: shades the samples `pending` holds for `tile` into `target`, one batch per
 /// lighting program (front, back), and leaves `pending` empty.
-void shade_pending(Pending& pending, const Tile& tile, const Target& target, const DrawContext& ctx) {
+void shade_pending(Pending& pending, const Tile& tile, const Target& target,
+                   const DrawContext& ctx) {
     struct Batch {
         const LightingProgram* program = nullptr;
         std::vector<std::uint32_t> sample;  // indices into pending
@@ -209,8 +222,10 @@ std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid,
     // pixel, so an empty tile is written without being filled).
     std::array<std::uint8_t, 3> background_rgb{};
     if (out.image) {
-        const std::vector<glm::vec3> block(static_cast<std::size_t>(factor) * factor, out.background);
-        resolve_block(block.data(), static_cast<std::size_t>(factor), factor, 1, 1, background_rgb.data(), 3);
+        const std::vector<glm::vec3> block(static_cast<std::size_t>(factor) * factor,
+                                           out.background);
+        resolve_block(block.data(), static_cast<std::size_t>(factor), factor, 1, 1,
+                      background_rgb.data(), 3);
     }
     auto fill_tile = [&](int i) {
         const int tx = i % grid.tiles_x, ty = i / grid.tiles_x;
@@ -219,7 +234,8 @@ std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid,
                         std::min(grid.height, (ty + 1) * grid.tile_size)};
         const auto bin_index = static_cast<std::size_t>(i);
         // One pass: its triangles in mesh order, chunk by chunk, each chunk's bin in order.
-        auto fill_pass = [&](const SetupResult& setup, const DrawContext& ctx, FillFunction fill, Target target) {
+        auto fill_pass = [&](const SetupResult& setup, const DrawContext& ctx, FillFunction fill,
+                             Target target) {
             thread_local Pending pending;
             if (ctx.deferred) {
                 pending.resize(static_cast<std::size_t>(grid.tile_size) * grid.tile_size);
@@ -230,7 +246,8 @@ std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid,
             }
             std::uint64_t count = 0;
             for (const SetupChunk& chunk : setup.chunks)
-                for (const std::uint32_t t : chunk.bins[bin_index]) count += fill(chunk.screen[t], tile, ctx, target);
+                for (const std::uint32_t t : chunk.bins[bin_index])
+                    count += fill(chunk.screen[t], tile, ctx, target);
             if (ctx.deferred) shade_pending(pending, tile, target, ctx);
             return count;
         };
@@ -244,7 +261,8 @@ std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid,
             tile_fragments[bin_index] = count;
         };
         if (out.fb) {
-            fill_bins({&out.fb->color(0, 0), &out.fb->depth(0, 0), static_cast<std::size_t>(out.fb->width()), 0, 0});
+            fill_bins({&out.fb->color(0, 0), &out.fb->depth(0, 0),
+                       static_cast<std::size_t>(out.fb->width()), 0, 0});
             return;
         }
         // render(): the tile's samples live in this thread's scratch tile from clear to resolve.
@@ -254,12 +272,15 @@ std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid,
         const std::size_t row_bytes = 3 * static_cast<std::size_t>(image.width);
         bool empty = true;
         for (const FillPass& pass : passes)
-            for (const SetupChunk& chunk : pass.setup->chunks) empty = empty && chunk.bins[bin_index].empty();
+            for (const SetupChunk& chunk : pass.setup->chunks)
+                empty = empty && chunk.bins[bin_index].empty();
         if (empty) {  // one row of background pixels, copied row by row
             thread_local std::vector<std::uint8_t> row;
             row.resize(3 * static_cast<std::size_t>(pw));
-            for (int x = 0; x < pw; ++x) std::copy(background_rgb.begin(), background_rgb.end(), &row[3 * x]);
-            for (int y = py0; y < py0 + ph; ++y) std::memcpy(image.at(px0, y), row.data(), row.size());
+            for (int x = 0; x < pw; ++x)
+                std::copy(background_rgb.begin(), background_rgb.end(), &row[3 * x]);
+            for (int y = py0; y < py0 + ph; ++y)
+                std::memcpy(image.at(px0, y), row.data(), row.size());
             return;
         }
         const std::size_t stride = static_cast<std::size_t>(tile.x1 - tile.x0);

@@ -57,10 +57,11 @@ void write_png(const std::filesystem::path& path, const Image& image) {
     if (image.width < 1 || image.height < 1 ||
         image.rgb.size() != 3 * static_cast<std::size_t>(image.width) * image.height)
         core::fail<core::InvalidInput>("write_png: image ", image.width, "x", image.height,
-                                       " with ", image.rgb.size(), " bytes is empty or inconsistent");
+                                       " with ", image.rgb.size(),
+                                       " bytes is empty or inconsistent");
     std::string bytes;
-    if (!stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 3, image.rgb.data(),
-                                3 * image.width))
+    if (!stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 3,
+                                image.rgb.data(), 3 * image.width))
         core::fail<core::IOError>(path.string(), ": PNG encoding failed");
     core::write_file_atomically(path, bytes);
 }
@@ -70,9 +71,11 @@ Image read_png(const std::filesystem::path& path) {
     if (!in) core::fail<core::IOError>(path.string(), ": cannot open the image");
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     int w = 0, h = 0, channels = 0;
-    unsigned char* data = stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
-                                                static_cast<int>(bytes.size()), &w, &h, &channels, 3);
-    if (!data) core::fail<core::IOError>(path.string(), ": not a readable image: ", stbi_failure_reason());
+    unsigned char* data =
+        stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
+                              static_cast<int>(bytes.size()), &w, &h, &channels, 3);
+    if (!data)
+        core::fail<core::IOError>(path.string(), ": not a readable image: ", stbi_failure_reason());
     Image out(w, h);
     std::copy(data, data + out.rgb.size(), out.rgb.begin());
     stbi_image_free(data);

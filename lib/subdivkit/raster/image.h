@@ -19,7 +19,9 @@ struct Image {
 
     Image() = default;
     Image(int w, int h, glm::u8vec3 fill = {0, 0, 0});
-    std::uint8_t* at(int x, int y) { return rgb.data() + 3 * (static_cast<std::size_t>(y) * width + x); }
+    std::uint8_t* at(int x, int y) {
+        return rgb.data() + 3 * (static_cast<std::size_t>(y) * width + x);
+    }
     const std::uint8_t* at(int x, int y) const {
         return rgb.data() + 3 * (static_cast<std::size_t>(y) * width + x);
     }

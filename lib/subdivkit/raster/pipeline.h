@@ -74,7 +74,7 @@ struct ScreenVertex {
 /// std::llround(v) (half away from zero), inline where |v| < 2^52.
 inline std::int64_t round_to_integer(double v) {
     if (!(std::fabs(v) < 0x1p52)) return std::llround(v);
-    auto i = static_cast<std::int64_t>(v);  // towards zero
+    auto i = static_cast<std::int64_t>(v);           // towards zero
     const double rest = v - static_cast<double>(i);  // exact
     if (rest >= 0.5) ++i;
     else if (rest <= -0.5) --i;
@@ -121,14 +121,17 @@ struct ClipVertex {
 inline unsigned outcode(const dvec4& p, double guard) {
     const double gw = guard * p.w;
     return static_cast<unsigned>(p.w + p.z < 0.0) | (static_cast<unsigned>(p.w - p.z < 0.0) << 1) |
-           (static_cast<unsigned>(gw + p.x < 0.0) << 2) | (static_cast<unsigned>(gw - p.x < 0.0) << 3) |
-           (static_cast<unsigned>(gw + p.y < 0.0) << 4) | (static_cast<unsigned>(gw - p.y < 0.0) << 5);
+           (static_cast<unsigned>(gw + p.x < 0.0) << 2) |
+           (static_cast<unsigned>(gw - p.x < 0.0) << 3) |
+           (static_cast<unsigned>(gw + p.y < 0.0) << 4) |
+           (static_cast<unsigned>(gw - p.y < 0.0) << 5);
 }
 
 /// det[x y w] of the three corners: its sign is the sign of the window-space area of the
 /// (clipped) triangle, counter-clockwise positive, even for corners behind the eye.
 inline double facing_determinant(const dvec4& c0, const dvec4& c1, const dvec4& c2) {
-    return glm::dot(dvec3(c0.x, c0.y, c0.w), glm::cross(dvec3(c1.x, c1.y, c1.w), dvec3(c2.x, c2.y, c2.w)));
+    return glm::dot(dvec3(c0.x, c0.y, c0.w),
+                    glm::cross(dvec3(c1.x, c1.y, c1.w), dvec3(c2.x, c2.y, c2.w)));
 }
 
 /// A small polygon for Sutherland–Hodgman: a triangle clipped by six planes has at most nine
@@ -153,7 +156,7 @@ struct ScreenTriangle {
     std::array<double, 3> z;           // window depth in [0, 1]
     std::array<double, 3> inv_w;
     std::array<dvec3, 3> p_world, n_world, color;
-    std::int64_t area = 0;              // twice the signed area, fixed point squared, > 0
+    std::int64_t area = 0;               // twice the signed area, fixed point squared, > 0
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // samples covered by the bounding box, inclusive
     const LightingProgram* program = nullptr;
     dvec3 flat_color{0.0};
@@ -190,7 +193,9 @@ struct TileGrid {
     int count() const { return tiles_x * tiles_y; }
     /// The guard band (in units of w): keeps fixed-point coordinates below 2^28, so edge
     /// products fit in 63 bits.
-    double guard() const { return std::clamp(std::ldexp(1.0, 21) / std::max(width, height) - 1.0, 1.0, 16.0); }
+    double guard() const {
+        return std::clamp(std::ldexp(1.0, 21) / std::max(width, height) - 1.0, 1.0, 16.0);
+    }
 };
 
 /// The set-up of one consecutive run of the mesh's faces.
@@ -206,7 +211,7 @@ struct SetupChunk {
 /// the number of chunks.
 struct SetupResult {
     std::vector<SetupChunk> chunks;
-    bool empty() const;                       // no screen triangle at all
+    bool empty() const;                              // no screen triangle at all
     std::vector<std::uint32_t> drawn_faces() const;  // all chunks', in mesh order
 };
 

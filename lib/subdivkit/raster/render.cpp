@@ -53,14 +53,15 @@ void check_buffers(const core::MeshBuffers& mesh) {
 /// vertices of the triangles that will be drawn are lit here (stats.lit_vertices).
 Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
                       const DrawContext& ctx, const LightingProgram& front,
-                      const LightingProgram& back, std::span<const float> given, const TileGrid& grid,
-                      int threads, RenderStats& stats) {
+                      const LightingProgram& back, std::span<const float> given,
+                      const TileGrid& grid, int threads, RenderStats& stats) {
     const bool draw_front = scene.cull != scene::Cull::front;
     const bool draw_back = scene.cull != scene::Cull::back;
     const bool lit_back = scene.two_sided && draw_back;  // back faces use −N and the back material
     const bool has_normals = mesh.has_normals();
     const std::size_t nv = mesh.vertex_count();
-    const glm::dmat4 view_projection = scene::projection_matrix(scene) * scene::view_matrix(scene.camera);
+    const glm::dmat4 view_projection = scene::projection_matrix(scene) *
+                                       scene::view_matrix(scene.camera);
     const glm::dmat4 model = scene.model_matrix;
     const glm::dmat3 normal_matrix = scene::normal_matrix(scene);
     Vertices out;
@@ -79,14 +80,16 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
     out.color_back.resize(vertex_colors && lit_back ? nv : 0);
     core::parallel_for(nv, vertex_grain, threads, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
-            const dvec4 p_object(mesh.positions[3 * i], mesh.positions[3 * i + 1], mesh.positions[3 * i + 2], 1.0);
+            const dvec4 p_object(mesh.positions[3 * i], mesh.positions[3 * i + 1],
+                                 mesh.positions[3 * i + 2], 1.0);
             const dvec4 pw = model * p_object;
             p_world[i] = dvec3(pw) / pw.w;
             p_clip[i] = view_projection * dvec4(p_world[i], 1.0);
             out.outcode_view[i] = static_cast<std::uint8_t>(outcode(p_clip[i], 1.0));
             out.outcode_guard[i] = static_cast<std::uint8_t>(outcode(p_clip[i], guard));
             if (has_normals) {
-                const dvec3 n_object(mesh.normals[3 * i], mesh.normals[3 * i + 1], mesh.normals[3 * i + 2]);
+                const dvec3 n_object(mesh.normals[3 * i], mesh.normals[3 * i + 1],
+                                     mesh.normals[3 * i + 2]);
                 n_world[i] = safe_normalize(normal_matrix * n_object);
             }
         }
@@ -96,7 +99,8 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
         out.colors_given = true;
         out.color_front.resize(nv);
         for (std::size_t i = 0; i < nv; ++i)
-            out.color_front[i] = glm::clamp(dvec3(given[3 * i], given[3 * i + 1], given[3 * i + 2]), 0.0, 1.0);
+            out.color_front[i] = glm::clamp(dvec3(given[3 * i], given[3 * i + 1], given[3 * i + 2]),
+                                            0.0, 1.0);
         out.color_back = out.color_front;
     } else if (vertex_colors) {
         // Gouraud: light only the vertices of triangles that will be drawn, on the side they
@@ -107,7 +111,8 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
         core::parallel_for(nt, triangle_grain, threads, [&](std::size_t begin, std::size_t end) {
             for (std::size_t f = begin; f < end; ++f) {
                 const std::uint32_t* idx = &mesh.indices[3 * f];
-                const double det = facing_determinant(p_clip[idx[0]], p_clip[idx[1]], p_clip[idx[2]]);
+                const double det = facing_determinant(p_clip[idx[0]], p_clip[idx[1]],
+                                                      p_clip[idx[2]]);
                 if (det == 0.0) continue;
                 const bool is_back = det < 0.0;
                 if (is_back ? !draw_back : !draw_front) continue;
@@ -135,7 +140,8 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
 }
 
 int thread_count(const RenderOptions& opts) {
-    return opts.threads > 0 ? opts.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    return opts.threads > 0 ? opts.threads
+                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
 /// One draw up to its fill: the per-draw choices, the lighting programs (which the screen
@@ -153,8 +159,9 @@ void prepare_draw(PreparedDraw& d, const core::MeshBuffers& mesh, const scene::S
                   const TileGrid& grid, const RenderOptions& opts, RenderStats& stats) {
     const int threads = thread_count(opts);
     if (!opts.vertex_colors.empty() && opts.vertex_colors.size() != mesh.positions.size())
-        core::fail<core::InvalidInput>("raster::draw: ", opts.vertex_colors.size(), " colour values for ",
-                                       mesh.positions.size(), " position values");
+        core::fail<core::InvalidInput>("raster::draw: ", opts.vertex_colors.size(),
+                                       " colour values for ", mesh.positions.size(),
+                                       " position values");
 
     // ---- per-draw choices ------------------------------------------------------------------
     DrawContext& ctx = d.ctx;
@@ -175,7 +182,8 @@ void prepare_draw(PreparedDraw& d, const core::MeshBuffers& mesh, const scene::S
     // ---- vertex stage ------------------------------------------------------------------------
     core::ProgressStage progress(opts.progress, "triangles set up", mesh.triangle_count());
     auto t0 = Clock::now();
-    d.vertices = vertex_stage(mesh, scene, ctx, d.front, d.back, opts.vertex_colors, grid, threads, stats);
+    d.vertices = vertex_stage(mesh, scene, ctx, d.front, d.back, opts.vertex_colors, grid, threads,
+                              stats);
     stats.vertex_ms += ms_since(t0);
 
     // ---- setup: cull, clip, project, snap, bin -------------------------------------------
@@ -198,7 +206,8 @@ void add_counts(RenderStats& sum, const RenderStats& s) {
 
 void check_tile_size(const RenderOptions& opts) {
     if (opts.tile_size < 8 || opts.tile_size > 4096)
-        core::fail<core::InvalidInput>("raster::draw: tile size ", opts.tile_size, " is outside [8, 4096]");
+        core::fail<core::InvalidInput>("raster::draw: tile size ", opts.tile_size,
+                                       " is outside [8, 4096]");
 }
 
 }  // namespace
@@ -214,7 +223,8 @@ void draw(const core::MeshBuffers& mesh, const scene::Scene& scene, Framebuffer&
     prepare_draw(d, mesh, scene, grid, opts, stats);
 
     // ---- raster: tiles across threads ------------------------------------------------------
-    core::ProgressStage progress(opts.progress, "tiles filled", static_cast<std::uint64_t>(grid.count()));
+    core::ProgressStage progress(opts.progress, "tiles filled",
+                                 static_cast<std::uint64_t>(grid.count()));
     auto t0 = Clock::now();
     const FillPass pass{&d.setup, &d.ctx};
     stats.fragments += fill_tiles({&pass, 1}, grid, thread_count(opts), {.fb = &fb}, &progress);
@@ -251,7 +261,8 @@ Image render(const std::vector<DrawCall>& draws, const RenderOptions& opts) {
         Image out;
         out.width = first.image.width;
         out.height = first.image.height;
-        out.rgb.resize(3 * static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height));
+        out.rgb.resize(3 * static_cast<std::size_t>(out.width) *
+                       static_cast<std::size_t>(out.height));
         const int tile_size = std::max(s, opts.tile_size / s * s);  // whole pixels in every tile
         const TileGrid grid(out.width * s, out.height * s, tile_size);
         std::vector<PreparedDraw> prepared(draws.size());  // filled in place, never moved
@@ -264,11 +275,13 @@ Image render(const std::vector<DrawCall>& draws, const RenderOptions& opts) {
             stats.setup_ms += one.setup_ms;
             passes.push_back({&prepared[i].setup, &prepared[i].ctx});
         }
-        core::ProgressStage progress(opts.progress, "tiles filled", static_cast<std::uint64_t>(grid.count()));
+        core::ProgressStage progress(opts.progress, "tiles filled",
+                                     static_cast<std::uint64_t>(grid.count()));
         const auto t0 = Clock::now();
-        stats.fragments += fill_tiles(passes, grid, thread_count(opts),
-                                      {.image = &out, .factor = s, .background = glm::vec3(first.image.background)},
-                                      &progress);
+        stats.fragments += fill_tiles(
+            passes, grid, thread_count(opts),
+            {.image = &out, .factor = s, .background = glm::vec3(first.image.background)},
+            &progress);
         stats.raster_ms = ms_since(t0);
         if (opts.stats) *opts.stats = stats;
         return out;

@@ -33,19 +33,20 @@ namespace subdivkit::raster {
 /// wireframe clears and resolves inside the fill: raster_ms includes both, resolve_ms is 0.
 struct RenderStats {
     double vertex_ms = 0, setup_ms = 0, raster_ms = 0, overlay_ms = 0, resolve_ms = 0;
-    std::size_t triangles = 0;        // in the mesh
-    std::size_t culled = 0;           // removed by facing
-    std::size_t rejected = 0;         // wholly outside the view volume, of zero area, or covering no sample
-    std::size_t clipped = 0;          // crossing the near/far plane or the guard band
-    std::size_t rasterized = 0;       // screen triangles after clipping
-    std::uint64_t fragments = 0;      // samples that passed the depth test and were shaded
-    std::size_t lit_vertices = 0;     // Gouraud: vertices lit (only those of drawn triangles)
+    std::size_t triangles = 0;  // in the mesh
+    std::size_t culled = 0;     // removed by facing
+    std::size_t rejected =
+        0;                    // wholly outside the view volume, of zero area, or covering no sample
+    std::size_t clipped = 0;  // crossing the near/far plane or the guard band
+    std::size_t rasterized = 0;    // screen triangles after clipping
+    std::uint64_t fragments = 0;   // samples that passed the depth test and were shaded
+    std::size_t lit_vertices = 0;  // Gouraud: vertices lit (only those of drawn triangles)
     double total_ms() const { return vertex_ms + setup_ms + raster_ms + overlay_ms + resolve_ms; }
 };
 
 struct RenderOptions {
-    int threads = 0;         // 0: std::thread::hardware_concurrency()
-    int tile_size = 64;      // samples per tile side
+    int threads = 0;     // 0: std::thread::hardware_concurrency()
+    int tile_size = 64;  // samples per tile side
     /// false: evaluate every light and every term of the equation (same image, slower).
     bool skip_inactive_terms = true;
     RenderStats* stats = nullptr;  // filled when set
@@ -83,6 +84,7 @@ Image render(const std::vector<DrawCall>& draws, const RenderOptions& opts = {})
 /// The whole render: (width·ssaa) × (height·ssaa) samples cleared to the background, draw(),
 /// then resolve() to width × height pixels (the same image, bit for bit, however it is done:
 /// without the wireframe overlay each tile is cleared, drawn and resolved on its own).
-Image render(const core::MeshBuffers& mesh, const scene::Scene& scene, const RenderOptions& opts = {});
+Image render(const core::MeshBuffers& mesh, const scene::Scene& scene,
+             const RenderOptions& opts = {});
 
 }  // namespace subdivkit::raster

@@ -47,7 +47,8 @@ void resolve_block(const glm::vec3* color, std::size_t stride, int factor, int w
     if (factor == 1) {  // a row of samples is 3·width floats, a row of pixels 3·width bytes
         static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
         for (int y = 0; y < height; ++y)
-            channels_to_8bit(&color[static_cast<std::size_t>(y) * stride].x, 3 * static_cast<std::size_t>(width),
+            channels_to_8bit(&color[static_cast<std::size_t>(y) * stride].x,
+                             3 * static_cast<std::size_t>(width),
                              rgb + static_cast<std::size_t>(y) * rgb_stride);
         return;
     }

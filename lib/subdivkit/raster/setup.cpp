@@ -53,12 +53,16 @@ bool snap(const std::array<ScreenVertex, 3>& c, bool is_back, const TileGrid& gr
         std::swap(t.inv_w[1], t.inv_w[2]);
         t.area = -t.area;
     }
-    const std::int64_t min_x = std::min({t.x[0], t.x[1], t.x[2]}), max_x = std::max({t.x[0], t.x[1], t.x[2]});
-    const std::int64_t min_y = std::min({t.y[0], t.y[1], t.y[2]}), max_y = std::max({t.y[0], t.y[1], t.y[2]});
+    const std::int64_t min_x = std::min({t.x[0], t.x[1], t.x[2]}),
+                       max_x = std::max({t.x[0], t.x[1], t.x[2]});
+    const std::int64_t min_y = std::min({t.y[0], t.y[1], t.y[2]}),
+                       max_y = std::max({t.y[0], t.y[1], t.y[2]});
     t.x0 = static_cast<int>(std::max<std::int64_t>(ceil_div(min_x - half_subpixel, subpixel), 0));
-    t.x1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_x - half_subpixel, subpixel), width - 1));
+    t.x1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_x - half_subpixel, subpixel),
+                                                   width - 1));
     t.y0 = static_cast<int>(std::max<std::int64_t>(ceil_div(min_y - half_subpixel, subpixel), 0));
-    t.y1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_y - half_subpixel, subpixel), height - 1));
+    t.y1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_y - half_subpixel, subpixel),
+                                                   height - 1));
     if (t.x0 > t.x1 || t.y0 > t.y1) return false;
     // A box of one sample (most triangles of a dense mesh): the fill's own test of that sample.
     if (t.x0 == t.x1 && t.y0 == t.y1) {
@@ -114,7 +118,8 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
     out.bins.resize(static_cast<std::size_t>(grid.count()));
 
     for (std::size_t f = begin; f < end; ++f) {
-        const std::uint32_t idx[3] = {mesh.indices[3 * f], mesh.indices[3 * f + 1], mesh.indices[3 * f + 2]};
+        const std::uint32_t idx[3] = {mesh.indices[3 * f], mesh.indices[3 * f + 1],
+                                      mesh.indices[3 * f + 2]};
         const dvec4& c0 = p_clip[idx[0]];
         const dvec4& c1 = p_clip[idx[1]];
         const dvec4& c2 = p_clip[idx[2]];
@@ -144,7 +149,8 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         const unsigned needs_clip = in_guard[idx[0]] | in_guard[idx[1]] | in_guard[idx[2]];
         Snapped snapped;
         const int w = grid.width, h = grid.height;
-        if (!needs_clip && !snap({project(c0, w, h), project(c1, w, h), project(c2, w, h)}, is_back, grid, snapped)) {
+        if (!needs_clip && !snap({project(c0, w, h), project(c1, w, h), project(c2, w, h)}, is_back,
+                                 grid, snapped)) {
             ++stats.rejected;
             continue;
         }
@@ -153,24 +159,28 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         std::array<ClipVertex, 3> corner;
         dvec3 face_normal(0.0);
         if (!has_normals || ctx.mode == Mode::flat)
-            face_normal = safe_normalize(glm::cross(p_world[idx[1]] - p_world[idx[0]], p_world[idx[2]] - p_world[idx[0]]));
+            face_normal = safe_normalize(glm::cross(p_world[idx[1]] - p_world[idx[0]],
+                                                    p_world[idx[2]] - p_world[idx[0]]));
         for (int k = 0; k < 3; ++k) {
             corner[k].p_clip = p_clip[idx[k]];
             corner[k].p_world = p_world[idx[k]];
             corner[k].n_world = has_normals ? vertices.n_world[idx[k]] : face_normal;
             if (ctx.mode == Mode::gouraud) {
                 if (has_normals || vertices.colors_given) {
-                    corner[k].color = use_back ? vertices.color_back[idx[k]] : vertices.color_front[idx[k]];
+                    corner[k].color = use_back ? vertices.color_back[idx[k]]
+                                               : vertices.color_front[idx[k]];
                 } else {  // no NORMAL: the corners are lit with the face normal
                     const dvec3 n = use_back ? -face_normal : face_normal;
-                    corner[k].color = program->shade(corner[k].p_world, n, viewer(ctx, corner[k].p_world));
+                    corner[k].color = program->shade(corner[k].p_world, n,
+                                                     viewer(ctx, corner[k].p_world));
                 }
             }
         }
         dvec3 flat_color(0.0);
         if (ctx.mode == Mode::flat) {
             const dvec3 centroid = (p_world[idx[0]] + p_world[idx[1]] + p_world[idx[2]]) / 3.0;
-            flat_color = program->shade(centroid, use_back ? -face_normal : face_normal, viewer(ctx, centroid));
+            flat_color = program->shade(centroid, use_back ? -face_normal : face_normal,
+                                        viewer(ctx, centroid));
         }
         if (!needs_clip) {
             emit(snapped, corner, is_back, scene.two_sided, program, flat_color, grid, out, stats);
@@ -183,7 +193,8 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         clip_polygon(poly, needs_clip, guard);
         for (int i = 1; i + 1 < poly.n; ++i) {
             const std::array<ClipVertex, 3> piece{poly.v[0], poly.v[i], poly.v[i + 1]};
-            if (!snap({project(piece[0].p_clip, w, h), project(piece[1].p_clip, w, h), project(piece[2].p_clip, w, h)},
+            if (!snap({project(piece[0].p_clip, w, h), project(piece[1].p_clip, w, h),
+                       project(piece[2].p_clip, w, h)},
                       is_back, grid, snapped)) {
                 ++stats.rejected;
                 continue;

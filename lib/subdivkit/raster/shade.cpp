@@ -36,12 +36,16 @@ inline D sqrt(D a) { return {_mm_sqrt_pd(a.v)}; }
 inline D max0(D a) { return {_mm_max_pd(_mm_setzero_pd(), a.v)}; }
 inline D min(D a, D b) { return {_mm_min_pd(a.v, b.v)}; }
 /// mask ? a : b, lane by lane (mask all ones or all zeros).
-inline D select(D mask, D a, D b) { return {_mm_or_pd(_mm_and_pd(mask.v, a.v), _mm_andnot_pd(mask.v, b.v))}; }
+inline D select(D mask, D a, D b) {
+    return {_mm_or_pd(_mm_and_pd(mask.v, a.v), _mm_andnot_pd(mask.v, b.v))};
+}
 inline D cmpgt(D a, D b) { return {_mm_cmpgt_pd(a.v, b.v)}; }
 inline D cmplt(D a, D b) { return {_mm_cmplt_pd(a.v, b.v)}; }
 inline D cmple(D a, D b) { return {_mm_cmple_pd(a.v, b.v)}; }
 inline D cmpnlt(D a, D b) { return {_mm_cmpnlt_pd(a.v, b.v)}; }
-inline D gather(const double* a, const std::uint32_t* at) { return {_mm_set_pd(a[at[1]], a[at[0]])}; }
+inline D gather(const double* a, const std::uint32_t* at) {
+    return {_mm_set_pd(a[at[1]], a[at[0]])};
+}
 inline void store(double* out, D a) { _mm_store_pd(out, a.v); }
 /// The unbiased exponent of a positive normal x, as a double (exact).
 inline D exponent_of(D x) {
@@ -56,7 +60,8 @@ inline D mantissa_of(D x) {
 }
 /// 2^k from k + 1.5 · 2^52 (k an integer in [−1022, 1023]).
 inline D power_of_two(D shifted) {
-    const __m128i k = _mm_add_epi64(_mm_castpd_si128(shifted.v), _mm_set1_epi64x(1023 - 0x4338000000000000));
+    const __m128i k = _mm_add_epi64(_mm_castpd_si128(shifted.v),
+                                    _mm_set1_epi64x(1023 - 0x4338000000000000));
     return {_mm_castsi128_pd(_mm_slli_epi64(k, 52))};
 }
 
@@ -101,16 +106,18 @@ inline D gather(const double* a, const std::uint32_t* at) {
 inline void store(double* out, D a) { _mm256_store_pd(out, a.v); }
 inline D exponent_of(D x) {
     const __m256i e = _mm256_srli_epi64(_mm256_castpd_si256(x.v), 52);
-    const __m256d big = _mm256_castsi256_pd(_mm256_add_epi64(e, _mm256_set1_epi64x(0x4330000000000000)));
+    const __m256d big =
+        _mm256_castsi256_pd(_mm256_add_epi64(e, _mm256_set1_epi64x(0x4330000000000000)));
     return {_mm256_sub_pd(big, _mm256_set1_pd(0x1p52 + 1023.0))};
 }
 inline D mantissa_of(D x) {
-    const __m256i bits = _mm256_and_si256(_mm256_castpd_si256(x.v), _mm256_set1_epi64x(0x000FFFFFFFFFFFFF));
+    const __m256i bits = _mm256_and_si256(_mm256_castpd_si256(x.v),
+                                          _mm256_set1_epi64x(0x000FFFFFFFFFFFFF));
     return {_mm256_castsi256_pd(_mm256_or_si256(bits, _mm256_set1_epi64x(0x3FF0000000000000)))};
 }
 inline D power_of_two(D shifted) {
-    const __m256i k =
-        _mm256_add_epi64(_mm256_castpd_si256(shifted.v), _mm256_set1_epi64x(1023 - 0x4338000000000000));
+    const __m256i k = _mm256_add_epi64(_mm256_castpd_si256(shifted.v),
+                                       _mm256_set1_epi64x(1023 - 0x4338000000000000));
     return {_mm256_castsi256_pd(_mm256_slli_epi64(k, 52))};
 }
 
@@ -145,7 +152,8 @@ Simd simd_level() {
 }
 
 void force_simd(std::optional<Simd> level) {
-    if (level == Simd::avx2 && !cpu_has_avx2()) core::fail<core::InvalidInput>("raster: this CPU has no AVX2");
+    if (level == Simd::avx2 && !cpu_has_avx2())
+        core::fail<core::InvalidInput>("raster: this CPU has no AVX2");
     forced_simd.store(level ? static_cast<int>(*level) : -1, std::memory_order_relaxed);
 }
 

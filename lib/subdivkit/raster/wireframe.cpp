@@ -24,7 +24,8 @@ void draw_wireframe(const core::MeshBuffers& mesh, const std::vector<dvec4>& p_c
                     Framebuffer& fb) {
     const int width = fb.width(), height = fb.height();
     const glm::vec3 line_color(scene.wireframe_color);
-    const int thickness = std::max(1, static_cast<int>(std::lround(static_cast<double>(width) / scene.image.width)));
+    const int thickness =
+        std::max(1, static_cast<int>(std::lround(static_cast<double>(width) / scene.image.width)));
     const double near = scene.camera.near, far = scene.camera.far;
     auto plot = [&](double xs, double ys, double z) {
         const int cx = static_cast<int>(std::floor(xs)) - (thickness - 1) / 2;
@@ -35,12 +36,14 @@ void draw_wireframe(const core::MeshBuffers& mesh, const std::vector<dvec4>& p_c
                 const int x = cx + i, y = cy + j;
                 if (x < 0 || y < 0 || x >= width || y >= height) continue;
                 // 1% of the eye depth: edges on the visible surface pass, hidden ones do not.
-                if (line_depth <= eye_depth(fb.depth(x, y), near, far) * 1.01) fb.color(x, y) = line_color;
+                if (line_depth <= eye_depth(fb.depth(x, y), near, far) * 1.01)
+                    fb.color(x, y) = line_color;
             }
     };
     for (const std::uint32_t f : faces)
         for (int k = 0; k < 3; ++k) {
-            dvec4 a = p_clip[mesh.indices[3 * f + k]], b = p_clip[mesh.indices[3 * f + (k + 1) % 3]];
+            dvec4 a = p_clip[mesh.indices[3 * f + k]],
+                  b = p_clip[mesh.indices[3 * f + (k + 1) % 3]];
             if (!clip_segment_near_far(a, b)) continue;
             const dvec3 sa = ndc_to_screen(dvec3(a) / a.w, width, height);
             const dvec3 sb = ndc_to_screen(dvec3(b) / b.w, width, height);

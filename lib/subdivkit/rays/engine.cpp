@@ -27,7 +27,7 @@ namespace {
 }
 
 struct MeshData {
-    const float* positions = nullptr;       // Embree's vertex buffer, 3 floats per vertex
+    const float* positions = nullptr;        // Embree's vertex buffer, 3 floats per vertex
     const std::uint32_t* indices = nullptr;  // Embree's index buffer
 };
 
@@ -42,20 +42,24 @@ void facing_filter(const RTCFilterFunctionNArguments* args) {
     if (args->N != 1 || args->valid[0] == 0) return;
     const auto* ctx = reinterpret_cast<const FacingContext*>(args->context);
     const MeshData& m = (*ctx->meshes)[RTCHitN_geomID(args->hit, 1, 0)];
-    const std::uint32_t* idx = m.indices + 3 * static_cast<std::size_t>(RTCHitN_primID(args->hit, 1, 0));
+    const std::uint32_t* idx = m.indices +
+                               3 * static_cast<std::size_t>(RTCHitN_primID(args->hit, 1, 0));
     auto corner = [&](int k) {
         const float* p = m.positions + 3 * static_cast<std::size_t>(idx[k]);
         return glm::dvec3(p[0], p[1], p[2]);
     };
     const glm::dvec3 a = corner(0);
     const glm::dvec3 n = glm::cross(corner(1) - a, corner(2) - a);
-    const glm::dvec3 d(RTCRayN_dir_x(args->ray, 1, 0), RTCRayN_dir_y(args->ray, 1, 0), RTCRayN_dir_z(args->ray, 1, 0));
+    const glm::dvec3 d(RTCRayN_dir_x(args->ray, 1, 0), RTCRayN_dir_y(args->ray, 1, 0),
+                       RTCRayN_dir_z(args->ray, 1, 0));
     const bool front = glm::dot(n, d) < 0.0;
     if (front != (ctx->accept == Facing::front)) args->valid[0] = 0;
 }
 
 float to_float_t(double t) {
-    if (std::isinf(t)) return t > 0 ? std::numeric_limits<float>::infinity() : -std::numeric_limits<float>::infinity();
+    if (std::isinf(t))
+        return t > 0 ? std::numeric_limits<float>::infinity()
+                     : -std::numeric_limits<float>::infinity();
     return static_cast<float>(t);
 }
 
@@ -92,12 +96,13 @@ Engine::Engine(std::span<const core::MeshBuffers> meshes) : impl_(std::make_uniq
     for (std::size_t i = 0; i < meshes.size(); ++i) {
         const auto& m = meshes[i];
         if (m.positions.size() % 3 != 0 || m.indices.size() % 3 != 0)
-            core::fail<core::InvalidInput>("rays::Engine: mesh ", i, " has buffers that are not xyz triples");
+            core::fail<core::InvalidInput>("rays::Engine: mesh ", i,
+                                           " has buffers that are not xyz triples");
         const std::size_t nv = m.vertex_count();
         for (std::size_t k = 0; k < m.indices.size(); ++k)
             if (m.indices[k] >= nv)
-                core::fail<core::InvalidInput>("rays::Engine: mesh ", i, " triangle ", k / 3, " refers to vertex ",
-                                               m.indices[k], " of ", nv);
+                core::fail<core::InvalidInput>("rays::Engine: mesh ", i, " triangle ", k / 3,
+                                               " refers to vertex ", m.indices[k], " of ", nv);
     }
     Impl& e = *impl_;
     e.device = rtcNewDevice("threads=1");
@@ -113,10 +118,11 @@ Engine::Engine(std::span<const core::MeshBuffers> meshes) : impl_(std::make_uniq
         RTCGeometry g = rtcNewGeometry(e.device, RTC_GEOMETRY_TYPE_TRIANGLE);
         if (!g) embree_failed(e.device, "rtcNewGeometry");
         // Embree's own buffers: padded as its SIMD loads require.
-        auto* p = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                              3 * sizeof(float), m.vertex_count()));
-        auto* idx = static_cast<std::uint32_t*>(rtcSetNewGeometryBuffer(
-            g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(std::uint32_t), m.triangle_count()));
+        auto* p = static_cast<float*>(rtcSetNewGeometryBuffer(
+            g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), m.vertex_count()));
+        auto* idx = static_cast<std::uint32_t*>(
+            rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                    3 * sizeof(std::uint32_t), m.triangle_count()));
         if (!p || !idx) {
             rtcReleaseGeometry(g);
             embree_failed(e.device, "rtcSetNewGeometryBuffer");

@@ -15,7 +15,8 @@ std::vector<std::string> export_gltf(const std::filesystem::path& path, const sc
                                      const core::MeshBuffers* model, bool embed_buffers) {
     scene::validate(scene);
     if (!model && scene.objects.empty())
-        core::fail<core::InvalidInput>("export: nothing to export (no model and no \"objects\" in the scene)");
+        core::fail<core::InvalidInput>(
+            "export: nothing to export (no model and no \"objects\" in the scene)");
     scene::Scene placement_only = scene;
     placement_only.model_matrix = glm::dmat4(1.0);
     std::list<assembly::Object> assembled;  // the meshes io::GltfSceneObject points to
@@ -24,15 +25,20 @@ std::vector<std::string> export_gltf(const std::filesystem::path& path, const sc
     for (const auto& o : scene.objects) {
         scene::SceneObject local = o;
         local.model_matrix = glm::dmat4(1.0);
-        const auto& a = assembled.emplace_back(assembly::assemble_object(local, placement_only, {.max_triangles = left}));
+        const auto& a = assembled.emplace_back(assembly::assemble_object(local, placement_only,
+                                                                         {.max_triangles = left}));
         left -= a.mesh.triangle_count();
-        objects.push_back({&a.mesh, scene.model_matrix * o.model_matrix, a.material, a.back_material, a.key_path});
+        objects.push_back({&a.mesh, scene.model_matrix * o.model_matrix, a.material,
+                           a.back_material, a.key_path});
     }
     if (model) {
         if (model->triangle_count() > left)
-            core::fail<core::InvalidInput>("model: the command-line mesh's ", model->triangle_count(),
-                                           " triangles are over the scene's remaining budget of ", left);
-        objects.push_back({model, scene.model_matrix, scene.material, scene.back_material, "model"});
+            core::fail<core::InvalidInput>("model: the command-line mesh's ",
+                                           model->triangle_count(),
+                                           " triangles are over the scene's remaining budget of ",
+                                           left);
+        objects.push_back({model, scene.model_matrix, scene.material, scene.back_material,
+                           "model"});
     }
     return io::write_gltf_scene(path, scene, objects, embed_buffers);
 }

@@ -21,6 +21,7 @@ namespace subdivkit::render {
 ///        be assembled (its key path named) or written; core::IOError when writing fails
 ///        (nothing is then left behind).
 std::vector<std::string> export_gltf(const std::filesystem::path& path, const scene::Scene& scene,
-                                     const core::MeshBuffers* model = nullptr, bool embed_buffers = false);
+                                     const core::MeshBuffers* model = nullptr,
+                                     bool embed_buffers = false);
 
 }  // namespace subdivkit::render

@@ -26,7 +26,8 @@ raster::Image render_scene(const scene::Scene& scene, const core::MeshBuffers* m
                            const SceneRenderOptions& opts) {
     scene::validate(scene);
     if (!model && scene.objects.empty())
-        core::fail<core::InvalidInput>("render: nothing to render (no model and no \"objects\" in the scene)");
+        core::fail<core::InvalidInput>(
+            "render: nothing to render (no model and no \"objects\" in the scene)");
     SceneRenderStats stats;
     stats.method = scene.method;
     stats.objects = scene.objects.size() + (model ? 1 : 0);
@@ -41,15 +42,17 @@ raster::Image render_scene(const scene::Scene& scene, const core::MeshBuffers* m
         image = radiosity::render(solution, scene, opts.threads);
         stats.draw_ms = ms_since(t0);
     } else if (scene.method == scene::Method::raster && scene.objects.empty()) {
-        image = raster::render(*model, scene,
-                               {.threads = opts.threads, .stats = &stats.raster, .progress = opts.progress});
+        image = raster::render(
+            *model, scene,
+            {.threads = opts.threads, .stats = &stats.raster, .progress = opts.progress});
     } else {
         auto t0 = Clock::now();
         const auto objects = assembly::assemble(scene, model);
         stats.assembly_ms = ms_since(t0);
         if (scene.method == scene::Method::raytrace) {
-            image = trace::render(objects, scene,
-                                  {.threads = opts.threads, .stats = &stats.trace, .progress = opts.progress});
+            image = trace::render(
+                objects, scene,
+                {.threads = opts.threads, .stats = &stats.trace, .progress = opts.progress});
         } else {
             scene::Scene per_object = scene;
             per_object.objects.clear();
@@ -60,7 +63,9 @@ raster::Image render_scene(const scene::Scene& scene, const core::MeshBuffers* m
                 per_object.back_material = o.back_material;
                 draws.push_back({&o.mesh, per_object});
             }
-            image = raster::render(draws, {.threads = opts.threads, .stats = &stats.raster, .progress = opts.progress});
+            image = raster::render(draws, {.threads = opts.threads,
+                                           .stats = &stats.raster,
+                                           .progress = opts.progress});
         }
     }
     if (opts.stats) *opts.stats = stats;

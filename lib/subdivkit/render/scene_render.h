@@ -15,15 +15,16 @@ namespace subdivkit::render {
 
 struct SceneRenderStats {
     scene::Method method = scene::Method::raster;
-    std::size_t objects = 0;      // drawn or traced, the command-line mesh included
-    double assembly_ms = 0;       // objects → world-space meshes
-    raster::RenderStats raster;   // method raster: summed over the objects' draws
-    trace::TraceStats trace;      // method raytrace
+    std::size_t objects = 0;          // drawn or traced, the command-line mesh included
+    double assembly_ms = 0;           // objects → world-space meshes
+    raster::RenderStats raster;       // method raster: summed over the objects' draws
+    trace::TraceStats trace;          // method raytrace
     radiosity::SolveStats radiosity;  // method radiosity: the solve (its assembly included)
     double draw_ms = 0;               // method radiosity: the rasterizer's image of the solution
     double total_ms() const {
         if (method == scene::Method::radiosity) return radiosity.total_ms() + draw_ms;
-        return assembly_ms + (method == scene::Method::raster ? raster.total_ms() : trace.total_ms());
+        return assembly_ms +
+               (method == scene::Method::raster ? raster.total_ms() : trace.total_ms());
     }
 };
 

@@ -60,16 +60,18 @@ inline std::string type_name(const json& v) {
 }
 
 inline void require_object(const json& v, const std::string& path) {
-    if (!v.is_object()) bad(path.empty() ? std::string("scene") : path, "expected an object, got ", type_name(v));
+    if (!v.is_object())
+        bad(path.empty() ? std::string("scene") : path, "expected an object, got ", type_name(v));
 }
 
-inline void check_keys(const json& obj, const std::string& path, std::initializer_list<std::string_view> allowed) {
+inline void check_keys(const json& obj, const std::string& path,
+                       std::initializer_list<std::string_view> allowed) {
     for (const auto& [k, v] : obj.items()) {
         if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
         std::string list;
         for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        bad(key(path, k), "unknown key (", path.empty() ? "top level" : path,
-            " accepts: ", list, ")");
+        bad(key(path, k), "unknown key (", path.empty() ? "top level" : path, " accepts: ", list,
+            ")");
     }
 }
 
@@ -117,7 +119,8 @@ inline std::string_view text(const json& v, const std::string& path) {
 }
 
 template <class E, std::size_t N>
-E choice(const json& v, const std::string& path, const std::array<std::pair<std::string_view, E>, N>& names) {
+E choice(const json& v, const std::string& path,
+         const std::array<std::pair<std::string_view, E>, N>& names) {
     const auto s = text(v, path);
     std::string list;
     for (const auto& [n, e] : names) {
@@ -159,13 +162,15 @@ inline void check_light(const Light& l, const std::string& path) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !std::isfinite(p.w))
         bad(key(path, "position"), vec(p), " is not finite");
     if (p.w == 0.0 && p.x == 0.0 && p.y == 0.0 && p.z == 0.0)
-        bad(key(path, "position"), vec(p), ": a directional light (w = 0) needs a non-zero direction");
+        bad(key(path, "position"), vec(p),
+            ": a directional light (w = 0) needs a non-zero direction");
     check_color(l.ambient, key(path, "ambient"));
     check_color(l.diffuse, key(path, "diffuse"));
     check_color(l.specular, key(path, "specular"));
     const auto& a = l.attenuation;
     check_color(a, key(path, "attenuation"));
-    if (a.x + a.y + a.z <= 0.0) bad(key(path, "attenuation"), vec(a), " is zero: 1 / (a + b·d + c·d²) is undefined");
+    if (a.x + a.y + a.z <= 0.0)
+        bad(key(path, "attenuation"), vec(a), " is zero: 1 / (a + b·d + c·d²) is undefined");
     check_finite(l.spot_direction, key(path, "spot_direction"));
     if (glm::length(l.spot_direction) == 0.0)
         bad(key(path, "spot_direction"), vec(l.spot_direction), " has zero length");

@@ -34,7 +34,8 @@ QuadGeometry read_quad(const json& j, const std::string& path) {
     if (!j.is_array() || j.size() != 4)
         bad(path, "expected four corners [[x, y, z], …], got ", type_name(j), " ", j.dump());
     QuadGeometry g;
-    for (std::size_t i = 0; i < 4; ++i) g.corners[i] = vec3(j[i], path + "[" + std::to_string(i) + "]");
+    for (std::size_t i = 0; i < 4; ++i)
+        g.corners[i] = vec3(j[i], path + "[" + std::to_string(i) + "]");
     return g;
 }
 
@@ -49,8 +50,9 @@ BoxGeometry read_box(const json& j, const std::string& path) {
 
 SceneObject read_object(const json& j, const std::string& path, const Scene& top) {
     require_object(j, path);
-    check_keys(j, path, {"sphere", "quad", "box", "mesh", "material", "back_material", "model_matrix",
-                         "inward", "subdivisions"});
+    check_keys(j, path,
+               {"sphere", "quad", "box", "mesh", "material", "back_material", "model_matrix",
+                "inward", "subdivisions"});
     SceneObject o;
     o.key_path = path;
     int geometry_keys = 0;
@@ -130,7 +132,8 @@ void read_radiosity(const json& j, const std::string& path, RadiosityOptions& ou
     require_object(j, path);
     check_keys(j, path, {"tolerance", "max_iterations", "rays"});
     if (j.contains("tolerance")) out.tolerance = number(j["tolerance"], key(path, "tolerance"));
-    if (j.contains("max_iterations")) out.max_iterations = integer(j["max_iterations"], key(path, "max_iterations"));
+    if (j.contains("max_iterations"))
+        out.max_iterations = integer(j["max_iterations"], key(path, "max_iterations"));
     if (j.contains("rays")) out.rays = integer(j["rays"], key(path, "rays"));
 }
 
@@ -144,7 +147,8 @@ void check_object(const SceneObject& o) {
             bad(key(p, "radius"), num(s->radius), " must be finite and > 0");
     } else if (const auto* q = std::get_if<QuadGeometry>(&o.geometry)) {
         const std::string p = key(path, "quad");
-        for (std::size_t i = 0; i < 4; ++i) check_finite(q->corners[i], p + "[" + std::to_string(i) + "]");
+        for (std::size_t i = 0; i < 4; ++i)
+            check_finite(q->corners[i], p + "[" + std::to_string(i) + "]");
         // Newell's normal: zero for corners on one line or a quad folded onto itself.
         glm::dvec3 n(0.0);
         for (std::size_t i = 0; i < 4; ++i) n += glm::cross(q->corners[i], q->corners[(i + 1) % 4]);
@@ -155,7 +159,8 @@ void check_object(const SceneObject& o) {
         check_finite(b->max, key(p, "max"));
         for (int k = 0; k < 3; ++k)
             if (!(b->min[k] < b->max[k]))
-                bad(key(p, "max"), vec(b->max), " is not greater than min ", vec(b->min), " on every axis");
+                bad(key(p, "max"), vec(b->max), " is not greater than min ", vec(b->min),
+                    " on every axis");
     }
     if (o.subdivisions < 1 || o.subdivisions > max_subdivisions)
         bad(key(path, "subdivisions"), o.subdivisions, " is outside [1, ", max_subdivisions, "]");
@@ -166,7 +171,8 @@ void check_object(const SceneObject& o) {
             if (!std::isfinite(o.model_matrix[col][row]))
                 bad(key(path, "model_matrix"), "element ", 4 * col + row, " is not finite");
     if (glm::determinant(glm::dmat3(o.model_matrix)) == 0.0)
-        bad(key(path, "model_matrix"), "its upper 3x3 is singular, so normals cannot be transformed");
+        bad(key(path, "model_matrix"),
+            "its upper 3x3 is singular, so normals cannot be transformed");
 }
 
 }  // namespace subdivkit::scene::detail

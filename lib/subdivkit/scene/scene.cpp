@@ -28,7 +28,9 @@ using namespace detail;
 
 
 constexpr std::array<std::pair<std::string_view, Shading>, 4> shading_names{
-    {{"flat", Shading::flat}, {"gouraud", Shading::gouraud}, {"phong", Shading::phong},
+    {{"flat", Shading::flat},
+     {"gouraud", Shading::gouraud},
+     {"phong", Shading::phong},
      {"blinn-phong", Shading::blinn_phong}}};
 constexpr std::array<std::pair<std::string_view, SpecularModel>, 2> specular_names{
     {{"reflect", SpecularModel::reflect}, {"halfway", SpecularModel::halfway}}};
@@ -62,18 +64,21 @@ void read_camera(const json& j, const std::string& path, Camera& out) {
 
 Light read_light(const json& j, const std::string& path) {
     require_object(j, path);
-    check_keys(j, path, {"position", "ambient", "diffuse", "specular", "attenuation",
-                         "spot_direction", "spot_cutoff", "spot_exponent"});
+    check_keys(j, path,
+               {"position", "ambient", "diffuse", "specular", "attenuation", "spot_direction",
+                "spot_cutoff", "spot_exponent"});
     if (!j.contains("position")) bad(path, "a light needs a \"position\" [x, y, z, w]");
     Light out;
     out.position = vec4(j["position"], key(path, "position"));
     if (j.contains("ambient")) out.ambient = vec3(j["ambient"], key(path, "ambient"));
     if (j.contains("diffuse")) out.diffuse = vec3(j["diffuse"], key(path, "diffuse"));
     if (j.contains("specular")) out.specular = vec3(j["specular"], key(path, "specular"));
-    if (j.contains("attenuation")) out.attenuation = vec3(j["attenuation"], key(path, "attenuation"));
+    if (j.contains("attenuation"))
+        out.attenuation = vec3(j["attenuation"], key(path, "attenuation"));
     if (j.contains("spot_direction"))
         out.spot_direction = vec3(j["spot_direction"], key(path, "spot_direction"));
-    if (j.contains("spot_cutoff")) out.spot_cutoff = number(j["spot_cutoff"], key(path, "spot_cutoff"));
+    if (j.contains("spot_cutoff"))
+        out.spot_cutoff = number(j["spot_cutoff"], key(path, "spot_cutoff"));
     if (j.contains("spot_exponent"))
         out.spot_exponent = number(j["spot_exponent"], key(path, "spot_exponent"));
     return out;
@@ -98,13 +103,17 @@ double aspect_ratio(const Scene& scene) {
     return static_cast<double>(scene.image.width) / static_cast<double>(scene.image.height);
 }
 
-glm::dmat4 view_matrix(const Camera& camera) { return glm::lookAt(camera.eye, camera.target, camera.up); }
+glm::dmat4 view_matrix(const Camera& camera) {
+    return glm::lookAt(camera.eye, camera.target, camera.up);
+}
 
 glm::dmat4 projection_matrix(const Camera& camera, double aspect) {
     return glm::perspective(glm::radians(camera.fovy), aspect, camera.near, camera.far);
 }
 
-glm::dmat4 projection_matrix(const Scene& scene) { return projection_matrix(scene.camera, aspect_ratio(scene)); }
+glm::dmat4 projection_matrix(const Scene& scene) {
+    return projection_matrix(scene.camera, aspect_ratio(scene));
+}
 
 glm::dmat4 model_view_projection(const Scene& scene) {
     return projection_matrix(scene) * view_matrix(scene.camera) * scene.model_matrix;
@@ -153,9 +162,11 @@ void validate(const Scene& s) {
     check_unit_color(s.wireframe_color, "wireframe_color");
 
     if (s.method == Method::raytrace && s.shading == Shading::gouraud)
-        bad("shading", "\"gouraud\" is not defined for method \"raytrace\" (use flat, phong or blinn-phong)");
+        bad("shading",
+            "\"gouraud\" is not defined for method \"raytrace\" (use flat, phong or blinn-phong)");
     if (s.method == Method::raytrace && s.wireframe)
-        bad("wireframe", "the overlay is drawn by the rasterizer only, not under method \"raytrace\"");
+        bad("wireframe",
+            "the overlay is drawn by the rasterizer only, not under method \"raytrace\"");
     if (s.raytrace.max_depth < 1 || s.raytrace.max_depth > max_trace_depth)
         bad("raytrace.max_depth", s.raytrace.max_depth, " is outside [1, ", max_trace_depth, "]");
     const auto& r = s.radiosity;
@@ -175,20 +186,23 @@ Scene parse_scene(std::string_view json_text, const Scene& base) {
         // Nesting is bounded before anything recurses over the document (dump, destruction):
         // 100 000 nested brackets must be an error, not a stack overflow.
         static constexpr int max_depth = 64;
-        j = json::parse(json_text.begin(), json_text.end(), [](int depth, json::parse_event_t, json&) {
-            if (depth > max_depth)
-                core::fail<core::InvalidInput>("scene JSON nests deeper than ", max_depth, " levels");
-            return true;
-        });
+        j = json::parse(json_text.begin(), json_text.end(),
+                        [](int depth, json::parse_event_t, json&) {
+                            if (depth > max_depth)
+                                core::fail<core::InvalidInput>("scene JSON nests deeper than ",
+                                                               max_depth, " levels");
+                            return true;
+                        });
     } catch (const json::exception& e) {  // syntax errors, and numbers beyond double's range
         core::fail<core::InvalidInput>("scene JSON is malformed: ", e.what());
     }
     require_object(j, "");
-    check_keys(j, "", {"description", "image", "camera", "shading", "specular", "specular_gate",
-                       "local_viewer", "attenuate_ambient", "interpolation", "cull", "two_sided",
-                       "global_ambient", "model_matrix", "material", "back_material", "lights",
-                       "ssaa", "wireframe", "wireframe_color", "fill", "method", "objects",
-                       "raytrace", "radiosity"});
+    check_keys(j, "", {"description",   "image",         "camera",          "shading",
+                       "specular",      "specular_gate", "local_viewer",    "attenuate_ambient",
+                       "interpolation", "cull",          "two_sided",       "global_ambient",
+                       "model_matrix",  "material",      "back_material",   "lights",
+                       "ssaa",          "wireframe",     "wireframe_color", "fill",
+                       "method",        "objects",       "raytrace",        "radiosity"});
     Scene s = base;
     if (j.contains("description")) (void)text(j["description"], "description");
     if (j.contains("image")) read_image(j["image"], "image", s.image);
@@ -206,7 +220,8 @@ Scene parse_scene(std::string_view json_text, const Scene& base) {
         s.interpolation = choice(j["interpolation"], "interpolation", interpolation_names);
     if (j.contains("cull")) s.cull = choice(j["cull"], "cull", cull_names);
     if (j.contains("two_sided")) s.two_sided = boolean(j["two_sided"], "two_sided");
-    if (j.contains("global_ambient")) s.global_ambient = vec3(j["global_ambient"], "global_ambient");
+    if (j.contains("global_ambient"))
+        s.global_ambient = vec3(j["global_ambient"], "global_ambient");
     if (j.contains("model_matrix")) {
         const auto m = numbers<16>(j["model_matrix"], "model_matrix");
         s.model_matrix = glm::make_mat4(m.data());  // column-major, as glTF
@@ -232,7 +247,8 @@ Scene parse_scene(std::string_view json_text, const Scene& base) {
     }
     if (j.contains("ssaa")) s.ssaa = integer(j["ssaa"], "ssaa");
     if (j.contains("wireframe")) s.wireframe = boolean(j["wireframe"], "wireframe");
-    if (j.contains("wireframe_color")) s.wireframe_color = vec3(j["wireframe_color"], "wireframe_color");
+    if (j.contains("wireframe_color"))
+        s.wireframe_color = vec3(j["wireframe_color"], "wireframe_color");
     if (j.contains("fill")) s.fill = boolean(j["fill"], "fill");
     if (j.contains("method")) s.method = parse_method(text(j["method"], "method"));
     if (j.contains("raytrace")) read_raytrace(j["raytrace"], "raytrace", s.raytrace);
@@ -252,7 +268,8 @@ Scene read_scene(const std::filesystem::path& path, const Scene& base) {
     try {
         Scene s = parse_scene(text_stream.str(), base);
         for (auto& object : s.objects)
-            if (auto* mesh = std::get_if<MeshGeometry>(&object.geometry); mesh && mesh->path.is_relative())
+            if (auto* mesh = std::get_if<MeshGeometry>(&object.geometry);
+                mesh && mesh->path.is_relative())
                 mesh->path = path.parent_path() / mesh->path;
         return s;
     } catch (const core::InvalidInput& e) {
@@ -289,13 +306,15 @@ Method parse_method(std::string_view name) {
     if (name == "raster") return Method::raster;
     if (name == "raytrace") return Method::raytrace;
     if (name == "radiosity") return Method::radiosity;
-    core::fail<core::InvalidInput>("method: \"", name, "\" is not one of raster, raytrace, radiosity");
+    core::fail<core::InvalidInput>("method: \"", name,
+                                   "\" is not one of raster, raytrace, radiosity");
 }
 
 Shading parse_shading(std::string_view name) {
     for (const auto& [n, e] : shading_names)
         if (n == name) return e;
-    core::fail<core::InvalidInput>("shading \"", name, "\" is not one of flat, gouraud, phong, blinn-phong");
+    core::fail<core::InvalidInput>("shading \"", name,
+                                   "\" is not one of flat, gouraud, phong, blinn-phong");
 }
 
 }  // namespace subdivkit::scene

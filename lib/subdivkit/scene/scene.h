@@ -25,8 +25,8 @@ using Color = glm::dvec3;
 /// The scene file's `image` key: the size and background of the picture to make (the pixels
 /// themselves are a raster::Image).
 struct ImageSettings {
-    int width = 512;   // pixels, 1 … max_image_side
-    int height = 512;  // pixels, 1 … max_image_side
+    int width = 512;                  // pixels, 1 … max_image_side
+    int height = 512;                 // pixels, 1 … max_image_side
     Color background{0.0, 0.0, 0.0};  // each in [0, 1]
 };
 
@@ -63,10 +63,11 @@ struct Light {
     Color ambient{0.0, 0.0, 0.0};
     Color diffuse{1.0, 1.0, 1.0};
     Color specular{1.0, 1.0, 1.0};
-    glm::dvec3 attenuation{1.0, 0.0, 0.0};  // a, b, c of 1 / (a + b·d + c·d²); each ≥ 0, a + b + c > 0
+    glm::dvec3 attenuation{1.0, 0.0,
+                           0.0};  // a, b, c of 1 / (a + b·d + c·d²); each ≥ 0, a + b + c > 0
     glm::dvec3 spot_direction{0.0, 0.0, -1.0};  // world space, non-zero
-    double spot_cutoff = 180.0;                  // degrees: [0, 90] or exactly 180 (no spot)
-    double spot_exponent = 0.0;                  // ≥ 0
+    double spot_cutoff = 180.0;                 // degrees: [0, 90] or exactly 180 (no spot)
+    double spot_exponent = 0.0;                 // ≥ 0
 
     bool is_directional() const { return position.w == 0.0; }
     bool is_spot() const { return spot_cutoff < 180.0; }
@@ -124,7 +125,7 @@ struct RaytraceOptions {
 /// `radiosity`: the diffuse energy balance's own keys. `rays` is the toolkit's own key: the
 /// form-factor rays cast from each patch (its default gives the accuracy the README states).
 struct RadiosityOptions {
-    double tolerance = 1e-4;     // > 0: the largest residual over max_i B_i at which solving stops
+    double tolerance = 1e-4;      // > 0: the largest residual over max_i B_i at which solving stops
     int max_iterations = 100000;  // ≥ 1
     int rays = 256;               // per patch, 1 … max_radiosity_rays
 };
@@ -152,13 +153,13 @@ struct Scene {
     glm::dmat4 model_matrix{1.0};  // applied to positions (and, inverse-transposed, normals)
     Material material;
     std::optional<Material> back_material;  // the front material when empty
-    std::vector<Light> lights{Light{}};      // at most max_lights
+    std::vector<Light> lights{Light{}};     // at most max_lights
 
     // The toolkit's own keys; their defaults leave the image as SCENE_FORMAT.md defines it.
-    int ssaa = 1;             // "ssaa": samples per pixel side (ssaa² per pixel), 1 … max_ssaa
-    bool wireframe = false;   // "wireframe": draw the triangle edges over the shaded image
-    bool fill = true;         // "fill": false draws no triangles (with wireframe: the lecture's
-                              // line drawing of the mesh, hidden edges included)
+    int ssaa = 1;            // "ssaa": samples per pixel side (ssaa² per pixel), 1 … max_ssaa
+    bool wireframe = false;  // "wireframe": draw the triangle edges over the shaded image
+    bool fill = true;        // "fill": false draws no triangles (with wireframe: the lecture's
+                             // line drawing of the mesh, hidden edges included)
     Color wireframe_color{1.0, 1.0, 1.0};  // "wireframe_color"
 
     // Part 2.

@@ -46,10 +46,16 @@ Mesh make_solid(Base base) {
 }
 
 template <core::OpenMeshMesh Mesh = core::TriMesh>
-Mesh tetrahedron() { return make_solid<Mesh>(Base::tetrahedron); }
+Mesh tetrahedron() {
+    return make_solid<Mesh>(Base::tetrahedron);
+}
 template <core::OpenMeshMesh Mesh = core::TriMesh>
-Mesh octahedron() { return make_solid<Mesh>(Base::octahedron); }
+Mesh octahedron() {
+    return make_solid<Mesh>(Base::octahedron);
+}
 template <core::OpenMeshMesh Mesh = core::TriMesh>
-Mesh icosahedron() { return make_solid<Mesh>(Base::icosahedron); }
+Mesh icosahedron() {
+    return make_solid<Mesh>(Base::icosahedron);
+}
 
 }  // namespace subdivkit::shapes

@@ -50,7 +50,8 @@ void check(const DirectOptions& opts) {
         core::fail<core::InvalidInput>("direct_sphere: level ", opts.level, " is negative");
     if (opts.level > max_direct_level(opts.base))
         core::fail<core::InvalidInput>("direct_sphere: level ", opts.level, " from the ",
-                                       shapes::to_string(opts.base), " has more vertices than "
+                                       shapes::to_string(opts.base),
+                                       " has more vertices than "
                                        "uint32 indices address (deepest: ",
                                        max_direct_level(opts.base), ")");
 }
@@ -95,7 +96,8 @@ void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
     __m128d c[3], d[3];
     for (int k = 0; k < 3; ++k) {
         c[k] = _mm_set1_pd(project.sphere.center[k]);
-        const __m128d mid = _mm_mul_pd(_mm_add_pd(_mm_set_pd(a1[k], a0[k]), _mm_set_pd(b1[k], b0[k])), half);
+        const __m128d mid =
+            _mm_mul_pd(_mm_add_pd(_mm_set_pd(a1[k], a0[k]), _mm_set_pd(b1[k], b0[k])), half);
         d[k] = _mm_sub_pd(mid, c[k]);
     }
     __m128d sq = _mm_mul_pd(d[0], d[0]);
@@ -270,7 +272,9 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
             std::memcpy(r, rec + 6 * f, sizeof r);
             std::uint32_t m[3], first[3], second[3], even[3];
             for (int k = 0; k < 3; ++k) {
-                const auto side = subdiv::split_numbering::side(nv, ne, static_cast<std::uint32_t>(f), k, r[3 + k]);
+                const auto side = subdiv::split_numbering::side(nv, ne,
+                                                                static_cast<std::uint32_t>(f), k,
+                                                                r[3 + k]);
                 m[k] = side.m;
                 first[k] = side.first;
                 second[k] = side.second;
@@ -285,11 +289,12 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
             }
             // Corner k: (v_k, m_k, m_k+2) with halfedges first_k, even_k, second_k+2; the
             // centre: (m_0, m_1, m_2) with the inner edges' odd halfedges.
-            const std::uint32_t children[24] = {
-                r[0], m[0], m[2], first[0], even[0], second[2],
-                r[1], m[1], m[0], first[1], even[1], second[0],
-                r[2], m[2], m[1], first[2], even[2], second[1],
-                m[0], m[1], m[2], even[1] + 1, even[2] + 1, even[0] + 1};
+            const std::uint32_t children[24] = {r[0],    m[0],        m[2],        first[0],
+                                                even[0], second[2],   r[1],        m[1],
+                                                m[0],    first[1],    even[1],     second[0],
+                                                r[2],    m[2],        m[1],        first[2],
+                                                even[2], second[1],   m[0],        m[1],
+                                                m[2],    even[1] + 1, even[2] + 1, even[0] + 1};
             std::memcpy(next + 24 * f, children, sizeof children);
         }
         rec = next;
@@ -313,8 +318,8 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
         const std::uint32_t chunk = opts.progress ? std::max(1u << 16, nf / 64) : nf;
         for (std::uint32_t b = begin; b < end;) {
             const std::uint32_t e = end - b > chunk ? b + chunk : end;
-            last_level(records + 6 * std::size_t(b - begin), b, e, nv, pos.data(), project,
-                       out_pos, out_nrm, idx);
+            last_level(records + 6 * std::size_t(b - begin), b, e, nv, pos.data(), project, out_pos,
+                       out_nrm, idx);
             progress.advance(4 * std::uint64_t(e - b));
             b = e;
         }

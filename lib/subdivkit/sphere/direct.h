@@ -12,12 +12,12 @@ namespace subdivkit::sphere {
 /// What `direct_sphere` builds. Only the midpoint 1→4 scheme has a direct path.
 struct DirectOptions {
     shapes::Base base = shapes::Base::tetrahedron;
-    int level = 5;                     ///< times the 1→4 split is applied
-    core::Sphere sphere{};             ///< base vertices are centre + radius·(unit vertex)
-    bool normals = true;               ///< analytic (true sphere) normals; none when false
-    int threads = 1;                   ///< 1 or 2 (more are treated as 2; levels under 2¹⁹
-                                       ///< output faces use 1); output is the same
-    core::ProgressFn progress{};       ///< optional: "faces made", every level's output faces
+    int level = 5;                ///< times the 1→4 split is applied
+    core::Sphere sphere{};        ///< base vertices are centre + radius·(unit vertex)
+    bool normals = true;          ///< analytic (true sphere) normals; none when false
+    int threads = 1;              ///< 1 or 2 (more are treated as 2; levels under 2¹⁹
+                                  ///< output faces use 1); output is the same
+    core::ProgressFn progress{};  ///< optional: "faces made", every level's output faces
 };
 
 /// Element counts and bytes of a direct sphere, from the closed-form counts.

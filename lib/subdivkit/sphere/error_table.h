@@ -53,6 +53,6 @@ struct Choice {
 ///        when no allowed combination up to `max_level` meets it (the message names the best
 ///        error reachable).
 Choice choose_refinement(const ErrorTarget& target, const std::vector<shapes::Base>& bases,
-                           const std::vector<subdiv::Scheme>& schemes, int max_level);
+                         const std::vector<subdiv::Scheme>& schemes, int max_level);
 
 }  // namespace subdivkit::sphere

@@ -73,7 +73,8 @@ Plan plan(const Request& r) {
         core::fail<core::InvalidInput>("sphere: radius ", r.radius, " is not a positive number");
     if (r.level && *r.level < 0)
         core::fail<core::InvalidInput>("sphere: level ", *r.level, " is negative");
-    if (r.threads < 1) core::fail<core::InvalidInput>("sphere: threads ", r.threads, " is not >= 1");
+    if (r.threads < 1)
+        core::fail<core::InvalidInput>("sphere: threads ", r.threads, " is not >= 1");
 
     Plan p;
     p.normals = r.normals;
@@ -81,8 +82,9 @@ Plan plan(const Request& r) {
     p.threads = r.threads;
     if (r.max_error || r.max_normal_angle || r.pixels) {
         if (r.level)
-            core::fail<core::InvalidInput>("sphere: a level cannot be combined with an error "
-                                           "target (max error, max normal angle, pixels choose it)");
+            core::fail<core::InvalidInput>(
+                "sphere: a level cannot be combined with an error "
+                "target (max error, max normal angle, pixels choose it)");
         ErrorTarget target;
         if (r.max_error) {
             if (!(*r.max_error > 0.0) || !std::isfinite(*r.max_error))
@@ -108,7 +110,7 @@ Plan plan(const Request& r) {
         p.level = r.level.value_or(kDefaultLevel);
     }
     p.path = direct_path_applies(p.scheme, p.normals, r.force_generic) ? Path::direct
-                                                                        : Path::generic;
+                                                                       : Path::generic;
     p.counts = level_counts(p.scheme, p.base, p.level);
     p.buffer_vertices = p.normals == Normals::flat ? 3 * p.counts.faces : p.counts.vertices;
 
@@ -122,7 +124,8 @@ Plan plan(const Request& r) {
     if (p.path == Path::direct) {
         const auto opts = direct_options(p);
         if (p.level > max_direct_level(p.base))
-            core::fail<core::InvalidInput>("sphere: ", describe(), " has more vertices than glTF's "
+            core::fail<core::InvalidInput>("sphere: ", describe(),
+                                           " has more vertices than glTF's "
                                            "uint32 indices can address (deepest: level ",
                                            max_direct_level(p.base), ")");
         p.peak_bytes = direct_size(opts).peak_bytes;

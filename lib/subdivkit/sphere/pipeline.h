@@ -58,8 +58,8 @@ struct Request {
     std::optional<double> max_normal_angle{};  ///< facet angle, degrees
     std::optional<double> pixels{};            ///< sphere diameter on screen: under half a pixel
     Normals normals = Normals::analytic;
-    double radius = 1.0;  ///< about the origin
-    int threads = 1;      ///< direct path only (1 or 2 used); the output is the same
+    double radius = 1.0;         ///< about the origin
+    int threads = 1;             ///< direct path only (1 or 2 used); the output is the same
     bool force_generic = false;  ///< build through the OpenMesh operators even where the
                                  ///< direct path applies (always when the caller needs a mesh)
 };
@@ -76,8 +76,8 @@ struct Plan {
     double radius = 1.0;
     int threads = 1;
     Path path = Path::generic;
-    std::optional<Choice> target{};  ///< set when an error target chose base, scheme and level
-    subdiv::Counts counts{};         ///< of the refined mesh
+    std::optional<Choice> target{};     ///< set when an error target chose base, scheme and level
+    subdiv::Counts counts{};            ///< of the refined mesh
     std::uint64_t buffer_vertices = 0;  ///< 3F with flat normals, else V
     std::uint64_t peak_bytes = 0;       ///< estimated, checked against the memory available
 

@@ -37,7 +37,8 @@ void require_indices(const Geometry& g, const char* who) {
     for (std::size_t f = 0; f < g.faces.size(); ++f)
         for (int i : g.faces[f])
             if (i < 0 || i >= n)
-                core::fail<core::InvalidInput>(who, ": face ", f, " refers to vertex ", i, " of ", n);
+                core::fail<core::InvalidInput>(who, ": face ", f, " refers to vertex ", i, " of ",
+                                               n);
 }
 
 }  // namespace
@@ -90,7 +91,8 @@ TopologyCheck check_topology(const Geometry& g) {
                 link[fill[static_cast<std::size_t>(t[k])]++] = {t[(k + 1) % 3], t[(k + 2) % 3]};
     }
     auto bucket = [&](std::size_t v) {
-        return std::span<const std::pair<int, int>>(link.data() + start[v], start[v + 1] - start[v]);
+        return std::span<const std::pair<int, int>>(link.data() + start[v],
+                                                    start[v + 1] - start[v]);
     };
 
     bool oriented = true, manifold = true;
@@ -129,7 +131,8 @@ TopologyCheck check_topology(const Geometry& g) {
         std::size_t steps = 0;
         int at = fan[0].second;
         while (steps < fan.size()) {
-            auto it = std::find_if(fan.begin(), fan.end(), [at](const auto& e) { return e.first == at; });
+            auto it = std::find_if(fan.begin(), fan.end(),
+                                   [at](const auto& e) { return e.first == at; });
             if (it == fan.end()) break;
             at = it->second;
             ++steps;
@@ -194,7 +197,8 @@ double max_relative_radial_error(std::span<const Vec3> points, const core::Spher
     for (const auto& p : points) {
         long double s = 0;
         for (int k = 0; k < 3; ++k) {
-            const long double d = static_cast<long double>(p[k]) - static_cast<long double>(sphere.center[k]);
+            const long double d = static_cast<long double>(p[k]) -
+                                  static_cast<long double>(sphere.center[k]);
             s += d * d;
         }
         worst = std::max(worst, std::fabs(std::sqrt(s) - r));

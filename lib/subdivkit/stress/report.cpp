@@ -69,13 +69,33 @@ std::string to_table(const StressReport& r, bool levels) {
 }
 
 std::vector<std::string> csv_columns() {
-    return {"scheme",      "base",          "precision",        "radius",
-            "centre_x",    "centre_y",      "centre_z",         "rotation",
-            "level",       "vertices",      "faces",            "radial_eps",
-            "radial_limit_eps", "degenerate", "inverted",       "min_angle_deg",
-            "closed_manifold", "oriented",  "euler",            "self_intersections",
-            "divergence_eps", "old_vertices_kept", "deterministic", "hash",
-            "stable",      "deepest_stable", "failure"};
+    return {"scheme",
+            "base",
+            "precision",
+            "radius",
+            "centre_x",
+            "centre_y",
+            "centre_z",
+            "rotation",
+            "level",
+            "vertices",
+            "faces",
+            "radial_eps",
+            "radial_limit_eps",
+            "degenerate",
+            "inverted",
+            "min_angle_deg",
+            "closed_manifold",
+            "oriented",
+            "euler",
+            "self_intersections",
+            "divergence_eps",
+            "old_vertices_kept",
+            "deterministic",
+            "hash",
+            "stable",
+            "deepest_stable",
+            "failure"};
 }
 
 std::string csv_row(const ConfigResult& c, const LevelResult& l) {
@@ -90,9 +110,9 @@ std::string csv_row(const ConfigResult& c, const LevelResult& l) {
         subdiv::to_string(c.scheme), shapes::to_string(c.base), to_string(c.precision),
         c.placement.radius, c.placement.centre[0], c.placement.centre[1], c.placement.centre[2],
         c.placement.rotation, l.level, l.vertices, l.faces, l.radial_eps, l.radial_limit_eps,
-        l.degenerate, l.inverted, l.min_angle_deg, int{l.closed_manifold}, int{l.oriented},
-        l.euler, l.self_intersections, l.divergence_eps, int{l.old_vertices_kept},
-        int{l.deterministic}, l.hash, int{l.failure.empty()}, c.deepest_stable, quote(l.failure));
+        l.degenerate, l.inverted, l.min_angle_deg, int{l.closed_manifold}, int{l.oriented}, l.euler,
+        l.self_intersections, l.divergence_eps, int{l.old_vertices_kept}, int{l.deterministic},
+        l.hash, int{l.failure.empty()}, c.deepest_stable, quote(l.failure));
 }
 
 std::string to_csv(const StressReport& r) {
@@ -141,11 +161,10 @@ std::string to_json(const StressReport& r) {
                         {"closed_manifold", l.closed_manifold},
                         {"oriented", l.oriented},
                         {"euler", l.euler},
-                        {"self_intersections", l.self_intersections < 0
-                                                   ? json(nullptr)
-                                                   : json(l.self_intersections)},
-                        {"divergence_eps", l.divergence_eps < 0 ? json(nullptr)
-                                                                : json(l.divergence_eps)},
+                        {"self_intersections",
+                         l.self_intersections < 0 ? json(nullptr) : json(l.self_intersections)},
+                        {"divergence_eps",
+                         l.divergence_eps < 0 ? json(nullptr) : json(l.divergence_eps)},
                         {"old_vertices_kept", l.old_vertices_kept},
                         {"deterministic", l.deterministic},
                         {"hash", fmt::format("{:016x}", l.hash)},
@@ -153,17 +172,17 @@ std::string to_json(const StressReport& r) {
                         {"failure", l.failure}};
             levels.push_back(std::move(row));
         }
-        configs.push_back({{"scheme", std::string(subdiv::to_string(c.scheme))},
-                           {"base", std::string(shapes::to_string(c.base))},
-                           {"precision", std::string(to_string(c.precision))},
-                           {"placement",
-                            {{"radius", c.placement.radius},
-                             {"centre", {c.placement.centre[0], c.placement.centre[1],
-                                         c.placement.centre[2]}},
-                             {"rotation", c.placement.rotation}}},
-                           {"deepest_stable", c.deepest_stable},
-                           {"next_failure", c.next_failure},
-                           {"levels", std::move(levels)}});
+        configs.push_back(
+            {{"scheme", std::string(subdiv::to_string(c.scheme))},
+             {"base", std::string(shapes::to_string(c.base))},
+             {"precision", std::string(to_string(c.precision))},
+             {"placement",
+              {{"radius", c.placement.radius},
+               {"centre", {c.placement.centre[0], c.placement.centre[1], c.placement.centre[2]}},
+               {"rotation", c.placement.rotation}}},
+             {"deepest_stable", c.deepest_stable},
+             {"next_failure", c.next_failure},
+             {"levels", std::move(levels)}});
     }
     doc["configs"] = std::move(configs);
     doc["levels_checked"] = r.levels_checked;

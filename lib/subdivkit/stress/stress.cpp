@@ -130,8 +130,8 @@ LevelResult measure(const Mesh& mesh, int level, Precision precision, const Plac
     const double eps = eps_of(precision);
     const core::Sphere sphere{pl.centre, pl.radius};
     r.radial_eps = max_relative_radial_error(g.points, sphere) / eps;
-    const double cmax = std::max({std::abs(pl.centre[0]), std::abs(pl.centre[1]),
-                                  std::abs(pl.centre[2])});
+    const double cmax =
+        std::max({std::abs(pl.centre[0]), std::abs(pl.centre[1]), std::abs(pl.centre[2])});
     r.radial_limit_eps = opts.radial_tolerance * (1.0 + cmax / pl.radius);
     const auto classes = classify_faces(g, pl.centre);
     r.degenerate = classes.degenerate;
@@ -161,7 +161,8 @@ LevelResult measure(const Mesh& mesh, int level, Precision precision, const Plac
 double divergence(const Geometry& single, const Geometry& dbl, double radius) {
     double worst = 0;
     const std::size_t n = std::min(single.points.size(), dbl.points.size());
-    for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, (single.points[i] - dbl.points[i]).norm());
+    for (std::size_t i = 0; i < n; ++i)
+        worst = std::max(worst, (single.points[i] - dbl.points[i]).norm());
     return worst / radius / double{std::numeric_limits<float>::epsilon()};
 }
 
@@ -206,7 +207,8 @@ struct Track {
 void run_job(const Job& job, const StressOptions& opts, std::uint64_t max_memory,
              bool measure_levels, std::vector<ConfigResult>& results) {
     const JobPlan jp = plan(job, opts, max_memory);
-    const subdiv::SphereProjection project(core::Sphere{job.placement.centre, job.placement.radius});
+    const subdiv::SphereProjection project(core::Sphere{job.placement.centre,
+                                                        job.placement.radius});
     std::optional<Track<core::TriMeshF>> single;
     std::optional<Track<core::TriMesh>> dbl;
     std::size_t single_slot = 0, double_slot = 0;
@@ -294,8 +296,8 @@ void run_job(const Job& job, const StressOptions& opts, std::uint64_t max_memory
 void compare_hashes(ConfigResult& first, const ConfigResult& second, const std::string& how) {
     auto& levels = first.levels;
     for (std::size_t l = 0; l < levels.size(); ++l) {
-        levels[l].deterministic =
-            l < second.levels.size() && second.levels[l].hash == levels[l].hash;
+        levels[l].deterministic = l < second.levels.size() &&
+                                  second.levels[l].hash == levels[l].hash;
         if (!levels[l].deterministic)
             join(levels[l].failure,
                  "not deterministic: the second run (" + how + ") gave other bytes");
@@ -316,8 +318,8 @@ std::vector<Job> jobs_of(const StressOptions& opts) {
 std::string key_of(const Job& j) {
     const auto& p = j.placement;
     return fmt::format("{}/{}/r={}/c={}:{}:{}/rot={}", subdiv::to_string(j.scheme),
-                       shapes::to_string(j.base), p.radius, p.centre[0], p.centre[1],
-                       p.centre[2], p.rotation);
+                       shapes::to_string(j.base), p.radius, p.centre[0], p.centre[1], p.centre[2],
+                       p.rotation);
 }
 
 void summarize(ConfigResult& cr) {
@@ -342,11 +344,13 @@ void for_each_job(std::size_t n, int threads, F&& body) {
 void validate(const StressOptions& o) {
     if (o.schemes.empty() || o.bases.empty() || o.precisions.empty() || o.radii.empty() ||
         o.centres.empty())
-        core::fail<core::InvalidInput>("stress: every list (schemes, bases, precisions, radii, "
-                                       "centres) needs at least one entry");
+        core::fail<core::InvalidInput>(
+            "stress: every list (schemes, bases, precisions, radii, "
+            "centres) needs at least one entry");
     for (double r : o.radii)
         if (!(r > 0.0) || !std::isfinite(r))
-            core::fail<core::InvalidInput>("stress: radius ", r, " is not a positive finite number");
+            core::fail<core::InvalidInput>("stress: radius ", r,
+                                           " is not a positive finite number");
     for (const auto& c : o.centres)
         if (!std::isfinite(c[0]) || !std::isfinite(c[1]) || !std::isfinite(c[2]))
             core::fail<core::InvalidInput>("stress: centre (", c, ") is not finite");
@@ -440,8 +444,7 @@ StressReport run_stress(const StressOptions& opts) {
         report.levels_checked += report.configs[i].levels.size();
         summarize(report.configs[i]);
     }
-    report.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return report;
 }
 
@@ -454,8 +457,8 @@ sweep::Plan sweep_plan(const StressOptions& opts) {
     for (const auto& j : *jobs) plan.keys.push_back(key_of(j));
     plan.run = [jobs, opts](std::size_t i) {
         if (i >= jobs->size())
-            core::fail<core::InvalidInput>("stress sweep: configuration ", i, " of ",
-                                           jobs->size(), " does not exist");
+            core::fail<core::InvalidInput>("stress sweep: configuration ", i, " of ", jobs->size(),
+                                           " does not exist");
         const Job& job = (*jobs)[i];
         const std::size_t np = opts.precisions.size();
         std::vector<ConfigResult> first(np), again(np);

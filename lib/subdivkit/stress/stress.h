@@ -39,8 +39,8 @@ struct StressOptions {
     std::vector<Precision> precisions{Precision::single, Precision::double_};
     std::vector<double> radii{1e-6, 1.0, 1e6};
     std::vector<OpenMesh::Vec3d> centres{{0.0, 0.0, 0.0}, {1e6, 1e6, 1e6}};
-    int rotations = 1;              ///< random rotations per (radius, centre), besides none
-    std::uint64_t seed = 20240613;  ///< for the rotations (a fixed, portable generator)
+    int rotations = 1;                    ///< random rotations per (radius, centre), besides none
+    std::uint64_t seed = 20240613;        ///< for the rotations (a fixed, portable generator)
     std::uint64_t max_faces = 4'194'304;  ///< no level beyond this many faces
     /// Bytes one configuration may hold (its float and double meshes and the checks' arrays);
     /// 0 = a share of the memory available when the run starts.
@@ -84,8 +84,8 @@ struct ConfigResult {
     Precision precision{};
     Placement placement;
     std::vector<LevelResult> levels;
-    int deepest_stable = -1;  ///< last level L with every level 0..L stable; −1 when none
-    std::string next_failure; ///< why level deepest_stable + 1 is not stable (or not run)
+    int deepest_stable = -1;   ///< last level L with every level 0..L stable; −1 when none
+    std::string next_failure;  ///< why level deepest_stable + 1 is not stable (or not run)
 };
 
 struct StressReport {

@@ -38,7 +38,7 @@ inline std::uint64_t edge_key(int a, int b) {
 struct AdaptiveTri {
     std::array<int, 3> v;
     int level = 0;
-    bool leaf = true;     // not split (yet)
+    bool leaf = true;      // not split (yet)
     bool offered = false;  // already shown to the selector
 };
 
@@ -117,8 +117,8 @@ public:
         for (const auto& t : input.triangles) {
             for (int v : t)
                 if (v < 0 || v >= n)
-                    core::fail<core::InvalidInput>(who, ": triangle corner ", v, " is not one of the ", n,
-                                                   " points");
+                    core::fail<core::InvalidInput>(who, ": triangle corner ", v,
+                                                   " is not one of the ", n, " points");
             tris_.push_back({t});
         }
         start();
@@ -151,9 +151,8 @@ private:
                 AdaptiveTri& tri = tris_[t];
                 if (!tri.leaf || tri.offered || tri.level > level) continue;
                 tri.offered = true;
-                const CandidateFace face{{points_.p[tri.v[0]], points_.p[tri.v[1]],
-                                          points_.p[tri.v[2]]},
-                                         tri.level};
+                const CandidateFace face{
+                    {points_.p[tri.v[0]], points_.p[tri.v[1]], points_.p[tri.v[2]]}, tri.level};
                 if (!select_(face)) continue;
                 ++stats_.selected;
                 split(t);
@@ -173,8 +172,9 @@ private:
                 const auto it = mid_.find(edge_key(tri.v[k], tri.v[(k + 1) % 3]));
                 if (it == mid_.end()) continue;
                 if (split_edge >= 0)
-                    core::fail<core::TopologyError>(who_, ": internal error: a face kept two "
-                                                          "split edges after the closure");
+                    core::fail<core::TopologyError>(who_,
+                                                    ": internal error: a face kept two "
+                                                    "split edges after the closure");
                 split_edge = k, m = it->second;
             }
             if (split_edge < 0) {
@@ -199,15 +199,13 @@ private:
     // Records leaf t on its three edges (at most two leaves per edge: the mesh is manifold).
     void attach(int t) {
         for (int k = 0; k < 3; ++k) {
-            auto& slot = on_edge_.try_emplace(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]),
-                                              std::array<int, 2>{-1, -1})
+            auto& slot = on_edge_
+                             .try_emplace(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]),
+                                          std::array<int, 2>{-1, -1})
                              .first->second;
-            if (slot[0] < 0)
-                slot[0] = t;
-            else if (slot[1] < 0)
-                slot[1] = t;
-            else
-                core::fail<core::TopologyError>(who_, ": an edge has more than two faces");
+            if (slot[0] < 0) slot[0] = t;
+            else if (slot[1] < 0) slot[1] = t;
+            else core::fail<core::TopologyError>(who_, ": an edge has more than two faces");
         }
     }
 
@@ -280,7 +278,8 @@ private:
                 const auto it = mid_.find(edge_key(a, b));
                 if (it == mid_.end()) continue;
                 ++split_edges;
-                if (mid_.contains(edge_key(a, it->second)) || mid_.contains(edge_key(it->second, b)))
+                if (mid_.contains(edge_key(a, it->second)) ||
+                    mid_.contains(edge_key(it->second, b)))
                     twice = true;
             }
             if (split_edges >= 2 || twice) {
@@ -296,8 +295,8 @@ private:
     const AdaptiveOptions& opts_;
     const char* who_;
     AdaptivePoints<Mesh> points_;
-    std::vector<std::array<int, 2>> parent_;  // per vertex: the edge it splits, or {−1, −1}
-    std::vector<AdaptiveTri> tris_;           // every face made; leaves are the current mesh
+    std::vector<std::array<int, 2>> parent_;      // per vertex: the edge it splits, or {−1, −1}
+    std::vector<AdaptiveTri> tris_;               // every face made; leaves are the current mesh
     std::unordered_map<std::uint64_t, int> mid_;  // edge → its new vertex
     std::unordered_map<std::uint64_t, std::array<int, 2>> on_edge_;  // edge → leaves on it
     std::vector<int> work_;

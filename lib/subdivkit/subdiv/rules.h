@@ -61,7 +61,8 @@ struct Incenter {
         return a + (lb * ab + lc * ac) / perimeter;
     }
     /// (|BC|, |CA|, |AB|) / perimeter; same error as operator().
-    std::array<double, 3> weights(const core::Vec3& a, const core::Vec3& b, const core::Vec3& c) const {
+    std::array<double, 3> weights(const core::Vec3& a, const core::Vec3& b,
+                                  const core::Vec3& c) const {
         const double la = (c - b).norm(), lb = (c - a).norm(), lc = (b - a).norm();
         const double perimeter = la + lb + lc;
         if (!(perimeter > 0.0))

@@ -6,12 +6,12 @@
 
 namespace subdivkit::subdiv {
 
-#define SUBDIVKIT_SPLIT_INSTANTIATE(Mesh, Proj)                                              \
-    template void split_1to4<Mesh, EdgeMidpoint, Proj>(Mesh&, const EdgeMidpoint&,          \
-                                                       const Proj&, const SplitOptions&);   \
-    template void split_1to3<Mesh, Centroid, Proj>(Mesh&, const Centroid&, const Proj&,     \
-                                                   const SplitOptions&);                    \
-    template void split_1to3<Mesh, Incenter, Proj>(Mesh&, const Incenter&, const Proj&,     \
+#define SUBDIVKIT_SPLIT_INSTANTIATE(Mesh, Proj)                                                 \
+    template void split_1to4<Mesh, EdgeMidpoint, Proj>(Mesh&, const EdgeMidpoint&, const Proj&, \
+                                                       const SplitOptions&);                    \
+    template void split_1to3<Mesh, Centroid, Proj>(Mesh&, const Centroid&, const Proj&,         \
+                                                   const SplitOptions&);                        \
+    template void split_1to3<Mesh, Incenter, Proj>(Mesh&, const Incenter&, const Proj&,         \
                                                    const SplitOptions&);
 SUBDIVKIT_SPLIT_INSTANTIATE(core::TriMesh, NoProjection)
 SUBDIVKIT_SPLIT_INSTANTIATE(core::TriMesh, SphereProjection)

@@ -123,14 +123,13 @@ std::uint64_t estimated_mesh_bytes(const Counts& counts, std::size_t point_bytes
 
 namespace subdivkit::subdiv {
 
-#define SUBDIVKIT_SPLIT_EXTERN(Mesh, Proj)                                                  \
-    extern template void split_1to4<Mesh, EdgeMidpoint, Proj>(Mesh&, const EdgeMidpoint&,  \
-                                                              const Proj&,                 \
-                                                              const SplitOptions&);        \
-    extern template void split_1to3<Mesh, Centroid, Proj>(Mesh&, const Centroid&,          \
-                                                          const Proj&, const SplitOptions&); \
-    extern template void split_1to3<Mesh, Incenter, Proj>(Mesh&, const Incenter&,          \
-                                                          const Proj&, const SplitOptions&);
+#define SUBDIVKIT_SPLIT_EXTERN(Mesh, Proj)                                                       \
+    extern template void split_1to4<Mesh, EdgeMidpoint, Proj>(Mesh&, const EdgeMidpoint&,        \
+                                                              const Proj&, const SplitOptions&); \
+    extern template void split_1to3<Mesh, Centroid, Proj>(Mesh&, const Centroid&, const Proj&,   \
+                                                          const SplitOptions&);                  \
+    extern template void split_1to3<Mesh, Incenter, Proj>(Mesh&, const Incenter&, const Proj&,   \
+                                                          const SplitOptions&);
 SUBDIVKIT_SPLIT_EXTERN(core::TriMesh, NoProjection)
 SUBDIVKIT_SPLIT_EXTERN(core::TriMesh, SphereProjection)
 SUBDIVKIT_SPLIT_EXTERN(core::TriMeshF, NoProjection)

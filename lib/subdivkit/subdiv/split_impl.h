@@ -40,8 +40,8 @@
 namespace subdivkit::subdiv::detail {
 
 /// Throws unless counts of the refined mesh fit OpenMesh's int handles.
-inline void require_int_handles(const char* who, std::uint64_t n_vertices,
-                                std::uint64_t n_edges, std::uint64_t n_faces) {
+inline void require_int_handles(const char* who, std::uint64_t n_vertices, std::uint64_t n_edges,
+                                std::uint64_t n_faces) {
     constexpr std::uint64_t max = INT_MAX;
     if (n_vertices > max || 2 * n_edges > max || n_faces > max)
         core::fail<core::InvalidInput>(who, ": the refined mesh (", n_vertices, " vertices, ",
@@ -70,8 +70,8 @@ inline void put_halfedge(Mesh& mesh, int h, int face, int to, int next, int prev
 /// face's three halfedges and every channel's value per halfedge.
 template <class Mesh>
 struct CornerSnapshot {
-    std::vector<int> face_h;                  // h_0 h_1 h_2 of each face
-    std::vector<std::vector<float>> values;   // per channel, per old halfedge
+    std::vector<int> face_h;                 // h_0 h_1 h_2 of each face
+    std::vector<std::vector<float>> values;  // per channel, per old halfedge
 
     CornerSnapshot(const Mesh& mesh, const core::CornerAttributes& corners) {
         using HH = typename Mesh::HalfedgeHandle;
@@ -93,8 +93,8 @@ struct CornerSnapshot {
 /// has c_k (old halfedge h_{k−1}'s value); midpoint m_k gets (c_k + c_{k+1}) / 2 in both the
 /// corner triangles and the centre, so each old face interpolates its own values.
 template <class Mesh>
-void carry_corners_1to4(Mesh& mesh, const core::CornerAttributes& corners, const CornerSnapshot<Mesh>& old,
-                        int ne) {
+void carry_corners_1to4(Mesh& mesh, const core::CornerAttributes& corners,
+                        const CornerSnapshot<Mesh>& old, int ne) {
     const int nf = static_cast<int>(old.face_h.size() / 3);
     std::size_t channel = 0;
     for (const auto& a : corners)
@@ -227,7 +227,8 @@ void split_1to4_with_boundary(Mesh& mesh, const Rule& rule, const Project& proje
         }
         const FH centre(4 * f + 3);
         const HH c01(split_numbering::inner_even(ne, f, 1) + 1),
-            c12(split_numbering::inner_even(ne, f, 2) + 1), c20(split_numbering::inner_even(ne, f, 0) + 1);
+            c12(split_numbering::inner_even(ne, f, 2) + 1),
+            c20(split_numbering::inner_even(ne, f, 0) + 1);
         mesh.set_next_halfedge_handle(c01, c12);
         mesh.set_next_halfedge_handle(c12, c20);
         mesh.set_next_halfedge_handle(c20, c01);
@@ -280,8 +281,7 @@ void split_1to4_closed(Mesh& mesh, const Rule& rule, const Project& project, con
     // second(h): m -> b, the halfedges of the split halves 2e and 2e + 1.
     for (int v = 0; v < nv; ++v) {
         const HH h = mesh.halfedge_handle(VH(v));
-        if (h.is_valid())
-            mesh.set_halfedge_handle(VH(v), HH(split_numbering::first_half(h.idx())));
+        if (h.is_valid()) mesh.set_halfedge_handle(VH(v), HH(split_numbering::first_half(h.idx())));
     }
     for (int e = 0; e < ne; ++e) mesh.set_halfedge_handle(VH(nv + e), HH(4 * e + 2));
 
@@ -327,12 +327,9 @@ void split_1to4(Mesh& mesh, const Rule& rule, const Project& project, const Spli
     // A triangle mesh without boundary has 3F = 2E (every halfedge in exactly one face).
     std::optional<detail::CornerSnapshot<Mesh>> corners;
     if (opts.corners && !opts.corners->empty()) corners.emplace(mesh, *opts.corners);
-    if (3 * nf == 2 * ne)
-        detail::split_1to4_closed(mesh, rule, project, who);
-    else
-        detail::split_1to4_with_boundary(mesh, rule, project, who);
-    if (corners)
-        detail::carry_corners_1to4(mesh, *opts.corners, *corners, static_cast<int>(ne));
+    if (3 * nf == 2 * ne) detail::split_1to4_closed(mesh, rule, project, who);
+    else detail::split_1to4_with_boundary(mesh, rule, project, who);
+    if (corners) detail::carry_corners_1to4(mesh, *opts.corners, *corners, static_cast<int>(ne));
 }
 
 template <core::OpenMeshMesh Mesh, FaceRule Rule, Projector Project>
@@ -351,7 +348,8 @@ void split_1to3(Mesh& mesh, const Rule& rule, const Project& project, const Spli
     const bool carry = opts.corners && !opts.corners->empty();
     if constexpr (!WeightedFaceRule<Rule>) {
         if (carry)
-            core::fail<core::InvalidInput>(who, ": this rule gives no weights, so it cannot carry corner attributes");
+            core::fail<core::InvalidInput>(
+                who, ": this rule gives no weights, so it cannot carry corner attributes");
     }
 
     // New points first: a rule or projector that throws leaves the mesh as it was.
@@ -397,8 +395,10 @@ void split_1to3(Mesh& mesh, const Rule& rule, const Project& project, const Spli
                     for (auto ph : a.channels) {
                         std::vector<float>& vals = mesh.property(ph).data_vector();
                         float cv[3];
-                        for (int k = 0; k < 3; ++k) cv[k] = vals[static_cast<std::size_t>(h[(k + 2) % 3])];
-                        const auto centre = static_cast<float>(w[0] * cv[0] + w[1] * cv[1] + w[2] * cv[2]);
+                        for (int k = 0; k < 3; ++k)
+                            cv[k] = vals[static_cast<std::size_t>(h[(k + 2) % 3])];
+                        const auto centre = static_cast<float>(w[0] * cv[0] + w[1] * cv[1] +
+                                                               w[2] * cv[2]);
                         for (int k = 0; k < 3; ++k) {
                             vals[static_cast<std::size_t>(2 * (spoke + k))] = centre;
                             vals[static_cast<std::size_t>(2 * (spoke + k) + 1)] = cv[k];

@@ -44,7 +44,8 @@ concept FlippableMesh = core::OpenMeshMesh<Mesh> && requires(Mesh& m, typename M
 ///        faces that share more than one edge (the flip would make a double edge); the mesh is
 ///        then left unchanged.
 template <FlippableMesh Mesh, Projector Project = NoProjection>
-void sqrt3_refine(Mesh& mesh, const Project& project = {}, const core::CornerAttributes* corners = nullptr) {
+void sqrt3_refine(Mesh& mesh, const Project& project = {},
+                  const core::CornerAttributes* corners = nullptr) {
     constexpr const char* who = "sqrt3_refine";
     core::require_triangle_manifold(mesh, who);
     for (auto f : mesh.faces()) {
@@ -68,7 +69,8 @@ void sqrt3_refine(Mesh& mesh, const Project& project = {}, const core::CornerAtt
         const HH hp = mesh.prev_halfedge_handle(h), op = mesh.prev_halfedge_handle(o);
         for (const auto& a : *corners)
             for (auto ph : a.channels)
-                if (mesh.property(ph, h) != mesh.property(ph, op) || mesh.property(ph, o) != mesh.property(ph, hp))
+                if (mesh.property(ph, h) != mesh.property(ph, op) ||
+                    mesh.property(ph, o) != mesh.property(ph, hp))
                     seam[static_cast<std::size_t>(e)] = 1;
     }
     split_1to3(mesh, Centroid{}, project, {.validate = false, .name = who, .corners = corners});

@@ -21,12 +21,13 @@ namespace subdivkit::subdiv {
 ///        the kernels' errors.
 template <core::OpenMeshMesh Mesh, Projector Project = NoProjection>
 void subdivide(Mesh& mesh, Scheme scheme, int levels, const Project& project = {},
-               const core::ProgressFn& progress = {}, const core::CornerAttributes* corners = nullptr) {
+               const core::ProgressFn& progress = {},
+               const core::CornerAttributes* corners = nullptr) {
     if (levels < 0)
         core::fail<core::InvalidInput>("subdivide: level count ", levels, " is negative");
     core::require_triangle_manifold(mesh, "subdivide");
-    const Counts c = refined_counts(
-        scheme, {mesh.n_vertices(), mesh.n_edges(), mesh.n_faces()}, levels);
+    const Counts c = refined_counts(scheme, {mesh.n_vertices(), mesh.n_edges(), mesh.n_faces()},
+                                    levels);
     detail::require_int_handles("subdivide", c.vertices, c.edges, c.faces);
     if (levels == 0 || mesh.n_faces() == 0) return;
 

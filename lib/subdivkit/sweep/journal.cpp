@@ -83,7 +83,10 @@ Journal::Journal(const Plan& plan, fs::path path, bool resume)
     std::string current;  // the block being read
     Tail expect;
     std::string_view current_key;
-    auto close_block = [&] { current.clear(); current_key = {}; };
+    auto close_block = [&] {
+        current.clear();
+        current_key = {};
+    };
     while (pos < text.size()) {
         const std::size_t nl = text.find('\n', pos);
         if (nl == std::string::npos) {  // torn last line
@@ -103,8 +106,8 @@ Journal::Journal(const Plan& plan, fs::path path, bool resume)
             core::fail<core::InvalidInput>(path_.string(), ": configuration '", t.key,
                                            "' is not in this ", plan.kind,
                                            " sweep (the file was written with other options)");
-        const bool continues = !current.empty() && t.key == current_key && t.part == expect.part + 1 &&
-                               t.parts == expect.parts;
+        const bool continues = !current.empty() && t.key == current_key &&
+                               t.part == expect.part + 1 && t.parts == expect.parts;
         if (!continues) {
             if (!current.empty()) dropped = true;  // the previous block stopped short
             close_block();
@@ -144,8 +147,8 @@ Journal::~Journal() {
 void Journal::open_for_append() {
     fd_ = ::open(path_.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
     if (fd_ < 0)
-        core::fail<core::IOError>(path_.string(), ": cannot open for appending: ",
-                                  std::strerror(errno));
+        core::fail<core::IOError>(path_.string(),
+                                  ": cannot open for appending: ", std::strerror(errno));
 }
 
 void Journal::append(const std::string& bytes) {

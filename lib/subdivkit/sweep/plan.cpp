@@ -13,8 +13,7 @@ namespace subdivkit::sweep {
 
 namespace {
 
-constexpr std::array<std::string_view, 4> kSweepColumns{"config", "part", "worker",
-                                                        "t_config_ms"};
+constexpr std::array<std::string_view, 4> kSweepColumns{"config", "part", "worker", "t_config_ms"};
 
 bool printable_key(std::string_view key) {
     for (char c : key)
@@ -34,7 +33,8 @@ std::string plain(std::string_view s) {
 
 void validate(const Plan& plan) {
     if (plan.keys.empty()) core::fail<core::InvalidInput>(plan.kind, " sweep: no configuration");
-    if (!plan.run) core::fail<core::InvalidInput>(plan.kind, " sweep: nothing runs the configurations");
+    if (!plan.run)
+        core::fail<core::InvalidInput>(plan.kind, " sweep: nothing runs the configurations");
     std::unordered_set<std::string_view> seen;
     for (const auto& key : plan.keys) {
         if (!printable_key(key))

@@ -17,7 +17,8 @@ namespace subdivkit::sweep {
 std::vector<Failure> run_missing(const Plan& plan, Journal& journal, int threads,
                                  const std::function<void(const Progress&)>& on_progress) {
     validate(plan);
-    if (threads < 1) core::fail<core::InvalidInput>(plan.kind, " sweep: threads ", threads, " is below 1");
+    if (threads < 1)
+        core::fail<core::InvalidInput>(plan.kind, " sweep: threads ", threads, " is below 1");
     if (journal.size() != plan.keys.size())
         core::fail<core::InvalidInput>(plan.kind, " sweep: the journal is another plan's");
     std::vector<std::size_t> todo;

@@ -13,12 +13,12 @@
 namespace subdivkit::sweep {
 
 struct Progress {
-    std::size_t done = 0;     ///< configurations in the journal, resumed ones included
-    std::size_t failed = 0;   ///< configurations that threw
+    std::size_t done = 0;    ///< configurations in the journal, resumed ones included
+    std::size_t failed = 0;  ///< configurations that threw
     std::size_t total = 0;
-    std::size_t ran = 0;      ///< configurations finished by this run (done or failed)
-    std::size_t to_run = 0;   ///< configurations this run set out to do
-    double seconds = 0;       ///< since this run started
+    std::size_t ran = 0;     ///< configurations finished by this run (done or failed)
+    std::size_t to_run = 0;  ///< configurations this run set out to do
+    double seconds = 0;      ///< since this run started
 };
 
 struct Failure {

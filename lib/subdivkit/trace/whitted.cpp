@@ -52,7 +52,8 @@ struct Prepared {
 };
 
 struct Counters {
-    std::uint64_t primary = 0, shadow = 0, reflection = 0, hits = 0, skipped_zero = 0, skipped_convex = 0;
+    std::uint64_t primary = 0, shadow = 0, reflection = 0, hits = 0, skipped_zero = 0,
+                  skipped_convex = 0;
     RayRecord* record = nullptr;  // this tile's rays, when recording
 };
 
@@ -78,7 +79,9 @@ struct Tracer {
         const dvec3 p = w * a + hit.u * b + hit.v * c;
         const dvec3 ng = safe_normalize(glm::cross(b - a, c - a));
         const dvec3 d = glm::normalize(ray.direction);
-        dvec3 n = (flat || o.n.empty()) ? ng : safe_normalize(w * o.n[idx[0]] + hit.u * o.n[idx[1]] + hit.v * o.n[idx[2]]);
+        dvec3 n = (flat || o.n.empty())
+                      ? ng
+                      : safe_normalize(w * o.n[idx[0]] + hit.u * o.n[idx[1]] + hit.v * o.n[idx[2]]);
         const bool use_back = scene.two_sided && glm::dot(ng, d) > 0.0;
         if (use_back) n = -n;
         const lighting::LightingProgram& program = use_back ? o.back : o.front;
@@ -87,7 +90,9 @@ struct Tracer {
         else v = scene.local_viewer ? safe_normalize(scene.camera.eye - p) : v_infinite;
 
         // Leaves P on the side of the geometric plane that `towards` points to.
-        auto departure = [&](const dvec3& towards) { return p + (glm::dot(ng, towards) >= 0.0 ? epsilon : -epsilon) * ng; };
+        auto departure = [&](const dvec3& towards) {
+            return p + (glm::dot(ng, towards) >= 0.0 ? epsilon : -epsilon) * ng;
+        };
         std::size_t asked = 0;
         auto visible = [&](const lighting::PreparedLight& l) {
             ++asked;
@@ -101,8 +106,11 @@ struct Tracer {
             if (k.record) k.record->shadow.push_back(s);
             return !engine.occluded(s);
         };
-        dvec3 color = shadows ? program.shade_unclamped(p, n, v, visible)
-                              : program.shade_unclamped(p, n, v, [](const lighting::PreparedLight&) { return true; });
+        dvec3 color = shadows
+                          ? program.shade_unclamped(p, n, v, visible)
+                          : program.shade_unclamped(p, n, v, [](const lighting::PreparedLight&) {
+                                return true;
+                            });
         if (shadows) k.skipped_zero += program.lights.size() - asked;
 
         const dvec3& kr = use_back ? o.kr_back : o.kr_front;
@@ -120,9 +128,12 @@ struct Tracer {
 
 }  // namespace
 
-bool shadow_ray(const lighting::PreparedLight& l, const dvec3& p, const dvec3& ng, double epsilon, rays::Ray& s) {
+bool shadow_ray(const lighting::PreparedLight& l, const dvec3& p, const dvec3& ng, double epsilon,
+                rays::Ray& s) {
     // Leaves P on the side of the geometric plane that `towards` points to.
-    auto departure = [&](const dvec3& towards) { return p + (glm::dot(ng, towards) >= 0.0 ? epsilon : -epsilon) * ng; };
+    auto departure = [&](const dvec3& towards) {
+        return p + (glm::dot(ng, towards) >= 0.0 ? epsilon : -epsilon) * ng;
+    };
     s = rays::Ray{};
     if (l.positional) {
         s.origin = departure(l.position - p);
@@ -137,15 +148,18 @@ bool shadow_ray(const lighting::PreparedLight& l, const dvec3& p, const dvec3& n
     return true;
 }
 
-raster::Image render(std::span<const assembly::Object> objects, const scene::Scene& scene, const TraceOptions& opts) {
+raster::Image render(std::span<const assembly::Object> objects, const scene::Scene& scene,
+                     const TraceOptions& opts) {
     scene::validate(scene);
     if (scene.shading == scene::Shading::gouraud)
         core::fail<core::InvalidInput>("shading: \"gouraud\" is not defined for ray tracing");
     if (opts.tile_size < 4 || opts.tile_size > 4096)
-        core::fail<core::InvalidInput>("trace::render: tile size ", opts.tile_size, " is outside [4, 4096]");
+        core::fail<core::InvalidInput>("trace::render: tile size ", opts.tile_size,
+                                       " is outside [4, 4096]");
     TraceStats stats;
-    const int threads =
-        opts.threads > 0 ? opts.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = opts.threads > 0
+                            ? opts.threads
+                            : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
     // ---- build: the engine and the shading data of every object -----------------------------
     auto t0 = Clock::now();
@@ -166,10 +180,12 @@ raster::Image render(std::span<const assembly::Object> objects, const scene::Sce
         if (m.has_normals()) {
             p.n.resize(m.vertex_count());
             for (std::size_t v = 0; v < m.vertex_count(); ++v)
-                p.n[v] = safe_normalize(dvec3(m.normals[3 * v], m.normals[3 * v + 1], m.normals[3 * v + 2]));
+                p.n[v] = safe_normalize(dvec3(m.normals[3 * v], m.normals[3 * v + 1],
+                                              m.normals[3 * v + 2]));
         }
         p.indices = &m.indices;
-        const scene::Material& back = objects[i].back_material ? *objects[i].back_material : objects[i].material;
+        const scene::Material& back = objects[i].back_material ? *objects[i].back_material
+                                                               : objects[i].material;
         p.front = lighting::prepare_lighting(scene, objects[i].material);
         p.back = lighting::prepare_lighting(scene, back);
         p.kr_front = objects[i].material.kr;
@@ -203,33 +219,38 @@ raster::Image render(std::span<const assembly::Object> objects, const scene::Sce
     const int tile_count = tiles_x * tiles_y;
     std::vector<Counters> tile_counters(static_cast<std::size_t>(tile_count));
     std::vector<RayRecord> tile_records(opts.record ? static_cast<std::size_t>(tile_count) : 0);
-    for (std::size_t i = 0; i < tile_records.size(); ++i) tile_counters[i].record = &tile_records[i];
+    for (std::size_t i = 0; i < tile_records.size(); ++i)
+        tile_counters[i].record = &tile_records[i];
     // One tile a chunk: each tile writes only its own pixels and counters, so the image and the
     // summed counts do not depend on the thread count.
-    core::ProgressStage progress(opts.progress, "tiles traced", static_cast<std::uint64_t>(tile_count));
-    core::parallel_for(static_cast<std::size_t>(tile_count), 1, threads, [&](std::size_t begin, std::size_t end) {
-        for (int i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
-            Counters& k = tile_counters[static_cast<std::size_t>(i)];
-            const int x0 = (i % tiles_x) * tile, y0 = (i / tiles_x) * tile;
-            for (int y = y0; y < std::min(height, y0 + tile); ++y)
-                for (int x = x0; x < std::min(width, x0 + tile); ++x) {
-                    // The sample centre in NDC, as the rasterizer maps samples (row 0 at the top).
-                    const double x_ndc = 2.0 * (x + 0.5) / width - 1.0;
-                    const double y_ndc = 1.0 - 2.0 * (y + 0.5) / height;
-                    const dvec3 d_eye(x_ndc * tan_half * aspect, y_ndc * tan_half, -1.0);
-                    rays::Ray ray;
-                    ray.origin = cam.eye;
-                    ray.direction = glm::normalize(eye_to_world * d_eye);
-                    const double along = glm::dot(ray.direction, forward);  // > 0 inside the frustum
-                    ray.t_min = cam.near / along;
-                    ray.t_max = cam.far / along;
-                    ++k.primary;
-                    if (k.record) k.record->primary.push_back(ray);
-                    fb.color(x, y) = glm::vec3(glm::clamp(tracer.trace(ray, 1, accept, k), 0.0, 1.0));
-                }
-            progress.advance();
-        }
-    });
+    core::ProgressStage progress(opts.progress, "tiles traced",
+                                 static_cast<std::uint64_t>(tile_count));
+    core::parallel_for(
+        static_cast<std::size_t>(tile_count), 1, threads, [&](std::size_t begin, std::size_t end) {
+            for (int i = static_cast<int>(begin); i < static_cast<int>(end); ++i) {
+                Counters& k = tile_counters[static_cast<std::size_t>(i)];
+                const int x0 = (i % tiles_x) * tile, y0 = (i / tiles_x) * tile;
+                for (int y = y0; y < std::min(height, y0 + tile); ++y)
+                    for (int x = x0; x < std::min(width, x0 + tile); ++x) {
+                        // The sample centre in NDC, as the rasterizer maps samples (row 0 at the top).
+                        const double x_ndc = 2.0 * (x + 0.5) / width - 1.0;
+                        const double y_ndc = 1.0 - 2.0 * (y + 0.5) / height;
+                        const dvec3 d_eye(x_ndc * tan_half * aspect, y_ndc * tan_half, -1.0);
+                        rays::Ray ray;
+                        ray.origin = cam.eye;
+                        ray.direction = glm::normalize(eye_to_world * d_eye);
+                        const double along = glm::dot(ray.direction,
+                                                      forward);  // > 0 inside the frustum
+                        ray.t_min = cam.near / along;
+                        ray.t_max = cam.far / along;
+                        ++k.primary;
+                        if (k.record) k.record->primary.push_back(ray);
+                        fb.color(x, y) =
+                            glm::vec3(glm::clamp(tracer.trace(ray, 1, accept, k), 0.0, 1.0));
+                    }
+                progress.advance();
+            }
+        });
     for (const auto& k : tile_counters) {
         stats.primary += k.primary;
         stats.shadow += k.shadow;
@@ -242,9 +263,11 @@ raster::Image render(std::span<const assembly::Object> objects, const scene::Sce
     if (opts.record) {
         *opts.record = {};
         for (auto& r : tile_records) {
-            opts.record->primary.insert(opts.record->primary.end(), r.primary.begin(), r.primary.end());
+            opts.record->primary.insert(opts.record->primary.end(), r.primary.begin(),
+                                        r.primary.end());
             opts.record->shadow.insert(opts.record->shadow.end(), r.shadow.begin(), r.shadow.end());
-            opts.record->reflection.insert(opts.record->reflection.end(), r.reflection.begin(), r.reflection.end());
+            opts.record->reflection.insert(opts.record->reflection.end(), r.reflection.begin(),
+                                           r.reflection.end());
         }
     }
 

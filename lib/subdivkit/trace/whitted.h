@@ -6,8 +6,8 @@
 // through rays::Engine; nothing here knows Embree.
 
 #include "subdivkit/assembly/assembly.h"
-#include "subdivkit/lighting/lighting.h"
 #include "subdivkit/core/progress.h"
+#include "subdivkit/lighting/lighting.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/rays/engine.h"
 #include "subdivkit/scene/scene.h"
@@ -21,10 +21,10 @@ namespace subdivkit::trace {
 /// Rays traced, by kind, and what was skipped as not needed.
 struct TraceStats {
     double build_ms = 0, trace_ms = 0, resolve_ms = 0;  // wall clock
-    std::uint64_t primary = 0;     // one per sample
-    std::uint64_t shadow = 0;      // any-hit queries towards a light
-    std::uint64_t reflection = 0;  // nearest-hit queries along R
-    std::uint64_t hits = 0;        // primary and reflection rays that hit a surface
+    std::uint64_t primary = 0;                          // one per sample
+    std::uint64_t shadow = 0;                           // any-hit queries towards a light
+    std::uint64_t reflection = 0;                       // nearest-hit queries along R
+    std::uint64_t hits = 0;  // primary and reflection rays that hit a surface
     /// Shadow rays not traced because the light's direct term was exactly zero at the point
     /// (N·L ≤ 0 without a specular term there, outside a spot cone, kd·Ld = ks·Ls = 0).
     std::uint64_t shadow_skipped_zero = 0;
@@ -58,8 +58,8 @@ inline constexpr double epsilon_scale = 1e-5;
 /// by `epsilon` along ±ng on the light's side and, for a positional light, ends `epsilon`
 /// short of it (the open segment to the light). False when a positional light is within
 /// epsilon of p (nothing can be between them: the light is visible).
-bool shadow_ray(const lighting::PreparedLight& l, const glm::dvec3& p, const glm::dvec3& ng, double epsilon,
-                rays::Ray& out);
+bool shadow_ray(const lighting::PreparedLight& l, const glm::dvec3& p, const glm::dvec3& ng,
+                double epsilon, rays::Ray& out);
 
 /// Ray traces `objects` under `scene` (camera, lights, shading, ssaa, raytrace options; the
 /// objects carry their own materials). Primary rays honour `cull` and the near/far planes

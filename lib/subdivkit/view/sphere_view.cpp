@@ -61,7 +61,8 @@ double max_dot_over_patch(const Vec3 (&dir)[3], const Vec3& u) {
 
 }  // namespace
 
-SphereView::SphereView(const scene::Scene& scene, const core::Sphere& sphere, const ViewTarget& target)
+SphereView::SphereView(const scene::Scene& scene, const core::Sphere& sphere,
+                       const ViewTarget& target)
     : target_(target), sphere_(sphere), model_(scene.model_matrix) {
     scene::validate(scene);
     subdiv::SphereProjection check(sphere);  // throws for a bad radius or centre
@@ -89,9 +90,10 @@ SphereView::SphereView(const scene::Scene& scene, const core::Sphere& sphere, co
         std::abs(glm::dot(c1, c1) - s2) > tol || std::abs(glm::dot(c2, c2) - s2) > tol ||
         std::abs(glm::dot(c0, c1)) > tol || std::abs(glm::dot(c1, c2)) > tol ||
         std::abs(glm::dot(c0, c2)) > tol || !(s2 > 0.0))
-        core::fail<core::InvalidInput>("view criterion: model_matrix is not a similarity "
-                                       "(rotation, uniform scale, translation), so the sphere "
-                                       "would not stay a sphere");
+        core::fail<core::InvalidInput>(
+            "view criterion: model_matrix is not a similarity "
+            "(rotation, uniform scale, translation), so the sphere "
+            "would not stay a sphere");
     scale_ = std::sqrt(s2);
     center_w_ = to_world(sphere.center);
     radius_w_ = sphere.radius * scale_;
@@ -271,7 +273,7 @@ std::optional<double> SphereView::shading_error(const Triangle& t) const {
     const double sin_max = std::sqrt(std::max(0.0, 1.0 - cos_min * cos_min));
     const double cot = cos_min / sin_max;
     const double s_star = r * (std::sqrt(cot * cot + 2.0 * h / r) - cot);
-    const double dx = std::hypot(h, s_star);                    // |P − S|
+    const double dx = std::hypot(h, s_star);                   // |P − S|
     const double dphi = std::asin(std::min(1.0, s_star / r));  // shown normal vs true normal
 
     // The patch: centre direction, angular radius, and the radius of the ball around its
@@ -310,7 +312,9 @@ std::optional<double> SphereView::shading_error(const Triangle& t) const {
         // Diffuse: n·l over normals within rho + dphi of nc and lights within dl_patch + dpsi.
         const double gamma = angle_between(nc, lc);
         const double spread = rho + dphi + dl_patch + dpsi;
-        const double diffuse = l.diffuse ? diffuse_slope(gamma - spread, gamma + spread) * (dphi + dpsi) : 0.0;
+        const double diffuse = l.diffuse
+                                   ? diffuse_slope(gamma - spread, gamma + spread) * (dphi + dpsi)
+                                   : 0.0;
         double specular = 0.0;
         if (l.specular) {
             // A specular gate is a step where N·L = 0: no bound across it.
@@ -323,7 +327,8 @@ std::optional<double> SphereView::shading_error(const Triangle& t) const {
                 if (!(hmin > 0.0)) return std::nullopt;  // light straight behind the sphere
                 const double dh_patch = (dl_patch + dv_patch) / hmin, dh = dpsi / hmin;
                 const double alpha = angle_between(nc, hs);
-                specular = lobe_slope(alpha - rho - dphi - dh_patch - dh, k.shininess) * (dphi + dh);
+                specular = lobe_slope(alpha - rho - dphi - dh_patch - dh, k.shininess) *
+                           (dphi + dh);
             } else {
                 const Vec3 rc = 2.0 * OpenMesh::dot(nc, lc) * nc - lc;
                 const double alpha = angle_between(rc, vc);
@@ -395,7 +400,8 @@ AdaptiveSphere adaptive_sphere(const scene::Scene& scene, const AdaptiveSphereOp
     return out;
 }
 
-AdaptiveSphereBuffers adaptive_sphere_buffers(const scene::Scene& scene, const AdaptiveSphereOptions& opts) {
+AdaptiveSphereBuffers adaptive_sphere_buffers(const scene::Scene& scene,
+                                              const AdaptiveSphereOptions& opts) {
     const SphereView view(scene, opts.sphere, opts.target);
     const subdiv::SphereProjection project(opts.sphere);
     const shapes::SolidData& base = shapes::solid_data(opts.base);
@@ -403,7 +409,8 @@ AdaptiveSphereBuffers adaptive_sphere_buffers(const scene::Scene& scene, const A
     arrays.points.reserve(base.vertices.size());
     // As make_solid then the scaling in adaptive_sphere: the points go through the mesh's
     // double precision unchanged.
-    for (const auto& p : base.vertices) arrays.points.push_back(opts.sphere.center + p * opts.sphere.radius);
+    for (const auto& p : base.vertices)
+        arrays.points.push_back(opts.sphere.center + p * opts.sphere.radius);
     arrays.triangles = base.triangles;
     AdaptiveSphereBuffers out;
     out.stats = subdiv::adaptive_1to4<core::TriMesh>(
@@ -422,7 +429,8 @@ AdaptiveSphereBuffers adaptive_sphere_buffers(const scene::Scene& scene, const A
     }
     b.indices.resize(3 * arrays.triangles.size());
     for (std::size_t t = 0; t < arrays.triangles.size(); ++t)
-        for (int k = 0; k < 3; ++k) b.indices[3 * t + k] = static_cast<std::uint32_t>(arrays.triangles[t][k]);
+        for (int k = 0; k < 3; ++k)
+            b.indices[3 * t + k] = static_cast<std::uint32_t>(arrays.triangles[t][k]);
     return out;
 }
 
@@ -431,7 +439,8 @@ std::vector<Triangle> triangles_of(const core::MeshBuffers& buffers) {
     for (std::size_t t = 0; t < out.size(); ++t)
         for (int k = 0; k < 3; ++k) {
             const std::size_t i = buffers.indices[3 * t + k];
-            out[t][k] = Vec3(buffers.positions[3 * i], buffers.positions[3 * i + 1], buffers.positions[3 * i + 2]);
+            out[t][k] = Vec3(buffers.positions[3 * i], buffers.positions[3 * i + 1],
+                             buffers.positions[3 * i + 2]);
         }
     return out;
 }

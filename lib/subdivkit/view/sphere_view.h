@@ -65,7 +65,8 @@ public:
     ///        is not a positive finite number, a target that is not a positive number, or a
     ///        model matrix that is not a similarity (rotation, uniform scale, translation: the
     ///        criterion needs the sphere to stay a sphere).
-    SphereView(const scene::Scene& scene, const core::Sphere& sphere, const ViewTarget& target = {});
+    SphereView(const scene::Scene& scene, const core::Sphere& sphere,
+               const ViewTarget& target = {});
 
     /// (a), first half: the face (with its bulge onto the sphere) meets the view frustum.
     bool in_frustum(const Triangle& t) const;
@@ -124,16 +125,16 @@ private:
     bool in_frustum(const core::Vec3 (&dir)[3]) const;
 
     ViewTarget target_;
-    core::Sphere sphere_;        // object space
+    core::Sphere sphere_;  // object space
     glm::dmat4 model_{1.0};
-    double scale_ = 1.0;         // world length / object length
+    double scale_ = 1.0;  // world length / object length
     core::Vec3 center_w_, eye_, forward_;
     double radius_w_ = 1.0, near_ = 0.1, focal_ = 1.0;
-    double planes_[6][4] = {};   // world space, unit normals, inside where n·p + d ≥ 0
+    double planes_[6][4] = {};            // world space, unit normals, inside where n·p + d ≥ 0
     lighting::LightingProgram lighting_;  // the scene's lights and front material
     bool shading_applies_ = false;
     bool local_viewer_ = true;
-    core::Vec3 view_dir_;        // towards the viewer, when not local_viewer
+    core::Vec3 view_dir_;  // towards the viewer, when not local_viewer
 };
 
 /// The error a mesh achieves, over the faces the view sees (SphereView::visible).
@@ -154,8 +155,8 @@ struct AdaptiveSphereOptions {
     shapes::Base base = shapes::Base::icosahedron;
     core::Sphere sphere = core::unit_sphere();
     ViewTarget target;
-    int max_level = 12;                                   ///< see subdiv::AdaptiveOptions
-    std::uint64_t max_faces = std::uint64_t{1} << 27;     ///< see subdiv::AdaptiveOptions
+    int max_level = 12;                                ///< see subdiv::AdaptiveOptions
+    std::uint64_t max_faces = std::uint64_t{1} << 27;  ///< see subdiv::AdaptiveOptions
 };
 
 struct AdaptiveSphere {
