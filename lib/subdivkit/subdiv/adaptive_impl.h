@@ -23,7 +23,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace subdivkit::subdiv::detail {
@@ -33,6 +33,66 @@ inline std::uint64_t edge_key(int a, int b) {
     if (a > b) std::swap(a, b);
     return (std::uint64_t(std::uint32_t(a)) << 32) | std::uint32_t(b);
 }
+
+/// A hash map from edge keys (edge_key of two vertex indices ≥ 0, so never all ones) to
+/// values, open addressing with linear probing in two flat arrays: no node per entry, which is
+/// what std::unordered_map spent most of the refinement's time allocating and chasing.
+/// Entries are never erased.
+template <class V>
+class EdgeMap {
+public:
+    explicit EdgeMap(std::size_t expected = 0) { rehash(expected * 2 + 16); }
+
+    V* find(std::uint64_t key) {
+        for (std::size_t i = slot(key);; i = (i + 1) & mask_) {
+            if (keys_[i] == key) return &values_[i];
+            if (keys_[i] == kEmpty) return nullptr;
+        }
+    }
+    const V* find(std::uint64_t key) const { return const_cast<EdgeMap*>(this)->find(key); }
+    bool contains(std::uint64_t key) const { return find(key) != nullptr; }
+
+    /// The value at `key`, inserted as `init` when absent; the bool says whether it was.
+    std::pair<V*, bool> try_emplace(std::uint64_t key, const V& init) {
+        if (2 * (size_ + 1) > keys_.size()) rehash(2 * keys_.size());
+        for (std::size_t i = slot(key);; i = (i + 1) & mask_) {
+            if (keys_[i] == key) return {&values_[i], false};
+            if (keys_[i] == kEmpty) {
+                keys_[i] = key;
+                values_[i] = init;
+                ++size_;
+                return {&values_[i], true};
+            }
+        }
+    }
+
+private:
+    static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
+
+    std::size_t slot(std::uint64_t key) const {
+        return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_);
+    }
+
+    void rehash(std::size_t want) {
+        std::size_t n = 16;
+        int bits = 4;
+        while (n < want) n *= 2, ++bits;
+        std::vector<std::uint64_t> keys(n, kEmpty);
+        std::vector<V> values(n);
+        keys.swap(keys_);
+        values.swap(values_);
+        mask_ = n - 1;
+        shift_ = 64 - bits;
+        size_ = 0;
+        for (std::size_t i = 0; i < keys.size(); ++i)
+            if (keys[i] != kEmpty) try_emplace(keys[i], values[i]);
+    }
+
+    std::vector<std::uint64_t> keys_;
+    std::vector<V> values_;
+    std::size_t mask_ = 0, size_ = 0;
+    int shift_ = 60;
+};
 
 /// A face of an adaptive refinement: its corners (vertex indices, in order) and level.
 struct AdaptiveTri {
@@ -140,7 +200,6 @@ private:
     void start() {
         parent_.assign(points_.p.size(), {-1, -1});
         leaves_ = tris_.size();
-        on_edge_.reserve(2 * tris_.size());
         for (int t = 0; t < static_cast<int>(tris_.size()); ++t) attach(t);
     }
 
@@ -169,13 +228,13 @@ private:
             if (tri.level > stats_.deepest) stats_.deepest = tri.level;
             int split_edge = -1, m = -1;
             for (int k = 0; k < 3; ++k) {
-                const auto it = mid_.find(edge_key(tri.v[k], tri.v[(k + 1) % 3]));
-                if (it == mid_.end()) continue;
+                const int* it = mid_.find(edge_key(tri.v[k], tri.v[(k + 1) % 3]));
+                if (!it) continue;
                 if (split_edge >= 0)
                     core::fail<core::TopologyError>(who_,
                                                     ": internal error: a face kept two "
                                                     "split edges after the closure");
-                split_edge = k, m = it->second;
+                split_edge = k, m = *it;
             }
             if (split_edge < 0) {
                 out.push_back(tri.v);
@@ -199,10 +258,10 @@ private:
     // Records leaf t on its three edges (at most two leaves per edge: the mesh is manifold).
     void attach(int t) {
         for (int k = 0; k < 3; ++k) {
-            auto& slot = on_edge_
-                             .try_emplace(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]),
-                                          std::array<int, 2>{-1, -1})
-                             .first->second;
+            auto& slot = *on_edge_
+                              .try_emplace(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]),
+                                           std::array<int, 2>{-1, -1})
+                              .first;
             if (slot[0] < 0) slot[0] = t;
             else if (slot[1] < 0) slot[1] = t;
             else core::fail<core::TopologyError>(who_, ": an edge has more than two faces");
@@ -211,7 +270,7 @@ private:
 
     void detach(int t) {
         for (int k = 0; k < 3; ++k) {
-            auto& slot = on_edge_.at(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]));
+            auto& slot = *on_edge_.find(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]));
             if (slot[0] == t) slot[0] = -1;
             if (slot[1] == t) slot[1] = -1;
         }
@@ -220,17 +279,17 @@ private:
     // The vertex on edge {a, b}, made by rule then projector the first time it is asked for.
     int midpoint(int a, int b) {
         const auto key = edge_key(a, b);
-        if (const auto it = mid_.find(key); it != mid_.end()) return it->second;
+        if (const int* it = mid_.find(key)) return *it;
         const int lo = a < b ? a : b, hi = a < b ? b : a;
         const int m = points_.add(project_(rule_(points_.p[lo], points_.p[hi])));
         parent_.push_back({lo, hi});
-        mid_.emplace(key, m);
+        mid_.try_emplace(key, m);
         return m;
     }
 
     void push_leaves_on(int a, int b) {
-        if (const auto it = on_edge_.find(edge_key(a, b)); it != on_edge_.end())
-            for (int t : it->second)
+        if (const auto* it = on_edge_.find(edge_key(a, b)))
+            for (int t : *it)
                 if (t >= 0) work_.push_back(t);
     }
 
@@ -275,11 +334,10 @@ private:
             bool twice = false;
             for (int k = 0; k < 3; ++k) {
                 const int a = tris_[t].v[k], b = tris_[t].v[(k + 1) % 3];
-                const auto it = mid_.find(edge_key(a, b));
-                if (it == mid_.end()) continue;
+                const int* it = mid_.find(edge_key(a, b));
+                if (!it) continue;
                 ++split_edges;
-                if (mid_.contains(edge_key(a, it->second)) ||
-                    mid_.contains(edge_key(it->second, b)))
+                if (mid_.contains(edge_key(a, *it)) || mid_.contains(edge_key(*it, b)))
                     twice = true;
             }
             if (split_edges >= 2 || twice) {
@@ -295,10 +353,10 @@ private:
     const AdaptiveOptions& opts_;
     const char* who_;
     AdaptivePoints<Mesh> points_;
-    std::vector<std::array<int, 2>> parent_;      // per vertex: the edge it splits, or {−1, −1}
-    std::vector<AdaptiveTri> tris_;               // every face made; leaves are the current mesh
-    std::unordered_map<std::uint64_t, int> mid_;  // edge → its new vertex
-    std::unordered_map<std::uint64_t, std::array<int, 2>> on_edge_;  // edge → leaves on it
+    std::vector<std::array<int, 2>> parent_;  // per vertex: the edge it splits, or {−1, −1}
+    std::vector<AdaptiveTri> tris_;           // every face made; leaves are the current mesh
+    EdgeMap<int> mid_;                        // edge → its new vertex
+    EdgeMap<std::array<int, 2>> on_edge_;     // edge → leaves on it
     std::vector<int> work_;
     std::uint64_t leaves_ = 0;
     AdaptiveStats stats_;
