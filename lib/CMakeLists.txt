@@ -41,7 +41,8 @@ subdivkit_module(compare SOURCES subdivkit/compare/schemes.cpp subdivkit/compare
                  DEPS subdivkit::metrics subdivkit::normals subdivkit::subdiv subdivkit::shapes
                       subdivkit::sphere subdivkit::raster subdivkit::io subdivkit::sweep vendor::openmesh_tools vendor::opensubdiv vendor::cgal vendor::fmt vendor::json)
 subdivkit_module(view SOURCES subdivkit/view/sphere_view.cpp
-                 DEPS subdivkit::core subdivkit::scene subdivkit::lighting subdivkit::metrics subdivkit::shapes subdivkit::subdiv)
+                 DEPS subdivkit::core subdivkit::scene subdivkit::lighting subdivkit::metrics subdivkit::shapes subdivkit::subdiv
+                      subdivkit::sphere)
 subdivkit_module(stress SOURCES subdivkit/stress/checks.cpp subdivkit/stress/stress.cpp
                  subdivkit/stress/report.cpp
                  DEPS subdivkit::subdiv subdivkit::shapes subdivkit::metrics subdivkit::sweep vendor::cgal vendor::fmt

@@ -7,12 +7,14 @@
 
 #include <fmt/core.h>
 
+#include <cmath>
+
 namespace subdivkit::cli {
 
 void add_adaptive_options(CLI::App* cmd, AdaptiveArgs& args) {
     cmd->add_flag("--adaptive", args.enabled,
-                  "Refine the sphere (icosahedron base, midpoint, red-green) only where the "
-                  "scene's camera needs it");
+                  "Refine the sphere (midpoint, red-green, from the base --pixels would pick) "
+                  "only where the scene's camera needs it");
     cmd->add_option("--max-pixel-error", args.max_pixel_error,
                     "--adaptive: largest screen-space error, pixels")
         ->capture_default_str();
@@ -26,6 +28,11 @@ void add_adaptive_options(CLI::App* cmd, AdaptiveArgs& args) {
                     "--adaptive: also refine while a face's normals spread by more (degrees)");
     cmd->add_option("--max-adaptive-level", args.max_level, "--adaptive: deepest level")
         ->capture_default_str();
+    cmd->add_option("--grazing-band", args.grazing_band,
+                    "--adaptive: within this many pixels of the outline, at least the uniform "
+                    "level --pixels would pick, so the image there is the uniform sphere's "
+                    "(0: off; the icosahedron refined face by face)")
+        ->capture_default_str();
 }
 
 core::MeshBuffers adaptive_sphere_buffers(const AdaptiveArgs& args, const scene::Scene& scene,
@@ -33,6 +40,9 @@ core::MeshBuffers adaptive_sphere_buffers(const AdaptiveArgs& args, const scene:
     if (args.max_level < 0 || args.max_level > 20)
         core::fail<core::InvalidInput>("--max-adaptive-level ", args.max_level,
                                        " is outside 0 ... 20");
+    if (!(args.grazing_band >= 0.0) || !std::isfinite(args.grazing_band))
+        core::fail<core::InvalidInput>("--grazing-band ", args.grazing_band,
+                                       " is not a number of pixels >= 0");
     core::Stopwatch clock;
     const core::Sphere sphere{{0, 0, 0}, radius};
     const view::AdaptiveSphereOptions opts{
@@ -42,7 +52,13 @@ core::MeshBuffers adaptive_sphere_buffers(const AdaptiveArgs& args, const scene:
                    .interior_pixel_error = args.interior_pixel_error,
                    .interior_shading_error = args.interior_shading_error,
                    .max_normal_angle_deg = args.max_normal_angle},
-        .max_level = args.max_level};
+        .max_level = args.max_level,
+        .match_uniform = args.grazing_band > 0.0,
+        .grazing_band_px = args.grazing_band > 0.0 ? args.grazing_band : 3.0};
+    const auto reference = opts.match_uniform
+                               ? view::uniform_reference(scene, sphere, args.max_pixel_error,
+                                                         args.max_level)
+                               : std::nullopt;
     auto a = view::adaptive_sphere_buffers(scene, opts);
     const double t_refine = clock.lap();
     const auto error = view::view_error(view::triangles_of(a.buffers),
@@ -53,6 +69,12 @@ core::MeshBuffers adaptive_sphere_buffers(const AdaptiveArgs& args, const scene:
         "deepest level {}, for {}x{}\n",
         a.buffers.triangle_count(), a.buffers.vertex_count(), a.stats.selected, a.stats.forced,
         a.stats.green, a.stats.deepest, scene.image.width, scene.image.height);
+    if (reference)
+        fmt::print(
+            "  base:   {}, level {} within {} px of the outline (the uniform --pixels "
+            "level)\n",
+            shapes::to_string(reference->base), reference->level, args.grazing_band);
+    else fmt::print("  base:   icosahedron (no grazing band)\n");
     fmt::print(
         "  error:  worst screen-space {:.3f} px (silhouette {:.3f} px) over {} visible "
         "faces, target {} px\n",

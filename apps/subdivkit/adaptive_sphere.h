@@ -19,6 +19,7 @@ struct AdaptiveArgs {
     std::optional<double> interior_shading_error;  ///< --interior-shading-error
     std::optional<double> max_normal_angle;        ///< --adaptive-normal-angle (Gouraud)
     int max_level = 12;                            ///< --max-adaptive-level
+    double grazing_band = 3.0;                     ///< --grazing-band (0: off)
 };
 
 /// Registers --adaptive and its options on `cmd`.

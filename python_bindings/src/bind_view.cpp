@@ -19,11 +19,14 @@ namespace {
 
 py::tuple adaptive_sphere(const py::object& scene_arg, double max_pixel_error,
                           std::optional<double> interior_pixel_error, double radius, int max_level,
-                          std::optional<double> interior_shading_error) {
+                          std::optional<double> interior_shading_error, double grazing_band_px) {
     const auto s = make_scene(scene_arg, scene::Scene{});
     if (!(radius > 0.0) || !std::isfinite(radius))
         core::fail<core::InvalidInput>("adaptive_sphere: radius ", radius,
                                        " is not a positive number");
+    if (!(grazing_band_px >= 0.0) || !std::isfinite(grazing_band_px))
+        core::fail<core::InvalidInput>("adaptive_sphere: grazing_band_px ", grazing_band_px,
+                                       " is not a number of pixels >= 0");
     const core::Sphere sphere{{0, 0, 0}, radius};
     view::AdaptiveSphere a;
     std::vector<core::Vec3> normals;
@@ -35,7 +38,10 @@ py::tuple adaptive_sphere(const py::object& scene_arg, double max_pixel_error,
                                                  .interior_pixel_error = interior_pixel_error,
                                                  .interior_shading_error = interior_shading_error,
                                                  .max_normal_angle_deg = {}},
-                                      .max_level = max_level});
+                                      .max_level = max_level,
+                                      .match_uniform = grazing_band_px > 0.0,
+                                      .grazing_band_px = grazing_band_px > 0.0 ? grazing_band_px
+                                                                               : 3.0});
         normals = normals::analytic_normals(a.mesh, subdiv::SphereProjection(sphere));
     }
     py::dict stats;
@@ -55,7 +61,8 @@ py::tuple adaptive_sphere(const py::object& scene_arg, double max_pixel_error,
 void bind_view(py::module_& m) {
     m.def("adaptive_sphere", &adaptive_sphere, py::arg("scene"), py::arg("max_pixel_error") = 0.5,
           py::arg("interior_pixel_error") = py::none(), py::arg("radius") = 1.0,
-          py::arg("max_level") = 12, py::arg("interior_shading_error") = py::none());
+          py::arg("max_level") = 12, py::arg("interior_shading_error") = py::none(),
+          py::arg("grazing_band_px") = 3.0);
 }
 
 }  // namespace subdivkit::python

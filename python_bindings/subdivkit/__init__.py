@@ -281,9 +281,10 @@ if hasattr(_core, "adaptive_sphere"):
     def adaptive_sphere(scene: Union[None, dict, PathLike], max_pixel_error: float = 0.5,
                         interior_pixel_error: Optional[float] = None, radius: float = 1.0,
                         max_level: int = 12,
-                        interior_shading_error: Optional[float] = None) -> tuple[Mesh, dict]:
-        """A sphere refined only where ``scene``'s camera needs it (icosahedron base, midpoint
-        rule, red-green closure; analytic normals), as ``subdivkit sphere --adaptive`` makes it.
+                        interior_shading_error: Optional[float] = None,
+                        grazing_band_px: float = 3.0) -> tuple[Mesh, dict]:
+        """A sphere refined only where ``scene``'s camera needs it (midpoint rule, red-green
+        closure; analytic normals), as ``subdivkit sphere --adaptive`` makes it.
 
         ``scene`` is taken as :func:`render` takes it. A face is refined while it is in the
         frustum, faces the eye or touches the silhouette, and its screen-space error
@@ -295,10 +296,15 @@ if hasattr(_core, "adaptive_sphere"):
         forced, green, deepest, worst_pixel_error, worst_silhouette_pixel_error,
         worst_shading_error, visible_faces.
 
+        Within ``grazing_band_px`` pixels of the outline the faces are refined to at least the
+        uniform level ``sphere(pixels=...)`` would pick for the view, from its base, so the
+        image there is the uniform sphere's (near the outline the shading moves with the sag
+        of the triangles); ``0`` turns that off: the icosahedron refined face by face.
+
         Raises :class:`ValueError` for an invalid scene or target.
         """
         return _core.adaptive_sphere(scene, max_pixel_error, interior_pixel_error, radius, max_level,
-                                     interior_shading_error)
+                                     interior_shading_error, grazing_band_px)
 
     __all__ += ["adaptive_sphere"]
 

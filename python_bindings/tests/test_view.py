@@ -45,6 +45,19 @@ def test_bad_input_is_a_value_error():
         subdivkit.adaptive_sphere({"camera": {"fovy": 200}})
     with pytest.raises(ValueError):
         subdivkit.adaptive_sphere(scene([0, 0, 3]), radius=-1)
+    with pytest.raises(ValueError):
+        subdivkit.adaptive_sphere(scene([0, 0, 3]), grazing_band_px=-1)
+
+
+def test_the_grazing_band_is_the_uniform_level():
+    # Within the band the faces are the uniform level's; without it (grazing_band_px=0) the
+    # icosahedron is refined face by face, to fewer faces there.
+    s = scene([0, 0.3, 3], 1920, 1080)
+    banded, stats = subdivkit.adaptive_sphere(s)
+    plain, _ = subdivkit.adaptive_sphere(s, grazing_band_px=0)
+    assert stats["worst_silhouette_pixel_error"] <= 0.5
+    assert len(banded.faces) != len(plain.faces)
+    assert banded.euler_characteristic() == 2 and banded.is_closed_manifold()
 
 
 def test_the_shading_criterion_coarsens_the_interior_at_4k():

@@ -3,7 +3,9 @@
 // fills the frame. For each, the uniform level `subdivkit sphere --pixels` picks (its diameter
 // on screen; the direct path, analytic normals) and the adaptive mesh for the same target
 // (0.5 px; "geometric": the same bound inside the silhouette, "shading": the interior judged by
-// the shading it shows, 1/255, see view::ViewTarget::interior_shading_error). Time per
+// the shading it shows, 1/255, see view::ViewTarget::interior_shading_error; both reproduce the
+// uniform level within 3 px of the outline, view::AdaptiveSphereOptions::match_uniform, and
+// "shading-no-band" is the shading criterion on the icosahedron without that). Time per
 // iteration = generate + render (one render thread); counters: faces, gen_ms, render_ms,
 // err_px (the criterion's worst over the silhouette faces, for uniform meshes too), mask_px
 // (the rendered mask against the true outline, measured independently:
@@ -21,7 +23,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <map>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -49,7 +55,7 @@ scene::Scene scene_of(const View& v) {
     return s;
 }
 
-enum Method { uniform = 0, geometric = 1, shading = 2 };
+enum Method { uniform = 0, geometric = 1, shading = 2, shading_no_band = 3 };
 
 core::MeshBuffers generate(Method method, const scene::Scene& s) {
     if (method == uniform) {
@@ -64,7 +70,8 @@ core::MeshBuffers generate(Method method, const scene::Scene& s) {
             {.base = c.base, .level = c.level, .sphere = {}, .normals = true});
     }
     view::AdaptiveSphereOptions o;
-    if (method == shading) o.target.interior_shading_error = 1.0;
+    if (method != geometric) o.target.interior_shading_error = 1.0;
+    if (method == shading_no_band) o.match_uniform = false;
     return view::adaptive_sphere_buffers(s, o).buffers;
 }
 
@@ -74,7 +81,8 @@ void BM_Sphere(benchmark::State& state) {
     const auto s = scene_of(v);
     state.SetLabel(std::string(v.name) + (method == uniform     ? " uniform"
                                           : method == geometric ? " adaptive-geometric"
-                                                                : " adaptive-shading"));
+                                          : method == shading   ? " adaptive-shading"
+                                                                : " adaptive-shading-no-band"));
     double gen_ms = 0, render_ms = 0;
     std::size_t faces = 0;
     raster::Image image;
@@ -96,8 +104,42 @@ void BM_Sphere(benchmark::State& state) {
     state.counters["render_ms"] = render_ms / n;
     // Errors, once, outside the timing.
     const view::SphereView view(s, core::unit_sphere());
-    state.counters["err_px"] = view::view_error(view::triangles_of(generate(method, s)), view)
-                                   .worst_silhouette_pixel_error;
+    const auto mesh = generate(method, s);
+    const auto triangles = view::triangles_of(mesh);
+    state.counters["err_px"] = view::view_error(triangles, view).worst_silhouette_pixel_error;
+    // Where the faces go: those the view cannot see (not facing, or outside the frustum: kept
+    // only by the closure's grading), and the edges between a seen and an unseen face (a
+    // closure that fanned the unseen faces instead of grading them would need about one
+    // triangle per such edge, plus the base faces). "ideal": over the seen faces, the sum of
+    // each face's error over its limit (pixel error / 0.5 px, or its shading bound / 1 where
+    // that lets it through): the faces a refinement could do with if every face were exactly
+    // at its limit (the error falls with the face's area), so faces / ideal is what the
+    // 4× steps of 1→4 splitting and the grading cost.
+    std::vector<char> seen(triangles.size());
+    double ideal = 0.0;
+    std::size_t seen_faces = 0;
+    for (std::size_t f = 0; f < triangles.size(); ++f) {
+        const auto& t = triangles[f];
+        seen[f] = view.visible(t);
+        if (!seen[f]) continue;
+        ++seen_faces;
+        double e = view.pixel_error(t) / 0.5;
+        if (method != geometric && !view.on_silhouette(t))
+            if (const auto b = view.shading_error(t)) e = std::min(e, *b / 1.0);
+        ideal += std::min(e, 1.0);
+    }
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> edge_seen;
+    for (std::size_t f = 0; f < triangles.size(); ++f)
+        for (int k = 0; k < 3; ++k) {
+            auto a = mesh.indices[3 * f + k], b = mesh.indices[3 * f + (k + 1) % 3];
+            if (a > b) std::swap(a, b);
+            edge_seen[{a, b}] += seen[f] ? 1 : 2;  // 3: one seen face and one unseen
+        }
+    std::size_t boundary = 0;
+    for (const auto& [edge, sides] : edge_seen) boundary += sides == 3;
+    state.counters["unseen"] = static_cast<double>(triangles.size() - seen_faces);
+    state.counters["boundary"] = static_cast<double>(boundary);
+    state.counters["ideal"] = ideal;
     const test::SphereOutline outline(s, core::unit_sphere());
     state.counters["mask_px"] = test::mask_error(image, outline, {0, 0, 0}, 0.5).worst_px;
     const auto uniform_image = raster::render(generate(uniform, s), s, {.threads = 1});
@@ -107,7 +149,7 @@ void BM_Sphere(benchmark::State& state) {
 
 void views(benchmark::internal::Benchmark* b) {
     for (int v = 0; v < 5; ++v)
-        for (int m = 0; m < 3; ++m) b->Args({m, v});
+        for (int m = 0; m < 4; ++m) b->Args({m, v});
 }
 BENCHMARK(BM_Sphere)
     ->Apply(views)

@@ -130,7 +130,7 @@ std::vector<scene::Scene> shading_scenes() {
 // level or the level one above it (the closure's grading), while the silhouette is refined.
 TEST(SphereView, FacesTurnedAwayStayCoarse) {
     const auto s = make_scene(1920, 1080, {0, 0, 3});
-    const auto a = view::adaptive_sphere(s);
+    const auto a = view::adaptive_sphere(s, {.match_uniform = false});
     const double base_edge =
         (shapes::icosahedron_data().vertices[0] - shapes::icosahedron_data().vertices[1]).norm();
     double far_side_shortest = 1e9, silhouette_shortest = 1e9;
@@ -148,8 +148,24 @@ TEST(SphereView, FacesTurnedAwayStayCoarse) {
     EXPECT_LT(silhouette_shortest, base_edge / 16.0);
     EXPECT_LE(a.error.worst_pixel_error, 0.5);
 
+    // Reproducing the uniform level along the outline (the default) changes the base, not
+    // this: the octahedron's far side stays as coarse.
+    const auto ref = view::uniform_reference(s, core::unit_sphere());
+    ASSERT_TRUE(ref);
+    const auto m = view::adaptive_sphere(s);
+    const auto& base = shapes::solid_data(ref->base);
+    const double edge =
+        (base.vertices[base.triangles[0][0]] - base.vertices[base.triangles[0][1]]).norm();
+    double shortest_back = 1e9;
+    for (const auto& t : metrics::triangles_of(m.mesh))
+        if (((t[0] + t[1] + t[2]) / 3.0)[2] < -0.6)
+            for (int k = 0; k < 3; ++k)
+                shortest_back = std::min(shortest_back, (t[(k + 1) % 3] - t[k]).norm());
+    EXPECT_GT(shortest_back, 0.25 * edge);
+
     // Looking away from the sphere: nothing is in the frustum, nothing is refined.
-    const auto away = view::adaptive_sphere(make_scene(640, 480, {0, 0, 3}, {0, 0, 10}));
+    const auto away = view::adaptive_sphere(make_scene(640, 480, {0, 0, 3}, {0, 0, 10}),
+                                            {.match_uniform = false});
     EXPECT_EQ(away.mesh.n_faces(), 20u);
     EXPECT_EQ(away.error.visible_faces, 0u);
 }
@@ -267,8 +283,13 @@ TEST(AdaptiveRender, MatchesTheUniformLevelOffTheSilhouette) {
                                         make_scene(960, 540, {1.5, 1.0, 2.2}),
                                         make_scene(640, 480, {0.2, 0.1, 1.6}, {0.1, 0, 0}, 40)};
     for (auto s : shading_scenes()) scenes.push_back(s);
-    const auto difference = [](const scene::Scene& s, const view::ViewTarget& target) {
-        const auto a = view::adaptive_sphere(s, {.target = target});
+    // The benchmark's 1080p view (tests/bench/adaptive_bench.cpp): the one where meshes that
+    // meet 0.5 px on their own differ by 3/255 a pixel or so inside the outline.
+    const auto bench_1080p = make_scene(1920, 1080, {0, 0.3, 3});
+    scenes.push_back(bench_1080p);
+    const auto difference = [](const scene::Scene& s, const view::ViewTarget& target,
+                               bool match_uniform = true) {
+        const auto a = view::adaptive_sphere(s, {.target = target, .match_uniform = match_uniform});
         const view::SphereView v(s, core::unit_sphere());
         const auto adaptive = raster::render(sphere_buffers(a.mesh), s);
         const auto uniform = raster::render(uniform_for(v), s);
@@ -297,6 +318,17 @@ TEST(AdaptiveRender, MatchesTheUniformLevelOffTheSilhouette) {
         }
     }
     EXPECT_GT(worst_relaxed, 2);
+    // Negative control: without reproducing the uniform level along the outline (the
+    // icosahedron refined until each face meets 0.5 px), the benchmark's view is 3/255 off,
+    // at pixels 1.0 and 1.3 px inside the outline, under both criteria.
+    EXPECT_GT(difference(bench_1080p, {}, false), 2);
+    EXPECT_GT(difference(bench_1080p,
+                         {.max_pixel_error = 0.5,
+                          .interior_pixel_error = {},
+                          .interior_shading_error = 1.0,
+                          .max_normal_angle_deg = {}},
+                         false),
+              2);
     // Negative control: the bare icosahedron is far off the uniform level's image.
     const auto& s = scenes[0];
     const auto coarse = raster::render(sphere_buffers(shapes::icosahedron()), s);
@@ -304,6 +336,98 @@ TEST(AdaptiveRender, MatchesTheUniformLevelOffTheSilhouette) {
     EXPECT_GT(test::max_difference_off_outline(coarse, uniform,
                                                test::SphereOutline(s, core::unit_sphere()), 1.0),
               2);
+}
+
+// Along the outline the adaptive mesh is the uniform level `--pixels` picks, triangle for
+// triangle, wherever that level meets the criterion itself: every triangle with a corner within
+// 1.5 px of the true outline (SphereOutline at the corner's pixel, so within 2.2 px: inside the
+// 3 px band) and its corners on screen is one of the uniform mesh's; where some uniform face
+// there is over 0.5 px by SphereView's bound, the adaptive mesh is finer there, never coarser
+// (no triangle larger than the uniform one its centroid falls in). For the benchmark's view
+// and random cameras.
+TEST(SphereView, GrazingBandHoldsTheUniformTriangles) {
+    std::vector<scene::Scene> scenes = {make_scene(1920, 1080, {0, 0.3, 3}),
+                                        make_scene(512, 512, {0, 0, 3})};
+    std::mt19937 rng(5);
+    for (int i = 0; i < 4; ++i) scenes.push_back(random_scene(rng, 900));
+    using Key = std::array<double, 9>;
+    const auto key_of = [](const metrics::Triangle& t) {
+        std::array<std::array<double, 3>, 3> c;
+        for (int k = 0; k < 3; ++k) c[k] = {t[k][0], t[k][1], t[k][2]};
+        std::sort(c.begin(), c.end());
+        Key key;
+        for (int k = 0; k < 9; ++k) key[k] = c[k / 3][k % 3];
+        return key;
+    };
+    const auto area = [](const metrics::Triangle& t) {
+        return 0.5 * OpenMesh::cross(t[1] - t[0], t[2] - t[0]).norm();
+    };
+    std::uint64_t checked = 0, finer = 0, outside_uniform_without_band = 0;
+    int exact_scenes = 0;
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+        const auto& s = scenes[i];
+        const auto ref = view::uniform_reference(s, core::unit_sphere());
+        if (!ref) continue;
+        auto uniform_mesh = shapes::make_solid(ref->base);
+        subdiv::subdivide(uniform_mesh, subdiv::Scheme::midpoint, ref->level,
+                          subdiv::SphereProjection());
+        const auto uniform = metrics::triangles_of(uniform_mesh);
+        std::vector<Key> keys;
+        for (const auto& t : uniform) keys.push_back(key_of(t));
+        std::sort(keys.begin(), keys.end());
+        const test::SphereOutline outline(s, core::unit_sphere());
+        const glm::dmat4 clip = scene::projection_matrix(s) * scene::view_matrix(s.camera);
+        const auto near_outline = [&](const metrics::Triangle& t) {
+            bool near = false;
+            for (const auto& p : t) {
+                const glm::dvec4 c = clip * glm::dvec4(p[0], p[1], p[2], 1.0);
+                if (!(c.w > 0.0)) return false;
+                const double x = (c.x / c.w + 1.0) * 0.5 * s.image.width;
+                const double y = (1.0 - c.y / c.w) * 0.5 * s.image.height;
+                if (x < 0 || y < 0 || x >= s.image.width || y >= s.image.height) return false;
+                if (std::abs(outline.at(int(x), int(y))) <= 1.5) near = true;
+            }
+            return near;
+        };
+        const view::SphereView v(s, core::unit_sphere());
+        bool uniform_meets = true;
+        for (const auto& t : uniform)
+            if (v.facing(t) && near_outline(t) && v.pixel_error(t) > 0.5) uniform_meets = false;
+        exact_scenes += uniform_meets;
+        // The uniform triangle whose spherical patch holds direction `u`.
+        const auto holder = [&](const OpenMesh::Vec3d& u) -> const metrics::Triangle* {
+            for (const auto& t : uniform) {
+                bool inside = true;
+                for (int k = 0; k < 3 && inside; ++k)
+                    inside = OpenMesh::dot(OpenMesh::cross(t[k], t[(k + 1) % 3]), u) >= 0.0;
+                if (inside) return &t;
+            }
+            return nullptr;
+        };
+        for (bool band : {true, false}) {
+            const auto a = view::adaptive_sphere(s, {.match_uniform = band});
+            for (const auto& t : metrics::triangles_of(a.mesh)) {
+                if (!v.facing(t) || !near_outline(t)) continue;
+                const bool found = std::binary_search(keys.begin(), keys.end(), key_of(t));
+                if (!band) {
+                    outside_uniform_without_band += !found;
+                    continue;
+                }
+                ++checked;
+                if (found) continue;
+                EXPECT_FALSE(uniform_meets) << "scene " << i << ": not a uniform triangle";
+                ++finer;
+                const auto* u = holder((t[0] + t[1] + t[2]).normalized());
+                ASSERT_NE(u, nullptr);
+                EXPECT_LE(area(t), 1.0001 * area(*u)) << "scene " << i << ": coarser";
+            }
+        }
+    }
+    RecordProperty("finer_than_uniform", std::to_string(finer));
+    EXPECT_GT(checked, 1000u);
+    EXPECT_GE(exact_scenes, 2);
+    // Negative control: the icosahedron refined face by face is not the uniform mesh there.
+    EXPECT_GT(outside_uniform_without_band, 100u);
 }
 
 TEST(SphereView, RejectsBadInput) {

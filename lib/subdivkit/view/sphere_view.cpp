@@ -10,6 +10,7 @@
 
 #include "subdivkit/core/error.h"
 #include "subdivkit/metrics/sphere_error.h"
+#include "subdivkit/sphere/error_table.h"
 #include "subdivkit/subdiv/projectors.h"
 
 #include <algorithm>
@@ -62,10 +63,15 @@ double max_dot_over_patch(const Vec3 (&dir)[3], const Vec3& u) {
 }  // namespace
 
 SphereView::SphereView(const scene::Scene& scene, const core::Sphere& sphere,
-                       const ViewTarget& target)
-    : target_(target), sphere_(sphere), model_(scene.model_matrix) {
+                       const ViewTarget& target, std::optional<GrazingBand> grazing)
+    : target_(target), grazing_(grazing), sphere_(sphere), model_(scene.model_matrix) {
     scene::validate(scene);
     subdiv::SphereProjection check(sphere);  // throws for a bad radius or centre
+    if (grazing && (!(grazing->band_px > 0.0) || !std::isfinite(grazing->band_px)))
+        core::fail<core::InvalidInput>("grazing band ", grazing->band_px,
+                                       " is not a positive number of pixels");
+    if (grazing && grazing->level < 0)
+        core::fail<core::InvalidInput>("grazing band level ", grazing->level, " is negative");
     if (!(target.max_pixel_error > 0.0) || !std::isfinite(target.max_pixel_error))
         core::fail<core::InvalidInput>("max pixel error ", target.max_pixel_error,
                                        " is not a positive number");
@@ -95,6 +101,7 @@ SphereView::SphereView(const scene::Scene& scene, const core::Sphere& sphere,
             "(rotation, uniform scale, translation), so the sphere "
             "would not stay a sphere");
     scale_ = std::sqrt(s2);
+    identity_ = m == glm::dmat4(1.0);
     center_w_ = to_world(sphere.center);
     radius_w_ = sphere.radius * scale_;
 
@@ -132,6 +139,7 @@ SphereView::SphereView(const scene::Scene& scene, const core::Sphere& sphere,
 }
 
 Vec3 SphereView::to_world(const Vec3& p) const {
+    if (identity_) return p;
     const glm::dvec4 w = model_ * glm::dvec4(p[0], p[1], p[2], 1.0);
     return {w.x, w.y, w.z};
 }
@@ -182,12 +190,14 @@ SphereView::Sides SphereView::sides(const Vec3 (&dir)[3]) const {
     const Vec3 w = eye_ - center_w_;
     const double d = w.norm();
     // The eye inside the sphere sees every side, and no silhouette.
-    if (!(d > radius_w_)) return {true, false};
+    if (!(d > radius_w_)) return {true, false, -1.0};
     // The eye sees the sphere's normals n with n·ŵ > r / d; the face stands for the spherical
     // triangle of its corners' directions.
     const double c = radius_w_ / d;
     const bool facing = max_dot_over_patch(dir, w / d) >= c - 1e-12;
-    return {facing, facing && -max_dot_over_patch(dir, -w / d) <= c + 1e-12};
+    if (!facing) return {false, false, 0.0};
+    const double least = -max_dot_over_patch(dir, -w / d);
+    return {true, least <= c + 1e-12, least};
 }
 
 bool SphereView::facing(const Triangle& t) const {
@@ -202,11 +212,24 @@ bool SphereView::on_silhouette(const Triangle& t) const {
     return sides(dir).silhouette;
 }
 
-double SphereView::pixel_error(const Triangle& t) const {
-    const double deviation = metrics::triangle_deviation(t, sphere_) * scale_;
+SphereView::Deviation SphereView::deviation(const Triangle& t) const {
+    // As metrics::triangle_deviation, keeping the deepest point for pixel_error.
+    Deviation dev;
+    dev.deepest = metrics::closest_point_on_triangle(sphere_.center, t);
+    const Vec3& c = sphere_.center;
+    const double r = sphere_.radius;
+    const double far = std::max({(t[0] - c).norm(), (t[1] - c).norm(), (t[2] - c).norm()});
+    dev.h = std::max(std::abs((dev.deepest - c).norm() - r), std::abs(far - r)) * scale_;
+    return dev;
+}
+
+double SphereView::pixel_error(const Triangle& t) const { return pixel_error(t, deviation(t)); }
+
+double SphereView::pixel_error(const Triangle& t, const Deviation& dev) const {
+    const double deviation = dev.h;
     if (!(deviation > 0.0)) return 0.0;
     // The largest sine and the nearest depth over the deepest point and the corners.
-    const Vec3 deepest = metrics::closest_point_on_triangle(sphere_.center, t);
+    const Vec3& deepest = dev.deepest;
     double sine = 0.0, depth = std::numeric_limits<double>::infinity();
     for (const Vec3& p : {deepest, t[0], t[1], t[2]}) {
         const Vec3 x = to_world(p);
@@ -249,16 +272,22 @@ double diffuse_slope(double lo, double hi) {
 
 std::optional<double> SphereView::shading_error(const Triangle& t) const {
     if (!shading_applies_) return std::nullopt;
+    Vec3 dir[3];
+    patch_directions(t, dir);
+    const Sides side = sides(dir);
+    if (!side.facing) return std::nullopt;  // (the bound below does not hold there either)
+    return shading_error(dir, side, deviation(t).h);
+}
+
+std::optional<double> SphereView::shading_error(const Vec3 (&dir)[3], const Sides& side,
+                                                double h) const {
+    if (!shading_applies_) return std::nullopt;
     const Vec3 w = eye_ - center_w_;
     const double d = w.norm(), r = radius_w_;
     if (!(d > r)) return std::nullopt;
-    Vec3 dir[3];
-    patch_directions(t, dir);
-    const Vec3 w_hat = w / d;
     // The smallest cos θ over the patch: cos θ grows with n·ŵ (for d > r), so it is least
     // where n·ŵ is.
-    const double m = -max_dot_over_patch(dir, -w_hat);
-    const double h = metrics::triangle_deviation(t, sphere_) * scale_;
+    const double m = side.least;
     // The ray from P leaves towards the eye, not from P's radial projection R: the angle
     // between the two directions is at most h / |E − R| ≤ h / (d − r).
     const double cos_min = (d * m - r) / std::sqrt(d * d - 2.0 * r * d * m + r * r) - h / (d - r);
@@ -343,19 +372,55 @@ std::optional<double> SphereView::shading_error(const Triangle& t) const {
     return 255.0 * std::max({err.x, err.y, err.z});
 }
 
-bool SphereView::needs_refinement(const Triangle& t) const {
+bool SphereView::in_grazing_band(const Triangle& t) const {
+    Vec3 dir[3];
+    patch_directions(t, dir);
+    const Sides side = sides(dir);
+    return side.facing && in_grazing_band(dir, side);
+}
+
+bool SphereView::in_grazing_band(const Vec3 (&dir)[3], const Sides& side) const {
+    if (!grazing_) return false;
+    const Vec3 w = eye_ - center_w_;
+    const double d = w.norm(), r = radius_w_;
+    if (!(d > r)) return false;
+    // θ grows as n·ŵ falls (for d > r), so the patch's largest θ is where n·ŵ is least; at or
+    // past the silhouette (n·ŵ ≤ r / d) the patch reaches the outline.
+    const double m = side.least;
+    if (m <= r / d) return true;
+    const double cos_t = (d * m - r) / std::sqrt(d * d - 2.0 * r * d * m + r * r);
+    const double sin_t = std::sqrt(std::max(0.0, 1.0 - cos_t * cos_t));
+    // The ray passes r·sin θ from the centre, the tangent ray r: the gap is an angle of
+    // r·(1 − sin θ) over the outline's distance from the eye √(d² − r²), which the image
+    // stretches by focal / cos²α at an angle α off the view axis (α of the patch's centre).
+    Vec3 nc = dir[0] + dir[1] + dir[2];
+    const double len = nc.norm();
+    nc = len > 0.0 ? nc / len : dir[0];
+    const Vec3 to_patch = center_w_ + r * nc - eye_;
+    const double cos_a = OpenMesh::dot(to_patch, forward_) / to_patch.norm();
+    if (!(cos_a > 0.0)) return false;  // behind the eye: not on screen
+    const double px = r * (1.0 - sin_t) / std::sqrt(d * d - r * r) * focal_ / (cos_a * cos_a);
+    return px <= grazing_->band_px;
+}
+
+bool SphereView::needs_refinement(const Triangle& t, int level) const {
     // The patch once, the cheap side test before the frustum's six planes.
     Vec3 dir[3];
     patch_directions(t, dir);
     const Sides side = sides(dir);
     if (!side.facing || !in_frustum(dir)) return false;
+    // In the grazing band, at least the uniform level (its triangles exactly, where that
+    // level meets the target too).
+    if (level >= 0 && grazing_ && level < grazing_->level && in_grazing_band(dir, side))
+        return true;
     const double limit = target_.interior_pixel_error && !side.silhouette
                              ? *target_.interior_pixel_error
                              : target_.max_pixel_error;
-    if (pixel_error(t) > limit) {
+    const Deviation dev = deviation(t);
+    if (pixel_error(t, dev) > limit) {
         // Off the silhouette, a face the image shows within the shading target is done too.
         if (!target_.interior_shading_error || side.silhouette) return true;
-        const auto e = shading_error(t);
+        const auto e = shading_error(dir, side, dev.h);
         if (!e || *e > *target_.interior_shading_error) return true;
     }
     return target_.max_normal_angle_deg && normal_spread_deg(t) > *target_.max_normal_angle_deg;
@@ -386,11 +451,62 @@ ViewError view_error(std::span<const Triangle> triangles, const SphereView& view
     return e;
 }
 
+std::optional<UniformReference> uniform_reference(const scene::Scene& scene,
+                                                  const core::Sphere& sphere,
+                                                  double max_pixel_error, int max_level) {
+    ViewTarget vt;
+    vt.max_pixel_error = max_pixel_error;
+    const SphereView view(scene, sphere, vt);
+    double pixels = 0.0;
+    try {
+        pixels = view.screen_diameter();
+    } catch (const core::InvalidInput&) {
+        return std::nullopt;  // the eye is inside the sphere
+    }
+    // `--pixels D` asks for half a pixel at diameter D: E pixels is half a pixel at D·0.5/E.
+    sphere::ErrorTarget target;
+    target.pixels = pixels * 0.5 / max_pixel_error;
+    try {
+        const auto c = sphere::choose_refinement(
+            target,
+            {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron},
+            {subdiv::Scheme::midpoint}, max_level);
+        return UniformReference{c.base, c.level};
+    } catch (const core::InvalidInput&) {
+        return std::nullopt;  // no level up to max_level is fine enough
+    }
+}
+
+namespace {
+
+// The base and the grazing band adaptive_sphere refines with.
+struct Plan {
+    shapes::Base base;
+    std::optional<GrazingBand> grazing;
+};
+
+Plan plan_of(const scene::Scene& scene, const AdaptiveSphereOptions& opts) {
+    Plan p{opts.base, std::nullopt};
+    if (!opts.match_uniform) return p;
+    if (!(opts.grazing_band_px > 0.0) || !std::isfinite(opts.grazing_band_px))
+        core::fail<core::InvalidInput>("grazing band ", opts.grazing_band_px,
+                                       " is not a positive number of pixels");
+    if (const auto ref = uniform_reference(scene, opts.sphere, opts.target.max_pixel_error,
+                                           opts.max_level)) {
+        p.base = ref->base;
+        p.grazing = GrazingBand{ref->level, opts.grazing_band_px};
+    }
+    return p;
+}
+
+}  // namespace
+
 AdaptiveSphere adaptive_sphere(const scene::Scene& scene, const AdaptiveSphereOptions& opts) {
-    const SphereView view(scene, opts.sphere, opts.target);
+    const Plan plan = plan_of(scene, opts);
+    const SphereView view(scene, opts.sphere, opts.target, plan.grazing);
     const subdiv::SphereProjection project(opts.sphere);
     AdaptiveSphere out;
-    out.mesh = shapes::make_solid(opts.base);
+    out.mesh = shapes::make_solid(plan.base);
     for (auto v : out.mesh.vertices())
         out.mesh.set_point(v, opts.sphere.center + out.mesh.point(v) * opts.sphere.radius);
     out.stats = subdiv::adaptive_midpoint(
@@ -402,9 +518,10 @@ AdaptiveSphere adaptive_sphere(const scene::Scene& scene, const AdaptiveSphereOp
 
 AdaptiveSphereBuffers adaptive_sphere_buffers(const scene::Scene& scene,
                                               const AdaptiveSphereOptions& opts) {
-    const SphereView view(scene, opts.sphere, opts.target);
+    const Plan plan = plan_of(scene, opts);
+    const SphereView view(scene, opts.sphere, opts.target, plan.grazing);
     const subdiv::SphereProjection project(opts.sphere);
-    const shapes::SolidData& base = shapes::solid_data(opts.base);
+    const shapes::SolidData& base = shapes::solid_data(plan.base);
     subdiv::AdaptiveArrays arrays;
     arrays.points.reserve(base.vertices.size());
     // As make_solid then the scaling in adaptive_sphere: the points go through the mesh's

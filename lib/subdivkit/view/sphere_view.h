@@ -21,6 +21,16 @@ namespace subdivkit::view {
 
 using metrics::Triangle;
 
+/// The band along the outline where an adaptive mesh reproduces a uniform level's triangles
+/// exactly (see AdaptiveSphereOptions::match_uniform).
+struct GrazingBand {
+    /// The uniform level the faces in the band are refined to (at least).
+    int level = 0;
+    /// The faces whose piece of sphere comes within this many pixels of the outline (or
+    /// reaches it) are in the band (> 0).
+    double band_px = 3.0;
+};
+
 /// What a refined face must achieve on screen.
 struct ViewTarget {
     /// Largest screen-space displacement of the surface, pixels (> 0).
@@ -65,8 +75,12 @@ public:
     ///        is not a positive finite number, a target that is not a positive number, or a
     ///        model matrix that is not a similarity (rotation, uniform scale, translation: the
     ///        criterion needs the sphere to stay a sphere).
-    SphereView(const scene::Scene& scene, const core::Sphere& sphere,
-               const ViewTarget& target = {});
+    /// With `grazing`, the faces in its band (in_grazing_band) that are visible are refined to
+    /// at least its level, then by (b).
+    /// \throw core::InvalidInput as well for a band that is not a positive number of pixels or
+    ///        a negative level.
+    SphereView(const scene::Scene& scene, const core::Sphere& sphere, const ViewTarget& target = {},
+               std::optional<GrazingBand> grazing = {});
 
     /// (a), first half: the face (with its bulge onto the sphere) meets the view frustum.
     bool in_frustum(const Triangle& t) const;
@@ -101,10 +115,20 @@ public:
     std::optional<double> shading_error(const Triangle& t) const;
     /// Whether the scene's shading lets the interior be judged by shading_error at all.
     bool shading_bound_applies() const { return shading_applies_; }
-    /// (a) and (b).
-    bool needs_refinement(const Triangle& t) const;
+    /// The piece of sphere the face stands for reaches the outline, or comes within the
+    /// grazing band's width of it on screen: some of its points have r·(1 − sin θ) (the gap
+    /// between the view ray through them and the tangent ray, θ the angle between the normal
+    /// and the ray) under band_px pixels at the outline's distance from the eye, stretched as
+    /// the image stretches angles at the patch's angle α off the view axis (1 / cos²α; first
+    /// order). False without a band, or with the eye inside the sphere.
+    bool in_grazing_band(const Triangle& t) const;
+    /// (a) and (b); for a face of `level` splits in the grazing band, (a) and (level < the
+    /// band's level or (b)) (a level < 0: the band is not applied).
+    bool needs_refinement(const Triangle& t, int level = -1) const;
     /// The selector for subdiv::adaptive_1to4.
-    bool operator()(const subdiv::CandidateFace& f) const { return needs_refinement(f.corners); }
+    bool operator()(const subdiv::CandidateFace& f) const {
+        return needs_refinement(f.corners, f.level);
+    }
 
     const ViewTarget& target() const { return target_; }
     const core::Sphere& sphere() const { return sphere_; }
@@ -120,14 +144,26 @@ private:
     void patch_directions(const Triangle& t, core::Vec3 (&dir)[3]) const;
     struct Sides {
         bool facing, silhouette;
+        double least;  // the least n·ŵ over the patch (when facing; −1 with the eye inside)
     };
     Sides sides(const core::Vec3 (&dir)[3]) const;
     bool in_frustum(const core::Vec3 (&dir)[3]) const;
+    bool in_grazing_band(const core::Vec3 (&dir)[3], const Sides& side) const;
+    struct Deviation {
+        core::Vec3 deepest;  // the face's point nearest the centre (object space)
+        double h;            // metrics::triangle_deviation, world units
+    };
+    Deviation deviation(const Triangle& t) const;
+    double pixel_error(const Triangle& t, const Deviation& dev) const;
+    std::optional<double> shading_error(const core::Vec3 (&dir)[3], const Sides& side,
+                                        double h) const;
 
     ViewTarget target_;
+    std::optional<GrazingBand> grazing_;
     core::Sphere sphere_;  // object space
     glm::dmat4 model_{1.0};
-    double scale_ = 1.0;  // world length / object length
+    double scale_ = 1.0;    // world length / object length
+    bool identity_ = true;  // the model matrix is the identity
     core::Vec3 center_w_, eye_, forward_;
     double radius_w_ = 1.0, near_ = 0.1, focal_ = 1.0;
     double planes_[6][4] = {};            // world space, unit normals, inside where n·p + d ≥ 0
@@ -154,10 +190,37 @@ ViewError view_error(std::span<const Triangle> triangles, const SphereView& view
 struct AdaptiveSphereOptions {
     shapes::Base base = shapes::Base::icosahedron;
     core::Sphere sphere = core::unit_sphere();
-    ViewTarget target;
+    ViewTarget target{};
     int max_level = 12;                                ///< see subdiv::AdaptiveOptions
     std::uint64_t max_faces = std::uint64_t{1} << 27;  ///< see subdiv::AdaptiveOptions
+    /// Reproduce, where the image depends on its exact triangles, the uniform sphere that
+    /// `subdivkit sphere --pixels` makes for this view (uniform_reference): its base replaces
+    /// `base`, and the visible faces within `grazing_band_px` of the outline are refined to
+    /// at least its level (GrazingBand), which is its triangles exactly wherever that level
+    /// meets the criterion there too. Near the outline the shading of a mesh with analytic
+    /// normals moves with the sag of its triangles (a chord δ pixels inside the outline shows
+    /// the normal of a point √(2δ/R) from the silhouette, R the sphere's radius in pixels), so
+    /// two meshes that both meet 0.5 px can show different colours a pixel or two inside it;
+    /// the band keeps the adaptive image equal to the uniform one there. Off when the eye is
+    /// inside the sphere or no uniform level up to max_level meets the target.
+    bool match_uniform = true;
+    double grazing_band_px = 3.0;  ///< see match_uniform (> 0)
 };
+
+/// The uniform midpoint sphere `subdivkit sphere --pixels` picks for this view: the fewest
+/// faces among the tetrahedron, octahedron and icosahedron bases whose silhouette error is
+/// under `max_pixel_error` pixels for the sphere's diameter on screen D
+/// (SphereView::screen_diameter; sphere::choose_refinement with pixels = D·0.5 / E, which is
+/// `--pixels D` for E = 0.5), up to `max_level`. Empty when the eye is inside the sphere or no
+/// level up to max_level is fine enough.
+/// \throw core::InvalidInput for SphereView's errors.
+struct UniformReference {
+    shapes::Base base;
+    int level;
+};
+std::optional<UniformReference> uniform_reference(const scene::Scene& scene,
+                                                  const core::Sphere& sphere,
+                                                  double max_pixel_error = 0.5, int max_level = 12);
 
 struct AdaptiveSphere {
     core::TriMesh mesh;
