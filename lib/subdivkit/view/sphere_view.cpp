@@ -35,27 +35,29 @@ double angle_between(const Vec3& a, const Vec3& b) {
 // dir[0..2] (its sides great-circle arcs): 1·|u| when u points inside it, else the largest
 // over its three arcs: on arc ab, u's projection onto the arc's plane when that falls between
 // a and b, else the better end. Exact, and never larger for a part of the triangle.
+// With v = u / |u|, the projection of v onto the plane of a and b is αa + βb with
+// α = (v·a − (a·b) v·b) / (1 − (a·b)²), β likewise: it is on the short arc when α, β ≥ 0, and
+// its length is √(α v·a + β v·b); dot products only (the selector calls this for every face).
 double max_dot_over_patch(const Vec3 (&dir)[3], const Vec3& u) {
     const double ul = u.norm();
     if (!(ul > 0.0)) return 0.0;
     const Vec3 v = u / ul;
-    const Vec3 normal = OpenMesh::cross(dir[1] - dir[0], dir[2] - dir[0]);
-    const double orientation = OpenMesh::dot(normal, dir[0]) >= 0.0 ? 1.0 : -1.0;
+    const double dv[3] = {OpenMesh::dot(dir[0], v), OpenMesh::dot(dir[1], v),
+                          OpenMesh::dot(dir[2], v)};
+    const Vec3 arc[3] = {OpenMesh::cross(dir[0], dir[1]), OpenMesh::cross(dir[1], dir[2]),
+                         OpenMesh::cross(dir[2], dir[0])};
+    const double orientation = OpenMesh::dot(arc[0], dir[2]) >= 0.0 ? 1.0 : -1.0;
     bool inside = true;
-    double best = -1.0;
+    double best = std::max({dv[0], dv[1], dv[2]});
     for (int k = 0; k < 3; ++k) {
-        const Vec3 &a = dir[k], &b = dir[(k + 1) % 3];
-        best = std::max(best, OpenMesh::dot(a, v));
-        const Vec3 ab = OpenMesh::cross(a, b);
-        if (OpenMesh::dot(ab, v) * orientation < 0.0) inside = false;
-        const double len = ab.norm();
-        if (!(len > 0.0)) continue;
-        const Vec3 k_hat = ab / len;
-        const Vec3 p = v - OpenMesh::dot(v, k_hat) * k_hat;
-        // p is on the short arc from a to b when a × p and p × b both point like a × b.
-        if (OpenMesh::dot(OpenMesh::cross(a, p), ab) >= 0.0 &&
-            OpenMesh::dot(OpenMesh::cross(p, b), ab) >= 0.0)
-            best = std::max(best, p.norm());
+        if (OpenMesh::dot(arc[k], v) * orientation < 0.0) inside = false;
+        const int j = (k + 1) % 3;
+        const double ab = OpenMesh::dot(dir[k], dir[j]);
+        const double det = 1.0 - ab * ab;
+        if (!(det > 0.0)) continue;
+        const double alpha = dv[k] - ab * dv[j], beta = dv[j] - ab * dv[k];
+        if (alpha >= 0.0 && beta >= 0.0)
+            best = std::max(best, std::sqrt(std::max(0.0, (alpha * dv[k] + beta * dv[j]) / det)));
     }
     return (inside ? 1.0 : best) * ul;
 }
