@@ -1,7 +1,7 @@
 # One target per module, named subdivkit::<module>; headers and sources side by side, included
 # as "subdivkit/<module>/<file>.h" from this folder.
 
-subdivkit_module(core SOURCES subdivkit/core/atomic_file.cpp DEPS vendor::openmesh Threads::Threads)
+subdivkit_module(core SOURCES subdivkit/core/atomic_file.cpp subdivkit/core/mesh.cpp DEPS vendor::openmesh Threads::Threads)
 subdivkit_module(shapes SOURCES subdivkit/shapes/solids.cpp DEPS subdivkit::core)
 subdivkit_module(subdiv SOURCES subdivkit/subdiv/split.cpp DEPS subdivkit::core)
 subdivkit_module(normals SOURCES subdivkit/normals/face_average.cpp DEPS subdivkit::core subdivkit::subdiv)
