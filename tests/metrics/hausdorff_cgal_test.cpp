@@ -1,7 +1,8 @@
 // The sampled two-sided Hausdorff distance of metrics::hausdorff_to_sphere against an
 // independent computation: CGAL Polygon Mesh Processing's approximate_Hausdorff_distance, each
-// way, between the mesh and a fine sphere mesh (icosahedron, 6 midpoint levels projected:
-// 81920 faces, itself within 5e-5 of the sphere).
+// way, between the mesh and a fine sphere mesh (icosahedron, 5 midpoint levels projected:
+// 20480 faces, itself within 2.85e-4 of the sphere; level 6 cost twice the time under ASan for
+// no better agreement than the tolerance below needs).
 
 #include "subdivkit/metrics/sphere_error.h"
 
@@ -45,7 +46,7 @@ SurfaceMesh to_cgal(const core::TriMesh& mesh) {
 const SurfaceMesh& fine_sphere() {
     static const SurfaceMesh sm = [] {
         auto m = shapes::icosahedron();
-        subdiv::subdivide(m, subdiv::Scheme::midpoint, 6, subdiv::SphereProjection());
+        subdiv::subdivide(m, subdiv::Scheme::midpoint, 5, subdiv::SphereProjection());
         return to_cgal(m);
     }();
     return sm;
@@ -63,7 +64,7 @@ double cgal_two_sided(const core::TriMesh& mesh) {
 
 }  // namespace
 
-// The base solids and two refined spheres, one test each (together 60-85 s under ASan), so that
+// The base solids and two refined spheres, one test each (together 21 s under ASan), so that
 // ctest -j spreads them.
 struct MeshCase {
     const char* name;
@@ -81,10 +82,10 @@ TEST_P(HausdorffAgainstCgalMesh, AgreesOnTheSphere) {
     const auto tris = metrics::triangles_of(mesh);
     const double ours = metrics::hausdorff_to_sphere(tris, core::unit_sphere()).distance();
     // CGAL samples both surfaces (a lower bound each way) and measures to the fine mesh,
-    // which is within 5e-5 of the sphere: agreement to a few thousandths at 3000 samples
-    // per unit area.
+    // which lies up to 2.85e-4 inside the sphere. Achieved: ours − CGAL = 2.85e-4 on four
+    // meshes, 4.8e-4 on the 1→3 one (sampling); the tolerance is twice the worst.
     const double cgal = cgal_two_sided(mesh);
-    EXPECT_NEAR(ours, cgal, 5e-3);
+    EXPECT_NEAR(ours, cgal, 1e-3);
     EXPECT_GT(cgal, 0.5 * ours);  // not vacuous: both measure something
 }
 
@@ -106,5 +107,5 @@ TEST(HausdorffAgainstCgal, CubeThatCrossesTheSphere) {
     const auto tris = metrics::triangles_of(cube);
     const auto h = metrics::hausdorff_to_sphere(tris, core::unit_sphere());
     EXPECT_NEAR(h.mesh_to_sphere, 0.8 * std::sqrt(3.0) - 1.0, 1e-15);
-    EXPECT_NEAR(h.distance(), cgal_two_sided(cube), 5e-3);
+    EXPECT_NEAR(h.distance(), cgal_two_sided(cube), 1e-3);
 }

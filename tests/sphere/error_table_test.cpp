@@ -18,15 +18,20 @@ using V = OpenMesh::Vec3d;
 
 namespace {
 
-/// Least distance from the origin to triangle abc, by minimising over a fine barycentric grid
-/// refined around the best sample (independent of the closest-point formula the table used).
+/// Least distance from the origin to triangle abc, by minimising over a barycentric grid
+/// refined around the best sample (independent of the closest-point formula the table used):
+/// 5 × 5 samples at step 1/2 (the first round reaches every corner from a), the step halved
+/// 40 times, to 2⁻⁴¹. The distance is convex on the triangle, so a search that loses the
+/// minimum can only report a larger distance, and the comparison below fails: a coarser
+/// search can make this test fail, never pass wrongly. (It was 17 × 17 samples, 36 rounds:
+/// ten times the work for the same agreement, 13 s of each test under ASan.)
 double least_distance(const V& a, const V& b, const V& c) {
     double best = std::min({a.norm(), b.norm(), c.norm()});
-    double u0 = 0, v0 = 0, step = 1.0 / 8;
-    for (int round = 0; round < 36; ++round) {
+    double u0 = 0, v0 = 0, step = 1.0 / 2;
+    for (int round = 0; round < 40; ++round) {
         double bu = u0, bv = v0;
-        for (int i = -8; i <= 8; ++i)
-            for (int j = -8; j <= 8; ++j) {
+        for (int i = -2; i <= 2; ++i)
+            for (int j = -2; j <= 2; ++j) {
                 const double u = std::clamp(u0 + i * step, 0.0, 1.0);
                 const double v = std::clamp(v0 + j * step, 0.0, 1.0 - u);
                 const double d = (a + u * (b - a) + v * (c - a)).norm();
