@@ -2,6 +2,8 @@
 # as "subdivkit/<module>/<file>.h" from this folder.
 
 subdivkit_module(core SOURCES subdivkit/core/atomic_file.cpp subdivkit/core/mesh.cpp DEPS vendor::openmesh Threads::Threads)
+# Its own unit: a warning pragma that must precede the standard headers (see the file).
+set_source_files_properties(subdivkit/core/mesh.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 subdivkit_module(shapes SOURCES subdivkit/shapes/solids.cpp DEPS subdivkit::core)
 subdivkit_module(subdiv SOURCES subdivkit/subdiv/split.cpp DEPS subdivkit::core)
 subdivkit_module(normals SOURCES subdivkit/normals/face_average.cpp DEPS subdivkit::core subdivkit::subdiv)
