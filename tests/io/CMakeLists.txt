@@ -1,36 +1,22 @@
 # glTF io tests, and the Khronos glTF-Validator run over every file they (and the CLI tests in
-# tests/cli) write. Registered like subdivkit_test(), plus ctest fixtures:
+# tests/cli) write. The ctest fixtures:
 #   gltf_out_clean  empties ${SUBDIVKIT_GLTF_OUT} first (setup of the writers)
-#   gltf_out        the writers (io_test, cli_test); gltf_validate requires it, so it runs last
-#                   and `ctest -R gltf_validate` alone runs the writers first.
-set(SUBDIVKIT_GLTF_OUT ${PROJECT_BINARY_DIR}/tests/gltf_out CACHE INTERNAL
-    "Folder for the glTF files the tests write and the validator checks")
+#   gltf_out        the writers (subdivkit_test(... GLTF_OUT): io_test, cli_test, ...);
+#                   gltf_validate requires it, so it runs last and `ctest -R gltf_validate`
+#                   alone runs the writers first.
 
 add_test(NAME gltf_out_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${SUBDIVKIT_GLTF_OUT})
 set_tests_properties(gltf_out_clean PROPERTIES FIXTURES_SETUP gltf_out_clean)
 
-add_executable(io_test gltf_test.cpp gltf_scene_test.cpp gltf_material_test.cpp)
-target_link_libraries(io_test PRIVATE subdivkit::io subdivkit::shapes subdivkit::subdiv
-                      subdivkit::normals vendor::json subdivkit_test_support GTest::gtest_main)
-target_compile_definitions(io_test PRIVATE SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF_OUT}"
-                           SUBDIVKIT_VERSION="${PROJECT_VERSION}")
-subdivkit_target_warnings(io_test)
-gtest_discover_tests(io_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-                                FIXTURES_SETUP gltf_out FIXTURES_REQUIRED gltf_out_clean)
+subdivkit_test(io_test SOURCES gltf_test.cpp gltf_scene_test.cpp gltf_material_test.cpp
+               DEPS subdivkit::io subdivkit::shapes subdivkit::subdiv subdivkit::normals vendor::json
+               DEFINITIONS SUBDIVKIT_VERSION="${PROJECT_VERSION}" GLTF_OUT)
 
 # Scene export: writes its glTF files into ${SUBDIVKIT_GLTF_OUT}/scene_export for the validator.
-add_executable(scene_export_test scene_export_test.cpp)
-target_link_libraries(scene_export_test PRIVATE subdivkit::render subdivkit::io vendor::json vendor::glm
-                      subdivkit_test_support GTest::gtest_main)
-target_compile_definitions(scene_export_test PRIVATE SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF_OUT}")
-subdivkit_target_warnings(scene_export_test)
-gtest_discover_tests(scene_export_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-                                FIXTURES_SETUP gltf_out FIXTURES_REQUIRED gltf_out_clean)
+subdivkit_test(scene_export_test SOURCES scene_export_test.cpp
+               DEPS subdivkit::render subdivkit::io vendor::json vendor::glm GLTF_OUT)
 
 # Fails (never skips) when node or the validator is missing: tools/setup.sh installs both.
-find_program(SUBDIVKIT_NODE node)
 if(SUBDIVKIT_NODE)
   add_test(NAME gltf_validate
            COMMAND ${SUBDIVKIT_NODE} ${PROJECT_SOURCE_DIR}/tools/gltf_validate.mjs ${SUBDIVKIT_GLTF_OUT})
@@ -47,31 +33,16 @@ endif()
 set_tests_properties(gltf_validate PROPERTIES FIXTURES_REQUIRED gltf_out)
 
 # The bad-input corpus (tests/data/bad) fed to the importer, the scene reader and the CLI.
-add_executable(bad_input_test bad_input_test.cpp)
-target_link_libraries(bad_input_test PRIVATE subdivkit::io subdivkit::scene vendor::json
-                      subdivkit_test_support GTest::gtest_main)
-target_compile_definitions(bad_input_test PRIVATE SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>")
-add_dependencies(bad_input_test subdivkit_cli)
-subdivkit_target_warnings(bad_input_test)
-gtest_discover_tests(bad_input_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+subdivkit_cli_test(bad_input_test SOURCES bad_input_test.cpp
+                   DEPS subdivkit::io subdivkit::scene vendor::json)
 
 # The Khronos sample models (tests/data/khronos) against three.js's GLTFLoader in Node
 # (tools/three_reference.mjs; tools/setup.sh --tests installs three). Fails, never skips,
-# without node.
-add_executable(khronos_test khronos_test.cpp)
-target_link_libraries(khronos_test PRIVATE subdivkit::io subdivkit::raster subdivkit::render vendor::json vendor::glm
-                      subdivkit_test_support GTest::gtest_main)
-target_compile_definitions(khronos_test PRIVATE
-                           SUBDIVKIT_NODE_EXE="$<IF:$<BOOL:${SUBDIVKIT_NODE}>,${SUBDIVKIT_NODE},node>"
-                           SUBDIVKIT_EXE="$<TARGET_FILE:subdivkit_cli>"
-                           SUBDIVKIT_GLTF_OUT="${SUBDIVKIT_GLTF_OUT}")
-add_dependencies(khronos_test subdivkit_cli)
-subdivkit_target_warnings(khronos_test)
-# It writes `subdivide` outputs under SUBDIVKIT_GLTF_OUT, which gltf_validate checks.
-gtest_discover_tests(khronos_test DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                     PROPERTIES TIMEOUT 300 ENVIRONMENT "SUBDIVKIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-                                FIXTURES_SETUP gltf_out FIXTURES_REQUIRED gltf_out_clean)
+# without node. It writes `subdivide` outputs under SUBDIVKIT_GLTF_OUT, which gltf_validate
+# checks.
+subdivkit_cli_test(khronos_test SOURCES khronos_test.cpp
+                   DEPS subdivkit::io subdivkit::raster subdivkit::render vendor::json vendor::glm
+                   GLTF_OUT NODE)
 
 # three.js (npm, tools/package-lock.json) in headless Chromium (Debian's chromium, WebGL 2 on
 # SwiftShader) renders a scene's glTF export; tools/threejs_compare.py checks silhouette, light
