@@ -14,8 +14,7 @@
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/metrics/triangles.h"
 #include "subdivkit/raster/render.h"
-#include "subdivkit/sphere/direct.h"
-#include "subdivkit/sphere/error_table.h"
+#include "subdivkit/sphere/pipeline.h"
 #include "subdivkit/view/sphere_view.h"
 #include "support/sphere_outline.h"
 
@@ -52,17 +51,9 @@ scene::Scene scene_of(const View& v) {
 enum Method { uniform = 0, geometric = 1, shading = 2 };
 
 core::MeshBuffers generate(Method method, const scene::Scene& s) {
-    if (method == uniform) {
-        const view::SphereView v(s, core::unit_sphere());
-        sphere::ErrorTarget target;
-        target.pixels = v.screen_diameter();
-        const auto c = sphere::choose_refinement(
-            target,
-            {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron},
-            {subdiv::Scheme::midpoint}, 12);
-        return sphere::direct_sphere(
-            {.base = c.base, .level = c.level, .sphere = {}, .normals = true});
-    }
+    if (method == uniform)
+        return sphere::uniform_for_pixels(
+            view::SphereView(s, core::unit_sphere()).screen_diameter());
     view::AdaptiveSphereOptions o;
     if (method == shading) o.target.interior_shading_error = 1.0;
     return view::adaptive_sphere_buffers(s, o).buffers;

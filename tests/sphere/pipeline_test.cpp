@@ -10,6 +10,7 @@
 #include "subdivkit/normals/analytic.h"
 #include "subdivkit/normals/face_average.h"
 #include "subdivkit/shapes/solids.h"
+#include "subdivkit/sphere/direct.h"
 #include "subdivkit/subdiv/subdivide.h"
 #include "support/agreement.h"
 
@@ -173,6 +174,23 @@ TEST(SpherePipeline, DefaultsAreTheCommandLinesAndTargetsChooseFromTheTable) {
     EXPECT_EQ(o.base, Base::octahedron);
     EXPECT_LT(sphere::level_error(o.scheme, o.base, o.level).radial * 10.0, 1e-3);
     EXPECT_GE(sphere::level_error(o.scheme, o.base, o.level - 1).radial * 10.0, 1e-3);
+}
+
+TEST(SpherePipeline, UniformForPixelsIsTheDirectMidpointSphereThePixelsTargetPicks) {
+    // 1080 pixels: icosahedron level 5, as above; 100 pixels: fewer faces, still within
+    // half a pixel, and level − 1 would not be.
+    for (const double pixels : {1080.0, 100.0}) {
+        const auto p = sphere::plan({.scheme = Scheme::midpoint, .pixels = pixels});
+        ASSERT_EQ(p.path, sphere::Path::direct);
+        EXPECT_LT(sphere::level_error(p.scheme, p.base, p.level).radial * pixels / 2, 0.5);
+        EXPECT_GE(sphere::level_error(p.scheme, p.base, p.level - 1).radial * pixels / 2, 0.5);
+        const auto got = sphere::uniform_for_pixels(pixels);
+        const auto want = sphere::direct_sphere({.base = p.base, .level = p.level});
+        EXPECT_EQ(got.indices, want.indices) << pixels;
+        EXPECT_EQ(got.positions, want.positions) << pixels;
+        EXPECT_EQ(got.normals, want.normals) << pixels;
+    }
+    EXPECT_THROW(sphere::uniform_for_pixels(0.0), core::InvalidInput);
 }
 
 TEST(SpherePipeline, BadRequestsAreRejectedWithTheirReason) {

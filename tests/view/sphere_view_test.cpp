@@ -5,8 +5,7 @@
 #include "subdivkit/normals/analytic.h"
 #include "subdivkit/raster/render.h"
 #include "subdivkit/shapes/solids.h"
-#include "subdivkit/sphere/direct.h"
-#include "subdivkit/sphere/error_table.h"
+#include "subdivkit/sphere/pipeline.h"
 #include "subdivkit/subdiv/split.h"
 #include "subdivkit/subdiv/subdivide.h"
 #include "support/conformity.h"
@@ -42,16 +41,6 @@ scene::Scene make_scene(int w, int h, glm::dvec3 eye, glm::dvec3 target = {0, 0,
 core::MeshBuffers sphere_buffers(const core::TriMesh& mesh) {
     const subdiv::SphereProjection sphere;
     return core::to_indexed_buffers(mesh, normals::analytic_normals(mesh, sphere));
-}
-
-// The uniform level `--pixels` picks for this view: the sphere's diameter on screen.
-core::MeshBuffers uniform_for(const view::SphereView& v) {
-    sphere::ErrorTarget target;
-    target.pixels = v.screen_diameter();
-    const auto c = sphere::choose_refinement(
-        target, {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron},
-        {subdiv::Scheme::midpoint}, 12);
-    return sphere::direct_sphere({.base = c.base, .level = c.level, .sphere = {}, .normals = true});
 }
 
 scene::Scene random_scene(std::mt19937& rng, int max_side) {
@@ -271,7 +260,7 @@ TEST(AdaptiveRender, MatchesTheUniformLevelOffTheSilhouette) {
         const auto a = view::adaptive_sphere(s, {.target = target});
         const view::SphereView v(s, core::unit_sphere());
         const auto adaptive = raster::render(sphere_buffers(a.mesh), s);
-        const auto uniform = raster::render(uniform_for(v), s);
+        const auto uniform = raster::render(sphere::uniform_for_pixels(v.screen_diameter()), s);
         return test::max_difference_off_outline(adaptive, uniform,
                                                 test::SphereOutline(s, core::unit_sphere()), 1.0);
     };
@@ -300,7 +289,8 @@ TEST(AdaptiveRender, MatchesTheUniformLevelOffTheSilhouette) {
     // Negative control: the bare icosahedron is far off the uniform level's image.
     const auto& s = scenes[0];
     const auto coarse = raster::render(sphere_buffers(shapes::icosahedron()), s);
-    const auto uniform = raster::render(uniform_for(view::SphereView(s, core::unit_sphere())), s);
+    const auto uniform = raster::render(
+        sphere::uniform_for_pixels(view::SphereView(s, core::unit_sphere()).screen_diameter()), s);
     EXPECT_GT(test::max_difference_off_outline(coarse, uniform,
                                                test::SphereOutline(s, core::unit_sphere()), 1.0),
               2);

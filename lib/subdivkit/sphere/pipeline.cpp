@@ -145,6 +145,10 @@ Plan plan(const Request& r) {
     return p;
 }
 
+core::MeshBuffers uniform_for_pixels(double pixels, double radius) {
+    return run({.scheme = subdiv::Scheme::midpoint, .pixels = pixels, .radius = radius}).buffers;
+}
+
 core::TriMesh refined_mesh(const Plan& p) {
     auto mesh = base_mesh(p.base, p.sphere());
     subdiv::subdivide(mesh, p.scheme, p.level, subdiv::SphereProjection(p.sphere()));

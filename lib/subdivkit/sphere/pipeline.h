@@ -114,6 +114,14 @@ Result build(const Plan& plan, const core::ProgressFn& progress = {});
 /// `build(plan(request))`.
 inline Result run(const Request& request) { return build(plan(request)); }
 
+/// The uniform sphere `subdivkit sphere --scheme midpoint --pixels D` writes: the midpoint
+/// level, from whichever base needs the fewest faces, whose silhouette is within half a pixel
+/// on a screen where the sphere is `pixels` (D) across, built on the direct path with analytic
+/// normals, about the origin. What view-dependent refinement is measured against (D from
+/// view::SphereView::screen_diameter).
+/// \throw core::InvalidInput as `plan` does (a target or radius that is not a positive number).
+core::MeshBuffers uniform_for_pixels(double pixels, double radius = 1.0);
+
 /// The generic path's mesh: the base on the sphere (base_mesh), subdivided `plan.level` times
 /// by `plan.scheme` with sphere projection. Double precision.
 core::TriMesh refined_mesh(const Plan& plan);
