@@ -1,5 +1,6 @@
 #include "subdivkit/subdiv/subdivide.h"
 
+#include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/topology.h"
 #include "subdivkit/shapes/solids.h"
@@ -37,14 +38,12 @@ void check_sphere_level(Scheme scheme, Base base, int level) {
     EXPECT_GT(core::signed_volume(mesh), 0.0);
     // Every face is outward: its normal agrees with the direction to its centroid.
     int inward = 0;
-    for (auto fh : mesh.faces()) {
-        auto h = mesh.halfedge_handle(fh);
-        const auto a = core::to_vec3d(mesh.point(mesh.from_vertex_handle(h)));
-        const auto b = core::to_vec3d(mesh.point(mesh.to_vertex_handle(h)));
-        const auto c =
-            core::to_vec3d(mesh.point(mesh.to_vertex_handle(mesh.next_halfedge_handle(h))));
+    core::for_each_triangle(mesh, "outward", [&](auto, const auto& corner) {
+        const auto a = core::to_vec3d(mesh.point(corner[0]));
+        const auto b = core::to_vec3d(mesh.point(corner[1]));
+        const auto c = core::to_vec3d(mesh.point(corner[2]));
         if (OpenMesh::dot(OpenMesh::cross(b - a, c - a), a + b + c) <= 0) ++inward;
-    }
+    });
     EXPECT_EQ(inward, 0);
     // On the sphere within a few units in the last place of the working precision.
     using S = typename Mesh::Point::value_type;
