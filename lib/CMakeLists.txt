@@ -5,7 +5,7 @@ subdivkit_module(core SOURCES subdivkit/core/atomic_file.cpp DEPS vendor::openme
 subdivkit_module(shapes SOURCES subdivkit/shapes/solids.cpp DEPS subdivkit::core)
 subdivkit_module(subdiv SOURCES subdivkit/subdiv/split.cpp DEPS subdivkit::core)
 subdivkit_module(normals SOURCES subdivkit/normals/face_average.cpp DEPS subdivkit::core subdivkit::subdiv)
-subdivkit_module(io SOURCES subdivkit/io/gltf_write.cpp subdivkit/io/gltf_validate.cpp
+subdivkit_module(io SOURCES subdivkit/io/gltf_write.cpp subdivkit/io/gltf_scan.cpp subdivkit/io/gltf_validate.cpp
                  subdivkit/io/gltf_read.cpp subdivkit/io/gltf_material.cpp subdivkit/io/gltf_scene.cpp
                  subdivkit/io/gltf_scene_export.cpp
                  DEPS subdivkit::core subdivkit::scene vendor::tinygltf vendor::json vendor::glm vendor::fmt)

@@ -33,6 +33,7 @@
 #include "subdivkit/core/atomic_file.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf_model.h"
+#include "subdivkit/io/gltf_scan.h"
 #include "subdivkit/version.h"
 
 namespace subdivkit::io {
@@ -94,16 +95,13 @@ void detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path)
                                                " has a non-finite coordinate");
     // glTF requires unit normals (the Khronos validator reports ACCESSOR_VECTOR3_NON_UNIT);
     // float rounding of a unit double vector is far inside this tolerance: |‖n‖ − 1| ≤ 1e-4.
-    // The fast pass tests ‖n‖² against a slightly wider interval (a NaN fails it), so the
-    // exact test, with its square root, decides every normal near the edge.
-    constexpr double lo = (1.0 - 1e-4) * (1.0 - 1e-4) * (1.0 - 1e-12);
-    constexpr double hi = (1.0 + 1e-4) * (1.0 + 1e-4) * (1.0 + 1e-12);
-    std::uint32_t non_unit = 0;
-    const float* n = mesh.normals.data();
-    for (std::size_t v = 0; v < mesh.normals.size() / 3; ++v, n += 3) {
-        const double sq = double{n[0]} * n[0] + double{n[1]} * n[1] + double{n[2]} * n[2];
-        non_unit |= static_cast<std::uint32_t>(!(sq >= lo && sq <= hi));
-    }
+    // The fast pass tests ‖n‖² in float against a slightly narrower interval (its rounding
+    // error is below 2·10⁻⁷; a NaN fails it), so whatever it accepts the exact test would too,
+    // and the exact test, with its square root, decides every normal near the edge.
+    constexpr double lo = (1.0 - 1e-4) * (1.0 - 1e-4) * (1.0 + 1e-6);
+    constexpr double hi = (1.0 + 1e-4) * (1.0 + 1e-4) * (1.0 - 1e-6);
+    const bool non_unit = !detail::all_squared_lengths_within(mesh.normals, static_cast<float>(lo),
+                                                              static_cast<float>(hi));
     if (non_unit)
         for (std::size_t v = 0; v < mesh.normals.size() / 3; ++v) {
             const float* m = &mesh.normals[3 * v];
@@ -139,9 +137,7 @@ void detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path)
                 core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " of vertex ",
                                                i / attr.width, " is not finite");
     }
-    std::uint32_t largest = 0;
-    for (const std::uint32_t i : mesh.indices) largest = std::max(largest, i);
-    if (largest >= mesh.vertex_count())
+    if (detail::largest(mesh.indices) >= mesh.vertex_count())
         for (std::size_t i = 0; i < mesh.indices.size(); ++i)
             if (mesh.indices[i] >= mesh.vertex_count())
                 core::fail<core::InvalidInput>("write_gltf: ", path, ": index ", i, " of triangle ",
@@ -185,12 +181,8 @@ int add_vec3_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
     acc.componentType = kComponentFloat;
     acc.type = TINYGLTF_TYPE_VEC3;
     acc.count = xyz.size() / 3;
-    std::array<float, 3> lo{xyz[0], xyz[1], xyz[2]}, hi = lo;
-    for (std::size_t i = 0; i < xyz.size(); i += 3)
-        for (std::size_t k = 0; k < 3; ++k) {
-            lo[k] = std::min(lo[k], xyz[i + k]);
-            hi[k] = std::max(hi[k], xyz[i + k]);
-        }
+    std::array<float, 3> lo, hi;
+    detail::vec3_bounds(xyz, lo, hi);
     acc.minValues.assign(lo.begin(), lo.end());
     acc.maxValues.assign(hi.begin(), hi.end());
     model.accessors.push_back(acc);
@@ -215,11 +207,11 @@ int add_float_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
 // uint16 when every index is below 65535 (uint16's primitive-restart value), else uint32.
 int add_index_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
                        const std::vector<std::uint32_t>& indices) {
-    const std::uint32_t largest = *std::max_element(indices.begin(), indices.end());
+    const std::uint32_t top = detail::largest(indices);
     tinygltf::Accessor acc;
     acc.type = TINYGLTF_TYPE_SCALAR;
     acc.count = indices.size();
-    if (largest < 0xFFFFu) {
+    if (top < 0xFFFFu) {
         const auto& narrow = layout.narrow_indices.emplace_back(indices.begin(), indices.end());
         acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
         acc.bufferView = add_view(model, layout, narrow.data(), narrow.size() * 2,
