@@ -82,6 +82,17 @@ void place_one(const NewVertex& v, const Vec3* pos, const subdiv::SphereProjecti
 }
 
 #if defined(__SSE2__)
+/// Lane 0 of the xyz vectors `c` rounded to float as the triple q0, lane 1 as q1: cvtpd2ps
+/// rounds as static_cast<float> does (both by MXCSR, round to nearest), two lanes at a time.
+void store_two(const __m128d (&c)[3], float* q0, float* q1) {
+    const __m128 x = _mm_cvtpd_ps(c[0]), y = _mm_cvtpd_ps(c[1]), z = _mm_cvtpd_ps(c[2]);
+    const __m128 xy = _mm_unpacklo_ps(x, y);  // x0 y0 x1 y1
+    _mm_storel_pi(reinterpret_cast<__m64*>(q0), xy);
+    _mm_storeh_pi(reinterpret_cast<__m64*>(q1), xy);
+    _mm_store_ss(q0 + 2, z);
+    _mm_store_ss(q1 + 2, _mm_shuffle_ps(z, z, _MM_SHUFFLE(1, 1, 1, 1)));
+}
+
 /// Two new vertices at once with SSE2: the very operations of EdgeMidpoint,
 /// SphereProjection::normal and on_sphere, in their order (OpenMesh's norm() is
 /// sqrt((x² + y²) + z²), a vector times a scalar multiplies each component), one lane per
@@ -117,27 +128,50 @@ void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
         place_one(v1, pos, project, out_pos, out_nrm);
         return;
     }
-    alignas(16) double pv[3][2], nv[3][2];
-    for (int k = 0; k < 3; ++k) {
-        _mm_store_pd(pv[k], p[k]);
-        _mm_store_pd(nv[k], u[k]);
-    }
-    float* q0 = out_pos + 3 * std::size_t(v0.m);
-    float* q1 = out_pos + 3 * std::size_t(v1.m);
-    for (int k = 0; k < 3; ++k) {
-        q0[k] = static_cast<float>(pv[k][0]);
-        q1[k] = static_cast<float>(pv[k][1]);
-    }
+    store_two(p, out_pos + 3 * std::size_t(v0.m), out_pos + 3 * std::size_t(v1.m));
+    if (out_nrm) store_two(u, out_nrm + 3 * std::size_t(v0.m), out_nrm + 3 * std::size_t(v1.m));
+}
+#endif
+
+/// The last level's old vertices [0, nv): their double points rounded to float and, with
+/// `out_nrm`, their normals project.normal(p), two at a time with SSE2 (the same operations
+/// lane by lane, so the same bits; a pair with a point at the centre is left to the scalar
+/// loop, which throws project.normal's error).
+void old_vertices(const Vec3* pos, std::uint32_t nv, const subdiv::SphereProjection& project,
+                  float* out_pos, float* out_nrm) {
+    std::uint32_t v = 0;
+#if defined(__SSE2__)
     if (out_nrm) {
-        float* o0 = out_nrm + 3 * std::size_t(v0.m);
-        float* o1 = out_nrm + 3 * std::size_t(v1.m);
-        for (int k = 0; k < 3; ++k) {
-            o0[k] = static_cast<float>(nv[k][0]);
-            o1[k] = static_cast<float>(nv[k][1]);
+        const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
+        __m128d c[3];
+        for (int k = 0; k < 3; ++k) c[k] = _mm_set1_pd(project.sphere.center[k]);
+        for (; v + 2 <= nv; v += 2) {
+            const Vec3 &p0 = pos[v], &p1 = pos[v + 1];
+            __m128d p[3], d[3], u[3];
+            for (int k = 0; k < 3; ++k) {
+                p[k] = _mm_set_pd(p1[k], p0[k]);
+                d[k] = _mm_sub_pd(p[k], c[k]);
+            }
+            __m128d sq = _mm_mul_pd(d[0], d[0]);
+            sq = _mm_add_pd(sq, _mm_mul_pd(d[1], d[1]));
+            sq = _mm_add_pd(sq, _mm_mul_pd(d[2], d[2]));
+            const __m128d len = _mm_sqrt_pd(sq);
+            if (_mm_movemask_pd(_mm_cmpgt_pd(len, zero)) != 3) break;
+            const __m128d inv = _mm_div_pd(one, len);
+            for (int k = 0; k < 3; ++k) u[k] = _mm_mul_pd(d[k], inv);
+            store_two(p, out_pos + 3 * std::size_t(v), out_pos + 3 * std::size_t(v) + 3);
+            store_two(u, out_nrm + 3 * std::size_t(v), out_nrm + 3 * std::size_t(v) + 3);
+        }
+    }
+#endif
+    for (; v < nv; ++v) {
+        for (int k = 0; k < 3; ++k) out_pos[3 * std::size_t(v) + k] = static_cast<float>(pos[v][k]);
+        if (out_nrm) {
+            const Vec3 n = project.normal(pos[v]);
+            for (int k = 0; k < 3; ++k) out_nrm[3 * std::size_t(v) + k] = static_cast<float>(n[k]);
         }
     }
 }
-#endif
 
 /// The last level for faces [begin, end): index triples, new vertices of even halfedges.
 /// `records` points at face `begin`'s record.
@@ -304,13 +338,7 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
 
     // The last level: old vertices to float, new ones straight from their double midpoints.
     const auto nv = static_cast<std::uint32_t>(c.v);
-    for (std::uint32_t v = 0; v < nv; ++v) {
-        for (int k = 0; k < 3; ++k) out_pos[3 * std::size_t(v) + k] = static_cast<float>(pos[v][k]);
-        if (opts.normals) {
-            const Vec3 n = project.normal(pos[v]);
-            for (int k = 0; k < 3; ++k) out_nrm[3 * std::size_t(v) + k] = static_cast<float>(n[k]);
-        }
-    }
+    old_vertices(pos.data(), nv, project, out_pos, out_nrm);
     const auto nf = static_cast<std::uint32_t>(c.f);
     // Faces [begin, end) in order, in chunks for the progress reports (the same output as one
     // call: a face's children overwrite only records of faces before it).
