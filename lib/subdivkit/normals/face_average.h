@@ -3,6 +3,8 @@
 #include "subdivkit/core/mesh.h"
 
 #include <cmath>
+#include <cstddef>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -41,11 +43,48 @@ std::vector<core::Vec3> face_normals(const Mesh& mesh) {
 
 namespace detail {
 
+/// One face of the uniform weighting's batches: its corners and (B − A) × (C − A).
+struct FaceCross {
+    int idx[3];
+    core::Vec3 cross;
+};
+
+/// sum[idx[c]] += cross / ‖cross‖ for each face in order, skipping faces of zero area: the
+/// scalar loop's operations, two faces at a time with SSE2 (face_average.cpp).
+void add_unit_normals(std::span<const FaceCross> faces, std::vector<core::Vec3>& sum);
+
+/// n / ‖n‖ for each n, or (0, 0, 0) where ‖n‖ is 0 or not finite; two at a time with SSE2.
+void normalize_or_zero(std::vector<core::Vec3>& normals);
+
 /// The face loop of `vertex_normals` for one weighting (chosen once, outside the loop). Each
 /// face's corners are read through its halfedges in the face-vertex circulator's order
 /// (from the target of `halfedge_handle(f)`), without the circulator.
 template <Weighting W, core::OpenMeshMesh Mesh>
 void accumulate_vertex_normals(const Mesh& mesh, std::vector<core::Vec3>& sum) {
+    if constexpr (W == Weighting::uniform) {
+        // Faces gathered in batches that stay in L1, their unit normals added in face order.
+        constexpr std::size_t kBatch = 256;
+        FaceCross batch[kBatch];
+        std::size_t n = 0;
+        for (auto f : mesh.faces()) {
+            FaceCross& fc = batch[n++];
+            core::Vec3 p[3];
+            auto h = mesh.halfedge_handle(f);
+            for (int k = 0; k < 3; ++k) {
+                const auto v = mesh.to_vertex_handle(h);
+                fc.idx[k] = v.idx();
+                p[k] = core::to_vec3d(mesh.point(v));
+                h = mesh.next_halfedge_handle(h);
+            }
+            fc.cross = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
+            if (n == kBatch) {
+                add_unit_normals({batch, n}, sum);
+                n = 0;
+            }
+        }
+        add_unit_normals({batch, n}, sum);
+        return;
+    }
     for (auto f : mesh.faces()) {
         int idx[3];
         core::Vec3 p[3];
@@ -59,10 +98,7 @@ void accumulate_vertex_normals(const Mesh& mesh, std::vector<core::Vec3>& sum) {
         const core::Vec3 face_cross = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
         const double twice_area = face_cross.norm();
         if (!(twice_area > 0.0)) continue;
-        if constexpr (W == Weighting::uniform) {
-            const core::Vec3 unit = face_cross * (1.0 / twice_area);
-            for (int c = 0; c < 3; ++c) sum[idx[c]] += unit;
-        } else if constexpr (W == Weighting::area) {
+        if constexpr (W == Weighting::area) {
             for (int c = 0; c < 3; ++c) sum[idx[c]] += face_cross;
         } else {
             const core::Vec3 unit = face_cross * (1.0 / twice_area);
@@ -99,10 +135,7 @@ std::vector<core::Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
             break;
         case Weighting::max: detail::accumulate_vertex_normals<Weighting::max>(mesh, sum); break;
     }
-    for (auto& n : sum) {
-        const double len = n.norm();
-        n = len > 0.0 && std::isfinite(len) ? n * (1.0 / len) : core::Vec3(0.0);
-    }
+    detail::normalize_or_zero(sum);
     return sum;
 }
 
