@@ -10,12 +10,43 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <smmintrin.h>
+#define SUBDIVKIT_SCAN_SSE41 1
+#endif
 
 namespace subdivkit::io::detail {
+
+namespace {
+
+#if defined(SUBDIVKIT_SCAN_SSE41)
+// SSE4.1's unsigned maximum (pmaxud), where the processor has it: a third of the SSE2
+// version's instructions. Compiled for SSE4.1 alone, called only after the CPUID check.
+__attribute__((target("sse4.1"))) std::uint32_t largest_sse41(const std::uint32_t* p,
+                                                              std::size_t n) {
+    std::size_t i = 0;
+    __m128i m0 = _mm_setzero_si128(), m1 = m0;
+    for (; i + 8 <= n; i += 8) {
+        m0 = _mm_max_epu32(m0, _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i)));
+        m1 = _mm_max_epu32(m1, _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i + 4)));
+    }
+    alignas(16) std::uint32_t lanes[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(lanes), _mm_max_epu32(m0, m1));
+    std::uint32_t best = std::max(std::max(lanes[0], lanes[1]), std::max(lanes[2], lanes[3]));
+    for (; i < n; ++i) best = std::max(best, p[i]);
+    return best;
+}
+#endif
+
+}  // namespace
 
 std::uint32_t largest(std::span<const std::uint32_t> values) {
     const std::uint32_t* p = values.data();
     const std::size_t n = values.size();
+#if defined(SUBDIVKIT_SCAN_SSE41)
+    static const bool sse41 = __builtin_cpu_supports("sse4.1");
+    if (sse41) return largest_sse41(p, n);
+#endif
     std::size_t i = 0;
     std::uint32_t best = 0;
 #if defined(__SSE2__)
@@ -125,3 +156,5 @@ bool all_squared_lengths_within(std::span<const float> xyz, float lo, float hi) 
 }
 
 }  // namespace subdivkit::io::detail
+
+#undef SUBDIVKIT_SCAN_SSE41
