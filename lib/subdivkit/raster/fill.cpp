@@ -37,6 +37,11 @@ struct Pending {
         program.assign(n, nullptr);
         for (auto* a : {&px, &py, &pz, &nx, &ny, &nz}) a->resize(n);
     }
+    void set(std::size_t j, const LightingProgram* p, const std::array<double, 6>& pn) {
+        program[j] = p;
+        px[j] = pn[0], py[j] = pn[1], pz[j] = pn[2];
+        nx[j] = pn[3], ny[j] = pn[4], nz[j] = pn[5];
+    }
     PhongInputs inputs() const {
         return {px.data(), py.data(), pz.data(), nx.data(), ny.data(), nz.data()};
     }
@@ -58,8 +63,9 @@ struct Target {
 /// Fills one triangle's samples inside one tile. The three edge functions are exact integers;
 /// a sample on an edge belongs to the triangle only when that edge is a top or a left edge.
 template <Mode M, bool Perspective, bool LocalViewer, bool Deferred = false>
-std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const DrawContext& ctx,
-                            const Target& fb) {
+std::uint64_t fill_triangle(const SetupChunk& chunk, std::uint32_t index, const Tile& tile,
+                            const DrawContext& ctx, const Target& fb) {
+    const ScreenTriangle& t = chunk.screen[index];
     const int x0 = std::max(t.x0, tile.x0), x1 = std::min(t.x1, tile.x1 - 1);
     const int y0 = std::max(t.y0, tile.y0), y1 = std::min(t.y1, tile.y1 - 1);
     if (x0 > x1 || y0 > y1) return 0;
@@ -81,56 +87,34 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
         std::array<std::int64_t, 3> e = row;
         for (int x = x0; x <= x1; ++x) {
             if (((e[0] + bias[0]) | (e[1] + bias[1]) | (e[2] + bias[2])) >= 0) {
-                const double l0 = static_cast<double>(e[0]) * inv_area;
-                const double l1 = static_cast<double>(e[1]) * inv_area;
-                const double l2 = static_cast<double>(e[2]) * inv_area;
-                const float depth = static_cast<float>(l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2]);
+                const SampleWeights w(e, inv_area);
+                const float depth = w.depth(t);
                 const std::size_t i = fb.at(x, y);
                 float& stored = fb.depth[i];
                 if (depth < stored) {
                     stored = depth;
                     ++fragments;
                     if constexpr (M == Mode::flat) {
-                        fb.color[i] = glm::vec3(t.flat_color);
+                        fb.color[i] = chunk.flat_color[index];
                     } else {
-                        double b0 = l0, b1 = l1, b2 = l2;
-                        if constexpr (Perspective) {
-                            b0 *= t.inv_w[0];
-                            b1 *= t.inv_w[1];
-                            b2 *= t.inv_w[2];
-                            const double s = 1.0 / (b0 + b1 + b2);
-                            b0 *= s;
-                            b1 *= s;
-                            b2 *= s;
-                        }
+                        const std::array<double, 3> b = w.attribute<Perspective>(t);
                         if constexpr (M == Mode::gouraud) {
-                            fb.color[i] = glm::vec3(b0 * t.color[0] + b1 * t.color[1] +
-                                                    b2 * t.color[2]);
+                            fb.color[i] = gouraud_color(chunk.color[index], b);
                         } else if constexpr (Deferred) {
                             Pending& pending = *fb.pending;
                             const std::size_t j = pending.at(x, y);
-                            pending.program[j] = t.program;
-                            pending.px[j] = (b0 * t.p_world[0].x + b1 * t.p_world[1].x) +
-                                            b2 * t.p_world[2].x;
-                            pending.py[j] = (b0 * t.p_world[0].y + b1 * t.p_world[1].y) +
-                                            b2 * t.p_world[2].y;
-                            pending.pz[j] = (b0 * t.p_world[0].z + b1 * t.p_world[1].z) +
-                                            b2 * t.p_world[2].z;
-                            pending.nx[j] = (b0 * t.n_world[0].x + b1 * t.n_world[1].x) +
-                                            b2 * t.n_world[2].x;
-                            pending.ny[j] = (b0 * t.n_world[0].y + b1 * t.n_world[1].y) +
-                                            b2 * t.n_world[2].y;
-                            pending.nz[j] = (b0 * t.n_world[0].z + b1 * t.n_world[1].z) +
-                                            b2 * t.n_world[2].z;
+                            const PhongCorners& a = chunk.phong[index];
+                            pending.set(j, a.program, phong_inputs(a, b));
                         } else {
-                            const dvec3 p = b0 * t.p_world[0] + b1 * t.p_world[1] +
-                                            b2 * t.p_world[2];
-                            const dvec3 n = safe_normalize(b0 * t.n_world[0] + b1 * t.n_world[1] +
-                                                           b2 * t.n_world[2]);
+                            const PhongCorners& a = chunk.phong[index];
+                            const dvec3 p = b[0] * a.p_world[0] + b[1] * a.p_world[1] +
+                                            b[2] * a.p_world[2];
+                            const dvec3 n = safe_normalize(
+                                b[0] * a.n_world[0] + b[1] * a.n_world[1] + b[2] * a.n_world[2]);
                             dvec3 v;
                             if constexpr (LocalViewer) v = safe_normalize(ctx.eye - p);
                             else v = ctx.v_infinite;
-                            fb.color[i] = glm::vec3(t.program->shade(p, n, v));
+                            fb.color[i] = glm::vec3(a.program->shade(p, n, v));
                         }
                     }
                 }
@@ -142,8 +126,26 @@ std::uint64_t fill_triangle(const ScreenTriangle& t, const Tile& tile, const Dra
     return fragments;
 }
 
-using FillFunction = std::uint64_t (*)(const ScreenTriangle&, const Tile&, const DrawContext&,
-                                       const Target&);
+/// A small triangle's sample, interpolated in set-up: the depth test and the write of
+/// fill_triangle at that sample.
+template <bool Deferred>
+std::uint64_t put_point(const SetupChunk& chunk, std::uint32_t index, const Target& fb) {
+    const SamplePoint& p = chunk.points[index];
+    const std::size_t i = fb.at(p.x, p.y);
+    float& stored = fb.depth[i];
+    if (!(p.depth < stored)) return 0;
+    stored = p.depth;
+    if constexpr (Deferred) {
+        const PhongSample& s = chunk.point_phong[index];
+        fb.pending->set(fb.pending->at(p.x, p.y), s.program, s.pn);
+    } else {
+        fb.color[i] = p.color;
+    }
+    return 1;
+}
+
+using FillFunction = std::uint64_t (*)(const SetupChunk&, std::uint32_t, const Tile&,
+                                       const DrawContext&, const Target&);
 
 FillFunction choose_fill(const DrawContext& c) {
     switch (c.mode) {
@@ -245,9 +247,12 @@ std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid,
                 target.pending = &pending;
             }
             std::uint64_t count = 0;
+            const auto point = ctx.deferred ? &put_point<true> : &put_point<false>;
             for (const SetupChunk& chunk : setup.chunks)
                 for (const std::uint32_t t : chunk.bins[bin_index])
-                    count += fill(chunk.screen[t], tile, ctx, target);
+                    count += (t & SetupChunk::point_bit)
+                                 ? point(chunk, t & ~SetupChunk::point_bit, target)
+                                 : fill(chunk, t, tile, ctx, target);
             if (ctx.deferred) shade_pending(pending, tile, target, ctx);
             return count;
         };

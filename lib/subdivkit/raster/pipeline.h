@@ -71,14 +71,15 @@ struct ScreenVertex {
     double z = 0, inv_w = 0;
 };
 
-/// std::llround(v) (half away from zero), inline where |v| < 2^52.
+/// std::llround(v) (half away from zero), inline where |v| < 2^52, without a branch on the
+/// fraction: whether it is at least one half is a coin toss for screen coordinates, and as a
+/// branch it was mispredicted about every other corner (the 4M-triangle sphere's set-up 36 %
+/// slower than with the std::llround call it replaced, in fewer instructions).
 inline std::int64_t round_to_integer(double v) {
     if (!(std::fabs(v) < 0x1p52)) return std::llround(v);
-    auto i = static_cast<std::int64_t>(v);           // towards zero
+    const auto i = static_cast<std::int64_t>(v);     // towards zero
     const double rest = v - static_cast<double>(i);  // exact
-    if (rest >= 0.5) ++i;
-    else if (rest <= -0.5) --i;
-    return i;
+    return i + static_cast<std::int64_t>(rest >= 0.5) - static_cast<std::int64_t>(rest <= -0.5);
 }
 
 /// The viewport transform: NDC to screen samples (y down) and window depth in [0, 1].
@@ -104,6 +105,10 @@ struct Vertices {
     std::vector<std::uint8_t> outcode_view, outcode_guard;  // outcode(p_clip, 1 or the guard)
     std::vector<dvec3> color_front, color_back;
     bool colors_given = false;  // RenderOptions::vertex_colors: both arrays hold them
+    /// Gouraud, lit from the light model: each face's facing and trivial rejection as the
+    /// vertex stage found them when choosing the vertices to light (set-up reads them instead
+    /// of testing again); empty otherwise.
+    std::vector<std::uint8_t> face_class;
 };
 
 // ---- clip.cpp ---------------------------------------------------------------------------------
@@ -134,6 +139,22 @@ inline double facing_determinant(const dvec4& c0, const dvec4& c1, const dvec4& 
                     glm::cross(dvec3(c1.x, c1.y, c1.w), dvec3(c2.x, c2.y, c2.w)));
 }
 
+/// What facing and the view volume decide for a face before it is projected.
+enum FaceClass : std::uint8_t { face_rejected = 0, face_culled = 1, face_front = 2, face_back = 3 };
+
+/// Facing (the sign of det[x y w]), culling and trivial rejection against the view volume of
+/// the face with corners `idx`.
+inline FaceClass classify_face(const Vertices& v, const std::uint32_t* idx, bool draw_front,
+                               bool draw_back) {
+    const double det = facing_determinant(v.p_clip[idx[0]], v.p_clip[idx[1]], v.p_clip[idx[2]]);
+    if (det == 0.0) return face_rejected;
+    const bool is_back = det < 0.0;
+    if (is_back ? !draw_back : !draw_front) return face_culled;
+    const auto& view = v.outcode_view;
+    if (view[idx[0]] & view[idx[1]] & view[idx[2]]) return face_rejected;
+    return is_back ? face_back : face_front;
+}
+
 /// A small polygon for Sutherland–Hodgman: a triangle clipped by six planes has at most nine
 /// vertices.
 struct Polygon {
@@ -149,18 +170,86 @@ bool clip_segment_near_far(dvec4& a, dvec4& b);
 
 // ---- setup.cpp --------------------------------------------------------------------------------
 
-/// A triangle ready for the tiles: snapped corners ordered so that `area` > 0, depth, 1/w and
-/// the attributes the shading mode reads.
+/// A triangle ready for the tiles: snapped corners ordered so that `area` > 0, depth and 1/w;
+/// the attributes its shading mode reads are in the chunk's array of that mode, at the same
+/// index (SetupChunk). 96 bytes: the fixed-point corners fit 32 bits inside the guard band.
 struct ScreenTriangle {
-    std::array<std::int64_t, 3> x, y;  // fixed point, 1/256 sample
-    std::array<double, 3> z;           // window depth in [0, 1]
-    std::array<double, 3> inv_w;
-    std::array<dvec3, 3> p_world, n_world, color;
-    std::int64_t area = 0;               // twice the signed area, fixed point squared, > 0
+    std::array<std::int32_t, 3> x, y;    // fixed point, 1/256 sample
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // samples covered by the bounding box, inclusive
-    const LightingProgram* program = nullptr;
-    dvec3 flat_color{0.0};
+    std::int64_t area = 0;               // twice the signed area, fixed point squared, > 0
+    std::array<double, 3> z;             // window depth in [0, 1]
+    std::array<double, 3> inv_w;
 };
+
+/// Phong's attributes of a screen triangle: its lighting program, world points and normals.
+struct PhongCorners {
+    const LightingProgram* program = nullptr;
+    std::array<dvec3, 3> p_world, n_world;
+};
+
+/// A sample of a small triangle, interpolated in set-up (the fill only tests its depth): a
+/// triangle whose box holds at most `max_point_box` samples is handed to the tiles as the
+/// samples it covers instead (most of a dense mesh's), with the very arithmetic of the fill.
+/// `color`: flat and Gouraud; deferred Phong's inputs in the chunk's `point_phong`.
+struct SamplePoint {
+    std::int32_t x = 0, y = 0;
+    float depth = 0;
+    glm::vec3 color{0.0f};
+};
+constexpr int max_point_box = 4;
+/// For tests and measurements: set up boxes of at most `samples` samples as sample points from
+/// now on (0: none, every triangle a screen triangle; nullopt: max_point_box), in every thread.
+void force_point_box(std::optional<int> samples);
+
+/// Deferred Phong's inputs at one sample point: the program, the world point and the
+/// interpolated (not normalised) normal, as the fill leaves them in its pending samples.
+struct PhongSample {
+    const LightingProgram* program = nullptr;
+    std::array<double, 6> pn{};  // px, py, pz, nx, ny, nz
+};
+
+/// The weights of corner k at a sample, l_k = e_k / area (e_k: edge k's function there), and
+/// what the fill interpolates with them; shared by the fill and the small-triangle path, so
+/// both give the same bits.
+struct SampleWeights {
+    double l0, l1, l2;
+    SampleWeights(const std::array<std::int64_t, 3>& e, double inv_area)
+        : l0(static_cast<double>(e[0]) * inv_area), l1(static_cast<double>(e[1]) * inv_area),
+          l2(static_cast<double>(e[2]) * inv_area) {}
+    float depth(const ScreenTriangle& t) const {
+        return static_cast<float>(l0 * t.z[0] + l1 * t.z[1] + l2 * t.z[2]);
+    }
+    /// The attribute weights: perspective-correct (by 1/w, renormalised) or the screen ones.
+    template <bool Perspective>
+    std::array<double, 3> attribute(const ScreenTriangle& t) const {
+        double b0 = l0, b1 = l1, b2 = l2;
+        if constexpr (Perspective) {
+            b0 *= t.inv_w[0];
+            b1 *= t.inv_w[1];
+            b2 *= t.inv_w[2];
+            const double s = 1.0 / (b0 + b1 + b2);
+            b0 *= s;
+            b1 *= s;
+            b2 *= s;
+        }
+        return {b0, b1, b2};
+    }
+};
+
+/// The Gouraud colour at attribute weights `b`.
+inline glm::vec3 gouraud_color(const std::array<dvec3, 3>& c, const std::array<double, 3>& b) {
+    return glm::vec3(b[0] * c[0] + b[1] * c[1] + b[2] * c[2]);
+}
+
+/// Deferred Phong's world point and normal at attribute weights `b` (px, py, pz, nx, ny, nz).
+inline std::array<double, 6> phong_inputs(const PhongCorners& a, const std::array<double, 3>& b) {
+    std::array<double, 6> out;
+    for (int k = 0; k < 3; ++k) {
+        out[k] = (b[0] * a.p_world[0][k] + b[1] * a.p_world[1][k]) + b[2] * a.p_world[2][k];
+        out[3 + k] = (b[0] * a.n_world[0][k] + b[1] * a.n_world[1][k]) + b[2] * a.n_world[2][k];
+    }
+    return out;
+}
 
 /// Edge k of a triangle with corners (x, y) ordered so that its area is positive (fixed point):
 /// from corner k+1 to corner k+2, its function the weight of corner k,
@@ -169,10 +258,11 @@ struct ScreenTriangle {
 /// triangle only when the edge is a top or a left edge (E + bias ≥ 0 inside).
 struct EdgeFunction {
     std::int64_t value, step_x, step_y, bias;
-    EdgeFunction(const std::array<std::int64_t, 3>& x, const std::array<std::int64_t, 3>& y, int k,
-                 std::int64_t sx, std::int64_t sy) {
+    template <class C>
+    EdgeFunction(const std::array<C, 3>& x, const std::array<C, 3>& y, int k, std::int64_t sx,
+                 std::int64_t sy) {
         const int a = (k + 1) % 3, b = (k + 2) % 3;
-        const std::int64_t dx = x[b] - x[a], dy = y[b] - y[a];
+        const std::int64_t dx = std::int64_t{x[b]} - x[a], dy = std::int64_t{y[b]} - y[a];
         step_x = -dy * subpixel;
         step_y = dx * subpixel;
         value = dx * (sy - y[a]) - dy * (sx - x[a]);
@@ -198,11 +288,20 @@ struct TileGrid {
     }
 };
 
-/// The set-up of one consecutive run of the mesh's faces.
+/// The set-up of one consecutive run of the mesh's faces: screen triangles with their mode's
+/// attributes at the same index (flat: `flat_color`, Gouraud: `color`, Phong: `phong`), and
+/// the sample points of the small ones (deferred Phong: `point_phong` at the same index).
 struct SetupChunk {
     std::vector<ScreenTriangle> screen;
-    std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into `screen`, mesh order
-    std::vector<std::uint32_t> drawn_faces;        // wireframe: faces that survived culling
+    std::vector<glm::vec3> flat_color;
+    std::vector<std::array<dvec3, 3>> color;
+    std::vector<PhongCorners> phong;
+    std::vector<SamplePoint> points;
+    std::vector<PhongSample> point_phong;
+    /// Per tile, in mesh order: an index into `screen`, or with `point_bit` set into `points`.
+    std::vector<std::vector<std::uint32_t>> bins;
+    std::vector<std::uint32_t> drawn_faces;  // wireframe: faces that survived culling
+    static constexpr std::uint32_t point_bit = 0x80000000u;
 };
 
 /// What setup hands the fill stage (and the wireframe): the faces cut into consecutive chunks,

@@ -107,17 +107,16 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
         // are drawn with (bit 0: front colour, bit 1: back colour); culled back faces and
         // triangles outside the view cost no lighting.
         // The faces across threads: the bits are or-ed atomically, so the result is the same.
+        // Each face's class is kept for set-up.
         std::vector<std::uint8_t> need(nv, 0);
+        out.face_class.resize(nt);
         core::parallel_for(nt, triangle_grain, threads, [&](std::size_t begin, std::size_t end) {
             for (std::size_t f = begin; f < end; ++f) {
                 const std::uint32_t* idx = &mesh.indices[3 * f];
-                const double det = facing_determinant(p_clip[idx[0]], p_clip[idx[1]],
-                                                      p_clip[idx[2]]);
-                if (det == 0.0) continue;
-                const bool is_back = det < 0.0;
-                if (is_back ? !draw_back : !draw_front) continue;
-                const auto& view = out.outcode_view;
-                if (view[idx[0]] & view[idx[1]] & view[idx[2]]) continue;
+                const FaceClass c = classify_face(out, idx, draw_front, draw_back);
+                out.face_class[f] = c;
+                if (c == face_rejected || c == face_culled) continue;
+                const bool is_back = c == face_back;
                 const std::uint8_t side = is_back && scene.two_sided ? 2 : 1;
                 for (int k = 0; k < 3; ++k) {
                     std::atomic_ref<std::uint8_t> bits(need[idx[k]]);
@@ -200,6 +199,7 @@ void add_counts(RenderStats& sum, const RenderStats& s) {
     sum.rejected += s.rejected;
     sum.clipped += s.clipped;
     sum.rasterized += s.rasterized;
+    sum.points += s.points;
     sum.fragments += s.fragments;
     sum.lit_vertices += s.lit_vertices;
 }

@@ -38,7 +38,8 @@ struct RenderStats {
     std::size_t rejected =
         0;                    // wholly outside the view volume, of zero area, or covering no sample
     std::size_t clipped = 0;  // crossing the near/far plane or the guard band
-    std::size_t rasterized = 0;    // screen triangles after clipping
+    std::size_t rasterized = 0;  // screen triangles after clipping
+    std::size_t points = 0;  // of their samples, those of small triangles interpolated in set-up
     std::uint64_t fragments = 0;   // samples that passed the depth test and were shaded
     std::size_t lit_vertices = 0;  // Gouraud: vertices lit (only those of drawn triangles)
     double total_ms() const { return vertex_ms + setup_ms + raster_ms + overlay_ms + resolve_ms; }

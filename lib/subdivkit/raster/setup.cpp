@@ -9,11 +9,14 @@
 #include "subdivkit/core/parallel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace subdivkit::raster::detail {
 
 namespace {
+
+std::atomic<int> point_box_samples{max_point_box};
 
 std::int64_t floor_div(std::int64_t a, std::int64_t b) {
     const std::int64_t q = a / b;
@@ -76,28 +79,83 @@ bool snap(const std::array<ScreenVertex, 3>& c, bool is_back, const TileGrid& gr
     return true;
 }
 
-/// Bins one snapped triangle with its corners' attributes `c` (in the order before snapping).
+/// The samples a small triangle `t` covers, interpolated as the fill would (SampleWeights),
+/// each binned to its tile as a sample point.
+void emit_points(const ScreenTriangle& t, const DrawContext& ctx, const glm::vec3& flat_color,
+                 const std::array<dvec3, 3>& color, const PhongCorners& phong, const TileGrid& grid,
+                 SetupChunk& out) {
+    const double inv_area = 1.0 / static_cast<double>(t.area);
+    for (int y = t.y0; y <= t.y1; ++y)
+        for (int x = t.x0; x <= t.x1; ++x) {
+            const std::int64_t sx = std::int64_t{x} * subpixel + half_subpixel;
+            const std::int64_t sy = std::int64_t{y} * subpixel + half_subpixel;
+            std::array<std::int64_t, 3> e;
+            bool inside = true;
+            for (int k = 0; k < 3; ++k) {
+                const EdgeFunction f(t.x, t.y, k, sx, sy);
+                e[k] = f.value;
+                inside = inside && f.value + f.bias >= 0;
+            }
+            if (!inside) continue;
+            const SampleWeights w(e, inv_area);
+            SamplePoint point{.x = x, .y = y, .depth = w.depth(t), .color = flat_color};
+            if (ctx.mode == Mode::gouraud)
+                point.color = gouraud_color(color, ctx.perspective ? w.attribute<true>(t)
+                                                                   : w.attribute<false>(t));
+            else if (ctx.mode == Mode::phong)
+                out.point_phong.push_back(
+                    {phong.program, phong_inputs(phong, ctx.perspective ? w.attribute<true>(t)
+                                                                        : w.attribute<false>(t))});
+            const auto index = static_cast<std::uint32_t>(out.points.size());
+            out.points.push_back(point);
+            out.bins[static_cast<std::size_t>(y / grid.tile_size) * grid.tiles_x +
+                     x / grid.tile_size]
+                .push_back(index | SetupChunk::point_bit);
+        }
+}
+
+/// Bins one snapped triangle with its corners' attributes `c` (in the order before snapping):
+/// as a screen triangle with its mode's attributes, or, when its box holds at most
+/// max_point_box samples (and the fill would not shade at the sample: not immediate Phong),
+/// as the sample points it covers.
 void emit(const Snapped& s, const std::array<ClipVertex, 3>& c, bool is_back, bool two_sided,
-          const LightingProgram* program, const dvec3& flat_color, const TileGrid& grid,
-          SetupChunk& out, RenderStats& stats) {
+          const LightingProgram* program, const dvec3& flat_color, const DrawContext& ctx,
+          int point_box, const TileGrid& grid, SetupChunk& out, RenderStats& stats) {
     ScreenTriangle t;
-    t.x = s.x;
-    t.y = s.y;
+    for (int k = 0; k < 3; ++k) {  // inside the guard band |x|, |y| < 2^28
+        t.x[k] = static_cast<std::int32_t>(s.x[k]);
+        t.y[k] = static_cast<std::int32_t>(s.y[k]);
+    }
     t.z = s.z;
     t.inv_w = s.inv_w;
     t.area = s.area;
     t.x0 = s.x0, t.y0 = s.y0, t.x1 = s.x1, t.y1 = s.y1;
+    std::array<dvec3, 3> color;
+    PhongCorners phong;
+    phong.program = program;
     for (int k = 0; k < 3; ++k) {
         const int from = s.swapped && k > 0 ? 3 - k : k;
-        t.p_world[k] = c[from].p_world;
-        t.n_world[k] = is_back && two_sided ? -c[from].n_world : c[from].n_world;
-        t.color[k] = c[from].color;
+        if (ctx.mode == Mode::gouraud) color[k] = c[from].color;
+        if (ctx.mode == Mode::phong) {
+            phong.p_world[k] = c[from].p_world;
+            phong.n_world[k] = is_back && two_sided ? -c[from].n_world : c[from].n_world;
+        }
     }
-    t.program = program;
-    t.flat_color = flat_color;
+    ++stats.rasterized;
+    const glm::vec3 flat(flat_color);
+    const int w = t.x1 - t.x0 + 1, h = t.y1 - t.y0 + 1;
+    if (w <= point_box && h <= point_box && w * h <= point_box &&
+        (ctx.mode != Mode::phong || ctx.deferred)) {
+        const std::size_t before = out.points.size();
+        emit_points(t, ctx, flat, color, phong, grid, out);
+        stats.points += out.points.size() - before;
+        return;
+    }
     const auto index = static_cast<std::uint32_t>(out.screen.size());
     out.screen.push_back(t);
-    ++stats.rasterized;
+    if (ctx.mode == Mode::flat) out.flat_color.push_back(flat);
+    if (ctx.mode == Mode::gouraud) out.color.push_back(color);
+    if (ctx.mode == Mode::phong) out.phong.push_back(phong);
     for (int ty = t.y0 / grid.tile_size; ty <= t.y1 / grid.tile_size; ++ty)
         for (int tx = t.x0 / grid.tile_size; tx <= t.x1 / grid.tile_size; ++tx)
             out.bins[static_cast<std::size_t>(ty) * grid.tiles_x + tx].push_back(index);
@@ -114,32 +172,30 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
     const auto& p_clip = vertices.p_clip;
     const auto& p_world = vertices.p_world;
     const double guard = grid.guard();
-    out.screen.reserve(scene.fill ? end - begin : 0);
+    const int point_box = point_box_samples.load(std::memory_order_relaxed);
     out.bins.resize(static_cast<std::size_t>(grid.count()));
 
     for (std::size_t f = begin; f < end; ++f) {
         const std::uint32_t idx[3] = {mesh.indices[3 * f], mesh.indices[3 * f + 1],
                                       mesh.indices[3 * f + 2]};
-        const dvec4& c0 = p_clip[idx[0]];
-        const dvec4& c1 = p_clip[idx[1]];
-        const dvec4& c2 = p_clip[idx[2]];
         // Facing: the sign of det[x y w] equals the sign of the window-space area of the
-        // (clipped) triangle, counter-clockwise positive, even for corners behind the eye.
-        const double det = facing_determinant(c0, c1, c2);
-        if (det == 0.0) {
-            ++stats.rejected;
-            continue;
-        }
-        const bool is_back = det < 0.0;
-        if (is_back ? !draw_back : !draw_front) {
+        // (clipped) triangle, counter-clockwise positive, even for corners behind the eye; then
+        // culling and trivial rejection (Gouraud: as the vertex stage found them).
+        const FaceClass c = vertices.face_class.empty()
+                                ? classify_face(vertices, idx, draw_front, draw_back)
+                                : static_cast<FaceClass>(vertices.face_class[f]);
+        if (c == face_culled) {
             ++stats.culled;
             continue;
         }
-        const auto& view = vertices.outcode_view;
-        if (view[idx[0]] & view[idx[1]] & view[idx[2]]) {
+        if (c == face_rejected) {
             ++stats.rejected;
             continue;
         }
+        const bool is_back = c == face_back;
+        const dvec4& c0 = p_clip[idx[0]];
+        const dvec4& c1 = p_clip[idx[1]];
+        const dvec4& c2 = p_clip[idx[2]];
         if (scene.wireframe) out.drawn_faces.push_back(static_cast<std::uint32_t>(f));
         if (!scene.fill) continue;
 
@@ -183,7 +239,8 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
                                         viewer(ctx, centroid));
         }
         if (!needs_clip) {
-            emit(snapped, corner, is_back, scene.two_sided, program, flat_color, grid, out, stats);
+            emit(snapped, corner, is_back, scene.two_sided, program, flat_color, ctx, point_box,
+                 grid, out, stats);
             continue;
         }
         ++stats.clipped;
@@ -199,16 +256,21 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
                 ++stats.rejected;
                 continue;
             }
-            emit(snapped, piece, is_back, scene.two_sided, program, flat_color, grid, out, stats);
+            emit(snapped, piece, is_back, scene.two_sided, program, flat_color, ctx, point_box,
+                 grid, out, stats);
         }
     }
 }
 
 }  // namespace
 
+void force_point_box(std::optional<int> samples) {
+    point_box_samples.store(samples.value_or(max_point_box), std::memory_order_relaxed);
+}
+
 bool SetupResult::empty() const {
     for (const auto& c : chunks)
-        if (!c.screen.empty()) return false;
+        if (!c.screen.empty() || !c.points.empty()) return false;
     return true;
 }
 
@@ -241,6 +303,7 @@ SetupResult setup_triangles(const core::MeshBuffers& mesh, const Vertices& verti
         stats.rejected += s.rejected;
         stats.clipped += s.clipped;
         stats.rasterized += s.rasterized;
+        stats.points += s.points;
     }
     return out;
 }
