@@ -8,7 +8,6 @@
 #include <cstddef>
 #include <filesystem>
 #include <optional>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -24,11 +23,8 @@ struct GltfWriteOptions {
     scene::SpecularModel specular_model = scene::SpecularModel::reflect;
     /// For `.gltf` only: embed the buffer as a data URI instead of a sidecar `<stem>.bin`.
     bool embed_buffers = false;
-    /// COLOR_0 per vertex (float32 rgb triples in [0, 1], as long as mesh.positions); none
-    /// when empty.
-    std::span<const float> colors = {};
-    /// Instead of `material`: a white KHR_materials_unlit material, so that viewers show
-    /// COLOR_0 as it is (baked lighting).
+    /// Instead of `material`: a white KHR_materials_unlit material, so that viewers show the
+    /// mesh's COLOR_0 (`mesh.attributes`) as it is (baked lighting).
     bool unlit = false;
 };
 
@@ -36,16 +32,16 @@ struct GltfWriteOptions {
 /// (case-insensitive). A `.gltf` gets a sidecar `<stem>.bin` unless `opts.embed_buffers`.
 ///
 /// POSITION and NORMAL (if present) are float32 with min/max, the mesh's TEXCOORD_n and COLOR_n
-/// (`mesh.attributes`) float32 as they are; indices are uint16 when every
+/// (`mesh.attributes`, the one place for them) float32 as they are, with min/max; indices are
+/// uint16 when every
 /// index fits, else uint32. `asset.generator` names subdivkit and its version. The file (and
 /// any sidecar) is written to a temporary name in the same folder and renamed into place, so
 /// an existing file is replaced whole or not at all.
 /// \throw core::InvalidInput for an empty mesh, an unknown extension, an index out of range, a
 ///        non-finite position, a normal that is not unit length (glTF requires unit normals;
-///        tolerance 1e-4), a colour outside [0, 1] or of the wrong length, or a material colour
-///        outside [0, 1] or negative shininess, an attribute that is not TEXCOORD_n (2 values)
-///        or COLOR_n (3 or 4), of the wrong length, given twice or not finite, COLOR_0 both in
-///        the mesh and in `opts.colors`;
+///        tolerance 1e-4), a material colour outside [0, 1] or negative shininess, an
+///        attribute that is not TEXCOORD_n (2 values) or COLOR_n (3 or 4), of the wrong
+///        length, given twice or not finite;
 ///        core::IOError naming the path when writing fails (nothing is then left behind).
 void write_gltf(const std::filesystem::path& path, const core::MeshBuffers& mesh,
                 const GltfWriteOptions& opts = {});

@@ -18,6 +18,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -208,6 +209,15 @@ int add_float_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
                : width == 3 ? TINYGLTF_TYPE_VEC3
                             : TINYGLTF_TYPE_VEC4;
     acc.count = values.size() / width;
+    // min/max per component (optional for these attributes; viewers and the validator use them).
+    acc.minValues.assign(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(width));
+    acc.maxValues = acc.minValues;
+    for (std::size_t i = width; i < values.size(); ++i) {
+        auto& lo = acc.minValues[i % width];
+        auto& hi = acc.maxValues[i % width];
+        lo = std::min(lo, double{values[i]});
+        hi = std::max(hi, double{values[i]});
+    }
     model.accessors.push_back(acc);
     return static_cast<int>(model.accessors.size() - 1);
 }
@@ -238,8 +248,6 @@ tinygltf::Model make_model(const core::MeshBuffers& mesh, const GltfWriteOptions
                            detail::BinaryLayout& layout) {
     tinygltf::Model model = detail::empty_model();
     tinygltf::Primitive prim = detail::add_primitive(model, layout, mesh);
-    if (!opts.colors.empty())
-        prim.attributes["COLOR_0"] = add_vec3_accessor(model, layout, opts.colors);
     if (opts.unlit) {
         tinygltf::Material unlit;
         unlit.name = "subdivkit baked (unlit)";
@@ -486,20 +494,6 @@ void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfW
     detail::check_path(path);
     detail::check_writable(mesh, path);
     if (opts.material && !opts.unlit) check_material(*opts.material, path);
-    if (!opts.colors.empty())
-        for (const auto& a : mesh.attributes)
-            if (a.name == "COLOR_0")
-                core::fail<core::InvalidInput>(
-                    "write_gltf: ", path,
-                    ": the mesh has COLOR_0 and the options give colours too");
-    if (!opts.colors.empty() && opts.colors.size() != mesh.positions.size())
-        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", opts.colors.size(),
-                                       " colour values for ", mesh.positions.size(),
-                                       " position values");
-    for (std::size_t i = 0; i < opts.colors.size(); ++i)
-        if (!(opts.colors[i] >= 0.0f && opts.colors[i] <= 1.0f))
-            core::fail<core::InvalidInput>("write_gltf: ", path, ": colour ", i / 3, " component ",
-                                           i % 3, " is ", opts.colors[i], ", outside [0, 1]");
     detail::BinaryLayout layout;
     tinygltf::Model model = make_model(mesh, opts, layout);
     detail::write_model(path, model, layout, opts.embed_buffers);

@@ -95,7 +95,8 @@ raster::Image render(const Solution& s, const scene::Scene& scene, int threads) 
 
 void write_gltf(const Solution& s, const std::filesystem::path& path) {
     core::MeshBuffers merged;
-    std::vector<float> colors;
+    merged.attributes.push_back({"COLOR_0", 3, {}});
+    auto& colors = merged.attributes.back().values;
     for (std::size_t k = 0; k < s.objects.size(); ++k) {
         const auto& m = s.objects[k].mesh;
         const auto base = static_cast<std::uint32_t>(merged.vertex_count());
@@ -105,7 +106,7 @@ void write_gltf(const Solution& s, const std::filesystem::path& path) {
         colors.insert(colors.end(), c.begin(), c.end());
     }
     // No NORMAL: an unlit material needs none, and objects may or may not carry them.
-    io::write_gltf(path, merged, {.material = std::nullopt, .colors = colors, .unlit = true});
+    io::write_gltf(path, merged, {.material = std::nullopt, .unlit = true});
 }
 
 }  // namespace subdivkit::radiosity
