@@ -18,8 +18,11 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/core.h>
+#include <nlohmann/json.hpp>
 
 #include <charconv>
+#include <fstream>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <utility>
@@ -34,6 +37,18 @@ int parse_int(std::string_view text, std::string_view what) {
     if (r.ec != std::errc() || r.ptr != text.data() + text.size())
         core::fail<core::InvalidInput>(what, ": \"", text, "\" is not an integer");
     return value;
+}
+
+/// Whether the scene file (already read and checked by load_scene) sets any of `keys` at its
+/// top level.
+bool scene_file_sets(const std::string& path, std::initializer_list<const char*> keys) {
+    if (path.empty()) return false;
+    std::ifstream in(path);
+    const auto j = nlohmann::json::parse(in, nullptr, false);
+    if (!j.is_object()) return false;
+    for (const char* key : keys)
+        if (j.contains(key)) return true;
+    return false;
 }
 
 }  // namespace
@@ -127,8 +142,19 @@ void run_render(RenderArgs& args) {
     if (!args.model.empty() && !model_is_scene) {
         auto read = io::read_gltf_mesh(args.model, read_options);
         print_gltf_warnings(args.model, read.warnings);
-        // Several materials: one object (one draw) per material, the model as those objects.
+        // Several materials: one object (one draw) per material, the model as those objects,
+        // each with its own sidedness. What the scene file sets wins over the glTF file, as it
+        // does for a model of one material: its `material` (and `back_material`) for every
+        // part, its `cull` or `two_sided` for every draw.
         auto parts = io::gltf_material_objects(args.model, read, s);
+        const bool own_material = scene_file_sets(args.scene, {"material"});
+        const bool own_back = scene_file_sets(args.scene, {"back_material"});
+        const bool own_sides = scene_file_sets(args.scene, {"cull", "two_sided"});
+        for (auto& o : parts) {
+            if (own_material) o.material = s.material;
+            if (own_back) o.back_material = s.back_material;
+            if (own_sides) o.two_sided.reset();
+        }
         if (parts.empty()) {
             mesh = std::move(read.buffers);
         } else {

@@ -164,6 +164,7 @@ Object assemble_object(const scene::SceneObject& o, const scene::Scene& scene,
     Object out;
     out.material = o.material;
     out.back_material = o.back_material;
+    out.two_sided = o.two_sided;
     out.key_path = path;
     glm::dmat4 placement(1.0);
     const auto n = static_cast<std::uint64_t>(o.subdivisions);

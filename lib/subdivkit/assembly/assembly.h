@@ -24,7 +24,8 @@ struct Object {
     /// The surface cannot shadow itself where its facets face the light: a sphere, an outward
     /// box, a quad. (A glTF mesh or an inward box is never assumed convex.)
     bool convex = false;
-    std::string key_path;  // "objects[2]", or "model" for the command-line mesh
+    std::string key_path;           // "objects[2]", or "model" for the command-line mesh
+    std::optional<bool> two_sided;  // scene::SceneObject::two_sided
 };
 
 struct AssemblyOptions {

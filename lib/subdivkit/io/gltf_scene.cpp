@@ -270,12 +270,14 @@ std::vector<scene::SceneObject> gltf_material_objects(const fs::path& path, cons
         o.key_path = "materials[" + std::to_string(material) + "]";
         o.geometry = scene::MeshGeometry{path, std::move(part)};
         o.material = s.material;
+        o.two_sided = false;  // glTF's default material is single-sided
         if (material >= 0 && static_cast<std::size_t>(material) < materials.size()) {
             const auto& gm = materials[static_cast<std::size_t>(material)];
             const auto exact = detail::phong_from_extras(gm);
             o.material = exact ? *exact
                                : detail::phong_from_pbr(gm, scene::specular_model(s), s.material);
             o.back_material = detail::phong_back_from_extras(gm);
+            o.two_sided = gm.doubleSided;
         } else if (material < 0) {
             o.key_path = "no material";
         }

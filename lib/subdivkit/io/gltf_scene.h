@@ -43,10 +43,12 @@ scene::Scene read_gltf_scene(const std::filesystem::path& path, const scene::Sce
 /// per material, in the order the scene first draws them, each holding its triangles in world
 /// space (only the vertices they use; normals and attributes kept) and its material mapped as
 /// read_gltf_scene maps the first one (Phong extras, else from PBR over `s.material`, under
-/// `s`'s specular model); triangles without a material get `s.material`. Empty when every
-/// drawn primitive has the same material (the merged mesh and `s.material` say it all).
+/// `s`'s specular model); triangles without a material get `s.material`. Each object's
+/// `two_sided` is its material's doubleSided (false without a material), so every draw has its
+/// own sidedness. Empty when every drawn primitive has the same material (the merged mesh,
+/// `s.material` and read_gltf_scene's sidedness say it all).
 /// Rendered as scene objects, each is one draw with its own material.
-/// 	hrow core::IOError as read_gltf_mesh does for `path`.
+/// \throw core::IOError as read_gltf_mesh does for `path`.
 std::vector<scene::SceneObject> gltf_material_objects(const std::filesystem::path& path,
                                                       const GltfMesh& mesh, const scene::Scene& s);
 

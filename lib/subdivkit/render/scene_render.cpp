@@ -61,6 +61,10 @@ raster::Image render_scene(const scene::Scene& scene, const core::MeshBuffers* m
             for (const auto& o : objects) {
                 per_object.material = o.material;
                 per_object.back_material = o.back_material;
+                per_object.two_sided = o.two_sided.value_or(scene.two_sided);
+                per_object.cull = !o.two_sided   ? scene.cull
+                                  : *o.two_sided ? scene::Cull::none
+                                                 : scene::Cull::back;
                 draws.push_back({&o.mesh, per_object});
             }
             image = raster::render(draws, {.threads = opts.threads,

@@ -112,6 +112,12 @@ struct SceneObject {
     std::optional<Material> back_material;  // the object's front material when empty
     glm::dmat4 model_matrix{1.0};           // after the object's own placement, before the scene's
     std::string key_path;                   // "objects[2]", for errors about this object
+    /// The object's own sidedness where it differs from the scene's (not a scene file key; a
+    /// glTF material's doubleSided, set by io::gltf_material_objects): true draws both sides,
+    /// back faces lit with −N and the back material (two_sided, cull none); false draws front
+    /// faces only, one-sided (cull back). Empty: the scene's `cull` and `two_sided`. Used by
+    /// the rasterizer's per-object draws; the ray tracer uses the scene's.
+    std::optional<bool> two_sided;
 };
 
 enum class Method { raster, raytrace, radiosity };
