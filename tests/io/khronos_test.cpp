@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -138,6 +139,22 @@ TEST(KhronosSamples, WarningsAreExactlyTheListedOnes) {
     }
 }
 
+TEST(KhronosSamples, InfoNamesTheTexturesItDoesNotUse) {
+    // Duck's and BoxTextured's base colour textures are not used (no image is decoded): each
+    // drawn primitive's report lists them as ignored, as `info` prints them; Box, without
+    // textures, ignores nothing (control).
+    for (const char* name : {"Duck.gltf", "BoxTextured.gltf"}) {
+        const auto s = io::summarize_gltf(khronos() / name);
+        ASSERT_EQ(s.drawn.size(), 1u) << name;
+        EXPECT_EQ(s.drawn[0].ignored,
+                  std::vector<std::string>{"materials[0].pbrMetallicRoughness.baseColorTexture"})
+            << name;
+    }
+    const auto box = io::summarize_gltf(khronos() / "Box.gltf");
+    ASSERT_EQ(box.drawn.size(), 1u);
+    EXPECT_TRUE(box.drawn[0].ignored.empty());
+}
+
 namespace {
 
 /// `name` framed by a camera on +z looking at its bounding box's centre (the file's own camera,
@@ -169,7 +186,10 @@ raster::Image framed_render(const std::string& name, double shift = 0.0) {
     };
     lit(sc.material);
     sc.objects = io::gltf_material_objects(file, read, sc);
-    for (auto& o : sc.objects) lit(o.material);
+    for (auto& o : sc.objects) {
+        lit(o.material);
+        o.two_sided.reset();  // this scene's two-sided drawing for every material
+    }
     return render::render_scene(sc, sc.objects.empty() ? &read.buffers : nullptr, {.threads = 1});
 }
 
@@ -516,6 +536,105 @@ TEST(SubdivideCli, VertexColoursStayTheLinearFunctionTheyWere) {
     }
 }
 
+namespace {
+
+/// The attribute `name` of `m` (a test failure when missing).
+core::VertexAttribute& attribute(core::MeshBuffers& m, const std::string& name) {
+    const auto it = std::find_if(m.attributes.begin(), m.attributes.end(),
+                                 [&](const auto& a) { return a.name == name; });
+    EXPECT_NE(it, m.attributes.end()) << name;
+    if (it == m.attributes.end()) return m.attributes.emplace_back();
+    return *it;
+}
+
+/// Positions that carry more than one TEXCOORD_0 value: the vertices on a UV seam.
+std::size_t uv_seam_positions(core::MeshBuffers m) {
+    const auto& uv = attribute(m, "TEXCOORD_0");
+    std::map<std::array<float, 3>, std::set<std::array<float, 2>>> uvs;
+    for (std::size_t v = 0; v < m.vertex_count(); ++v)
+        uvs[{m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]}].insert(
+            {uv.values[2 * v], uv.values[2 * v + 1]});
+    return static_cast<std::size_t>(std::count_if(uvs.begin(), uvs.end(), [](const auto& p) {
+        return p.second.size() > 1;
+    }));
+}
+
+}  // namespace
+
+TEST(SubdivideCli, DuckKeepsItsUvSeamsAndStaysClosed) {
+    // Duck: 4212 triangles on 2399 corners at 2108 positions; welded by position it is closed,
+    // 163 positions carry two or more UVs and 166 of its 6318 edges are UV seams (the two
+    // faces give the edge's ends different UVs) — the seams of its texture atlas, counted by a
+    // separate Python reading of the file. Subdivided by `subdivide`: every output corner's
+    // UV lies in the UV triangle of its source face (nothing stretched across a seam), the
+    // welded surface stays closed, 1→4 gives 4^N times the faces, 1→3 3^N, and the seams stay
+    // seams: 1→4 splits each seam edge at a new seam position (each level doubles the seam
+    // edges), so there are 163 + 166 · (2^N − 1) seam positions; 1→3 adds none (its new
+    // points are inside faces). three.js reads the level-2 output with 16 × 4212
+    // triangles and the input's bounding box (the midpoint rule adds only points on the input's
+    // faces). Negative control: the level-1 output with its UVs welded by position (each
+    // position keeping one UV, as a reader that ignores seams would) puts corners outside
+    // their source face's UV triangle, and no seam positions are left.
+    const auto dir = test::fresh_test_dir(fs::path(SUBDIVKIT_GLTF_OUT) / "subdivide_duck");
+    const auto file = khronos() / "Duck.gltf";
+    const auto in = io::read_gltf(file);
+    ASSERT_EQ(in.triangle_count(), 4212u);
+    ASSERT_EQ(in.vertex_count(), 2399u);
+    ASSERT_EQ(welded_boundary_edges(in), 0u);
+    const std::size_t in_seams = uv_seam_positions(in);
+    EXPECT_EQ(in_seams, 163u);
+    const auto box = io::summarize_gltf(file);
+    struct Run {
+        const char* scheme;
+        int levels;
+        std::size_t fan;
+    };
+    for (const Run run : {Run{"midpoint", 1, 4}, Run{"midpoint", 2, 16}, Run{"incenter", 1, 3},
+                          Run{"centroid", 2, 9}}) {
+        const auto out = std::string(run.scheme) + std::to_string(run.levels) + ".glb";
+        const auto r = test::run(SUBDIVKIT_EXE,
+                                 {"subdivide", file.string(), "--scheme", run.scheme, "--levels",
+                                  std::to_string(run.levels), "-o", out},
+                                 dir, dir);
+        ASSERT_EQ(r.status, 0) << r.err;
+        EXPECT_NE(r.out.find("TEXCOORD_0"), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find("closed"), std::string::npos) << r.out;
+        auto got = io::read_gltf(dir / out);
+        EXPECT_EQ(got.triangle_count(), 4212 * run.fan) << out;
+        EXPECT_EQ(welded_boundary_edges(got), 0u) << out;
+        EXPECT_EQ(uvs_outside_source(in, got, run.fan), 0u) << out;
+        const std::size_t seams = uv_seam_positions(got);
+        RecordProperty(out + "_seam_positions", static_cast<int>(seams));
+        const bool one_to_four = std::string(run.scheme) == "midpoint";
+        EXPECT_EQ(seams, one_to_four ? 163u + 166u * ((1u << run.levels) - 1u) : 163u) << out;
+        if (run.levels == 1 && one_to_four) {
+            // Negative control: one UV per position.
+            auto& uv = attribute(got, "TEXCOORD_0");
+            std::map<std::array<float, 3>, std::array<float, 2>> first;
+            for (std::size_t v = 0; v < got.vertex_count(); ++v) {
+                const auto it = first.emplace(
+                    std::array<float, 3>{got.positions[3 * v], got.positions[3 * v + 1],
+                                         got.positions[3 * v + 2]},
+                    std::array<float, 2>{uv.values[2 * v], uv.values[2 * v + 1]});
+                uv.values[2 * v] = it.first->second[0];
+                uv.values[2 * v + 1] = it.first->second[1];
+            }
+            const std::size_t stretched = uvs_outside_source(in, got, run.fan);
+            RecordProperty("welded_uv_corners_outside", static_cast<int>(stretched));
+            EXPECT_GT(stretched, 100u);
+            EXPECT_EQ(uv_seam_positions(got), 0u);
+        }
+    }
+    const auto three = three_read({(dir / "midpoint2.glb").string()});
+    ASSERT_EQ(three.size(), 1u);
+    const auto& t = three.begin()->second;
+    EXPECT_EQ(t["triangles"].get<std::size_t>(), 16u * 4212u);
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(t["min"][k].get<double>(), box.min[k], 1e-6) << k;
+        EXPECT_NEAR(t["max"][k].get<double>(), box.max[k], 1e-6) << k;
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Round trip: read → write → read keeps every value bit for bit
 // ---------------------------------------------------------------------------------------------
@@ -699,4 +818,172 @@ TEST(GltfMaterials, EachPrimitiveIsDrawnWithItsOwnMaterial) {
                              dir);
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("2 object(s)"), std::string::npos) << r.out;
+}
+
+namespace {
+
+/// Pixels whose colour is mostly blue (b above r by more than 40/255) and mostly pink (r and b
+/// within 40 of each other, both above g by more than 40): BoxAnimated's outer material
+/// (0.30, 0.53, 0.80) and inner one (0.80, 0.42, 0.80), lit.
+void blue_and_pink(const raster::Image& image, std::size_t& blue, std::size_t& pink) {
+    blue = pink = 0;
+    for (std::size_t i = 0; i < image.rgb.size(); i += 3) {
+        const int r = image.rgb[i], g = image.rgb[i + 1], b = image.rgb[i + 2];
+        blue += b > r + 40;
+        pink += std::abs(r - b) <= 40 && r > g + 40 && b > g + 40;
+    }
+}
+
+}  // namespace
+
+TEST(GltfMaterials, BoxAnimatedShowsItsBlueOuterBox) {
+    // BoxAnimated (issue 18): a blue outer box (materials[1]) around a pink inner box
+    // (materials[0], first in file order). `render` draws each primitive with its own material,
+    // so the picture is the blue box; the same holds with the scene's nodes reordered so that
+    // the pink box is drawn first. Negative control: the merged mesh drawn with one material,
+    // the first drawn one of the reordered file (pink, what a reader taking one material shows):
+    // no blue pixel.
+    const auto dir = test::test_dir("box_animated");
+    const auto file = khronos() / "BoxAnimated.gltf";
+    auto doc = nlohmann::json::parse(test::slurp(file));
+    ASSERT_EQ(doc["scenes"][0]["nodes"], nlohmann::json({3, 0}));
+    doc["scenes"][0]["nodes"] = {0, 3};
+    std::ofstream(dir / "reordered.gltf") << doc.dump();
+    std::size_t blue = 0, pink = 0;
+    for (const auto& model : {file, dir / "reordered.gltf"}) {
+        const auto r = test::run(SUBDIVKIT_EXE,
+                                 {"render", model.string(), "--size", "64x64", "-o", "box.png"},
+                                 dir, dir);
+        ASSERT_EQ(r.status, 0) << r.err;
+        EXPECT_NE(r.out.find("2 object(s)"), std::string::npos) << r.out;
+        blue_and_pink(raster::read_png(dir / "box.png"), blue, pink);
+        RecordProperty(model.stem().string() + "_blue", static_cast<int>(blue));
+        RecordProperty(model.stem().string() + "_pink", static_cast<int>(pink));
+        EXPECT_GE(blue, 800u) << model;  // 900 of the 1156 pixels the box covers
+        EXPECT_LE(pink, 9u) << model;    // 0: the inner box is hidden
+    }
+    const auto read = io::read_gltf_mesh(dir / "reordered.gltf");
+    auto s = io::read_gltf_scene(dir / "reordered.gltf");
+    s.image.width = s.image.height = 64;
+    blue_and_pink(raster::render(read.buffers, s, {.threads = 1}), blue, pink);
+    RecordProperty("one_material_blue", static_cast<int>(blue));
+    RecordProperty("one_material_pink", static_cast<int>(pink));
+    EXPECT_EQ(blue, 0u);
+    EXPECT_GE(pink, 800u);
+}
+
+namespace {
+
+/// Two unit quads side by side in z = 0 facing +z, one primitive each: materials[0] emits red
+/// and is doubleSided, materials[1] emits green and is not. Returns the file.
+fs::path two_sided_and_one_sided(const fs::path& dir) {
+    core::MeshBuffers quads;
+    quads.positions = {-1, -0.5f, 0, 0, -0.5f, 0, 0, 0.5f, 0, -1, 0.5f, 0,
+                       0,  -0.5f, 0, 1, -0.5f, 0, 1, 0.5f, 0, 0,  0.5f, 0};
+    quads.normals.assign(24, 0.0f);
+    for (std::size_t v = 0; v < 8; ++v) quads.normals[3 * v + 2] = 1.0f;
+    quads.indices = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
+    io::write_gltf(dir / "one.gltf", quads, {.material = std::nullopt, .embed_buffers = true});
+    auto doc = nlohmann::json::parse(test::slurp(dir / "one.gltf"));
+    auto& prim = doc["meshes"][0]["primitives"][0];
+    const auto indices = prim["indices"].get<std::size_t>();
+    auto second_half = doc["accessors"][indices];
+    doc["accessors"][indices]["count"] = 6;
+    second_half["count"] = 6;
+    second_half["byteOffset"] = 12;
+    doc["accessors"].push_back(second_half);
+    auto green = prim;
+    green["indices"] = doc["accessors"].size() - 1;
+    green["material"] = 1;
+    prim["material"] = 0;
+    doc["meshes"][0]["primitives"].push_back(green);
+    const auto pbr = nlohmann::json{{"baseColorFactor", {0, 0, 0, 1}}, {"metallicFactor", 0}};
+    doc["materials"] = {{{"name", "red, two-sided"},
+                         {"pbrMetallicRoughness", pbr},
+                         {"emissiveFactor", {1, 0, 0}},
+                         {"doubleSided", true}},
+                        {{"name", "green, one-sided"},
+                         {"pbrMetallicRoughness", pbr},
+                         {"emissiveFactor", {0, 1, 0}}}};
+    std::ofstream(dir / "sides.gltf") << doc.dump();
+    return dir / "sides.gltf";
+}
+
+void red_and_green(const raster::Image& image, std::size_t& red, std::size_t& green) {
+    red = green = 0;
+    for (std::size_t i = 0; i < image.rgb.size(); i += 3) {
+        red += image.rgb[i] > image.rgb[i + 1] + 40;
+        green += image.rgb[i + 1] > image.rgb[i] + 40;
+    }
+}
+
+}  // namespace
+
+TEST(GltfMaterials, EachDrawHasItsOwnMaterialsSidedness) {
+    // Seen from behind (camera at z = −3), the two-sided red quad is drawn and the one-sided
+    // green one is culled, as glTF's doubleSided says per material. Negative control: the
+    // sidedness of the first drawn material for the whole model (what the reader did before:
+    // two-sided) draws the green one too.
+    const auto dir = test::test_dir("sidedness");
+    const auto file = two_sided_and_one_sided(dir);
+    const auto read = io::read_gltf_mesh(file);
+    auto s = io::read_gltf_scene(file);
+    EXPECT_TRUE(s.two_sided);  // the first drawn material's
+    s.image.width = s.image.height = 64;
+    s.camera.eye = {0, 0, -3};
+    s.camera.target = {0, 0, 0};
+    s.objects = io::gltf_material_objects(file, read, s);
+    ASSERT_EQ(s.objects.size(), 2u);
+    EXPECT_EQ(s.objects[0].two_sided, std::optional<bool>(true));
+    EXPECT_EQ(s.objects[1].two_sided, std::optional<bool>(false));
+    std::size_t red = 0, green = 0;
+    red_and_green(render::render_scene(s, nullptr, {.threads = 1}), red, green);
+    RecordProperty("red", static_cast<int>(red));
+    EXPECT_GE(red, 200u);
+    EXPECT_EQ(green, 0u);
+    for (auto& o : s.objects) o.two_sided.reset();  // the scene's (first material's) sidedness
+    red_and_green(render::render_scene(s, nullptr, {.threads = 1}), red, green);
+    EXPECT_GE(red, 200u);
+    EXPECT_GE(green, 200u);
+}
+
+TEST(GltfMaterials, ASceneFilesMaterialAndSidesApplyToEveryMaterial) {
+    // `render MODEL --scene FILE`: what the scene file sets wins over the glTF file's, for a
+    // model of several materials as for one. A scene file with a blue emissive `material`
+    // turns both quads blue; `"cull": "none"` draws the one-sided quad from behind too. The
+    // control, the same render without the scene file, shows red and green.
+    const auto dir = test::test_dir("scene_over_materials");
+    const auto file = two_sided_and_one_sided(dir);
+    std::ofstream(dir / "front.json")
+        << R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0]}, "image": {"width": 64, "height": 64}})";
+    std::ofstream(dir / "blue.json")
+        << R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0]}, "image": {"width": 64, "height": 64},
+              "material": {"ka": [0, 0, 0], "kd": [0, 0, 0], "ks": [0, 0, 0], "ke": [0, 0, 1]}})";
+    std::ofstream(dir / "behind.json")
+        << R"({"camera": {"eye": [0, 0, -3], "target": [0, 0, 0]}, "image": {"width": 64, "height": 64},
+              "cull": "none"})";
+    const auto draw = [&](const char* scene, std::size_t& red, std::size_t& green,
+                          std::size_t& blue) {
+        const auto r = test::run(SUBDIVKIT_EXE,
+                                 {"render", file.string(), "--scene", scene, "-o", "out.png"}, dir,
+                                 dir);
+        ASSERT_EQ(r.status, 0) << r.err;
+        const auto image = raster::read_png(dir / "out.png");
+        red_and_green(image, red, green);
+        blue = 0;
+        for (std::size_t i = 0; i < image.rgb.size(); i += 3)
+            blue += image.rgb[i + 2] > std::max(image.rgb[i], image.rgb[i + 1]) + 40;
+    };
+    std::size_t red = 0, green = 0, blue = 0;
+    draw("front.json", red, green, blue);  // control
+    EXPECT_GE(red, 200u);
+    EXPECT_GE(green, 200u);
+    EXPECT_EQ(blue, 0u);
+    draw("blue.json", red, green, blue);
+    EXPECT_EQ(red, 0u);
+    EXPECT_EQ(green, 0u);
+    EXPECT_GE(blue, 400u);
+    draw("behind.json", red, green, blue);
+    EXPECT_GE(red, 200u);
+    EXPECT_GE(green, 200u);
 }

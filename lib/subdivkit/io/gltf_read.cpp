@@ -560,6 +560,7 @@ struct Reader {
         report.read = true;
         report.triangles = indices.size() / 3;
         report.material = prim.material;
+        if (prim.material >= 0) ignored_of_material(prim.material, report.ignored);
         out.primitives.push_back(std::move(report));
 
         if (!material_seen && prim.material >= 0) {
@@ -567,6 +568,26 @@ struct Reader {
                 phong_from_extras(model.materials[static_cast<std::size_t>(prim.material)]);
             material_seen = true;
         }
+    }
+
+    // What the Phong mapping does not use of material `index`: its textures (the images are
+    // never decoded) and its extensions other than KHR_materials_specular and _ior.
+    void ignored_of_material(int index, std::vector<std::string>& ignored) const {
+        const auto& mat = model.materials[static_cast<std::size_t>(index)];
+        const std::string what = "materials[" + std::to_string(index) + "].";
+        const std::pair<const char*, int> textures[] = {
+            {"pbrMetallicRoughness.baseColorTexture",
+             mat.pbrMetallicRoughness.baseColorTexture.index},
+            {"pbrMetallicRoughness.metallicRoughnessTexture",
+             mat.pbrMetallicRoughness.metallicRoughnessTexture.index},
+            {"normalTexture", mat.normalTexture.index},
+            {"occlusionTexture", mat.occlusionTexture.index},
+            {"emissiveTexture", mat.emissiveTexture.index}};
+        for (const auto& [name, texture] : textures)
+            if (texture >= 0) ignored.push_back(what + name);
+        for (const auto& [name, ext] : mat.extensions)
+            if (name != "KHR_materials_specular" && name != "KHR_materials_ior")
+                ignored.push_back(what + "extension " + name);
     }
 
     // Morph targets with the default weights (§3.7.2.2): the node's, else the mesh's, else 0.
