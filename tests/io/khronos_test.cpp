@@ -745,40 +745,52 @@ TEST(GltfRoundTrip, NormalizedAndQuantizedAttributesAreRead) {
 // Several materials per mesh: each primitive drawn with its own
 // ---------------------------------------------------------------------------------------------
 
-TEST(GltfMaterials, EachPrimitiveIsDrawnWithItsOwnMaterial) {
-    // One mesh, two primitives side by side facing the default camera: the left one red, the
-    // right one green (base colours). Rendered as `render` does (one object, one draw, per
-    // material), the left half is red and the right half green. The negative control draws
-    // the merged mesh with the first material only (what the renderer did before): no green.
-    const auto dir = test::test_dir("two_materials");
+namespace {
+
+/// `path`: two unit quads side by side in z = 0 facing +z (x in [−1, 0] and [0, 1]), one mesh
+/// of two primitives, the left one with materials[0], the right one with materials[1] of
+/// `materials`. Returns `path`.
+fs::path two_quads(const fs::path& path, const nlohmann::json& materials) {
     core::MeshBuffers quads;
     quads.positions = {-1, -0.5f, 0, 0, -0.5f, 0, 0, 0.5f, 0, -1, 0.5f, 0,
                        0,  -0.5f, 0, 1, -0.5f, 0, 1, 0.5f, 0, 0,  0.5f, 0};
     quads.normals.assign(24, 0.0f);
     for (std::size_t v = 0; v < 8; ++v) quads.normals[3 * v + 2] = 1.0f;
     quads.indices = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
-    io::write_gltf(dir / "one.gltf", quads, {.material = std::nullopt, .embed_buffers = true});
-    auto doc = nlohmann::json::parse(test::slurp(dir / "one.gltf"));
+    const auto one = fs::path(path).replace_extension(".one.gltf");
+    io::write_gltf(one, quads, {.material = std::nullopt, .embed_buffers = true});
+    auto doc = nlohmann::json::parse(test::slurp(one));
     auto& prim = doc["meshes"][0]["primitives"][0];
-    const int indices = prim["indices"].get<int>();
-    auto second_half = doc["accessors"][static_cast<std::size_t>(indices)];
-    doc["accessors"][static_cast<std::size_t>(indices)]["count"] = 6;
+    const auto indices = prim["indices"].get<std::size_t>();
+    auto second_half = doc["accessors"][indices];
+    doc["accessors"][indices]["count"] = 6;
     second_half["count"] = 6;
     second_half["byteOffset"] = 12;  // six uint16 indices further
     doc["accessors"].push_back(second_half);
-    auto green = prim;
-    green["indices"] = static_cast<int>(doc["accessors"].size()) - 1;
-    green["material"] = 1;
+    auto right = prim;
+    right["indices"] = doc["accessors"].size() - 1;
+    right["material"] = 1;
     prim["material"] = 0;
-    doc["meshes"][0]["primitives"].push_back(green);
-    doc["materials"] = {
-        {{"name", "red"},
-         {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}, {"metallicFactor", 0}}}},
-        {{"name", "green"},
-         {"pbrMetallicRoughness", {{"baseColorFactor", {0, 1, 0, 1}}, {"metallicFactor", 0}}}}};
-    std::ofstream(dir / "two.gltf") << doc.dump();
+    doc["meshes"][0]["primitives"].push_back(right);
+    doc["materials"] = materials;
+    std::ofstream(path) << doc.dump();
+    return path;
+}
 
-    const auto file = dir / "two.gltf";
+}  // namespace
+
+TEST(GltfMaterials, EachPrimitiveIsDrawnWithItsOwnMaterial) {
+    // One mesh, two primitives side by side facing the default camera: the left one red, the
+    // right one green (base colours). Rendered as `render` does (one object, one draw, per
+    // material), the left half is red and the right half green. The negative control draws
+    // the merged mesh with the first material only (what the renderer did before): no green.
+    const auto dir = test::test_dir("two_materials");
+    const auto file = two_quads(
+        dir / "two.gltf",
+        {{{"name", "red"},
+          {"pbrMetallicRoughness", {{"baseColorFactor", {1, 0, 0, 1}}, {"metallicFactor", 0}}}},
+         {{"name", "green"},
+          {"pbrMetallicRoughness", {{"baseColorFactor", {0, 1, 0, 1}}, {"metallicFactor", 0}}}}});
     const auto read = io::read_gltf_mesh(file);
     ASSERT_EQ(read.primitives.size(), 2u);
     EXPECT_EQ(read.primitives[1].material, 1);
@@ -874,39 +886,16 @@ TEST(GltfMaterials, BoxAnimatedShowsItsBlueOuterBox) {
 
 namespace {
 
-/// Two unit quads side by side in z = 0 facing +z, one primitive each: materials[0] emits red
-/// and is doubleSided, materials[1] emits green and is not. Returns the file.
+/// two_quads: materials[0] emits red and is doubleSided, materials[1] emits green and is not.
 fs::path two_sided_and_one_sided(const fs::path& dir) {
-    core::MeshBuffers quads;
-    quads.positions = {-1, -0.5f, 0, 0, -0.5f, 0, 0, 0.5f, 0, -1, 0.5f, 0,
-                       0,  -0.5f, 0, 1, -0.5f, 0, 1, 0.5f, 0, 0,  0.5f, 0};
-    quads.normals.assign(24, 0.0f);
-    for (std::size_t v = 0; v < 8; ++v) quads.normals[3 * v + 2] = 1.0f;
-    quads.indices = {0, 1, 2, 0, 2, 3, 4, 5, 6, 4, 6, 7};
-    io::write_gltf(dir / "one.gltf", quads, {.material = std::nullopt, .embed_buffers = true});
-    auto doc = nlohmann::json::parse(test::slurp(dir / "one.gltf"));
-    auto& prim = doc["meshes"][0]["primitives"][0];
-    const auto indices = prim["indices"].get<std::size_t>();
-    auto second_half = doc["accessors"][indices];
-    doc["accessors"][indices]["count"] = 6;
-    second_half["count"] = 6;
-    second_half["byteOffset"] = 12;
-    doc["accessors"].push_back(second_half);
-    auto green = prim;
-    green["indices"] = doc["accessors"].size() - 1;
-    green["material"] = 1;
-    prim["material"] = 0;
-    doc["meshes"][0]["primitives"].push_back(green);
     const auto pbr = nlohmann::json{{"baseColorFactor", {0, 0, 0, 1}}, {"metallicFactor", 0}};
-    doc["materials"] = {{{"name", "red, two-sided"},
-                         {"pbrMetallicRoughness", pbr},
-                         {"emissiveFactor", {1, 0, 0}},
-                         {"doubleSided", true}},
-                        {{"name", "green, one-sided"},
-                         {"pbrMetallicRoughness", pbr},
-                         {"emissiveFactor", {0, 1, 0}}}};
-    std::ofstream(dir / "sides.gltf") << doc.dump();
-    return dir / "sides.gltf";
+    return two_quads(dir / "sides.gltf", {{{"name", "red, two-sided"},
+                                           {"pbrMetallicRoughness", pbr},
+                                           {"emissiveFactor", {1, 0, 0}},
+                                           {"doubleSided", true}},
+                                          {{"name", "green, one-sided"},
+                                           {"pbrMetallicRoughness", pbr},
+                                           {"emissiveFactor", {0, 1, 0}}}});
 }
 
 void red_and_green(const raster::Image& image, std::size_t& red, std::size_t& green) {
