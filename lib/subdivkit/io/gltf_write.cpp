@@ -18,6 +18,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -33,6 +34,7 @@
 #include "subdivkit/core/atomic_file.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/io/gltf_model.h"
+#include "subdivkit/io/gltf_scan.h"
 #include "subdivkit/version.h"
 
 namespace subdivkit::io {
@@ -94,16 +96,13 @@ void detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path)
                                                " has a non-finite coordinate");
     // glTF requires unit normals (the Khronos validator reports ACCESSOR_VECTOR3_NON_UNIT);
     // float rounding of a unit double vector is far inside this tolerance: |‖n‖ − 1| ≤ 1e-4.
-    // The fast pass tests ‖n‖² against a slightly wider interval (a NaN fails it), so the
-    // exact test, with its square root, decides every normal near the edge.
-    constexpr double lo = (1.0 - 1e-4) * (1.0 - 1e-4) * (1.0 - 1e-12);
-    constexpr double hi = (1.0 + 1e-4) * (1.0 + 1e-4) * (1.0 + 1e-12);
-    std::uint32_t non_unit = 0;
-    const float* n = mesh.normals.data();
-    for (std::size_t v = 0; v < mesh.normals.size() / 3; ++v, n += 3) {
-        const double sq = double{n[0]} * n[0] + double{n[1]} * n[1] + double{n[2]} * n[2];
-        non_unit |= static_cast<std::uint32_t>(!(sq >= lo && sq <= hi));
-    }
+    // The fast pass tests ‖n‖² in float against a slightly narrower interval (its rounding
+    // error is below 2·10⁻⁷; a NaN fails it), so whatever it accepts the exact test would too,
+    // and the exact test, with its square root, decides every normal near the edge.
+    constexpr double lo = (1.0 - 1e-4) * (1.0 - 1e-4) * (1.0 + 1e-6);
+    constexpr double hi = (1.0 + 1e-4) * (1.0 + 1e-4) * (1.0 - 1e-6);
+    const bool non_unit = !detail::all_squared_lengths_within(mesh.normals, static_cast<float>(lo),
+                                                              static_cast<float>(hi));
     if (non_unit)
         for (std::size_t v = 0; v < mesh.normals.size() / 3; ++v) {
             const float* m = &mesh.normals[3 * v];
@@ -139,9 +138,7 @@ void detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path)
                 core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " of vertex ",
                                                i / attr.width, " is not finite");
     }
-    std::uint32_t largest = 0;
-    for (const std::uint32_t i : mesh.indices) largest = std::max(largest, i);
-    if (largest >= mesh.vertex_count())
+    if (detail::largest(mesh.indices) >= mesh.vertex_count())
         for (std::size_t i = 0; i < mesh.indices.size(); ++i)
             if (mesh.indices[i] >= mesh.vertex_count())
                 core::fail<core::InvalidInput>("write_gltf: ", path, ": index ", i, " of triangle ",
@@ -185,12 +182,8 @@ int add_vec3_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
     acc.componentType = kComponentFloat;
     acc.type = TINYGLTF_TYPE_VEC3;
     acc.count = xyz.size() / 3;
-    std::array<float, 3> lo{xyz[0], xyz[1], xyz[2]}, hi = lo;
-    for (std::size_t i = 0; i < xyz.size(); i += 3)
-        for (std::size_t k = 0; k < 3; ++k) {
-            lo[k] = std::min(lo[k], xyz[i + k]);
-            hi[k] = std::max(hi[k], xyz[i + k]);
-        }
+    std::array<float, 3> lo, hi;
+    detail::vec3_bounds(xyz, lo, hi);
     acc.minValues.assign(lo.begin(), lo.end());
     acc.maxValues.assign(hi.begin(), hi.end());
     model.accessors.push_back(acc);
@@ -208,6 +201,15 @@ int add_float_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
                : width == 3 ? TINYGLTF_TYPE_VEC3
                             : TINYGLTF_TYPE_VEC4;
     acc.count = values.size() / width;
+    // min/max per component (optional for these attributes; viewers and the validator use them).
+    acc.minValues.assign(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(width));
+    acc.maxValues = acc.minValues;
+    for (std::size_t i = width; i < values.size(); ++i) {
+        auto& lo = acc.minValues[i % width];
+        auto& hi = acc.maxValues[i % width];
+        lo = std::min(lo, double{values[i]});
+        hi = std::max(hi, double{values[i]});
+    }
     model.accessors.push_back(acc);
     return static_cast<int>(model.accessors.size() - 1);
 }
@@ -215,11 +217,11 @@ int add_float_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
 // uint16 when every index is below 65535 (uint16's primitive-restart value), else uint32.
 int add_index_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
                        const std::vector<std::uint32_t>& indices) {
-    const std::uint32_t largest = *std::max_element(indices.begin(), indices.end());
+    const std::uint32_t top = detail::largest(indices);
     tinygltf::Accessor acc;
     acc.type = TINYGLTF_TYPE_SCALAR;
     acc.count = indices.size();
-    if (largest < 0xFFFFu) {
+    if (top < 0xFFFFu) {
         const auto& narrow = layout.narrow_indices.emplace_back(indices.begin(), indices.end());
         acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
         acc.bufferView = add_view(model, layout, narrow.data(), narrow.size() * 2,
@@ -238,8 +240,6 @@ tinygltf::Model make_model(const core::MeshBuffers& mesh, const GltfWriteOptions
                            detail::BinaryLayout& layout) {
     tinygltf::Model model = detail::empty_model();
     tinygltf::Primitive prim = detail::add_primitive(model, layout, mesh);
-    if (!opts.colors.empty())
-        prim.attributes["COLOR_0"] = add_vec3_accessor(model, layout, opts.colors);
     if (opts.unlit) {
         tinygltf::Material unlit;
         unlit.name = "subdivkit baked (unlit)";
@@ -486,20 +486,6 @@ void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfW
     detail::check_path(path);
     detail::check_writable(mesh, path);
     if (opts.material && !opts.unlit) check_material(*opts.material, path);
-    if (!opts.colors.empty())
-        for (const auto& a : mesh.attributes)
-            if (a.name == "COLOR_0")
-                core::fail<core::InvalidInput>(
-                    "write_gltf: ", path,
-                    ": the mesh has COLOR_0 and the options give colours too");
-    if (!opts.colors.empty() && opts.colors.size() != mesh.positions.size())
-        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", opts.colors.size(),
-                                       " colour values for ", mesh.positions.size(),
-                                       " position values");
-    for (std::size_t i = 0; i < opts.colors.size(); ++i)
-        if (!(opts.colors[i] >= 0.0f && opts.colors[i] <= 1.0f))
-            core::fail<core::InvalidInput>("write_gltf: ", path, ": colour ", i / 3, " component ",
-                                           i % 3, " is ", opts.colors[i], ", outside [0, 1]");
     detail::BinaryLayout layout;
     tinygltf::Model model = make_model(mesh, opts, layout);
     detail::write_model(path, model, layout, opts.embed_buffers);
