@@ -106,6 +106,12 @@ std::string mode_name(scene::Shading s) {
     return n;
 }
 
+/// The test name of a (case, shading mode) parameter: "<case>_<mode>".
+constexpr auto case_and_mode_name = [](const auto& test_info) {
+    return std::string(std::get<0>(test_info.param).name) + "_" +
+           mode_name(std::get<1>(test_info.param));
+};
+
 std::string identifier(std::string s) {
     for (char& c : s)
         if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
@@ -312,10 +318,7 @@ const FeatureCase feature_cases[] = {
 INSTANTIATE_TEST_SUITE_P(Features, RasterVsOpenGLFeatures,
                          ::testing::Combine(::testing::ValuesIn(feature_cases),
                                             ::testing::ValuesIn(all_modes)),
-                         [](const auto& test_info) {
-                             return std::string(std::get<0>(test_info.param).name) + "_" +
-                                    mode_name(std::get<1>(test_info.param));
-                         });
+                         case_and_mode_name);
 
 // The gate has teeth: small mistakes a renderer could make must fail it. Each control renders
 // the same scene twice, ours as it is and OpenGL with one deliberate mistake in the reference
@@ -401,10 +404,7 @@ const Control controls[] = {
 INSTANTIATE_TEST_SUITE_P(Perturbations, GateCatches,
                          ::testing::Combine(::testing::ValuesIn(controls),
                                             ::testing::ValuesIn(all_modes)),
-                         [](const auto& test_info) {
-                             return std::string(std::get<0>(test_info.param).name) + "_" +
-                                    mode_name(std::get<1>(test_info.param));
-                         });
+                         case_and_mode_name);
 
 // Mistakes in what our renderer is told rather than in how it renders: OpenGL draws one scene
 // and ours a slightly different copy (a model or a value misread).
