@@ -1,8 +1,9 @@
 #!/bin/sh
 # Checks C++ layout against .clang-format (clang-format-14): lists every file whose layout
 # differs and how many lines clang-format would change in it, then the totals. Exit 0 when
-# every file is formatted, 1 when some are not, 2 when clang-format-14 is missing.
-#   tools/check-format.sh              every tracked .cpp/.h/.cpp.in under lib, apps, tests,
+# every file is formatted, 1 when some are not, 2 when clang-format-14 is missing or no file is
+# found.
+#   tools/check-format.sh              every .cpp/.h/.cpp.in under lib, apps, tests,
 #                                      python_bindings
 #   tools/check-format.sh FILE...      only these
 #   tools/check-format.sh --fix [FILE...]  rewrite them in place instead (the lead's one-off)
@@ -19,8 +20,14 @@ if [ "${1:-}" = "--fix" ]; then
     shift
 fi
 if [ "$#" -eq 0 ]; then
-    set -- $(git ls-files 'lib/*.cpp' 'lib/*.h' 'apps/*.cpp' 'apps/*.h' 'tests/*.cpp' 'tests/*.h' \
-                          'tests/*.cpp.in' 'python_bindings/*.cpp' 'python_bindings/*.h')
+    # find, not git ls-files: the fresh machine of the README's test command has no git, and an
+    # empty list would make clang-format read standard input and pass without checking a file.
+    set -- $(find lib apps tests python_bindings -type f \
+                  \( -name '*.cpp' -o -name '*.h' -o -name '*.cpp.in' \) | LC_ALL=C sort)
+    if [ "$#" -eq 0 ]; then
+        echo "check-format: no C++ files found under lib, apps, tests, python_bindings" >&2
+        exit 2
+    fi
 fi
 if [ "$fix" -eq 1 ]; then
     "$FORMAT" -i --style=file "$@"
