@@ -23,6 +23,7 @@
 #include "subdivkit/subdiv/split_numbering.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <vector>
 
@@ -133,13 +134,14 @@ void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
 }
 #endif
 
-/// The last level's old vertices [0, nv): their double points rounded to float and, with
+/// The last level's old vertices [begin, end): their double points rounded to float and, with
 /// `out_nrm`, their normals project.normal(p), two at a time with SSE2 (the same operations
 /// lane by lane, so the same bits; a pair with a point at the centre is left to the scalar
 /// loop, which throws project.normal's error).
-void old_vertices(const Vec3* pos, std::uint32_t nv, const subdiv::SphereProjection& project,
-                  float* out_pos, float* out_nrm) {
-    std::uint32_t v = 0;
+void old_vertices(const Vec3* pos, std::uint32_t begin, std::uint32_t end,
+                  const subdiv::SphereProjection& project, float* out_pos, float* out_nrm) {
+    const std::uint32_t nv = end;
+    std::uint32_t v = begin;
 #if defined(__SSE2__)
     if (out_nrm) {
         const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
@@ -209,6 +211,64 @@ void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t
     if (n_pending == 1) place_one(pending[0], pos, project, out_pos, out_nrm);
 }
 
+/// One level but the last, for faces [begin, end) of a level with `nv` vertices and `ne`
+/// edges: new double points (vertex V + e from the face that holds edge e's own halfedge 2e,
+/// as rule(from, to)) and the children's records, written at `next` + 24f. `records` points
+/// at face `begin`'s record.
+void expand_faces(const std::uint32_t* records, std::uint32_t begin, std::uint32_t end,
+                  std::uint32_t nv, std::uint32_t ne, Vec3* pos,
+                  const subdiv::SphereProjection& project, std::uint32_t* next) {
+    const subdiv::EdgeMidpoint rule;
+    for (std::uint32_t f = begin; f < end; ++f, records += 6) {
+        std::uint32_t r[6];
+        std::memcpy(r, records, sizeof r);
+        std::uint32_t m[3], first[3], second[3], even[3];
+        for (int k = 0; k < 3; ++k) {
+            const auto side = subdiv::split_numbering::side(nv, ne, f, k, r[3 + k]);
+            m[k] = side.m;
+            first[k] = side.first;
+            second[k] = side.second;
+            even[k] = side.even;
+            if (!(r[3 + k] & 1)) {
+                const Vec3 p = project(rule(pos[r[k]], pos[r[(k + 1) % 3]]));
+                if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+                    core::fail<core::InvalidInput>("direct_sphere: new vertex ", m[k],
+                                                   " is not finite");
+                pos[m[k]] = p;
+            }
+        }
+        // Corner k: (v_k, m_k, m_k+2) with halfedges first_k, even_k, second_k+2; the
+        // centre: (m_0, m_1, m_2) with the inner edges' odd halfedges.
+        const std::uint32_t children[24] = {
+            r[0],    m[0],      m[2],    first[0],  even[0], second[2],   r[1],        m[1],
+            m[0],    first[1],  even[1], second[0], r[2],    m[2],        m[1],        first[2],
+            even[2], second[1], m[0],    m[1],      m[2],    even[1] + 1, even[2] + 1, even[0] + 1};
+        std::memcpy(next + 24 * std::size_t(f), children, sizeof children);
+    }
+}
+
+/// Two threads over a level whose faces are split at `half`, where the second half, run in
+/// place, overwrites the first half's records (6·half uint32 at `records`): chunk 0 copies
+/// them to `copy`, says so, and runs `front(copy)`; chunk 1 runs `back(wait_for_copy)`, which
+/// calls wait_for_copy() before its first write over those records. So the copy is no serial
+/// step. Either thread may take either chunk; a thread alone runs chunk 0 first, so the wait
+/// cannot block.
+template <class Front, class Back>
+void two_halves(const std::uint32_t* records, std::uint32_t half, std::uint32_t* copy,
+                const Front& front, const Back& back) {
+    std::atomic<bool> copied{false};
+    core::parallel_for(2, 1, 2, [&](std::size_t chunk, std::size_t) {
+        if (chunk == 0) {
+            std::memcpy(copy, records, 6 * sizeof(std::uint32_t) * half);
+            copied.store(true, std::memory_order_release);
+            copied.notify_one();
+            front(static_cast<const std::uint32_t*>(copy));
+        } else {
+            back([&] { copied.wait(false, std::memory_order_acquire); });
+        }
+    });
+}
+
 }  // namespace
 
 int max_direct_level(shapes::Base base) {
@@ -234,7 +294,6 @@ DirectSize direct_size(const DirectOptions& opts) {
 void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
     check(opts);
     const subdiv::SphereProjection project(opts.sphere);
-    const subdiv::EdgeMidpoint rule;
     const int levels = opts.level;
     const LevelCounts last = counts_at(opts.base, levels);
 
@@ -295,41 +354,37 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
         r[5] = static_cast<std::uint32_t>(h2.idx());
     }
 
-    // Levels 1 .. levels − 1: new double points (vertex V + e from the face that holds edge
-    // e's own halfedge 2e, as rule(from, to)) and the children's records.
+    // A second thread pays for its start only on large levels (measured: slower up to level 8
+    // from the tetrahedron, 65536 faces before the last); it then shares the last two levels.
+    const auto nf_last = static_cast<std::uint32_t>(before_last.f);
+    const bool two = opts.threads > 1 && nf_last >= (1u << 17);
+    // The records a first half reads while the second half's output overwrites them (the
+    // last level's first half is the largest).
+    std::vector<std::uint32_t> copy(two ? 6 * std::size_t(nf_last / 2) : 0);
+
+    // Levels 1 .. levels − 1.
     for (int level = 1; level < levels; ++level) {
         const auto nv = static_cast<std::uint32_t>(c.v), ne = static_cast<std::uint32_t>(c.e);
-        const std::uint64_t nf = c.f;
-        std::uint32_t* next = idx + n_idx - 24 * nf;
-        for (std::uint64_t f = 0; f < nf; ++f) {
-            std::uint32_t r[6];
-            std::memcpy(r, rec + 6 * f, sizeof r);
-            std::uint32_t m[3], first[3], second[3], even[3];
-            for (int k = 0; k < 3; ++k) {
-                const auto side = subdiv::split_numbering::side(nv, ne,
-                                                                static_cast<std::uint32_t>(f), k,
-                                                                r[3 + k]);
-                m[k] = side.m;
-                first[k] = side.first;
-                second[k] = side.second;
-                even[k] = side.even;
-                if (!(r[3 + k] & 1)) {
-                    const Vec3 p = project(rule(pos[r[k]], pos[r[(k + 1) % 3]]));
-                    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-                        core::fail<core::InvalidInput>("direct_sphere: new vertex ", m[k],
-                                                       " is not finite");
-                    pos[m[k]] = p;
-                }
-            }
-            // Corner k: (v_k, m_k, m_k+2) with halfedges first_k, even_k, second_k+2; the
-            // centre: (m_0, m_1, m_2) with the inner edges' odd halfedges.
-            const std::uint32_t children[24] = {r[0],    m[0],        m[2],        first[0],
-                                                even[0], second[2],   r[1],        m[1],
-                                                m[0],    first[1],    even[1],     second[0],
-                                                r[2],    m[2],        m[1],        first[2],
-                                                even[2], second[1],   m[0],        m[1],
-                                                m[2],    even[1] + 1, even[2] + 1, even[0] + 1};
-            std::memcpy(next + 24 * f, children, sizeof children);
+        const auto nf = static_cast<std::uint32_t>(c.f);
+        std::uint32_t* next = idx + n_idx - 24 * std::size_t(nf);
+        if (two && level == levels - 1) {
+            // Face f's children end at next + 24(f + 1), the first half's records begin at
+            // next + 18 nf: faces below 3nf/4 overwrite none of them.
+            const std::uint32_t half = nf / 2, safe_end = nf / 4 * 3;
+            two_halves(
+                rec, half, copy.data(),
+                [&](const std::uint32_t* r) {
+                    expand_faces(r, 0, half, nv, ne, pos.data(), project, next);
+                },
+                [&](const auto& wait_for_copy) {
+                    const std::uint32_t* r = rec + 6 * std::size_t(half);
+                    expand_faces(r, half, safe_end, nv, ne, pos.data(), project, next);
+                    wait_for_copy();
+                    expand_faces(r + 6 * std::size_t(safe_end - half), safe_end, nf, nv, ne,
+                                 pos.data(), project, next);
+                });
+        } else {
+            expand_faces(rec, 0, nf, nv, ne, pos.data(), project, next);
         }
         rec = next;
         c = counts_at(opts.base, level);
@@ -338,7 +393,6 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
 
     // The last level: old vertices to float, new ones straight from their double midpoints.
     const auto nv = static_cast<std::uint32_t>(c.v);
-    old_vertices(pos.data(), nv, project, out_pos, out_nrm);
     const auto nf = static_cast<std::uint32_t>(c.f);
     // Faces [begin, end) in order, in chunks for the progress reports (the same output as one
     // call: a face's children overwrite only records of faces before it).
@@ -352,22 +406,28 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
             b = e;
         }
     };
-    // A second thread pays for its start and for copying half the records only on large
-    // levels (measured: slower up to level 8 from the tetrahedron, 65536 faces before the last).
-    if (opts.threads <= 1 || nf < (1u << 17)) {
+    if (!two) {
+        old_vertices(pos.data(), 0, nv, project, out_pos, out_nrm);
         last_faces(rec, 0, nf);
         return;
     }
-    // Two threads, two chunks of core::parallel_for: the first half of the faces writes the
-    // front half of the index array, which holds no records, reading a copy of its records
-    // (the second half's output overwrites them); the second half runs in place. New vertices
-    // are disjoint (each is placed by the face holding its edge's even halfedge).
+    // Two threads: the first half of the faces writes the front half of the index array,
+    // which holds no records, reading a copy of its records (the second half's output
+    // overwrites them from its first face on); the second half runs in place, after its half of
+    // the old vertices. New vertices are disjoint (each is placed by the face holding its
+    // edge's even halfedge), and disjoint from the old ones.
     const std::uint32_t half = nf / 2;
-    std::vector<std::uint32_t> front(rec, rec + 6 * std::size_t(half));
-    core::parallel_for(2, 1, 2, [&](std::size_t chunk, std::size_t) {
-        if (chunk == 0) last_faces(front.data(), 0, half);
-        else last_faces(rec + 6 * std::size_t(half), half, nf);
-    });
+    two_halves(
+        rec, half, copy.data(),
+        [&](const std::uint32_t* r) {
+            old_vertices(pos.data(), 0, nv / 2, project, out_pos, out_nrm);
+            last_faces(r, 0, half);
+        },
+        [&](const auto& wait_for_copy) {
+            old_vertices(pos.data(), nv / 2, nv, project, out_pos, out_nrm);
+            wait_for_copy();
+            last_faces(rec + 6 * std::size_t(half), half, nf);
+        });
 }
 
 }  // namespace subdivkit::sphere
