@@ -79,9 +79,10 @@ struct BinaryLayout {
     }
 };
 
-/// The writer's checks of a mesh (see write_gltf).
+/// The writer's checks of a mesh (see write_gltf). Returns the largest index, which
+/// add_primitive needs to choose the index type (so the indices are read once, not twice).
 /// \throw core::InvalidInput naming `path`.
-void check_writable(const core::MeshBuffers& mesh, const std::filesystem::path& path);
+std::uint32_t check_writable(const core::MeshBuffers& mesh, const std::filesystem::path& path);
 /// \throw core::InvalidInput for an extension other than .glb/.gltf or no file name.
 void check_path(const std::filesystem::path& path);
 
@@ -89,9 +90,9 @@ void check_path(const std::filesystem::path& path);
 tinygltf::Model empty_model();
 
 /// POSITION, NORMAL (if any) and indices of `mesh` as accessors over `layout`, in a triangle
-/// primitive (no material).
+/// primitive (no material). `largest_index`: what check_writable(mesh) returned.
 tinygltf::Primitive add_primitive(tinygltf::Model& model, BinaryLayout& layout,
-                                  const core::MeshBuffers& mesh);
+                                  const core::MeshBuffers& mesh, std::uint32_t largest_index);
 
 /// Writes `model` with buffer 0 holding `layout`: GLB or JSON by the extension, a sidecar or
 /// embedded buffer for .gltf, through temporary files renamed into place.

@@ -181,8 +181,9 @@ std::vector<std::string> write_gltf_scene(const fs::path& path, const scene::Sce
                 ": its model matrix is not a translation-rotation-scale, so it is baked "
                 "into the vertices (the node has none)");
         }
+        std::uint32_t largest_index = 0;
         try {
-            detail::check_writable(*mesh, path);
+            largest_index = detail::check_writable(*mesh, path);
         } catch (const core::InvalidInput& e) {
             core::fail<core::InvalidInput>(name, ": ", e.what());
         }
@@ -192,7 +193,7 @@ std::vector<std::string> write_gltf_scene(const fs::path& path, const scene::Sce
             lo = glm::min(lo, p);
             hi = glm::max(hi, p);
         }
-        tinygltf::Primitive prim = detail::add_primitive(model, layout, *mesh);
+        tinygltf::Primitive prim = detail::add_primitive(model, layout, *mesh, largest_index);
         model.materials.push_back(detail::to_gltf_material(o.material, model_spec,
                                                            o.back_material));
         model.materials.back().name = name;

@@ -63,7 +63,7 @@ Container container_for(const fs::path& path) {
 
 }  // namespace
 
-void detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path) {
+std::uint32_t detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path) {
     if (mesh.positions.empty() || mesh.indices.empty())
         core::fail<core::InvalidInput>("write_gltf: ", path, ": the mesh is empty (",
                                        mesh.vertex_count(), " vertices, ", mesh.triangle_count(),
@@ -138,13 +138,15 @@ void detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path)
                 core::fail<core::InvalidInput>("write_gltf: ", path, ": ", attr.name, " of vertex ",
                                                i / attr.width, " is not finite");
     }
-    if (detail::largest(mesh.indices) >= mesh.vertex_count())
+    const std::uint32_t top = detail::largest(mesh.indices);
+    if (top >= mesh.vertex_count())
         for (std::size_t i = 0; i < mesh.indices.size(); ++i)
             if (mesh.indices[i] >= mesh.vertex_count())
                 core::fail<core::InvalidInput>("write_gltf: ", path, ": index ", i, " of triangle ",
                                                i / 3, " is ", mesh.indices[i],
                                                " but there are only ", mesh.vertex_count(),
                                                " vertices");
+    return top;
 }
 
 namespace {
@@ -214,10 +216,10 @@ int add_float_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
     return static_cast<int>(model.accessors.size() - 1);
 }
 
-// uint16 when every index is below 65535 (uint16's primitive-restart value), else uint32.
+// uint16 when every index is below 65535 (uint16's primitive-restart value), else uint32;
+// `top` is the largest index.
 int add_index_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
-                       const std::vector<std::uint32_t>& indices) {
-    const std::uint32_t top = detail::largest(indices);
+                       const std::vector<std::uint32_t>& indices, std::uint32_t top) {
     tinygltf::Accessor acc;
     acc.type = TINYGLTF_TYPE_SCALAR;
     acc.count = indices.size();
@@ -236,10 +238,10 @@ int add_index_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
 }
 
 // The model with an empty buffer; `layout` receives the buffer's pieces.
-tinygltf::Model make_model(const core::MeshBuffers& mesh, const GltfWriteOptions& opts,
-                           detail::BinaryLayout& layout) {
+tinygltf::Model make_model(const core::MeshBuffers& mesh, std::uint32_t largest_index,
+                           const GltfWriteOptions& opts, detail::BinaryLayout& layout) {
     tinygltf::Model model = detail::empty_model();
-    tinygltf::Primitive prim = detail::add_primitive(model, layout, mesh);
+    tinygltf::Primitive prim = detail::add_primitive(model, layout, mesh, largest_index);
     if (opts.unlit) {
         tinygltf::Material unlit;
         unlit.name = "subdivkit baked (unlit)";
@@ -409,7 +411,7 @@ tinygltf::Model empty_model() {
 }
 
 tinygltf::Primitive add_primitive(tinygltf::Model& model, BinaryLayout& layout,
-                                  const core::MeshBuffers& mesh) {
+                                  const core::MeshBuffers& mesh, std::uint32_t largest_index) {
     tinygltf::Primitive prim;
     prim.mode = TINYGLTF_MODE_TRIANGLES;
     prim.attributes["POSITION"] = add_vec3_accessor(model, layout, mesh.positions);
@@ -417,7 +419,7 @@ tinygltf::Primitive add_primitive(tinygltf::Model& model, BinaryLayout& layout,
         prim.attributes["NORMAL"] = add_vec3_accessor(model, layout, mesh.normals);
     for (const auto& a : mesh.attributes)
         prim.attributes[a.name] = add_float_accessor(model, layout, a.values, a.width);
-    prim.indices = add_index_accessor(model, layout, mesh.indices);
+    prim.indices = add_index_accessor(model, layout, mesh.indices, largest_index);
     return prim;
 }
 
@@ -484,10 +486,10 @@ void check_gltf_path(const fs::path& path) { detail::check_path(path); }
 
 void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfWriteOptions& opts) {
     detail::check_path(path);
-    detail::check_writable(mesh, path);
+    const std::uint32_t largest_index = detail::check_writable(mesh, path);
     if (opts.material && !opts.unlit) check_material(*opts.material, path);
     detail::BinaryLayout layout;
-    tinygltf::Model model = make_model(mesh, opts, layout);
+    tinygltf::Model model = make_model(mesh, largest_index, opts, layout);
     detail::write_model(path, model, layout, opts.embed_buffers);
 }
 
