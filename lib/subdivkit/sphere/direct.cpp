@@ -175,40 +175,66 @@ void old_vertices(const Vec3* pos, std::uint32_t begin, std::uint32_t end,
     }
 }
 
+/// The new vertices `batch[0, n)`, in order: two at a time with SSE2.
+void place_batch(const NewVertex* batch, int n, const Vec3* pos,
+                 const subdiv::SphereProjection& project, float* out_pos, float* out_nrm) {
+    int i = 0;
+#if defined(__SSE2__)
+    for (; i + 2 <= n; i += 2) place_two(batch[i], batch[i + 1], pos, project, out_pos, out_nrm);
+#endif
+    for (; i < n; ++i) place_one(batch[i], pos, project, out_pos, out_nrm);
+}
+
 /// The last level for faces [begin, end): index triples, new vertices of even halfedges.
-/// `records` points at face `begin`'s record.
+/// `records` points at face `begin`'s record. The new vertices are gathered without a branch
+/// (whether a side's halfedge is even is data, a coin toss to the branch predictor) and
+/// placed a batch at a time, in face order.
 void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t end,
                 std::uint32_t nv, const Vec3* pos, const subdiv::SphereProjection& project,
                 float* out_pos, float* out_nrm, std::uint32_t* out_idx) {
-    NewVertex pending[2];
-    int n_pending = 0;
+    constexpr int kBatch = 256;
+    NewVertex batch[kBatch + 3];
+    int n = 0;
+#if defined(__SSE2__)
+    const bool stream = (reinterpret_cast<std::uintptr_t>(out_idx) & 15) == 0;
+#endif
     for (std::uint32_t f = begin; f < end; ++f, records += 6) {
         std::uint32_t r[6];
         std::memcpy(r, records, sizeof r);  // before the children overwrite it
         const std::uint32_t m[3] = {subdiv::split_numbering::midpoint(nv, r[3]),
                                     subdiv::split_numbering::midpoint(nv, r[4]),
                                     subdiv::split_numbering::midpoint(nv, r[5])};
+        // The edge's own (even) halfedge places its midpoint.
         for (int k = 0; k < 3; ++k) {
-            if (r[3 + k] & 1) continue;  // the edge's own halfedge places its midpoint
-            pending[n_pending++] = {r[k], r[(k + 1) % 3], m[k]};
-#if defined(__SSE2__)
-            if (n_pending == 2) {
-                place_two(pending[0], pending[1], pos, project, out_pos, out_nrm);
-                n_pending = 0;
-            }
-#else
-            place_one(pending[0], pos, project, out_pos, out_nrm);
-            n_pending = 0;
-#endif
+            batch[n] = {r[k], r[(k + 1) % 3], m[k]};
+            n += static_cast<int>(~r[3 + k] & 1);
         }
         // Triangles as OpenMesh's face-vertex circulator lists them: from the target of the
         // face's halfedge. Corner k = (v_k, m_k, m_k+2) starts at v_k, the centre at m_0.
         std::uint32_t* t = out_idx + 12 * std::size_t(f);
-        const std::uint32_t tri[12] = {m[0], m[2], r[0], m[1], m[0], r[1],
-                                       m[2], m[1], r[2], m[1], m[2], m[0]};
-        std::memcpy(t, tri, sizeof tri);
+#if defined(__SSE2__)
+        if (stream) {
+            // Straight to memory, not read first: 48 bytes, three aligned 16-byte stores.
+            __m128i* q = reinterpret_cast<__m128i*>(t);
+            _mm_stream_si128(q, _mm_setr_epi32(int(m[0]), int(m[2]), int(r[0]), int(m[1])));
+            _mm_stream_si128(q + 1, _mm_setr_epi32(int(m[0]), int(r[1]), int(m[2]), int(m[1])));
+            _mm_stream_si128(q + 2, _mm_setr_epi32(int(r[2]), int(m[1]), int(m[2]), int(m[0])));
+        } else
+#endif
+        {
+            const std::uint32_t tri[12] = {m[0], m[2], r[0], m[1], m[0], r[1],
+                                           m[2], m[1], r[2], m[1], m[2], m[0]};
+            std::memcpy(t, tri, sizeof tri);
+        }
+        if (n >= kBatch) {
+            place_batch(batch, n, pos, project, out_pos, out_nrm);
+            n = 0;
+        }
     }
-    if (n_pending == 1) place_one(pending[0], pos, project, out_pos, out_nrm);
+    place_batch(batch, n, pos, project, out_pos, out_nrm);
+#if defined(__SSE2__)
+    _mm_sfence();  // the streamed stores are seen before whatever this thread does next
+#endif
 }
 
 /// One level but the last, for faces [begin, end) of a level with `nv` vertices and `ne`
@@ -219,6 +245,9 @@ void expand_faces(const std::uint32_t* records, std::uint32_t begin, std::uint32
                   std::uint32_t nv, std::uint32_t ne, Vec3* pos,
                   const subdiv::SphereProjection& project, std::uint32_t* next) {
     const subdiv::EdgeMidpoint rule;
+#if defined(__SSE2__)
+    const bool stream = (reinterpret_cast<std::uintptr_t>(next) & 15) == 0;
+#endif
     for (std::uint32_t f = begin; f < end; ++f, records += 6) {
         std::uint32_t r[6];
         std::memcpy(r, records, sizeof r);
@@ -243,8 +272,21 @@ void expand_faces(const std::uint32_t* records, std::uint32_t begin, std::uint32
             r[0],    m[0],      m[2],    first[0],  even[0], second[2],   r[1],        m[1],
             m[0],    first[1],  even[1], second[0], r[2],    m[2],        m[1],        first[2],
             even[2], second[1], m[0],    m[1],      m[2],    even[1] + 1, even[2] + 1, even[0] + 1};
+#if defined(__SSE2__)
+        if (stream) {
+            // Straight to memory, not read first: 96 bytes, six aligned 16-byte stores.
+            __m128i* q = reinterpret_cast<__m128i*>(next + 24 * std::size_t(f));
+            for (int j = 0; j < 6; ++j)
+                _mm_stream_si128(q + j,
+                                 _mm_loadu_si128(reinterpret_cast<const __m128i*>(children) + j));
+            continue;
+        }
+#endif
         std::memcpy(next + 24 * std::size_t(f), children, sizeof children);
     }
+#if defined(__SSE2__)
+    _mm_sfence();
+#endif
 }
 
 /// Two threads over a level whose faces are split at `half`, where the second half, run in
