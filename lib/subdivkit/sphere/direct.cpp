@@ -97,11 +97,14 @@ void store_two(const __m128d (&c)[3], float* q0, float* q1) {
 /// Two new vertices at once with SSE2: the very operations of EdgeMidpoint,
 /// SphereProjection::normal and on_sphere, in their order (OpenMesh's norm() is
 /// sqrt((x² + y²) + z²), a vector times a scalar multiplies each component), one lane per
-/// vertex. IEEE arithmetic is exact per lane, so the bits equal place_one's. A pair that would
-/// throw (a point at the centre, a non-finite result) is redone by place_one, which throws the
-/// same error.
-void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
-               const subdiv::SphereProjection& project, float* out_pos, float* out_nrm) {
+/// vertex: the points `p` and unit directions `u`. IEEE arithmetic is exact per lane, so the
+/// bits equal the scalar functions'. False for a pair that would throw (a point at the centre,
+/// a non-finite result): the caller redoes it with them, which throw the same error. Inlined,
+/// so that p and u stay in registers.
+[[gnu::always_inline]] inline bool project_two(const NewVertex& v0, const NewVertex& v1,
+                                               const Vec3* pos,
+                                               const subdiv::SphereProjection& project,
+                                               __m128d (&p)[3], __m128d (&u)[3]) {
     const Vec3 &a0 = pos[v0.a], &b0 = pos[v0.b], &a1 = pos[v1.a], &b1 = pos[v1.b];
     const __m128d half = _mm_set1_pd(0.5), zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
     const __m128d r = _mm_set1_pd(project.sphere.radius);
@@ -117,14 +120,20 @@ void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
     sq = _mm_add_pd(sq, _mm_mul_pd(d[2], d[2]));
     const __m128d len = _mm_sqrt_pd(sq);
     const __m128d inv = _mm_div_pd(one, len);
-    __m128d p[3], u[3];
     __m128d finite = _mm_cmpgt_pd(len, zero);
     for (int k = 0; k < 3; ++k) {
         u[k] = _mm_mul_pd(d[k], inv);
         p[k] = _mm_add_pd(c[k], _mm_mul_pd(u[k], r));
         finite = _mm_and_pd(finite, _mm_cmpeq_pd(_mm_sub_pd(p[k], p[k]), zero));
     }
-    if (_mm_movemask_pd(finite) != 3) {
+    return _mm_movemask_pd(finite) == 3;
+}
+
+/// place_one for two vertices, the same bits.
+void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
+               const subdiv::SphereProjection& project, float* out_pos, float* out_nrm) {
+    __m128d p[3], u[3];
+    if (!project_two(v0, v1, pos, project, p, u)) {
         place_one(v0, pos, project, out_pos, out_nrm);
         place_one(v1, pos, project, out_pos, out_nrm);
         return;
@@ -185,6 +194,37 @@ void place_batch(const NewVertex* batch, int n, const Vec3* pos,
     for (; i < n; ++i) place_one(batch[i], pos, project, out_pos, out_nrm);
 }
 
+/// A new vertex of a level but the last, in double: pos[m] = project(rule(pos[a], pos[b])),
+/// the generic path's point.
+void place_one_double(const NewVertex& v, Vec3* pos, const subdiv::SphereProjection& project) {
+    const Vec3 p = project(subdiv::EdgeMidpoint{}(pos[v.a], pos[v.b]));
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+        core::fail<core::InvalidInput>("direct_sphere: new vertex ", v.m, " is not finite");
+    pos[v.m] = p;
+}
+
+/// place_one_double for `batch[0, n)`, in order, two at a time with SSE2 (project(q) is
+/// on_sphere(normal(q)) bit for bit, project_two's operations).
+void place_batch_double(const NewVertex* batch, int n, Vec3* pos,
+                        const subdiv::SphereProjection& project) {
+    int i = 0;
+#if defined(__SSE2__)
+    for (; i + 2 <= n; i += 2) {
+        __m128d p[3], u[3];
+        if (!project_two(batch[i], batch[i + 1], pos, project, p, u)) {
+            place_one_double(batch[i], pos, project);
+            place_one_double(batch[i + 1], pos, project);
+            continue;
+        }
+        for (int k = 0; k < 3; ++k) {
+            _mm_storel_pd(&pos[batch[i].m][k], p[k]);
+            _mm_storeh_pd(&pos[batch[i + 1].m][k], p[k]);
+        }
+    }
+#endif
+    for (; i < n; ++i) place_one_double(batch[i], pos, project);
+}
+
 /// The last level for faces [begin, end): index triples, new vertices of even halfedges.
 /// `records` points at face `begin`'s record. The new vertices are gathered without a branch
 /// (whether a side's halfedge is even is data, a coin toss to the branch predictor) and
@@ -239,15 +279,18 @@ void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t
 
 /// One level but the last, for faces [begin, end) of a level with `nv` vertices and `ne`
 /// edges: new double points (vertex V + e from the face that holds edge e's own halfedge 2e,
-/// as rule(from, to)) and the children's records, written at `next` + 24f. `records` points
+/// as project(rule(from, to))) and the children's records, written at `next` + 24f. `records` points
 /// at face `begin`'s record.
 void expand_faces(const std::uint32_t* records, std::uint32_t begin, std::uint32_t end,
                   std::uint32_t nv, std::uint32_t ne, Vec3* pos,
                   const subdiv::SphereProjection& project, std::uint32_t* next) {
-    const subdiv::EdgeMidpoint rule;
 #if defined(__SSE2__)
     const bool stream = (reinterpret_cast<std::uintptr_t>(next) & 15) == 0;
 #endif
+    // New vertices are gathered (no branch) and placed a batch at a time, as on the last level.
+    constexpr int kBatch = 256;
+    NewVertex batch[kBatch + 3];
+    int n = 0;
     for (std::uint32_t f = begin; f < end; ++f, records += 6) {
         std::uint32_t r[6];
         std::memcpy(r, records, sizeof r);
@@ -258,13 +301,12 @@ void expand_faces(const std::uint32_t* records, std::uint32_t begin, std::uint32
             first[k] = side.first;
             second[k] = side.second;
             even[k] = side.even;
-            if (!(r[3 + k] & 1)) {
-                const Vec3 p = project(rule(pos[r[k]], pos[r[(k + 1) % 3]]));
-                if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-                    core::fail<core::InvalidInput>("direct_sphere: new vertex ", m[k],
-                                                   " is not finite");
-                pos[m[k]] = p;
-            }
+            batch[n] = {r[k], r[(k + 1) % 3], m[k]};
+            n += static_cast<int>(~r[3 + k] & 1);
+        }
+        if (n >= kBatch) {
+            place_batch_double(batch, n, pos, project);
+            n = 0;
         }
         // Corner k: (v_k, m_k, m_k+2) with halfedges first_k, even_k, second_k+2; the
         // centre: (m_0, m_1, m_2) with the inner edges' odd halfedges.
@@ -284,6 +326,7 @@ void expand_faces(const std::uint32_t* records, std::uint32_t begin, std::uint32
 #endif
         std::memcpy(next + 24 * std::size_t(f), children, sizeof children);
     }
+    place_batch_double(batch, n, pos, project);
 #if defined(__SSE2__)
     _mm_sfence();
 #endif
