@@ -26,6 +26,7 @@
 #include <memory>
 #include <span>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include <sys/resource.h>
@@ -118,20 +119,28 @@ Contestant direct(int threads) {
     return c;
 }
 
-Contestant face_average_normals() {
+/// Uniform face-average vertex normals of the generic midpoint sphere: through its halfedges
+/// (vertex_normals) or, with `flat`, from its flat arrays (vertex_normals_uniform over the
+/// double points and the index triples, bit for bit the same normals).
+Contestant face_average_normals(bool flat) {
     auto mesh = std::make_shared<core::TriMesh>();
+    auto arrays =
+        std::make_shared<std::pair<std::vector<core::Vec3>, std::vector<std::uint32_t>>>();
     auto normals = std::make_shared<std::vector<OpenMesh::Vec3d>>();
     Contestant c;
-    c.key = "face-normals";
-    c.name = "ours: face-average vertex normals (uniform) of the generic mesh";
+    c.key = flat ? "flat-normals" : "face-normals";
+    c.name = flat ? "ours: face-average vertex normals (uniform), connectivity-free"
+                  : "ours: face-average vertex normals (uniform) of the generic mesh";
     c.scheme = "normals";
-    c.prepare = [mesh](int level) {
+    c.prepare = [mesh, arrays, flat](int level) {
         *mesh = shapes::tetrahedron<core::TriMesh>();
         subdiv::subdivide(*mesh, subdiv::Scheme::midpoint, level,
                           subdiv::SphereProjection(core::unit_sphere()));
+        if (flat) *arrays = {core::points_of(*mesh), core::to_indexed_buffers(*mesh).indices};
     };
-    c.run = [mesh, normals](int) {
-        *normals = normals::vertex_normals(*mesh, normals::Weighting::uniform);
+    c.run = [mesh, arrays, normals, flat](int) {
+        *normals = flat ? normals::vertex_normals_uniform(arrays->first, arrays->second)
+                        : normals::vertex_normals(*mesh, normals::Weighting::uniform);
     };
     c.check = [mesh, normals](int level) {
         Check k;
@@ -146,8 +155,9 @@ Contestant face_average_normals() {
         if (!k.ok) k.note = "normals do not point outwards";
         return k;
     };
-    c.release = [mesh, normals] {
+    c.release = [mesh, arrays, normals] {
         *mesh = core::TriMesh();
+        *arrays = {};
         *normals = {};
     };
     return c;
@@ -282,7 +292,8 @@ std::vector<Contestant> contestants() {
                                          subdiv::Scheme::incenter));
     all.push_back(direct(1));
     all.push_back(direct(2));
-    all.push_back(face_average_normals());
+    all.push_back(face_average_normals(false));
+    all.push_back(face_average_normals(true));
     all.push_back(opensubdiv());
     all.push_back(cgal_ptq_contestant());
     all.push_back(openmesh_loop());
@@ -416,6 +427,8 @@ std::string format_table(const std::vector<Measurement>& rows) {
         {"direct path / memcpy of its output, cold", "direct", "memcpy", false, true, 4.0},
         {"direct path 2 threads / 1 thread", "direct-2t", "direct", false, false, 1.0},
         {"face-average normals / direct path", "face-normals", "direct", false, false, 2.0},
+        {"face-average normals, connectivity-free / direct path", "flat-normals", "direct", false,
+         false, 2.0},
     };
     out += "\n| ratio (ours / peer) | target |";
     for (int l : levels) out += fmt::format(" L{} |", l);

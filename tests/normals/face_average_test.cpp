@@ -1,5 +1,6 @@
 #include "subdivkit/normals/face_average.h"
 
+#include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/normals/analytic.h"
 #include "subdivkit/shapes/solids.h"
@@ -8,8 +9,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 using namespace subdivkit;
 using normals::Weighting;
@@ -140,4 +148,116 @@ TEST(Weighting, NamesRoundTrip) {
     for (auto w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max})
         EXPECT_EQ(normals::parse_weighting(normals::to_string(w)), w);
     EXPECT_THROW(normals::parse_weighting("cotan"), core::InvalidInput);
+}
+
+namespace {
+
+/// The flat arrays of `mesh` that vertex_normals_uniform reads: double points, and the index
+/// triples core::to_indexed_buffers writes (face order, circulator order).
+struct FlatMesh {
+    std::vector<core::Vec3> points;
+    std::vector<std::uint32_t> triangles;
+};
+
+FlatMesh flat_of(const core::TriMesh& mesh) {
+    return {core::points_of(mesh), core::to_indexed_buffers(mesh).indices};
+}
+
+bool same_bits(const std::vector<core::Vec3>& a, const std::vector<core::Vec3>& b) {
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(core::Vec3)) == 0);
+}
+
+/// An independent reference: the same average in long double, from the points and triangles.
+std::vector<std::array<long double, 3>> uniform_reference(const FlatMesh& m) {
+    std::vector<std::array<long double, 3>> sum(m.points.size(), {0, 0, 0});
+    for (std::size_t t = 0; t < m.triangles.size(); t += 3) {
+        std::array<long double, 3> p[3];
+        for (int k = 0; k < 3; ++k)
+            for (int j = 0; j < 3; ++j) p[k][j] = m.points[m.triangles[t + k]][j];
+        const long double e1[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+        const long double e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+        const long double c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+                                  e1[0] * e2[1] - e1[1] * e2[0]};
+        const long double len = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+        if (!(len > 0)) continue;
+        for (int k = 0; k < 3; ++k)
+            for (int j = 0; j < 3; ++j) sum[m.triangles[t + k]][j] += c[j] / len;
+    }
+    for (auto& n : sum) {
+        const long double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        for (auto& x : n) x = len > 0 ? x / len : 0;
+    }
+    return sum;
+}
+
+}  // namespace
+
+// The connectivity-free uniform average is the halfedge one bit for bit, on spheres of both
+// schemes and every base and on a cube, and within 10⁻¹⁵ of a long double
+// computation of the same average.
+TEST(VertexNormalsUniform, IsTheMeshVersionBitForBitAndAgreesWithLongDouble) {
+    std::vector<std::pair<std::string, core::TriMesh>> meshes;
+    for (auto base :
+         {shapes::Base::tetrahedron, shapes::Base::octahedron, shapes::Base::icosahedron})
+        for (auto scheme : {subdiv::Scheme::midpoint, subdiv::Scheme::centroid})
+            for (int level : {0, 2, 5}) {
+                auto m = shapes::make_solid<core::TriMesh>(base);
+                subdiv::subdivide(m, scheme, level, subdiv::SphereProjection());
+                meshes.emplace_back(std::string(shapes::to_string(base)) + " " +
+                                        std::string(subdiv::to_string(scheme)) + " " +
+                                        std::to_string(level),
+                                    std::move(m));
+            }
+    meshes.emplace_back("cube", test::triangulated_cube<core::TriMesh>());
+    for (const auto& [name, mesh] : meshes) {
+        SCOPED_TRACE(name);
+        const FlatMesh flat = flat_of(mesh);
+        const auto got = normals::vertex_normals_uniform(flat.points, flat.triangles);
+        EXPECT_TRUE(same_bits(got, normals::vertex_normals(mesh, Weighting::uniform)));
+        const auto ref = uniform_reference(flat);
+        ASSERT_EQ(ref.size(), got.size());
+        long double worst = 0;
+        for (std::size_t v = 0; v < got.size(); ++v)
+            for (int j = 0; j < 3; ++j)
+                worst = std::max(worst, std::abs(static_cast<long double>(got[v][j]) - ref[v][j]));
+        EXPECT_LT(worst, 1e-15L);
+    }
+}
+
+// Negative controls: the bit comparison is not vacuous. The same triangles with their corners
+// rotated (the same faces mathematically) or listed in another order give other bits
+// somewhere, while still agreeing with the reference to rounding.
+TEST(VertexNormalsUniform, CornerOrderAndFaceOrderChangeTheBits) {
+    auto mesh = shapes::icosahedron();
+    subdiv::subdivide(mesh, subdiv::Scheme::midpoint, 4, subdiv::SphereProjection());
+    const FlatMesh flat = flat_of(mesh);
+    const auto want = normals::vertex_normals(mesh, Weighting::uniform);
+    FlatMesh rotated = flat;
+    for (std::size_t t = 0; t < rotated.triangles.size(); t += 3)
+        std::rotate(rotated.triangles.begin() + static_cast<std::ptrdiff_t>(t),
+                    rotated.triangles.begin() + static_cast<std::ptrdiff_t>(t + 1),
+                    rotated.triangles.begin() + static_cast<std::ptrdiff_t>(t + 3));
+    EXPECT_FALSE(same_bits(normals::vertex_normals_uniform(rotated.points, rotated.triangles),
+                           want));
+    FlatMesh reversed = flat;
+    const std::size_t nt = reversed.triangles.size() / 3;
+    for (std::size_t t = 0; t < nt / 2; ++t)
+        for (int k = 0; k < 3; ++k)
+            std::swap(reversed.triangles[3 * t + k], reversed.triangles[3 * (nt - 1 - t) + k]);
+    const auto rev = normals::vertex_normals_uniform(reversed.points, reversed.triangles);
+    EXPECT_FALSE(same_bits(rev, want));
+    for (std::size_t v = 0; v < rev.size(); ++v) EXPECT_LT((rev[v] - want[v]).norm(), 1e-15);
+}
+
+TEST(VertexNormalsUniform, RejectsBadArrays) {
+    const std::vector<core::Vec3> points{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    const std::vector<std::uint32_t> ok{0, 1, 2}, short_by_one{0, 1}, out_of_range{0, 1, 3};
+    const auto n = normals::vertex_normals_uniform(points, ok);
+    for (const auto& v : n) EXPECT_EQ(v, core::Vec3(0, 0, 1));
+    EXPECT_THROW(normals::vertex_normals_uniform(points, short_by_one), core::InvalidInput);
+    EXPECT_THROW(normals::vertex_normals_uniform(points, out_of_range), core::InvalidInput);
+    // A vertex no face uses gets (0, 0, 0), as in vertex_normals.
+    const std::vector<core::Vec3> four{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5}};
+    EXPECT_EQ(normals::vertex_normals_uniform(four, ok)[3], core::Vec3(0.0));
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <ranges>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -95,5 +96,29 @@ void normalize_or_zero(std::vector<core::Vec3>& normals) {
 }
 
 }  // namespace detail
+
+std::vector<core::Vec3> vertex_normals_uniform(std::span<const core::Vec3> points,
+                                               std::span<const std::uint32_t> triangles) {
+    if (triangles.size() % 3 != 0)
+        core::fail<core::InvalidInput>("vertex_normals_uniform: ", triangles.size(),
+                                       " indices is not a multiple of 3");
+    if (points.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+        core::fail<core::InvalidInput>("vertex_normals_uniform: ", points.size(),
+                                       " vertices are more than int indexes");
+    std::vector<core::Vec3> sum(points.size(), core::Vec3(0.0));
+    const auto corners = [&](std::size_t f, int(&idx)[3], core::Vec3(&p)[3]) {
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t v = triangles[3 * f + static_cast<std::size_t>(k)];
+            if (v >= points.size())
+                core::fail<core::InvalidInput>("vertex_normals_uniform: triangle ", f,
+                                               " refers to vertex ", v, " of ", points.size());
+            idx[k] = static_cast<int>(v);
+            p[k] = points[v];
+        }
+    };
+    detail::sum_unit_normals(std::views::iota(std::size_t{0}, triangles.size() / 3), corners, sum);
+    detail::normalize_or_zero(sum);
+    return sum;
+}
 
 }  // namespace subdivkit::normals

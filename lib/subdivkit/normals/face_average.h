@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -56,33 +57,44 @@ void add_unit_normals(std::span<const FaceCross> faces, std::vector<core::Vec3>&
 /// n / ‖n‖ for each n, or (0, 0, 0) where ‖n‖ is 0 or not finite; two at a time with SSE2.
 void normalize_or_zero(std::vector<core::Vec3>& normals);
 
+/// The uniform weighting's face loop over `faces` (any range): `corners(face, idx, p)` gives a
+/// face's three vertex indices and points, in order; the faces are gathered in batches that
+/// stay in L1 and their unit normals (p1 − p0) × (p2 − p0) / ‖…‖ added in face order.
+template <class Faces, class Corners>
+void sum_unit_normals(const Faces& faces, const Corners& corners, std::vector<core::Vec3>& sum) {
+    constexpr std::size_t kBatch = 256;
+    FaceCross batch[kBatch];
+    std::size_t n = 0;
+    for (const auto f : faces) {
+        FaceCross& fc = batch[n++];
+        core::Vec3 p[3];
+        corners(f, fc.idx, p);
+        fc.cross = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
+        if (n == kBatch) {
+            add_unit_normals({batch, n}, sum);
+            n = 0;
+        }
+    }
+    add_unit_normals({batch, n}, sum);
+}
 /// The face loop of `vertex_normals` for one weighting (chosen once, outside the loop). Each
 /// face's corners are read through its halfedges in the face-vertex circulator's order
 /// (from the target of `halfedge_handle(f)`), without the circulator.
 template <Weighting W, core::OpenMeshMesh Mesh>
 void accumulate_vertex_normals(const Mesh& mesh, std::vector<core::Vec3>& sum) {
     if constexpr (W == Weighting::uniform) {
-        // Faces gathered in batches that stay in L1, their unit normals added in face order.
-        constexpr std::size_t kBatch = 256;
-        FaceCross batch[kBatch];
-        std::size_t n = 0;
-        for (auto f : mesh.faces()) {
-            FaceCross& fc = batch[n++];
-            core::Vec3 p[3];
-            auto h = mesh.halfedge_handle(f);
-            for (int k = 0; k < 3; ++k) {
-                const auto v = mesh.to_vertex_handle(h);
-                fc.idx[k] = v.idx();
-                p[k] = core::to_vec3d(mesh.point(v));
-                h = mesh.next_halfedge_handle(h);
-            }
-            fc.cross = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
-            if (n == kBatch) {
-                add_unit_normals({batch, n}, sum);
-                n = 0;
-            }
-        }
-        add_unit_normals({batch, n}, sum);
+        sum_unit_normals(
+            mesh.faces(),
+            [&mesh](auto f, int(&idx)[3], core::Vec3(&p)[3]) {
+                auto h = mesh.halfedge_handle(f);
+                for (int k = 0; k < 3; ++k) {
+                    const auto v = mesh.to_vertex_handle(h);
+                    idx[k] = v.idx();
+                    p[k] = core::to_vec3d(mesh.point(v));
+                    h = mesh.next_halfedge_handle(h);
+                }
+            },
+            sum);
         return;
     }
     for (auto f : mesh.faces()) {
@@ -138,5 +150,15 @@ std::vector<core::Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
     detail::normalize_or_zero(sum);
     return sum;
 }
+
+/// `vertex_normals(mesh, Weighting::uniform)` without connectivity, from flat arrays:
+/// `points` indexed by vertex and `triangles` three vertex indices a face, in face order, each
+/// face's corners as the face-vertex circulator lists them (core::to_indexed_buffers'
+/// indices). For the arrays of a mesh it is that function bit for bit: the same face crosses,
+/// added in the same (face) order by the same code, then normalised alike.
+/// \throw core::InvalidInput for a length not a multiple of 3, an index out of range, or
+///        more vertices than int indexes.
+std::vector<core::Vec3> vertex_normals_uniform(std::span<const core::Vec3> points,
+                                               std::span<const std::uint32_t> triangles);
 
 }  // namespace subdivkit::normals
