@@ -82,24 +82,7 @@ void sum_unit_normals(const Faces& faces, const Corners& corners, std::vector<co
 /// (from the target of `halfedge_handle(f)`), without the circulator.
 template <Weighting W, core::OpenMeshMesh Mesh>
 void accumulate_vertex_normals(const Mesh& mesh, std::vector<core::Vec3>& sum) {
-    if constexpr (W == Weighting::uniform) {
-        sum_unit_normals(
-            mesh.faces(),
-            [&mesh](auto f, int(&idx)[3], core::Vec3(&p)[3]) {
-                auto h = mesh.halfedge_handle(f);
-                for (int k = 0; k < 3; ++k) {
-                    const auto v = mesh.to_vertex_handle(h);
-                    idx[k] = v.idx();
-                    p[k] = core::to_vec3d(mesh.point(v));
-                    h = mesh.next_halfedge_handle(h);
-                }
-            },
-            sum);
-        return;
-    }
-    for (auto f : mesh.faces()) {
-        int idx[3];
-        core::Vec3 p[3];
+    const auto corners = [&mesh](auto f, int(&idx)[3], core::Vec3(&p)[3]) {
         auto h = mesh.halfedge_handle(f);
         for (int k = 0; k < 3; ++k) {
             const auto v = mesh.to_vertex_handle(h);
@@ -107,6 +90,15 @@ void accumulate_vertex_normals(const Mesh& mesh, std::vector<core::Vec3>& sum) {
             p[k] = core::to_vec3d(mesh.point(v));
             h = mesh.next_halfedge_handle(h);
         }
+    };
+    if constexpr (W == Weighting::uniform) {
+        sum_unit_normals(mesh.faces(), corners, sum);
+        return;
+    }
+    for (auto f : mesh.faces()) {
+        int idx[3];
+        core::Vec3 p[3];
+        corners(f, idx, p);
         const core::Vec3 face_cross = OpenMesh::cross(p[1] - p[0], p[2] - p[0]);
         const double twice_area = face_cross.norm();
         if (!(twice_area > 0.0)) continue;
