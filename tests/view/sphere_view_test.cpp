@@ -178,6 +178,61 @@ TEST(SphereView, ConformingForRandomCameras) {
     }
 }
 
+// The selector's shortcuts (what a face inherits from its parent, the corner terms cached per
+// vertex) change nothing: adaptive_sphere_buffers makes the triangles that the plain selector
+// SphereView::needs_refinement, offered face by face with nothing inherited, makes through the
+// generic operator, for the benchmark's views and random cameras, under both criteria. The
+// negative control: a reference with a 1 % looser pixel target makes other meshes.
+TEST(SphereView, BuffersMatchThePlainSelector) {
+    std::mt19937 rng(131);
+    std::vector<scene::Scene> scenes = {make_scene(512, 512, {0, 0.3, 3}),
+                                        make_scene(1920, 1080, {0, 0.3, 3}),
+                                        make_scene(3840, 2160, {0, 0.3, 3}),
+                                        make_scene(1920, 1080, {0, 0.12, 1.2})};
+    for (int i = 0; i < 24; ++i) scenes.push_back(random_scene(rng, 2400));
+    const auto reference = [](const scene::Scene& s, const view::AdaptiveSphereOptions& o,
+                              double loosen) {
+        const auto ref = view::uniform_reference(s, o.sphere, o.target.max_pixel_error);
+        view::ViewTarget vt = o.target;
+        vt.max_pixel_error *= loosen;
+        std::optional<view::GrazingBand> band;
+        if (ref) band = view::GrazingBand{ref->level, o.grazing_band_px};
+        const view::SphereView sv(s, o.sphere, vt, band);
+        const auto& base = shapes::solid_data(ref ? ref->base : o.base);
+        subdiv::AdaptiveArrays arrays{base.vertices, base.triangles};
+        const auto plain = [&](const subdiv::CandidateFace& f) {
+            return sv.needs_refinement(f.corners, f.level);
+        };
+        subdiv::adaptive_1to4<core::TriMesh>(arrays, subdiv::EdgeMidpoint{}, plain,
+                                             subdiv::SphereProjection{}, {.name = "reference"});
+        return arrays;
+    };
+    int loosened_differ = 0, cases = 0;
+    for (std::size_t i = 0; i < scenes.size(); ++i)
+        for (const bool shading : {false, true}) {
+            view::AdaptiveSphereOptions o;
+            if (shading) o.target.interior_shading_error = 1.0;
+            const auto fast = view::adaptive_sphere_buffers(scenes[i], o).buffers;
+            const auto ref = reference(scenes[i], o, 1.0);
+            const std::string what = "scene " + std::to_string(i) + (shading ? " shading" : "");
+            ASSERT_EQ(fast.triangle_count(), ref.triangles.size()) << what;
+            ASSERT_EQ(fast.positions.size(), 3 * ref.points.size()) << what;
+            for (std::size_t t = 0; t < ref.triangles.size(); ++t)
+                for (int k = 0; k < 3; ++k)
+                    ASSERT_EQ(fast.indices[3 * t + k], std::uint32_t(ref.triangles[t][k]))
+                        << what << " triangle " << t;
+            for (std::size_t v = 0; v < ref.points.size(); ++v)
+                for (int k = 0; k < 3; ++k)
+                    ASSERT_EQ(fast.positions[3 * v + k], static_cast<float>(ref.points[v][k]))
+                        << what << " vertex " << v;
+            const auto loose = reference(scenes[i], o, 1.01);
+            ++cases;
+            loosened_differ += loose.triangles != ref.triangles;
+        }
+    // Negative control: the comparison sees a 1 % change of the target in most views.
+    EXPECT_GT(loosened_differ, cases / 2) << loosened_differ << " of " << cases;
+}
+
 // The error the view criterion claims, measured independently: the rendered mask against the
 // true sphere's outline projected from the camera, for fixed and random cameras.
 TEST(AdaptiveRender, SilhouetteErrorIsWithinTheTarget) {
