@@ -20,12 +20,29 @@ namespace subdivkit::subdiv {
 struct CandidateFace {
     std::array<OpenMesh::Vec3d, 3> corners;
     int level = 0;
+    /// The corners' vertex indices (the input's, then the new vertices' in the order they were
+    /// made): stable over one refinement, so a selector may cache what it computes per vertex.
+    std::array<int, 3> vertices{};
+    /// What a hinting selector (HintingSelector) left on this face's parent (0 for a face of
+    /// the input, and for every face with a plain selector).
+    std::uint8_t hint = 0;
 };
 
 /// Decides whether a face is split: any callable `bool(const CandidateFace&)`.
 template <class S>
 concept FaceSelector = requires(const S& select, const CandidateFace& face) {
     { select(face) } -> std::convertible_to<bool>;
+};
+
+/// A selector that also leaves a hint for the face's children: called as `select(face, hint)`
+/// with `hint` = face.hint, it may change it, and every child of the face (whether the
+/// selector or the closure splits it) is offered with that hint. For facts about a face that
+/// hold for every part of it (a piece of sphere wholly inside a half-space, say), so the
+/// children can skip a test; the selector must decide exactly as it would without the hint.
+template <class S>
+concept HintingSelector = FaceSelector<S> &&
+    requires(const S& select, const CandidateFace& face, std::uint8_t& hint) {
+    { select(face, hint) } -> std::convertible_to<bool>;
 };
 
 struct AdaptiveOptions {

@@ -20,6 +20,7 @@
 #include "subdivkit/subdiv/adaptive.h"
 #include "subdivkit/subdiv/split.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -51,6 +52,7 @@ public:
     }
     const V* find(std::uint64_t key) const { return const_cast<EdgeMap*>(this)->find(key); }
     bool contains(std::uint64_t key) const { return find(key) != nullptr; }
+    std::size_t size() const { return size_; }
 
     /// The value at `key`, inserted as `init` when absent; the bool says whether it was.
     std::pair<V*, bool> try_emplace(std::uint64_t key, const V& init) {
@@ -98,8 +100,24 @@ private:
 struct AdaptiveTri {
     std::array<int, 3> v;
     int level = 0;
-    bool leaf = true;      // not split (yet)
-    bool offered = false;  // already shown to the selector
+    bool leaf = true;       // not split (yet)
+    bool offered = false;   // already shown to the selector
+    std::uint8_t hint = 0;  // a HintingSelector's hint for the children
+};
+
+/// What red–green refinement keeps per undirected edge: the vertex splitting it (−1 while
+/// whole) and the leaves on it (at most two: the mesh is manifold). One map for both, since
+/// every step that asks for one asks for the other.
+struct EdgeSlot {
+    int mid = -1;
+    std::array<int, 2> leaf{-1, -1};
+};
+
+/// The sizes of a refinement's arrays, from the previous refinement by the same instantiation
+/// on this thread, so that a repeated refinement (a view per frame) reserves once instead of
+/// growing and rehashing.
+struct AdaptiveSizes {
+    std::size_t points = 0, tris = 0, edges = 0;
 };
 
 /// The points of an adaptive refinement, in double precision, rounded as `Mesh` stores them.
@@ -170,9 +188,10 @@ public:
         points_.who = who;
         if (opts.max_level < 0)
             core::fail<core::InvalidInput>(who, ": max_level ", opts.max_level, " is negative");
-        points_.p.reserve(input.points.size());
+        const AdaptiveSizes& last = last_sizes();
+        points_.p.reserve(std::max(input.points.size(), last.points));
         for (const auto& x : input.points) points_.add(x);
-        tris_.reserve(input.triangles.size());
+        tris_.reserve(std::max(input.triangles.size(), last.tris));
         const int n = static_cast<int>(input.points.size());
         for (const auto& t : input.triangles) {
             for (int v : t)
@@ -197,10 +216,27 @@ public:
     }
 
 private:
+    static AdaptiveSizes& last_sizes() {
+        static thread_local AdaptiveSizes sizes;
+        return sizes;
+    }
+
     void start() {
+        parent_.reserve(points_.p.capacity());
         parent_.assign(points_.p.size(), {-1, -1});
+        edges_ = EdgeMap<EdgeSlot>(std::max(last_sizes().edges, 3 * tris_.size() / 2));
         leaves_ = tris_.size();
         for (int t = 0; t < static_cast<int>(tris_.size()); ++t) attach(t);
+    }
+
+    // Offers the face to the selector (with the hint its parent left, for a HintingSelector).
+    bool offer(AdaptiveTri& tri) {
+        const CandidateFace face{{points_.p[tri.v[0]], points_.p[tri.v[1]], points_.p[tri.v[2]]},
+                                 tri.level,
+                                 tri.v,
+                                 tri.hint};
+        if constexpr (HintingSelector<Select>) return select_(face, tri.hint);
+        else return select_(face);
     }
 
     std::vector<std::array<int, 3>> refine() {
@@ -210,9 +246,7 @@ private:
                 AdaptiveTri& tri = tris_[t];
                 if (!tri.leaf || tri.offered || tri.level > level) continue;
                 tri.offered = true;
-                const CandidateFace face{
-                    {points_.p[tri.v[0]], points_.p[tri.v[1]], points_.p[tri.v[2]]}, tri.level};
-                if (!select_(face)) continue;
+                if (!offer(tri)) continue;
                 ++stats_.selected;
                 split(t);
             }
@@ -228,13 +262,13 @@ private:
             if (tri.level > stats_.deepest) stats_.deepest = tri.level;
             int split_edge = -1, m = -1;
             for (int k = 0; k < 3; ++k) {
-                const int* it = mid_.find(edge_key(tri.v[k], tri.v[(k + 1) % 3]));
-                if (!it) continue;
+                const int mid = mid_of(tri.v[k], tri.v[(k + 1) % 3]);
+                if (mid < 0) continue;
                 if (split_edge >= 0)
                     core::fail<core::TopologyError>(who_,
                                                     ": internal error: a face kept two "
                                                     "split edges after the closure");
-                split_edge = k, m = *it;
+                split_edge = k, m = mid;
             }
             if (split_edge < 0) {
                 out.push_back(tri.v);
@@ -247,6 +281,7 @@ private:
             ++stats_.green;
         }
         if (out.size() > opts_.max_faces) over_budget(out.size());
+        last_sizes() = {points_.p.size(), tris_.size(), edges_.size()};
         return out;
     }
 
@@ -255,41 +290,48 @@ private:
                                        " faces, over the budget of ", opts_.max_faces);
     }
 
+    // The vertex splitting edge {a, b}, or −1.
+    int mid_of(int a, int b) const {
+        const EdgeSlot* e = edges_.find(edge_key(a, b));
+        return e ? e->mid : -1;
+    }
+
     // Records leaf t on its three edges (at most two leaves per edge: the mesh is manifold).
     void attach(int t) {
         for (int k = 0; k < 3; ++k) {
-            auto& slot = *on_edge_
-                              .try_emplace(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]),
-                                           std::array<int, 2>{-1, -1})
-                              .first;
+            auto& slot =
+                edges_.try_emplace(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]), EdgeSlot{})
+                    .first->leaf;
             if (slot[0] < 0) slot[0] = t;
             else if (slot[1] < 0) slot[1] = t;
             else core::fail<core::TopologyError>(who_, ": an edge has more than two faces");
         }
     }
 
-    void detach(int t) {
+    // Takes leaf t off its edges, and returns its edges' slots' vertices.
+    void detach(int t, int (&mid)[3]) {
         for (int k = 0; k < 3; ++k) {
-            auto& slot = *on_edge_.find(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]));
-            if (slot[0] == t) slot[0] = -1;
-            if (slot[1] == t) slot[1] = -1;
+            EdgeSlot& e = *edges_.find(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]));
+            if (e.leaf[0] == t) e.leaf[0] = -1;
+            if (e.leaf[1] == t) e.leaf[1] = -1;
+            mid[k] = e.mid;
         }
     }
 
-    // The vertex on edge {a, b}, made by rule then projector the first time it is asked for.
-    int midpoint(int a, int b) {
-        const auto key = edge_key(a, b);
-        if (const int* it = mid_.find(key)) return *it;
+    // The vertex on edge {a, b}, made by rule then projector now (`known` is what the edge's
+    // slot held: −1 when it is still whole).
+    int midpoint(int a, int b, int known) {
+        if (known >= 0) return known;
         const int lo = a < b ? a : b, hi = a < b ? b : a;
         const int m = points_.add(project_(rule_(points_.p[lo], points_.p[hi])));
         parent_.push_back({lo, hi});
-        mid_.try_emplace(key, m);
+        edges_.find(edge_key(a, b))->mid = m;
         return m;
     }
 
     void push_leaves_on(int a, int b) {
-        if (const auto* it = on_edge_.find(edge_key(a, b)))
-            for (int t : *it)
+        if (const EdgeSlot* e = edges_.find(edge_key(a, b)))
+            for (int t : e->leaf)
                 if (t >= 0) work_.push_back(t);
     }
 
@@ -298,15 +340,18 @@ private:
     void split(int t) {
         const auto v = tris_[t].v;
         const int level = tris_[t].level + 1;
-        detach(t);
+        const std::uint8_t hint = tris_[t].hint;
+        int known[3];
+        detach(t, known);
         tris_[t].leaf = false;
-        const int m[3] = {midpoint(v[0], v[1]), midpoint(v[1], v[2]), midpoint(v[2], v[0])};
+        const int m[3] = {midpoint(v[0], v[1], known[0]), midpoint(v[1], v[2], known[1]),
+                          midpoint(v[2], v[0], known[2])};
         leaves_ += 3;
         if (leaves_ > opts_.max_faces) over_budget(leaves_);
         const std::array<int, 3> children[4] = {
             {v[0], m[0], m[2]}, {v[1], m[1], m[0]}, {v[2], m[2], m[1]}, {m[0], m[1], m[2]}};
         for (const auto& c : children) {
-            tris_.push_back({c, level});
+            tris_.push_back({c, level, true, false, hint});
             const int id = static_cast<int>(tris_.size() - 1);
             attach(id);
             work_.push_back(id);
@@ -334,11 +379,10 @@ private:
             bool twice = false;
             for (int k = 0; k < 3; ++k) {
                 const int a = tris_[t].v[k], b = tris_[t].v[(k + 1) % 3];
-                const int* it = mid_.find(edge_key(a, b));
-                if (!it) continue;
+                const int mid = mid_of(a, b);
+                if (mid < 0) continue;
                 ++split_edges;
-                if (mid_.contains(edge_key(a, *it)) || mid_.contains(edge_key(*it, b)))
-                    twice = true;
+                if (mid_of(a, mid) >= 0 || mid_of(mid, b) >= 0) twice = true;
             }
             if (split_edges >= 2 || twice) {
                 ++stats_.forced;
@@ -355,8 +399,7 @@ private:
     AdaptivePoints<Mesh> points_;
     std::vector<std::array<int, 2>> parent_;  // per vertex: the edge it splits, or {−1, −1}
     std::vector<AdaptiveTri> tris_;           // every face made; leaves are the current mesh
-    EdgeMap<int> mid_;                        // edge → its new vertex
-    EdgeMap<std::array<int, 2>> on_edge_;     // edge → leaves on it
+    EdgeMap<EdgeSlot> edges_;                 // edge → its new vertex and the leaves on it
     std::vector<int> work_;
     std::uint64_t leaves_ = 0;
     AdaptiveStats stats_;
@@ -399,7 +442,7 @@ AdaptiveStats adaptive_1to3(Mesh& mesh, const Rule& rule, const Select& select,
             if (!tris[t].leaf || tris[t].level != level) continue;
             const auto v = tris[t].v;
             const auto &a = points.p[v[0]], &b = points.p[v[1]], &c = points.p[v[2]];
-            if (!select(CandidateFace{{a, b, c}, level})) continue;
+            if (!select(CandidateFace{{a, b, c}, level, v})) continue;
             ++stats.selected;
             leaves += 2;
             if (leaves > opts.max_faces)
