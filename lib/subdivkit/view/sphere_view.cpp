@@ -160,7 +160,7 @@ bool SphereView::in_frustum(const Triangle& t) const {
     return in_frustum(dir);
 }
 
-bool SphereView::in_frustum(const Vec3 (&dir)[3]) const {
+bool SphereView::in_frustum(const Vec3 (&dir)[3], bool* wholly_inside) const {
     // The face and the sphere it stands for lie in the convex hull of that piece of sphere (for
     // corners on the sphere); it is outside a plane when its farthest point is: the centre's
     // distance plus r times the largest n·dir over the patch. Monotone: a part of a face is
@@ -177,14 +177,22 @@ bool SphereView::in_frustum(const Vec3 (&dir)[3]) const {
         ball *= radius_w_;
     }
     const Vec3 xc = center_w_ + radius_w_ * nc;
+    // For the children's hint, the ball inside every plane by more than rounding can move it.
+    const double margin = 1e-9 * radius_w_;
+    bool wholly = true;
     for (const auto& p : planes_) {
         const Vec3 n(p[0], p[1], p[2]);
         const double at_centre = OpenMesh::dot(n, xc) + p[3];
-        if (at_centre - ball >= 0.0) continue;
+        if (at_centre - ball >= 0.0) {
+            if (at_centre - ball < margin) wholly = false;
+            continue;
+        }
+        wholly = false;
         if (at_centre + ball < 0.0) return false;
         if (OpenMesh::dot(n, center_w_) + p[3] + radius_w_ * max_dot_over_patch(dir, n) < 0.0)
             return false;
     }
+    if (wholly_inside) *wholly_inside = wholly;
     return true;
 }
 
@@ -196,10 +204,10 @@ SphereView::Sides SphereView::sides(const Vec3 (&dir)[3]) const {
     // The eye sees the sphere's normals n with n·ŵ > r / d; the face stands for the spherical
     // triangle of its corners' directions.
     const double c = radius_w_ / d;
-    const bool facing = max_dot_over_patch(dir, w / d) >= c - 1e-12;
-    if (!facing) return {false, false, 0.0};
+    const double most = max_dot_over_patch(dir, w / d);
+    if (!(most >= c - 1e-12)) return {false, false, 0.0, most};
     const double least = -max_dot_over_patch(dir, -w / d);
-    return {true, least <= c + 1e-12, least};
+    return {true, least <= c + 1e-12, least, most};
 }
 
 bool SphereView::facing(const Triangle& t) const {
@@ -214,13 +222,34 @@ bool SphereView::on_silhouette(const Triangle& t) const {
     return sides(dir).silhouette;
 }
 
+SphereView::CornerTerms SphereView::corner_terms(const Vec3& p) const {
+    // As patch_directions (dir), pixel_error (sine, depth) and deviation (dist) do it.
+    CornerTerms c;
+    const Vec3 x = to_world(p);
+    const Vec3 n = x - center_w_, to_eye = eye_ - x;
+    const double nl = n.norm(), el = to_eye.norm();
+    c.dir = nl > 0.0 ? n / nl : Vec3(1, 0, 0);
+    const double cosine = nl > 0.0 && el > 0.0 ? OpenMesh::dot(n, to_eye) / (nl * el) : 0.0;
+    c.sine = cosine > 0.0 ? std::sqrt(std::max(0.0, 1.0 - cosine * cosine)) : 1.0;
+    c.depth = OpenMesh::dot(x - eye_, forward_);
+    c.dist = (p - sphere_.center).norm();
+    return c;
+}
+
 SphereView::Deviation SphereView::deviation(const Triangle& t) const {
+    const CornerTerms c[3] = {corner_terms(t[0]), corner_terms(t[1]), corner_terms(t[2])};
+    const CornerTerms* const corners[3] = {&c[0], &c[1], &c[2]};
+    return deviation(t, corners);
+}
+
+SphereView::Deviation SphereView::deviation(const Triangle& t,
+                                            const CornerTerms* const (&corners)[3]) const {
     // As metrics::triangle_deviation, keeping the deepest point for pixel_error.
     Deviation dev;
     dev.deepest = metrics::closest_point_on_triangle(sphere_.center, t);
     const Vec3& c = sphere_.center;
     const double r = sphere_.radius;
-    const double far = std::max({(t[0] - c).norm(), (t[1] - c).norm(), (t[2] - c).norm()});
+    const double far = std::max({corners[0]->dist, corners[1]->dist, corners[2]->dist});
     dev.h = std::max(std::abs((dev.deepest - c).norm() - r), std::abs(far - r)) * scale_;
     return dev;
 }
@@ -228,18 +257,20 @@ SphereView::Deviation SphereView::deviation(const Triangle& t) const {
 double SphereView::pixel_error(const Triangle& t) const { return pixel_error(t, deviation(t)); }
 
 double SphereView::pixel_error(const Triangle& t, const Deviation& dev) const {
+    const CornerTerms c[3] = {corner_terms(t[0]), corner_terms(t[1]), corner_terms(t[2])};
+    const CornerTerms* const corners[3] = {&c[0], &c[1], &c[2]};
+    return pixel_error(dev, corners);
+}
+
+double SphereView::pixel_error(const Deviation& dev, const CornerTerms* const (&corners)[3]) const {
     const double deviation = dev.h;
     if (!(deviation > 0.0)) return 0.0;
     // The largest sine and the nearest depth over the deepest point and the corners.
-    const Vec3& deepest = dev.deepest;
-    double sine = 0.0, depth = std::numeric_limits<double>::infinity();
-    for (const Vec3& p : {deepest, t[0], t[1], t[2]}) {
-        const Vec3 x = to_world(p);
-        const Vec3 n = x - center_w_, to_eye = eye_ - x;
-        const double nl = n.norm(), el = to_eye.norm();
-        const double cosine = nl > 0.0 && el > 0.0 ? OpenMesh::dot(n, to_eye) / (nl * el) : 0.0;
-        sine = std::max(sine, cosine > 0.0 ? std::sqrt(std::max(0.0, 1.0 - cosine * cosine)) : 1.0);
-        depth = std::min(depth, OpenMesh::dot(x - eye_, forward_));
+    const CornerTerms deepest = corner_terms(dev.deepest);
+    double sine = deepest.sine, depth = deepest.depth;
+    for (const CornerTerms* c : corners) {
+        sine = std::max(sine, c->sine);
+        depth = std::min(depth, c->depth);
     }
     return deviation * sine * focal_ / std::max(depth, near_);
 }
@@ -406,11 +437,41 @@ bool SphereView::in_grazing_band(const Vec3 (&dir)[3], const Sides& side) const 
 }
 
 bool SphereView::needs_refinement(const Triangle& t, int level) const {
+    const CornerTerms c[3] = {corner_terms(t[0]), corner_terms(t[1]), corner_terms(t[2])};
+    const CornerTerms* const corners[3] = {&c[0], &c[1], &c[2]};
+    std::uint8_t hint = 0;
+    return needs_refinement_hinted(t, level, corners, hint);
+}
+
+bool SphereView::needs_refinement_hinted(const Triangle& t, int level,
+                                         const CornerTerms* const (&corners)[3],
+                                         std::uint8_t& hint) const {
+    if (hint & kWhollyHidden) return false;
     // The patch once, the cheap side test before the frustum's six planes.
-    Vec3 dir[3];
-    patch_directions(t, dir);
-    const Sides side = sides(dir);
-    if (!side.facing || !in_frustum(dir)) return false;
+    const Vec3 dir[3] = {corners[0]->dir, corners[1]->dir, corners[2]->dir};
+    Sides side;
+    const Vec3 w = eye_ - center_w_;
+    const double d = w.norm();
+    if ((hint & kWhollyFacing) && d > radius_w_) {
+        // Every point of the parent's patch faces the eye by a margin, so every point of this
+        // one does: only the least n·ŵ is needed (as sides() computes it).
+        const double least = -max_dot_over_patch(dir, -w / d);
+        side = {true, least <= radius_w_ / d + 1e-12, least};
+    } else {
+        side = sides(dir);
+        // Margins of 1e-9 (against sides()' 1e-12) keep the children's answers those of their
+        // own tests, whatever the rounding of their corners.
+        if (d > radius_w_) {
+            if (side.most < radius_w_ / d - 1e-9) hint |= kWhollyHidden;
+            else if (side.facing && side.least > radius_w_ / d + 1e-9) hint |= kWhollyFacing;
+        }
+    }
+    if (!side.facing) return false;
+    if (!(hint & kWhollyInsideFrustum)) {
+        bool wholly = false;
+        if (!in_frustum(dir, &wholly)) return false;
+        if (wholly) hint |= kWhollyInsideFrustum;
+    }
     // In the grazing band, at least the uniform level (its triangles exactly, where that
     // level meets the target too).
     if (level >= 0 && grazing_ && level < grazing_->level && in_grazing_band(dir, side))
@@ -418,14 +479,29 @@ bool SphereView::needs_refinement(const Triangle& t, int level) const {
     const double limit = target_.interior_pixel_error && !side.silhouette
                              ? *target_.interior_pixel_error
                              : target_.max_pixel_error;
-    const Deviation dev = deviation(t);
-    if (pixel_error(t, dev) > limit) {
+    const Deviation dev = deviation(t, corners);
+    if (pixel_error(dev, corners) > limit) {
         // Off the silhouette, a face the image shows within the shading target is done too.
         if (!target_.interior_shading_error || side.silhouette) return true;
         const auto e = shading_error(dir, side, dev.h);
         if (!e || *e > *target_.interior_shading_error) return true;
     }
     return target_.max_normal_angle_deg && normal_spread_deg(t) > *target_.max_normal_angle_deg;
+}
+
+bool ViewSelector::operator()(const subdiv::CandidateFace& f, std::uint8_t& hint) const {
+    const SphereView::CornerTerms* corners[3];
+    for (int k = 0; k < 3; ++k) {
+        const auto v = static_cast<std::size_t>(f.vertices[k]);
+        if (v >= cache_.size()) {
+            constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+            cache_.resize(std::max(v + 1, 2 * cache_.size()), {Vec3(nan, nan, nan), {}});
+        }
+        Cached& c = cache_[v];
+        if (!(c.point == f.corners[k])) c = {f.corners[k], view_.corner_terms(f.corners[k])};
+        corners[k] = &c.terms;
+    }
+    return view_.needs_refinement_hinted(f.corners, f.level, corners, hint);
 }
 
 double SphereView::screen_diameter() const {
@@ -511,8 +587,9 @@ AdaptiveSphere adaptive_sphere(const scene::Scene& scene, const AdaptiveSphereOp
     out.mesh = shapes::make_solid(plan.base);
     for (auto v : out.mesh.vertices())
         out.mesh.set_point(v, opts.sphere.center + out.mesh.point(v) * opts.sphere.radius);
+    const ViewSelector select(view, out.mesh.n_vertices());
     out.stats = subdiv::adaptive_midpoint(
-        out.mesh, view, project,
+        out.mesh, select, project,
         {.max_level = opts.max_level, .max_faces = opts.max_faces, .name = "adaptive_sphere"});
     out.error = view_error(metrics::triangles_of(out.mesh), view);
     return out;
@@ -532,8 +609,9 @@ AdaptiveSphereBuffers adaptive_sphere_buffers(const scene::Scene& scene,
         arrays.points.push_back(opts.sphere.center + p * opts.sphere.radius);
     arrays.triangles = base.triangles;
     AdaptiveSphereBuffers out;
+    const ViewSelector select(view, arrays.points.size());
     out.stats = subdiv::adaptive_1to4<core::TriMesh>(
-        arrays, subdiv::EdgeMidpoint{}, view, project,
+        arrays, subdiv::EdgeMidpoint{}, select, project,
         {.max_level = opts.max_level, .max_faces = opts.max_faces, .name = "adaptive_sphere"});
     auto& b = out.buffers;
     b.positions.resize(3 * arrays.points.size());

@@ -130,6 +130,29 @@ public:
         return needs_refinement(f.corners, f.level);
     }
 
+    /// What needs_refinement computes for one corner of a face, alone: its direction from
+    /// the centre (world space, unit), the sine of the angle between the normal and the view
+    /// ray there, its depth along the view axis, and its distance from the centre (object
+    /// space). The same for every face the corner belongs to, so a selector may keep it per
+    /// vertex (ViewSelector).
+    struct CornerTerms {
+        core::Vec3 dir;
+        double sine, depth, dist;
+    };
+    CornerTerms corner_terms(const core::Vec3& p) const;
+    /// Facts a face's piece of sphere hands down to its children (each child's piece is part
+    /// of it): needs_refinement_hinted sets them, with margins far above rounding, and skips
+    /// the tests they settle.
+    enum Hint : std::uint8_t {
+        kWhollyInsideFrustum = 1,  ///< the ball around the patch is inside all six planes
+        kWhollyFacing = 2,         ///< every point faces the eye (off the silhouette)
+        kWhollyHidden = 4,         ///< no point faces the eye
+    };
+    /// needs_refinement(t, level), from the corners' terms (corner_terms of t's corners) and
+    /// the hint the face's parent left (updated for its children): the same answer.
+    bool needs_refinement_hinted(const Triangle& t, int level,
+                                 const CornerTerms* const (&corners)[3], std::uint8_t& hint) const;
+
     const ViewTarget& target() const { return target_; }
     const core::Sphere& sphere() const { return sphere_; }
     /// Pixels per world unit at unit depth (the larger of the two axes).
@@ -145,16 +168,21 @@ private:
     struct Sides {
         bool facing, silhouette;
         double least;  // the least n·ŵ over the patch (when facing; −1 with the eye inside)
+        double most = 1.0;  // the largest n·ŵ over the patch (1 with the eye inside)
     };
     Sides sides(const core::Vec3 (&dir)[3]) const;
-    bool in_frustum(const core::Vec3 (&dir)[3]) const;
+    // `wholly_inside`, when given, is set to whether the ball around the patch is inside every
+    // plane with a margin (so every part of the face is in the frustum too).
+    bool in_frustum(const core::Vec3 (&dir)[3], bool* wholly_inside = nullptr) const;
     bool in_grazing_band(const core::Vec3 (&dir)[3], const Sides& side) const;
     struct Deviation {
         core::Vec3 deepest;  // the face's point nearest the centre (object space)
         double h;            // metrics::triangle_deviation, world units
     };
     Deviation deviation(const Triangle& t) const;
+    Deviation deviation(const Triangle& t, const CornerTerms* const (&corners)[3]) const;
     double pixel_error(const Triangle& t, const Deviation& dev) const;
+    double pixel_error(const Deviation& dev, const CornerTerms* const (&corners)[3]) const;
     std::optional<double> shading_error(const core::Vec3 (&dir)[3], const Sides& side,
                                         double h) const;
 
@@ -171,6 +199,31 @@ private:
     bool shading_applies_ = false;
     bool local_viewer_ = true;
     core::Vec3 view_dir_;  // towards the viewer, when not local_viewer
+};
+
+/// SphereView's selector for one refinement at a time: the same decisions as the view's own
+/// operator(), with the corner terms kept per vertex (SphereView::corner_terms: a vertex is a
+/// corner of about six faces) and the facts a face hands to its children
+/// (SphereView::needs_refinement_hinted). A cached vertex is recomputed when its point is not
+/// the one cached (another refinement); being a cache, it is for one thread at a time.
+class ViewSelector {
+public:
+    explicit ViewSelector(const SphereView& view, std::size_t expected_vertices = 0) : view_(view) {
+        cache_.reserve(expected_vertices);
+    }
+    bool operator()(const subdiv::CandidateFace& f) const {
+        std::uint8_t hint = f.hint;
+        return (*this)(f, hint);
+    }
+    bool operator()(const subdiv::CandidateFace& f, std::uint8_t& hint) const;
+
+private:
+    const SphereView& view_;
+    struct Cached {
+        core::Vec3 point;  // NaN until computed
+        SphereView::CornerTerms terms;
+    };
+    mutable std::vector<Cached> cache_;  // per vertex index
 };
 
 /// The error a mesh achieves, over the faces the view sees (SphereView::visible).
