@@ -298,28 +298,31 @@ private:
 
     // Records leaf t on its three edges (at most two leaves per edge: the mesh is manifold).
     void attach(int t) {
-        for (int k = 0; k < 3; ++k) {
-            auto& slot =
-                edges_.try_emplace(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]), EdgeSlot{})
-                    .first->leaf;
-            if (slot[0] < 0) slot[0] = t;
-            else if (slot[1] < 0) slot[1] = t;
-            else core::fail<core::TopologyError>(who_, ": an edge has more than two faces");
-        }
+        for (int k = 0; k < 3; ++k) attach_edge(t, tris_[t].v[k], tris_[t].v[(k + 1) % 3]);
     }
 
-    // Takes leaf t off its edges, and returns its edges' slots' vertices.
-    void detach(int t, int (&mid)[3]) {
+    // Records leaf t on edge {a, b}.
+    void attach_edge(int t, int a, int b) {
+        auto& slot = edges_.try_emplace(edge_key(a, b), EdgeSlot{}).first->leaf;
+        if (slot[0] < 0) slot[0] = t;
+        else if (slot[1] < 0) slot[1] = t;
+        else core::fail<core::TopologyError>(who_, ": an edge has more than two faces");
+    }
+
+    // Takes leaf t off its edges; returns, per edge, its vertex (−1 while whole) and the other
+    // leaf on it (−1 if none).
+    void detach(int t, int (&mid)[3], int (&across)[3]) {
         for (int k = 0; k < 3; ++k) {
             EdgeSlot& e = *edges_.find(edge_key(tris_[t].v[k], tris_[t].v[(k + 1) % 3]));
             if (e.leaf[0] == t) e.leaf[0] = -1;
             if (e.leaf[1] == t) e.leaf[1] = -1;
             mid[k] = e.mid;
+            across[k] = e.leaf[0] >= 0 ? e.leaf[0] : e.leaf[1];
         }
     }
 
     // The vertex on edge {a, b}, made by rule then projector now (`known` is what the edge's
-    // slot held: −1 when it is still whole).
+    // slot held: −1 while it is whole).
     int midpoint(int a, int b, int known) {
         if (known >= 0) return known;
         const int lo = a < b ? a : b, hi = a < b ? b : a;
@@ -336,29 +339,38 @@ private:
     }
 
     // Splits leaf t 1→4 (children ordered as split_1to4's) and queues every leaf whose closure
-    // condition this can have changed.
+    // condition this can have changed: the leaf across an edge split now; a corner child on
+    // an edge that was split before (its halves may be split too: the other children's edges
+    // are new, so whole); the coarser leaf on an edge of which an edge of t is half.
     void split(int t) {
         const auto v = tris_[t].v;
         const int level = tris_[t].level + 1;
         const std::uint8_t hint = tris_[t].hint;
-        int known[3];
-        detach(t, known);
+        int known[3], across[3];
+        detach(t, known, across);
         tris_[t].leaf = false;
         const int m[3] = {midpoint(v[0], v[1], known[0]), midpoint(v[1], v[2], known[1]),
                           midpoint(v[2], v[0], known[2])};
         leaves_ += 3;
         if (leaves_ > opts_.max_faces) over_budget(leaves_);
-        const std::array<int, 3> children[4] = {
-            {v[0], m[0], m[2]}, {v[1], m[1], m[0]}, {v[2], m[2], m[1]}, {m[0], m[1], m[2]}};
-        for (const auto& c : children) {
-            tris_.push_back({c, level, true, false, hint});
-            const int id = static_cast<int>(tris_.size() - 1);
-            attach(id);
-            work_.push_back(id);
+        const int c0 = static_cast<int>(tris_.size());
+        tris_.push_back({{v[0], m[0], m[2]}, level, true, false, hint});
+        tris_.push_back({{v[1], m[1], m[0]}, level, true, false, hint});
+        tris_.push_back({{v[2], m[2], m[1]}, level, true, false, hint});
+        tris_.push_back({{m[0], m[1], m[2]}, level, true, false, hint});
+        for (int k = 0; k < 3; ++k) {
+            const int j = (k + 2) % 3;  // corner k's child has halves of edges k and k + 2
+            attach_edge(c0 + k, v[k], m[k]);
+            attach_edge(c0 + k, m[j], v[k]);
+            // The edge between two new midpoints is new: the corner child and the centre.
+            edges_.try_emplace(edge_key(m[k], m[j]), EdgeSlot{-1, {c0 + k, c0 + 3}});
+            if (known[k] >= 0 || known[j] >= 0) work_.push_back(c0 + k);
         }
         for (int k = 0; k < 3; ++k) {
             const int a = v[k], b = v[(k + 1) % 3];
-            push_leaves_on(a, b);  // the neighbour across: now has a split edge
+            // The leaf across now has a split edge (across an edge split before, there is none:
+            // the leaf that split it is no leaf).
+            if (known[k] < 0 && across[k] >= 0) work_.push_back(across[k]);
             // {a, b} may be half of a coarser edge {p, q} (a or b its midpoint): the face on
             // {p, q} now has an edge split twice.
             for (const int end : {a, b}) {

@@ -26,6 +26,12 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
+// Where the slope s·cos^(s−1)α·sin α of cos^s α peaks (s ≥ 1): α* = atan(1 / √(s − 1)), π/2
+// for s = 1.
+double lobe_peak(double s) {
+    return s > 1.0 ? std::atan(1.0 / std::sqrt(s - 1.0)) : std::numbers::pi / 2;
+}
+
 double angle_between(const Vec3& a, const Vec3& b) {
     // atan2 of |a × b| and a · b: accurate for small angles too.
     return std::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b));
@@ -130,6 +136,7 @@ SphereView::SphereView(const scene::Scene& scene, const core::Sphere& sphere,
     // shininess).
     lighting_ = lighting::prepare_lighting(scene, scene.material);
     local_viewer_ = scene.local_viewer;
+    lobe_peak_ = lobe_peak(lighting_.constants.shininess);
     view_dir_ = -forward_;
     shading_applies_ = (scene.shading == scene::Shading::phong ||
                         scene.shading == scene::Shading::blinn_phong) &&
@@ -196,7 +203,7 @@ bool SphereView::in_frustum(const Vec3 (&dir)[3], bool* wholly_inside) const {
     return true;
 }
 
-SphereView::Sides SphereView::sides(const Vec3 (&dir)[3]) const {
+SphereView::Sides SphereView::sides(const Vec3 (&dir)[3], bool facing_known) const {
     const Vec3 w = eye_ - center_w_;
     const double d = w.norm();
     // The eye inside the sphere sees every side, and no silhouette.
@@ -204,9 +211,23 @@ SphereView::Sides SphereView::sides(const Vec3 (&dir)[3]) const {
     // The eye sees the sphere's normals n with n·ŵ > r / d; the face stands for the spherical
     // triangle of its corners' directions.
     const double c = radius_w_ / d;
-    const double most = max_dot_over_patch(dir, w / d);
-    if (!(most >= c - 1e-12)) return {false, false, 0.0, most};
-    const double least = -max_dot_over_patch(dir, -w / d);
+    // The corners settle most faces: one facing the eye makes the patch facing (`most` is
+    // then a lower bound, over c − 1e-12 as the exact one), and one at or past the outline
+    // puts the patch on the silhouette (`least` an upper bound, at most c: every use of a
+    // silhouette face's least only asks whether it is at most c).
+    const Vec3 u = w / d;
+    double lo = OpenMesh::dot(dir[0], u), hi = lo;
+    for (int k = 1; k < 3; ++k) {
+        const double x = OpenMesh::dot(dir[k], u);
+        lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    double most = hi;
+    if (!facing_known && !(hi >= c - 1e-12)) {
+        most = max_dot_over_patch(dir, u);
+        if (!(most >= c - 1e-12)) return {false, false, 0.0, most};
+    }
+    if (lo <= c) return {true, true, lo, most};
+    const double least = -max_dot_over_patch(dir, -u);
     return {true, least <= c + 1e-12, least, most};
 }
 
@@ -284,12 +305,11 @@ double SphereView::normal_spread_deg(const Triangle& t) const {
 
 namespace {
 
-// The steepest slope of cos^s α over α ≥ alpha_lo (s ≥ 1): s·cos^(s−1)α·sin α peaks at
-// α* = atan(1 / √(s − 1)) (π/2 for s = 1) and falls after it; 0 past π/2 (the lobe is 0 there).
-double lobe_slope(double alpha_lo, double s) {
+// The steepest slope of cos^s α over α ≥ alpha_lo (s ≥ 1): the slope peaks at `peak`
+// (lobe_peak(s)) and falls after it; 0 past π/2 (the lobe is 0 there).
+double lobe_slope(double alpha_lo, double s, double peak) {
     constexpr double half_pi = std::numbers::pi / 2;
     if (alpha_lo >= half_pi) return 0.0;
-    const double peak = s > 1.0 ? std::atan(1.0 / std::sqrt(s - 1.0)) : half_pi;
     const double a = std::max(alpha_lo, peak);
     return s * std::pow(std::cos(a), s - 1.0) * std::sin(a);
 }
@@ -342,14 +362,19 @@ std::optional<double> SphereView::shading_error(const Vec3 (&dir)[3], const Side
     // centre point that holds it and the face.
     Vec3 nc = dir[0] + dir[1] + dir[2];
     nc.normalize();
-    double rho = 0.0;
-    for (const Vec3& k : dir) rho = std::max(rho, angle_between(nc, k));
+    // The corner farthest from nc (the least dot product of unit vectors) gives the largest
+    // angle: one atan2 for it.
+    int far_corner = 0;
+    for (int k = 1; k < 3; ++k)
+        if (OpenMesh::dot(nc, dir[k]) < OpenMesh::dot(nc, dir[far_corner])) far_corner = k;
+    const double rho = angle_between(nc, dir[far_corner]);
     const Vec3 xc = center_w_ + r * nc;
     const double rho_x = r * rho + h;
     const Vec3 vc = local_viewer_ ? (eye_ - xc).normalized() : view_dir_;
     const double dv_patch = local_viewer_ ? rho_x / (d - r) : 0.0;
 
     const auto& k = lighting_.constants;
+    const double peak = lobe_peak_;
     glm::dvec3 err(0.0);
     for (const auto& l : lighting_.lights) {
         Vec3 lc;
@@ -389,13 +414,13 @@ std::optional<double> SphereView::shading_error(const Vec3 (&dir)[3], const Side
                 if (!(hmin > 0.0)) return std::nullopt;  // light straight behind the sphere
                 const double dh_patch = (dl_patch + dv_patch) / hmin, dh = dpsi / hmin;
                 const double alpha = angle_between(nc, hs);
-                specular = lobe_slope(alpha - rho - dphi - dh_patch - dh, k.shininess) *
+                specular = lobe_slope(alpha - rho - dphi - dh_patch - dh, k.shininess, peak) *
                            (dphi + dh);
             } else {
                 const Vec3 rc = 2.0 * OpenMesh::dot(nc, lc) * nc - lc;
                 const double alpha = angle_between(rc, vc);
                 specular = lobe_slope(alpha - 2.0 * (rho + dphi) - dl_patch - dpsi - dv_patch,
-                                      k.shininess) *
+                                      k.shininess, peak) *
                            (2.0 * dphi + dpsi);
             }
         }
@@ -449,18 +474,13 @@ bool SphereView::needs_refinement_hinted(const Triangle& t, int level,
     if (hint & kWhollyHidden) return false;
     // The patch once, the cheap side test before the frustum's six planes.
     const Vec3 dir[3] = {corners[0]->dir, corners[1]->dir, corners[2]->dir};
-    Sides side;
-    const Vec3 w = eye_ - center_w_;
-    const double d = w.norm();
-    if ((hint & kWhollyFacing) && d > radius_w_) {
-        // Every point of the parent's patch faces the eye by a margin, so every point of this
-        // one does: only the least n·ŵ is needed (as sides() computes it).
-        const double least = -max_dot_over_patch(dir, -w / d);
-        side = {true, least <= radius_w_ / d + 1e-12, least};
-    } else {
-        side = sides(dir);
+    // Every point of a wholly facing parent's patch faces the eye by a margin, so every point
+    // of this one does.
+    const Sides side = sides(dir, (hint & kWhollyFacing) != 0);
+    if (!(hint & kWhollyFacing)) {
         // Margins of 1e-9 (against sides()' 1e-12) keep the children's answers those of their
         // own tests, whatever the rounding of their corners.
+        const double d = (eye_ - center_w_).norm();
         if (d > radius_w_) {
             if (side.most < radius_w_ / d - 1e-9) hint |= kWhollyHidden;
             else if (side.facing && side.least > radius_w_ / d + 1e-9) hint |= kWhollyFacing;

@@ -170,7 +170,8 @@ private:
         double least;  // the least n·ŵ over the patch (when facing; −1 with the eye inside)
         double most = 1.0;  // the largest n·ŵ over the patch (1 with the eye inside)
     };
-    Sides sides(const core::Vec3 (&dir)[3]) const;
+    // With facing_known, the patch is known to face the eye (a wholly facing parent's).
+    Sides sides(const core::Vec3 (&dir)[3], bool facing_known = false) const;
     // `wholly_inside`, when given, is set to whether the ball around the patch is inside every
     // plane with a margin (so every part of the face is in the frustum too).
     bool in_frustum(const core::Vec3 (&dir)[3], bool* wholly_inside = nullptr) const;
@@ -198,7 +199,8 @@ private:
     lighting::LightingProgram lighting_;  // the scene's lights and front material
     bool shading_applies_ = false;
     bool local_viewer_ = true;
-    core::Vec3 view_dir_;  // towards the viewer, when not local_viewer
+    double lobe_peak_ = 0.0;  // where the specular lobe's slope peaks (shininess ≥ 1)
+    core::Vec3 view_dir_;     // towards the viewer, when not local_viewer
 };
 
 /// SphereView's selector for one refinement at a time: the same decisions as the view's own
