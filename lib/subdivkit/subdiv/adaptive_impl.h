@@ -100,9 +100,10 @@ private:
 struct AdaptiveTri {
     std::array<int, 3> v;
     int level = 0;
-    bool leaf = true;       // not split (yet)
-    bool offered = false;   // already shown to the selector
-    std::uint8_t hint = 0;  // a HintingSelector's hint for the children
+    bool leaf = true;                    // not split (yet)
+    bool offered = false;                // already shown to the selector
+    std::uint8_t hint = 0;               // a HintingSelector's hint for the children
+    std::array<int, 3> mid{-1, -1, -1};  // the vertex splitting edge v[k]v[k+1], or −1
 };
 
 /// What red–green refinement keeps per undirected edge: the vertex splitting it (−1 while
@@ -262,7 +263,7 @@ private:
             if (tri.level > stats_.deepest) stats_.deepest = tri.level;
             int split_edge = -1, m = -1;
             for (int k = 0; k < 3; ++k) {
-                const int mid = mid_of(tri.v[k], tri.v[(k + 1) % 3]);
+                const int mid = tri.mid[k];
                 if (mid < 0) continue;
                 if (split_edge >= 0)
                     core::fail<core::TopologyError>(who_,
@@ -301,12 +302,14 @@ private:
         for (int k = 0; k < 3; ++k) attach_edge(t, tris_[t].v[k], tris_[t].v[(k + 1) % 3]);
     }
 
-    // Records leaf t on edge {a, b}.
-    void attach_edge(int t, int a, int b) {
-        auto& slot = edges_.try_emplace(edge_key(a, b), EdgeSlot{}).first->leaf;
+    // Records leaf t on edge {a, b}; returns the vertex splitting it, or −1.
+    int attach_edge(int t, int a, int b) {
+        EdgeSlot& e = *edges_.try_emplace(edge_key(a, b), EdgeSlot{}).first;
+        auto& slot = e.leaf;
         if (slot[0] < 0) slot[0] = t;
         else if (slot[1] < 0) slot[1] = t;
         else core::fail<core::TopologyError>(who_, ": an edge has more than two faces");
+        return e.mid;
     }
 
     // Takes leaf t off its edges; returns, per edge, its vertex (−1 while whole) and the other
@@ -360,8 +363,8 @@ private:
         tris_.push_back({{m[0], m[1], m[2]}, level, true, false, hint});
         for (int k = 0; k < 3; ++k) {
             const int j = (k + 2) % 3;  // corner k's child has halves of edges k and k + 2
-            attach_edge(c0 + k, v[k], m[k]);
-            attach_edge(c0 + k, m[j], v[k]);
+            tris_[c0 + k].mid[0] = attach_edge(c0 + k, v[k], m[k]);
+            tris_[c0 + k].mid[2] = attach_edge(c0 + k, m[j], v[k]);
             // The edge between two new midpoints is new: the corner child and the centre.
             edges_.try_emplace(edge_key(m[k], m[j]), EdgeSlot{-1, {c0 + k, c0 + 3}});
             if (known[k] >= 0 || known[j] >= 0) work_.push_back(c0 + k);
@@ -370,7 +373,13 @@ private:
             const int a = v[k], b = v[(k + 1) % 3];
             // The leaf across now has a split edge (across an edge split before, there is none:
             // the leaf that split it is no leaf).
-            if (known[k] < 0 && across[k] >= 0) work_.push_back(across[k]);
+            if (known[k] < 0 && across[k] >= 0) {
+                AdaptiveTri& other = tris_[across[k]];
+                for (int q = 0; q < 3; ++q)
+                    if (edge_key(other.v[q], other.v[(q + 1) % 3]) == edge_key(a, b))
+                        other.mid[q] = m[k];
+                work_.push_back(across[k]);
+            }
             // {a, b} may be half of a coarser edge {p, q} (a or b its midpoint): the face on
             // {p, q} now has an edge split twice.
             for (const int end : {a, b}) {
@@ -391,7 +400,7 @@ private:
             bool twice = false;
             for (int k = 0; k < 3; ++k) {
                 const int a = tris_[t].v[k], b = tris_[t].v[(k + 1) % 3];
-                const int mid = mid_of(a, b);
+                const int mid = tris_[t].mid[k];
                 if (mid < 0) continue;
                 ++split_edges;
                 if (mid_of(a, mid) >= 0 || mid_of(mid, b) >= 0) twice = true;

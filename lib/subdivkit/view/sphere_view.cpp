@@ -44,19 +44,24 @@ double angle_between(const Vec3& a, const Vec3& b) {
 // With v = u / |u|, the projection of v onto the plane of a and b is αa + βb with
 // α = (v·a − (a·b) v·b) / (1 − (a·b)²), β likewise: it is on the short arc when α, β ≥ 0, and
 // its length is √(α v·a + β v·b); dot products only (the selector calls this for every face).
-double max_dot_over_patch(const Vec3 (&dir)[3], const Vec3& u) {
+// With `outside` (the caller knows u's direction is not in the triangle: its dot product
+// with every corner is negative), the inside test's cross products are skipped.
+double max_dot_over_patch(const Vec3 (&dir)[3], const Vec3& u, bool outside = false) {
     const double ul = u.norm();
     if (!(ul > 0.0)) return 0.0;
     const Vec3 v = u / ul;
     const double dv[3] = {OpenMesh::dot(dir[0], v), OpenMesh::dot(dir[1], v),
                           OpenMesh::dot(dir[2], v)};
-    const Vec3 arc[3] = {OpenMesh::cross(dir[0], dir[1]), OpenMesh::cross(dir[1], dir[2]),
-                         OpenMesh::cross(dir[2], dir[0])};
-    const double orientation = OpenMesh::dot(arc[0], dir[2]) >= 0.0 ? 1.0 : -1.0;
-    bool inside = true;
+    bool inside = !outside;
+    if (inside) {
+        const Vec3 arc[3] = {OpenMesh::cross(dir[0], dir[1]), OpenMesh::cross(dir[1], dir[2]),
+                             OpenMesh::cross(dir[2], dir[0])};
+        const double orientation = OpenMesh::dot(arc[0], dir[2]) >= 0.0 ? 1.0 : -1.0;
+        for (int k = 0; k < 3; ++k)
+            if (OpenMesh::dot(arc[k], v) * orientation < 0.0) inside = false;
+    }
     double best = std::max({dv[0], dv[1], dv[2]});
     for (int k = 0; k < 3; ++k) {
-        if (OpenMesh::dot(arc[k], v) * orientation < 0.0) inside = false;
         const int j = (k + 1) % 3;
         const double ab = OpenMesh::dot(dir[k], dir[j]);
         const double det = 1.0 - ab * ab;
@@ -227,7 +232,8 @@ SphereView::Sides SphereView::sides(const Vec3 (&dir)[3], bool facing_known) con
         if (!(most >= c - 1e-12)) return {false, false, 0.0, most};
     }
     if (lo <= c) return {true, true, lo, most};
-    const double least = -max_dot_over_patch(dir, -u);
+    // Every corner is on u's side (lo > c > 0), so −u is not in the patch.
+    const double least = -max_dot_over_patch(dir, -u, true);
     return {true, least <= c + 1e-12, least, most};
 }
 
@@ -246,15 +252,22 @@ bool SphereView::on_silhouette(const Triangle& t) const {
 SphereView::CornerTerms SphereView::corner_terms(const Vec3& p) const {
     // As patch_directions (dir), pixel_error (sine, depth) and deviation (dist) do it.
     CornerTerms c;
+    const Vec3 x = view_terms(p, c.sine, c.depth);
+    const Vec3 n = x - center_w_;
+    const double nl = n.norm();
+    c.dir = nl > 0.0 ? n / nl : Vec3(1, 0, 0);
+    c.dist = (p - sphere_.center).norm();
+    return c;
+}
+
+Vec3 SphereView::view_terms(const Vec3& p, double& sine, double& depth) const {
     const Vec3 x = to_world(p);
     const Vec3 n = x - center_w_, to_eye = eye_ - x;
     const double nl = n.norm(), el = to_eye.norm();
-    c.dir = nl > 0.0 ? n / nl : Vec3(1, 0, 0);
     const double cosine = nl > 0.0 && el > 0.0 ? OpenMesh::dot(n, to_eye) / (nl * el) : 0.0;
-    c.sine = cosine > 0.0 ? std::sqrt(std::max(0.0, 1.0 - cosine * cosine)) : 1.0;
-    c.depth = OpenMesh::dot(x - eye_, forward_);
-    c.dist = (p - sphere_.center).norm();
-    return c;
+    sine = cosine > 0.0 ? std::sqrt(std::max(0.0, 1.0 - cosine * cosine)) : 1.0;
+    depth = OpenMesh::dot(x - eye_, forward_);
+    return x;
 }
 
 SphereView::Deviation SphereView::deviation(const Triangle& t) const {
@@ -287,8 +300,8 @@ double SphereView::pixel_error(const Deviation& dev, const CornerTerms* const (&
     const double deviation = dev.h;
     if (!(deviation > 0.0)) return 0.0;
     // The largest sine and the nearest depth over the deepest point and the corners.
-    const CornerTerms deepest = corner_terms(dev.deepest);
-    double sine = deepest.sine, depth = deepest.depth;
+    double sine, depth;
+    view_terms(dev.deepest, sine, depth);
     for (const CornerTerms* c : corners) {
         sine = std::max(sine, c->sine);
         depth = std::min(depth, c->depth);

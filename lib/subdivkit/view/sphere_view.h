@@ -164,6 +164,8 @@ public:
 
 private:
     core::Vec3 to_world(const core::Vec3& p) const;
+    // The sine and depth of corner_terms, for a point; returns the point in world space.
+    core::Vec3 view_terms(const core::Vec3& p, double& sine, double& depth) const;
     void patch_directions(const Triangle& t, core::Vec3 (&dir)[3]) const;
     struct Sides {
         bool facing, silhouette;
