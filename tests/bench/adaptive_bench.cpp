@@ -107,6 +107,7 @@ void BM_Sphere(benchmark::State& state) {
     // at its limit (the error falls with the face's area), so faces / ideal is what the
     // 4× steps of 1→4 splitting and the grading cost.
     std::vector<char> seen(triangles.size());
+    std::vector<double> ideal_of(triangles.size(), 0.0);
     double ideal = 0.0;
     std::size_t seen_faces = 0;
     for (std::size_t f = 0; f < triangles.size(); ++f) {
@@ -117,7 +118,8 @@ void BM_Sphere(benchmark::State& state) {
         double e = view.pixel_error(t) / 0.5;
         if (method != geometric && !view.on_silhouette(t))
             if (const auto b = view.shading_error(t)) e = std::min(e, *b / 1.0);
-        ideal += std::min(e, 1.0);
+        ideal_of[f] = std::min(e, 1.0);
+        ideal += ideal_of[f];
     }
     std::map<std::pair<std::uint32_t, std::uint32_t>, int> edge_seen;
     for (std::size_t f = 0; f < triangles.size(); ++f)
@@ -128,6 +130,23 @@ void BM_Sphere(benchmark::State& state) {
         }
     std::size_t boundary = 0;
     for (const auto& [edge, sides] : edge_seen) boundary += sides == 3;
+    // The faces the grazing band holds at the uniform level (visible, within 3 px of the
+    // outline: view::SphereView::in_grazing_band): a refinement that keeps the band (by any
+    // scheme) keeps these uniform triangles, so they bound from below what it can save.
+    // "ideal_off_band": the ideal of the seen faces outside the band, what a finer-grained
+    // scheme could bring down.
+    std::size_t band_faces = 0;
+    double ideal_off_band = ideal;
+    if (const auto ref = view::uniform_reference(s, core::unit_sphere())) {
+        const view::SphereView band(s, core::unit_sphere(), {}, view::GrazingBand{ref->level});
+        for (std::size_t f = 0; f < triangles.size(); ++f)
+            if (seen[f] && band.in_grazing_band(triangles[f])) {
+                ++band_faces;
+                ideal_off_band -= ideal_of[f];
+            }
+    }
+    state.counters["band"] = static_cast<double>(band_faces);
+    state.counters["ideal_off_band"] = ideal_off_band;
     state.counters["unseen"] = static_cast<double>(triangles.size() - seen_faces);
     state.counters["boundary"] = static_cast<double>(boundary);
     state.counters["ideal"] = ideal;
