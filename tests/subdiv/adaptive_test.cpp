@@ -353,6 +353,62 @@ TYPED_TEST(Adaptive, FailureLeavesTheMeshUnchanged) {
 
 // 1→3: conforming by construction. F + 2 faces per selected face, V + 1 vertex each, and the
 // old edges survive (so a sphere's radial error along them never improves).
+// A HintingSelector's hint reaches every child (offered or split by the closure alone), the
+// corners' vertex indices name the same point whenever they recur, and a selector that leaves
+// hints decides as it would without them: the same mesh as the plain selector. It leaves
+// min(level + 1, 255), so a face of level L ≥ 1 sees a hint from 1 (an ancestor offered at
+// level 0, then split by the closure only) to L (its parent offered). Negative control: a plain
+// selector's faces all see hint 0.
+struct LevelHint {
+    explicit LevelHint(HashSelector s) : inner(s) {}
+    HashSelector inner;
+    mutable std::vector<std::array<double, 3>> points;  // per vertex index, as first seen
+    mutable int bad_hints = 0, bad_vertices = 0, offered = 0;
+    bool operator()(const CandidateFace& f) const {
+        ++offered;
+        if (f.level >= 1 && (f.hint < 1 || f.hint > f.level)) ++bad_hints;
+        for (int k = 0; k < 3; ++k) {
+            const auto v = static_cast<std::size_t>(f.vertices[k]);
+            const std::array<double, 3> p{f.corners[k][0], f.corners[k][1], f.corners[k][2]};
+            if (v >= points.size()) points.resize(v + 1, {NAN, NAN, NAN});
+            if (std::isnan(points[v][0])) points[v] = p;
+            else if (points[v] != p) ++bad_vertices;
+        }
+        return inner(f);
+    }
+    bool operator()(const CandidateFace& f, std::uint8_t& hint) const {
+        const bool split = (*this)(f);
+        hint = static_cast<std::uint8_t>(std::min(f.level + 1, 255));
+        return split;
+    }
+};
+static_assert(subdiv::HintingSelector<LevelHint>);
+static_assert(!subdiv::HintingSelector<HashSelector>);
+
+TYPED_TEST(Adaptive, HintsReachTheChildrenAndVerticesAreStable) {
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+        auto hinted = shapes::icosahedron<TypeParam>();
+        auto plain = hinted;
+        const LevelHint select(HashSelector{0.4, seed});
+        subdiv::adaptive_midpoint(hinted, select, SphereProjection(), {.max_level = 5});
+        subdiv::adaptive_midpoint(plain, HashSelector{0.4, seed}, SphereProjection(),
+                                  {.max_level = 5});
+        EXPECT_GT(select.offered, 100) << "seed " << seed;
+        EXPECT_EQ(select.bad_hints, 0) << "seed " << seed;
+        EXPECT_EQ(select.bad_vertices, 0) << "seed " << seed;
+        EXPECT_EQ(face_set(hinted), face_set(plain)) << "seed " << seed;
+        expect_conforming_sphere(hinted, "hinted seed " + std::to_string(seed));
+    }
+    // Negative control: offered as a plain selector (the wrapper hides the two-argument call),
+    // the faces of level ≥ 1 see hint 0, which the check counts.
+    const LevelHint counted(HashSelector{0.4, 1});
+    auto m = shapes::icosahedron<TypeParam>();
+    subdiv::adaptive_midpoint(m, [&](const CandidateFace& f) { return counted(f); },
+                              SphereProjection(), {.max_level = 5});
+    EXPECT_GT(counted.bad_hints, 100);
+    EXPECT_EQ(counted.bad_vertices, 0);
+}
+
 TYPED_TEST(Adaptive, OneToThreeIsConformingByConstruction) {
     for (std::uint64_t seed = 1; seed <= 4; ++seed) {
         auto m = shapes::icosahedron<TypeParam>();
