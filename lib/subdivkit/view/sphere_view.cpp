@@ -26,6 +26,12 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
+// Where the slope s·cos^(s−1)α·sin α of cos^s α peaks (s ≥ 1): α* = atan(1 / √(s − 1)), π/2
+// for s = 1.
+double lobe_peak(double s) {
+    return s > 1.0 ? std::atan(1.0 / std::sqrt(s - 1.0)) : std::numbers::pi / 2;
+}
+
 double angle_between(const Vec3& a, const Vec3& b) {
     // atan2 of |a × b| and a · b: accurate for small angles too.
     return std::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b));
@@ -38,19 +44,24 @@ double angle_between(const Vec3& a, const Vec3& b) {
 // With v = u / |u|, the projection of v onto the plane of a and b is αa + βb with
 // α = (v·a − (a·b) v·b) / (1 − (a·b)²), β likewise: it is on the short arc when α, β ≥ 0, and
 // its length is √(α v·a + β v·b); dot products only (the selector calls this for every face).
-double max_dot_over_patch(const Vec3 (&dir)[3], const Vec3& u) {
+// With `outside` (the caller knows u's direction is not in the triangle: its dot product
+// with every corner is negative), the inside test's cross products are skipped.
+double max_dot_over_patch(const Vec3 (&dir)[3], const Vec3& u, bool outside = false) {
     const double ul = u.norm();
     if (!(ul > 0.0)) return 0.0;
     const Vec3 v = u / ul;
     const double dv[3] = {OpenMesh::dot(dir[0], v), OpenMesh::dot(dir[1], v),
                           OpenMesh::dot(dir[2], v)};
-    const Vec3 arc[3] = {OpenMesh::cross(dir[0], dir[1]), OpenMesh::cross(dir[1], dir[2]),
-                         OpenMesh::cross(dir[2], dir[0])};
-    const double orientation = OpenMesh::dot(arc[0], dir[2]) >= 0.0 ? 1.0 : -1.0;
-    bool inside = true;
+    bool inside = !outside;
+    if (inside) {
+        const Vec3 arc[3] = {OpenMesh::cross(dir[0], dir[1]), OpenMesh::cross(dir[1], dir[2]),
+                             OpenMesh::cross(dir[2], dir[0])};
+        const double orientation = OpenMesh::dot(arc[0], dir[2]) >= 0.0 ? 1.0 : -1.0;
+        for (int k = 0; k < 3; ++k)
+            if (OpenMesh::dot(arc[k], v) * orientation < 0.0) inside = false;
+    }
     double best = std::max({dv[0], dv[1], dv[2]});
     for (int k = 0; k < 3; ++k) {
-        if (OpenMesh::dot(arc[k], v) * orientation < 0.0) inside = false;
         const int j = (k + 1) % 3;
         const double ab = OpenMesh::dot(dir[k], dir[j]);
         const double det = 1.0 - ab * ab;
@@ -130,6 +141,7 @@ SphereView::SphereView(const scene::Scene& scene, const core::Sphere& sphere,
     // shininess).
     lighting_ = lighting::prepare_lighting(scene, scene.material);
     local_viewer_ = scene.local_viewer;
+    lobe_peak_ = lobe_peak(lighting_.constants.shininess);
     view_dir_ = -forward_;
     shading_applies_ = (scene.shading == scene::Shading::phong ||
                         scene.shading == scene::Shading::blinn_phong) &&
@@ -160,7 +172,7 @@ bool SphereView::in_frustum(const Triangle& t) const {
     return in_frustum(dir);
 }
 
-bool SphereView::in_frustum(const Vec3 (&dir)[3]) const {
+bool SphereView::in_frustum(const Vec3 (&dir)[3], bool* wholly_inside) const {
     // The face and the sphere it stands for lie in the convex hull of that piece of sphere (for
     // corners on the sphere); it is outside a plane when its farthest point is: the centre's
     // distance plus r times the largest n·dir over the patch. Monotone: a part of a face is
@@ -177,18 +189,26 @@ bool SphereView::in_frustum(const Vec3 (&dir)[3]) const {
         ball *= radius_w_;
     }
     const Vec3 xc = center_w_ + radius_w_ * nc;
+    // For the children's hint, the ball inside every plane by more than rounding can move it.
+    const double margin = 1e-9 * radius_w_;
+    bool wholly = true;
     for (const auto& p : planes_) {
         const Vec3 n(p[0], p[1], p[2]);
         const double at_centre = OpenMesh::dot(n, xc) + p[3];
-        if (at_centre - ball >= 0.0) continue;
+        if (at_centre - ball >= 0.0) {
+            if (at_centre - ball < margin) wholly = false;
+            continue;
+        }
+        wholly = false;
         if (at_centre + ball < 0.0) return false;
         if (OpenMesh::dot(n, center_w_) + p[3] + radius_w_ * max_dot_over_patch(dir, n) < 0.0)
             return false;
     }
+    if (wholly_inside) *wholly_inside = wholly;
     return true;
 }
 
-SphereView::Sides SphereView::sides(const Vec3 (&dir)[3]) const {
+SphereView::Sides SphereView::sides(const Vec3 (&dir)[3], bool facing_known) const {
     const Vec3 w = eye_ - center_w_;
     const double d = w.norm();
     // The eye inside the sphere sees every side, and no silhouette.
@@ -196,10 +216,25 @@ SphereView::Sides SphereView::sides(const Vec3 (&dir)[3]) const {
     // The eye sees the sphere's normals n with n·ŵ > r / d; the face stands for the spherical
     // triangle of its corners' directions.
     const double c = radius_w_ / d;
-    const bool facing = max_dot_over_patch(dir, w / d) >= c - 1e-12;
-    if (!facing) return {false, false, 0.0};
-    const double least = -max_dot_over_patch(dir, -w / d);
-    return {true, least <= c + 1e-12, least};
+    // The corners settle most faces: one facing the eye makes the patch facing (`most` is
+    // then a lower bound, over c − 1e-12 as the exact one), and one at or past the outline
+    // puts the patch on the silhouette (`least` an upper bound, at most c: every use of a
+    // silhouette face's least only asks whether it is at most c).
+    const Vec3 u = w / d;
+    double lo = OpenMesh::dot(dir[0], u), hi = lo;
+    for (int k = 1; k < 3; ++k) {
+        const double x = OpenMesh::dot(dir[k], u);
+        lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    double most = hi;
+    if (!facing_known && !(hi >= c - 1e-12)) {
+        most = max_dot_over_patch(dir, u);
+        if (!(most >= c - 1e-12)) return {false, false, 0.0, most};
+    }
+    if (lo <= c) return {true, true, lo, most};
+    // Every corner is on u's side (lo > c > 0), so −u is not in the patch.
+    const double least = -max_dot_over_patch(dir, -u, true);
+    return {true, least <= c + 1e-12, least, most};
 }
 
 bool SphereView::facing(const Triangle& t) const {
@@ -214,13 +249,41 @@ bool SphereView::on_silhouette(const Triangle& t) const {
     return sides(dir).silhouette;
 }
 
+SphereView::CornerTerms SphereView::corner_terms(const Vec3& p) const {
+    // As patch_directions (dir), pixel_error (sine, depth) and deviation (dist) do it.
+    CornerTerms c;
+    const Vec3 x = view_terms(p, c.sine, c.depth);
+    const Vec3 n = x - center_w_;
+    const double nl = n.norm();
+    c.dir = nl > 0.0 ? n / nl : Vec3(1, 0, 0);
+    c.dist = (p - sphere_.center).norm();
+    return c;
+}
+
+Vec3 SphereView::view_terms(const Vec3& p, double& sine, double& depth) const {
+    const Vec3 x = to_world(p);
+    const Vec3 n = x - center_w_, to_eye = eye_ - x;
+    const double nl = n.norm(), el = to_eye.norm();
+    const double cosine = nl > 0.0 && el > 0.0 ? OpenMesh::dot(n, to_eye) / (nl * el) : 0.0;
+    sine = cosine > 0.0 ? std::sqrt(std::max(0.0, 1.0 - cosine * cosine)) : 1.0;
+    depth = OpenMesh::dot(x - eye_, forward_);
+    return x;
+}
+
 SphereView::Deviation SphereView::deviation(const Triangle& t) const {
+    const CornerTerms c[3] = {corner_terms(t[0]), corner_terms(t[1]), corner_terms(t[2])};
+    const CornerTerms* const corners[3] = {&c[0], &c[1], &c[2]};
+    return deviation(t, corners);
+}
+
+SphereView::Deviation SphereView::deviation(const Triangle& t,
+                                            const CornerTerms* const (&corners)[3]) const {
     // As metrics::triangle_deviation, keeping the deepest point for pixel_error.
     Deviation dev;
     dev.deepest = metrics::closest_point_on_triangle(sphere_.center, t);
     const Vec3& c = sphere_.center;
     const double r = sphere_.radius;
-    const double far = std::max({(t[0] - c).norm(), (t[1] - c).norm(), (t[2] - c).norm()});
+    const double far = std::max({corners[0]->dist, corners[1]->dist, corners[2]->dist});
     dev.h = std::max(std::abs((dev.deepest - c).norm() - r), std::abs(far - r)) * scale_;
     return dev;
 }
@@ -228,18 +291,20 @@ SphereView::Deviation SphereView::deviation(const Triangle& t) const {
 double SphereView::pixel_error(const Triangle& t) const { return pixel_error(t, deviation(t)); }
 
 double SphereView::pixel_error(const Triangle& t, const Deviation& dev) const {
+    const CornerTerms c[3] = {corner_terms(t[0]), corner_terms(t[1]), corner_terms(t[2])};
+    const CornerTerms* const corners[3] = {&c[0], &c[1], &c[2]};
+    return pixel_error(dev, corners);
+}
+
+double SphereView::pixel_error(const Deviation& dev, const CornerTerms* const (&corners)[3]) const {
     const double deviation = dev.h;
     if (!(deviation > 0.0)) return 0.0;
     // The largest sine and the nearest depth over the deepest point and the corners.
-    const Vec3& deepest = dev.deepest;
-    double sine = 0.0, depth = std::numeric_limits<double>::infinity();
-    for (const Vec3& p : {deepest, t[0], t[1], t[2]}) {
-        const Vec3 x = to_world(p);
-        const Vec3 n = x - center_w_, to_eye = eye_ - x;
-        const double nl = n.norm(), el = to_eye.norm();
-        const double cosine = nl > 0.0 && el > 0.0 ? OpenMesh::dot(n, to_eye) / (nl * el) : 0.0;
-        sine = std::max(sine, cosine > 0.0 ? std::sqrt(std::max(0.0, 1.0 - cosine * cosine)) : 1.0);
-        depth = std::min(depth, OpenMesh::dot(x - eye_, forward_));
+    double sine, depth;
+    view_terms(dev.deepest, sine, depth);
+    for (const CornerTerms* c : corners) {
+        sine = std::max(sine, c->sine);
+        depth = std::min(depth, c->depth);
     }
     return deviation * sine * focal_ / std::max(depth, near_);
 }
@@ -253,12 +318,11 @@ double SphereView::normal_spread_deg(const Triangle& t) const {
 
 namespace {
 
-// The steepest slope of cos^s α over α ≥ alpha_lo (s ≥ 1): s·cos^(s−1)α·sin α peaks at
-// α* = atan(1 / √(s − 1)) (π/2 for s = 1) and falls after it; 0 past π/2 (the lobe is 0 there).
-double lobe_slope(double alpha_lo, double s) {
+// The steepest slope of cos^s α over α ≥ alpha_lo (s ≥ 1): the slope peaks at `peak`
+// (lobe_peak(s)) and falls after it; 0 past π/2 (the lobe is 0 there).
+double lobe_slope(double alpha_lo, double s, double peak) {
     constexpr double half_pi = std::numbers::pi / 2;
     if (alpha_lo >= half_pi) return 0.0;
-    const double peak = s > 1.0 ? std::atan(1.0 / std::sqrt(s - 1.0)) : half_pi;
     const double a = std::max(alpha_lo, peak);
     return s * std::pow(std::cos(a), s - 1.0) * std::sin(a);
 }
@@ -311,14 +375,19 @@ std::optional<double> SphereView::shading_error(const Vec3 (&dir)[3], const Side
     // centre point that holds it and the face.
     Vec3 nc = dir[0] + dir[1] + dir[2];
     nc.normalize();
-    double rho = 0.0;
-    for (const Vec3& k : dir) rho = std::max(rho, angle_between(nc, k));
+    // The corner farthest from nc (the least dot product of unit vectors) gives the largest
+    // angle: one atan2 for it.
+    int far_corner = 0;
+    for (int k = 1; k < 3; ++k)
+        if (OpenMesh::dot(nc, dir[k]) < OpenMesh::dot(nc, dir[far_corner])) far_corner = k;
+    const double rho = angle_between(nc, dir[far_corner]);
     const Vec3 xc = center_w_ + r * nc;
     const double rho_x = r * rho + h;
     const Vec3 vc = local_viewer_ ? (eye_ - xc).normalized() : view_dir_;
     const double dv_patch = local_viewer_ ? rho_x / (d - r) : 0.0;
 
     const auto& k = lighting_.constants;
+    const double peak = lobe_peak_;
     glm::dvec3 err(0.0);
     for (const auto& l : lighting_.lights) {
         Vec3 lc;
@@ -358,13 +427,13 @@ std::optional<double> SphereView::shading_error(const Vec3 (&dir)[3], const Side
                 if (!(hmin > 0.0)) return std::nullopt;  // light straight behind the sphere
                 const double dh_patch = (dl_patch + dv_patch) / hmin, dh = dpsi / hmin;
                 const double alpha = angle_between(nc, hs);
-                specular = lobe_slope(alpha - rho - dphi - dh_patch - dh, k.shininess) *
+                specular = lobe_slope(alpha - rho - dphi - dh_patch - dh, k.shininess, peak) *
                            (dphi + dh);
             } else {
                 const Vec3 rc = 2.0 * OpenMesh::dot(nc, lc) * nc - lc;
                 const double alpha = angle_between(rc, vc);
                 specular = lobe_slope(alpha - 2.0 * (rho + dphi) - dl_patch - dpsi - dv_patch,
-                                      k.shininess) *
+                                      k.shininess, peak) *
                            (2.0 * dphi + dpsi);
             }
         }
@@ -406,11 +475,36 @@ bool SphereView::in_grazing_band(const Vec3 (&dir)[3], const Sides& side) const 
 }
 
 bool SphereView::needs_refinement(const Triangle& t, int level) const {
+    const CornerTerms c[3] = {corner_terms(t[0]), corner_terms(t[1]), corner_terms(t[2])};
+    const CornerTerms* const corners[3] = {&c[0], &c[1], &c[2]};
+    std::uint8_t hint = 0;
+    return needs_refinement_hinted(t, level, corners, hint);
+}
+
+bool SphereView::needs_refinement_hinted(const Triangle& t, int level,
+                                         const CornerTerms* const (&corners)[3],
+                                         std::uint8_t& hint) const {
+    if (hint & kWhollyHidden) return false;
     // The patch once, the cheap side test before the frustum's six planes.
-    Vec3 dir[3];
-    patch_directions(t, dir);
-    const Sides side = sides(dir);
-    if (!side.facing || !in_frustum(dir)) return false;
+    const Vec3 dir[3] = {corners[0]->dir, corners[1]->dir, corners[2]->dir};
+    // Every point of a wholly facing parent's patch faces the eye by a margin, so every point
+    // of this one does.
+    const Sides side = sides(dir, (hint & kWhollyFacing) != 0);
+    if (!(hint & kWhollyFacing)) {
+        // Margins of 1e-9 (against sides()' 1e-12) keep the children's answers those of their
+        // own tests, whatever the rounding of their corners.
+        const double d = (eye_ - center_w_).norm();
+        if (d > radius_w_) {
+            if (side.most < radius_w_ / d - 1e-9) hint |= kWhollyHidden;
+            else if (side.facing && side.least > radius_w_ / d + 1e-9) hint |= kWhollyFacing;
+        }
+    }
+    if (!side.facing) return false;
+    if (!(hint & kWhollyInsideFrustum)) {
+        bool wholly = false;
+        if (!in_frustum(dir, &wholly)) return false;
+        if (wholly) hint |= kWhollyInsideFrustum;
+    }
     // In the grazing band, at least the uniform level (its triangles exactly, where that
     // level meets the target too).
     if (level >= 0 && grazing_ && level < grazing_->level && in_grazing_band(dir, side))
@@ -418,14 +512,29 @@ bool SphereView::needs_refinement(const Triangle& t, int level) const {
     const double limit = target_.interior_pixel_error && !side.silhouette
                              ? *target_.interior_pixel_error
                              : target_.max_pixel_error;
-    const Deviation dev = deviation(t);
-    if (pixel_error(t, dev) > limit) {
+    const Deviation dev = deviation(t, corners);
+    if (pixel_error(dev, corners) > limit) {
         // Off the silhouette, a face the image shows within the shading target is done too.
         if (!target_.interior_shading_error || side.silhouette) return true;
         const auto e = shading_error(dir, side, dev.h);
         if (!e || *e > *target_.interior_shading_error) return true;
     }
     return target_.max_normal_angle_deg && normal_spread_deg(t) > *target_.max_normal_angle_deg;
+}
+
+bool ViewSelector::operator()(const subdiv::CandidateFace& f, std::uint8_t& hint) const {
+    const SphereView::CornerTerms* corners[3];
+    for (int k = 0; k < 3; ++k) {
+        const auto v = static_cast<std::size_t>(f.vertices[k]);
+        if (v >= cache_.size()) {
+            constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+            cache_.resize(std::max(v + 1, 2 * cache_.size()), {Vec3(nan, nan, nan), {}});
+        }
+        Cached& c = cache_[v];
+        if (!(c.point == f.corners[k])) c = {f.corners[k], view_.corner_terms(f.corners[k])};
+        corners[k] = &c.terms;
+    }
+    return view_.needs_refinement_hinted(f.corners, f.level, corners, hint);
 }
 
 double SphereView::screen_diameter() const {
@@ -511,8 +620,9 @@ AdaptiveSphere adaptive_sphere(const scene::Scene& scene, const AdaptiveSphereOp
     out.mesh = shapes::make_solid(plan.base);
     for (auto v : out.mesh.vertices())
         out.mesh.set_point(v, opts.sphere.center + out.mesh.point(v) * opts.sphere.radius);
+    const ViewSelector select(view, out.mesh.n_vertices());
     out.stats = subdiv::adaptive_midpoint(
-        out.mesh, view, project,
+        out.mesh, select, project,
         {.max_level = opts.max_level, .max_faces = opts.max_faces, .name = "adaptive_sphere"});
     out.error = view_error(metrics::triangles_of(out.mesh), view);
     return out;
@@ -532,8 +642,9 @@ AdaptiveSphereBuffers adaptive_sphere_buffers(const scene::Scene& scene,
         arrays.points.push_back(opts.sphere.center + p * opts.sphere.radius);
     arrays.triangles = base.triangles;
     AdaptiveSphereBuffers out;
+    const ViewSelector select(view, arrays.points.size());
     out.stats = subdiv::adaptive_1to4<core::TriMesh>(
-        arrays, subdiv::EdgeMidpoint{}, view, project,
+        arrays, subdiv::EdgeMidpoint{}, select, project,
         {.max_level = opts.max_level, .max_faces = opts.max_faces, .name = "adaptive_sphere"});
     auto& b = out.buffers;
     b.positions.resize(3 * arrays.points.size());
