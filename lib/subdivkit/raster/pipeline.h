@@ -52,6 +52,10 @@ struct DrawContext {
     /// SIMD (shade.cpp), instead of every fragment as it passes the depth test. Needs the
     /// specialised lighting program (LightingOptions::skip_inactive_terms); the image is the same.
     bool deferred = false;
+    /// Gouraud: light the vertices in SIMD (shade_vertices) rather than by
+    /// LightingProgram::shade, the powers within a few ulp; with the specialised lighting
+    /// program only (LightingOptions::skip_inactive_terms), like `deferred`.
+    bool simd_vertex_lighting = false;
 };
 
 inline dvec3 safe_normalize(const dvec3& v) {
@@ -378,6 +382,14 @@ void force_simd(std::optional<Simd> level);
 /// are vector_pow's (shade_lanes.inc) instead of std::pow's.
 void shade_phong(const LightingProgram& program, const DrawContext& ctx, std::size_t count,
                  const std::uint32_t* sample, const PhongInputs& in, glm::vec3* out);
+
+/// Gouraud's vertex lighting in SIMD (simd_level()): out[j] = program.shade(p_world[j], ±n_world[j]
+/// (− where `negate`: the back side), viewer(ctx, p_world[j])) for j = vertex[0..count), the
+/// normals taken as given (unit); bit for bit the scalar evaluation except the powers, as
+/// shade_phong.
+void shade_vertices(const LightingProgram& program, const DrawContext& ctx, std::size_t count,
+                    const std::uint32_t* vertex, const dvec3* p_world, const dvec3* n_world,
+                    bool negate, dvec3* out);
 
 /// out[i] = x[i]^y for x[i] > 0 by the kernels' vector_pow (for tests).
 void simd_pow(const double* x, double y, std::size_t count, double* out);

@@ -127,6 +127,23 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
         });
         for (const auto n : need) stats.lit_vertices += n != 0;
         core::parallel_for(nv, vertex_grain, threads, [&](std::size_t begin, std::size_t end) {
+            if (ctx.simd_vertex_lighting) {
+                // Each side's vertices of the range listed, then lit a SIMD group at a time
+                // (every lane's result independent of its group: the same for any chunking).
+                std::uint32_t list[2][vertex_grain];
+                std::size_t count[2] = {0, 0};
+                for (std::size_t i = begin; i < end; ++i) {
+                    list[0][count[0]] = static_cast<std::uint32_t>(i);
+                    count[0] += need[i] & 1;
+                    list[1][count[1]] = static_cast<std::uint32_t>(i);
+                    count[1] += need[i] >> 1;
+                }
+                shade_vertices(front, ctx, count[0], list[0], p_world.data(), n_world.data(), false,
+                               out.color_front.data());
+                shade_vertices(back, ctx, count[1], list[1], p_world.data(), n_world.data(), true,
+                               out.color_back.data());
+                return;
+            }
             for (std::size_t i = begin; i < end; ++i) {
                 if (!need[i]) continue;
                 const dvec3 v = viewer(ctx, p_world[i]);
@@ -173,6 +190,7 @@ void prepare_draw(PreparedDraw& d, const core::MeshBuffers& mesh, const scene::S
     ctx.eye = scene.camera.eye;
     ctx.v_infinite = -glm::normalize(scene.camera.target - scene.camera.eye);
     ctx.deferred = ctx.mode == Mode::phong && opts.skip_inactive_terms;
+    ctx.simd_vertex_lighting = ctx.mode == Mode::gouraud && opts.skip_inactive_terms;
     const LightingOptions lighting_opts{.skip_inactive_terms = opts.skip_inactive_terms};
     d.front = prepare_lighting(scene, scene.material, lighting_opts);
     d.back = scene.two_sided ? prepare_lighting(scene, scene::back_material(scene), lighting_opts)

@@ -170,4 +170,13 @@ void simd_pow(const double* x, double y, std::size_t count, double* out) {
     else sse2::pow_batch(x, y, count, out);
 }
 
+void shade_vertices(const LightingProgram& program, const DrawContext& ctx, std::size_t count,
+                    const std::uint32_t* vertex, const dvec3* p_world, const dvec3* n_world,
+                    bool negate, dvec3* out) {
+    if (count == 0) return;
+    if (simd_level() == Simd::avx2)
+        avx2::shade_vertices(program, ctx, count, vertex, p_world, n_world, negate, out);
+    else sse2::shade_vertices(program, ctx, count, vertex, p_world, n_world, negate, out);
+}
+
 }  // namespace subdivkit::raster::detail

@@ -160,3 +160,37 @@ void pow_batch(const double* x, double y, std::size_t count, double* out) {
         for (int l = 0; l < lanes && i + l < count; ++l) out[i + l] = r[l];
     }
 }
+
+void shade_vertices(const LightingProgram& program, const DrawContext& ctx, std::size_t count,
+                    const std::uint32_t* vertex, const dvec3* p_world, const dvec3* n_world,
+                    bool negate, dvec3* out) {
+    const V3 eye = splat(ctx.eye);
+    const V3 v_infinite = splat(ctx.v_infinite);
+    const V3 base = splat(program.base);
+    std::uint32_t lane_index[lanes];
+    for (int l = 0; l < lanes; ++l) lane_index[l] = static_cast<std::uint32_t>(l);
+    for (std::size_t i = 0; i < count; i += lanes) {
+        // The vertices' coordinates into lane order (the last group padded with its last vertex).
+        alignas(32) double in[6][lanes];
+        for (int l = 0; l < lanes; ++l) {
+            const std::uint32_t at = vertex[i + l < count ? i + l : count - 1];
+            for (int k = 0; k < 3; ++k) {
+                in[k][l] = p_world[at][k];
+                in[3 + k][l] = n_world[at][k];
+            }
+        }
+        const V3 p{gather(in[0], lane_index), gather(in[1], lane_index), gather(in[2], lane_index)};
+        const V3 n_given{gather(in[3], lane_index), gather(in[4], lane_index),
+                         gather(in[5], lane_index)};
+        const V3 n = negate ? -n_given : n_given;
+        const V3 v = ctx.local_viewer ? safe_normalize(eye - p) : v_infinite;
+        V3 c = base;
+        for (const auto& light : program.lights) c = c + light_terms(light, program.constants, p, n, v);
+        alignas(32) double r[3][lanes];
+        store(r[0], c.x);
+        store(r[1], c.y);
+        store(r[2], c.z);
+        for (int l = 0; l < lanes && i + l < count; ++l)
+            out[vertex[i + l]] = glm::clamp(dvec3(r[0][l], r[1][l], r[2][l]), 0.0, 1.0);
+    }
+}
