@@ -99,14 +99,30 @@ inline ScreenVertex project(const dvec4& p_clip, int width, int height) {
             round_to_integer(p_screen.y * static_cast<double>(subpixel)), p_screen.z, inv_w};
 }
 
+/// A vertex's snapped screen position (project()'s x and y), 32 bits inside the guard band.
+struct SnappedXY {
+    std::int32_t x = 0, y = 0;
+};
+
+/// Twice the signed area of snapped corners (fixed point squared): in y-down screen space a
+/// front face (counter-clockwise in NDC) has area < 0.
+template <class C>
+inline std::int64_t snapped_area(const std::array<C, 3>& x, const std::array<C, 3>& y) {
+    return (std::int64_t{x[1]} - x[0]) * (std::int64_t{y[2]} - y[0]) -
+           (std::int64_t{y[1]} - y[0]) * (std::int64_t{x[2]} - x[0]);
+}
+
 /// The vertex stage's output, one entry per mesh vertex (colours: Gouraud only), with each
-/// vertex's outcodes, computed once rather than once per triangle. (Projecting and snapping each
-/// vertex once too was measured slower on the 4M-triangle sphere: more memory written than
-/// arithmetic saved.)
+/// vertex's outcodes and, inside the guard band, its snapped screen position, computed once
+/// rather than once per triangle: a face whose corners all have one is classified by the sign
+/// of its snapped area (classify_face), 24 bytes read instead of 96. (Keeping the whole
+/// ScreenVertex, depth and 1/w too, was measured slower: more memory written than arithmetic
+/// saved; set-up projects the corners of the few faces that cover a sample again.)
 struct Vertices {
     std::vector<dvec3> p_world, n_world;
     std::vector<dvec4> p_clip;
     std::vector<std::uint8_t> outcode_view, outcode_guard;  // outcode(p_clip, 1 or the guard)
+    std::vector<SnappedXY> screen_xy;                       // where outcode_guard is 0
     std::vector<dvec3> color_front, color_back;
     bool colors_given = false;  // RenderOptions::vertex_colors: both arrays hold them
     /// Gouraud, lit from the light model: each face's facing and trivial rejection as the
@@ -146,13 +162,26 @@ inline double facing_determinant(const dvec4& c0, const dvec4& c1, const dvec4& 
 /// What facing and the view volume decide for a face before it is projected.
 enum FaceClass : std::uint8_t { face_rejected = 0, face_culled = 1, face_front = 2, face_back = 3 };
 
-/// Facing (the sign of det[x y w]), culling and trivial rejection against the view volume of
-/// the face with corners `idx`.
+/// Facing, culling and trivial rejection against the view volume of the face with corners
+/// `idx`. Facing: inside the guard band the sign of the snapped area, which set-up's snap
+/// requires anyway (a face whose area and det[x y w] disagree is a sliver that covers no
+/// sample: set-up rejects it, after testing the det of the few faces that cover one); else the
+/// sign of det[x y w].
 inline FaceClass classify_face(const Vertices& v, const std::uint32_t* idx, bool draw_front,
                                bool draw_back) {
-    const double det = facing_determinant(v.p_clip[idx[0]], v.p_clip[idx[1]], v.p_clip[idx[2]]);
-    if (det == 0.0) return face_rejected;
-    const bool is_back = det < 0.0;
+    const auto& guard = v.outcode_guard;
+    bool is_back;
+    if ((guard[idx[0]] | guard[idx[1]] | guard[idx[2]]) == 0) {
+        const SnappedXY a = v.screen_xy[idx[0]], b = v.screen_xy[idx[1]], c = v.screen_xy[idx[2]];
+        const std::int64_t area = snapped_area(std::array{a.x, b.x, c.x},
+                                               std::array{a.y, b.y, c.y});
+        if (area == 0) return face_rejected;
+        is_back = area > 0;
+    } else {
+        const double det = facing_determinant(v.p_clip[idx[0]], v.p_clip[idx[1]], v.p_clip[idx[2]]);
+        if (det == 0.0) return face_rejected;
+        is_back = det < 0.0;
+    }
     if (is_back ? !draw_back : !draw_front) return face_culled;
     const auto& view = v.outcode_view;
     if (view[idx[0]] & view[idx[1]] & view[idx[2]]) return face_rejected;

@@ -15,6 +15,8 @@
 #include <thread>
 #include <vector>
 
+#include <immintrin.h>
+
 namespace subdivkit::raster {
 
 namespace {
@@ -49,6 +51,43 @@ void check_buffers(const core::MeshBuffers& mesh) {
                                            mesh.indices[i], " of ", nv);
 }
 
+/// project()'s x and y of `count` clip-space points, two at a time in SSE2 with project()'s
+/// operations in its order (the same bits), for the points inside the guard band (elsewhere
+/// anything: |x| or |y| of 2^31 and more, a w of 0, do not trap and are not read).
+void snap_positions(const dvec4* p_clip, std::size_t count, int width, int height, SnappedXY* out) {
+    const __m128d one = _mm_set1_pd(1.0), half = _mm_set1_pd(0.5);
+    const __m128d w_scale = _mm_set1_pd(static_cast<double>(width));
+    const __m128d h_scale = _mm_set1_pd(static_cast<double>(height));
+    const __m128d fixed = _mm_set1_pd(static_cast<double>(subpixel));
+    const __m128d minus_half = _mm_set1_pd(-0.5);
+    // round_to_integer of v (|v| < 2^31): truncated, plus one where the rest is at least ½,
+    // minus one where it is at most −½ (a true comparison is −1 in each 32-bit half).
+    auto round = [&](__m128d v) {
+        const __m128i i = _mm_cvttpd_epi32(v);
+        const __m128d rest = _mm_sub_pd(v, _mm_cvtepi32_pd(i));
+        const __m128i up = _mm_castpd_si128(_mm_cmpge_pd(rest, half));
+        const __m128i down = _mm_castpd_si128(_mm_cmple_pd(rest, minus_half));
+        const __m128i up32 = _mm_shuffle_epi32(up, _MM_SHUFFLE(3, 3, 2, 0));
+        const __m128i down32 = _mm_shuffle_epi32(down, _MM_SHUFFLE(3, 3, 2, 0));
+        return _mm_add_epi32(_mm_sub_epi32(i, up32), down32);  // lanes 0 and 1
+    };
+    for (std::size_t i = 0; i < count; i += 2) {
+        const double* a = &p_clip[i].x;
+        const double* b = i + 1 < count ? &p_clip[i + 1].x : a;  // an odd count: a twice
+        const __m128d x = _mm_set_pd(b[0], a[0]), y = _mm_set_pd(b[1], a[1]);
+        const __m128d inv_w = _mm_div_pd(one, _mm_set_pd(b[3], a[3]));
+        const __m128d sx = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(_mm_mul_pd(x, inv_w), half), half),
+                                      w_scale);
+        const __m128d sy = _mm_mul_pd(_mm_sub_pd(half, _mm_mul_pd(_mm_mul_pd(y, inv_w), half)),
+                                      h_scale);
+        alignas(16) std::int32_t ox[4], oy[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(ox), round(_mm_mul_pd(sx, fixed)));
+        _mm_store_si128(reinterpret_cast<__m128i*>(oy), round(_mm_mul_pd(sy, fixed)));
+        out[i] = {ox[0], oy[0]};
+        if (i + 1 < count) out[i + 1] = {ox[1], oy[1]};
+    }
+}
+
 /// Object → world → clip for every vertex, normals by the normal matrix; under Gouraud the
 /// vertices of the triangles that will be drawn are lit here (stats.lit_vertices).
 Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
@@ -73,6 +112,7 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
     p_clip.resize(nv);
     out.outcode_view.resize(nv);
     out.outcode_guard.resize(nv);
+    out.screen_xy.resize(nv);
     const double guard = grid.guard();
     const bool vertex_colors = ctx.mode == Mode::gouraud && has_normals;
     const bool need_front_colors = vertex_colors && (draw_front || !scene.two_sided);
@@ -93,6 +133,8 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
                 n_world[i] = safe_normalize(normal_matrix * n_object);
             }
         }
+        snap_positions(p_clip.data() + begin, end - begin, grid.width, grid.height,
+                       out.screen_xy.data() + begin);
     });
     const std::size_t nt = mesh.triangle_count();
     if (!given.empty()) {  // baked colours: no light model

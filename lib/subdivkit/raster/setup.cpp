@@ -34,17 +34,17 @@ struct Snapped {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
-/// Orders snapped corners `c` so that the area is positive and finds the samples of their box;
-/// false for slivers and triangles that cover no sample.
-bool snap(const std::array<ScreenVertex, 3>& c, bool is_back, const TileGrid& grid, Snapped& t) {
+/// Orders snapped corners (x, y) so that the area is positive and finds the samples of their
+/// box (depth and 1/w: set_depths); false for slivers and triangles that cover no sample.
+template <class C>
+bool snap_corners(const std::array<C, 3>& x, const std::array<C, 3>& y, bool is_back,
+                  const TileGrid& grid, Snapped& t) {
     const int width = grid.width, height = grid.height;
     for (int k = 0; k < 3; ++k) {
-        t.x[k] = c[k].x;
-        t.y[k] = c[k].y;
-        t.z[k] = c[k].z;
-        t.inv_w[k] = c[k].inv_w;
+        t.x[k] = x[k];
+        t.y[k] = y[k];
     }
-    t.area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
+    t.area = snapped_area(t.x, t.y);
     // In y-down screen space a front face (counter-clockwise in NDC) has area < 0. A sliver
     // whose snapped corners flipped its orientation covers no sample its neighbours do not.
     if (t.area == 0 || (t.area < 0) == is_back) return false;
@@ -52,8 +52,6 @@ bool snap(const std::array<ScreenVertex, 3>& c, bool is_back, const TileGrid& gr
     if (t.swapped) {  // order the corners so that the edge functions are positive inside
         std::swap(t.x[1], t.x[2]);
         std::swap(t.y[1], t.y[2]);
-        std::swap(t.z[1], t.z[2]);
-        std::swap(t.inv_w[1], t.inv_w[2]);
         t.area = -t.area;
     }
     const std::int64_t min_x = std::min({t.x[0], t.x[1], t.x[2]}),
@@ -76,6 +74,24 @@ bool snap(const std::array<ScreenVertex, 3>& c, bool is_back, const TileGrid& gr
             if (e.value + e.bias < 0) return false;
         }
     }
+    return true;
+}
+
+/// The depth and 1/w of projected corners `c` into `t`, in its corner order.
+void set_depths(const std::array<ScreenVertex, 3>& c, Snapped& t) {
+    for (int k = 0; k < 3; ++k) {
+        const int from = t.swapped && k > 0 ? 3 - k : k;
+        t.z[k] = c[from].z;
+        t.inv_w[k] = c[from].inv_w;
+    }
+}
+
+/// snap_corners and set_depths of projected corners `c`.
+bool snap(const std::array<ScreenVertex, 3>& c, bool is_back, const TileGrid& grid, Snapped& t) {
+    if (!snap_corners(std::array{c[0].x, c[1].x, c[2].x}, std::array{c[0].y, c[1].y, c[2].y},
+                      is_back, grid, t))
+        return false;
+    set_depths(c, t);
     return true;
 }
 
@@ -199,16 +215,29 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         if (scene.wireframe) out.drawn_faces.push_back(static_cast<std::uint32_t>(f));
         if (!scene.fill) continue;
 
-        // Unclipped (nearly all): projected and snapped first, so that a triangle covering no
-        // sample (most of a dense mesh's) costs no attributes and no flat or corner lighting.
+        // Unclipped (nearly all): snapped first from the vertex stage's positions, so that a
+        // triangle covering no sample (most of a dense mesh's) costs no projection, no
+        // attributes and no flat or corner lighting. Its facing came from the snapped area;
+        // it is drawn only where det[x y w] agrees (as before: snap rejects the faces whose
+        // area disagrees with the det).
         const auto& in_guard = vertices.outcode_guard;
         const unsigned needs_clip = in_guard[idx[0]] | in_guard[idx[1]] | in_guard[idx[2]];
         Snapped snapped;
         const int w = grid.width, h = grid.height;
-        if (!needs_clip && !snap({project(c0, w, h), project(c1, w, h), project(c2, w, h)}, is_back,
-                                 grid, snapped)) {
-            ++stats.rejected;
-            continue;
+        if (!needs_clip) {
+            const auto& xy = vertices.screen_xy;
+            const SnappedXY a = xy[idx[0]], b = xy[idx[1]], d = xy[idx[2]];
+            bool drawn = snap_corners(std::array{a.x, b.x, d.x}, std::array{a.y, b.y, d.y}, is_back,
+                                      grid, snapped);
+            if (drawn) {
+                const double det = facing_determinant(c0, c1, c2);
+                drawn = det != 0.0 && (det < 0.0) == is_back;
+            }
+            if (!drawn) {
+                ++stats.rejected;
+                continue;
+            }
+            set_depths({project(c0, w, h), project(c1, w, h), project(c2, w, h)}, snapped);
         }
         const bool use_back = is_back && scene.two_sided;
         const LightingProgram* program = use_back ? &back : &front;
