@@ -125,7 +125,8 @@ TEST(RasterSimd, Avx2KernelEqualsSse2BitForBit) {
     const auto sphere = simd_sphere(3);
     scene::Scene s = every_term_scene();
     int variants = 0;
-    for (const auto shading : {scene::Shading::phong, scene::Shading::blinn_phong})
+    for (const auto shading :
+         {scene::Shading::phong, scene::Shading::blinn_phong, scene::Shading::gouraud})
         for (int bits = 0; bits < 8; ++bits) {
             s.shading = shading;
             s.specular_gate = (bits & 1) != 0;
@@ -151,7 +152,7 @@ TEST(RasterSimd, Avx2KernelEqualsSse2BitForBit) {
                 EXPECT_NE(framebuffer_colours(sphere, control), sse2) << "the control";
             }
         }
-    EXPECT_EQ(variants, 16);
+    EXPECT_EQ(variants, 24);
 }
 
 TEST(RasterSimd, DeferredPhongIsWithinAFloatUlpOfTheScalarShading) {
@@ -201,6 +202,96 @@ TEST(RasterSimd, DeferredPhongIsWithinAFloatUlpOfTheScalarShading) {
             }
         }
     EXPECT_EQ(variants, 32);
+}
+
+TEST(RasterSimd, GouraudVertexLightingIsWithinAFloatUlpOfTheScalarShading) {
+    // Gouraud lights its vertices in SIMD (shade_vertices) with the specialised program; with
+    // every term evaluated (skip_inactive_terms false) by the scalar generic light function.
+    // The colours differ only in the powers, a few ulp of a double, so the interpolated float
+    // framebuffers must agree within one float ulp below 1 (2^-24) in every variant of the light
+    // model, front and back sides; a shininess 1e-4 larger must not (the control).
+    const auto sphere = simd_sphere(3);
+    scene::Scene s = every_term_scene();
+    s.image.width = s.image.height = 48;
+    s.shading = scene::Shading::gouraud;
+    auto colours = [&](const scene::Scene& scene, bool skip) {
+        raster::Framebuffer fb(scene.image.width, scene.image.height);
+        fb.clear(scene.image.background);
+        raster::draw(sphere, scene, fb,
+                     {.threads = 2, .tile_size = 16, .skip_inactive_terms = skip});
+        std::vector<glm::vec3> out;
+        for (int y = 0; y < fb.height(); ++y)
+            for (int x = 0; x < fb.width(); ++x) out.push_back(fb.color(x, y));
+        return out;
+    };
+    auto max_difference = [](const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+        float worst = 0.0f;
+        for (std::size_t i = 0; i < a.size(); ++i)
+            for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(a[i][k] - b[i][k]));
+        return worst;
+    };
+    int variants = 0;
+    for (const detail::Simd level : levels()) {
+        const SimdChoice choice(level);
+        for (int bits = 0; bits < 32; ++bits) {
+            s.specular_gate = (bits & 1) != 0;
+            s.local_viewer = (bits & 2) == 0;
+            s.attenuate_ambient = (bits & 4) == 0;
+            s.interpolation = (bits & 8) ? scene::Interpolation::linear
+                                         : scene::Interpolation::perspective;
+            s.specular = (bits & 16) ? scene::SpecularModel::halfway
+                                     : scene::SpecularModel::reflect;
+            const auto simd = colours(s, true);
+            EXPECT_LE(max_difference(simd, colours(s, false)), 0x1p-24)
+                << "variant " << bits << ", level " << static_cast<int>(level);
+            ++variants;
+            if (bits == 0) {
+                scene::Scene control = s;
+                control.material.shininess *= 1.0 + 1e-4;
+                EXPECT_GT(max_difference(colours(control, true), simd), 0x1p-24) << "the control";
+            }
+        }
+    }
+    EXPECT_EQ(variants, 32 * static_cast<int>(levels().size()));
+}
+
+TEST(RasterSimd, VertexSnapIsProjectBitForBit) {
+    // snap_positions (SSE2, two points at a time) against project()'s x and y: random points
+    // inside the guard band of a 4K grid, corners landing exactly on a half sample (the rounding
+    // boundary, both signs), odd and even counts. The control: the same points through a
+    // rounding half-to-even, which differs at the half samples.
+    const int width = 3840, height = 2160;
+    const double guard = detail::TileGrid(width, height, 64).guard();
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> ndc(-guard, guard), w_of(0.01, 50.0);
+    std::vector<glm::dvec4> points;
+    for (int i = 0; i < 4000; ++i) {
+        const double w = w_of(rng);
+        points.push_back({ndc(rng) * w, ndc(rng) * w, 0.3 * w, w});
+    }
+    // x_screen·256 = k + ½ exactly: ndc x = ((k + ½) / 256 / width) · 2 − 1 with w = 1, and
+    // as far outside the view on both sides.
+    for (int k = -3'000'000; k < 3'000'000; k += 7001) {
+        const double x = ((k + 0.5) / 256.0 / width) * 2.0 - 1.0;
+        const double y = 1.0 - ((k + 0.5) / 256.0 / height) * 2.0;
+        points.push_back({x, y, 0.0, 1.0});
+    }
+    int halves = 0;
+    for (const std::size_t count : {points.size(), points.size() - 1}) {
+        std::vector<detail::SnappedXY> got(count);
+        detail::snap_positions(points.data(), count, width, height, got.data());
+        int mismatches = 0, even_mismatches = 0;
+        for (std::size_t i = 0; i < count; ++i) {
+            const detail::ScreenVertex want = detail::project(points[i], width, height);
+            mismatches += got[i].x != want.x || got[i].y != want.y;
+            const double sx = (points[i].x / points[i].w * 0.5 + 0.5) * width * 256.0;
+            even_mismatches += got[i].x != static_cast<std::int64_t>(std::nearbyint(sx));
+            halves += sx == std::floor(sx) + 0.5;
+        }
+        EXPECT_EQ(mismatches, 0) << count;
+        EXPECT_GT(even_mismatches, 100) << "the control, " << count;
+    }
+    EXPECT_GT(halves, 500) << "not vacuous: the rounding boundary hit";
 }
 
 TEST(RasterSimd, KernelShadesOddCountsAndScatteredSamplesAsTheScalarProgram) {

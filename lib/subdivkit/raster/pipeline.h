@@ -347,6 +347,11 @@ struct SetupResult {
     std::vector<std::uint32_t> drawn_faces() const;  // all chunks', in mesh order
 };
 
+/// project()'s x and y of `count` clip-space points into `out`, two at a time in SSE2 with
+/// project()'s operations in its order (the same bits), for the points inside the guard band
+/// (elsewhere anything: |x| or |y| of 2^31 and more, a w of 0, do not trap and are not read).
+void snap_positions(const dvec4* p_clip, std::size_t count, int width, int height, SnappedXY* out);
+
 /// Culls, clips and projects every face, snaps the corners and bins the screen triangles, the
 /// faces in chunks across `threads` (stats: triangles, culled, rejected, clipped, rasterized).
 SetupResult setup_triangles(const core::MeshBuffers& mesh, const Vertices& vertices,

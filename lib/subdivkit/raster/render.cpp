@@ -15,8 +15,6 @@
 #include <thread>
 #include <vector>
 
-#include <immintrin.h>
-
 namespace subdivkit::raster {
 
 namespace {
@@ -49,43 +47,6 @@ void check_buffers(const core::MeshBuffers& mesh) {
         if (mesh.indices[i] >= nv)
             core::fail<core::InvalidInput>("raster::draw: triangle ", i / 3, " refers to vertex ",
                                            mesh.indices[i], " of ", nv);
-}
-
-/// project()'s x and y of `count` clip-space points, two at a time in SSE2 with project()'s
-/// operations in its order (the same bits), for the points inside the guard band (elsewhere
-/// anything: |x| or |y| of 2^31 and more, a w of 0, do not trap and are not read).
-void snap_positions(const dvec4* p_clip, std::size_t count, int width, int height, SnappedXY* out) {
-    const __m128d one = _mm_set1_pd(1.0), half = _mm_set1_pd(0.5);
-    const __m128d w_scale = _mm_set1_pd(static_cast<double>(width));
-    const __m128d h_scale = _mm_set1_pd(static_cast<double>(height));
-    const __m128d fixed = _mm_set1_pd(static_cast<double>(subpixel));
-    const __m128d minus_half = _mm_set1_pd(-0.5);
-    // round_to_integer of v (|v| < 2^31): truncated, plus one where the rest is at least ½,
-    // minus one where it is at most −½ (a true comparison is −1 in each 32-bit half).
-    auto round = [&](__m128d v) {
-        const __m128i i = _mm_cvttpd_epi32(v);
-        const __m128d rest = _mm_sub_pd(v, _mm_cvtepi32_pd(i));
-        const __m128i up = _mm_castpd_si128(_mm_cmpge_pd(rest, half));
-        const __m128i down = _mm_castpd_si128(_mm_cmple_pd(rest, minus_half));
-        const __m128i up32 = _mm_shuffle_epi32(up, _MM_SHUFFLE(3, 3, 2, 0));
-        const __m128i down32 = _mm_shuffle_epi32(down, _MM_SHUFFLE(3, 3, 2, 0));
-        return _mm_add_epi32(_mm_sub_epi32(i, up32), down32);  // lanes 0 and 1
-    };
-    for (std::size_t i = 0; i < count; i += 2) {
-        const double* a = &p_clip[i].x;
-        const double* b = i + 1 < count ? &p_clip[i + 1].x : a;  // an odd count: a twice
-        const __m128d x = _mm_set_pd(b[0], a[0]), y = _mm_set_pd(b[1], a[1]);
-        const __m128d inv_w = _mm_div_pd(one, _mm_set_pd(b[3], a[3]));
-        const __m128d sx = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(_mm_mul_pd(x, inv_w), half), half),
-                                      w_scale);
-        const __m128d sy = _mm_mul_pd(_mm_sub_pd(half, _mm_mul_pd(_mm_mul_pd(y, inv_w), half)),
-                                      h_scale);
-        alignas(16) std::int32_t ox[4], oy[4];
-        _mm_store_si128(reinterpret_cast<__m128i*>(ox), round(_mm_mul_pd(sx, fixed)));
-        _mm_store_si128(reinterpret_cast<__m128i*>(oy), round(_mm_mul_pd(sy, fixed)));
-        out[i] = {ox[0], oy[0]};
-        if (i + 1 < count) out[i + 1] = {ox[1], oy[1]};
-    }
 }
 
 /// Object → world → clip for every vertex, normals by the normal matrix; under Gouraud the
@@ -146,11 +107,13 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
         out.color_back = out.color_front;
     } else if (vertex_colors) {
         // Gouraud: light only the vertices of triangles that will be drawn, on the side they
-        // are drawn with (bit 0: front colour, bit 1: back colour); culled back faces and
+        // are drawn with (need[0]: front colour, need[1]: back colour); culled back faces and
         // triangles outside the view cost no lighting.
-        // The faces across threads: the bits are or-ed atomically, so the result is the same.
-        // Each face's class is kept for set-up.
-        std::vector<std::uint8_t> need(nv, 0);
+        // The faces across threads: each flag is only ever set to 1, by a relaxed atomic store
+        // (a plain store, no locked read-modify-write: those cost ~10 ms on the 4M-triangle
+        // sphere), so the result is the same. Each face's class is kept for set-up.
+        std::vector<std::uint8_t> need_side[2] = {std::vector<std::uint8_t>(nv, 0),
+                                                  std::vector<std::uint8_t>(nv, 0)};
         out.face_class.resize(nt);
         core::parallel_for(nt, triangle_grain, threads, [&](std::size_t begin, std::size_t end) {
             for (std::size_t f = begin; f < end; ++f) {
@@ -158,15 +121,14 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
                 const FaceClass c = classify_face(out, idx, draw_front, draw_back);
                 out.face_class[f] = c;
                 if (c == face_rejected || c == face_culled) continue;
-                const bool is_back = c == face_back;
-                const std::uint8_t side = is_back && scene.two_sided ? 2 : 1;
-                for (int k = 0; k < 3; ++k) {
-                    std::atomic_ref<std::uint8_t> bits(need[idx[k]]);
-                    if ((bits.load(std::memory_order_relaxed) & side) == 0)  // most are set already
-                        bits.fetch_or(side, std::memory_order_relaxed);
-                }
+                auto& side = need_side[c == face_back && scene.two_sided ? 1 : 0];
+                for (int k = 0; k < 3; ++k)
+                    std::atomic_ref<std::uint8_t>(side[idx[k]]).store(1, std::memory_order_relaxed);
             }
         });
+        std::vector<std::uint8_t> need(nv);  // bit 0: front, bit 1: back
+        for (std::size_t i = 0; i < nv; ++i)
+            need[i] = static_cast<std::uint8_t>(need_side[0][i] | (need_side[1][i] << 1));
         for (const auto n : need) stats.lit_vertices += n != 0;
         core::parallel_for(nv, vertex_grain, threads, [&](std::size_t begin, std::size_t end) {
             if (ctx.simd_vertex_lighting) {

@@ -12,6 +12,8 @@
 #include <atomic>
 #include <cmath>
 
+#include <immintrin.h>
+
 namespace subdivkit::raster::detail {
 
 namespace {
@@ -292,6 +294,40 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
 }
 
 }  // namespace
+
+void snap_positions(const dvec4* p_clip, std::size_t count, int width, int height, SnappedXY* out) {
+    const __m128d one = _mm_set1_pd(1.0), half = _mm_set1_pd(0.5);
+    const __m128d w_scale = _mm_set1_pd(static_cast<double>(width));
+    const __m128d h_scale = _mm_set1_pd(static_cast<double>(height));
+    const __m128d fixed = _mm_set1_pd(static_cast<double>(subpixel));
+    const __m128d minus_half = _mm_set1_pd(-0.5);
+    // round_to_integer of v (|v| < 2^31): truncated, plus one where the rest is at least ½,
+    // minus one where it is at most −½ (a true comparison is −1 in each 32-bit half).
+    auto round = [&](__m128d v) {
+        const __m128i i = _mm_cvttpd_epi32(v);
+        const __m128d rest = _mm_sub_pd(v, _mm_cvtepi32_pd(i));
+        const __m128i up = _mm_castpd_si128(_mm_cmpge_pd(rest, half));
+        const __m128i down = _mm_castpd_si128(_mm_cmple_pd(rest, minus_half));
+        const __m128i up32 = _mm_shuffle_epi32(up, _MM_SHUFFLE(3, 3, 2, 0));
+        const __m128i down32 = _mm_shuffle_epi32(down, _MM_SHUFFLE(3, 3, 2, 0));
+        return _mm_add_epi32(_mm_sub_epi32(i, up32), down32);  // lanes 0 and 1
+    };
+    for (std::size_t i = 0; i < count; i += 2) {
+        const double* a = &p_clip[i].x;
+        const double* b = i + 1 < count ? &p_clip[i + 1].x : a;  // an odd count: a twice
+        const __m128d x = _mm_set_pd(b[0], a[0]), y = _mm_set_pd(b[1], a[1]);
+        const __m128d inv_w = _mm_div_pd(one, _mm_set_pd(b[3], a[3]));
+        const __m128d sx = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(_mm_mul_pd(x, inv_w), half), half),
+                                      w_scale);
+        const __m128d sy = _mm_mul_pd(_mm_sub_pd(half, _mm_mul_pd(_mm_mul_pd(y, inv_w), half)),
+                                      h_scale);
+        alignas(16) std::int32_t ox[4], oy[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(ox), round(_mm_mul_pd(sx, fixed)));
+        _mm_store_si128(reinterpret_cast<__m128i*>(oy), round(_mm_mul_pd(sy, fixed)));
+        out[i] = {ox[0], oy[0]};
+        if (i + 1 < count) out[i + 1] = {ox[1], oy[1]};
+    }
+}
 
 void force_point_box(std::optional<int> samples) {
     point_box_samples.store(samples.value_or(max_point_box), std::memory_order_relaxed);
