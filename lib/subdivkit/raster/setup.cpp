@@ -243,15 +243,23 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         }
         const bool use_back = is_back && scene.two_sided;
         const LightingProgram* program = use_back ? &back : &front;
-        std::array<ClipVertex, 3> corner;
+        std::array<ClipVertex, 3> corner{};
         dvec3 face_normal(0.0);
         if (!has_normals || ctx.mode == Mode::flat)
             face_normal = safe_normalize(glm::cross(p_world[idx[1]] - p_world[idx[0]],
                                                     p_world[idx[2]] - p_world[idx[0]]));
+        // An unclipped face reads only what its mode emits (flat and Gouraud: no corner normals,
+        // Gouraud with its colours: no world points either, two gathers of 72 bytes fewer);
+        // clipping interpolates everything.
+        const bool gouraud_given = ctx.mode == Mode::gouraud &&
+                                   (has_normals || vertices.colors_given);
+        const bool need_world = needs_clip || (ctx.mode != Mode::flat && !gouraud_given);
+        const bool need_normal = needs_clip || ctx.mode == Mode::phong;
         for (int k = 0; k < 3; ++k) {
             corner[k].p_clip = p_clip[idx[k]];
-            corner[k].p_world = p_world[idx[k]];
-            corner[k].n_world = has_normals ? vertices.n_world[idx[k]] : face_normal;
+            if (need_world) corner[k].p_world = p_world[idx[k]];
+            if (need_normal)
+                corner[k].n_world = has_normals ? vertices.n_world[idx[k]] : face_normal;
             if (ctx.mode == Mode::gouraud) {
                 if (has_normals || vertices.colors_given) {
                     corner[k].color = use_back ? vertices.color_back[idx[k]]
