@@ -79,6 +79,12 @@ bool snap_corners(const std::array<C, 3>& x, const std::array<C, 3>& y, bool is_
     return true;
 }
 
+/// project()'s depth and 1/w of a corner (x and y not computed: the vertex stage snapped them).
+ScreenVertex depth_only(const dvec4& p_clip) {
+    const double inv_w = 1.0 / p_clip.w;
+    return {0, 0, p_clip.z * inv_w * 0.5 + 0.5, inv_w};
+}
+
 /// The depth and 1/w of projected corners `c` into `t`, in its corner order.
 void set_depths(const std::array<ScreenVertex, 3>& c, Snapped& t) {
     for (int k = 0; k < 3; ++k) {
@@ -239,7 +245,7 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
                 ++stats.rejected;
                 continue;
             }
-            set_depths({project(c0, w, h), project(c1, w, h), project(c2, w, h)}, snapped);
+            set_depths({depth_only(c0), depth_only(c1), depth_only(c2)}, snapped);
         }
         const bool use_back = is_back && scene.two_sided;
         const LightingProgram* program = use_back ? &back : &front;
