@@ -110,14 +110,24 @@ scene::Scene every_term_scene() {
     return s;
 }
 
-std::vector<glm::vec3> framebuffer_colours(const core::MeshBuffers& mesh, const scene::Scene& s) {
+std::vector<glm::vec3> framebuffer_colours(const core::MeshBuffers& mesh, const scene::Scene& s,
+                                           bool skip_inactive_terms = true) {
     raster::Framebuffer fb(s.image.width, s.image.height);
     fb.clear(s.image.background);
-    raster::draw(mesh, s, fb, {.threads = 2, .tile_size = 16});
+    raster::draw(mesh, s, fb,
+                 {.threads = 2, .tile_size = 16, .skip_inactive_terms = skip_inactive_terms});
     std::vector<glm::vec3> out;
     for (int y = 0; y < fb.height(); ++y)
         for (int x = 0; x < fb.width(); ++x) out.push_back(fb.color(x, y));
     return out;
+}
+
+/// The largest difference of any channel of two framebuffers' colours.
+float max_difference(const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
+    float worst = 0.0f;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(a[i][k] - b[i][k]));
+    return worst;
 }
 
 TEST(RasterSimd, Avx2KernelEqualsSse2BitForBit) {
@@ -166,20 +176,7 @@ TEST(RasterSimd, DeferredPhongIsWithinAFloatUlpOfTheScalarShading) {
     scene::Scene s = every_term_scene();
     s.image.width = s.image.height = 48;
     auto colours = [&](const scene::Scene& scene, bool skip) {
-        raster::Framebuffer fb(scene.image.width, scene.image.height);
-        fb.clear(scene.image.background);
-        raster::draw(sphere, scene, fb,
-                     {.threads = 2, .tile_size = 16, .skip_inactive_terms = skip});
-        std::vector<glm::vec3> out;
-        for (int y = 0; y < fb.height(); ++y)
-            for (int x = 0; x < fb.width(); ++x) out.push_back(fb.color(x, y));
-        return out;
-    };
-    auto max_difference = [](const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
-        float worst = 0.0f;
-        for (std::size_t i = 0; i < a.size(); ++i)
-            for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(a[i][k] - b[i][k]));
-        return worst;
+        return framebuffer_colours(sphere, scene, skip);
     };
     int variants = 0;
     for (const auto shading : {scene::Shading::phong, scene::Shading::blinn_phong})
@@ -215,20 +212,7 @@ TEST(RasterSimd, GouraudVertexLightingIsWithinAFloatUlpOfTheScalarShading) {
     s.image.width = s.image.height = 48;
     s.shading = scene::Shading::gouraud;
     auto colours = [&](const scene::Scene& scene, bool skip) {
-        raster::Framebuffer fb(scene.image.width, scene.image.height);
-        fb.clear(scene.image.background);
-        raster::draw(sphere, scene, fb,
-                     {.threads = 2, .tile_size = 16, .skip_inactive_terms = skip});
-        std::vector<glm::vec3> out;
-        for (int y = 0; y < fb.height(); ++y)
-            for (int x = 0; x < fb.width(); ++x) out.push_back(fb.color(x, y));
-        return out;
-    };
-    auto max_difference = [](const std::vector<glm::vec3>& a, const std::vector<glm::vec3>& b) {
-        float worst = 0.0f;
-        for (std::size_t i = 0; i < a.size(); ++i)
-            for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(a[i][k] - b[i][k]));
-        return worst;
+        return framebuffer_colours(sphere, scene, skip);
     };
     int variants = 0;
     for (const detail::Simd level : levels()) {
