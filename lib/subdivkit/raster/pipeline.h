@@ -123,6 +123,9 @@ struct Vertices {
     std::vector<dvec4> p_clip;
     std::vector<std::uint8_t> outcode_view, outcode_guard;  // outcode(p_clip, 1 or the guard)
     std::vector<SnappedXY> screen_xy;                       // where outcode_guard is 0
+    /// classify_face may take the facing from the snapped area: not under the wireframe
+    /// overlay, which draws the edges of every face that facing keeps, slivers included.
+    bool facing_by_area = true;
     std::vector<dvec3> color_front, color_back;
     bool colors_given = false;  // RenderOptions::vertex_colors: both arrays hold them
     /// Gouraud, lit from the light model: each face's facing and trivial rejection as the
@@ -165,13 +168,13 @@ enum FaceClass : std::uint8_t { face_rejected = 0, face_culled = 1, face_front =
 /// Facing, culling and trivial rejection against the view volume of the face with corners
 /// `idx`. Facing: inside the guard band the sign of the snapped area, which set-up's snap
 /// requires anyway (a face whose area and det[x y w] disagree is a sliver that covers no
-/// sample: set-up rejects it, after testing the det of the few faces that cover one); else the
-/// sign of det[x y w].
+/// sample: set-up rejects it, after testing the det of the few faces that cover one); else, and
+/// under the wireframe overlay (Vertices::facing_by_area), the sign of det[x y w].
 inline FaceClass classify_face(const Vertices& v, const std::uint32_t* idx, bool draw_front,
                                bool draw_back) {
     const auto& guard = v.outcode_guard;
     bool is_back;
-    if ((guard[idx[0]] | guard[idx[1]] | guard[idx[2]]) == 0) {
+    if (v.facing_by_area && (guard[idx[0]] | guard[idx[1]] | guard[idx[2]]) == 0) {
         const SnappedXY a = v.screen_xy[idx[0]], b = v.screen_xy[idx[1]], c = v.screen_xy[idx[2]];
         const std::int64_t area = snapped_area(std::array{a.x, b.x, c.x},
                                                std::array{a.y, b.y, c.y});

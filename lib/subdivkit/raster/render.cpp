@@ -74,6 +74,7 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
     out.outcode_view.resize(nv);
     out.outcode_guard.resize(nv);
     out.screen_xy.resize(nv);
+    out.facing_by_area = !scene.wireframe;
     const double guard = grid.guard();
     const bool vertex_colors = ctx.mode == Mode::gouraud && has_normals;
     const bool need_front_colors = vertex_colors && (draw_front || !scene.two_sided);
