@@ -73,6 +73,8 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
     p_clip.resize(nv);
     out.outcode_view.resize(nv);
     out.outcode_guard.resize(nv);
+    out.screen_xy.resize(nv);
+    out.facing_by_area = !scene.wireframe;
     const double guard = grid.guard();
     const bool vertex_colors = ctx.mode == Mode::gouraud && has_normals;
     const bool need_front_colors = vertex_colors && (draw_front || !scene.two_sided);
@@ -93,6 +95,8 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
                 n_world[i] = safe_normalize(normal_matrix * n_object);
             }
         }
+        snap_positions(p_clip.data() + begin, end - begin, grid.width, grid.height,
+                       out.screen_xy.data() + begin);
     });
     const std::size_t nt = mesh.triangle_count();
     if (!given.empty()) {  // baked colours: no light model
@@ -104,11 +108,13 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
         out.color_back = out.color_front;
     } else if (vertex_colors) {
         // Gouraud: light only the vertices of triangles that will be drawn, on the side they
-        // are drawn with (bit 0: front colour, bit 1: back colour); culled back faces and
+        // are drawn with (need[0]: front colour, need[1]: back colour); culled back faces and
         // triangles outside the view cost no lighting.
-        // The faces across threads: the bits are or-ed atomically, so the result is the same.
-        // Each face's class is kept for set-up.
-        std::vector<std::uint8_t> need(nv, 0);
+        // The faces across threads: each flag is only ever set to 1, by a relaxed atomic store
+        // (a plain store, no locked read-modify-write: those cost ~10 ms on the 4M-triangle
+        // sphere), so the result is the same. Each face's class is kept for set-up.
+        std::vector<std::uint8_t> need_side[2] = {std::vector<std::uint8_t>(nv, 0),
+                                                  std::vector<std::uint8_t>(nv, 0)};
         out.face_class.resize(nt);
         core::parallel_for(nt, triangle_grain, threads, [&](std::size_t begin, std::size_t end) {
             for (std::size_t f = begin; f < end; ++f) {
@@ -116,17 +122,33 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
                 const FaceClass c = classify_face(out, idx, draw_front, draw_back);
                 out.face_class[f] = c;
                 if (c == face_rejected || c == face_culled) continue;
-                const bool is_back = c == face_back;
-                const std::uint8_t side = is_back && scene.two_sided ? 2 : 1;
-                for (int k = 0; k < 3; ++k) {
-                    std::atomic_ref<std::uint8_t> bits(need[idx[k]]);
-                    if ((bits.load(std::memory_order_relaxed) & side) == 0)  // most are set already
-                        bits.fetch_or(side, std::memory_order_relaxed);
-                }
+                auto& side = need_side[c == face_back && scene.two_sided ? 1 : 0];
+                for (int k = 0; k < 3; ++k)
+                    std::atomic_ref<std::uint8_t>(side[idx[k]]).store(1, std::memory_order_relaxed);
             }
         });
+        std::vector<std::uint8_t> need(nv);  // bit 0: front, bit 1: back
+        for (std::size_t i = 0; i < nv; ++i)
+            need[i] = static_cast<std::uint8_t>(need_side[0][i] | (need_side[1][i] << 1));
         for (const auto n : need) stats.lit_vertices += n != 0;
         core::parallel_for(nv, vertex_grain, threads, [&](std::size_t begin, std::size_t end) {
+            if (ctx.simd_vertex_lighting) {
+                // Each side's vertices of the range listed, then lit a SIMD group at a time
+                // (every lane's result independent of its group: the same for any chunking).
+                std::uint32_t list[2][vertex_grain];
+                std::size_t count[2] = {0, 0};
+                for (std::size_t i = begin; i < end; ++i) {
+                    list[0][count[0]] = static_cast<std::uint32_t>(i);
+                    count[0] += need[i] & 1;
+                    list[1][count[1]] = static_cast<std::uint32_t>(i);
+                    count[1] += need[i] >> 1;
+                }
+                shade_vertices(front, ctx, count[0], list[0], p_world.data(), n_world.data(), false,
+                               out.color_front.data());
+                shade_vertices(back, ctx, count[1], list[1], p_world.data(), n_world.data(), true,
+                               out.color_back.data());
+                return;
+            }
             for (std::size_t i = begin; i < end; ++i) {
                 if (!need[i]) continue;
                 const dvec3 v = viewer(ctx, p_world[i]);
@@ -173,6 +195,7 @@ void prepare_draw(PreparedDraw& d, const core::MeshBuffers& mesh, const scene::S
     ctx.eye = scene.camera.eye;
     ctx.v_infinite = -glm::normalize(scene.camera.target - scene.camera.eye);
     ctx.deferred = ctx.mode == Mode::phong && opts.skip_inactive_terms;
+    ctx.simd_vertex_lighting = ctx.mode == Mode::gouraud && opts.skip_inactive_terms;
     const LightingOptions lighting_opts{.skip_inactive_terms = opts.skip_inactive_terms};
     d.front = prepare_lighting(scene, scene.material, lighting_opts);
     d.back = scene.two_sided ? prepare_lighting(scene, scene::back_material(scene), lighting_opts)

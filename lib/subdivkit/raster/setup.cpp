@@ -12,6 +12,8 @@
 #include <atomic>
 #include <cmath>
 
+#include <immintrin.h>
+
 namespace subdivkit::raster::detail {
 
 namespace {
@@ -34,17 +36,17 @@ struct Snapped {
     int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
-/// Orders snapped corners `c` so that the area is positive and finds the samples of their box;
-/// false for slivers and triangles that cover no sample.
-bool snap(const std::array<ScreenVertex, 3>& c, bool is_back, const TileGrid& grid, Snapped& t) {
+/// Orders snapped corners (x, y) so that the area is positive and finds the samples of their
+/// box (depth and 1/w: set_depths); false for slivers and triangles that cover no sample.
+template <class C>
+bool snap_corners(const std::array<C, 3>& x, const std::array<C, 3>& y, bool is_back,
+                  const TileGrid& grid, Snapped& t) {
     const int width = grid.width, height = grid.height;
     for (int k = 0; k < 3; ++k) {
-        t.x[k] = c[k].x;
-        t.y[k] = c[k].y;
-        t.z[k] = c[k].z;
-        t.inv_w[k] = c[k].inv_w;
+        t.x[k] = x[k];
+        t.y[k] = y[k];
     }
-    t.area = (t.x[1] - t.x[0]) * (t.y[2] - t.y[0]) - (t.y[1] - t.y[0]) * (t.x[2] - t.x[0]);
+    t.area = snapped_area(t.x, t.y);
     // In y-down screen space a front face (counter-clockwise in NDC) has area < 0. A sliver
     // whose snapped corners flipped its orientation covers no sample its neighbours do not.
     if (t.area == 0 || (t.area < 0) == is_back) return false;
@@ -52,8 +54,6 @@ bool snap(const std::array<ScreenVertex, 3>& c, bool is_back, const TileGrid& gr
     if (t.swapped) {  // order the corners so that the edge functions are positive inside
         std::swap(t.x[1], t.x[2]);
         std::swap(t.y[1], t.y[2]);
-        std::swap(t.z[1], t.z[2]);
-        std::swap(t.inv_w[1], t.inv_w[2]);
         t.area = -t.area;
     }
     const std::int64_t min_x = std::min({t.x[0], t.x[1], t.x[2]}),
@@ -76,6 +76,30 @@ bool snap(const std::array<ScreenVertex, 3>& c, bool is_back, const TileGrid& gr
             if (e.value + e.bias < 0) return false;
         }
     }
+    return true;
+}
+
+/// project()'s depth and 1/w of a corner (x and y not computed: the vertex stage snapped them).
+ScreenVertex depth_only(const dvec4& p_clip) {
+    const double inv_w = 1.0 / p_clip.w;
+    return {0, 0, p_clip.z * inv_w * 0.5 + 0.5, inv_w};
+}
+
+/// The depth and 1/w of projected corners `c` into `t`, in its corner order.
+void set_depths(const std::array<ScreenVertex, 3>& c, Snapped& t) {
+    for (int k = 0; k < 3; ++k) {
+        const int from = t.swapped && k > 0 ? 3 - k : k;
+        t.z[k] = c[from].z;
+        t.inv_w[k] = c[from].inv_w;
+    }
+}
+
+/// snap_corners and set_depths of projected corners `c`.
+bool snap(const std::array<ScreenVertex, 3>& c, bool is_back, const TileGrid& grid, Snapped& t) {
+    if (!snap_corners(std::array{c[0].x, c[1].x, c[2].x}, std::array{c[0].y, c[1].y, c[2].y},
+                      is_back, grid, t))
+        return false;
+    set_depths(c, t);
     return true;
 }
 
@@ -199,28 +223,49 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         if (scene.wireframe) out.drawn_faces.push_back(static_cast<std::uint32_t>(f));
         if (!scene.fill) continue;
 
-        // Unclipped (nearly all): projected and snapped first, so that a triangle covering no
-        // sample (most of a dense mesh's) costs no attributes and no flat or corner lighting.
+        // Unclipped (nearly all): snapped first from the vertex stage's positions, so that a
+        // triangle covering no sample (most of a dense mesh's) costs no projection, no
+        // attributes and no flat or corner lighting. Its facing came from the snapped area;
+        // it is drawn only where det[x y w] agrees (as before: snap rejects the faces whose
+        // area disagrees with the det).
         const auto& in_guard = vertices.outcode_guard;
         const unsigned needs_clip = in_guard[idx[0]] | in_guard[idx[1]] | in_guard[idx[2]];
         Snapped snapped;
         const int w = grid.width, h = grid.height;
-        if (!needs_clip && !snap({project(c0, w, h), project(c1, w, h), project(c2, w, h)}, is_back,
-                                 grid, snapped)) {
-            ++stats.rejected;
-            continue;
+        if (!needs_clip) {
+            const auto& xy = vertices.screen_xy;
+            const SnappedXY a = xy[idx[0]], b = xy[idx[1]], d = xy[idx[2]];
+            bool drawn = snap_corners(std::array{a.x, b.x, d.x}, std::array{a.y, b.y, d.y}, is_back,
+                                      grid, snapped);
+            if (drawn) {
+                const double det = facing_determinant(c0, c1, c2);
+                drawn = det != 0.0 && (det < 0.0) == is_back;
+            }
+            if (!drawn) {
+                ++stats.rejected;
+                continue;
+            }
+            set_depths({depth_only(c0), depth_only(c1), depth_only(c2)}, snapped);
         }
         const bool use_back = is_back && scene.two_sided;
         const LightingProgram* program = use_back ? &back : &front;
-        std::array<ClipVertex, 3> corner;
+        std::array<ClipVertex, 3> corner{};
         dvec3 face_normal(0.0);
         if (!has_normals || ctx.mode == Mode::flat)
             face_normal = safe_normalize(glm::cross(p_world[idx[1]] - p_world[idx[0]],
                                                     p_world[idx[2]] - p_world[idx[0]]));
+        // An unclipped face reads only what its mode emits (flat and Gouraud: no corner normals,
+        // Gouraud with its colours: no world points either, two gathers of 72 bytes fewer);
+        // clipping interpolates everything.
+        const bool gouraud_given = ctx.mode == Mode::gouraud &&
+                                   (has_normals || vertices.colors_given);
+        const bool need_world = needs_clip || (ctx.mode != Mode::flat && !gouraud_given);
+        const bool need_normal = needs_clip || ctx.mode == Mode::phong;
         for (int k = 0; k < 3; ++k) {
             corner[k].p_clip = p_clip[idx[k]];
-            corner[k].p_world = p_world[idx[k]];
-            corner[k].n_world = has_normals ? vertices.n_world[idx[k]] : face_normal;
+            if (need_world) corner[k].p_world = p_world[idx[k]];
+            if (need_normal)
+                corner[k].n_world = has_normals ? vertices.n_world[idx[k]] : face_normal;
             if (ctx.mode == Mode::gouraud) {
                 if (has_normals || vertices.colors_given) {
                     corner[k].color = use_back ? vertices.color_back[idx[k]]
@@ -263,6 +308,40 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
 }
 
 }  // namespace
+
+void snap_positions(const dvec4* p_clip, std::size_t count, int width, int height, SnappedXY* out) {
+    const __m128d one = _mm_set1_pd(1.0), half = _mm_set1_pd(0.5);
+    const __m128d w_scale = _mm_set1_pd(static_cast<double>(width));
+    const __m128d h_scale = _mm_set1_pd(static_cast<double>(height));
+    const __m128d fixed = _mm_set1_pd(static_cast<double>(subpixel));
+    const __m128d minus_half = _mm_set1_pd(-0.5);
+    // round_to_integer of v (|v| < 2^31): truncated, plus one where the rest is at least ½,
+    // minus one where it is at most −½ (a true comparison is −1 in each 32-bit half).
+    auto round = [&](__m128d v) {
+        const __m128i i = _mm_cvttpd_epi32(v);
+        const __m128d rest = _mm_sub_pd(v, _mm_cvtepi32_pd(i));
+        const __m128i up = _mm_castpd_si128(_mm_cmpge_pd(rest, half));
+        const __m128i down = _mm_castpd_si128(_mm_cmple_pd(rest, minus_half));
+        const __m128i up32 = _mm_shuffle_epi32(up, _MM_SHUFFLE(3, 3, 2, 0));
+        const __m128i down32 = _mm_shuffle_epi32(down, _MM_SHUFFLE(3, 3, 2, 0));
+        return _mm_add_epi32(_mm_sub_epi32(i, up32), down32);  // lanes 0 and 1
+    };
+    for (std::size_t i = 0; i < count; i += 2) {
+        const double* a = &p_clip[i].x;
+        const double* b = i + 1 < count ? &p_clip[i + 1].x : a;  // an odd count: a twice
+        const __m128d x = _mm_set_pd(b[0], a[0]), y = _mm_set_pd(b[1], a[1]);
+        const __m128d inv_w = _mm_div_pd(one, _mm_set_pd(b[3], a[3]));
+        const __m128d sx = _mm_mul_pd(_mm_add_pd(_mm_mul_pd(_mm_mul_pd(x, inv_w), half), half),
+                                      w_scale);
+        const __m128d sy = _mm_mul_pd(_mm_sub_pd(half, _mm_mul_pd(_mm_mul_pd(y, inv_w), half)),
+                                      h_scale);
+        alignas(16) std::int32_t ox[4], oy[4];
+        _mm_store_si128(reinterpret_cast<__m128i*>(ox), round(_mm_mul_pd(sx, fixed)));
+        _mm_store_si128(reinterpret_cast<__m128i*>(oy), round(_mm_mul_pd(sy, fixed)));
+        out[i] = {ox[0], oy[0]};
+        if (i + 1 < count) out[i + 1] = {ox[1], oy[1]};
+    }
+}
 
 void force_point_box(std::optional<int> samples) {
     point_box_samples.store(samples.value_or(max_point_box), std::memory_order_relaxed);
