@@ -8,7 +8,11 @@
 #include "subdivkit/raster/pipeline.h"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cstring>
+
+#include <immintrin.h>
 
 #include "subdivkit/core/parallel.h"
 
@@ -60,27 +64,52 @@ struct Target {
     }
 };
 
+/// A triangle's box clipped to a tile, [x0, x1] × [y0, y1] (empty: x0 > x1 or y0 > y1), and its
+/// three edge functions at the box's first sample with their steps per sample and top-left
+/// biases. Edge k runs from corner k+1 to corner k+2; its function is the weight of corner k.
+struct EdgeWalk {
+    int x0, x1, y0, y1;
+    std::array<std::int64_t, 3> step_x{}, step_y{}, row{}, bias{};
+    EdgeWalk(const ScreenTriangle& t, const Tile& tile)
+        : x0(std::max(t.x0, tile.x0)), x1(std::min(t.x1, tile.x1 - 1)), y0(std::max(t.y0, tile.y0)),
+          y1(std::min(t.y1, tile.y1 - 1)) {
+        if (empty()) return;
+        const std::int64_t sx = std::int64_t{x0} * subpixel + half_subpixel;
+        const std::int64_t sy = std::int64_t{y0} * subpixel + half_subpixel;
+        for (int k = 0; k < 3; ++k) {
+            const EdgeFunction e(t.x, t.y, k, sx, sy);
+            step_x[k] = e.step_x;
+            step_y[k] = e.step_y;
+            row[k] = e.value;
+            bias[k] = e.bias;
+        }
+    }
+    bool empty() const { return x0 > x1 || y0 > y1; }
+    /// Whether every edge value over the box widened by `pad` samples to the right is below
+    /// 2^52 in magnitude, so that doubles hold it exactly and add its steps exactly (a
+    /// function linear in x and y is largest at a corner of the box).
+    bool exact_in_doubles(int pad) const {
+        const std::int64_t w = x1 + pad - x0, h = y1 - y0;
+        for (int k = 0; k < 3; ++k)
+            for (const std::int64_t i : {std::int64_t{0}, w})
+                for (const std::int64_t j : {std::int64_t{0}, h}) {
+                    const std::int64_t v = row[k] + i * step_x[k] + j * step_y[k];
+                    if (v >= (std::int64_t{1} << 52) || v <= -(std::int64_t{1} << 52)) return false;
+                }
+        return true;
+    }
+};
+
 /// Fills one triangle's samples inside one tile. The three edge functions are exact integers;
 /// a sample on an edge belongs to the triangle only when that edge is a top or a left edge.
 template <Mode M, bool Perspective, bool LocalViewer, bool Deferred = false>
 std::uint64_t fill_triangle(const SetupChunk& chunk, std::uint32_t index, const Tile& tile,
                             const DrawContext& ctx, const Target& fb) {
     const ScreenTriangle& t = chunk.screen[index];
-    const int x0 = std::max(t.x0, tile.x0), x1 = std::min(t.x1, tile.x1 - 1);
-    const int y0 = std::max(t.y0, tile.y0), y1 = std::min(t.y1, tile.y1 - 1);
-    if (x0 > x1 || y0 > y1) return 0;
-
-    // Edge k runs from corner k+1 to corner k+2; its function is the weight of corner k.
-    std::array<std::int64_t, 3> step_x, step_y, row, bias;
-    const std::int64_t sx = std::int64_t{x0} * subpixel + half_subpixel;
-    const std::int64_t sy = std::int64_t{y0} * subpixel + half_subpixel;
-    for (int k = 0; k < 3; ++k) {
-        const EdgeFunction e(t.x, t.y, k, sx, sy);
-        step_x[k] = e.step_x;
-        step_y[k] = e.step_y;
-        row[k] = e.value;
-        bias[k] = e.bias;
-    }
+    EdgeWalk walk(t, tile);
+    if (walk.empty()) return 0;
+    const auto& [x0, x1, y0, y1, step_x, step_y, row_start, bias] = walk;
+    std::array<std::int64_t, 3> row = row_start;
     const double inv_area = 1.0 / static_cast<double>(t.area);
     std::uint64_t fragments = 0;
     for (int y = y0; y <= y1; ++y) {
@@ -147,7 +176,88 @@ std::uint64_t put_point(const SetupChunk& chunk, std::uint32_t index, const Targ
 using FillFunction = std::uint64_t (*)(const SetupChunk&, std::uint32_t, const Tile&,
                                        const DrawContext&, const Target&);
 
+// ---- the lane walk (fill_lanes.inc) in SSE2 and AVX2 ----------------------------------------
+
+namespace fill_sse2 {
+
+/// Two doubles, one a lane.
+struct D {
+    __m128d v;
+};
+constexpr int lanes = 2;
+inline D splat(double a) { return {_mm_set1_pd(a)}; }
+inline D operator+(D a, D b) { return {_mm_add_pd(a.v, b.v)}; }
+inline D operator*(D a, D b) { return {_mm_mul_pd(a.v, b.v)}; }
+inline D operator/(D a, D b) { return {_mm_div_pd(a.v, b.v)}; }
+/// Lane l: l · step.
+inline D ramp(double step) { return {_mm_set_pd(step, 0.0)}; }
+/// Bit l: lane l of a ≥ lane l of b.
+inline int ge_mask(D a, D b) { return _mm_movemask_pd(_mm_cmpge_pd(a.v, b.v)); }
+inline void store(double* out, D a) { _mm_store_pd(out, a.v); }
+inline void storeu(double* out, D a) { _mm_storeu_pd(out, a.v); }
+/// The lanes rounded to float, into out[0..lanes).
+inline void to_floats(D a, float* out) {
+    const long long bits = _mm_cvtsi128_si64(_mm_castps_si128(_mm_cvtpd_ps(a.v)));
+    std::memcpy(out, &bits, sizeof bits);
+}
+/// Bit l: a[l] < b[l].
+inline int less(const float* a, const float* b) {
+    auto load = [](const float* p) {
+        return _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)));
+    };
+    return _mm_movemask_ps(_mm_cmplt_ps(load(a), load(b))) & 3;
+}
+
+#include "fill_lanes.inc"
+
+}  // namespace fill_sse2
+
+// Everything from here to the pop compiled for AVX2 (without FMA, so no contraction changes a
+// bit), called only where the CPU has it (simd_level).
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#endif
+
+namespace fill_avx2 {
+
+/// Four doubles, one a lane.
+struct D {
+    __m256d v;
+};
+constexpr int lanes = 4;
+inline D splat(double a) { return {_mm256_set1_pd(a)}; }
+inline D operator+(D a, D b) { return {_mm256_add_pd(a.v, b.v)}; }
+inline D operator*(D a, D b) { return {_mm256_mul_pd(a.v, b.v)}; }
+inline D operator/(D a, D b) { return {_mm256_div_pd(a.v, b.v)}; }
+inline D ramp(double step) { return {_mm256_set_pd(3.0 * step, 2.0 * step, step, 0.0)}; }
+inline int ge_mask(D a, D b) { return _mm256_movemask_pd(_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)); }
+inline void store(double* out, D a) { _mm256_store_pd(out, a.v); }
+inline void storeu(double* out, D a) { _mm256_storeu_pd(out, a.v); }
+inline void to_floats(D a, float* out) { _mm_storeu_ps(out, _mm256_cvtpd_ps(a.v)); }
+inline int less(const float* a, const float* b) {
+    return _mm_movemask_ps(_mm_cmplt_ps(_mm_loadu_ps(a), _mm_loadu_ps(b)));
+}
+
+#include "fill_lanes.inc"
+
+}  // namespace fill_avx2
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+
+std::atomic<bool> scalar_fill{false};  // force_scalar_fill
+
 FillFunction choose_fill(const DrawContext& c) {
+    if (!scalar_fill.load(std::memory_order_relaxed))
+        if (const FillFunction f = simd_level() == Simd::avx2 ? fill_avx2::choose(c)
+                                                              : fill_sse2::choose(c))
+            return f;
     switch (c.mode) {
         case Mode::flat: return &fill_triangle<Mode::flat, false, false>;
         case Mode::gouraud:
@@ -208,6 +318,8 @@ void shade_pending(Pending& pending, const Tile& tile, const Target& target,
 }
 
 }  // namespace
+
+void force_scalar_fill(bool scalar) { scalar_fill.store(scalar, std::memory_order_relaxed); }
 
 std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid, int threads,
                          const FillOutput& out, core::ProgressStage* progress) {

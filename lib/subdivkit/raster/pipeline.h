@@ -341,6 +341,11 @@ struct FillPass {
     const DrawContext* ctx;
 };
 
+/// For tests and measurements: fill every triangle with the scalar walk (true) or, where the
+/// mode has one, the lane walk of simd_level() (false, the default), in every thread; the
+/// image is the same.
+void force_scalar_fill(bool scalar);
+
 /// Fills every tile with the passes in order (each pass's triangles in mesh order; deferred
 /// Phong shaded at the end of each pass), tiles across `threads`; returns the fragments.
 /// Advances `progress` (when set) by one per tile filled.
