@@ -1,7 +1,8 @@
 // Phong and Blinn-Phong of a batch of samples, N lanes at a time: the body of shade.cpp's kernel,
 // included once for each lane width (namespace sse2: two doubles, namespace avx2: eight in two
-// registers), after the lane type D of that width and its operations (splat, + − · /, sqrt, max0, min, select,
-// the comparisons, movemask, gather, store and the three bit-level helpers of vector_pow).
+// registers), after the lane type D of that width and its operations (splat, + − · /, sqrt,
+// max0, min, select, the comparisons, movemask, gather, store and the three bit-level helpers
+// of vector_pow).
 // Every lane runs the same IEEE operations in the same order whatever the width (no FMA), so
 // the two widths give the same bits.
 
