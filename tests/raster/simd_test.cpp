@@ -1,6 +1,7 @@
 // The rasterizer's SIMD kernels against their scalar references: the power of the Phong kernels
-// (vector_pow) against std::pow, the AVX2 kernel against the SSE2 one (bit for bit), and the
-// 8-bit conversion of the resolve against to_8bit.
+// (vector_pow) against std::pow, the AVX2 kernel against the SSE2 one (bit for bit), the fill's
+// lane walk against its scalar walk (bit for bit, the top-left rule included), and the 8-bit
+// conversion of the resolve against to_8bit.
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/lighting/lighting.h"
@@ -14,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cfloat>
 #include <cmath>
 #include <limits>
@@ -152,6 +154,224 @@ TEST(RasterSimd, Avx2KernelEqualsSse2BitForBit) {
             }
         }
     EXPECT_EQ(variants, 16);
+}
+
+/// Restores the fill's default walk (lanes where the mode has them) when a test ends.
+struct ScalarFill {
+    explicit ScalarFill(bool scalar) { detail::force_scalar_fill(scalar); }
+    ~ScalarFill() { detail::force_scalar_fill(false); }
+};
+
+/// The bits of every sample's colour and depth after drawing `mesh` as `s` says.
+std::vector<std::uint32_t> sample_bits(const core::MeshBuffers& mesh, const scene::Scene& s,
+                                       int threads, int tile_size) {
+    raster::Framebuffer fb(s.image.width, s.image.height);
+    fb.clear(s.image.background);
+    raster::draw(mesh, s, fb, {.threads = threads, .tile_size = tile_size});
+    std::vector<std::uint32_t> out;
+    for (int y = 0; y < fb.height(); ++y)
+        for (int x = 0; x < fb.width(); ++x) {
+            const glm::vec3 c = fb.color(x, y);
+            for (const float v : {c.x, c.y, c.z, fb.depth(x, y)})
+                out.push_back(std::bit_cast<std::uint32_t>(v));
+        }
+    return out;
+}
+
+TEST(RasterSimd, LaneFillEqualsTheScalarWalkBitForBit) {
+    // The fill's lane walk (2 samples a step in SSE2, 4 in AVX2) against the scalar walk:
+    // coverage (the top-left rule), depth and the interpolated attributes must be the same
+    // bits, so every sample's colour and depth are. Large triangles (a level-1 and a level-3
+    // sphere, the camera inside one side of it: clipped at the near plane), tiles of 16 and
+    // 64 samples (boxes cut at tile edges: partial lane groups), 1 and 3 threads, each mode,
+    // perspective and linear. The control: the sphere moved by 10^-3 changes the samples.
+    scene::Scene s = every_term_scene();
+    s.image.width = 203;  // not a multiple of any lane count or tile size
+    s.image.height = 150;
+    int compared = 0;
+    for (const int level : {1, 3}) {
+        const auto sphere = simd_sphere(level);
+        for (const auto shading : {scene::Shading::flat, scene::Shading::gouraud,
+                                   scene::Shading::phong, scene::Shading::blinn_phong})
+            for (const bool perspective : {true, false})
+                for (const int tile : {16, 64}) {
+                    s.shading = shading;
+                    s.interpolation = perspective ? scene::Interpolation::perspective
+                                                  : scene::Interpolation::linear;
+                    SCOPED_TRACE(testing::Message()
+                                 << "level " << level << ", " << scene::to_string(shading)
+                                 << (perspective ? "" : ", linear") << ", tile " << tile);
+                    std::vector<std::uint32_t> scalar;
+                    {
+                        const ScalarFill walk(true);
+                        scalar = sample_bits(sphere, s, 1, tile);
+                    }
+                    for (const detail::Simd simd : levels())
+                        for (const int threads : {1, 3}) {
+                            const SimdChoice choice(simd);
+                            EXPECT_EQ(sample_bits(sphere, s, threads, tile), scalar)
+                                << "level " << static_cast<int>(simd) << ", " << threads
+                                << " threads";
+                            ++compared;
+                        }
+                    if (tile == 16 && perspective) {  // the control
+                        scene::Scene moved = s;
+                        moved.model_matrix = glm::translate(s.model_matrix, dvec3(1e-3, 0.0, 0.0));
+                        EXPECT_NE(sample_bits(sphere, moved, 1, tile), scalar) << "the control";
+                    }
+                }
+    }
+    EXPECT_EQ(compared, 2 * 4 * 2 * 2 * 2 * static_cast<int>(levels().size()));
+    // render(): the tiles resolved straight into the image, with and without SSAA.
+    const auto sphere = simd_sphere(2);
+    for (const int ssaa : {1, 3}) {
+        s.ssaa = ssaa;
+        s.shading = scene::Shading::phong;
+        raster::Image scalar;
+        {
+            const ScalarFill walk(true);
+            scalar = raster::render(sphere, s, {.threads = 2});
+        }
+        EXPECT_EQ(raster::render(sphere, s, {.threads = 2}), scalar) << "ssaa " << ssaa;
+    }
+}
+
+/// Screen triangles straight into the fill (flat colour and Gouraud colours at the same index),
+/// each binned to every tile: corners (x, y) in fixed point, depth and 1/w per corner.
+struct FillScene {
+    detail::SetupResult setup;
+    int width, height, tile_size;
+    explicit FillScene(int w, int h, int tile) : width(w), height(h), tile_size(tile) {
+        setup.chunks.resize(1);
+    }
+    void add(std::array<std::int32_t, 3> x, std::array<std::int32_t, 3> y, std::array<double, 3> z,
+             std::array<double, 3> inv_w, std::mt19937_64& rng) {
+        detail::ScreenTriangle t;
+        t.area = (std::int64_t{x[1]} - x[0]) * (std::int64_t{y[2]} - y[0]) -
+                 (std::int64_t{y[1]} - y[0]) * (std::int64_t{x[2]} - x[0]);
+        if (t.area == 0) return;
+        if (t.area < 0) {
+            std::swap(x[1], x[2]);
+            std::swap(y[1], y[2]);
+            t.area = -t.area;
+        }
+        t.x = x;
+        t.y = y;
+        t.z = z;
+        t.inv_w = inv_w;
+        // A box of whole samples around the corners, within the grid (the edge functions
+        // decide the rest).
+        auto lo = [](std::int32_t v, int n) { return std::clamp(v / 256 - 1, 0, n - 1); };
+        auto hi = [](std::int32_t v, int n) { return std::clamp(v / 256 + 1, 0, n - 1); };
+        t.x0 = lo(std::min({x[0], x[1], x[2]}), width);
+        t.x1 = hi(std::max({x[0], x[1], x[2]}), width);
+        t.y0 = lo(std::min({y[0], y[1], y[2]}), height);
+        t.y1 = hi(std::max({y[0], y[1], y[2]}), height);
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        auto& chunk = setup.chunks[0];
+        chunk.screen.push_back(t);
+        chunk.flat_color.push_back(glm::vec3(unit(rng), unit(rng), unit(rng)));
+        chunk.color.push_back({dvec3(unit(rng), unit(rng), unit(rng)),
+                               dvec3(unit(rng), unit(rng), unit(rng)),
+                               dvec3(unit(rng), unit(rng), unit(rng))});
+    }
+    /// The bits of every sample's colour and depth after the fill of `mode`.
+    std::vector<std::uint32_t> fill(detail::Mode mode, bool perspective) {
+        const detail::TileGrid grid(width, height, tile_size);
+        auto& chunk = setup.chunks[0];
+        chunk.bins.assign(static_cast<std::size_t>(grid.count()), {});
+        for (auto& bin : chunk.bins)
+            for (std::uint32_t i = 0; i < chunk.screen.size(); ++i) bin.push_back(i);
+        detail::DrawContext ctx;
+        ctx.mode = mode;
+        ctx.perspective = perspective;
+        raster::Framebuffer fb(width, height);
+        fb.clear(dvec3(0.5));
+        const detail::FillPass pass{&setup, &ctx};
+        detail::fill_tiles({&pass, 1}, grid, 2, {.fb = &fb});
+        std::vector<std::uint32_t> out;
+        for (int y = 0; y < height; ++y)
+            for (int x = 0; x < width; ++x) {
+                const glm::vec3 c = fb.color(x, y);
+                for (const float v : {c.x, c.y, c.z, fb.depth(x, y)})
+                    out.push_back(std::bit_cast<std::uint32_t>(v));
+            }
+        return out;
+    }
+};
+
+TEST(RasterSimd, LaneFillKeepsTheTopLeftRule) {
+    // Samples exactly on edges: a grid of quads whose corners are sample centres, each cut
+    // into two triangles along a diagonal, all at one depth (the first drawn wins a tie), so a
+    // sample on a shared edge takes the colour of the triangle the top-left rule gives it;
+    // then random triangles over them, corners anywhere in the sub-sample grid. Flat and
+    // Gouraud, perspective and linear: the lane walk must give the scalar walk's bits. The
+    // control: a walk that takes every sample on an edge (bias 0) differs on the grid.
+    std::mt19937_64 rng(11);
+    FillScene scene(70, 45, 16);
+    auto centre = [](int s) { return static_cast<std::int32_t>(256 * s + 128); };
+    for (int qy = 0; qy + 5 <= 45; qy += 5)
+        for (int qx = 0; qx + 7 <= 70; qx += 7) {
+            const std::int32_t x0 = centre(qx), x1 = centre(qx + 7), y0 = centre(qy),
+                               y1 = centre(qy + 5);
+            const std::array<double, 3> z{0.5, 0.5, 0.5}, w{1.0, 0.5, 2.0};
+            scene.add({x0, x1, x1}, {y0, y0, y1}, z, w, rng);
+            scene.add({x0, x1, x0}, {y0, y1, y1}, z, w, rng);
+        }
+    const std::size_t grid_triangles = scene.setup.chunks[0].screen.size();
+    std::uniform_int_distribution<std::int32_t> px(-300, 71 * 256), py(-300, 46 * 256);
+    std::uniform_real_distribution<double> depth(0.0, 1.0), inv_w(0.1, 4.0);
+    for (int i = 0; i < 60; ++i)
+        scene.add({px(rng), px(rng), px(rng)}, {py(rng), py(rng), py(rng)},
+                  {depth(rng), depth(rng), depth(rng)}, {inv_w(rng), inv_w(rng), inv_w(rng)}, rng);
+    for (const auto mode : {detail::Mode::flat, detail::Mode::gouraud})
+        for (const bool perspective : {true, false}) {
+            std::vector<std::uint32_t> scalar;
+            {
+                const ScalarFill walk(true);
+                scalar = scene.fill(mode, perspective);
+            }
+            for (const detail::Simd simd : levels()) {
+                const SimdChoice choice(simd);
+                EXPECT_EQ(scene.fill(mode, perspective), scalar)
+                    << static_cast<int>(mode) << (perspective ? "" : " linear") << ", level "
+                    << static_cast<int>(simd);
+            }
+        }
+    // The grid alone, flat: each sample the colour of the first triangle covering it by the
+    // top-left rule, evaluated here sample by sample; the control: taking every sample on an
+    // edge (bias 0) gives another image, so the grid tells the rules apart.
+    FillScene grid(70, 45, 16);
+    grid.setup.chunks[0] = scene.setup.chunks[0];
+    grid.setup.chunks[0].screen.resize(grid_triangles);
+    auto by_rule = [&](bool top_left) {
+        const auto& chunk = grid.setup.chunks[0];
+        std::vector<std::uint32_t> out;
+        for (int y = 0; y < grid.height; ++y)
+            for (int x = 0; x < grid.width; ++x) {
+                glm::vec3 c(0.5f);
+                float z = 1.0f;
+                for (std::size_t i = 0; i < chunk.screen.size(); ++i) {
+                    const auto& t = chunk.screen[i];
+                    bool inside = true;
+                    for (int k = 0; k < 3; ++k) {
+                        const detail::EdgeFunction e(t.x, t.y, k, 256 * x + 128, 256 * y + 128);
+                        inside = inside && e.value + (top_left ? e.bias : 0) >= 0;
+                    }
+                    if (inside) {
+                        c = chunk.flat_color[i];
+                        z = 0.5f;
+                        break;
+                    }
+                }
+                for (const float v : {c.x, c.y, c.z, z})
+                    out.push_back(std::bit_cast<std::uint32_t>(v));
+            }
+        return out;
+    };
+    const auto rule = by_rule(true);
+    EXPECT_EQ(grid.fill(detail::Mode::flat, false), rule);
+    EXPECT_NE(by_rule(false), rule) << "the control";
 }
 
 TEST(RasterSimd, DeferredPhongIsWithinAFloatUlpOfTheScalarShading) {
