@@ -277,43 +277,58 @@ FillFunction choose_fill(const DrawContext& c) {
 }
 
 /// Deferred Phong: shades the samples `pending` holds for `tile` into `target`, one batch per
-/// lighting program (front, back), and leaves `pending` empty.
+/// lighting program (front, back), and leaves `pending` empty. The batches' arrays keep their
+/// size between tiles and are written by index (no push_back in the scan of every sample).
 void shade_pending(Pending& pending, const Tile& tile, const Target& target,
                    const DrawContext& ctx) {
     struct Batch {
         const LightingProgram* program = nullptr;
+        std::size_t count = 0;
         std::vector<std::uint32_t> sample;  // indices into pending
         std::vector<std::size_t> where;     // indices into target.color
         std::vector<glm::vec3> color;
     };
     thread_local std::vector<Batch> batches(2);
+    const std::size_t width = static_cast<std::size_t>(tile.x1 - tile.x0);
+    const std::size_t samples = width * static_cast<std::size_t>(tile.y1 - tile.y0);
     for (auto& b : batches) {
         b.program = nullptr;
-        b.sample.clear();
-        b.where.clear();
+        b.count = 0;
     }
+    const LightingProgram* last = nullptr;  // the program of the batch `current`
+    Batch* current = nullptr;
     for (int y = tile.y0; y < tile.y1; ++y) {
-        std::size_t j = pending.at(tile.x0, y);
-        std::size_t where = target.at(tile.x0, y);
-        for (int x = tile.x0; x < tile.x1; ++x, ++j, ++where) {
-            const LightingProgram* program = pending.program[j];
-            if (!program) continue;
-            pending.program[j] = nullptr;
-            std::size_t k = 0;
-            while (k < batches.size() && batches[k].program && batches[k].program != program) ++k;
-            if (k == batches.size()) batches.emplace_back();
-            Batch& b = batches[k];
-            b.program = program;
-            b.sample.push_back(static_cast<std::uint32_t>(j));
-            b.where.push_back(where);
+        const std::size_t j0 = pending.at(tile.x0, y);
+        const std::size_t where0 = target.at(tile.x0, y);
+        const LightingProgram** program = pending.program.data() + j0;
+        for (std::size_t x = 0; x < width; ++x) {
+            const LightingProgram* p = program[x];
+            if (!p) continue;
+            if (p != last) {
+                std::size_t k = 0;
+                while (k < batches.size() && batches[k].program && batches[k].program != p) ++k;
+                if (k == batches.size()) batches.emplace_back();
+                current = &batches[k];
+                if (!current->program) {
+                    current->program = p;
+                    if (current->sample.size() < samples) {
+                        current->sample.resize(samples);
+                        current->where.resize(samples);
+                    }
+                }
+                last = p;
+            }
+            current->sample[current->count] = static_cast<std::uint32_t>(j0 + x);
+            current->where[current->count++] = where0 + x;
         }
+        std::fill_n(program, width, nullptr);
     }
     const PhongInputs in = pending.inputs();
     for (auto& b : batches) {
         if (!b.program) continue;
-        b.color.resize(b.where.size());
-        shade_phong(*b.program, ctx, b.where.size(), b.sample.data(), in, b.color.data());
-        for (std::size_t i = 0; i < b.where.size(); ++i) target.color[b.where[i]] = b.color[i];
+        if (b.color.size() < b.count) b.color.resize(b.count);
+        shade_phong(*b.program, ctx, b.count, b.sample.data(), in, b.color.data());
+        for (std::size_t i = 0; i < b.count; ++i) target.color[b.where[i]] = b.color[i];
     }
 }
 
