@@ -1,5 +1,5 @@
-// The rasterizer's SIMD kernels against their scalar references: the power of the Phong kernels
-// (vector_pow) against std::pow, the AVX2 kernel against the SSE2 one (bit for bit), the fill's
+// The rasterizer's SIMD kernels against their scalar references: the powers of the Phong kernels
+// (vector_pow, whole_pow) against std::pow, the AVX2 kernel against the SSE2 one (bit for bit), the fill's
 // lane walk against its scalar walk (bit for bit, the top-left rule included), and the 8-bit
 // conversion of the resolve against to_8bit.
 
@@ -78,6 +78,53 @@ TEST(RasterSimd, VectorPowIsWithinItsBoundOfStdPow) {
             }
         }
     }
+}
+
+TEST(RasterSimd, WholePowersAreWithinTheirBoundOfStdPow) {
+    // The kernels' power of a whole exponent n in [1, 64] (the lecture's spot exponent 4 and
+    // shininess 32 among them) is binary powering: at most n − 1 roundings, so within
+    // (n + 1) · 2^−53 relative of std::pow (results below DBL_MIN: absolute, against DBL_MIN),
+    // on the bases of the vector_pow test, in both widths, the same bits in both. Other
+    // exponents are vector_pow's bits. The control: against pow(x, n · (1 + 10^−9)) the
+    // bound fails.
+    std::vector<double> x;
+    std::mt19937_64 rng(19);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int i = 0; i < 4000; ++i) x.push_back(std::exp2(-40.0 * unit(rng)));
+    for (int i = 0; i < 2000; ++i) x.push_back(1.0 - 1e-3 * unit(rng));
+    for (const double v : {1.0, 1.0 + DBL_EPSILON, 0.5, 0x1p-1030, 4.9e-324, 1e-300, 0.999999999})
+        x.push_back(v);
+    auto worst = [&](const std::vector<double>& got, double n, double reference) {
+        double out = 0.0;
+        for (std::size_t i = 0; i < x.size(); ++i) {
+            const double want = std::pow(x[i], reference);
+            const double bound = (n + 1.0) * 0x1p-53 * std::max(want, DBL_MIN);
+            out = std::max(out, std::fabs(got[i] - want) / bound);
+        }
+        return out;
+    };
+    std::vector<std::vector<double>> by_level;
+    for (const detail::Simd level : levels()) {
+        const SimdChoice choice(level);
+        std::vector<double> all;
+        for (int n = 1; n <= 64; ++n) {
+            std::vector<double> got(x.size());
+            detail::simd_power(x.data(), n, x.size(), got.data());
+            EXPECT_LE(worst(got, n, n), 1.0) << "n " << n << ", level " << static_cast<int>(level);
+            if (n == 4 || n == 32) {
+                EXPECT_GT(worst(got, n, n * (1.0 + 1e-9)), 1.0) << "the control, n " << n;
+            }
+            all.insert(all.end(), got.begin(), got.end());
+        }
+        for (const double y : {0.0, 0.5, 2.5, 65.0, 100.0}) {
+            std::vector<double> got(x.size()), vector(x.size());
+            detail::simd_power(x.data(), y, x.size(), got.data());
+            detail::simd_pow(x.data(), y, x.size(), vector.data());
+            EXPECT_EQ(got, vector) << "y " << y;
+        }
+        by_level.push_back(all);
+    }
+    for (std::size_t l = 1; l < by_level.size(); ++l) EXPECT_EQ(by_level[l], by_level[0]);
 }
 
 core::MeshBuffers simd_sphere(int level) {

@@ -380,12 +380,15 @@ void force_simd(std::optional<Simd> level);
 
 /// out[i] = program.shade(p, safe_normalize(n), viewer(ctx, p)) at the samples sample[0..count)
 /// of `in`, in SIMD (simd_level()); bit for bit the scalar evaluation except the powers, which
-/// are vector_pow's (shade_lanes.inc) instead of std::pow's.
+/// are whole_pow's or vector_pow's (shade_lanes.inc) instead of std::pow's.
 void shade_phong(const LightingProgram& program, const DrawContext& ctx, std::size_t count,
                  const std::uint32_t* sample, const PhongInputs& in, glm::vec3* out);
 
 /// out[i] = x[i]^y for x[i] > 0 by the kernels' vector_pow (for tests).
 void simd_pow(const double* x, double y, std::size_t count, double* out);
+/// out[i] = x[i]^y for x[i] > 0 by the kernels' power: whole exponents in [1, 64] by binary
+/// powering (whole_pow), others by vector_pow (for tests).
+void simd_power(const double* x, double y, std::size_t count, double* out);
 
 // ---- wireframe.cpp ----------------------------------------------------------------------------
 

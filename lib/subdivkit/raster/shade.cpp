@@ -6,7 +6,8 @@
 // normalize = v · (1 / length), safe_normalize = v / length, max(a, 0) = a < 0 ? 0 : a), no
 // FMA, so both widths give the same bits. The one difference from LightingProgram::shade is
 // the power (the specular exponent, the spot exponent): std::pow has no SIMD twin, so
-// vector_pow (shade_lanes.inc) computes it within a few ulp; raster_test bounds the difference.
+// whole_pow (a whole exponent up to 64, by binary powering) or vector_pow (shade_lanes.inc)
+// computes it within a few ulp; raster_test bounds the difference.
 
 #include "subdivkit/raster/pipeline.h"
 
@@ -189,8 +190,14 @@ void shade_phong(const LightingProgram& program, const DrawContext& ctx, std::si
 
 void simd_pow(const double* x, double y, std::size_t count, double* out) {
     if (count == 0) return;
-    if (simd_level() == Simd::avx2) avx2::pow_batch(x, y, count, out);
-    else sse2::pow_batch(x, y, count, out);
+    if (simd_level() == Simd::avx2) avx2::pow_batch<true>(x, y, count, out);
+    else sse2::pow_batch<true>(x, y, count, out);
+}
+
+void simd_power(const double* x, double y, std::size_t count, double* out) {
+    if (count == 0) return;
+    if (simd_level() == Simd::avx2) avx2::pow_batch<false>(x, y, count, out);
+    else sse2::pow_batch<false>(x, y, count, out);
 }
 
 }  // namespace subdivkit::raster::detail

@@ -79,8 +79,31 @@ inline D vector_pow(D x, double y) {
     return select(vanish, splat(0.0), result);
 }
 
+/// x^n for a whole n ≥ 1 by binary powering, the exponent's bits from the highest: at most
+/// 2 log2(n) products, within (n − 1) · 2^−53 relative of x^n (more exact than vector_pow for
+/// the lecture's exponents, 4 and 32, and a tenth of its work: no logarithm, no division).
+inline D whole_pow(D x, unsigned n) {
+    int bit = 31;
+    while (!(n >> bit & 1)) --bit;
+    D r = x;
+    while (bit-- > 0) {
+        r = r * r;
+        if (n >> bit & 1) r = r * x;
+    }
+    return r;
+}
+
+/// The kernels' power x^y for x > 0: whole_pow for a whole y in [1, max_whole_exponent],
+/// vector_pow otherwise.
+constexpr double max_whole_exponent = 64.0;
+inline D power(D x, double y) {
+    if (y >= 1.0 && y <= max_whole_exponent && y == std::floor(y))
+        return whole_pow(x, static_cast<unsigned>(y));
+    return vector_pow(x, y);
+}
+
 /// cond ? x^y : 0, lane by lane.
-inline D pow_where(D cond, D x, double y) { return select(cond, vector_pow(x, y), splat(0.0)); }
+inline D pow_where(D cond, D x, double y) { return select(cond, power(x, y), splat(0.0)); }
 
 /// One light's ambient + direct, as lighting.cpp's special_light<…> for this light's flags.
 V3 light_terms(const lighting::PreparedLight& l, const lighting::LightingConstants& k, const V3& p,
@@ -152,12 +175,13 @@ void shade(const LightingProgram& program, const DrawContext& ctx, std::size_t c
     }
 }
 
+template <bool Vector>
 void pow_batch(const double* x, double y, std::size_t count, double* out) {
     for (std::size_t i = 0; i < count; i += lanes) {
         std::uint32_t at[lanes];
         for (int l = 0; l < lanes; ++l) at[l] = static_cast<std::uint32_t>(i + l < count ? i + l : count - 1);
         alignas(32) double r[lanes];
-        store(r, vector_pow(gather(x, at), y));
+        store(r, Vector ? vector_pow(gather(x, at), y) : power(gather(x, at), y));
         for (int l = 0; l < lanes && i + l < count; ++l) out[i + l] = r[l];
     }
 }
