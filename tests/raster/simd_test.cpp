@@ -513,8 +513,9 @@ TEST(RasterSimd, KernelShadesOddCountsAndScatteredSamplesAsTheScalarProgram) {
 
 TEST(RasterSimd, ResolveConvertsEveryValueAsTo8bit) {
     // Values at and around each level's rounding boundary (k + ½) / 255, the clamps, −0, NaN,
-    // infinities: the SSE2 conversion of a row (four channels at a time, then the tail) must
-    // give to_8bit's byte for each. A row of 7 pixels: 21 channels, one tail of 1.
+    // infinities: the conversion of a row (SSE2 four channels at a time, then the tail) must
+    // give to_8bit's byte for each. A row of 7 pixels: 21 channels, one tail of 1 (AVX2, eight
+    // channels a step: a tail of 5, four of them in SSE2).
     std::vector<float> values{0.0f,
                               -0.0f,
                               -1.0f,
@@ -539,11 +540,14 @@ TEST(RasterSimd, ResolveConvertsEveryValueAsTo8bit) {
             const float* v = &values[3 * (static_cast<std::size_t>(y) * width + x)];
             fb.color(x, y) = {v[0], v[1], v[2]};
         }
-    const raster::Image image = raster::resolve(fb);
-    std::size_t wrong = 0;
-    for (std::size_t i = 0; i < values.size(); ++i)
-        wrong += image.rgb[i] != raster::to_8bit(values[i]);
-    EXPECT_EQ(wrong, 0u);
+    for (const detail::Simd level : levels()) {  // SSE2 four channels a step, AVX2 eight
+        const SimdChoice choice(level);
+        const raster::Image image = raster::resolve(fb);
+        std::size_t wrong = 0;
+        for (std::size_t i = 0; i < values.size(); ++i)
+            wrong += image.rgb[i] != raster::to_8bit(values[i]);
+        EXPECT_EQ(wrong, 0u) << "level " << static_cast<int>(level);
+    }
     // The control: the values tell conversions apart; rounding in float arithmetic instead
     // of double differs from to_8bit at some of them.
     std::size_t float_differs = 0;

@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <cstring>
 
-#include <emmintrin.h>
+#include <immintrin.h>
 
 #include <glm/glm.hpp>
 
@@ -21,7 +21,7 @@ namespace {
 
 /// to_8bit of `n` channels, four at a time in SSE2 with to_8bit's very operations: the float
 /// widened to double, max(c, 0) (NaN → 0) and min(c, 1), 255·c + 0.5 truncated.
-void channels_to_8bit(const float* src, std::size_t n, std::uint8_t* dst) {
+void channels_to_8bit_sse2(const float* src, std::size_t n, std::uint8_t* dst) {
     const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
     const __m128d scale = _mm_set1_pd(255.0), half = _mm_set1_pd(0.5);
     auto convert = [&](__m128d c) {
@@ -38,6 +38,43 @@ void channels_to_8bit(const float* src, std::size_t n, std::uint8_t* dst) {
         std::memcpy(dst + i, &bytes, 4);
     }
     for (; i < n; ++i) dst[i] = to_8bit(src[i]);
+}
+
+// The AVX2 conversion, compiled for AVX2 (no FMA) and called only where the CPU has it.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#endif
+
+/// channels_to_8bit_sse2, eight channels at a time (the same operations, the same bytes).
+void channels_to_8bit_avx2(const float* src, std::size_t n, std::uint8_t* dst) {
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+    const __m256d scale = _mm256_set1_pd(255.0), half = _mm256_set1_pd(0.5);
+    auto convert = [&](__m128 c) {
+        const __m256d d = _mm256_min_pd(_mm256_max_pd(_mm256_cvtps_pd(c), zero), one);
+        return _mm256_cvttpd_epi32(_mm256_add_pd(_mm256_mul_pd(scale, d), half));
+    };
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        const __m128i lo = convert(_mm_loadu_ps(src + i));
+        const __m128i hi = convert(_mm_loadu_ps(src + i + 4));
+        const __m128i words = _mm_packs_epi32(lo, hi);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(dst + i), _mm_packus_epi16(words, words));
+    }
+    channels_to_8bit_sse2(src + i, n - i, dst + i);
+}
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+
+void channels_to_8bit(const float* src, std::size_t n, std::uint8_t* dst) {
+    if (simd_level() == Simd::avx2) channels_to_8bit_avx2(src, n, dst);
+    else channels_to_8bit_sse2(src, n, dst);
 }
 
 }  // namespace
