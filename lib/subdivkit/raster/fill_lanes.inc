@@ -53,8 +53,12 @@ std::uint64_t fill(const SetupChunk& chunk, std::uint32_t index, const Tile& til
             }
             if (!mask) continue;
             fragments += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(mask)));
-            for (int l = 0; l < lanes; ++l)
-                if (mask >> l & 1) stored[l] = depth[l];
+            if (mask == full) {
+                std::memcpy(stored, depth, sizeof depth);
+            } else {
+                for (int l = 0; l < lanes; ++l)
+                    if (mask >> l & 1) stored[l] = depth[l];
+            }
             if constexpr (M == Mode::flat) {
                 for (int l = 0; l < lanes; ++l)
                     if (mask >> l & 1) fb.color[i + l] = chunk.flat_color[index];
@@ -75,11 +79,10 @@ std::uint64_t fill(const SetupChunk& chunk, std::uint32_t index, const Tile& til
                 };
                 if constexpr (M == Mode::gouraud) {
                     const std::array<dvec3, 3>& c = chunk.color[index];
-                    alignas(32) double r[3][lanes];
-                    for (int k = 0; k < 3; ++k) store(r[k], blend(c[0][k], c[1][k], c[2][k]));
+                    alignas(32) float r[3][lanes];  // glm::vec3(dvec3): each rounded to float
+                    for (int k = 0; k < 3; ++k) to_floats(blend(c[0][k], c[1][k], c[2][k]), r[k]);
                     for (int l = 0; l < lanes; ++l)
-                        if (mask >> l & 1)
-                            fb.color[i + l] = glm::vec3(dvec3(r[0][l], r[1][l], r[2][l]));
+                        if (mask >> l & 1) fb.color[i + l] = glm::vec3(r[0][l], r[1][l], r[2][l]);
                 } else {
                     static_assert(Deferred, "immediate Phong shades in the scalar walk");
                     const PhongCorners& a = chunk.phong[index];
