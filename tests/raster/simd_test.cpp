@@ -57,16 +57,22 @@ double worst_pow_error(const std::vector<double>& x, double y, double y_referenc
     return worst;
 }
 
-TEST(RasterSimd, VectorPowIsWithinItsBoundOfStdPow) {
-    // Bases over the range the kernels see (specular and spot bases in (0, 1], a rounding
-    // above 1), spread in log scale, with subnormals; the exponents of materials and spots.
+/// Bases over the range the kernels' powers see (specular and spot bases in (0, 1], a rounding
+/// above 1), spread in log scale, with subnormals.
+std::vector<double> pow_bases(unsigned seed) {
     std::vector<double> x;
-    std::mt19937_64 rng(17);
+    std::mt19937_64 rng(seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     for (int i = 0; i < 4000; ++i) x.push_back(std::exp2(-40.0 * unit(rng)));
     for (int i = 0; i < 2000; ++i) x.push_back(1.0 - 1e-3 * unit(rng));
     for (const double v : {1.0, 1.0 + DBL_EPSILON, 0.5, 0x1p-1030, 4.9e-324, 1e-300, 0.999999999})
         x.push_back(v);
+    return x;
+}
+
+TEST(RasterSimd, VectorPowIsWithinItsBoundOfStdPow) {
+    // pow_bases, and the exponents of materials and spots.
+    const std::vector<double> x = pow_bases(17);
     for (const detail::Simd level : levels()) {
         const SimdChoice choice(level);
         for (const double y : {0.0, 0.5, 1.0, 2.5, 4.0, 32.0, 100.0, 1000.0}) {
@@ -87,13 +93,7 @@ TEST(RasterSimd, WholePowersAreWithinTheirBoundOfStdPow) {
     // on the bases of the vector_pow test, in both widths, the same bits in both. Other
     // exponents are vector_pow's bits. The control: against pow(x, n · (1 + 10^−9)) the
     // bound fails.
-    std::vector<double> x;
-    std::mt19937_64 rng(19);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (int i = 0; i < 4000; ++i) x.push_back(std::exp2(-40.0 * unit(rng)));
-    for (int i = 0; i < 2000; ++i) x.push_back(1.0 - 1e-3 * unit(rng));
-    for (const double v : {1.0, 1.0 + DBL_EPSILON, 0.5, 0x1p-1030, 4.9e-324, 1e-300, 0.999999999})
-        x.push_back(v);
+    const std::vector<double> x = pow_bases(19);
     auto worst = [&](const std::vector<double>& got, double n, double reference) {
         double out = 0.0;
         for (std::size_t i = 0; i < x.size(); ++i) {
@@ -226,7 +226,8 @@ std::vector<std::uint32_t> sample_bits(const core::MeshBuffers& mesh, const scen
 }
 
 TEST(RasterSimd, LaneFillEqualsTheScalarWalkBitForBit) {
-    // The fill's lane walk (2 samples a step in SSE2, 4 in AVX2) against the scalar walk:
+    // The fill's lane walk (4 samples a step, where the CPU has AVX2; without it the scalar
+    // walk) against the scalar walk:
     // coverage (the top-left rule), depth and the interpolated attributes must be the same
     // bits, so every sample's colour and depth are. Large triangles (a level-1 and a level-3
     // sphere, the camera inside one side of it: clipped at the near plane), tiles of 16 and

@@ -176,88 +176,162 @@ std::uint64_t put_point(const SetupChunk& chunk, std::uint32_t index, const Targ
 using FillFunction = std::uint64_t (*)(const SetupChunk&, std::uint32_t, const Tile&,
                                        const DrawContext&, const Target&);
 
-// ---- the lane walk (fill_lanes.inc) in SSE2 and AVX2 ----------------------------------------
+// ---- the lane walk: four samples of a row a step, in AVX2 --------------------------------------
+// Each lane runs the scalar fill_triangle's IEEE operations in its order (no FMA) on the same
+// values: the edge functions are exact integers held in doubles (EdgeWalk::exact_in_doubles,
+// else the scalar walk), so coverage, depth and the interpolated attributes are the scalar
+// walk's bits. Compiled for AVX2 and chosen only where the CPU has it (simd_level); without
+// AVX2 the fill is the scalar walk.
 
-namespace fill_sse2 {
-
-/// Two doubles, one a lane.
-struct D {
-    __m128d v;
-};
-constexpr int lanes = 2;
-inline D splat(double a) { return {_mm_set1_pd(a)}; }
-inline D operator+(D a, D b) { return {_mm_add_pd(a.v, b.v)}; }
-inline D operator*(D a, D b) { return {_mm_mul_pd(a.v, b.v)}; }
-inline D operator/(D a, D b) { return {_mm_div_pd(a.v, b.v)}; }
-/// Lane l: l · step.
-inline D ramp(double step) { return {_mm_set_pd(step, 0.0)}; }
-/// Bit l: lane l of a ≥ lane l of b.
-inline int ge_mask(D a, D b) { return _mm_movemask_pd(_mm_cmpge_pd(a.v, b.v)); }
-inline void store(double* out, D a) { _mm_store_pd(out, a.v); }
-inline void storeu(double* out, D a) { _mm_storeu_pd(out, a.v); }
-/// The lanes rounded to float, into out[0..lanes).
-inline void to_floats(D a, float* out) {
-    const long long bits = _mm_cvtsi128_si64(_mm_castps_si128(_mm_cvtpd_ps(a.v)));
-    std::memcpy(out, &bits, sizeof bits);
-}
-/// Bit l: a[l] < b[l].
-inline int less(const float* a, const float* b) {
-    auto load = [](const float* p) {
-        return _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(p)));
-    };
-    return _mm_movemask_ps(_mm_cmplt_ps(load(a), load(b))) & 3;
-}
-
-#include "fill_lanes.inc"
-
-}  // namespace fill_sse2
-
-// Everything from here to the pop compiled for AVX2 (without FMA, so no contraction changes a
-// bit), called only where the CPU has it (simd_level).
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#endif
+SUBDIVKIT_TARGET_AVX2_BEGIN
 
 namespace fill_avx2 {
 
-/// Four doubles, one a lane.
-struct D {
-    __m256d v;
-};
+/// Four doubles, one a lane, with the compiler's + · / of vector types (one IEEE operation a
+/// lane, as _mm256_add_pd and the others).
+using D = __m256d;
 constexpr int lanes = 4;
-inline D splat(double a) { return {_mm256_set1_pd(a)}; }
-inline D operator+(D a, D b) { return {_mm256_add_pd(a.v, b.v)}; }
-inline D operator*(D a, D b) { return {_mm256_mul_pd(a.v, b.v)}; }
-inline D operator/(D a, D b) { return {_mm256_div_pd(a.v, b.v)}; }
-inline D ramp(double step) { return {_mm256_set_pd(3.0 * step, 2.0 * step, step, 0.0)}; }
-inline int ge_mask(D a, D b) { return _mm256_movemask_pd(_mm256_cmp_pd(a.v, b.v, _CMP_GE_OQ)); }
-inline void store(double* out, D a) { _mm256_store_pd(out, a.v); }
-inline void storeu(double* out, D a) { _mm256_storeu_pd(out, a.v); }
-inline void to_floats(D a, float* out) { _mm_storeu_ps(out, _mm256_cvtpd_ps(a.v)); }
+inline D splat(double a) { return _mm256_set1_pd(a); }
+/// Lane l: l · step (exact for the integer steps of an edge function).
+inline D ramp(double step) { return _mm256_set_pd(3.0 * step, 2.0 * step, step, 0.0); }
+/// Bit l: lane l of a ≥ lane l of b.
+inline int ge_mask(D a, D b) { return _mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_GE_OQ)); }
+/// The lanes rounded to float, into out[0..lanes).
+inline void to_floats(D a, float* out) { _mm_storeu_ps(out, _mm256_cvtpd_ps(a)); }
+/// Bit l: a[l] < b[l].
 inline int less(const float* a, const float* b) {
     return _mm_movemask_ps(_mm_cmplt_ps(_mm_loadu_ps(a), _mm_loadu_ps(b)));
 }
 
-#include "fill_lanes.inc"
+/// fill_triangle<M, Perspective, false, Deferred>, `lanes` samples a step.
+template <Mode M, bool Perspective, bool Deferred>
+std::uint64_t fill(const SetupChunk& chunk, std::uint32_t index, const Tile& tile,
+                   const DrawContext& ctx, const Target& fb) {
+    const ScreenTriangle& t = chunk.screen[index];
+    const EdgeWalk walk(t, tile);
+    if (walk.empty()) return 0;
+    if (!walk.exact_in_doubles(lanes))
+        return fill_triangle<M, Perspective, false, Deferred>(chunk, index, tile, ctx, fb);
+    const D inv_area = splat(1.0 / static_cast<double>(t.area));
+    D ramp_x[3], step[3], need[3], z[3], inv_w[3];
+    for (int k = 0; k < 3; ++k) {
+        ramp_x[k] = ramp(static_cast<double>(walk.step_x[k]));  // lane l: l · step, exact
+        step[k] = splat(static_cast<double>(walk.step_x[k] * lanes));
+        need[k] = splat(static_cast<double>(-walk.bias[k]));  // e + bias ≥ 0 ⟺ e ≥ −bias
+        z[k] = splat(t.z[k]);
+        inv_w[k] = splat(t.inv_w[k]);
+    }
+    constexpr int full = (1 << lanes) - 1;
+    std::uint64_t fragments = 0;
+    std::array<std::int64_t, 3> row = walk.row;
+    for (int y = walk.y0; y <= walk.y1; ++y) {
+        D e[3];
+        for (int k = 0; k < 3; ++k) {
+            e[k] = splat(static_cast<double>(row[k])) + ramp_x[k];
+            row[k] += walk.step_y[k];
+        }
+        for (int x = walk.x0; x <= walk.x1;
+             x += lanes, e[0] = e[0] + step[0], e[1] = e[1] + step[1], e[2] = e[2] + step[2]) {
+            const int left = walk.x1 - x + 1;
+            const int valid = left >= lanes ? full : (1 << left) - 1;
+            int mask = ge_mask(e[0], need[0]) & ge_mask(e[1], need[1]) & ge_mask(e[2], need[2]) &
+                       valid;
+            if (!mask) continue;
+            const D l0 = e[0] * inv_area, l1 = e[1] * inv_area, l2 = e[2] * inv_area;
+            alignas(32) float depth[lanes];
+            to_floats((l0 * z[0] + l1 * z[1]) + l2 * z[2], depth);
+            const std::size_t i = fb.at(x, y);
+            float* stored = fb.depth + i;
+            if (valid == full) {
+                mask &= less(depth, stored);
+            } else {
+                for (int l = 0; l < lanes; ++l)
+                    if (!(depth[l] < stored[l])) mask &= ~(1 << l);
+            }
+            if (!mask) continue;
+            fragments += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(mask)));
+            if (mask == full) {
+                std::memcpy(stored, depth, sizeof depth);
+            } else {
+                for (int l = 0; l < lanes; ++l)
+                    if (mask >> l & 1) stored[l] = depth[l];
+            }
+            if constexpr (M == Mode::flat) {
+                for (int l = 0; l < lanes; ++l)
+                    if (mask >> l & 1) fb.color[i + l] = chunk.flat_color[index];
+            } else {
+                D b0 = l0, b1 = l1, b2 = l2;
+                if constexpr (Perspective) {
+                    b0 = b0 * inv_w[0];
+                    b1 = b1 * inv_w[1];
+                    b2 = b2 * inv_w[2];
+                    const D s = splat(1.0) / ((b0 + b1) + b2);
+                    b0 = b0 * s;
+                    b1 = b1 * s;
+                    b2 = b2 * s;
+                }
+                // (b0 · a0 + b1 · a1) + b2 · a2 of one coordinate of the corner attributes
+                auto blend = [&](double a0, double a1, double a2) {
+                    return (b0 * splat(a0) + b1 * splat(a1)) + b2 * splat(a2);
+                };
+                if constexpr (M == Mode::gouraud) {
+                    const std::array<dvec3, 3>& c = chunk.color[index];
+                    alignas(32) float r[3][lanes];  // glm::vec3(dvec3): each rounded to float
+                    for (int k = 0; k < 3; ++k) to_floats(blend(c[0][k], c[1][k], c[2][k]), r[k]);
+                    for (int l = 0; l < lanes; ++l)
+                        if (mask >> l & 1) fb.color[i + l] = glm::vec3(r[0][l], r[1][l], r[2][l]);
+                } else {
+                    static_assert(Deferred, "immediate Phong shades in the scalar walk");
+                    const PhongCorners& a = chunk.phong[index];
+                    Pending& pending = *fb.pending;
+                    const std::size_t j = pending.at(x, y);
+                    double* const plane[6] = {&pending.px[j], &pending.py[j], &pending.pz[j],
+                                              &pending.nx[j], &pending.ny[j], &pending.nz[j]};
+                    alignas(32) double r[6][lanes];
+                    for (int k = 0; k < 3; ++k) {
+                        const D p = blend(a.p_world[0][k], a.p_world[1][k], a.p_world[2][k]);
+                        const D n = blend(a.n_world[0][k], a.n_world[1][k], a.n_world[2][k]);
+                        if (mask == full) {
+                            _mm256_storeu_pd(plane[k], p);
+                            _mm256_storeu_pd(plane[3 + k], n);
+                        } else {
+                            _mm256_store_pd(r[k], p);
+                            _mm256_store_pd(r[3 + k], n);
+                        }
+                    }
+                    for (int l = 0; l < lanes; ++l) {
+                        if (!(mask >> l & 1)) continue;
+                        pending.program[j + l] = a.program;
+                        if (mask != full)
+                            for (int k = 0; k < 6; ++k) plane[k][l] = r[k][l];
+                    }
+                }
+            }
+        }
+    }
+    return fragments;
+}
+
+/// The lane walk for `c` (null: immediate Phong, which shades in the scalar walk).
+FillFunction choose(const DrawContext& c) {
+    if (c.mode == Mode::phong && !c.deferred) return nullptr;
+    // [mode][perspective]; flat interpolates nothing
+    static constexpr FillFunction by_mode[3][2] = {
+        {&fill<Mode::flat, false, false>, &fill<Mode::flat, false, false>},
+        {&fill<Mode::gouraud, false, false>, &fill<Mode::gouraud, true, false>},
+        {&fill<Mode::phong, false, true>, &fill<Mode::phong, true, true>}};
+    return by_mode[static_cast<int>(c.mode)][c.perspective ? 1 : 0];
+}
 
 }  // namespace fill_avx2
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+SUBDIVKIT_TARGET_AVX2_END
 
 std::atomic<bool> scalar_fill{false};  // force_scalar_fill
 
 FillFunction choose_fill(const DrawContext& c) {
-    if (!scalar_fill.load(std::memory_order_relaxed))
-        if (const FillFunction f = simd_level() == Simd::avx2 ? fill_avx2::choose(c)
-                                                              : fill_sse2::choose(c))
-            return f;
+    if (!scalar_fill.load(std::memory_order_relaxed) && simd_level() == Simd::avx2)
+        if (const FillFunction f = fill_avx2::choose(c)) return f;
     switch (c.mode) {
         case Mode::flat: return &fill_triangle<Mode::flat, false, false>;
         case Mode::gouraud:

@@ -29,6 +29,17 @@
 
 #include <glm/glm.hpp>
 
+// Everything between the two compiled for AVX2 (without FMA, so no contraction changes a bit),
+// for functions called only where the CPU has it (simd_level()).
+#if defined(__clang__)
+#define SUBDIVKIT_TARGET_AVX2_BEGIN \
+    _Pragma("clang attribute push(__attribute__((target(\"avx2\"))), apply_to = function)")
+#define SUBDIVKIT_TARGET_AVX2_END _Pragma("clang attribute pop")
+#else
+#define SUBDIVKIT_TARGET_AVX2_BEGIN _Pragma("GCC push_options") _Pragma("GCC target(\"avx2\")")
+#define SUBDIVKIT_TARGET_AVX2_END _Pragma("GCC pop_options")
+#endif
+
 namespace subdivkit::raster::detail {
 
 using glm::dvec3;
@@ -342,8 +353,8 @@ struct FillPass {
 };
 
 /// For tests and measurements: fill every triangle with the scalar walk (true) or, where the
-/// mode has one, the lane walk of simd_level() (false, the default), in every thread; the
-/// image is the same.
+/// CPU has AVX2 (simd_level()) and the mode has one, the lane walk (false, the default), in
+/// every thread; the image is the same.
 void force_scalar_fill(bool scalar);
 
 /// Fills every tile with the passes in order (each pass's triangles in mesh order; deferred

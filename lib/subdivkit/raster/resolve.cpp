@@ -40,13 +40,8 @@ void channels_to_8bit_sse2(const float* src, std::size_t n, std::uint8_t* dst) {
     for (; i < n; ++i) dst[i] = to_8bit(src[i]);
 }
 
-// The AVX2 conversion, compiled for AVX2 (no FMA) and called only where the CPU has it.
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#endif
+// The AVX2 conversion, called only where the CPU has it.
+SUBDIVKIT_TARGET_AVX2_BEGIN
 
 /// channels_to_8bit_sse2, eight channels at a time (the same operations, the same bytes).
 void channels_to_8bit_avx2(const float* src, std::size_t n, std::uint8_t* dst) {
@@ -66,11 +61,7 @@ void channels_to_8bit_avx2(const float* src, std::size_t n, std::uint8_t* dst) {
     channels_to_8bit_sse2(src + i, n - i, dst + i);
 }
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+SUBDIVKIT_TARGET_AVX2_END
 
 void channels_to_8bit(const float* src, std::size_t n, std::uint8_t* dst) {
     if (simd_level() == Simd::avx2) channels_to_8bit_avx2(src, n, dst);
