@@ -309,6 +309,7 @@ std::uint64_t fill(const SetupChunk& chunk, std::uint32_t index, const Tile& til
             }
         }
     }
+    _mm256_zeroupper();  // for the SSE code after it, whatever paths the compiler's own took
     return fragments;
 }
 

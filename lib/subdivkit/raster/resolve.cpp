@@ -58,6 +58,9 @@ void channels_to_8bit_avx2(const float* src, std::size_t n, std::uint8_t* dst) {
         const __m128i words = _mm_packs_epi32(lo, hi);
         _mm_storel_epi64(reinterpret_cast<__m128i*>(dst + i), _mm_packus_epi16(words, words));
     }
+    // The upper halves cleared before the SSE2 tail: GCC 12 left them dirty on this tail call,
+    // and the SSE code after it (the next frame's vertex stage among it) ran up to 3× slower.
+    _mm256_zeroupper();
     channels_to_8bit_sse2(src + i, n - i, dst + i);
 }
 
