@@ -8,7 +8,11 @@
 #include "subdivkit/raster/pipeline.h"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cstring>
+
+#include <immintrin.h>
 
 #include "subdivkit/core/parallel.h"
 
@@ -60,27 +64,52 @@ struct Target {
     }
 };
 
+/// A triangle's box clipped to a tile, [x0, x1] × [y0, y1] (empty: x0 > x1 or y0 > y1), and its
+/// three edge functions at the box's first sample with their steps per sample and top-left
+/// biases. Edge k runs from corner k+1 to corner k+2; its function is the weight of corner k.
+struct EdgeWalk {
+    int x0, x1, y0, y1;
+    std::array<std::int64_t, 3> step_x{}, step_y{}, row{}, bias{};
+    EdgeWalk(const ScreenTriangle& t, const Tile& tile)
+        : x0(std::max(t.x0, tile.x0)), x1(std::min(t.x1, tile.x1 - 1)), y0(std::max(t.y0, tile.y0)),
+          y1(std::min(t.y1, tile.y1 - 1)) {
+        if (empty()) return;
+        const std::int64_t sx = std::int64_t{x0} * subpixel + half_subpixel;
+        const std::int64_t sy = std::int64_t{y0} * subpixel + half_subpixel;
+        for (int k = 0; k < 3; ++k) {
+            const EdgeFunction e(t.x, t.y, k, sx, sy);
+            step_x[k] = e.step_x;
+            step_y[k] = e.step_y;
+            row[k] = e.value;
+            bias[k] = e.bias;
+        }
+    }
+    bool empty() const { return x0 > x1 || y0 > y1; }
+    /// Whether every edge value over the box widened by `pad` samples to the right is below
+    /// 2^52 in magnitude, so that doubles hold it exactly and add its steps exactly (a
+    /// function linear in x and y is largest at a corner of the box).
+    bool exact_in_doubles(int pad) const {
+        const std::int64_t w = x1 + pad - x0, h = y1 - y0;
+        for (int k = 0; k < 3; ++k)
+            for (const std::int64_t i : {std::int64_t{0}, w})
+                for (const std::int64_t j : {std::int64_t{0}, h}) {
+                    const std::int64_t v = row[k] + i * step_x[k] + j * step_y[k];
+                    if (v >= (std::int64_t{1} << 52) || v <= -(std::int64_t{1} << 52)) return false;
+                }
+        return true;
+    }
+};
+
 /// Fills one triangle's samples inside one tile. The three edge functions are exact integers;
 /// a sample on an edge belongs to the triangle only when that edge is a top or a left edge.
 template <Mode M, bool Perspective, bool LocalViewer, bool Deferred = false>
 std::uint64_t fill_triangle(const SetupChunk& chunk, std::uint32_t index, const Tile& tile,
                             const DrawContext& ctx, const Target& fb) {
     const ScreenTriangle& t = chunk.screen[index];
-    const int x0 = std::max(t.x0, tile.x0), x1 = std::min(t.x1, tile.x1 - 1);
-    const int y0 = std::max(t.y0, tile.y0), y1 = std::min(t.y1, tile.y1 - 1);
-    if (x0 > x1 || y0 > y1) return 0;
-
-    // Edge k runs from corner k+1 to corner k+2; its function is the weight of corner k.
-    std::array<std::int64_t, 3> step_x, step_y, row, bias;
-    const std::int64_t sx = std::int64_t{x0} * subpixel + half_subpixel;
-    const std::int64_t sy = std::int64_t{y0} * subpixel + half_subpixel;
-    for (int k = 0; k < 3; ++k) {
-        const EdgeFunction e(t.x, t.y, k, sx, sy);
-        step_x[k] = e.step_x;
-        step_y[k] = e.step_y;
-        row[k] = e.value;
-        bias[k] = e.bias;
-    }
+    EdgeWalk walk(t, tile);
+    if (walk.empty()) return 0;
+    const auto& [x0, x1, y0, y1, step_x, step_y, row_start, bias] = walk;
+    std::array<std::int64_t, 3> row = row_start;
     const double inv_area = 1.0 / static_cast<double>(t.area);
     std::uint64_t fragments = 0;
     for (int y = y0; y <= y1; ++y) {
@@ -147,7 +176,163 @@ std::uint64_t put_point(const SetupChunk& chunk, std::uint32_t index, const Targ
 using FillFunction = std::uint64_t (*)(const SetupChunk&, std::uint32_t, const Tile&,
                                        const DrawContext&, const Target&);
 
+// ---- the lane walk: four samples of a row a step, in AVX2 --------------------------------------
+// Each lane runs the scalar fill_triangle's IEEE operations in its order (no FMA) on the same
+// values: the edge functions are exact integers held in doubles (EdgeWalk::exact_in_doubles,
+// else the scalar walk), so coverage, depth and the interpolated attributes are the scalar
+// walk's bits. Compiled for AVX2 and chosen only where the CPU has it (simd_level); without
+// AVX2 the fill is the scalar walk.
+
+SUBDIVKIT_TARGET_AVX2_BEGIN
+
+namespace fill_avx2 {
+
+/// Four doubles, one a lane, with the compiler's + · / of vector types (one IEEE operation a
+/// lane, as _mm256_add_pd and the others).
+using D = __m256d;
+constexpr int lanes = 4;
+inline D splat(double a) { return _mm256_set1_pd(a); }
+/// Lane l: l · step (exact for the integer steps of an edge function).
+inline D ramp(double step) { return _mm256_set_pd(3.0 * step, 2.0 * step, step, 0.0); }
+/// Bit l: lane l of a ≥ lane l of b.
+inline int ge_mask(D a, D b) { return _mm256_movemask_pd(_mm256_cmp_pd(a, b, _CMP_GE_OQ)); }
+/// The lanes rounded to float, into out[0..lanes).
+inline void to_floats(D a, float* out) { _mm_storeu_ps(out, _mm256_cvtpd_ps(a)); }
+/// Bit l: a[l] < b[l].
+inline int less(const float* a, const float* b) {
+    return _mm_movemask_ps(_mm_cmplt_ps(_mm_loadu_ps(a), _mm_loadu_ps(b)));
+}
+
+/// fill_triangle<M, Perspective, false, Deferred>, `lanes` samples a step.
+template <Mode M, bool Perspective, bool Deferred>
+std::uint64_t fill(const SetupChunk& chunk, std::uint32_t index, const Tile& tile,
+                   const DrawContext& ctx, const Target& fb) {
+    const ScreenTriangle& t = chunk.screen[index];
+    const EdgeWalk walk(t, tile);
+    if (walk.empty()) return 0;
+    if (!walk.exact_in_doubles(lanes))
+        return fill_triangle<M, Perspective, false, Deferred>(chunk, index, tile, ctx, fb);
+    const D inv_area = splat(1.0 / static_cast<double>(t.area));
+    D ramp_x[3], step[3], need[3], z[3], inv_w[3];
+    for (int k = 0; k < 3; ++k) {
+        ramp_x[k] = ramp(static_cast<double>(walk.step_x[k]));  // lane l: l · step, exact
+        step[k] = splat(static_cast<double>(walk.step_x[k] * lanes));
+        need[k] = splat(static_cast<double>(-walk.bias[k]));  // e + bias ≥ 0 ⟺ e ≥ −bias
+        z[k] = splat(t.z[k]);
+        inv_w[k] = splat(t.inv_w[k]);
+    }
+    constexpr int full = (1 << lanes) - 1;
+    std::uint64_t fragments = 0;
+    std::array<std::int64_t, 3> row = walk.row;
+    for (int y = walk.y0; y <= walk.y1; ++y) {
+        D e[3];
+        for (int k = 0; k < 3; ++k) {
+            e[k] = splat(static_cast<double>(row[k])) + ramp_x[k];
+            row[k] += walk.step_y[k];
+        }
+        for (int x = walk.x0; x <= walk.x1;
+             x += lanes, e[0] = e[0] + step[0], e[1] = e[1] + step[1], e[2] = e[2] + step[2]) {
+            const int left = walk.x1 - x + 1;
+            const int valid = left >= lanes ? full : (1 << left) - 1;
+            int mask = ge_mask(e[0], need[0]) & ge_mask(e[1], need[1]) & ge_mask(e[2], need[2]) &
+                       valid;
+            if (!mask) continue;
+            const D l0 = e[0] * inv_area, l1 = e[1] * inv_area, l2 = e[2] * inv_area;
+            alignas(32) float depth[lanes];
+            to_floats((l0 * z[0] + l1 * z[1]) + l2 * z[2], depth);
+            const std::size_t i = fb.at(x, y);
+            float* stored = fb.depth + i;
+            if (valid == full) {
+                mask &= less(depth, stored);
+            } else {
+                for (int l = 0; l < lanes; ++l)
+                    if (!(depth[l] < stored[l])) mask &= ~(1 << l);
+            }
+            if (!mask) continue;
+            fragments += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(mask)));
+            if (mask == full) {
+                std::memcpy(stored, depth, sizeof depth);
+            } else {
+                for (int l = 0; l < lanes; ++l)
+                    if (mask >> l & 1) stored[l] = depth[l];
+            }
+            if constexpr (M == Mode::flat) {
+                for (int l = 0; l < lanes; ++l)
+                    if (mask >> l & 1) fb.color[i + l] = chunk.flat_color[index];
+            } else {
+                D b0 = l0, b1 = l1, b2 = l2;
+                if constexpr (Perspective) {
+                    b0 = b0 * inv_w[0];
+                    b1 = b1 * inv_w[1];
+                    b2 = b2 * inv_w[2];
+                    const D s = splat(1.0) / ((b0 + b1) + b2);
+                    b0 = b0 * s;
+                    b1 = b1 * s;
+                    b2 = b2 * s;
+                }
+                // (b0 · a0 + b1 · a1) + b2 · a2 of one coordinate of the corner attributes
+                auto blend = [&](double a0, double a1, double a2) {
+                    return (b0 * splat(a0) + b1 * splat(a1)) + b2 * splat(a2);
+                };
+                if constexpr (M == Mode::gouraud) {
+                    const std::array<dvec3, 3>& c = chunk.color[index];
+                    alignas(32) float r[3][lanes];  // glm::vec3(dvec3): each rounded to float
+                    for (int k = 0; k < 3; ++k) to_floats(blend(c[0][k], c[1][k], c[2][k]), r[k]);
+                    for (int l = 0; l < lanes; ++l)
+                        if (mask >> l & 1) fb.color[i + l] = glm::vec3(r[0][l], r[1][l], r[2][l]);
+                } else {
+                    static_assert(Deferred, "immediate Phong shades in the scalar walk");
+                    const PhongCorners& a = chunk.phong[index];
+                    Pending& pending = *fb.pending;
+                    const std::size_t j = pending.at(x, y);
+                    double* const plane[6] = {&pending.px[j], &pending.py[j], &pending.pz[j],
+                                              &pending.nx[j], &pending.ny[j], &pending.nz[j]};
+                    alignas(32) double r[6][lanes];
+                    for (int k = 0; k < 3; ++k) {
+                        const D p = blend(a.p_world[0][k], a.p_world[1][k], a.p_world[2][k]);
+                        const D n = blend(a.n_world[0][k], a.n_world[1][k], a.n_world[2][k]);
+                        if (mask == full) {
+                            _mm256_storeu_pd(plane[k], p);
+                            _mm256_storeu_pd(plane[3 + k], n);
+                        } else {
+                            _mm256_store_pd(r[k], p);
+                            _mm256_store_pd(r[3 + k], n);
+                        }
+                    }
+                    for (int l = 0; l < lanes; ++l) {
+                        if (!(mask >> l & 1)) continue;
+                        pending.program[j + l] = a.program;
+                        if (mask != full)
+                            for (int k = 0; k < 6; ++k) plane[k][l] = r[k][l];
+                    }
+                }
+            }
+        }
+    }
+    _mm256_zeroupper();  // for the SSE code after it, whatever paths the compiler's own took
+    return fragments;
+}
+
+/// The lane walk for `c` (null: immediate Phong, which shades in the scalar walk).
+FillFunction choose(const DrawContext& c) {
+    if (c.mode == Mode::phong && !c.deferred) return nullptr;
+    // [mode][perspective]; flat interpolates nothing
+    static constexpr FillFunction by_mode[3][2] = {
+        {&fill<Mode::flat, false, false>, &fill<Mode::flat, false, false>},
+        {&fill<Mode::gouraud, false, false>, &fill<Mode::gouraud, true, false>},
+        {&fill<Mode::phong, false, true>, &fill<Mode::phong, true, true>}};
+    return by_mode[static_cast<int>(c.mode)][c.perspective ? 1 : 0];
+}
+
+}  // namespace fill_avx2
+
+SUBDIVKIT_TARGET_AVX2_END
+
+std::atomic<bool> scalar_fill{false};  // force_scalar_fill
+
 FillFunction choose_fill(const DrawContext& c) {
+    if (!scalar_fill.load(std::memory_order_relaxed) && simd_level() == Simd::avx2)
+        if (const FillFunction f = fill_avx2::choose(c)) return f;
     switch (c.mode) {
         case Mode::flat: return &fill_triangle<Mode::flat, false, false>;
         case Mode::gouraud:
@@ -167,47 +352,64 @@ FillFunction choose_fill(const DrawContext& c) {
 }
 
 /// Deferred Phong: shades the samples `pending` holds for `tile` into `target`, one batch per
-/// lighting program (front, back), and leaves `pending` empty.
+/// lighting program (front, back), and leaves `pending` empty. The batches' arrays keep their
+/// size between tiles and are written by index (no push_back in the scan of every sample).
 void shade_pending(Pending& pending, const Tile& tile, const Target& target,
                    const DrawContext& ctx) {
     struct Batch {
         const LightingProgram* program = nullptr;
+        std::size_t count = 0;
         std::vector<std::uint32_t> sample;  // indices into pending
         std::vector<std::size_t> where;     // indices into target.color
         std::vector<glm::vec3> color;
     };
     thread_local std::vector<Batch> batches(2);
+    const std::size_t width = static_cast<std::size_t>(tile.x1 - tile.x0);
+    const std::size_t samples = width * static_cast<std::size_t>(tile.y1 - tile.y0);
     for (auto& b : batches) {
         b.program = nullptr;
-        b.sample.clear();
-        b.where.clear();
+        b.count = 0;
     }
+    const LightingProgram* last = nullptr;  // the program of the batch `current`
+    Batch* current = nullptr;
     for (int y = tile.y0; y < tile.y1; ++y) {
-        std::size_t j = pending.at(tile.x0, y);
-        std::size_t where = target.at(tile.x0, y);
-        for (int x = tile.x0; x < tile.x1; ++x, ++j, ++where) {
-            const LightingProgram* program = pending.program[j];
-            if (!program) continue;
-            pending.program[j] = nullptr;
-            std::size_t k = 0;
-            while (k < batches.size() && batches[k].program && batches[k].program != program) ++k;
-            if (k == batches.size()) batches.emplace_back();
-            Batch& b = batches[k];
-            b.program = program;
-            b.sample.push_back(static_cast<std::uint32_t>(j));
-            b.where.push_back(where);
+        const std::size_t j0 = pending.at(tile.x0, y);
+        const std::size_t where0 = target.at(tile.x0, y);
+        const LightingProgram** program = pending.program.data() + j0;
+        for (std::size_t x = 0; x < width; ++x) {
+            const LightingProgram* p = program[x];
+            if (!p) continue;
+            if (p != last) {
+                std::size_t k = 0;
+                while (k < batches.size() && batches[k].program && batches[k].program != p) ++k;
+                if (k == batches.size()) batches.emplace_back();
+                current = &batches[k];
+                if (!current->program) {
+                    current->program = p;
+                    if (current->sample.size() < samples) {
+                        current->sample.resize(samples);
+                        current->where.resize(samples);
+                    }
+                }
+                last = p;
+            }
+            current->sample[current->count] = static_cast<std::uint32_t>(j0 + x);
+            current->where[current->count++] = where0 + x;
         }
+        std::fill_n(program, width, nullptr);
     }
     const PhongInputs in = pending.inputs();
     for (auto& b : batches) {
         if (!b.program) continue;
-        b.color.resize(b.where.size());
-        shade_phong(*b.program, ctx, b.where.size(), b.sample.data(), in, b.color.data());
-        for (std::size_t i = 0; i < b.where.size(); ++i) target.color[b.where[i]] = b.color[i];
+        if (b.color.size() < b.count) b.color.resize(b.count);
+        shade_phong(*b.program, ctx, b.count, b.sample.data(), in, b.color.data());
+        for (std::size_t i = 0; i < b.count; ++i) target.color[b.where[i]] = b.color[i];
     }
 }
 
 }  // namespace
+
+void force_scalar_fill(bool scalar) { scalar_fill.store(scalar, std::memory_order_relaxed); }
 
 std::uint64_t fill_tiles(std::span<const FillPass> passes, const TileGrid& grid, int threads,
                          const FillOutput& out, core::ProgressStage* progress) {

@@ -29,6 +29,17 @@
 
 #include <glm/glm.hpp>
 
+// Everything between the two compiled for AVX2 (without FMA, so no contraction changes a bit),
+// for functions called only where the CPU has it (simd_level()).
+#if defined(__clang__)
+#define SUBDIVKIT_TARGET_AVX2_BEGIN \
+    _Pragma("clang attribute push(__attribute__((target(\"avx2\"))), apply_to = function)")
+#define SUBDIVKIT_TARGET_AVX2_END _Pragma("clang attribute pop")
+#else
+#define SUBDIVKIT_TARGET_AVX2_BEGIN _Pragma("GCC push_options") _Pragma("GCC target(\"avx2\")")
+#define SUBDIVKIT_TARGET_AVX2_END _Pragma("GCC pop_options")
+#endif
+
 namespace subdivkit::raster::detail {
 
 using glm::dvec3;
@@ -382,6 +393,11 @@ struct FillPass {
     const DrawContext* ctx;
 };
 
+/// For tests and measurements: fill every triangle with the scalar walk (true) or, where the
+/// CPU has AVX2 (simd_level()) and the mode has one, the lane walk (false, the default), in
+/// every thread; the image is the same.
+void force_scalar_fill(bool scalar);
+
 /// Fills every tile with the passes in order (each pass's triangles in mesh order; deferred
 /// Phong shaded at the end of each pass), tiles across `threads`; returns the fragments.
 /// Advances `progress` (when set) by one per tile filled.
@@ -416,7 +432,7 @@ void force_simd(std::optional<Simd> level);
 
 /// out[i] = program.shade(p, safe_normalize(n), viewer(ctx, p)) at the samples sample[0..count)
 /// of `in`, in SIMD (simd_level()); bit for bit the scalar evaluation except the powers, which
-/// are vector_pow's (shade_lanes.inc) instead of std::pow's.
+/// are whole_pow's or vector_pow's (shade_lanes.inc) instead of std::pow's.
 void shade_phong(const LightingProgram& program, const DrawContext& ctx, std::size_t count,
                  const std::uint32_t* sample, const PhongInputs& in, glm::vec3* out);
 
@@ -430,6 +446,9 @@ void shade_vertices(const LightingProgram& program, const DrawContext& ctx, std:
 
 /// out[i] = x[i]^y for x[i] > 0 by the kernels' vector_pow (for tests).
 void simd_pow(const double* x, double y, std::size_t count, double* out);
+/// out[i] = x[i]^y for x[i] > 0 by the kernels' power: whole exponents in [1, 64] by binary
+/// powering (whole_pow), others by vector_pow (for tests).
+void simd_power(const double* x, double y, std::size_t count, double* out);
 
 // ---- wireframe.cpp ----------------------------------------------------------------------------
 
