@@ -1,11 +1,14 @@
 // Driver of the peer comparison (peers.cpp), three ways:
 //   peers_bench                         Google Benchmark, warm, every contestant × level
 //   peers_bench --table [--levels 6,8,9,10] [--repeats 5] [--no-cold] [--only k1,k2]
+//                       [--simd sse2|avx2]  (the direct path's new vertices; default: the CPU's)
 //                                       the README's table: warm medians here, cold runs in
 //                                       fresh processes, ratios against the targets
 //   peers_bench --cold KEY LEVEL        one cold run (what --table spawns)
 
 #include "peers.h"
+
+#include "subdivkit/sphere/direct.h"
 
 #include <benchmark/benchmark.h>
 
@@ -42,6 +45,16 @@ int table(int argc, char** argv) {
             opts.repeats = std::atoi(argv[++i]);
         } else if (a == "--only" && i + 1 < argc) {
             opts.only = argv[++i];
+        } else if (a == "--simd" && i + 1 < argc) {
+            const std::string level = argv[++i];
+            if (level != "sse2" && level != "avx2") {
+                std::fprintf(stderr, "peers_bench: --simd is sse2 or avx2, not %s\n",
+                             level.c_str());
+                return 2;
+            }
+            subdivkit::sphere::detail::force_simd(level == "avx2"
+                                                      ? subdivkit::sphere::detail::Simd::avx2
+                                                      : subdivkit::sphere::detail::Simd::sse2);
         } else {
             std::fprintf(stderr, "peers_bench: unknown argument %s\n", a.c_str());
             return 2;

@@ -180,3 +180,55 @@ TEST(DirectSphere, LimitsAreEnforced) {
     EXPECT_THROW(sphere::direct_sphere({.level = 2, .sphere = {{0, NAN, 0}, 1.0}}),
                  core::InvalidInput);
 }
+
+namespace {
+
+/// Forces the direct path's SIMD level for one scope.
+struct SimdChoice {
+    explicit SimdChoice(sphere::detail::Simd level) { sphere::detail::force_simd(level); }
+    ~SimdChoice() { sphere::detail::force_simd(std::nullopt); }
+    SimdChoice(const SimdChoice&) = delete;
+    SimdChoice& operator=(const SimdChoice&) = delete;
+};
+
+core::MeshBuffers direct_with(sphere::detail::Simd level, const sphere::DirectOptions& opts) {
+    const SimdChoice choice(level);
+    EXPECT_EQ(sphere::detail::simd_level(), level);
+    return sphere::direct_sphere(opts);
+}
+
+}  // namespace
+
+TEST(DirectSphere, Avx2EqualsSse2BitForBit) {
+    using sphere::detail::Simd;
+    if (!sphere::detail::cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU";
+    int cases = 0;
+    for (const Base base : {Base::tetrahedron, Base::octahedron, Base::icosahedron})
+        for (const int level : {0, 1, 2, 3, 6})
+            for (const bool normals : {true, false})
+                for (const core::Sphere& s :
+                     {core::unit_sphere(), core::Sphere{{1.5, -2.0, 0.25}, 0.75}}) {
+                    SCOPED_TRACE(testing::Message() << shapes::to_string(base) << " level " << level
+                                                    << " normals " << normals);
+                    const sphere::DirectOptions opts{
+                        .base = base, .level = level, .sphere = s, .normals = normals};
+                    expect_identical(direct_with(Simd::avx2, opts), direct_with(Simd::sse2, opts));
+                    ++cases;
+                }
+    // Two threads share the last level from 2¹⁷ faces before it (level 9 from the tetrahedron).
+    const sphere::DirectOptions big{.level = 9, .threads = 2};
+    const auto avx2 = direct_with(Simd::avx2, big);
+    expect_identical(avx2, direct_with(Simd::sse2, big));
+    // The control: a radius 1 ulp larger changes the AVX2 output.
+    const double r = std::nextafter(1.0, 2.0);
+    const auto moved = direct_with(Simd::avx2,
+                                   {.level = 9, .sphere = {{0, 0, 0}, r}, .threads = 2});
+    EXPECT_FALSE(same_bits(moved.positions, avx2.positions));
+    EXPECT_GT(cases, 0);
+    EXPECT_EQ(sphere::detail::simd_level(), Simd::avx2);  // the CPU's best again
+}
+
+TEST(DirectSphere, ForcingAvx2WithoutItThrows) {
+    if (sphere::detail::cpu_has_avx2()) GTEST_SKIP() << "this CPU has AVX2";
+    EXPECT_THROW(sphere::detail::force_simd(sphere::detail::Simd::avx2), core::InvalidInput);
+}

@@ -30,6 +30,10 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define SUBDIVKIT_DIRECT_AVX2 1
+#endif
 
 namespace subdivkit::sphere {
 
@@ -194,6 +198,97 @@ void place_batch(const NewVertex* batch, int n, const Vec3* pos,
     for (; i < n; ++i) place_one(batch[i], pos, project, out_pos, out_nrm);
 }
 
+#if defined(SUBDIVKIT_DIRECT_AVX2) && defined(__SSE2__)
+// The AVX2 twin of place_batch: everything from here to the pop compiled for AVX2 (without
+// FMA, so no contraction changes a bit), called only where the CPU has it (simd_level()).
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#endif
+
+/// place_batch four at a time: project_two's operations on four lanes (a + b is summed in
+/// pairs of xy before the lanes are transposed: the same IEEE additions), the same bits. A
+/// group of four that would throw goes to place_one in order, which throws the same error.
+void place_batch_avx2(const NewVertex* batch, int n, const Vec3* pos,
+                      const subdiv::SphereProjection& project, float* out_pos, float* out_nrm) {
+    const __m256d half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0),
+                  r = _mm256_set1_pd(project.sphere.radius);
+    __m256d c[3];
+    for (int k = 0; k < 3; ++k) c[k] = _mm256_set1_pd(project.sphere.center[k]);
+    int i = 0;
+    for (; i + 4 <= n; i += 4) {
+        const NewVertex* v = batch + i;
+        __m128d sxy[4];
+        double sz[4];
+        for (int j = 0; j < 4; ++j) {
+            const Vec3 &a = pos[v[j].a], &b = pos[v[j].b];
+            sxy[j] = _mm_add_pd(_mm_loadu_pd(a.data()), _mm_loadu_pd(b.data()));
+            sz[j] = a[2] + b[2];
+        }
+        const __m256d s02 = _mm256_insertf128_pd(_mm256_castpd128_pd256(sxy[0]), sxy[2], 1);
+        const __m256d s13 = _mm256_insertf128_pd(_mm256_castpd128_pd256(sxy[1]), sxy[3], 1);
+        const __m256d sum[3] = {_mm256_unpacklo_pd(s02, s13), _mm256_unpackhi_pd(s02, s13),
+                                _mm256_loadu_pd(sz)};
+        __m256d d[3];
+        for (int k = 0; k < 3; ++k) d[k] = _mm256_sub_pd(_mm256_mul_pd(sum[k], half), c[k]);
+        __m256d sq = _mm256_mul_pd(d[0], d[0]);
+        sq = _mm256_add_pd(sq, _mm256_mul_pd(d[1], d[1]));
+        sq = _mm256_add_pd(sq, _mm256_mul_pd(d[2], d[2]));
+        const __m256d len = _mm256_sqrt_pd(sq);
+        const __m256d inv = _mm256_div_pd(one, len);
+        __m256d finite = _mm256_cmp_pd(len, zero, _CMP_GT_OQ);
+        __m256d u[3], p[3];
+        for (int k = 0; k < 3; ++k) {
+            u[k] = _mm256_mul_pd(d[k], inv);
+            p[k] = _mm256_add_pd(c[k], _mm256_mul_pd(u[k], r));
+            finite = _mm256_and_pd(finite,
+                                   _mm256_cmp_pd(_mm256_sub_pd(p[k], p[k]), zero, _CMP_EQ_OQ));
+        }
+        if (_mm256_movemask_pd(finite) != 15) {
+            for (int j = 0; j < 4; ++j) place_one(v[j], pos, project, out_pos, out_nrm);
+            continue;
+        }
+        // Rounded to float (vcvtpd2ps rounds as static_cast<float>, by MXCSR), lane j to
+        // the triple of vertex v[j].m.
+        auto store_four = [&](const __m256d(&w)[3], float* out) {
+            const __m128 x = _mm256_cvtpd_ps(w[0]), y = _mm256_cvtpd_ps(w[1]),
+                         z = _mm256_cvtpd_ps(w[2]);
+            const __m128 lo = _mm_unpacklo_ps(x, y), hi = _mm_unpackhi_ps(x, y);
+            float zs[4];
+            _mm_storeu_ps(zs, z);
+            float* q[4];
+            for (int j = 0; j < 4; ++j) q[j] = out + 3 * std::size_t(v[j].m);
+            _mm_storel_pi(reinterpret_cast<__m64*>(q[0]), lo);
+            _mm_storeh_pi(reinterpret_cast<__m64*>(q[1]), lo);
+            _mm_storel_pi(reinterpret_cast<__m64*>(q[2]), hi);
+            _mm_storeh_pi(reinterpret_cast<__m64*>(q[3]), hi);
+            for (int j = 0; j < 4; ++j) q[j][2] = zs[j];
+        };
+        store_four(p, out_pos);
+        if (out_nrm) store_four(u, out_nrm);
+    }
+    for (; i < n; ++i) place_one(batch[i], pos, project, out_pos, out_nrm);
+}
+
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
+#pragma GCC pop_options
+#endif
+#endif
+
+/// The placement of the last level's new vertices simd_level() chose.
+using PlaceBatch = void (*)(const NewVertex*, int, const Vec3*, const subdiv::SphereProjection&,
+                            float*, float*);
+PlaceBatch chosen_place_batch() {
+#if defined(SUBDIVKIT_DIRECT_AVX2) && defined(__SSE2__)
+    if (detail::simd_level() == detail::Simd::avx2) return place_batch_avx2;
+#endif
+    return place_batch;
+}
+
 /// A new vertex of a level but the last, in double: pos[m] = project(rule(pos[a], pos[b])),
 /// the generic path's point.
 void place_one_double(const NewVertex& v, Vec3* pos, const subdiv::SphereProjection& project) {
@@ -235,6 +330,7 @@ void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t
     constexpr int kBatch = 256;
     NewVertex batch[kBatch + 3];
     int n = 0;
+    const PlaceBatch place = chosen_place_batch();
 #if defined(__SSE2__)
     const bool stream = (reinterpret_cast<std::uintptr_t>(out_idx) & 15) == 0;
 #endif
@@ -267,11 +363,11 @@ void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t
             std::memcpy(t, tri, sizeof tri);
         }
         if (n >= kBatch) {
-            place_batch(batch, n, pos, project, out_pos, out_nrm);
+            place(batch, n, pos, project, out_pos, out_nrm);
             n = 0;
         }
     }
-    place_batch(batch, n, pos, project, out_pos, out_nrm);
+    place(batch, n, pos, project, out_pos, out_nrm);
 #if defined(__SSE2__)
     _mm_sfence();  // the streamed stores are seen before whatever this thread does next
 #endif
@@ -354,7 +450,37 @@ void two_halves(const std::uint32_t* records, std::uint32_t half, std::uint32_t*
     });
 }
 
+std::atomic<int> forced_simd{-1};  // −1: the CPU's best
+
 }  // namespace
+
+namespace detail {
+
+bool cpu_has_avx2() {
+#if defined(SUBDIVKIT_DIRECT_AVX2)
+    static const bool has = [] {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx2") != 0;
+    }();
+    return has;
+#else
+    return false;
+#endif
+}
+
+Simd simd_level() {
+    const int forced = forced_simd.load(std::memory_order_relaxed);
+    if (forced >= 0) return static_cast<Simd>(forced);
+    return cpu_has_avx2() ? Simd::avx2 : Simd::sse2;
+}
+
+void force_simd(std::optional<Simd> level) {
+    if (level == Simd::avx2 && !cpu_has_avx2())
+        core::fail<core::InvalidInput>("direct_sphere: this CPU has no AVX2");
+    forced_simd.store(level ? static_cast<int>(*level) : -1, std::memory_order_relaxed);
+}
+
+}  // namespace detail
 
 int max_direct_level(shapes::Base base) {
     int level = 0;

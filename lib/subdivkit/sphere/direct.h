@@ -6,6 +6,7 @@
 #include "subdivkit/shapes/solids.h"
 
 #include <cstdint>
+#include <optional>
 
 namespace subdivkit::sphere {
 
@@ -57,5 +58,19 @@ inline core::MeshBuffers direct_sphere(const DirectOptions& opts) {
     direct_sphere(opts, out);
     return out;
 }
+
+namespace detail {
+
+/// The instruction set of the last level's new vertices: SSE2 (2 lanes of double, the x86-64
+/// baseline) or AVX2 (4 lanes, chosen at run time), the same bits either way.
+enum class Simd { sse2 = 0, avx2 = 1 };
+bool cpu_has_avx2();
+/// AVX2 when the CPU has it, unless force_simd() chose.
+Simd simd_level();
+/// For tests and measurements: use `level` (nullopt: the CPU's best) from now on, in every
+/// thread. \throw core::InvalidInput for AVX2 on a CPU without it.
+void force_simd(std::optional<Simd> level);
+
+}  // namespace detail
 
 }  // namespace subdivkit::sphere
