@@ -52,9 +52,7 @@ int table(int argc, char** argv) {
                              level.c_str());
                 return 2;
             }
-            subdivkit::sphere::detail::force_simd(level == "avx2"
-                                                      ? subdivkit::sphere::detail::Simd::avx2
-                                                      : subdivkit::sphere::detail::Simd::sse2);
+            subdivkit::sphere::detail::force_avx2(level == "avx2");
         } else {
             std::fprintf(stderr, "peers_bench: unknown argument %s\n", a.c_str());
             return 2;

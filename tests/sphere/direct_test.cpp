@@ -183,24 +183,23 @@ TEST(DirectSphere, LimitsAreEnforced) {
 
 namespace {
 
-/// Forces the direct path's SIMD level for one scope.
-struct SimdChoice {
-    explicit SimdChoice(sphere::detail::Simd level) { sphere::detail::force_simd(level); }
-    ~SimdChoice() { sphere::detail::force_simd(std::nullopt); }
-    SimdChoice(const SimdChoice&) = delete;
-    SimdChoice& operator=(const SimdChoice&) = delete;
+/// Forces the direct path's AVX2 on or off for one scope.
+struct Avx2Choice {
+    explicit Avx2Choice(bool on) { sphere::detail::force_avx2(on); }
+    ~Avx2Choice() { sphere::detail::force_avx2(std::nullopt); }
+    Avx2Choice(const Avx2Choice&) = delete;
+    Avx2Choice& operator=(const Avx2Choice&) = delete;
 };
 
-core::MeshBuffers direct_with(sphere::detail::Simd level, const sphere::DirectOptions& opts) {
-    const SimdChoice choice(level);
-    EXPECT_EQ(sphere::detail::simd_level(), level);
+core::MeshBuffers direct_with(bool avx2, const sphere::DirectOptions& opts) {
+    const Avx2Choice choice(avx2);
+    EXPECT_EQ(sphere::detail::uses_avx2(), avx2);
     return sphere::direct_sphere(opts);
 }
 
 }  // namespace
 
 TEST(DirectSphere, Avx2EqualsSse2BitForBit) {
-    using sphere::detail::Simd;
     if (!sphere::detail::cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU";
     int cases = 0;
     for (const Base base : {Base::tetrahedron, Base::octahedron, Base::icosahedron})
@@ -212,23 +211,22 @@ TEST(DirectSphere, Avx2EqualsSse2BitForBit) {
                                                     << " normals " << normals);
                     const sphere::DirectOptions opts{
                         .base = base, .level = level, .sphere = s, .normals = normals};
-                    expect_identical(direct_with(Simd::avx2, opts), direct_with(Simd::sse2, opts));
+                    expect_identical(direct_with(true, opts), direct_with(false, opts));
                     ++cases;
                 }
     // Two threads share the last level from 2¹⁷ faces before it (level 9 from the tetrahedron).
     const sphere::DirectOptions big{.level = 9, .threads = 2};
-    const auto avx2 = direct_with(Simd::avx2, big);
-    expect_identical(avx2, direct_with(Simd::sse2, big));
+    const auto avx2 = direct_with(true, big);
+    expect_identical(avx2, direct_with(false, big));
     // The control: a radius 1 ulp larger changes the AVX2 output.
     const double r = std::nextafter(1.0, 2.0);
-    const auto moved = direct_with(Simd::avx2,
-                                   {.level = 9, .sphere = {{0, 0, 0}, r}, .threads = 2});
+    const auto moved = direct_with(true, {.level = 9, .sphere = {{0, 0, 0}, r}, .threads = 2});
     EXPECT_FALSE(same_bits(moved.positions, avx2.positions));
     EXPECT_GT(cases, 0);
-    EXPECT_EQ(sphere::detail::simd_level(), Simd::avx2);  // the CPU's best again
+    EXPECT_TRUE(sphere::detail::uses_avx2());  // the CPU's choice again
 }
 
 TEST(DirectSphere, ForcingAvx2WithoutItThrows) {
     if (sphere::detail::cpu_has_avx2()) GTEST_SKIP() << "this CPU has AVX2";
-    EXPECT_THROW(sphere::detail::force_simd(sphere::detail::Simd::avx2), core::InvalidInput);
+    EXPECT_THROW(sphere::detail::force_avx2(true), core::InvalidInput);
 }

@@ -199,20 +199,32 @@ void place_batch(const NewVertex* batch, int n, const Vec3* pos,
 }
 
 #if defined(SUBDIVKIT_DIRECT_AVX2) && defined(__SSE2__)
-// The AVX2 twin of place_batch: everything from here to the pop compiled for AVX2 (without
-// FMA, so no contraction changes a bit), called only where the CPU has it (simd_level()).
-#if defined(__clang__)
-#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
-#else
-#pragma GCC push_options
-#pragma GCC target("avx2")
-#endif
+// The AVX2 twin of place_batch: the functions marked AVX2 below are compiled for it (without
+// FMA, so no contraction changes a bit) and called only where the CPU has it.
+#define SUBDIVKIT_AVX2 __attribute__((target("avx2")))
+
+/// The four xyz lanes of `w` rounded to float (vcvtpd2ps rounds as static_cast<float>, by
+/// MXCSR), lane j to the triple of vertex v[j].m.
+SUBDIVKIT_AVX2 void store_four(const __m256d (&w)[3], const NewVertex* v, float* out) {
+    const __m128 x = _mm256_cvtpd_ps(w[0]), y = _mm256_cvtpd_ps(w[1]), z = _mm256_cvtpd_ps(w[2]);
+    const __m128 lo = _mm_unpacklo_ps(x, y), hi = _mm_unpackhi_ps(x, y);
+    float zs[4];
+    _mm_storeu_ps(zs, z);
+    float* q[4];
+    for (int j = 0; j < 4; ++j) q[j] = out + 3 * std::size_t(v[j].m);
+    _mm_storel_pi(reinterpret_cast<__m64*>(q[0]), lo);
+    _mm_storeh_pi(reinterpret_cast<__m64*>(q[1]), lo);
+    _mm_storel_pi(reinterpret_cast<__m64*>(q[2]), hi);
+    _mm_storeh_pi(reinterpret_cast<__m64*>(q[3]), hi);
+    for (int j = 0; j < 4; ++j) q[j][2] = zs[j];
+}
 
 /// place_batch four at a time: project_two's operations on four lanes (a + b is summed in
 /// pairs of xy before the lanes are transposed: the same IEEE additions), the same bits. A
 /// group of four that would throw goes to place_one in order, which throws the same error.
-void place_batch_avx2(const NewVertex* batch, int n, const Vec3* pos,
-                      const subdiv::SphereProjection& project, float* out_pos, float* out_nrm) {
+SUBDIVKIT_AVX2 void place_batch_avx2(const NewVertex* batch, int n, const Vec3* pos,
+                                     const subdiv::SphereProjection& project, float* out_pos,
+                                     float* out_nrm) {
     const __m256d half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0),
                   r = _mm256_set1_pd(project.sphere.radius);
     __m256d c[3];
@@ -250,41 +262,21 @@ void place_batch_avx2(const NewVertex* batch, int n, const Vec3* pos,
             for (int j = 0; j < 4; ++j) place_one(v[j], pos, project, out_pos, out_nrm);
             continue;
         }
-        // Rounded to float (vcvtpd2ps rounds as static_cast<float>, by MXCSR), lane j to
-        // the triple of vertex v[j].m.
-        auto store_four = [&](const __m256d(&w)[3], float* out) {
-            const __m128 x = _mm256_cvtpd_ps(w[0]), y = _mm256_cvtpd_ps(w[1]),
-                         z = _mm256_cvtpd_ps(w[2]);
-            const __m128 lo = _mm_unpacklo_ps(x, y), hi = _mm_unpackhi_ps(x, y);
-            float zs[4];
-            _mm_storeu_ps(zs, z);
-            float* q[4];
-            for (int j = 0; j < 4; ++j) q[j] = out + 3 * std::size_t(v[j].m);
-            _mm_storel_pi(reinterpret_cast<__m64*>(q[0]), lo);
-            _mm_storeh_pi(reinterpret_cast<__m64*>(q[1]), lo);
-            _mm_storel_pi(reinterpret_cast<__m64*>(q[2]), hi);
-            _mm_storeh_pi(reinterpret_cast<__m64*>(q[3]), hi);
-            for (int j = 0; j < 4; ++j) q[j][2] = zs[j];
-        };
-        store_four(p, out_pos);
-        if (out_nrm) store_four(u, out_nrm);
+        store_four(p, v, out_pos);
+        if (out_nrm) store_four(u, v, out_nrm);
     }
     for (; i < n; ++i) place_one(batch[i], pos, project, out_pos, out_nrm);
 }
 
-#if defined(__clang__)
-#pragma clang attribute pop
-#else
-#pragma GCC pop_options
-#endif
+#undef SUBDIVKIT_AVX2
 #endif
 
-/// The placement of the last level's new vertices simd_level() chose.
+/// The placement of the last level's new vertices detail::uses_avx2() chose.
 using PlaceBatch = void (*)(const NewVertex*, int, const Vec3*, const subdiv::SphereProjection&,
                             float*, float*);
 PlaceBatch chosen_place_batch() {
 #if defined(SUBDIVKIT_DIRECT_AVX2) && defined(__SSE2__)
-    if (detail::simd_level() == detail::Simd::avx2) return place_batch_avx2;
+    if (detail::uses_avx2()) return place_batch_avx2;
 #endif
     return place_batch;
 }
@@ -450,7 +442,7 @@ void two_halves(const std::uint32_t* records, std::uint32_t half, std::uint32_t*
     });
 }
 
-std::atomic<int> forced_simd{-1};  // −1: the CPU's best
+std::atomic<int> avx2_choice{-1};  // −1: the CPU's; 0: SSE2; 1: AVX2 (force_avx2)
 
 }  // namespace
 
@@ -458,26 +450,22 @@ namespace detail {
 
 bool cpu_has_avx2() {
 #if defined(SUBDIVKIT_DIRECT_AVX2)
-    static const bool has = [] {
-        __builtin_cpu_init();
-        return __builtin_cpu_supports("avx2") != 0;
-    }();
+    static const bool has = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
     return has;
 #else
     return false;
 #endif
 }
 
-Simd simd_level() {
-    const int forced = forced_simd.load(std::memory_order_relaxed);
-    if (forced >= 0) return static_cast<Simd>(forced);
-    return cpu_has_avx2() ? Simd::avx2 : Simd::sse2;
+bool uses_avx2() {
+    const int choice = avx2_choice.load(std::memory_order_relaxed);
+    return choice < 0 ? cpu_has_avx2() : choice == 1;
 }
 
-void force_simd(std::optional<Simd> level) {
-    if (level == Simd::avx2 && !cpu_has_avx2())
+void force_avx2(std::optional<bool> on) {
+    if (on.value_or(false) && !cpu_has_avx2())
         core::fail<core::InvalidInput>("direct_sphere: this CPU has no AVX2");
-    forced_simd.store(level ? static_cast<int>(*level) : -1, std::memory_order_relaxed);
+    avx2_choice.store(on ? int(*on) : -1, std::memory_order_relaxed);
 }
 
 }  // namespace detail

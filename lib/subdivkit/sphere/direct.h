@@ -61,15 +61,14 @@ inline core::MeshBuffers direct_sphere(const DirectOptions& opts) {
 
 namespace detail {
 
-/// The instruction set of the last level's new vertices: SSE2 (2 lanes of double, the x86-64
-/// baseline) or AVX2 (4 lanes, chosen at run time), the same bits either way.
-enum class Simd { sse2 = 0, avx2 = 1 };
+/// The last level's new vertices go four at a time with AVX2 where the CPU has it (chosen at
+/// run time), else two at a time with SSE2 (the x86-64 baseline): the same bits either way.
 bool cpu_has_avx2();
-/// AVX2 when the CPU has it, unless force_simd() chose.
-Simd simd_level();
-/// For tests and measurements: use `level` (nullopt: the CPU's best) from now on, in every
-/// thread. \throw core::InvalidInput for AVX2 on a CPU without it.
-void force_simd(std::optional<Simd> level);
+/// Whether direct_sphere uses AVX2: the CPU's answer unless force_avx2() chose.
+bool uses_avx2();
+/// For tests and measurements: AVX2 on or off (nullopt: the CPU's choice) from now on, in
+/// every thread. \throw core::InvalidInput for AVX2 on a CPU without it.
+void force_avx2(std::optional<bool> on);
 
 }  // namespace detail
 
