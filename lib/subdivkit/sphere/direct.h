@@ -6,6 +6,7 @@
 #include "subdivkit/shapes/solids.h"
 
 #include <cstdint>
+#include <optional>
 
 namespace subdivkit::sphere {
 
@@ -57,5 +58,18 @@ inline core::MeshBuffers direct_sphere(const DirectOptions& opts) {
     direct_sphere(opts, out);
     return out;
 }
+
+namespace detail {
+
+/// The last level's new vertices go four at a time with AVX2 where the CPU has it (chosen at
+/// run time), else two at a time with SSE2 (the x86-64 baseline): the same bits either way.
+bool cpu_has_avx2();
+/// Whether direct_sphere uses AVX2: the CPU's answer unless force_avx2() chose.
+bool uses_avx2();
+/// For tests and measurements: AVX2 on or off (nullopt: the CPU's choice) from now on, in
+/// every thread. \throw core::InvalidInput for AVX2 on a CPU without it.
+void force_avx2(std::optional<bool> on);
+
+}  // namespace detail
 
 }  // namespace subdivkit::sphere
