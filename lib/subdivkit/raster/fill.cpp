@@ -245,8 +245,8 @@ std::uint64_t fill(const SetupChunk& chunk, std::uint32_t index, const Tile& til
             if (valid == full) {
                 mask &= less(depth, stored);
             } else {
-                for (int l = 0; l < lanes; ++l)
-                    if (!(depth[l] < stored[l])) mask &= ~(1 << l);
+                for (int l = 0; l < lanes; ++l)  // only the row's own samples: past x1 is
+                    if ((mask >> l & 1) && !(depth[l] < stored[l])) mask &= ~(1 << l);  // not ours
             }
             if (!mask) continue;
             fragments += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(mask)));
