@@ -523,14 +523,17 @@ bool SphereView::needs_refinement_hinted(const Triangle& t, int level,
 }
 
 bool ViewSelector::operator()(const subdiv::CandidateFace& f, std::uint8_t& hint) const {
+    // Grow the cache once, before taking pointers into it: a resize between two corners
+    // would leave the first corner's pointer dangling.
+    const auto last =
+        static_cast<std::size_t>(std::max({f.vertices[0], f.vertices[1], f.vertices[2]}));
+    if (last >= cache_.size()) {
+        constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+        cache_.resize(std::max(last + 1, 2 * cache_.size()), {Vec3(nan, nan, nan), {}});
+    }
     const SphereView::CornerTerms* corners[3];
     for (int k = 0; k < 3; ++k) {
-        const auto v = static_cast<std::size_t>(f.vertices[k]);
-        if (v >= cache_.size()) {
-            constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-            cache_.resize(std::max(v + 1, 2 * cache_.size()), {Vec3(nan, nan, nan), {}});
-        }
-        Cached& c = cache_[v];
+        Cached& c = cache_[static_cast<std::size_t>(f.vertices[k])];
         if (!(c.point == f.corners[k])) c = {f.corners[k], view_.corner_terms(f.corners[k])};
         corners[k] = &c.terms;
     }
