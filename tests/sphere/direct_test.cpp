@@ -226,7 +226,17 @@ TEST(DirectSphere, Avx2EqualsSse2BitForBit) {
     EXPECT_TRUE(sphere::detail::uses_avx2());  // the CPU's choice again
 }
 
-TEST(DirectSphere, ForcingAvx2WithoutItThrows) {
-    if (sphere::detail::cpu_has_avx2()) GTEST_SKIP() << "this CPU has AVX2";
-    EXPECT_THROW(sphere::detail::force_avx2(true), core::InvalidInput);
+// Runs on every CPU (a skip fails the test command): forcing AVX2 on throws exactly where the
+// CPU lacks it, and forcing it off always works.
+TEST(DirectSphere, ForcingAvx2ThrowsExactlyWithoutIt) {
+    if (sphere::detail::cpu_has_avx2()) {
+        EXPECT_NO_THROW(sphere::detail::force_avx2(true));
+        EXPECT_TRUE(sphere::detail::uses_avx2());
+    } else {
+        EXPECT_THROW(sphere::detail::force_avx2(true), core::InvalidInput);
+    }
+    EXPECT_NO_THROW(sphere::detail::force_avx2(false));
+    EXPECT_FALSE(sphere::detail::uses_avx2());
+    sphere::detail::force_avx2(std::nullopt);
+    EXPECT_EQ(sphere::detail::uses_avx2(), sphere::detail::cpu_has_avx2());
 }
