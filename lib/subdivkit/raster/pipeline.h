@@ -13,6 +13,7 @@
 // y down, row 0 at the top) and the fixed-point screen position (1/256 sample).
 
 #include "subdivkit/core/buffers.h"
+#include "subdivkit/core/cpu.h"
 #include "subdivkit/lighting/lighting.h"
 #include "subdivkit/raster/image.h"
 #include "subdivkit/raster/render.h"
@@ -423,7 +424,7 @@ struct PhongInputs {
 /// The instruction set of the SIMD kernels: SSE2 (2 lanes of double) or AVX2 (4 lanes), the
 /// same bits either way.
 enum class Simd { sse2 = 0, avx2 = 1 };
-bool cpu_has_avx2();
+using core::cpu_has_avx2;
 /// AVX2 when the CPU has it, unless force_simd() chose.
 Simd simd_level();
 /// For tests and measurements: use `level` (nullopt: the CPU's best) from now on, in every

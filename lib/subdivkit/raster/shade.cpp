@@ -161,14 +161,6 @@ std::atomic<int> forced_simd{-1};  // −1: the CPU's best
 
 }  // namespace
 
-bool cpu_has_avx2() {
-    static const bool has = [] {
-        __builtin_cpu_init();
-        return __builtin_cpu_supports("avx2") != 0;
-    }();
-    return has;
-}
-
 Simd simd_level() {
     const int forced = forced_simd.load(std::memory_order_relaxed);
     if (forced >= 0) return static_cast<Simd>(forced);

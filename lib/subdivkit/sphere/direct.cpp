@@ -15,6 +15,7 @@
 
 #include "subdivkit/sphere/base.h"
 
+#include "subdivkit/core/cpu.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/core/parallel.h"
 #include "subdivkit/subdiv/projectors.h"
@@ -450,8 +451,7 @@ namespace detail {
 
 bool cpu_has_avx2() {
 #if defined(SUBDIVKIT_DIRECT_AVX2)
-    static const bool has = (__builtin_cpu_init(), __builtin_cpu_supports("avx2") != 0);
-    return has;
+    return core::cpu_has_avx2();
 #else
     return false;
 #endif
