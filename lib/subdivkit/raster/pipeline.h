@@ -111,9 +111,12 @@ inline ScreenVertex project(const dvec4& p_clip, int width, int height) {
             round_to_integer(p_screen.y * static_cast<double>(subpixel)), p_screen.z, inv_w};
 }
 
-/// A vertex's snapped screen position (project()'s x and y), 32 bits inside the guard band.
+/// A vertex's snapped screen position (project()'s x and y), 32 bits inside the guard band,
+/// and its outcodes, outcode(p_clip, 1) and outcode(p_clip, guard): what facing, culling and
+/// rejection read of each corner of every face, one gather instead of three.
 struct SnappedXY {
     std::int32_t x = 0, y = 0;
+    std::uint8_t outcode_view = 0, outcode_guard = 0;
 };
 
 /// Twice the signed area of snapped corners (fixed point squared): in y-down screen space a
@@ -127,17 +130,19 @@ inline std::int64_t snapped_area(const std::array<C, 3>& x, const std::array<C, 
 /// The vertex stage's output, one entry per mesh vertex (colours: Gouraud only), with each
 /// vertex's outcodes and, inside the guard band, its snapped screen position, computed once
 /// rather than once per triangle: a face whose corners all have one is classified by the sign
-/// of its snapped area (classify_face), 24 bytes read instead of 96. (Keeping the whole
+/// of its snapped area (classify_face), 36 bytes read instead of 96 (outcodes included). (Keeping the whole
 /// ScreenVertex, depth and 1/w too, was measured slower: more memory written than arithmetic
 /// saved; set-up projects the corners of the few faces that cover a sample again.)
 struct Vertices {
     std::vector<dvec3> p_world, n_world;
     std::vector<dvec4> p_clip;
-    std::vector<std::uint8_t> outcode_view, outcode_guard;  // outcode(p_clip, 1 or the guard)
-    std::vector<SnappedXY> screen_xy;                       // where outcode_guard is 0
+    std::vector<SnappedXY> screen_xy;  // x, y where outcode_guard is 0
     /// classify_face may take the facing from the snapped area: not under the wireframe
     /// overlay, which draws the edges of every face that facing keeps, slivers included.
     bool facing_by_area = true;
+    /// p_world and n_world hold every vertex's; false under Gouraud lit from the light model,
+    /// where only the lighting needs them (it computes them again) and both are empty.
+    bool world_kept = true;
     std::vector<dvec3> color_front, color_back;
     bool colors_given = false;  // RenderOptions::vertex_colors: both arrays hold them
     /// Gouraud, lit from the light model: each face's facing and trivial rejection as the
@@ -184,10 +189,9 @@ enum FaceClass : std::uint8_t { face_rejected = 0, face_culled = 1, face_front =
 /// under the wireframe overlay (Vertices::facing_by_area), the sign of det[x y w].
 inline FaceClass classify_face(const Vertices& v, const std::uint32_t* idx, bool draw_front,
                                bool draw_back) {
-    const auto& guard = v.outcode_guard;
+    const SnappedXY a = v.screen_xy[idx[0]], b = v.screen_xy[idx[1]], c = v.screen_xy[idx[2]];
     bool is_back;
-    if (v.facing_by_area && (guard[idx[0]] | guard[idx[1]] | guard[idx[2]]) == 0) {
-        const SnappedXY a = v.screen_xy[idx[0]], b = v.screen_xy[idx[1]], c = v.screen_xy[idx[2]];
+    if (v.facing_by_area && (a.outcode_guard | b.outcode_guard | c.outcode_guard) == 0) {
         const std::int64_t area = snapped_area(std::array{a.x, b.x, c.x},
                                                std::array{a.y, b.y, c.y});
         if (area == 0) return face_rejected;
@@ -198,8 +202,7 @@ inline FaceClass classify_face(const Vertices& v, const std::uint32_t* idx, bool
         is_back = det < 0.0;
     }
     if (is_back ? !draw_back : !draw_front) return face_culled;
-    const auto& view = v.outcode_view;
-    if (view[idx[0]] & view[idx[1]] & view[idx[2]]) return face_rejected;
+    if (a.outcode_view & b.outcode_view & c.outcode_view) return face_rejected;
     return is_back ? face_back : face_front;
 }
 
@@ -244,7 +247,7 @@ struct SamplePoint {
     float depth = 0;
     glm::vec3 color{0.0f};
 };
-constexpr int max_point_box = 4;
+constexpr int max_point_box = 9;
 /// For tests and measurements: set up boxes of at most `samples` samples as sample points from
 /// now on (0: none, every triangle a screen triangle; nullopt: max_point_box), in every thread.
 void force_point_box(std::optional<int> samples);
@@ -336,6 +339,57 @@ struct TileGrid {
     }
 };
 
+/// A triangle's corners projected and snapped, ordered so that `area` > 0, and the samples
+/// of its bounding box: all that decides whether it is drawn at all.
+struct Snapped {
+    std::array<std::int64_t, 3> x, y;
+    std::array<double, 3> z, inv_w;
+    std::int64_t area = 0;
+    bool swapped = false;  // corners 1 and 2 exchanged
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+/// Orders snapped corners (x, y) so that the area is positive and finds the samples of their
+/// box (depth and 1/w: set_depths); false for slivers and triangles that cover no sample.
+/// Without a branch on the outcome, which for a dense mesh is a coin toss (the vertex stage's
+/// marking pass and set-up both ask it of every front face): floor and ceiling division by
+/// `subpixel` as arithmetic shifts (exact), the one-sample test always evaluated.
+template <class C>
+inline bool snap_corners(const std::array<C, 3>& x, const std::array<C, 3>& y, bool is_back,
+                         const TileGrid& grid, Snapped& t) {
+    static_assert(subpixel == std::int64_t{1} << subpixel_bits);
+    const std::int64_t area = snapped_area(x, y);
+    // In y-down screen space a front face (counter-clockwise in NDC) has area < 0. A sliver
+    // whose snapped corners flipped its orientation covers no sample its neighbours do not.
+    const bool facing = (area != 0) & ((area < 0) != is_back);
+    t.swapped = area < 0;  // corners 1 and 2 exchanged, so that the edge functions are positive
+    t.area = t.swapped ? -area : area;
+    t.x = {x[0], t.swapped ? x[2] : x[1], t.swapped ? x[1] : x[2]};
+    t.y = {y[0], t.swapped ? y[2] : y[1], t.swapped ? y[1] : y[2]};
+    const std::int64_t min_x = std::min({t.x[0], t.x[1], t.x[2]}),
+                       max_x = std::max({t.x[0], t.x[1], t.x[2]});
+    const std::int64_t min_y = std::min({t.y[0], t.y[1], t.y[2]}),
+                       max_y = std::max({t.y[0], t.y[1], t.y[2]});
+    // ceil((v − ½ sample) / subpixel) and floor(…): −((½ − v) >> bits) and (v − ½) >> bits.
+    t.x0 = static_cast<int>(std::max<std::int64_t>(-((half_subpixel - min_x) >> subpixel_bits), 0));
+    t.x1 = static_cast<int>(std::min<std::int64_t>((max_x - half_subpixel) >> subpixel_bits,
+                                                   grid.width - 1));
+    t.y0 = static_cast<int>(std::max<std::int64_t>(-((half_subpixel - min_y) >> subpixel_bits), 0));
+    t.y1 = static_cast<int>(std::min<std::int64_t>((max_y - half_subpixel) >> subpixel_bits,
+                                                   grid.height - 1));
+    const bool box = (t.x0 <= t.x1) & (t.y0 <= t.y1);
+    // A box of one sample (most triangles of a dense mesh): the fill's own test of that sample.
+    const bool one_sample = (t.x0 == t.x1) & (t.y0 == t.y1);
+    const std::int64_t sx = std::int64_t{t.x0} * subpixel + half_subpixel;
+    const std::int64_t sy = std::int64_t{t.y0} * subpixel + half_subpixel;
+    bool inside = true;
+    for (int k = 0; k < 3; ++k) {
+        const EdgeFunction e(t.x, t.y, k, sx, sy);
+        inside &= e.value + e.bias >= 0;
+    }
+    return facing & box & (!one_sample | inside);
+}
+
 /// The set-up of one consecutive run of the mesh's faces: screen triangles with their mode's
 /// attributes at the same index (flat: `flat_color`, Gouraud: `color`, Phong: `phong`), and
 /// the sample points of the small ones (deferred Phong: `point_phong` at the same index).
@@ -362,7 +416,7 @@ struct SetupResult {
     std::vector<std::uint32_t> drawn_faces() const;  // all chunks', in mesh order
 };
 
-/// project()'s x and y of `count` clip-space points into `out`, two at a time in SSE2 with
+/// project()'s x and y of `count` clip-space points into `out` (x and y only), two at a time in SSE2 with
 /// project()'s operations in its order (the same bits), for the points inside the guard band
 /// (elsewhere anything: |x| or |y| of 2^31 and more, a w of 0, do not trap and are not read).
 void snap_positions(const dvec4* p_clip, std::size_t count, int width, int height, SnappedXY* out);

@@ -24,6 +24,15 @@ using lighting::LightingOptions;
 using lighting::prepare_lighting;
 using Clock = std::chrono::steady_clock;
 
+/// Each thread's world points and normals of the vertices it lights (vertex_stage).
+struct LightingScratch {
+    std::vector<dvec3> p_world, n_world;
+};
+LightingScratch& lighting_scratch() {
+    thread_local LightingScratch scratch;
+    return scratch;
+}
+
 double ms_since(Clock::time_point t0) {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -68,32 +77,40 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
     auto& p_world = out.p_world;
     auto& n_world = out.n_world;
     auto& p_clip = out.p_clip;
-    p_world.resize(nv);
-    n_world.resize(has_normals ? nv : 0);
+    const bool vertex_colors = ctx.mode == Mode::gouraud && has_normals;
+    // Gouraud lit here: the world points and normals serve only the lighting of the vertices
+    // that will be drawn, which computes them again (set-up reads the colours), so they are
+    // not stored: 96 bytes a vertex not written and 2 of 3 normals not normalised.
+    const bool keep_world = !(vertex_colors && given.empty());
+    out.world_kept = keep_world;
+    p_world.resize(keep_world ? nv : 0);
+    n_world.resize(keep_world && has_normals ? nv : 0);
     p_clip.resize(nv);
-    out.outcode_view.resize(nv);
-    out.outcode_guard.resize(nv);
     out.screen_xy.resize(nv);
     out.facing_by_area = !scene.wireframe;
     const double guard = grid.guard();
-    const bool vertex_colors = ctx.mode == Mode::gouraud && has_normals;
     const bool need_front_colors = vertex_colors && (draw_front || !scene.two_sided);
     out.color_front.resize(need_front_colors ? nv : 0);
     out.color_back.resize(vertex_colors && lit_back ? nv : 0);
+    // Object to world of vertex i, and its normal: the same function wherever it is computed.
+    const auto world_point = [&](std::size_t i) {
+        const dvec4 p_object(mesh.positions[3 * i], mesh.positions[3 * i + 1],
+                             mesh.positions[3 * i + 2], 1.0);
+        const dvec4 pw = model * p_object;
+        return dvec3(pw) / pw.w;
+    };
+    const auto world_normal = [&](std::size_t i) {
+        const dvec3 n_object(mesh.normals[3 * i], mesh.normals[3 * i + 1], mesh.normals[3 * i + 2]);
+        return safe_normalize(normal_matrix * n_object);
+    };
     core::parallel_for(nv, vertex_grain, threads, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
-            const dvec4 p_object(mesh.positions[3 * i], mesh.positions[3 * i + 1],
-                                 mesh.positions[3 * i + 2], 1.0);
-            const dvec4 pw = model * p_object;
-            p_world[i] = dvec3(pw) / pw.w;
-            p_clip[i] = view_projection * dvec4(p_world[i], 1.0);
-            out.outcode_view[i] = static_cast<std::uint8_t>(outcode(p_clip[i], 1.0));
-            out.outcode_guard[i] = static_cast<std::uint8_t>(outcode(p_clip[i], guard));
-            if (has_normals) {
-                const dvec3 n_object(mesh.normals[3 * i], mesh.normals[3 * i + 1],
-                                     mesh.normals[3 * i + 2]);
-                n_world[i] = safe_normalize(normal_matrix * n_object);
-            }
+            const dvec3 pw = world_point(i);
+            if (keep_world) p_world[i] = pw;
+            p_clip[i] = view_projection * dvec4(pw, 1.0);
+            out.screen_xy[i].outcode_view = static_cast<std::uint8_t>(outcode(p_clip[i], 1.0));
+            out.screen_xy[i].outcode_guard = static_cast<std::uint8_t>(outcode(p_clip[i], guard));
+            if (keep_world && has_normals) n_world[i] = world_normal(i);
         }
         snap_positions(p_clip.data() + begin, end - begin, grid.width, grid.height,
                        out.screen_xy.data() + begin);
@@ -132,28 +149,41 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
             need[i] = static_cast<std::uint8_t>(need_side[0][i] | (need_side[1][i] << 1));
         for (const auto n : need) stats.lit_vertices += n != 0;
         core::parallel_for(nv, vertex_grain, threads, [&](std::size_t begin, std::size_t end) {
+            // The range's vertices to light, their world points and normals computed again
+            // (world_point, world_normal: the same bits), indexed from `begin`.
+            std::vector<dvec3>& pw = lighting_scratch().p_world;
+            std::vector<dvec3>& nw = lighting_scratch().n_world;
+            pw.resize(vertex_grain);
+            nw.resize(vertex_grain);
+            for (std::size_t i = begin; i < end; ++i)
+                if (need[i]) {
+                    pw[i - begin] = world_point(i);
+                    nw[i - begin] = world_normal(i);
+                }
+            dvec3* front_out = out.color_front.empty() ? nullptr : out.color_front.data() + begin;
+            dvec3* back_out = out.color_back.empty() ? nullptr : out.color_back.data() + begin;
             if (ctx.simd_vertex_lighting) {
                 // Each side's vertices of the range listed, then lit a SIMD group at a time
                 // (every lane's result independent of its group: the same for any chunking).
                 std::uint32_t list[2][vertex_grain];
                 std::size_t count[2] = {0, 0};
                 for (std::size_t i = begin; i < end; ++i) {
-                    list[0][count[0]] = static_cast<std::uint32_t>(i);
+                    list[0][count[0]] = static_cast<std::uint32_t>(i - begin);
                     count[0] += need[i] & 1;
-                    list[1][count[1]] = static_cast<std::uint32_t>(i);
+                    list[1][count[1]] = static_cast<std::uint32_t>(i - begin);
                     count[1] += need[i] >> 1;
                 }
-                shade_vertices(front, ctx, count[0], list[0], p_world.data(), n_world.data(), false,
-                               out.color_front.data());
-                shade_vertices(back, ctx, count[1], list[1], p_world.data(), n_world.data(), true,
-                               out.color_back.data());
+                shade_vertices(front, ctx, count[0], list[0], pw.data(), nw.data(), false,
+                               front_out);
+                shade_vertices(back, ctx, count[1], list[1], pw.data(), nw.data(), true, back_out);
                 return;
             }
             for (std::size_t i = begin; i < end; ++i) {
                 if (!need[i]) continue;
-                const dvec3 v = viewer(ctx, p_world[i]);
-                if (need[i] & 1) out.color_front[i] = front.shade(p_world[i], n_world[i], v);
-                if (need[i] & 2) out.color_back[i] = back.shade(p_world[i], -n_world[i], v);
+                const std::size_t j = i - begin;
+                const dvec3 v = viewer(ctx, pw[j]);
+                if (need[i] & 1) front_out[j] = front.shade(pw[j], nw[j], v);
+                if (need[i] & 2) back_out[j] = back.shade(pw[j], -nw[j], v);
             }
         });
     }

@@ -20,65 +20,6 @@ namespace {
 
 std::atomic<int> point_box_samples{max_point_box};
 
-std::int64_t floor_div(std::int64_t a, std::int64_t b) {
-    const std::int64_t q = a / b;
-    return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
-}
-std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
-
-/// A triangle's corners projected and snapped, ordered so that `area` > 0, and the samples
-/// of its bounding box: all that decides whether it is drawn at all.
-struct Snapped {
-    std::array<std::int64_t, 3> x, y;
-    std::array<double, 3> z, inv_w;
-    std::int64_t area = 0;
-    bool swapped = false;  // corners 1 and 2 exchanged
-    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-};
-
-/// Orders snapped corners (x, y) so that the area is positive and finds the samples of their
-/// box (depth and 1/w: set_depths); false for slivers and triangles that cover no sample.
-template <class C>
-bool snap_corners(const std::array<C, 3>& x, const std::array<C, 3>& y, bool is_back,
-                  const TileGrid& grid, Snapped& t) {
-    const int width = grid.width, height = grid.height;
-    for (int k = 0; k < 3; ++k) {
-        t.x[k] = x[k];
-        t.y[k] = y[k];
-    }
-    t.area = snapped_area(t.x, t.y);
-    // In y-down screen space a front face (counter-clockwise in NDC) has area < 0. A sliver
-    // whose snapped corners flipped its orientation covers no sample its neighbours do not.
-    if (t.area == 0 || (t.area < 0) == is_back) return false;
-    t.swapped = t.area < 0;
-    if (t.swapped) {  // order the corners so that the edge functions are positive inside
-        std::swap(t.x[1], t.x[2]);
-        std::swap(t.y[1], t.y[2]);
-        t.area = -t.area;
-    }
-    const std::int64_t min_x = std::min({t.x[0], t.x[1], t.x[2]}),
-                       max_x = std::max({t.x[0], t.x[1], t.x[2]});
-    const std::int64_t min_y = std::min({t.y[0], t.y[1], t.y[2]}),
-                       max_y = std::max({t.y[0], t.y[1], t.y[2]});
-    t.x0 = static_cast<int>(std::max<std::int64_t>(ceil_div(min_x - half_subpixel, subpixel), 0));
-    t.x1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_x - half_subpixel, subpixel),
-                                                   width - 1));
-    t.y0 = static_cast<int>(std::max<std::int64_t>(ceil_div(min_y - half_subpixel, subpixel), 0));
-    t.y1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_y - half_subpixel, subpixel),
-                                                   height - 1));
-    if (t.x0 > t.x1 || t.y0 > t.y1) return false;
-    // A box of one sample (most triangles of a dense mesh): the fill's own test of that sample.
-    if (t.x0 == t.x1 && t.y0 == t.y1) {
-        const std::int64_t sx = std::int64_t{t.x0} * subpixel + half_subpixel;
-        const std::int64_t sy = std::int64_t{t.y0} * subpixel + half_subpixel;
-        for (int k = 0; k < 3; ++k) {
-            const EdgeFunction e(t.x, t.y, k, sx, sy);
-            if (e.value + e.bias < 0) return false;
-        }
-    }
-    return true;
-}
-
 /// project()'s depth and 1/w of a corner (x and y not computed: the vertex stage snapped them).
 ScreenVertex depth_only(const dvec4& p_clip) {
     const double inv_w = 1.0 / p_clip.w;
@@ -199,15 +140,20 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
     const int point_box = point_box_samples.load(std::memory_order_relaxed);
     out.bins.resize(static_cast<std::size_t>(grid.count()));
 
+    const bool classified = !vertices.face_class.empty();
     for (std::size_t f = begin; f < end; ++f) {
+        // Gouraud: the class as the vertex stage found it, before the face's indices are read.
+        if (classified && vertices.face_class[f] < face_front) {
+            ++(vertices.face_class[f] == face_culled ? stats.culled : stats.rejected);
+            continue;
+        }
         const std::uint32_t idx[3] = {mesh.indices[3 * f], mesh.indices[3 * f + 1],
                                       mesh.indices[3 * f + 2]};
         // Facing: the sign of det[x y w] equals the sign of the window-space area of the
         // (clipped) triangle, counter-clockwise positive, even for corners behind the eye; then
-        // culling and trivial rejection (Gouraud: as the vertex stage found them).
-        const FaceClass c = vertices.face_class.empty()
-                                ? classify_face(vertices, idx, draw_front, draw_back)
-                                : static_cast<FaceClass>(vertices.face_class[f]);
+        // culling and trivial rejection.
+        const FaceClass c = classified ? static_cast<FaceClass>(vertices.face_class[f])
+                                       : classify_face(vertices, idx, draw_front, draw_back);
         if (c == face_culled) {
             ++stats.culled;
             continue;
@@ -228,13 +174,12 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         // attributes and no flat or corner lighting. Its facing came from the snapped area;
         // it is drawn only where det[x y w] agrees (as before: snap rejects the faces whose
         // area disagrees with the det).
-        const auto& in_guard = vertices.outcode_guard;
-        const unsigned needs_clip = in_guard[idx[0]] | in_guard[idx[1]] | in_guard[idx[2]];
+        const auto& xy = vertices.screen_xy;
+        const SnappedXY a = xy[idx[0]], b = xy[idx[1]], d = xy[idx[2]];
+        const unsigned needs_clip = a.outcode_guard | b.outcode_guard | d.outcode_guard;
         Snapped snapped;
         const int w = grid.width, h = grid.height;
         if (!needs_clip) {
-            const auto& xy = vertices.screen_xy;
-            const SnappedXY a = xy[idx[0]], b = xy[idx[1]], d = xy[idx[2]];
             bool drawn = snap_corners(std::array{a.x, b.x, d.x}, std::array{a.y, b.y, d.y}, is_back,
                                       grid, snapped);
             if (drawn) {
@@ -249,7 +194,8 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         }
         const bool use_back = is_back && scene.two_sided;
         const LightingProgram* program = use_back ? &back : &front;
-        std::array<ClipVertex, 3> corner{};
+        // Each field set below (zeroing all 312 bytes first cost a `rep stos` a face).
+        std::array<ClipVertex, 3> corner;
         dvec3 face_normal(0.0);
         if (!has_normals || ctx.mode == Mode::flat)
             face_normal = safe_normalize(glm::cross(p_world[idx[1]] - p_world[idx[0]],
@@ -259,13 +205,18 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         // clipping interpolates everything.
         const bool gouraud_given = ctx.mode == Mode::gouraud &&
                                    (has_normals || vertices.colors_given);
-        const bool need_world = needs_clip || (ctx.mode != Mode::flat && !gouraud_given);
-        const bool need_normal = needs_clip || ctx.mode == Mode::phong;
+        // (Without world points kept, Gouraud lit by the vertex stage: a clipped face's world
+        // points and normals are interpolated but never read, left zero.)
+        const bool need_world = (needs_clip && vertices.world_kept) ||
+                                (ctx.mode != Mode::flat && !gouraud_given);
+        const bool need_normal = (needs_clip && vertices.world_kept) || ctx.mode == Mode::phong;
         for (int k = 0; k < 3; ++k) {
             corner[k].p_clip = p_clip[idx[k]];
-            if (need_world) corner[k].p_world = p_world[idx[k]];
-            if (need_normal)
-                corner[k].n_world = has_normals ? vertices.n_world[idx[k]] : face_normal;
+            corner[k].p_world = need_world ? p_world[idx[k]] : dvec3(0.0);
+            corner[k].n_world = !need_normal  ? dvec3(0.0)
+                                : has_normals ? vertices.n_world[idx[k]]
+                                              : face_normal;
+            corner[k].color = dvec3(0.0);
             if (ctx.mode == Mode::gouraud) {
                 if (has_normals || vertices.colors_given) {
                     corner[k].color = use_back ? vertices.color_back[idx[k]]
@@ -338,8 +289,12 @@ void snap_positions(const dvec4* p_clip, std::size_t count, int width, int heigh
         alignas(16) std::int32_t ox[4], oy[4];
         _mm_store_si128(reinterpret_cast<__m128i*>(ox), round(_mm_mul_pd(sx, fixed)));
         _mm_store_si128(reinterpret_cast<__m128i*>(oy), round(_mm_mul_pd(sy, fixed)));
-        out[i] = {ox[0], oy[0]};
-        if (i + 1 < count) out[i + 1] = {ox[1], oy[1]};
+        out[i].x = ox[0];
+        out[i].y = oy[0];
+        if (i + 1 < count) {
+            out[i + 1].x = ox[1];
+            out[i + 1].y = oy[1];
+        }
     }
 }
 
