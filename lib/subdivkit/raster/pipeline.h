@@ -189,7 +189,7 @@ enum FaceClass : std::uint8_t { face_rejected = 0, face_culled = 1, face_front =
 /// under the wireframe overlay (Vertices::facing_by_area), the sign of det[x y w].
 inline FaceClass classify_face(const Vertices& v, const std::uint32_t* idx, bool draw_front,
                                bool draw_back) {
-    const SnappedXY a = v.screen_xy[idx[0]], b = v.screen_xy[idx[1]], c = v.screen_xy[idx[2]];
+    const SnappedXY &a = v.screen_xy[idx[0]], &b = v.screen_xy[idx[1]], &c = v.screen_xy[idx[2]];
     bool is_back;
     if (v.facing_by_area && (a.outcode_guard | b.outcode_guard | c.outcode_guard) == 0) {
         const std::int64_t area = snapped_area(std::array{a.x, b.x, c.x},

@@ -175,7 +175,7 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         // it is drawn only where det[x y w] agrees (as before: snap rejects the faces whose
         // area disagrees with the det).
         const auto& xy = vertices.screen_xy;
-        const SnappedXY a = xy[idx[0]], b = xy[idx[1]], d = xy[idx[2]];
+        const SnappedXY &a = xy[idx[0]], &b = xy[idx[1]], &d = xy[idx[2]];
         const unsigned needs_clip = a.outcode_guard | b.outcode_guard | d.outcode_guard;
         Snapped snapped;
         const int w = grid.width, h = grid.height;
