@@ -50,33 +50,40 @@ void emit_points(const ScreenTriangle& t, const DrawContext& ctx, const glm::vec
                  const std::array<dvec3, 3>& color, const PhongCorners& phong, const TileGrid& grid,
                  SetupChunk& out) {
     const double inv_area = 1.0 / static_cast<double>(t.area);
-    for (int y = t.y0; y <= t.y1; ++y)
+    // The edge functions at the box's first sample, then stepped a sample at a time (exact
+    // integers: the values EdgeFunction gives at each sample).
+    const std::int64_t sx0 = std::int64_t{t.x0} * subpixel + half_subpixel;
+    const std::int64_t sy0 = std::int64_t{t.y0} * subpixel + half_subpixel;
+    const std::array<EdgeFunction, 3> f{EdgeFunction(t.x, t.y, 0, sx0, sy0),
+                                        EdgeFunction(t.x, t.y, 1, sx0, sy0),
+                                        EdgeFunction(t.x, t.y, 2, sx0, sy0)};
+    std::array<std::int64_t, 3> row{f[0].value, f[1].value, f[2].value};
+    for (int y = t.y0; y <= t.y1; ++y) {
+        std::array<std::int64_t, 3> e = row;
         for (int x = t.x0; x <= t.x1; ++x) {
-            const std::int64_t sx = std::int64_t{x} * subpixel + half_subpixel;
-            const std::int64_t sy = std::int64_t{y} * subpixel + half_subpixel;
-            std::array<std::int64_t, 3> e;
-            bool inside = true;
-            for (int k = 0; k < 3; ++k) {
-                const EdgeFunction f(t.x, t.y, k, sx, sy);
-                e[k] = f.value;
-                inside = inside && f.value + f.bias >= 0;
+            const bool inside = (e[0] + f[0].bias >= 0) & (e[1] + f[1].bias >= 0) &
+                                (e[2] + f[2].bias >= 0);
+            if (inside) {
+                const SampleWeights w(e, inv_area);
+                SamplePoint point{.x = x, .y = y, .depth = w.depth(t), .color = flat_color};
+                if (ctx.mode == Mode::gouraud)
+                    point.color = gouraud_color(color, ctx.perspective ? w.attribute<true>(t)
+                                                                       : w.attribute<false>(t));
+                else if (ctx.mode == Mode::phong)
+                    out.point_phong.push_back({phong.program,
+                                               phong_inputs(phong, ctx.perspective
+                                                                       ? w.attribute<true>(t)
+                                                                       : w.attribute<false>(t))});
+                const auto index = static_cast<std::uint32_t>(out.points.size());
+                out.points.push_back(point);
+                out.bins[static_cast<std::size_t>(y / grid.tile_size) * grid.tiles_x +
+                         x / grid.tile_size]
+                    .push_back(index | SetupChunk::point_bit);
             }
-            if (!inside) continue;
-            const SampleWeights w(e, inv_area);
-            SamplePoint point{.x = x, .y = y, .depth = w.depth(t), .color = flat_color};
-            if (ctx.mode == Mode::gouraud)
-                point.color = gouraud_color(color, ctx.perspective ? w.attribute<true>(t)
-                                                                   : w.attribute<false>(t));
-            else if (ctx.mode == Mode::phong)
-                out.point_phong.push_back(
-                    {phong.program, phong_inputs(phong, ctx.perspective ? w.attribute<true>(t)
-                                                                        : w.attribute<false>(t))});
-            const auto index = static_cast<std::uint32_t>(out.points.size());
-            out.points.push_back(point);
-            out.bins[static_cast<std::size_t>(y / grid.tile_size) * grid.tiles_x +
-                     x / grid.tile_size]
-                .push_back(index | SetupChunk::point_bit);
+            for (int k = 0; k < 3; ++k) e[k] += f[k].step_x;
         }
+        for (int k = 0; k < 3; ++k) row[k] += f[k].step_y;
+    }
 }
 
 /// Bins one snapped triangle with its corners' attributes `c` (in the order before snapping):
