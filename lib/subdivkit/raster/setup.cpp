@@ -86,11 +86,18 @@ void emit_points(const ScreenTriangle& t, const DrawContext& ctx, const glm::vec
     }
 }
 
+/// Where a triangle's corner attributes are, in the corner order before snapping: in the
+/// vertex stage's arrays for an unclipped face (no copies), in the clipped pieces otherwise.
+/// Only what the mode reads is set (Gouraud: colour; Phong: world point and normal).
+struct CornerRefs {
+    std::array<const dvec3*, 3> color{}, p_world{}, n_world{};
+};
+
 /// Bins one snapped triangle with its corners' attributes `c` (in the order before snapping):
 /// as a screen triangle with its mode's attributes, or, when its box holds at most
 /// max_point_box samples (and the fill would not shade at the sample: not immediate Phong),
 /// as the sample points it covers.
-void emit(const Snapped& s, const std::array<ClipVertex, 3>& c, bool is_back, bool two_sided,
+void emit(const Snapped& s, const CornerRefs& c, bool is_back, bool two_sided,
           const LightingProgram* program, const dvec3& flat_color, const DrawContext& ctx,
           int point_box, const TileGrid& grid, SetupChunk& out, RenderStats& stats) {
     ScreenTriangle t;
@@ -107,10 +114,10 @@ void emit(const Snapped& s, const std::array<ClipVertex, 3>& c, bool is_back, bo
     phong.program = program;
     for (int k = 0; k < 3; ++k) {
         const int from = s.swapped && k > 0 ? 3 - k : k;
-        if (ctx.mode == Mode::gouraud) color[k] = c[from].color;
+        if (ctx.mode == Mode::gouraud) color[k] = *c.color[from];
         if (ctx.mode == Mode::phong) {
-            phong.p_world[k] = c[from].p_world;
-            phong.n_world[k] = is_back && two_sided ? -c[from].n_world : c[from].n_world;
+            phong.p_world[k] = *c.p_world[from];
+            phong.n_world[k] = is_back && two_sided ? -*c.n_world[from] : *c.n_world[from];
         }
     }
     ++stats.rasterized;
@@ -201,66 +208,76 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         }
         const bool use_back = is_back && scene.two_sided;
         const LightingProgram* program = use_back ? &back : &front;
-        // Each field set below (zeroing all 312 bytes first cost a `rep stos` a face).
-        std::array<ClipVertex, 3> corner;
         dvec3 face_normal(0.0);
         if (!has_normals || ctx.mode == Mode::flat)
             face_normal = safe_normalize(glm::cross(p_world[idx[1]] - p_world[idx[0]],
                                                     p_world[idx[2]] - p_world[idx[0]]));
-        // An unclipped face reads only what its mode emits (flat and Gouraud: no corner normals,
-        // Gouraud with its colours: no world points either, two gathers of 72 bytes fewer);
-        // clipping interpolates everything.
-        const bool gouraud_given = ctx.mode == Mode::gouraud &&
-                                   (has_normals || vertices.colors_given);
-        // (Without world points kept, Gouraud lit by the vertex stage: a clipped face's world
-        // points and normals are interpolated but never read, left zero.)
-        const bool need_world = (needs_clip && vertices.world_kept) ||
-                                (ctx.mode != Mode::flat && !gouraud_given);
-        const bool need_normal = (needs_clip && vertices.world_kept) || ctx.mode == Mode::phong;
-        for (int k = 0; k < 3; ++k) {
-            corner[k].p_clip = p_clip[idx[k]];
-            corner[k].p_world = need_world ? p_world[idx[k]] : dvec3(0.0);
-            corner[k].n_world = !need_normal  ? dvec3(0.0)
-                                : has_normals ? vertices.n_world[idx[k]]
-                                              : face_normal;
-            corner[k].color = dvec3(0.0);
-            if (ctx.mode == Mode::gouraud) {
-                if (has_normals || vertices.colors_given) {
-                    corner[k].color = use_back ? vertices.color_back[idx[k]]
-                                               : vertices.color_front[idx[k]];
-                } else {  // no NORMAL: the corners are lit with the face normal
-                    const dvec3 n = use_back ? -face_normal : face_normal;
-                    corner[k].color = program->shade(corner[k].p_world, n,
-                                                     viewer(ctx, corner[k].p_world));
-                }
-            }
-        }
         dvec3 flat_color(0.0);
         if (ctx.mode == Mode::flat) {
             const dvec3 centroid = (p_world[idx[0]] + p_world[idx[1]] + p_world[idx[2]]) / 3.0;
             flat_color = program->shade(centroid, use_back ? -face_normal : face_normal,
                                         viewer(ctx, centroid));
         }
+        const bool gouraud_given = ctx.mode == Mode::gouraud &&
+                                   (has_normals || vertices.colors_given);
+        // Gouraud without NORMAL: the corners lit with the face normal.
+        std::array<dvec3, 3> lit;
+        if (ctx.mode == Mode::gouraud && !gouraud_given) {
+            const dvec3 n = use_back ? -face_normal : face_normal;
+            for (int k = 0; k < 3; ++k)
+                lit[k] = program->shade(p_world[idx[k]], n, viewer(ctx, p_world[idx[k]]));
+        }
         if (!needs_clip) {
-            emit(snapped, corner, is_back, scene.two_sided, program, flat_color, ctx, point_box,
-                 grid, out, stats);
+            // An unclipped face reads only what its mode emits, where the vertex stage left it.
+            CornerRefs refs;
+            for (int k = 0; k < 3; ++k) {
+                if (ctx.mode == Mode::gouraud)
+                    refs.color[k] = !gouraud_given ? &lit[k]
+                                    : use_back     ? &vertices.color_back[idx[k]]
+                                                   : &vertices.color_front[idx[k]];
+                if (ctx.mode == Mode::phong) {
+                    refs.p_world[k] = &p_world[idx[k]];
+                    refs.n_world[k] = has_normals ? &vertices.n_world[idx[k]] : &face_normal;
+                }
+            }
+            emit(snapped, refs, is_back, scene.two_sided, program, flat_color, ctx, point_box, grid,
+                 out, stats);
             continue;
         }
+        // Clipping interpolates everything (without world points kept, Gouraud lit by the
+        // vertex stage: a clipped face's world points and normals are never read, left zero).
         ++stats.clipped;
         Polygon poly;
         poly.n = 3;
-        for (int k = 0; k < 3; ++k) poly.v[k] = corner[k];
+        for (int k = 0; k < 3; ++k) {
+            ClipVertex& v = poly.v[k];
+            v.p_clip = p_clip[idx[k]];
+            v.p_world = vertices.world_kept ? p_world[idx[k]] : dvec3(0.0);
+            v.n_world = !vertices.world_kept ? dvec3(0.0)
+                        : has_normals        ? vertices.n_world[idx[k]]
+                                             : face_normal;
+            v.color = ctx.mode != Mode::gouraud ? dvec3(0.0)
+                      : !gouraud_given          ? lit[k]
+                      : use_back                ? vertices.color_back[idx[k]]
+                                                : vertices.color_front[idx[k]];
+        }
         clip_polygon(poly, needs_clip, guard);
         for (int i = 1; i + 1 < poly.n; ++i) {
-            const std::array<ClipVertex, 3> piece{poly.v[0], poly.v[i], poly.v[i + 1]};
-            if (!snap({project(piece[0].p_clip, w, h), project(piece[1].p_clip, w, h),
-                       project(piece[2].p_clip, w, h)},
+            const std::array<const ClipVertex*, 3> piece{&poly.v[0], &poly.v[i], &poly.v[i + 1]};
+            if (!snap({project(piece[0]->p_clip, w, h), project(piece[1]->p_clip, w, h),
+                       project(piece[2]->p_clip, w, h)},
                       is_back, grid, snapped)) {
                 ++stats.rejected;
                 continue;
             }
-            emit(snapped, piece, is_back, scene.two_sided, program, flat_color, ctx, point_box,
-                 grid, out, stats);
+            CornerRefs refs;
+            for (int k = 0; k < 3; ++k) {
+                refs.color[k] = &piece[k]->color;
+                refs.p_world[k] = &piece[k]->p_world;
+                refs.n_world[k] = &piece[k]->n_world;
+            }
+            emit(snapped, refs, is_back, scene.two_sided, program, flat_color, ctx, point_box, grid,
+                 out, stats);
         }
     }
 }
