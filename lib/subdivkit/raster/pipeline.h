@@ -24,8 +24,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -111,12 +113,34 @@ inline ScreenVertex project(const dvec4& p_clip, int width, int height) {
             round_to_integer(p_screen.y * static_cast<double>(subpixel)), p_screen.z, inv_w};
 }
 
+/// An allocator whose resize() leaves new elements default-initialised (for the trivial types
+/// here: not written), for the vertex stage's per-vertex arrays, which it writes in full (or,
+/// colours, wherever set-up reads them) right after: zeroing 100–200 MB a frame first for the
+/// 4M-triangle sphere was 2–3 % of its frame.
+template <class T>
+struct NoInitAllocator : std::allocator<T> {
+    template <class U>
+    struct rebind {
+        using other = NoInitAllocator<U>;
+    };
+    NoInitAllocator() = default;
+    template <class U>
+    NoInitAllocator(const NoInitAllocator<U>&) noexcept {}
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        if constexpr (sizeof...(Args) == 0) ::new (static_cast<void*>(p)) U;
+        else ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+};
+template <class T>
+using VertexArray = std::vector<T, NoInitAllocator<T>>;
+
 /// A vertex's snapped screen position (project()'s x and y), 32 bits inside the guard band,
 /// and its outcodes, outcode(p_clip, 1) and outcode(p_clip, guard): what facing, culling and
 /// rejection read of each corner of every face, one gather instead of three.
 struct SnappedXY {
-    std::int32_t x = 0, y = 0;
-    std::uint8_t outcode_view = 0, outcode_guard = 0;
+    std::int32_t x, y;
+    std::uint8_t outcode_view, outcode_guard;
 };
 
 /// Twice the signed area of snapped corners (fixed point squared): in y-down screen space a
@@ -134,16 +158,16 @@ inline std::int64_t snapped_area(const std::array<C, 3>& x, const std::array<C, 
 /// ScreenVertex, depth and 1/w too, was measured slower: more memory written than arithmetic
 /// saved; set-up projects the corners of the few faces that cover a sample again.)
 struct Vertices {
-    std::vector<dvec3> p_world, n_world;
-    std::vector<dvec4> p_clip;
-    std::vector<SnappedXY> screen_xy;  // x, y where outcode_guard is 0
+    VertexArray<dvec3> p_world, n_world;
+    VertexArray<dvec4> p_clip;
+    VertexArray<SnappedXY> screen_xy;  // x, y where outcode_guard is 0
     /// classify_face may take the facing from the snapped area: not under the wireframe
     /// overlay, which draws the edges of every face that facing keeps, slivers included.
     bool facing_by_area = true;
     /// p_world and n_world hold every vertex's; false under Gouraud lit from the light model,
     /// where only the lighting needs them (it computes them again) and both are empty.
     bool world_kept = true;
-    std::vector<dvec3> color_front, color_back;
+    VertexArray<dvec3> color_front, color_back;  // lit: where a face set-up draws needs them
     bool colors_given = false;  // RenderOptions::vertex_colors: both arrays hold them
     /// Gouraud, lit from the light model: each face's facing and trivial rejection as the
     /// vertex stage found them when choosing the vertices to light (set-up reads them instead
@@ -508,7 +532,7 @@ void simd_power(const double* x, double y, std::size_t count, double* out);
 // ---- wireframe.cpp ----------------------------------------------------------------------------
 
 /// The edges of `faces`, depth-tested against what `fb` holds.
-void draw_wireframe(const core::MeshBuffers& mesh, const std::vector<dvec4>& p_clip,
+void draw_wireframe(const core::MeshBuffers& mesh, std::span<const dvec4> p_clip,
                     const std::vector<std::uint32_t>& faces, const scene::Scene& scene,
                     Framebuffer& fb);
 

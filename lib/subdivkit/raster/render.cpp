@@ -144,19 +144,26 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
                     std::atomic_ref<std::uint8_t>(side[idx[k]]).store(1, std::memory_order_relaxed);
             }
         });
-        std::vector<std::uint8_t> need(nv);  // bit 0: front, bit 1: back
-        for (std::size_t i = 0; i < nv; ++i)
-            need[i] = static_cast<std::uint8_t>(need_side[0][i] | (need_side[1][i] << 1));
-        for (const auto n : need) stats.lit_vertices += n != 0;
+        std::atomic<std::size_t> lit{0};
         core::parallel_for(nv, vertex_grain, threads, [&](std::size_t begin, std::size_t end) {
-            // The range's vertices to light, their world points and normals computed again
-            // (world_point, world_normal: the same bits), indexed from `begin`.
+            // The range's vertices to light (need: bit 0 front, bit 1 back), their world points
+            // and normals computed again (world_point, world_normal: the same bits), indexed
+            // from `begin`.
+            std::uint8_t need_here[vertex_grain];
+            const auto need = [&](std::size_t i) { return need_here[i - begin]; };
+            std::size_t lit_here = 0;
+            for (std::size_t i = begin; i < end; ++i) {
+                need_here[i - begin] =
+                    static_cast<std::uint8_t>(need_side[0][i] | (need_side[1][i] << 1));
+                lit_here += need_here[i - begin] != 0;
+            }
+            lit.fetch_add(lit_here, std::memory_order_relaxed);
             std::vector<dvec3>& pw = lighting_scratch().p_world;
             std::vector<dvec3>& nw = lighting_scratch().n_world;
             pw.resize(vertex_grain);
             nw.resize(vertex_grain);
             for (std::size_t i = begin; i < end; ++i)
-                if (need[i]) {
+                if (need(i)) {
                     pw[i - begin] = world_point(i);
                     nw[i - begin] = world_normal(i);
                 }
@@ -169,9 +176,9 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
                 std::size_t count[2] = {0, 0};
                 for (std::size_t i = begin; i < end; ++i) {
                     list[0][count[0]] = static_cast<std::uint32_t>(i - begin);
-                    count[0] += need[i] & 1;
+                    count[0] += need(i) & 1;
                     list[1][count[1]] = static_cast<std::uint32_t>(i - begin);
-                    count[1] += need[i] >> 1;
+                    count[1] += need(i) >> 1;
                 }
                 shade_vertices(front, ctx, count[0], list[0], pw.data(), nw.data(), false,
                                front_out);
@@ -179,13 +186,14 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
                 return;
             }
             for (std::size_t i = begin; i < end; ++i) {
-                if (!need[i]) continue;
+                if (!need(i)) continue;
                 const std::size_t j = i - begin;
                 const dvec3 v = viewer(ctx, pw[j]);
-                if (need[i] & 1) front_out[j] = front.shade(pw[j], nw[j], v);
-                if (need[i] & 2) back_out[j] = back.shade(pw[j], -nw[j], v);
+                if (need(i) & 1) front_out[j] = front.shade(pw[j], nw[j], v);
+                if (need(i) & 2) back_out[j] = back.shade(pw[j], -nw[j], v);
             }
         });
+        stats.lit_vertices += lit.load();
     }
     return out;
 }

@@ -19,7 +19,7 @@ double eye_depth(double z_window, double near, double far) {
 
 }  // namespace
 
-void draw_wireframe(const core::MeshBuffers& mesh, const std::vector<dvec4>& p_clip,
+void draw_wireframe(const core::MeshBuffers& mesh, std::span<const dvec4> p_clip,
                     const std::vector<std::uint32_t>& faces, const scene::Scene& scene,
                     Framebuffer& fb) {
     const int width = fb.width(), height = fb.height();
