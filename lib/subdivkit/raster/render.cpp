@@ -153,8 +153,8 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
             const auto need = [&](std::size_t i) { return need_here[i - begin]; };
             std::size_t lit_here = 0;
             for (std::size_t i = begin; i < end; ++i) {
-                need_here[i - begin] =
-                    static_cast<std::uint8_t>(need_side[0][i] | (need_side[1][i] << 1));
+                need_here[i - begin] = static_cast<std::uint8_t>(need_side[0][i] |
+                                                                 (need_side[1][i] << 1));
                 lit_here += need_here[i - begin] != 0;
             }
             lit.fetch_add(lit_here, std::memory_order_relaxed);
