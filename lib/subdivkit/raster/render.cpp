@@ -97,7 +97,9 @@ Vertices vertex_stage(const core::MeshBuffers& mesh, const scene::Scene& scene,
         const dvec4 p_object(mesh.positions[3 * i], mesh.positions[3 * i + 1],
                              mesh.positions[3 * i + 2], 1.0);
         const dvec4 pw = model * p_object;
-        return dvec3(pw) / pw.w;
+        // w is exactly 1 for an affine model (and v / 1 is v for every double): three
+        // divisions a vertex saved where the branch is always taken the same way.
+        return pw.w == 1.0 ? dvec3(pw) : dvec3(pw) / pw.w;
     };
     const auto world_normal = [&](std::size_t i) {
         const dvec3 n_object(mesh.normals[3 * i], mesh.normals[3 * i + 1], mesh.normals[3 * i + 2]);
