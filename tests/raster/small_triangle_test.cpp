@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -122,6 +124,145 @@ TEST(RasterSmallTriangles, PointsAndTrianglesKeepMeshOrderAtEqualDepth) {
     EXPECT_GT(stats.points, 0u);               // points
     EXPECT_LT(stats.points, stats.fragments);  // and triangles
     EXPECT_NE(render_with_box(detail::max_point_box, swapped, s, opts), first) << "the control";
+}
+
+/// Session 6's snap_corners (floor and ceiling by integer division, early returns), the
+/// reference the branch-free one must reproduce.
+bool reference_snap(const std::array<std::int64_t, 3>& x, const std::array<std::int64_t, 3>& y,
+                    bool is_back, const detail::TileGrid& grid, detail::Snapped& t, bool truncate) {
+    const auto floor_div = [truncate](std::int64_t a, std::int64_t b) {
+        const std::int64_t q = a / b;
+        if (truncate) return q;  // the control: division towards zero
+        return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
+    };
+    const auto ceil_div = [&](std::int64_t a, std::int64_t b) { return -floor_div(-a, b); };
+    t.x = x;
+    t.y = y;
+    t.area = detail::snapped_area(t.x, t.y);
+    if (t.area == 0 || (t.area < 0) == is_back) return false;
+    t.swapped = t.area < 0;
+    if (t.swapped) {
+        std::swap(t.x[1], t.x[2]);
+        std::swap(t.y[1], t.y[2]);
+        t.area = -t.area;
+    }
+    const auto [min_x, max_x] = std::minmax({t.x[0], t.x[1], t.x[2]});
+    const auto [min_y, max_y] = std::minmax({t.y[0], t.y[1], t.y[2]});
+    constexpr std::int64_t s = detail::subpixel, half = detail::half_subpixel;
+    t.x0 = static_cast<int>(std::max<std::int64_t>(ceil_div(min_x - half, s), 0));
+    t.x1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_x - half, s), grid.width - 1));
+    t.y0 = static_cast<int>(std::max<std::int64_t>(ceil_div(min_y - half, s), 0));
+    t.y1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_y - half, s), grid.height - 1));
+    if (t.x0 > t.x1 || t.y0 > t.y1) return false;
+    if (t.x0 == t.x1 && t.y0 == t.y1)
+        for (int k = 0; k < 3; ++k) {
+            const detail::EdgeFunction e(t.x, t.y, k, std::int64_t{t.x0} * s + half,
+                                         std::int64_t{t.y0} * s + half);
+            if (e.value + e.bias < 0) return false;
+        }
+    return true;
+}
+
+TEST(RasterSmallTriangles, BranchFreeSnapIsTheDivisionRule) {
+    // Small triangles around the samples of a 40 × 24 grid and across its borders (negative
+    // coordinates included), corners on and next to sample centres and on the half-sample
+    // lines between them, both facings: the branch-free snap_corners must decide and order
+    // exactly as the division rule does.
+    const detail::TileGrid grid(40, 24, 16);
+    std::mt19937_64 rng(42);
+    constexpr std::int64_t s = detail::subpixel;
+    std::uniform_int_distribution<std::int64_t> sample_x(-3, 43), sample_y(-3, 27);
+    std::uniform_int_distribution<std::int64_t> offset(-2 * s, 2 * s);
+    const std::int64_t special[] = {0, 1, -1, s / 2, s / 2 - 1, s / 2 + 1, -s / 2, s - 1};
+    std::uniform_int_distribution<int> pick(0, 7), kind(0, 2);
+    std::size_t drawn = 0, compared = 0, truncation_differs = 0;
+    for (int i = 0; i < 400000; ++i) {
+        std::array<std::int64_t, 3> x, y;
+        const std::int64_t cx = sample_x(rng) * s, cy = sample_y(rng) * s;
+        for (int k = 0; k < 3; ++k) {
+            const int how = kind(rng);  // anywhere near, or on a special offset
+            x[k] = cx + (how == 0 ? offset(rng) : special[pick(rng)] + (how == 2 ? s : 0));
+            y[k] = cy + (how == 0 ? offset(rng) : special[pick(rng)] - (how == 2 ? s : 0));
+        }
+        for (const bool is_back : {false, true}) {
+            detail::Snapped want, got, truncated;
+            const bool expected = reference_snap(x, y, is_back, grid, want, false);
+            const std::array<std::int32_t, 3> x32{static_cast<std::int32_t>(x[0]),
+                                                  static_cast<std::int32_t>(x[1]),
+                                                  static_cast<std::int32_t>(x[2])};
+            const std::array<std::int32_t, 3> y32{static_cast<std::int32_t>(y[0]),
+                                                  static_cast<std::int32_t>(y[1]),
+                                                  static_cast<std::int32_t>(y[2])};
+            const bool result = detail::snap_corners(x32, y32, is_back, grid, got);
+            ++compared;
+            ASSERT_EQ(result, expected) << i;
+            truncation_differs += reference_snap(x, y, is_back, grid, truncated, true) != expected;
+            if (!expected) continue;
+            ++drawn;
+            ASSERT_EQ(got.x, want.x) << i;
+            ASSERT_EQ(got.y, want.y) << i;
+            ASSERT_EQ(got.area, want.area) << i;
+            ASSERT_EQ(got.swapped, want.swapped) << i;
+            ASSERT_EQ((std::array{got.x0, got.x1, got.y0, got.y1}),
+                      (std::array{want.x0, want.x1, want.y0, want.y1}))
+                << i;
+        }
+    }
+    // Not vacuous: many triangles drawn and many rejected; the control (division towards zero,
+    // which differs from floor for the negative coordinates) tells the rules apart.
+    EXPECT_GT(drawn, compared / 10);
+    EXPECT_LT(drawn, compared / 2);
+    EXPECT_GT(truncation_differs, 1000u);
+}
+
+TEST(RasterSmallTriangles, AnEarlierRenderLeavesNothingInTheNext) {
+    // The vertex stage's arrays are not zeroed (VertexArray) and Gouraud lights only the
+    // vertices of the faces set-up draws: what a render leaves in freed memory must not reach
+    // the next. B (back faces culled, seen from +z) is rendered first, then after A1 and after
+    // A2 (seen from the other side, two-sided, every face drawn, other light colours), on 1
+    // and 3 threads: every B must be the first, bit for bit in colour and depth.
+    const auto sphere = dense_sphere(6);
+    scene::Scene b;
+    b.image.width = 120;
+    b.image.height = 100;
+    b.shading = scene::Shading::gouraud;
+    scene::Scene a1 = b;
+    a1.camera.eye = {0.4, -0.3, -2.6};
+    a1.cull = scene::Cull::none;
+    a1.two_sided = true;
+    a1.lights.front().diffuse = {0.2, 0.9, 0.1};
+    scene::Scene a2 = a1;
+    a2.lights.front().diffuse = {0.9, 0.1, 0.6};
+    a2.shading = scene::Shading::phong;
+    const auto draw = [&](const scene::Scene& s, int threads) {
+        raster::Framebuffer fb(s.image.width, s.image.height);
+        fb.clear(s.image.background);
+        raster::draw(sphere, s, fb, {.threads = threads});
+        std::vector<float> out;
+        for (int y = 0; y < fb.height(); ++y)
+            for (int x = 0; x < fb.width(); ++x) {
+                const glm::vec3 c = fb.color(x, y);
+                out.insert(out.end(), {c.x, c.y, c.z, fb.depth(x, y)});
+            }
+        return out;
+    };
+    for (const int threads : {1, 3}) {
+        const auto first = draw(b, threads);
+        const auto image_a1 = draw(a1, threads);
+        const auto after_a1 = draw(b, threads);
+        const auto image_a2 = draw(a2, threads);
+        const auto after_a2 = draw(b, threads);
+        EXPECT_EQ(after_a1, first) << threads;
+        EXPECT_EQ(after_a2, first) << threads;
+        // The controls: the renders in between drew other values (other colours, other
+        // vertices lit), so what they left behind would show.
+        EXPECT_NE(image_a1, first);
+        EXPECT_NE(image_a2, image_a1);
+        // The same through render() (no framebuffer, the tiles resolved in place).
+        const auto fresh = raster::render(sphere, b, {.threads = threads});
+        raster::render(sphere, a1, {.threads = threads});
+        EXPECT_EQ(raster::render(sphere, b, {.threads = threads}).rgb, fresh.rgb) << threads;
+    }
 }
 
 TEST(RasterSmallTriangles, InlineRoundingIsLlround) {
