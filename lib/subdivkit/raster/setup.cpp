@@ -20,65 +20,6 @@ namespace {
 
 std::atomic<int> point_box_samples{max_point_box};
 
-std::int64_t floor_div(std::int64_t a, std::int64_t b) {
-    const std::int64_t q = a / b;
-    return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
-}
-std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
-
-/// A triangle's corners projected and snapped, ordered so that `area` > 0, and the samples
-/// of its bounding box: all that decides whether it is drawn at all.
-struct Snapped {
-    std::array<std::int64_t, 3> x, y;
-    std::array<double, 3> z, inv_w;
-    std::int64_t area = 0;
-    bool swapped = false;  // corners 1 and 2 exchanged
-    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-};
-
-/// Orders snapped corners (x, y) so that the area is positive and finds the samples of their
-/// box (depth and 1/w: set_depths); false for slivers and triangles that cover no sample.
-template <class C>
-bool snap_corners(const std::array<C, 3>& x, const std::array<C, 3>& y, bool is_back,
-                  const TileGrid& grid, Snapped& t) {
-    const int width = grid.width, height = grid.height;
-    for (int k = 0; k < 3; ++k) {
-        t.x[k] = x[k];
-        t.y[k] = y[k];
-    }
-    t.area = snapped_area(t.x, t.y);
-    // In y-down screen space a front face (counter-clockwise in NDC) has area < 0. A sliver
-    // whose snapped corners flipped its orientation covers no sample its neighbours do not.
-    if (t.area == 0 || (t.area < 0) == is_back) return false;
-    t.swapped = t.area < 0;
-    if (t.swapped) {  // order the corners so that the edge functions are positive inside
-        std::swap(t.x[1], t.x[2]);
-        std::swap(t.y[1], t.y[2]);
-        t.area = -t.area;
-    }
-    const std::int64_t min_x = std::min({t.x[0], t.x[1], t.x[2]}),
-                       max_x = std::max({t.x[0], t.x[1], t.x[2]});
-    const std::int64_t min_y = std::min({t.y[0], t.y[1], t.y[2]}),
-                       max_y = std::max({t.y[0], t.y[1], t.y[2]});
-    t.x0 = static_cast<int>(std::max<std::int64_t>(ceil_div(min_x - half_subpixel, subpixel), 0));
-    t.x1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_x - half_subpixel, subpixel),
-                                                   width - 1));
-    t.y0 = static_cast<int>(std::max<std::int64_t>(ceil_div(min_y - half_subpixel, subpixel), 0));
-    t.y1 = static_cast<int>(std::min<std::int64_t>(floor_div(max_y - half_subpixel, subpixel),
-                                                   height - 1));
-    if (t.x0 > t.x1 || t.y0 > t.y1) return false;
-    // A box of one sample (most triangles of a dense mesh): the fill's own test of that sample.
-    if (t.x0 == t.x1 && t.y0 == t.y1) {
-        const std::int64_t sx = std::int64_t{t.x0} * subpixel + half_subpixel;
-        const std::int64_t sy = std::int64_t{t.y0} * subpixel + half_subpixel;
-        for (int k = 0; k < 3; ++k) {
-            const EdgeFunction e(t.x, t.y, k, sx, sy);
-            if (e.value + e.bias < 0) return false;
-        }
-    }
-    return true;
-}
-
 /// project()'s depth and 1/w of a corner (x and y not computed: the vertex stage snapped them).
 ScreenVertex depth_only(const dvec4& p_clip) {
     const double inv_w = 1.0 / p_clip.w;
@@ -109,40 +50,54 @@ void emit_points(const ScreenTriangle& t, const DrawContext& ctx, const glm::vec
                  const std::array<dvec3, 3>& color, const PhongCorners& phong, const TileGrid& grid,
                  SetupChunk& out) {
     const double inv_area = 1.0 / static_cast<double>(t.area);
-    for (int y = t.y0; y <= t.y1; ++y)
+    // The edge functions at the box's first sample, then stepped a sample at a time (exact
+    // integers: the values EdgeFunction gives at each sample).
+    const std::int64_t sx0 = std::int64_t{t.x0} * subpixel + half_subpixel;
+    const std::int64_t sy0 = std::int64_t{t.y0} * subpixel + half_subpixel;
+    const std::array<EdgeFunction, 3> f{EdgeFunction(t.x, t.y, 0, sx0, sy0),
+                                        EdgeFunction(t.x, t.y, 1, sx0, sy0),
+                                        EdgeFunction(t.x, t.y, 2, sx0, sy0)};
+    std::array<std::int64_t, 3> row{f[0].value, f[1].value, f[2].value};
+    for (int y = t.y0; y <= t.y1; ++y) {
+        std::array<std::int64_t, 3> e = row;
         for (int x = t.x0; x <= t.x1; ++x) {
-            const std::int64_t sx = std::int64_t{x} * subpixel + half_subpixel;
-            const std::int64_t sy = std::int64_t{y} * subpixel + half_subpixel;
-            std::array<std::int64_t, 3> e;
-            bool inside = true;
-            for (int k = 0; k < 3; ++k) {
-                const EdgeFunction f(t.x, t.y, k, sx, sy);
-                e[k] = f.value;
-                inside = inside && f.value + f.bias >= 0;
+            const bool inside = (e[0] + f[0].bias >= 0) & (e[1] + f[1].bias >= 0) &
+                                (e[2] + f[2].bias >= 0);
+            if (inside) {
+                const SampleWeights w(e, inv_area);
+                SamplePoint point{.x = x, .y = y, .depth = w.depth(t), .color = flat_color};
+                if (ctx.mode == Mode::gouraud)
+                    point.color = gouraud_color(color, ctx.perspective ? w.attribute<true>(t)
+                                                                       : w.attribute<false>(t));
+                else if (ctx.mode == Mode::phong)
+                    out.point_phong.push_back({phong.program,
+                                               phong_inputs(phong, ctx.perspective
+                                                                       ? w.attribute<true>(t)
+                                                                       : w.attribute<false>(t))});
+                const auto index = static_cast<std::uint32_t>(out.points.size());
+                out.points.push_back(point);
+                out.bins[static_cast<std::size_t>(y / grid.tile_size) * grid.tiles_x +
+                         x / grid.tile_size]
+                    .push_back(index | SetupChunk::point_bit);
             }
-            if (!inside) continue;
-            const SampleWeights w(e, inv_area);
-            SamplePoint point{.x = x, .y = y, .depth = w.depth(t), .color = flat_color};
-            if (ctx.mode == Mode::gouraud)
-                point.color = gouraud_color(color, ctx.perspective ? w.attribute<true>(t)
-                                                                   : w.attribute<false>(t));
-            else if (ctx.mode == Mode::phong)
-                out.point_phong.push_back(
-                    {phong.program, phong_inputs(phong, ctx.perspective ? w.attribute<true>(t)
-                                                                        : w.attribute<false>(t))});
-            const auto index = static_cast<std::uint32_t>(out.points.size());
-            out.points.push_back(point);
-            out.bins[static_cast<std::size_t>(y / grid.tile_size) * grid.tiles_x +
-                     x / grid.tile_size]
-                .push_back(index | SetupChunk::point_bit);
+            for (int k = 0; k < 3; ++k) e[k] += f[k].step_x;
         }
+        for (int k = 0; k < 3; ++k) row[k] += f[k].step_y;
+    }
 }
+
+/// Where a triangle's corner attributes are, in the corner order before snapping: in the
+/// vertex stage's arrays for an unclipped face (no copies), in the clipped pieces otherwise.
+/// Only what the mode reads is set (Gouraud: colour; Phong: world point and normal).
+struct CornerRefs {
+    std::array<const dvec3*, 3> color{}, p_world{}, n_world{};
+};
 
 /// Bins one snapped triangle with its corners' attributes `c` (in the order before snapping):
 /// as a screen triangle with its mode's attributes, or, when its box holds at most
 /// max_point_box samples (and the fill would not shade at the sample: not immediate Phong),
 /// as the sample points it covers.
-void emit(const Snapped& s, const std::array<ClipVertex, 3>& c, bool is_back, bool two_sided,
+void emit(const Snapped& s, const CornerRefs& c, bool is_back, bool two_sided,
           const LightingProgram* program, const dvec3& flat_color, const DrawContext& ctx,
           int point_box, const TileGrid& grid, SetupChunk& out, RenderStats& stats) {
     ScreenTriangle t;
@@ -159,10 +114,10 @@ void emit(const Snapped& s, const std::array<ClipVertex, 3>& c, bool is_back, bo
     phong.program = program;
     for (int k = 0; k < 3; ++k) {
         const int from = s.swapped && k > 0 ? 3 - k : k;
-        if (ctx.mode == Mode::gouraud) color[k] = c[from].color;
+        if (ctx.mode == Mode::gouraud) color[k] = *c.color[from];
         if (ctx.mode == Mode::phong) {
-            phong.p_world[k] = c[from].p_world;
-            phong.n_world[k] = is_back && two_sided ? -c[from].n_world : c[from].n_world;
+            phong.p_world[k] = *c.p_world[from];
+            phong.n_world[k] = is_back && two_sided ? -*c.n_world[from] : *c.n_world[from];
         }
     }
     ++stats.rasterized;
@@ -199,15 +154,20 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
     const int point_box = point_box_samples.load(std::memory_order_relaxed);
     out.bins.resize(static_cast<std::size_t>(grid.count()));
 
+    const bool classified = !vertices.face_class.empty();
     for (std::size_t f = begin; f < end; ++f) {
+        // Gouraud: the class as the vertex stage found it, before the face's indices are read.
+        if (classified && vertices.face_class[f] < face_front) {
+            ++(vertices.face_class[f] == face_culled ? stats.culled : stats.rejected);
+            continue;
+        }
         const std::uint32_t idx[3] = {mesh.indices[3 * f], mesh.indices[3 * f + 1],
                                       mesh.indices[3 * f + 2]};
         // Facing: the sign of det[x y w] equals the sign of the window-space area of the
         // (clipped) triangle, counter-clockwise positive, even for corners behind the eye; then
-        // culling and trivial rejection (Gouraud: as the vertex stage found them).
-        const FaceClass c = vertices.face_class.empty()
-                                ? classify_face(vertices, idx, draw_front, draw_back)
-                                : static_cast<FaceClass>(vertices.face_class[f]);
+        // culling and trivial rejection.
+        const FaceClass c = classified ? static_cast<FaceClass>(vertices.face_class[f])
+                                       : classify_face(vertices, idx, draw_front, draw_back);
         if (c == face_culled) {
             ++stats.culled;
             continue;
@@ -228,13 +188,12 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         // attributes and no flat or corner lighting. Its facing came from the snapped area;
         // it is drawn only where det[x y w] agrees (as before: snap rejects the faces whose
         // area disagrees with the det).
-        const auto& in_guard = vertices.outcode_guard;
-        const unsigned needs_clip = in_guard[idx[0]] | in_guard[idx[1]] | in_guard[idx[2]];
+        const auto& xy = vertices.screen_xy;
+        const SnappedXY &a = xy[idx[0]], &b = xy[idx[1]], &d = xy[idx[2]];
+        const unsigned needs_clip = a.outcode_guard | b.outcode_guard | d.outcode_guard;
         Snapped snapped;
         const int w = grid.width, h = grid.height;
         if (!needs_clip) {
-            const auto& xy = vertices.screen_xy;
-            const SnappedXY a = xy[idx[0]], b = xy[idx[1]], d = xy[idx[2]];
             bool drawn = snap_corners(std::array{a.x, b.x, d.x}, std::array{a.y, b.y, d.y}, is_back,
                                       grid, snapped);
             if (drawn) {
@@ -249,60 +208,76 @@ void setup_range(const core::MeshBuffers& mesh, const Vertices& vertices, const 
         }
         const bool use_back = is_back && scene.two_sided;
         const LightingProgram* program = use_back ? &back : &front;
-        std::array<ClipVertex, 3> corner{};
         dvec3 face_normal(0.0);
         if (!has_normals || ctx.mode == Mode::flat)
             face_normal = safe_normalize(glm::cross(p_world[idx[1]] - p_world[idx[0]],
                                                     p_world[idx[2]] - p_world[idx[0]]));
-        // An unclipped face reads only what its mode emits (flat and Gouraud: no corner normals,
-        // Gouraud with its colours: no world points either, two gathers of 72 bytes fewer);
-        // clipping interpolates everything.
-        const bool gouraud_given = ctx.mode == Mode::gouraud &&
-                                   (has_normals || vertices.colors_given);
-        const bool need_world = needs_clip || (ctx.mode != Mode::flat && !gouraud_given);
-        const bool need_normal = needs_clip || ctx.mode == Mode::phong;
-        for (int k = 0; k < 3; ++k) {
-            corner[k].p_clip = p_clip[idx[k]];
-            if (need_world) corner[k].p_world = p_world[idx[k]];
-            if (need_normal)
-                corner[k].n_world = has_normals ? vertices.n_world[idx[k]] : face_normal;
-            if (ctx.mode == Mode::gouraud) {
-                if (has_normals || vertices.colors_given) {
-                    corner[k].color = use_back ? vertices.color_back[idx[k]]
-                                               : vertices.color_front[idx[k]];
-                } else {  // no NORMAL: the corners are lit with the face normal
-                    const dvec3 n = use_back ? -face_normal : face_normal;
-                    corner[k].color = program->shade(corner[k].p_world, n,
-                                                     viewer(ctx, corner[k].p_world));
-                }
-            }
-        }
         dvec3 flat_color(0.0);
         if (ctx.mode == Mode::flat) {
             const dvec3 centroid = (p_world[idx[0]] + p_world[idx[1]] + p_world[idx[2]]) / 3.0;
             flat_color = program->shade(centroid, use_back ? -face_normal : face_normal,
                                         viewer(ctx, centroid));
         }
+        const bool gouraud_given = ctx.mode == Mode::gouraud &&
+                                   (has_normals || vertices.colors_given);
+        // Gouraud without NORMAL: the corners lit with the face normal.
+        std::array<dvec3, 3> lit;
+        if (ctx.mode == Mode::gouraud && !gouraud_given) {
+            const dvec3 n = use_back ? -face_normal : face_normal;
+            for (int k = 0; k < 3; ++k)
+                lit[k] = program->shade(p_world[idx[k]], n, viewer(ctx, p_world[idx[k]]));
+        }
         if (!needs_clip) {
-            emit(snapped, corner, is_back, scene.two_sided, program, flat_color, ctx, point_box,
-                 grid, out, stats);
+            // An unclipped face reads only what its mode emits, where the vertex stage left it.
+            CornerRefs refs;
+            for (int k = 0; k < 3; ++k) {
+                if (ctx.mode == Mode::gouraud)
+                    refs.color[k] = !gouraud_given ? &lit[k]
+                                    : use_back     ? &vertices.color_back[idx[k]]
+                                                   : &vertices.color_front[idx[k]];
+                if (ctx.mode == Mode::phong) {
+                    refs.p_world[k] = &p_world[idx[k]];
+                    refs.n_world[k] = has_normals ? &vertices.n_world[idx[k]] : &face_normal;
+                }
+            }
+            emit(snapped, refs, is_back, scene.two_sided, program, flat_color, ctx, point_box, grid,
+                 out, stats);
             continue;
         }
+        // Clipping interpolates everything (without world points kept, Gouraud lit by the
+        // vertex stage: a clipped face's world points and normals are never read, left zero).
         ++stats.clipped;
         Polygon poly;
         poly.n = 3;
-        for (int k = 0; k < 3; ++k) poly.v[k] = corner[k];
+        for (int k = 0; k < 3; ++k) {
+            ClipVertex& v = poly.v[k];
+            v.p_clip = p_clip[idx[k]];
+            v.p_world = vertices.world_kept ? p_world[idx[k]] : dvec3(0.0);
+            v.n_world = !vertices.world_kept ? dvec3(0.0)
+                        : has_normals        ? vertices.n_world[idx[k]]
+                                             : face_normal;
+            v.color = ctx.mode != Mode::gouraud ? dvec3(0.0)
+                      : !gouraud_given          ? lit[k]
+                      : use_back                ? vertices.color_back[idx[k]]
+                                                : vertices.color_front[idx[k]];
+        }
         clip_polygon(poly, needs_clip, guard);
         for (int i = 1; i + 1 < poly.n; ++i) {
-            const std::array<ClipVertex, 3> piece{poly.v[0], poly.v[i], poly.v[i + 1]};
-            if (!snap({project(piece[0].p_clip, w, h), project(piece[1].p_clip, w, h),
-                       project(piece[2].p_clip, w, h)},
+            const std::array<const ClipVertex*, 3> piece{&poly.v[0], &poly.v[i], &poly.v[i + 1]};
+            if (!snap({project(piece[0]->p_clip, w, h), project(piece[1]->p_clip, w, h),
+                       project(piece[2]->p_clip, w, h)},
                       is_back, grid, snapped)) {
                 ++stats.rejected;
                 continue;
             }
-            emit(snapped, piece, is_back, scene.two_sided, program, flat_color, ctx, point_box,
-                 grid, out, stats);
+            CornerRefs refs;
+            for (int k = 0; k < 3; ++k) {
+                refs.color[k] = &piece[k]->color;
+                refs.p_world[k] = &piece[k]->p_world;
+                refs.n_world[k] = &piece[k]->n_world;
+            }
+            emit(snapped, refs, is_back, scene.two_sided, program, flat_color, ctx, point_box, grid,
+                 out, stats);
         }
     }
 }
@@ -338,8 +313,12 @@ void snap_positions(const dvec4* p_clip, std::size_t count, int width, int heigh
         alignas(16) std::int32_t ox[4], oy[4];
         _mm_store_si128(reinterpret_cast<__m128i*>(ox), round(_mm_mul_pd(sx, fixed)));
         _mm_store_si128(reinterpret_cast<__m128i*>(oy), round(_mm_mul_pd(sy, fixed)));
-        out[i] = {ox[0], oy[0]};
-        if (i + 1 < count) out[i + 1] = {ox[1], oy[1]};
+        out[i].x = ox[0];
+        out[i].y = oy[0];
+        if (i + 1 < count) {
+            out[i + 1].x = ox[1];
+            out[i + 1].y = oy[1];
+        }
     }
 }
 
