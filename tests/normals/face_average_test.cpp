@@ -1,6 +1,7 @@
 #include "subdivkit/normals/face_average.h"
 
 #include "subdivkit/core/buffers.h"
+#include "subdivkit/core/cpu.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/normals/analytic.h"
 #include "subdivkit/shapes/solids.h"
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <string>
 #include <utility>
@@ -193,9 +195,9 @@ std::vector<std::array<long double, 3>> uniform_reference(const FlatMesh& m) {
 
 }  // namespace
 
-// The connectivity-free uniform average is the halfedge one bit for bit, on spheres of both
-// schemes and every base and on a cube, and within 10⁻¹⁵ of a long double
-// computation of the same average.
+// The connectivity-free averages are the halfedge ones bit for bit (every weighting), on
+// spheres of both schemes and every base and on a cube, and the uniform one within 10⁻¹⁵ of
+// a long double computation of the same average.
 TEST(VertexNormalsUniform, IsTheMeshVersionBitForBitAndAgreesWithLongDouble) {
     std::vector<std::pair<std::string, core::TriMesh>> meshes;
     for (auto base :
@@ -215,6 +217,10 @@ TEST(VertexNormalsUniform, IsTheMeshVersionBitForBitAndAgreesWithLongDouble) {
         const FlatMesh flat = flat_of(mesh);
         const auto got = normals::vertex_normals_uniform(flat.points, flat.triangles);
         EXPECT_TRUE(same_bits(got, normals::vertex_normals(mesh, Weighting::uniform)));
+        for (auto w : {Weighting::area, Weighting::angle, Weighting::max})
+            EXPECT_TRUE(same_bits(normals::vertex_normals(flat.points, flat.triangles, w),
+                                  normals::vertex_normals(mesh, w)))
+                << normals::to_string(w);
         const auto ref = uniform_reference(flat);
         ASSERT_EQ(ref.size(), got.size());
         long double worst = 0;
@@ -260,4 +266,123 @@ TEST(VertexNormalsUniform, RejectsBadArrays) {
     // A vertex no face uses gets (0, 0, 0), as in vertex_normals.
     const std::vector<core::Vec3> four{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 5, 5}};
     EXPECT_EQ(normals::vertex_normals_uniform(four, ok)[3], core::Vec3(0.0));
+}
+
+namespace {
+
+/// Forces the flat uniform loop's AVX2 on or off for one scope.
+struct Avx2Choice {
+    explicit Avx2Choice(bool on) { normals::detail::force_avx2(on); }
+    ~Avx2Choice() { normals::detail::force_avx2(std::nullopt); }
+    Avx2Choice(const Avx2Choice&) = delete;
+    Avx2Choice& operator=(const Avx2Choice&) = delete;
+};
+
+/// Arrays whose faces exercise every lane and tail: random points, some faces of zero area
+/// (a repeated corner, three collinear points), corners shared by neighbouring faces of one
+/// group, and face counts that are not multiples of 2 or 4.
+FlatMesh awkward_arrays(std::size_t faces, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> coord(-1.0, 1.0);
+    FlatMesh m;
+    for (int v = 0; v < 40; ++v) m.points.emplace_back(coord(rng), coord(rng), coord(rng));
+    m.points.emplace_back(0.0, 0.0, 0.0);
+    m.points.emplace_back(1.0, 1.0, 1.0);
+    m.points.emplace_back(2.0, 2.0, 2.0);  // 40, 41, 42: collinear
+    std::uniform_int_distribution<std::uint32_t> vertex(0, 39);
+    for (std::size_t f = 0; f < faces; ++f) {
+        std::uint32_t t[3] = {vertex(rng), vertex(rng), vertex(rng)};
+        if (f % 7 == 3) t[2] = t[0];                       // zero area: a repeated corner
+        if (f % 11 == 5) t[0] = 40, t[1] = 41, t[2] = 42;  // zero area: collinear
+        m.triangles.insert(m.triangles.end(), t, t + 3);
+    }
+    return m;
+}
+
+}  // namespace
+
+// AVX2 (four faces a step) and SSE2 (two) give the bits of the scalar loop, which is the
+// halfedge version's (above): the same IEEE operations lane by lane. Checked on spheres and on
+// awkward arrays of every length up to 13 and some longer ones. Control: one coordinate 1 ulp
+// off changes the bits on either lane width, so the comparison can fail.
+TEST(VertexNormalsUniform, Avx2AndSse2GiveTheSameBits) {
+    if (!core::cpu_has_avx2()) {
+        EXPECT_THROW(normals::detail::force_avx2(true), core::InvalidInput);
+        EXPECT_NO_THROW(normals::detail::force_avx2(std::nullopt));
+        return;
+    }
+    std::vector<FlatMesh> cases;
+    for (std::size_t n = 0; n <= 13; ++n) cases.push_back(awkward_arrays(n, unsigned(n)));
+    for (std::size_t n : {100u, 257u, 1001u}) cases.push_back(awkward_arrays(n, unsigned(n)));
+    cases.push_back(flat_of(sphere(subdiv::Scheme::midpoint, 4)));
+    cases.push_back(flat_of(sphere(subdiv::Scheme::centroid, 3)));
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        SCOPED_TRACE(i);
+        const FlatMesh& m = cases[i];
+        std::vector<core::Vec3> wide, narrow;
+        {
+            Avx2Choice on(true);
+            wide = normals::vertex_normals_uniform(m.points, m.triangles);
+        }
+        {
+            Avx2Choice off(false);
+            narrow = normals::vertex_normals_uniform(m.points, m.triangles);
+        }
+        EXPECT_TRUE(same_bits(wide, narrow));
+        for (const auto& n : wide)
+            for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isfinite(n[k]));
+        if (m.triangles.size() < 300) continue;  // a few faces may absorb 1 ulp
+        // The control: the first non-degenerate face's corner moved by 1 ulp in x.
+        FlatMesh moved = m;
+        core::Vec3& p = moved.points[moved.triangles[0]];
+        p[0] = std::nextafter(p[0], 2.0);
+        for (const bool avx2 : {true, false}) {
+            Avx2Choice choice(avx2);
+            EXPECT_FALSE(same_bits(normals::vertex_normals_uniform(moved.points, moved.triangles),
+                                   wide))
+                << "avx2 " << avx2;
+        }
+    }
+}
+
+// The float version rounds the double normals (as core::to_indexed_buffers does), for every
+// weighting; out of the wrong size, and a bad index anywhere in a group of four faces or in
+// the tail, are rejected on either lane width.
+TEST(VertexNormalsUniform, FloatOutputAndBadIndicesOnEveryLaneWidth) {
+    const FlatMesh m = flat_of(sphere(subdiv::Scheme::midpoint, 2));
+    for (auto w : {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max}) {
+        const auto d = normals::vertex_normals(m.points, m.triangles, w);
+        std::vector<float> f(3 * m.points.size());
+        normals::vertex_normals(m.points, m.triangles, w, f);
+        for (std::size_t v = 0; v < d.size(); ++v)
+            for (int k = 0; k < 3; ++k)
+                EXPECT_EQ(f[3 * v + std::size_t(k)], static_cast<float>(d[v][k]));
+        std::vector<float> short_out(3 * m.points.size() - 1);
+        EXPECT_THROW(normals::vertex_normals(m.points, m.triangles, w, short_out),
+                     core::InvalidInput);
+    }
+    std::vector<bool> widths{false};
+    if (core::cpu_has_avx2()) widths.push_back(true);
+    const std::size_t nf = m.triangles.size() / 3;  // 80: groups of four, then none left
+    for (const bool avx2 : widths)
+        for (const std::size_t bad :
+             {std::size_t{0}, std::size_t{5}, std::size_t{3 * 42 + 2}, m.triangles.size() - 1}) {
+            Avx2Choice choice(avx2);
+            FlatMesh broken = m;
+            broken.triangles[bad] = static_cast<std::uint32_t>(m.points.size());
+            FlatMesh odd = broken;  // 79 faces: a tail after the groups
+            odd.triangles.resize(3 * (nf - 1));
+            try {
+                normals::vertex_normals_uniform(broken.points, broken.triangles);
+                ADD_FAILURE() << "no throw for index " << bad;
+            } catch (const core::InvalidInput& e) {
+                EXPECT_NE(std::string(e.what()).find("triangle " + std::to_string(bad / 3) + " "),
+                          std::string::npos)
+                    << e.what();
+            }
+            if (bad < odd.triangles.size()) {
+                EXPECT_THROW(normals::vertex_normals_uniform(odd.points, odd.triangles),
+                             core::InvalidInput);
+            }
+        }
 }

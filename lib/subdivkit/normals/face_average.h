@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -77,25 +78,13 @@ void sum_unit_normals(const Faces& faces, const Corners& corners, std::vector<co
     }
     add_unit_normals({batch, n}, sum);
 }
-/// The face loop of `vertex_normals` for one weighting (chosen once, outside the loop). Each
-/// face's corners are read through its halfedges in the face-vertex circulator's order
-/// (from the target of `halfedge_handle(f)`), without the circulator.
-template <Weighting W, core::OpenMeshMesh Mesh>
-void accumulate_vertex_normals(const Mesh& mesh, std::vector<core::Vec3>& sum) {
-    const auto corners = [&mesh](auto f, int(&idx)[3], core::Vec3(&p)[3]) {
-        auto h = mesh.halfedge_handle(f);
-        for (int k = 0; k < 3; ++k) {
-            const auto v = mesh.to_vertex_handle(h);
-            idx[k] = v.idx();
-            p[k] = core::to_vec3d(mesh.point(v));
-            h = mesh.next_halfedge_handle(h);
-        }
-    };
-    if constexpr (W == Weighting::uniform) {
-        sum_unit_normals(mesh.faces(), corners, sum);
-        return;
-    }
-    for (auto f : mesh.faces()) {
+/// The face loop of the area, angle and Max weightings over `faces` (any range), with
+/// `corners` as in sum_unit_normals: one home for the mesh and the flat-array versions.
+template <Weighting W, class Faces, class Corners>
+void sum_weighted_normals(const Faces& faces, const Corners& corners,
+                          std::vector<core::Vec3>& sum) {
+    static_assert(W != Weighting::uniform, "the uniform weighting is sum_unit_normals");
+    for (const auto f : faces) {
         int idx[3];
         core::Vec3 p[3];
         corners(f, idx, p);
@@ -118,6 +107,24 @@ void accumulate_vertex_normals(const Mesh& mesh, std::vector<core::Vec3>& sum) {
             }
         }
     }
+}
+
+/// The face loop of `vertex_normals` for one weighting (chosen once, outside the loop). Each
+/// face's corners are read through its halfedges in the face-vertex circulator's order
+/// (from the target of `halfedge_handle(f)`), without the circulator.
+template <Weighting W, core::OpenMeshMesh Mesh>
+void accumulate_vertex_normals(const Mesh& mesh, std::vector<core::Vec3>& sum) {
+    const auto corners = [&mesh](auto f, int(&idx)[3], core::Vec3(&p)[3]) {
+        auto h = mesh.halfedge_handle(f);
+        for (int k = 0; k < 3; ++k) {
+            const auto v = mesh.to_vertex_handle(h);
+            idx[k] = v.idx();
+            p[k] = core::to_vec3d(mesh.point(v));
+            h = mesh.next_halfedge_handle(h);
+        }
+    };
+    if constexpr (W == Weighting::uniform) sum_unit_normals(mesh.faces(), corners, sum);
+    else sum_weighted_normals<W>(mesh.faces(), corners, sum);
 }
 
 }  // namespace detail
@@ -143,14 +150,37 @@ std::vector<core::Vec3> vertex_normals(const Mesh& mesh, Weighting weighting) {
     return sum;
 }
 
-/// `vertex_normals(mesh, Weighting::uniform)` without connectivity, from flat arrays:
-/// `points` indexed by vertex and `triangles` three vertex indices a face, in face order, each
-/// face's corners as the face-vertex circulator lists them (core::to_indexed_buffers'
-/// indices). For the arrays of a mesh it is that function bit for bit: the same face crosses,
-/// added in the same (face) order by the same code, then normalised alike.
+/// `vertex_normals(mesh, weighting)` without connectivity, from flat arrays: `points`
+/// indexed by vertex and `triangles` three vertex indices a face, in face order, each face's
+/// corners as the face-vertex circulator lists them (core::to_indexed_buffers' indices). For
+/// the arrays of a mesh it is that function bit for bit: the same face terms, added in the
+/// same (face) order, then normalised alike. The uniform weighting has its own loop, four
+/// faces at a time with AVX2 where the CPU has it, else two with SSE2, the scalar loop's IEEE
+/// operations lane by lane (normals::detail::force_avx2 chooses for tests).
 /// \throw core::InvalidInput for a length not a multiple of 3, an index out of range, or
 ///        more vertices than int indexes.
-std::vector<core::Vec3> vertex_normals_uniform(std::span<const core::Vec3> points,
-                                               std::span<const std::uint32_t> triangles);
+std::vector<core::Vec3> vertex_normals(std::span<const core::Vec3> points,
+                                       std::span<const std::uint32_t> triangles,
+                                       Weighting weighting);
+
+/// The same normals rounded to float (as core::to_indexed_buffers rounds them), three a
+/// vertex into `out`, which must hold 3 × points.size() floats.
+/// \throw core::InvalidInput as above, or for `out` of another size.
+void vertex_normals(std::span<const core::Vec3> points, std::span<const std::uint32_t> triangles,
+                    Weighting weighting, std::span<float> out);
+
+/// `vertex_normals(points, triangles, Weighting::uniform)`.
+inline std::vector<core::Vec3> vertex_normals_uniform(std::span<const core::Vec3> points,
+                                                      std::span<const std::uint32_t> triangles) {
+    return vertex_normals(points, triangles, Weighting::uniform);
+}
+
+namespace detail {
+/// Whether the flat uniform loop uses AVX2: the CPU's answer unless force_avx2() chose.
+bool uses_avx2();
+/// For tests and measurements: AVX2 on or off (nullopt: the CPU's choice) from now on.
+/// \throw core::InvalidInput for AVX2 on a CPU without it.
+void force_avx2(std::optional<bool> on);
+}  // namespace detail
 
 }  // namespace subdivkit::normals
