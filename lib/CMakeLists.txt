@@ -30,6 +30,7 @@ target_link_libraries(subdivkit_large_pages_new PUBLIC subdivkit::memory)
 subdivkit_target_warnings(subdivkit_large_pages_new)
 add_library(subdivkit::large_pages_new ALIAS subdivkit_large_pages_new)
 subdivkit_module(sphere SOURCES subdivkit/sphere/pipeline.cpp subdivkit/sphere/direct.cpp
+                 subdivkit/sphere/direct_normals.cpp
                  subdivkit/sphere/error_table.cpp
                  DEPS subdivkit::core subdivkit::shapes subdivkit::subdiv subdivkit::normals
                       subdivkit::memory Threads::Threads)

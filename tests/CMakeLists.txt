@@ -83,7 +83,7 @@ subdivkit_test(scene_test SOURCES scene/scene_test.cpp scene/objects_test.cpp
 subdivkit_test(raster_test SOURCES raster/render_test.cpp raster/golden_test.cpp raster/simd_test.cpp
                raster/small_triangle_test.cpp
                DEPS subdivkit::raster subdivkit::normals subdivkit::shapes subdivkit::subdiv)
-subdivkit_test(sphere_test SOURCES sphere/direct_test.cpp sphere/error_table_test.cpp sphere/error_table_rows_test.cpp
+subdivkit_test(sphere_test SOURCES sphere/direct_test.cpp sphere/direct_normals_test.cpp sphere/error_table_test.cpp sphere/error_table_rows_test.cpp
                sphere/pipeline_test.cpp sphere/projection_accuracy_test.cpp
                DEPS subdivkit::sphere subdivkit::normals subdivkit::shapes subdivkit::subdiv)
 subdivkit_test(trace_test SOURCES trace/engine_test.cpp trace/assembly_test.cpp trace/whitted_test.cpp

@@ -106,7 +106,12 @@ void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
         fmt::print("  buffer: {} vertices, {} triangles (direct path, {} thread{})\n",
                    b.vertex_count(), b.triangle_count(), plan.threads,
                    plan.threads == 1 ? "" : "s");
-        fmt::print("  time:   buffers {:.3f} ms, write {:.3f} ms\n", result.ms.buffers, t_write);
+        if (result.ms.normals > 0)
+            fmt::print("  time:   buffers {:.3f} ms, normals {:.3f} ms, write {:.3f} ms\n",
+                       result.ms.buffers, result.ms.normals, t_write);
+        else
+            fmt::print("  time:   buffers {:.3f} ms, write {:.3f} ms\n", result.ms.buffers,
+                       t_write);
     } else {
         fmt::print("  mesh:   {} vertices, {} faces, {} edges\n", result.mesh_counts.vertices,
                    result.mesh_counts.faces, result.mesh_counts.edges);

@@ -721,7 +721,8 @@ TEST(CliSphere, OverTheMemoryBudgetExitsWith2) {
     const std::pair<std::vector<std::string>, std::string> cases[] = {
         {{"sphere", "--base", "icosahedron", "--level", "14", "-o", "big.glb"},
          "MiB are available"},
-        {{"sphere", "--base", "icosahedron", "--level", "13", "--normals", "area", "-o", "big.glb"},
+        {{"sphere", "--base", "icosahedron", "--level", "13", "--normals", "area", "--generic",
+          "-o", "big.glb"},
          "exceeds OpenMesh's int handles"},
         // compare and bench hold the deepest level's mesh: level 13, 100 GiB.
         {{"compare", "--schemes", "midpoint", "--levels", "0-13", "-o", "big.csv"},

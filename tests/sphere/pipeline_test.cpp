@@ -90,25 +90,31 @@ TEST(SpherePipeline, NormalsNamesRoundTripAndUnknownNamesListTheValidOnes) {
     }
 }
 
-TEST(SpherePipeline, PicksTheDirectPathForMidpointWithAnalyticOrNoNormalsOnly) {
+TEST(SpherePipeline, PicksTheDirectPathForMidpointWithAnyNormalsButFlat) {
     const auto path = [](Scheme s, Normals n, bool force) {
         return sphere::plan({.scheme = s, .level = 2, .normals = n, .force_generic = force}).path;
     };
     EXPECT_EQ(path(Scheme::midpoint, Normals::analytic, false), sphere::Path::direct);
     EXPECT_EQ(path(Scheme::midpoint, Normals::none, false), sphere::Path::direct);
     EXPECT_EQ(path(Scheme::midpoint, Normals::analytic, true), sphere::Path::generic);
-    EXPECT_EQ(path(Scheme::midpoint, Normals::area, false), sphere::Path::generic);
+    for (Normals n : {Normals::uniform, Normals::area, Normals::angle, Normals::max}) {
+        EXPECT_EQ(path(Scheme::midpoint, n, false), sphere::Path::direct);
+        EXPECT_EQ(path(Scheme::midpoint, n, true), sphere::Path::generic);
+        EXPECT_EQ(path(Scheme::incenter, n, false), sphere::Path::generic);
+    }
     EXPECT_EQ(path(Scheme::midpoint, Normals::flat, false), sphere::Path::generic);
     EXPECT_EQ(path(Scheme::centroid, Normals::analytic, false), sphere::Path::generic);
 }
 
 // The agreement the two paths owe each other (support/agreement.h: the same triangles and
-// positions bit for bit, normals within 1 float ulp), for every base, level, radius and
-// normals the direct path takes (a request differs only in force_generic).
+// positions bit for bit, normals within 1 float ulp; face averages bit for bit), for every
+// base, level, radius and normals the direct path takes (a request differs only in
+// force_generic).
 TEST(SpherePipeline, DirectAndGenericPathsAgree) {
     for (Base base : {Base::tetrahedron, Base::octahedron, Base::icosahedron})
         for (int level : {0, 1, 3, 5})
-            for (Normals n : {Normals::analytic, Normals::none})
+            for (Normals n : {Normals::analytic, Normals::none, Normals::uniform, Normals::area,
+                              Normals::angle, Normals::max})
                 for (double radius : {1.0, 2.5, 1e-3}) {
                     SCOPED_TRACE(testing::Message()
                                  << shapes::to_string(base) << " level " << level << " "
@@ -121,6 +127,11 @@ TEST(SpherePipeline, DirectAndGenericPathsAgree) {
                     ASSERT_EQ(generic.plan.path, sphere::Path::generic);
                     const auto agree = test::agreement(direct.buffers, generic.buffers);
                     EXPECT_TRUE(agree.ok()) << agree.max_normal_ulps << " ulp";
+                    // Face averages come from the same double points by the same
+                    // arithmetic: bit for bit.
+                    if (n != Normals::analytic) {
+                        EXPECT_EQ(agree.normals_differing, 0u);
+                    }
                 }
 }
 

@@ -7,6 +7,7 @@
 #include "subdivkit/normals/face_average.h"
 #include "subdivkit/sphere/base.h"
 #include "subdivkit/sphere/direct.h"
+#include "subdivkit/sphere/direct_normals.h"
 #include "subdivkit/subdiv/subdivide.h"
 
 #include <cmath>
@@ -28,6 +29,10 @@ normals::Weighting weighting_of(Normals n) {
         case Normals::max: return normals::Weighting::max;
         default: return normals::Weighting::uniform;
     }
+}
+
+bool is_face_average(Normals n) {
+    return n == Normals::uniform || n == Normals::area || n == Normals::angle || n == Normals::max;
 }
 
 DirectOptions direct_options(const Plan& p) {
@@ -64,8 +69,7 @@ Normals parse_normals(std::string_view name) {
 std::string_view to_string(Path path) { return path == Path::direct ? "direct" : "generic"; }
 
 bool direct_path_applies(subdiv::Scheme scheme, Normals normals, bool force_generic) {
-    return !force_generic && scheme == subdiv::Scheme::midpoint &&
-           (normals == Normals::analytic || normals == Normals::none);
+    return !force_generic && scheme == subdiv::Scheme::midpoint && normals != Normals::flat;
 }
 
 Plan plan(const Request& r) {
@@ -129,6 +133,8 @@ Plan plan(const Request& r) {
                                            "uint32 indices can address (deepest: level ",
                                            max_direct_level(p.base), ")");
         p.peak_bytes = direct_size(opts).peak_bytes;
+        // A face average holds the double points and sums besides the float normals.
+        if (is_face_average(p.normals)) p.peak_bytes += face_average_bytes(p.counts.vertices);
     } else {
         subdiv::detail::require_int_handles("sphere", p.counts.vertices, p.counts.edges,
                                             p.counts.faces);
@@ -181,6 +187,10 @@ Result build(const Plan& p, const core::ProgressFn& progress) {
         opts.progress = progress;
         direct_sphere(opts, r.buffers);
         r.ms.buffers = clock.lap();
+        if (is_face_average(p.normals)) {
+            add_face_average_normals(opts, weighting_of(p.normals), r.buffers);
+            r.ms.normals = clock.lap();
+        }
         r.mesh_counts = p.counts;
         return r;
     }

@@ -7,8 +7,9 @@
 // one is given, the limits of the chosen path (OpenMesh's int handles, glTF's uint32 indices)
 // and the memory budget checked from the closed-form counts, before anything is allocated. It
 // is then built (`build`) by one of two paths:
-// - direct: midpoint spheres with analytic or no normals go straight into the buffers, with
-//   no connectivity (`direct.h`);
+// - direct: midpoint spheres with any normals but flat go straight into the buffers, with
+//   no connectivity (`direct.h`; face averages from the recomputed double points,
+//   `direct_normals.h`);
 // - generic: the base mesh, subdiv::subdivide with sphere projection, then the normals
 //   (`refined_mesh`, `to_buffers`).
 // Both give the same buffers for the same request (tests/sphere/pipeline_test.cpp).
@@ -84,7 +85,7 @@ struct Plan {
     core::Sphere sphere() const { return {{0.0, 0.0, 0.0}, radius}; }
 };
 
-/// True when the direct path builds this: midpoint, analytic or no normals, not forced off.
+/// True when the direct path builds this: midpoint, any normals but flat, not forced off.
 bool direct_path_applies(subdiv::Scheme scheme, Normals normals, bool force_generic);
 
 /// Resolves and checks `request` (nothing is allocated).
