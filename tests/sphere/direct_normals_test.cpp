@@ -6,6 +6,7 @@
 #include "subdivkit/sphere/direct_normals.h"
 
 #include "subdivkit/core/buffers.h"
+#include "subdivkit/core/cpu.h"
 #include "subdivkit/core/error.h"
 #include "subdivkit/normals/face_average.h"
 #include "subdivkit/sphere/base.h"
@@ -17,6 +18,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 using namespace subdivkit;
@@ -30,6 +32,14 @@ core::TriMesh generic_mesh(const sphere::DirectOptions& o) {
     subdiv::subdivide(m, subdiv::Scheme::midpoint, o.level, subdiv::SphereProjection(o.sphere));
     return m;
 }
+
+/// Forces the face averages' AVX2 on or off for one scope.
+struct NormalsAvx2Choice {
+    explicit NormalsAvx2Choice(bool on) { normals::detail::force_avx2(on); }
+    ~NormalsAvx2Choice() { normals::detail::force_avx2(std::nullopt); }
+    NormalsAvx2Choice(const NormalsAvx2Choice&) = delete;
+    NormalsAvx2Choice& operator=(const NormalsAvx2Choice&) = delete;
+};
 
 const core::Sphere kSpheres[] = {{{0, 0, 0}, 1.0}, {{1.0, -2.0, 0.5}, 2.5}, {{0, 0, 0}, 1e-3}};
 
@@ -76,33 +86,49 @@ TEST(DirectPoints, OtherTrianglesAreRefusedOrGiveOtherPoints) {
     auto wrong = out.indices;
     wrong[2] = static_cast<std::uint32_t>(want.size());  // not a vertex at all
     EXPECT_THROW(sphere::direct_points(o, wrong), core::InvalidInput);
+    // The uniform last level reads each parent's children itself: a child that is not the
+    // 1->4 layout, or the rotated triangles, are refused too.
+    auto broken = out;
+    broken.indices[12 * 7 + 1] = broken.indices[12 * 7 + 3];
+    EXPECT_THROW(sphere::add_face_average_normals(o, Weighting::uniform, broken),
+                 core::InvalidInput);
+    auto turned = out;
+    turned.indices = rotated;
+    EXPECT_THROW(sphere::add_face_average_normals(o, Weighting::uniform, turned),
+                 core::InvalidInput);
 }
 
-// Every weighting, on spheres off the origin too: the generic path's float normals bit for
-// bit. Control: another weighting's normals differ (the comparison sees the normals).
+// Every weighting, on spheres off the origin too, with the uniform last level's AVX2 lanes
+// and with its scalar loop: the generic path's float normals bit for bit. Control: another
+// weighting's normals differ (the comparison sees the normals).
 TEST(DirectFaceAverage, IsTheGenericPathsNormalsBitForBit) {
-    for (Base base : {Base::tetrahedron, Base::icosahedron})
-        for (int level : {0, 1, 3, 5})
-            for (const auto& s : kSpheres)
-                for (auto w :
-                     {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max}) {
-                    SCOPED_TRACE(testing::Message()
-                                 << shapes::to_string(base) << " level " << level << " r "
-                                 << s.radius << " " << normals::to_string(w));
-                    const sphere::DirectOptions o{
-                        .base = base, .level = level, .sphere = s, .normals = false};
-                    auto got = sphere::direct_sphere(o);
-                    sphere::add_face_average_normals(o, w, got);
-                    const auto mesh = generic_mesh(o);
-                    const auto want = core::to_indexed_buffers(mesh,
-                                                               normals::vertex_normals(mesh, w));
-                    EXPECT_TRUE(test::same_bits(got.indices, want.indices));
-                    EXPECT_TRUE(test::same_bits(got.positions, want.positions));
-                    EXPECT_TRUE(test::same_bits(got.normals, want.normals));
-                    if (level >= 3 && w != Weighting::uniform) {
-                        auto uniform = sphere::direct_sphere(o);
-                        sphere::add_face_average_normals(o, Weighting::uniform, uniform);
-                        EXPECT_FALSE(test::same_bits(uniform.normals, got.normals));
+    std::vector<bool> widths{false};
+    if (core::cpu_has_avx2()) widths.push_back(true);
+    for (const bool avx2 : widths)
+        for (Base base : {Base::tetrahedron, Base::icosahedron})
+            for (int level : {0, 1, 3, 5})
+                for (const auto& s : kSpheres)
+                    for (auto w :
+                         {Weighting::uniform, Weighting::area, Weighting::angle, Weighting::max}) {
+                        SCOPED_TRACE(testing::Message()
+                                     << shapes::to_string(base) << " level " << level << " r "
+                                     << s.radius << " " << normals::to_string(w) << " avx2 "
+                                     << avx2);
+                        const NormalsAvx2Choice choice(avx2);
+                        const sphere::DirectOptions o{
+                            .base = base, .level = level, .sphere = s, .normals = false};
+                        auto got = sphere::direct_sphere(o);
+                        sphere::add_face_average_normals(o, w, got);
+                        const auto mesh = generic_mesh(o);
+                        const auto want =
+                            core::to_indexed_buffers(mesh, normals::vertex_normals(mesh, w));
+                        EXPECT_TRUE(test::same_bits(got.indices, want.indices));
+                        EXPECT_TRUE(test::same_bits(got.positions, want.positions));
+                        EXPECT_TRUE(test::same_bits(got.normals, want.normals));
+                        if (level >= 3 && w != Weighting::uniform) {
+                            auto uniform = sphere::direct_sphere(o);
+                            sphere::add_face_average_normals(o, Weighting::uniform, uniform);
+                            EXPECT_FALSE(test::same_bits(uniform.normals, got.normals));
+                        }
                     }
-                }
 }

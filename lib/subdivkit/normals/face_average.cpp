@@ -7,6 +7,7 @@
 #include <atomic>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <ranges>
 
@@ -73,32 +74,67 @@ void add_unit_normals(std::span<const FaceCross> faces, std::vector<core::Vec3>&
     }
 }
 
+namespace {
+
+#if defined(__SSE2__)
+/// Lanes (x, y, z of two vectors) divided by their norms, or 0 where the norm is 0 or not
+/// finite (a NaN fails both tests): the scalar loop's operations.
+inline void normalize_two(__m128d (&c)[3]) {
+    const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0),
+                  inf = _mm_set1_pd(std::numeric_limits<double>::infinity());
+    __m128d sq = _mm_mul_pd(c[0], c[0]);
+    sq = _mm_add_pd(sq, _mm_mul_pd(c[1], c[1]));
+    sq = _mm_add_pd(sq, _mm_mul_pd(c[2], c[2]));
+    const __m128d len = _mm_sqrt_pd(sq);
+    const __m128d keep = _mm_and_pd(_mm_cmpgt_pd(len, zero), _mm_cmplt_pd(len, inf));
+    const __m128d inv = _mm_div_pd(one, len);
+    for (int k = 0; k < 3; ++k) c[k] = _mm_and_pd(keep, _mm_mul_pd(c[k], inv));
+}
+#endif
+
+inline core::Vec3 normalized_or_zero(const core::Vec3& n) {
+    const double len = n.norm();
+    return len > 0.0 && std::isfinite(len) ? n * (1.0 / len) : core::Vec3(0.0);
+}
+
+}  // namespace
+
 void normalize_or_zero(std::vector<core::Vec3>& normals) {
     std::size_t i = 0;
 #if defined(__SSE2__)
-    const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0),
-                  inf = _mm_set1_pd(std::numeric_limits<double>::infinity());
     for (; i + 2 <= normals.size(); i += 2) {
         core::Vec3 &n0 = normals[i], &n1 = normals[i + 1];
         __m128d c[3];
         for (int k = 0; k < 3; ++k) c[k] = _mm_set_pd(n1[k], n0[k]);
-        __m128d sq = _mm_mul_pd(c[0], c[0]);
-        sq = _mm_add_pd(sq, _mm_mul_pd(c[1], c[1]));
-        sq = _mm_add_pd(sq, _mm_mul_pd(c[2], c[2]));
-        const __m128d len = _mm_sqrt_pd(sq);
-        // len > 0 and finite (a NaN fails both): else the lane is (0, 0, 0).
-        const __m128d keep = _mm_and_pd(_mm_cmpgt_pd(len, zero), _mm_cmplt_pd(len, inf));
-        const __m128d inv = _mm_div_pd(one, len);
+        normalize_two(c);
         alignas(16) double u[3][2];
-        for (int k = 0; k < 3; ++k) _mm_store_pd(u[k], _mm_and_pd(keep, _mm_mul_pd(c[k], inv)));
+        for (int k = 0; k < 3; ++k) _mm_store_pd(u[k], c[k]);
         n0 = core::Vec3(u[0][0], u[1][0], u[2][0]);
         n1 = core::Vec3(u[0][1], u[1][1], u[2][1]);
     }
 #endif
-    for (; i < normals.size(); ++i) {
-        core::Vec3& n = normals[i];
-        const double len = n.norm();
-        n = len > 0.0 && std::isfinite(len) ? n * (1.0 / len) : core::Vec3(0.0);
+    for (; i < normals.size(); ++i) normals[i] = normalized_or_zero(normals[i]);
+}
+
+void normalized_floats(std::span<const core::Vec3> sums, std::span<float> out) {
+    std::size_t i = 0;
+#if defined(__SSE2__)
+    // Read once, written once: cvtpd2ps rounds as static_cast<float> (MXCSR, to nearest).
+    for (; i + 2 <= sums.size(); i += 2) {
+        const core::Vec3 &n0 = sums[i], &n1 = sums[i + 1];
+        __m128d c[3];
+        for (int k = 0; k < 3; ++k) c[k] = _mm_set_pd(n1[k], n0[k]);
+        normalize_two(c);
+        alignas(16) float f[3][4];
+        for (int k = 0; k < 3; ++k) _mm_store_ps(f[k], _mm_cvtpd_ps(c[k]));
+        float* o = out.data() + 3 * i;
+        const float six[6] = {f[0][0], f[1][0], f[2][0], f[0][1], f[1][1], f[2][1]};
+        std::memcpy(o, six, sizeof six);
+    }
+#endif
+    for (; i < sums.size(); ++i) {
+        const core::Vec3 n = normalized_or_zero(sums[i]);
+        for (int k = 0; k < 3; ++k) out[3 * i + std::size_t(k)] = static_cast<float>(n[k]);
     }
 }
 
@@ -354,10 +390,7 @@ void vertex_normals(std::span<const core::Vec3> points, std::span<const std::uin
     if (out.size() != 3 * points.size())
         core::fail<core::InvalidInput>("vertex_normals: ", out.size(), " floats for ",
                                        points.size(), " vertices");
-    auto sum = flat_sums(points, triangles, weighting);
-    detail::normalize_or_zero(sum);
-    for (std::size_t v = 0; v < sum.size(); ++v)
-        for (int k = 0; k < 3; ++k) out[3 * v + std::size_t(k)] = static_cast<float>(sum[v][k]);
+    detail::normalized_floats(flat_sums(points, triangles, weighting), out);
 }
 
 }  // namespace subdivkit::normals

@@ -57,6 +57,9 @@ void add_unit_normals(std::span<const FaceCross> faces, std::vector<core::Vec3>&
 
 /// n / ‖n‖ for each n, or (0, 0, 0) where ‖n‖ is 0 or not finite; two at a time with SSE2.
 void normalize_or_zero(std::vector<core::Vec3>& normals);
+/// normalize_or_zero's normals of `sums`, each component rounded to float into `out` (3 a
+/// vertex, out.size() == 3 × sums.size()) as core::to_indexed_buffers rounds; one pass.
+void normalized_floats(std::span<const core::Vec3> sums, std::span<float> out);
 
 /// The uniform weighting's face loop over `faces` (any range): `corners(face, idx, p)` gives a
 /// face's three vertex indices and points, in order; the faces are gathered in batches that

@@ -28,8 +28,12 @@ std::vector<core::Vec3> direct_points(const DirectOptions& opts,
 
 /// `out` (direct_sphere(opts) without normals: positions and triangles) gets the vertex
 /// normals of `weighting`, those of the generic path (`to_buffers` of `refined_mesh`) bit for
-/// bit: normals::vertex_normals over direct_points and the triangles, rounded to float.
-/// Besides `out` it holds the double points and sums (48 bytes a vertex).
+/// bit, rounded to float. Area, angle and Max: normals::vertex_normals over direct_points and
+/// the triangles (besides `out`, 48 bytes a vertex: the double points and sums). Uniform:
+/// the points of the levels before the last only; each parent face of the last level makes
+/// its three midpoints and its four children's unit normals in place (AVX2 lanes where
+/// normals::detail::uses_avx2(), the scalar operations' bits), so the last level's points
+/// are never stored or gathered (besides `out`, the sums and a quarter of the points).
 /// \throw core::InvalidInput as direct_points.
 void add_face_average_normals(const DirectOptions& opts, normals::Weighting weighting,
                               core::MeshBuffers& out);
