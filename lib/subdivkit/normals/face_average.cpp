@@ -172,8 +172,10 @@ void add_faces_scalar(const Vec3* pts, const std::uint32_t* tri, std::size_t beg
 }
 
 /// How many faces ahead the loops below prefetch their corners' points and sums: the
-/// triangles are read in order, the points and sums they index are scattered.
-constexpr std::size_t kAhead = 32;
+/// triangles are read in order, the points and sums they index are scattered. Measured
+/// (peers_bench, level 10 / level 8 against the direct path): none 1.62-1.69 / 1.65-1.69,
+/// 32 1.48-1.49 / 1.58-1.59, 128 1.36-1.42 / 1.56.
+constexpr std::size_t kAhead = 128;
 
 #if defined(__SSE2__)
 /// sum[v] += u for the x, y pair `xy` and the z `z`, in that order per component.

@@ -181,8 +181,19 @@ struct ParentNormals {
 SUBDIVKIT_AVX2 void add_parents_avx2(const std::uint32_t* tri, std::uint64_t n,
                                      std::uint64_t nv_prev, std::uint64_t nv, const Vec3* pos,
                                      const subdiv::SphereProjection& project, Vec3* sum) {
+    // The sums and points a parent reads are scattered; its triangles are read in order, so
+    // those of a parent kAhead on say what to fetch (measured at level 10: 47.6 -> 45.4 ms
+    // for the normals, 16-64 ahead alike).
+    constexpr std::uint64_t kAhead = 64;
     for (std::uint64_t h = 0; h < n; ++h) {
         const std::uint32_t* t = tri + 12 * h;
+        if (h + kAhead < n) {
+            const std::uint32_t* u = t + 12 * kAhead;
+            for (const int k : {0, 2, 3, 5, 6, 8})
+                _mm_prefetch(reinterpret_cast<const char*>(sum + u[k]), _MM_HINT_T0);
+            for (const int k : {2, 5, 8})
+                _mm_prefetch(reinterpret_cast<const char*>(pos + u[k]), _MM_HINT_T0);
+        }
         const Parent p = read_parent(t, h, nv_prev, nv);
         ParentNormals q;
         if (!parent_normals_avx2(p, pos, project, q)) {
