@@ -5,6 +5,8 @@
 #include "subdivkit/subdiv/projectors.h"
 #include "subdivkit/subdiv/rules.h"
 
+#include <initializer_list>
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #define SUBDIVKIT_DIRECT_NORMALS_AVX2 1
@@ -175,6 +177,19 @@ struct ParentNormals {
     return true;
 }
 
+/// s += the normals of `children` of q, one after the other.
+[[gnu::always_inline]] SUBDIVKIT_AVX2 inline void add_in_order(
+    Vec3& s, const ParentNormals& q, std::initializer_list<int> children) {
+    __m128d xy = _mm_loadu_pd(s.data());
+    double z = s[2];
+    for (const int j : children) {
+        xy = _mm_add_pd(xy, q.uxy[j]);
+        z += q.z[j];
+    }
+    _mm_storeu_pd(s.data(), xy);
+    s[2] = z;
+}
+
 /// Parents [0, n) of `triangles` in order with AVX2, each one's normals added before the
 /// next one's are made (measured: making four before adding them is slower, 53 against
 /// 49.5 ms at level 10: the adds to memory, not the square roots, are the time).
@@ -200,13 +215,21 @@ SUBDIVKIT_AVX2 void add_parents_avx2(const std::uint32_t* tri, std::uint64_t n,
             add_parent_scalar(p, t, pos, project, sum);
             continue;
         }
+        if (q.nonzero == 15) {
+            // The six vertices are distinct; each sum is read once and gets its children's
+            // normals in face order (m_0: children 0, 1, 3; m_1: 1, 2, 3; m_2: 0, 2, 3), the
+            // additions of the loop below.
+            add_in_order(sum[p.r[0]], q, {0});
+            add_in_order(sum[p.r[1]], q, {1});
+            add_in_order(sum[p.r[2]], q, {2});
+            add_in_order(sum[p.m[0]], q, {0, 1, 3});
+            add_in_order(sum[p.m[1]], q, {1, 2, 3});
+            add_in_order(sum[p.m[2]], q, {0, 2, 3});
+            continue;
+        }
         for (int j = 0; j < 4; ++j) {
             if (!(q.nonzero & (1 << j))) continue;
-            for (int k = 0; k < 3; ++k) {
-                Vec3& s = sum[t[3 * j + k]];
-                _mm_storeu_pd(s.data(), _mm_add_pd(_mm_loadu_pd(s.data()), q.uxy[j]));
-                s[2] += q.z[j];
-            }
+            for (int k = 0; k < 3; ++k) add_in_order(sum[t[3 * j + k]], q, {j});
         }
     }
 }
