@@ -6,6 +6,7 @@
 #include "subdivkit/normals/analytic.h"
 #include "subdivkit/shapes/solids.h"
 #include "subdivkit/subdiv/subdivide.h"
+#include "support/avx2_choice.h"
 #include "support/meshes.h"
 
 #include <gtest/gtest.h>
@@ -270,13 +271,7 @@ TEST(VertexNormalsUniform, RejectsBadArrays) {
 
 namespace {
 
-/// Forces the flat uniform loop's AVX2 on or off for one scope.
-struct Avx2Choice {
-    explicit Avx2Choice(bool on) { normals::detail::force_avx2(on); }
-    ~Avx2Choice() { normals::detail::force_avx2(std::nullopt); }
-    Avx2Choice(const Avx2Choice&) = delete;
-    Avx2Choice& operator=(const Avx2Choice&) = delete;
-};
+using Avx2Choice = test::ScopedAvx2<normals::detail::force_avx2>;
 
 /// Arrays whose faces exercise every lane and tail: random points, some faces of zero area
 /// (a repeated corner, three collinear points), corners shared by neighbouring faces of one

@@ -13,6 +13,7 @@
 #include "subdivkit/sphere/direct.h"
 #include "subdivkit/subdiv/subdivide.h"
 #include "support/agreement.h"
+#include "support/avx2_choice.h"
 
 #include <gtest/gtest.h>
 
@@ -33,13 +34,7 @@ core::TriMesh generic_mesh(const sphere::DirectOptions& o) {
     return m;
 }
 
-/// Forces the face averages' AVX2 on or off for one scope.
-struct NormalsAvx2Choice {
-    explicit NormalsAvx2Choice(bool on) { normals::detail::force_avx2(on); }
-    ~NormalsAvx2Choice() { normals::detail::force_avx2(std::nullopt); }
-    NormalsAvx2Choice(const NormalsAvx2Choice&) = delete;
-    NormalsAvx2Choice& operator=(const NormalsAvx2Choice&) = delete;
-};
+using NormalsAvx2Choice = test::ScopedAvx2<normals::detail::force_avx2>;
 
 const core::Sphere kSpheres[] = {{{0, 0, 0}, 1.0}, {{1.0, -2.0, 0.5}, 2.5}, {{0, 0, 0}, 1e-3}};
 

@@ -2,6 +2,7 @@
 
 #include "subdivkit/core/cpu.h"
 #include "subdivkit/core/error.h"
+#include "subdivkit/core/lanes.h"
 
 #include <algorithm>
 #include <atomic>
@@ -82,10 +83,7 @@ namespace {
 inline void normalize_two(__m128d (&c)[3]) {
     const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0),
                   inf = _mm_set1_pd(std::numeric_limits<double>::infinity());
-    __m128d sq = _mm_mul_pd(c[0], c[0]);
-    sq = _mm_add_pd(sq, _mm_mul_pd(c[1], c[1]));
-    sq = _mm_add_pd(sq, _mm_mul_pd(c[2], c[2]));
-    const __m128d len = _mm_sqrt_pd(sq);
+    const __m128d len = core::lanes::norm(c[0], c[1], c[2]);
     const __m128d keep = _mm_and_pd(_mm_cmpgt_pd(len, zero), _mm_cmplt_pd(len, inf));
     const __m128d inv = _mm_div_pd(one, len);
     for (int k = 0; k < 3; ++k) c[k] = _mm_and_pd(keep, _mm_mul_pd(c[k], inv));
@@ -184,6 +182,17 @@ inline void add_to(Vec3& s, __m128d xy, double z) {
     s[2] += z;
 }
 
+/// Face j's unit normal (uxy[j], z[j]) added to its corners t[3j + k] in order, for each
+/// face j of the N with bit j of `nonzero` set (non-zero area), in face order.
+template <int N>
+[[gnu::always_inline]] inline void add_units(Vec3* sum, const std::uint32_t* t,
+                                             const __m128d (&uxy)[N], const double (&z)[N],
+                                             int nonzero) {
+    for (int j = 0; j < N; ++j)
+        if (nonzero & (1 << j))
+            for (int k = 0; k < 3; ++k) add_to(sum[t[3 * j + k]], uxy[j], z[j]);
+}
+
 inline void prefetch_face(const Vec3* pts, const Vec3* sum, const std::uint32_t* t) {
     for (int k = 0; k < 3; ++k) {
         _mm_prefetch(reinterpret_cast<const char*>(pts + t[k]), _MM_HINT_T0);
@@ -220,19 +229,14 @@ void add_faces_sse2(const Vec3* pts, const std::uint32_t* tri, std::size_t nf, s
         const __m128d cx = _mm_sub_pd(_mm_mul_pd(e[0][1], e[1][2]), _mm_mul_pd(e[0][2], e[1][1]));
         const __m128d cy = _mm_sub_pd(_mm_mul_pd(e[0][2], e[1][0]), _mm_mul_pd(e[0][0], e[1][2]));
         const __m128d cz = _mm_sub_pd(_mm_mul_pd(e[0][0], e[1][1]), _mm_mul_pd(e[0][1], e[1][0]));
-        __m128d sq = _mm_mul_pd(cx, cx);
-        sq = _mm_add_pd(sq, _mm_mul_pd(cy, cy));
-        sq = _mm_add_pd(sq, _mm_mul_pd(cz, cz));
-        const __m128d len = _mm_sqrt_pd(sq);
+        const __m128d len = core::lanes::norm(cx, cy, cz);
         const int nonzero = _mm_movemask_pd(_mm_cmpgt_pd(len, zero));
         const __m128d inv = _mm_div_pd(one, len);
         const __m128d ux = _mm_mul_pd(cx, inv), uy = _mm_mul_pd(cy, inv), uz = _mm_mul_pd(cz, inv);
         const __m128d uxy[2] = {_mm_unpacklo_pd(ux, uy), _mm_unpackhi_pd(ux, uy)};
         alignas(16) double z[2];
         _mm_store_pd(z, uz);
-        for (int j = 0; j < 2; ++j)
-            if (nonzero & (1 << j))
-                for (int k = 0; k < 3; ++k) add_to(sum[t[3 * j + k]], uxy[j], z[j]);
+        add_units(sum, t, uxy, z, nonzero);
     }
     add_faces_scalar(pts, tri, f, nf, nv, sum);
 }
@@ -286,10 +290,7 @@ SUBDIVKIT_NORMALS_AVX2 void add_faces_avx2(const Vec3* pts, const std::uint32_t*
                                          _mm256_mul_pd(e[0][0], e[1][2]));
         const __m256d cz = _mm256_sub_pd(_mm256_mul_pd(e[0][0], e[1][1]),
                                          _mm256_mul_pd(e[0][1], e[1][0]));
-        __m256d sq = _mm256_mul_pd(cx, cx);
-        sq = _mm256_add_pd(sq, _mm256_mul_pd(cy, cy));
-        sq = _mm256_add_pd(sq, _mm256_mul_pd(cz, cz));
-        const __m256d len = _mm256_sqrt_pd(sq);
+        const __m256d len = core::lanes::norm(cx, cy, cz);
         const int nonzero = _mm256_movemask_pd(_mm256_cmp_pd(len, zero, _CMP_GT_OQ));
         const __m256d inv = _mm256_div_pd(one, len);
         const __m256d ux = _mm256_mul_pd(cx, inv), uy = _mm256_mul_pd(cy, inv),
@@ -300,9 +301,7 @@ SUBDIVKIT_NORMALS_AVX2 void add_faces_avx2(const Vec3* pts, const std::uint32_t*
                                 _mm256_extractf128_pd(lo, 1), _mm256_extractf128_pd(hi2, 1)};
         alignas(32) double z[4];
         _mm256_store_pd(z, uz);
-        for (int j = 0; j < 4; ++j)
-            if (nonzero & (1 << j))
-                for (int k = 0; k < 3; ++k) add_to(sum[t[3 * j + k]], uxy[j], z[j]);
+        add_units(sum, t, uxy, z, nonzero);
     }
     add_faces_scalar(pts, tri, f, nf, nv, sum);
 }

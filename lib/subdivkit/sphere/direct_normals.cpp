@@ -1,6 +1,7 @@
 #include "subdivkit/sphere/direct_normals.h"
 
 #include "subdivkit/core/error.h"
+#include "subdivkit/core/lanes.h"
 #include "subdivkit/sphere/base.h"
 #include "subdivkit/subdiv/projectors.h"
 #include "subdivkit/subdiv/rules.h"
@@ -136,10 +137,7 @@ struct ParentNormals {
         c[k] = _mm256_set1_pd(project.sphere.center[k]);
         d[k] = _mm256_sub_pd(_mm256_mul_pd(_mm256_add_pd(a[k], b[k]), half), c[k]);
     }
-    __m256d sq = _mm256_mul_pd(d[0], d[0]);
-    sq = _mm256_add_pd(sq, _mm256_mul_pd(d[1], d[1]));
-    sq = _mm256_add_pd(sq, _mm256_mul_pd(d[2], d[2]));
-    const __m256d len = _mm256_sqrt_pd(sq);
+    const __m256d len = core::lanes::norm(d[0], d[1], d[2]);
     const __m256d inv = _mm256_div_pd(one, len);
     __m256d ok = _mm256_cmp_pd(len, zero, _CMP_GT_OQ);
     __m256d m[3];  // lane k: m_k
@@ -160,10 +158,7 @@ struct ParentNormals {
     const __m256d cx = _mm256_sub_pd(_mm256_mul_pd(e1[1], e2[2]), _mm256_mul_pd(e1[2], e2[1]));
     const __m256d cy = _mm256_sub_pd(_mm256_mul_pd(e1[2], e2[0]), _mm256_mul_pd(e1[0], e2[2]));
     const __m256d cz = _mm256_sub_pd(_mm256_mul_pd(e1[0], e2[1]), _mm256_mul_pd(e1[1], e2[0]));
-    __m256d csq = _mm256_mul_pd(cx, cx);
-    csq = _mm256_add_pd(csq, _mm256_mul_pd(cy, cy));
-    csq = _mm256_add_pd(csq, _mm256_mul_pd(cz, cz));
-    const __m256d clen = _mm256_sqrt_pd(csq);
+    const __m256d clen = core::lanes::norm(cx, cy, cz);
     out.nonzero = _mm256_movemask_pd(_mm256_cmp_pd(clen, zero, _CMP_GT_OQ));
     const __m256d cinv = _mm256_div_pd(one, clen);
     const __m256d ux = _mm256_mul_pd(cx, cinv), uy = _mm256_mul_pd(cy, cinv),
