@@ -67,18 +67,19 @@ struct NewVertex {
     std::uint32_t a, b, m;
 };
 
-/// For one new vertex, rounded to float: its point project(rule(pos[a], pos[b])), the generic
+/// For one new vertex, rounded to float, into slot v.m of the outputs (vertex id_base + v.m): its point project(rule(pos[a], pos[b])), the generic
 /// path's bits, and its normal u = project.normal(rule(pos[a], pos[b])), the unit direction
 /// that point was made from (project(q) is on_sphere(u)), so one square root and one division
 /// give both. The generic path takes the normal of the projected point instead: the two
 /// normals agree to 1 float ulp (tests/sphere/direct_test). The reference the paired
 /// version below must match bit for bit.
 void place_one(const NewVertex& v, const Vec3* pos, const subdiv::SphereProjection& project,
-               float* out_pos, float* out_nrm) {
+               float* out_pos, float* out_nrm, std::uint32_t id_base) {
     const Vec3 u = project.normal(subdiv::EdgeMidpoint{}(pos[v.a], pos[v.b]));
     const Vec3 p = project.on_sphere(u);
     if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-        core::fail<core::InvalidInput>("direct_sphere: new vertex ", v.m, " is not finite");
+        core::fail<core::InvalidInput>("direct_sphere: new vertex ", id_base + v.m,
+                                       " is not finite");
     float* q = out_pos + 3 * std::size_t(v.m);
     for (int k = 0; k < 3; ++k) q[k] = static_cast<float>(p[k]);
     if (out_nrm) {
@@ -136,11 +137,12 @@ void store_two(const __m128d (&c)[3], float* q0, float* q1) {
 
 /// place_one for two vertices, the same bits.
 void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
-               const subdiv::SphereProjection& project, float* out_pos, float* out_nrm) {
+               const subdiv::SphereProjection& project, float* out_pos, float* out_nrm,
+               std::uint32_t id_base) {
     __m128d p[3], u[3];
     if (!project_two(v0, v1, pos, project, p, u)) {
-        place_one(v0, pos, project, out_pos, out_nrm);
-        place_one(v1, pos, project, out_pos, out_nrm);
+        place_one(v0, pos, project, out_pos, out_nrm, id_base);
+        place_one(v1, pos, project, out_pos, out_nrm, id_base);
         return;
     }
     store_two(p, out_pos + 3 * std::size_t(v0.m), out_pos + 3 * std::size_t(v1.m));
@@ -148,8 +150,9 @@ void place_two(const NewVertex& v0, const NewVertex& v1, const Vec3* pos,
 }
 #endif
 
-/// The last level's old vertices [begin, end): their double points rounded to float and, with
-/// `out_nrm`, their normals project.normal(p), two at a time with SSE2 (the same operations
+/// The last level's old vertices [begin, end), into `out_pos` (`out_nrm`) from vertex `begin`'s
+/// slot on: their double points rounded to float and, with `out_nrm`, their normals
+/// project.normal(p), two at a time with SSE2 (the same operations
 /// lane by lane, so the same bits; a pair with a point at the centre is left to the scalar
 /// loop, which throws project.normal's error).
 void old_vertices(const Vec3* pos, std::uint32_t begin, std::uint32_t end,
@@ -175,28 +178,32 @@ void old_vertices(const Vec3* pos, std::uint32_t begin, std::uint32_t end,
             if (_mm_movemask_pd(_mm_cmpgt_pd(len, zero)) != 3) break;
             const __m128d inv = _mm_div_pd(one, len);
             for (int k = 0; k < 3; ++k) u[k] = _mm_mul_pd(d[k], inv);
-            store_two(p, out_pos + 3 * std::size_t(v), out_pos + 3 * std::size_t(v) + 3);
-            store_two(u, out_nrm + 3 * std::size_t(v), out_nrm + 3 * std::size_t(v) + 3);
+            const std::size_t at = 3 * std::size_t(v - begin);
+            store_two(p, out_pos + at, out_pos + at + 3);
+            store_two(u, out_nrm + at, out_nrm + at + 3);
         }
     }
 #endif
     for (; v < nv; ++v) {
-        for (int k = 0; k < 3; ++k) out_pos[3 * std::size_t(v) + k] = static_cast<float>(pos[v][k]);
+        const std::size_t at = 3 * std::size_t(v - begin);
+        for (int k = 0; k < 3; ++k) out_pos[at + k] = static_cast<float>(pos[v][k]);
         if (out_nrm) {
             const Vec3 n = project.normal(pos[v]);
-            for (int k = 0; k < 3; ++k) out_nrm[3 * std::size_t(v) + k] = static_cast<float>(n[k]);
+            for (int k = 0; k < 3; ++k) out_nrm[at + k] = static_cast<float>(n[k]);
         }
     }
 }
 
 /// The new vertices `batch[0, n)`, in order: two at a time with SSE2.
 void place_batch(const NewVertex* batch, int n, const Vec3* pos,
-                 const subdiv::SphereProjection& project, float* out_pos, float* out_nrm) {
+                 const subdiv::SphereProjection& project, float* out_pos, float* out_nrm,
+                 std::uint32_t id_base) {
     int i = 0;
 #if defined(__SSE2__)
-    for (; i + 2 <= n; i += 2) place_two(batch[i], batch[i + 1], pos, project, out_pos, out_nrm);
+    for (; i + 2 <= n; i += 2)
+        place_two(batch[i], batch[i + 1], pos, project, out_pos, out_nrm, id_base);
 #endif
-    for (; i < n; ++i) place_one(batch[i], pos, project, out_pos, out_nrm);
+    for (; i < n; ++i) place_one(batch[i], pos, project, out_pos, out_nrm, id_base);
 }
 
 #if defined(SUBDIVKIT_DIRECT_AVX2) && defined(__SSE2__)
@@ -225,7 +232,7 @@ SUBDIVKIT_AVX2 void store_four(const __m256d (&w)[3], const NewVertex* v, float*
 /// group of four that would throw goes to place_one in order, which throws the same error.
 SUBDIVKIT_AVX2 void place_batch_avx2(const NewVertex* batch, int n, const Vec3* pos,
                                      const subdiv::SphereProjection& project, float* out_pos,
-                                     float* out_nrm) {
+                                     float* out_nrm, std::uint32_t id_base) {
     const __m256d half = _mm256_set1_pd(0.5), zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0),
                   r = _mm256_set1_pd(project.sphere.radius);
     __m256d c[3];
@@ -260,13 +267,13 @@ SUBDIVKIT_AVX2 void place_batch_avx2(const NewVertex* batch, int n, const Vec3* 
                                    _mm256_cmp_pd(_mm256_sub_pd(p[k], p[k]), zero, _CMP_EQ_OQ));
         }
         if (_mm256_movemask_pd(finite) != 15) {
-            for (int j = 0; j < 4; ++j) place_one(v[j], pos, project, out_pos, out_nrm);
+            for (int j = 0; j < 4; ++j) place_one(v[j], pos, project, out_pos, out_nrm, id_base);
             continue;
         }
         store_four(p, v, out_pos);
         if (out_nrm) store_four(u, v, out_nrm);
     }
-    for (; i < n; ++i) place_one(batch[i], pos, project, out_pos, out_nrm);
+    for (; i < n; ++i) place_one(batch[i], pos, project, out_pos, out_nrm, id_base);
 }
 
 #undef SUBDIVKIT_AVX2
@@ -274,7 +281,7 @@ SUBDIVKIT_AVX2 void place_batch_avx2(const NewVertex* batch, int n, const Vec3* 
 
 /// The placement of the last level's new vertices detail::uses_avx2() chose.
 using PlaceBatch = void (*)(const NewVertex*, int, const Vec3*, const subdiv::SphereProjection&,
-                            float*, float*);
+                            float*, float*, std::uint32_t);
 PlaceBatch chosen_place_batch() {
 #if defined(SUBDIVKIT_DIRECT_AVX2) && defined(__SSE2__)
     if (detail::uses_avx2()) return place_batch_avx2;
@@ -313,19 +320,43 @@ void place_batch_double(const NewVertex* batch, int n, Vec3* pos,
     for (; i < n; ++i) place_one_double(batch[i], pos, project);
 }
 
-/// The last level for faces [begin, end): index triples, new vertices of even halfedges.
-/// `records` points at face `begin`'s record. The new vertices are gathered without a branch
-/// (whether a side's halfedge is even is data, a coin toss to the branch predictor) and
-/// placed a batch at a time, in face order.
-void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t end,
-                std::uint32_t nv, const Vec3* pos, const subdiv::SphereProjection& project,
-                float* out_pos, float* out_nrm, std::uint32_t* out_idx) {
-    constexpr int kBatch = 256;
-    NewVertex batch[kBatch + 3];
-    int n = 0;
+/// An edge of the level before the last: the ends of its own (even) halfedge, whose midpoint
+/// is the last level's vertex V + e.
+struct Edge {
+    std::uint32_t a, b;
+};
+
+/// The last level's new vertices V + e for edges [e0, e1), into `out_pos` (`out_nrm`) from
+/// vertex V + e0's slot on, a batch at a time in vertex order (the same arithmetic whatever
+/// the order: each vertex is its own).
+void new_vertices(const Edge* ends, std::uint32_t e0, std::uint32_t e1, std::uint32_t nv,
+                  const Vec3* pos, const subdiv::SphereProjection& project, float* out_pos,
+                  float* out_nrm) {
+    constexpr std::uint32_t kBatch = 256;
+    NewVertex batch[kBatch];
     const PlaceBatch place = chosen_place_batch();
+    for (std::uint32_t e = e0; e < e1;) {
+        const std::uint32_t n = std::min(kBatch, e1 - e);
+        for (std::uint32_t i = 0; i < n; ++i) batch[i] = {ends[e + i].a, ends[e + i].b, i};
+        const std::size_t at = 3 * std::size_t(e - e0);
+        place(batch, static_cast<int>(n), pos, project, out_pos + at,
+              out_nrm ? out_nrm + at : nullptr, nv + e);
+        e += n;
+    }
+}
+
+/// The last level's index triples for faces [begin, end) of the level before, four
+/// triangles a face, into `out` from face `begin`'s first triple on. `records` points at face
+/// `begin`'s record; each is read before its face's triangles are written, so `out` may run
+/// over the records behind it (direct_sphere's in-place last level). `bypass_cache`: store
+/// past the cache where `out` is 16-byte aligned (an array not read again soon), else plain
+/// stores (a chunk about to be written to a file from the cache).
+void last_triangles(const std::uint32_t* records, std::uint32_t begin, std::uint32_t end,
+                    std::uint32_t nv, std::uint32_t* out, bool bypass_cache) {
 #if defined(__SSE2__)
-    const bool stream = (reinterpret_cast<std::uintptr_t>(out_idx) & 15) == 0;
+    const bool stream = bypass_cache && (reinterpret_cast<std::uintptr_t>(out) & 15) == 0;
+#else
+    (void)bypass_cache;
 #endif
     for (std::uint32_t f = begin; f < end; ++f, records += 6) {
         std::uint32_t r[6];
@@ -333,14 +364,9 @@ void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t
         const std::uint32_t m[3] = {subdiv::split_numbering::midpoint(nv, r[3]),
                                     subdiv::split_numbering::midpoint(nv, r[4]),
                                     subdiv::split_numbering::midpoint(nv, r[5])};
-        // The edge's own (even) halfedge places its midpoint.
-        for (int k = 0; k < 3; ++k) {
-            batch[n] = {r[k], r[(k + 1) % 3], m[k]};
-            n += static_cast<int>(~r[3 + k] & 1);
-        }
         // Triangles as OpenMesh's face-vertex circulator lists them: from the target of the
         // face's halfedge. Corner k = (v_k, m_k, m_k+2) starts at v_k, the centre at m_0.
-        std::uint32_t* t = out_idx + 12 * std::size_t(f);
+        std::uint32_t* t = out + 12 * std::size_t(f - begin);
 #if defined(__SSE2__)
         if (stream) {
             // Straight to memory, not read first: 48 bytes, three aligned 16-byte stores.
@@ -348,31 +374,27 @@ void last_level(const std::uint32_t* records, std::uint32_t begin, std::uint32_t
             _mm_stream_si128(q, _mm_setr_epi32(int(m[0]), int(m[2]), int(r[0]), int(m[1])));
             _mm_stream_si128(q + 1, _mm_setr_epi32(int(m[0]), int(r[1]), int(m[2]), int(m[1])));
             _mm_stream_si128(q + 2, _mm_setr_epi32(int(r[2]), int(m[1]), int(m[2]), int(m[0])));
-        } else
+            continue;
+        }
 #endif
-        {
-            const std::uint32_t tri[12] = {m[0], m[2], r[0], m[1], m[0], r[1],
-                                           m[2], m[1], r[2], m[1], m[2], m[0]};
-            std::memcpy(t, tri, sizeof tri);
-        }
-        if (n >= kBatch) {
-            place(batch, n, pos, project, out_pos, out_nrm);
-            n = 0;
-        }
+        const std::uint32_t tri[12] = {m[0], m[2], r[0], m[1], m[0], r[1],
+                                       m[2], m[1], r[2], m[1], m[2], m[0]};
+        std::memcpy(t, tri, sizeof tri);
     }
-    place(batch, n, pos, project, out_pos, out_nrm);
 #if defined(__SSE2__)
-    _mm_sfence();  // the streamed stores are seen before whatever this thread does next
+    if (stream) _mm_sfence();  // the streamed stores are seen before whatever this thread does next
 #endif
 }
 
 /// One level but the last, for faces [begin, end) of a level with `nv` vertices and `ne`
 /// edges: new double points (vertex V + e from the face that holds edge e's own halfedge 2e,
 /// as project(rule(from, to))) and the children's records, written at `next` + 24f. `records` points
-/// at face `begin`'s record.
+/// at face `begin`'s record. With `ends` (the level before the last), also the next level's
+/// edges: old edge e's halves 2e (a → m) and 2e + 1 (m → b) from the face holding 2e, and the
+/// face's inner edges 2E + 3f + k (m_k → m_k+2), each the ends of its even halfedge.
 void expand_faces(const std::uint32_t* records, std::uint32_t begin, std::uint32_t end,
                   std::uint32_t nv, std::uint32_t ne, Vec3* pos,
-                  const subdiv::SphereProjection& project, std::uint32_t* next) {
+                  const subdiv::SphereProjection& project, std::uint32_t* next, Edge* ends) {
 #if defined(__SSE2__)
     const bool stream = (reinterpret_cast<std::uintptr_t>(next) & 15) == 0;
 #endif
@@ -392,6 +414,17 @@ void expand_faces(const std::uint32_t* records, std::uint32_t begin, std::uint32
             even[k] = side.even;
             batch[n] = {r[k], r[(k + 1) % 3], m[k]};
             n += static_cast<int>(~r[3 + k] & 1);
+        }
+        if (ends) {
+            // Odd sides write their halves to a scratch pair (no branch on the coin toss).
+            Edge scratch[2];
+            for (int k = 0; k < 3; ++k) {
+                Edge* halves = (r[3 + k] & 1) ? scratch : ends + 2 * std::size_t(r[3 + k] >> 1);
+                halves[0] = {r[k], m[k]};
+                halves[1] = {m[k], r[(k + 1) % 3]};
+            }
+            Edge* inner = ends + 2 * std::size_t(ne) + 3 * std::size_t(f);
+            for (int k = 0; k < 3; ++k) inner[k] = {m[k], m[(k + 2) % 3]};
         }
         if (n >= kBatch) {
             place_batch_double(batch, n, pos, project);
@@ -485,21 +518,189 @@ DirectSize direct_size(const DirectOptions& opts) {
     s.faces = c.f;
     s.output_bytes = c.v * 12 * (opts.normals ? 2 : 1) + c.f * 12;
     const auto prev = counts_at(opts.base, opts.level > 0 ? opts.level - 1 : 0);
-    s.peak_bytes = s.output_bytes + prev.v * sizeof(Vec3) +
+    s.peak_bytes = s.output_bytes + prev.v * sizeof(Vec3) + prev.e * sizeof(Edge) +
                    (opts.threads > 1 ? prev.f / 2 * 24 : 0);
     return s;
 }
 
+struct DirectLastLevel::State {
+    DirectOptions opts;
+    subdiv::SphereProjection project;
+    LevelCounts last{}, before{};  // level L and L − 1 (for L = 0 both the base's)
+    bool two = false;              // the last two levels on two threads (direct_sphere)
+    std::vector<Vec3> pos;         // double points of level L − 1 (for L = 0 the base's)
+    // Edges of level L − 1 (L ≥ 1) and, without a caller's buffer, the face records: every
+    // element is written before it is read, so neither is cleared first (new T[n]).
+    std::unique_ptr<Edge[]> ends;
+    std::unique_ptr<std::uint32_t[]> own_records;
+    std::vector<std::uint32_t> copy;
+    const std::uint32_t* records = nullptr;     // face records of level L − 1 (L ≥ 1)
+    std::vector<std::uint32_t> base_triangles;  // L = 0: the base's index triples
+    std::unique_ptr<core::ProgressStage> progress;
+
+    /// Levels 0 .. L − 1 with the face records in `rec_buf`'s last 6·F(L − 1) uint32 (its
+    /// own storage when null), the level before the last also making `ends`.
+    State(const DirectOptions& o, std::uint32_t* rec_buf, std::size_t rec_n)
+        : opts(o), project(o.sphere) {
+        check(opts);
+        const int levels = opts.level;
+        last = counts_at(opts.base, levels);
+        before = counts_at(opts.base, levels > 0 ? levels - 1 : 0);
+        std::uint64_t faces_made = 0;
+        for (int level = 1; opts.progress && level <= levels; ++level)
+            faces_made += counts_at(opts.base, level).f;
+        progress = std::make_unique<core::ProgressStage>(opts.progress, "faces made", faces_made);
+
+        // Level 0 from the OpenMesh base (four to twenty faces), so that its halfedge
+        // numbering is OpenMesh's own.
+        const auto base = base_mesh(opts.base, opts.sphere);
+        pos.resize(before.v);
+        for (auto v : base.vertices()) pos[v.idx()] = base.point(v);
+        if (levels == 0) {
+            for (auto f : base.faces())
+                for (auto v : base.fv_range(f))
+                    base_triangles.push_back(static_cast<std::uint32_t>(v.idx()));
+            return;
+        }
+        if (!rec_buf) {
+            rec_n = 6 * std::size_t(before.f);
+            own_records.reset(new std::uint32_t[rec_n]);
+            rec_buf = own_records.get();
+        }
+        ends.reset(new Edge[before.e]);
+
+        // Level 0 records at the end of the buffer.
+        LevelCounts c = counts_at(opts.base, 0);
+        std::uint32_t* rec = rec_buf + rec_n - 6 * c.f;
+        for (auto f : base.faces()) {
+            const auto h0 = base.halfedge_handle(f);
+            const auto h1 = base.next_halfedge_handle(h0);
+            const auto h2 = base.next_halfedge_handle(h1);
+            std::uint32_t* r = rec + 6 * f.idx();
+            r[0] = static_cast<std::uint32_t>(base.from_vertex_handle(h0).idx());
+            r[1] = static_cast<std::uint32_t>(base.from_vertex_handle(h1).idx());
+            r[2] = static_cast<std::uint32_t>(base.from_vertex_handle(h2).idx());
+            r[3] = static_cast<std::uint32_t>(h0.idx());
+            r[4] = static_cast<std::uint32_t>(h1.idx());
+            r[5] = static_cast<std::uint32_t>(h2.idx());
+        }
+        if (levels == 1)
+            for (auto e : base.edges()) {
+                const auto h = base.halfedge_handle(e, 0);
+                ends[e.idx()] = {static_cast<std::uint32_t>(base.from_vertex_handle(h).idx()),
+                                 static_cast<std::uint32_t>(base.to_vertex_handle(h).idx())};
+            }
+
+        // A second thread pays for its start only on large levels (measured: slower up to
+        // level 8 from the tetrahedron, 65536 faces before the last); it then shares the last
+        // two levels.
+        const auto nf_last = static_cast<std::uint32_t>(before.f);
+        two = opts.threads > 1 && nf_last >= (1u << 17);
+        // The records a first half reads while the second half's output overwrites them
+        // (direct_sphere's last level's first half is the largest).
+        copy.resize(two ? 6 * std::size_t(nf_last / 2) : 0);
+
+        // Levels 1 .. L − 1.
+        for (int level = 1; level < levels; ++level) {
+            const auto nv = static_cast<std::uint32_t>(c.v), ne = static_cast<std::uint32_t>(c.e);
+            const auto nf = static_cast<std::uint32_t>(c.f);
+            std::uint32_t* next = rec_buf + rec_n - 24 * std::size_t(nf);
+            Edge* e = level == levels - 1 ? ends.get() : nullptr;
+            if (two && level == levels - 1) {
+                // Face f's children end at next + 24(f + 1), the first half's records begin at
+                // next + 18 nf: faces below 3nf/4 overwrite none of them.
+                const std::uint32_t half = nf / 2, safe_end = nf / 4 * 3;
+                two_halves(
+                    rec, half, copy.data(),
+                    [&](const std::uint32_t* r) {
+                        expand_faces(r, 0, half, nv, ne, pos.data(), project, next, e);
+                    },
+                    [&](const auto& wait_for_copy) {
+                        const std::uint32_t* r = rec + 6 * std::size_t(half);
+                        expand_faces(r, half, safe_end, nv, ne, pos.data(), project, next, e);
+                        wait_for_copy();
+                        expand_faces(r + 6 * std::size_t(safe_end - half), safe_end, nf, nv, ne,
+                                     pos.data(), project, next, e);
+                    });
+            } else {
+                expand_faces(rec, 0, nf, nv, ne, pos.data(), project, next, e);
+            }
+            rec = next;
+            c = counts_at(opts.base, level);
+            progress->advance(c.f);
+        }
+        records = rec;
+    }
+
+    /// Vertices [begin, end) into `out_pos` (`out_nrm`) from vertex begin's slot on.
+    void vertices(std::uint64_t begin, std::uint64_t end, float* out_pos, float* out_nrm) const {
+        if (!opts.normals) out_nrm = nullptr;
+        const auto nv = static_cast<std::uint32_t>(before.v);
+        const auto b = static_cast<std::uint32_t>(begin), e = static_cast<std::uint32_t>(end);
+        if (opts.level == 0 || b < nv) {
+            const std::uint32_t old_end = opts.level == 0 ? e : std::min(e, nv);
+            old_vertices(pos.data(), b, old_end, project, out_pos, out_nrm);
+        }
+        if (opts.level > 0 && e > nv) {
+            const std::uint32_t first = std::max(b, nv);
+            const std::size_t at = 3 * std::size_t(first - b);
+            new_vertices(ends.get(), first - nv, e - nv, nv, pos.data(), project, out_pos + at,
+                         out_nrm ? out_nrm + at : nullptr);
+        }
+    }
+
+    /// The triangles of faces [begin, end) of the level before, from `recs` (face begin's
+    /// record) into `out` (face begin's first triple), in chunks for the progress reports.
+    void faces(const std::uint32_t* recs, std::uint32_t begin, std::uint32_t end,
+               std::uint32_t* out, bool bypass_cache) const {
+        if (opts.level == 0) {
+            std::memcpy(out, base_triangles.data() + 12 * std::size_t(begin),
+                        12 * sizeof(std::uint32_t) * (end - begin));
+            return;
+        }
+        const auto nv = static_cast<std::uint32_t>(before.v);
+        const std::uint32_t chunk = opts.progress ? std::max(1u << 16, uint32_t(before.f / 64))
+                                                  : uint32_t(before.f);
+        for (std::uint32_t b = begin; b < end;) {
+            const std::uint32_t e = end - b > chunk ? b + chunk : end;
+            last_triangles(recs + 6 * std::size_t(b - begin), b, e, nv,
+                           out + 12 * std::size_t(b - begin), bypass_cache);
+            progress->advance(4 * std::uint64_t(e - b));
+            b = e;
+        }
+    }
+};
+
+DirectLastLevel::DirectLastLevel(const DirectOptions& opts)
+    : s_(std::make_unique<State>(opts, nullptr, 0)) {}
+
+DirectLastLevel::~DirectLastLevel() = default;
+
+std::uint64_t DirectLastLevel::vertex_count() const { return s_->last.v; }
+std::uint64_t DirectLastLevel::triangle_count() const { return s_->last.f; }
+bool DirectLastLevel::has_normals() const { return s_->opts.normals; }
+
+void DirectLastLevel::vertices(std::uint64_t begin, std::uint64_t end, float* positions,
+                               float* normals) const {
+    if (begin > end || end > s_->last.v)
+        core::fail<core::InvalidInput>("DirectLastLevel: vertices [", begin, ", ", end, ") of ",
+                                       s_->last.v);
+    s_->vertices(begin, end, positions, normals);
+}
+
+void DirectLastLevel::triangles(std::uint64_t begin, std::uint64_t end,
+                                std::uint32_t* indices) const {
+    if (begin > end || end > s_->last.f || begin % triangle_step || end % triangle_step)
+        core::fail<core::InvalidInput>("DirectLastLevel: triangles [", begin, ", ", end, ") of ",
+                                       s_->last.f, " (multiples of 4)");
+    const auto b = static_cast<std::uint32_t>(begin / 4), e = static_cast<std::uint32_t>(end / 4);
+    s_->faces(s_->opts.level == 0 ? nullptr : s_->records + 6 * std::size_t(b), b, e, indices,
+              false);
+}
+
 void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
     check(opts);
-    const subdiv::SphereProjection project(opts.sphere);
-    const int levels = opts.level;
-    const LevelCounts last = counts_at(opts.base, levels);
-
-    // Level 0 from the OpenMesh base (four to twenty faces), so that its halfedge numbering
-    // is OpenMesh's own.
-    const auto base = base_mesh(opts.base, opts.sphere);
-
+    const LevelCounts last = counts_at(opts.base, opts.level);
     const std::size_t n_idx = 3 * std::size_t(last.f);
     // Resized only when the size differs: a reused buffer is not cleared again.
     if (out.positions.size() != 3 * last.v) out.positions.resize(3 * last.v);
@@ -509,123 +710,44 @@ void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out) {
         out.normals.clear();
     }
     if (out.indices.size() != n_idx) out.indices.resize(n_idx);
-    std::uint64_t faces_made = 0;
-    for (int level = 1; opts.progress && level <= levels; ++level)
-        faces_made += counts_at(opts.base, level).f;
-    core::ProgressStage progress(opts.progress, "faces made", faces_made);
     float* out_pos = out.positions.data();
     float* out_nrm = opts.normals ? out.normals.data() : nullptr;
     std::uint32_t* idx = out.indices.data();
 
-    if (levels == 0) {
-        for (auto v : base.vertices()) {
-            const Vec3& p = base.point(v);
-            for (int k = 0; k < 3; ++k) out_pos[3 * v.idx() + k] = static_cast<float>(p[k]);
-            if (opts.normals) {
-                const Vec3 n = project.normal(p);
-                for (int k = 0; k < 3; ++k) out_nrm[3 * v.idx() + k] = static_cast<float>(n[k]);
-            }
-        }
-        std::size_t i = 0;
-        for (auto f : base.faces())
-            for (auto v : base.fv_range(f)) idx[i++] = static_cast<std::uint32_t>(v.idx());
+    // The face records live in the tail of the index array, which the last level's triangles
+    // then overwrite front to back (12f + 12 ≤ 6F + 6f + 6: face f's triangles end before the
+    // record of face f + 1 begins).
+    DirectLastLevel::State s(opts, idx, n_idx);
+    const auto nv = static_cast<std::uint32_t>(s.before.v);
+    const auto nf = static_cast<std::uint32_t>(s.before.f);
+    const auto v_all = static_cast<std::uint32_t>(last.v);
+    if (!s.two) {
+        s.vertices(0, v_all, out_pos, out_nrm);
+        s.faces(s.records, 0, opts.level == 0 ? std::uint32_t(last.f / 4) : nf, idx, true);
         return;
     }
-
-    // Double positions of every level but the last (the last goes straight to float).
-    const LevelCounts before_last = counts_at(opts.base, levels - 1);
-    std::vector<Vec3> pos(before_last.v);
-    for (auto v : base.vertices()) pos[v.idx()] = base.point(v);
-
-    // Level 0 records at the end of the index array.
-    LevelCounts c = counts_at(opts.base, 0);
-    std::uint32_t* rec = idx + n_idx - 6 * c.f;
-    for (auto f : base.faces()) {
-        const auto h0 = base.halfedge_handle(f);
-        const auto h1 = base.next_halfedge_handle(h0);
-        const auto h2 = base.next_halfedge_handle(h1);
-        std::uint32_t* r = rec + 6 * f.idx();
-        r[0] = static_cast<std::uint32_t>(base.from_vertex_handle(h0).idx());
-        r[1] = static_cast<std::uint32_t>(base.from_vertex_handle(h1).idx());
-        r[2] = static_cast<std::uint32_t>(base.from_vertex_handle(h2).idx());
-        r[3] = static_cast<std::uint32_t>(h0.idx());
-        r[4] = static_cast<std::uint32_t>(h1.idx());
-        r[5] = static_cast<std::uint32_t>(h2.idx());
-    }
-
-    // A second thread pays for its start only on large levels (measured: slower up to level 8
-    // from the tetrahedron, 65536 faces before the last); it then shares the last two levels.
-    const auto nf_last = static_cast<std::uint32_t>(before_last.f);
-    const bool two = opts.threads > 1 && nf_last >= (1u << 17);
-    // The records a first half reads while the second half's output overwrites them (the
-    // last level's first half is the largest).
-    std::vector<std::uint32_t> copy(two ? 6 * std::size_t(nf_last / 2) : 0);
-
-    // Levels 1 .. levels − 1.
-    for (int level = 1; level < levels; ++level) {
-        const auto nv = static_cast<std::uint32_t>(c.v), ne = static_cast<std::uint32_t>(c.e);
-        const auto nf = static_cast<std::uint32_t>(c.f);
-        std::uint32_t* next = idx + n_idx - 24 * std::size_t(nf);
-        if (two && level == levels - 1) {
-            // Face f's children end at next + 24(f + 1), the first half's records begin at
-            // next + 18 nf: faces below 3nf/4 overwrite none of them.
-            const std::uint32_t half = nf / 2, safe_end = nf / 4 * 3;
-            two_halves(
-                rec, half, copy.data(),
-                [&](const std::uint32_t* r) {
-                    expand_faces(r, 0, half, nv, ne, pos.data(), project, next);
-                },
-                [&](const auto& wait_for_copy) {
-                    const std::uint32_t* r = rec + 6 * std::size_t(half);
-                    expand_faces(r, half, safe_end, nv, ne, pos.data(), project, next);
-                    wait_for_copy();
-                    expand_faces(r + 6 * std::size_t(safe_end - half), safe_end, nf, nv, ne,
-                                 pos.data(), project, next);
-                });
-        } else {
-            expand_faces(rec, 0, nf, nv, ne, pos.data(), project, next);
-        }
-        rec = next;
-        c = counts_at(opts.base, level);
-        progress.advance(c.f);
-    }
-
-    // The last level: old vertices to float, new ones straight from their double midpoints.
-    const auto nv = static_cast<std::uint32_t>(c.v);
-    const auto nf = static_cast<std::uint32_t>(c.f);
-    // Faces [begin, end) in order, in chunks for the progress reports (the same output as one
-    // call: a face's children overwrite only records of faces before it).
-    auto last_faces = [&](const std::uint32_t* records, std::uint32_t begin, std::uint32_t end) {
-        const std::uint32_t chunk = opts.progress ? std::max(1u << 16, nf / 64) : nf;
-        for (std::uint32_t b = begin; b < end;) {
-            const std::uint32_t e = end - b > chunk ? b + chunk : end;
-            last_level(records + 6 * std::size_t(b - begin), b, e, nv, pos.data(), project, out_pos,
-                       out_nrm, idx);
-            progress.advance(4 * std::uint64_t(e - b));
-            b = e;
-        }
+    // Two threads, each half of the old and half of the new vertices, then half of the faces:
+    // the first half writes the front half of the index array, which holds no records,
+    // reading a copy of its records (the second half's output overwrites them from its first
+    // face on); the second half runs in place.
+    const std::uint32_t half = nf / 2, old_half = nv / 2, new_half = nv + (v_all - nv) / 2;
+    const auto vertices = [&](std::uint32_t b, std::uint32_t e) {
+        s.vertices(b, e, out_pos + 3 * std::size_t(b),
+                   out_nrm ? out_nrm + 3 * std::size_t(b) : nullptr);
     };
-    if (!two) {
-        old_vertices(pos.data(), 0, nv, project, out_pos, out_nrm);
-        last_faces(rec, 0, nf);
-        return;
-    }
-    // Two threads: the first half of the faces writes the front half of the index array,
-    // which holds no records, reading a copy of its records (the second half's output
-    // overwrites them from its first face on); the second half runs in place, after its half of
-    // the old vertices. New vertices are disjoint (each is placed by the face holding its
-    // edge's even halfedge), and disjoint from the old ones.
-    const std::uint32_t half = nf / 2;
     two_halves(
-        rec, half, copy.data(),
+        s.records, half, s.copy.data(),
         [&](const std::uint32_t* r) {
-            old_vertices(pos.data(), 0, nv / 2, project, out_pos, out_nrm);
-            last_faces(r, 0, half);
+            vertices(0, old_half);
+            vertices(nv, new_half);
+            s.faces(r, 0, half, idx, true);
         },
         [&](const auto& wait_for_copy) {
-            old_vertices(pos.data(), nv / 2, nv, project, out_pos, out_nrm);
+            vertices(old_half, nv);
+            vertices(new_half, v_all);
             wait_for_copy();
-            last_faces(rec + 6 * std::size_t(half), half, nf);
+            s.faces(s.records + 6 * std::size_t(half), half, nf, idx + 12 * std::size_t(half),
+                    true);
         });
 }
 

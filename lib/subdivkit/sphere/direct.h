@@ -6,6 +6,7 @@
 #include "subdivkit/shapes/solids.h"
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 
 namespace subdivkit::sphere {
@@ -46,9 +47,11 @@ int max_direct_level(shapes::Base base);
 ///
 /// Memory: `out`'s vectors are resized to the exact sizes (kept when already that size, so a
 /// buffer reused at the same level is not touched twice); besides them it holds the double
-/// positions of level − 1 (¼ of the vertices), and the level-by-level face records live in the
-/// unused tail of the index array itself. With 2 threads, a copy of half the last level's
-/// face records is added (peak ≈ 1.25 × output with normals).
+/// positions of level − 1 (¼ of the vertices) and its edges' endpoints (8 bytes an edge), and
+/// the level-by-level face records live in the unused tail of the index array itself. With 2
+/// threads, a copy of half the last level's face records is added (peak ≈ 1.25 × output with
+/// normals on one thread, 1.375 on two). It is DirectLastLevel's producer, run with one range
+/// of vertices (two on two threads) and the triangles in place over the records.
 /// \throw core::InvalidInput for a negative level, a level over `max_direct_level`, or a sphere
 ///        that is not finite with a positive radius.
 void direct_sphere(const DirectOptions& opts, core::MeshBuffers& out);
@@ -58,6 +61,45 @@ inline core::MeshBuffers direct_sphere(const DirectOptions& opts) {
     direct_sphere(opts, out);
     return out;
 }
+
+/// The last level of a direct sphere as a producer of output ranges, for writers that do not
+/// hold the whole output (io::write_gltf of an io::MeshSource streams the file chunk by
+/// chunk). The constructor runs every level before the last; then `vertices` and `triangles`
+/// fill any range of the output, in any order and from several threads at once, each value
+/// bit for bit what direct_sphere(opts) puts there (direct_sphere itself is this producer with
+/// one range each, filled in place).
+///
+/// Memory: the double points of level − 1, its face records (six uint32 a face) and its edges'
+/// endpoints (two uint32 an edge): at level 10 from the tetrahedron 50 MB against the output's
+/// 100.7 MB.
+/// \throw core::InvalidInput as direct_sphere does.
+class DirectLastLevel {
+public:
+    explicit DirectLastLevel(const DirectOptions& opts);
+    ~DirectLastLevel();
+    DirectLastLevel(const DirectLastLevel&) = delete;
+    DirectLastLevel& operator=(const DirectLastLevel&) = delete;
+
+    std::uint64_t vertex_count() const;
+    std::uint64_t triangle_count() const;
+    bool has_normals() const;
+    /// Triangle ranges begin and end on multiples of this: the four children of one face of
+    /// the level before (every base has a multiple of four faces).
+    static constexpr std::uint64_t triangle_step = 4;
+
+    /// Positions (and normals, when `normals` is not null and the options ask for them) of
+    /// vertices [begin, end): 3·(end − begin) floats at each pointer.
+    /// \throw core::InvalidInput for a vertex that is not finite (as direct_sphere).
+    void vertices(std::uint64_t begin, std::uint64_t end, float* positions, float* normals) const;
+    /// The index triples of triangles [begin, end), both multiples of triangle_step:
+    /// 3·(end − begin) uint32 at `indices`. Reports them to the options' progress.
+    void triangles(std::uint64_t begin, std::uint64_t end, std::uint32_t* indices) const;
+
+    struct State;
+
+private:
+    std::unique_ptr<State> s_;
+};
 
 namespace detail {
 
