@@ -10,7 +10,7 @@ subdivkit_module(normals SOURCES subdivkit/normals/face_average.cpp DEPS subdivk
 subdivkit_module(io SOURCES subdivkit/io/gltf_write.cpp subdivkit/io/gltf_scan.cpp subdivkit/io/gltf_validate.cpp
                  subdivkit/io/gltf_read.cpp subdivkit/io/gltf_material.cpp subdivkit/io/gltf_scene.cpp
                  subdivkit/io/gltf_scene_export.cpp
-                 DEPS subdivkit::core subdivkit::scene vendor::tinygltf vendor::json vendor::glm vendor::fmt)
+                 DEPS subdivkit::core subdivkit::memory subdivkit::scene vendor::tinygltf vendor::json vendor::glm vendor::fmt)
 subdivkit_module(scene SOURCES subdivkit/scene/scene.cpp subdivkit/scene/objects.cpp DEPS subdivkit::core vendor::glm vendor::json)
 subdivkit_module(lighting SOURCES subdivkit/lighting/lighting.cpp DEPS subdivkit::scene vendor::glm)
 subdivkit_module(raster SOURCES subdivkit/raster/image.cpp

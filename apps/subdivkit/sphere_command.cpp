@@ -93,6 +93,31 @@ void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
 
     stage_reached("subdividing");
     Progress progress("sphere");
+    if (plan.path == sphere::Path::direct && args.preview.empty()) {
+        // Nothing needs the buffers but the file: the last level is made chunk by chunk into
+        // a reused buffer and written, never held whole (io::MeshSource).
+        core::Stopwatch clock;
+        auto opts = sphere::direct_options(plan);
+        opts.progress = progress.sink();
+        const sphere::DirectLastLevel last(opts);
+        const io::MeshSource source{
+            .vertices = last.vertex_count(),
+            .triangles = last.triangle_count(),
+            .normals = last.has_normals(),
+            .triangle_step = sphere::DirectLastLevel::triangle_step,
+            .fill_vertices = [&](std::uint64_t b, std::uint64_t e, float* p,
+                                 float* n) { last.vertices(b, e, p, n); },
+            .fill_triangles = [&](std::uint64_t b, std::uint64_t e,
+                                  std::uint32_t* t) { last.triangles(b, e, t); }};
+        io::write_gltf(args.output, source, {}, plan.threads);
+        progress.finish();
+        fmt::print("wrote {}: {} scheme, level {}, base {}, {} normals, radius {}\n", args.output,
+                   scheme, plan.level, base, sphere::to_string(plan.normals), plan.radius);
+        fmt::print("  buffer: {} vertices, {} triangles (direct path, {} thread{}, streamed)\n",
+                   source.vertices, source.triangles, plan.threads, plan.threads == 1 ? "" : "s");
+        fmt::print("  time:   made and written in {:.3f} ms\n", clock.lap());
+        return;
+    }
     const auto result = sphere::build(plan, progress.sink());
     progress.finish();
     core::Stopwatch clock;

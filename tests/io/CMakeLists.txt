@@ -9,6 +9,7 @@ add_test(NAME gltf_out_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${SUBDIVKIT_GLTF
 set_tests_properties(gltf_out_clean PROPERTIES FIXTURES_SETUP gltf_out_clean)
 
 subdivkit_test(io_test SOURCES gltf_test.cpp gltf_scene_test.cpp gltf_material_test.cpp gltf_scan_test.cpp
+               gltf_stream_test.cpp
                DEPS subdivkit::io subdivkit::shapes subdivkit::subdiv subdivkit::normals vendor::json
                DEFINITIONS SUBDIVKIT_VERSION="${PROJECT_VERSION}" GLTF_OUT)
 

@@ -6,7 +6,9 @@
 #include <OpenMesh/Core/Geometry/VectorT.hh>
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +47,40 @@ struct GltfWriteOptions {
 ///        core::IOError naming the path when writing fails (nothing is then left behind).
 void write_gltf(const std::filesystem::path& path, const core::MeshBuffers& mesh,
                 const GltfWriteOptions& opts = {});
+
+/// A mesh as a producer of ranges instead of arrays, for write_gltf to stream: a writer that
+/// never holds the whole mesh (sphere::DirectLastLevel is one).
+struct MeshSource {
+    std::uint64_t vertices = 0, triangles = 0;
+    bool normals = false;
+    /// Triangle ranges begin and end on multiples of this (and `triangles` is one).
+    std::uint64_t triangle_step = 1;
+    /// Positions (and normals, with `normals`) of vertices [begin, end): 3·(end − begin)
+    /// floats at each pointer. Called from several threads at once with `threads` > 1.
+    std::function<void(std::uint64_t begin, std::uint64_t end, float* positions, float* normals)>
+        fill_vertices;
+    /// The index triples of triangles [begin, end): 3·(end − begin) uint32, each below
+    /// `vertices` (the writer trusts this, where write_gltf of buffers checks it).
+    std::function<void(std::uint64_t begin, std::uint64_t end, std::uint32_t* indices)>
+        fill_triangles;
+    /// Bytes of each section made and written at a time: small enough to stay in the cache
+    /// between being made and being copied into the file.
+    std::size_t chunk_bytes = std::size_t(1) << 20;
+};
+
+/// The file write_gltf(path, buffers, opts) writes for the mesh `source` makes, byte for byte
+/// (POSITION, NORMAL, indices; no other attributes), made and written chunk by chunk into
+/// reused buffers, so the mesh is never held whole: the vertices are made twice (first for
+/// the bounds and checks the JSON needs before the data, then to write them), the triangles
+/// once. `.glb`, or `.gltf` with its sidecar `.bin`; with `opts.embed_buffers` the mesh is
+/// gathered into buffers and written by write_gltf. With `threads` > 1, two threads each
+/// make and write their own chunks (at their offsets, so the bytes are the same).
+/// \throw what write_gltf throws for the same mesh (and what the fill functions throw),
+///        before a temporary file exists when the vertices fail; core::IOError naming the path
+///        when writing fails mid-way (nothing is then left behind: the temporary file is
+///        removed and an existing file at `path` is untouched).
+void write_gltf(const std::filesystem::path& path, const MeshSource& source,
+                const GltfWriteOptions& opts = {}, int threads = 1);
 
 /// Throws what write_gltf throws for `path` itself (an extension other than .glb/.gltf, no
 /// file name), writing nothing: for commands that check a request before working on it.

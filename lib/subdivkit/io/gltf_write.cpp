@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cctype>
 #include <cerrno>
@@ -23,6 +24,8 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <memory>
+#include <mutex>
 #include <random>
 #include <span>
 #include <sstream>
@@ -31,10 +34,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include "subdivkit/core/atomic_file.h"
 #include "subdivkit/core/error.h"
+#include "subdivkit/core/parallel.h"
 #include "subdivkit/io/gltf_model.h"
 #include "subdivkit/io/gltf_scan.h"
+#include "subdivkit/memory/huge_pages.h"
 #include "subdivkit/version.h"
 
 namespace subdivkit::io {
@@ -61,6 +69,46 @@ Container container_for(const fs::path& path) {
                                    path.extension().string(), "' (expected .glb or .gltf)");
 }
 
+// The writer's checks of positions and normals, each a branch-free fast pass and, for what fails
+// it, a walk naming the first offender (vertex `first` + i of the triples given).
+bool any_non_finite(std::span<const float> xs) {
+    std::uint32_t non_finite = 0;  // an exponent of all ones: infinity or NaN
+    for (const float x : xs)
+        non_finite |= static_cast<std::uint32_t>((std::bit_cast<std::uint32_t>(x) & 0x7F800000u) ==
+                                                 0x7F800000u);
+    return non_finite != 0;
+}
+
+void fail_on_non_finite(std::span<const float> xyz, std::uint64_t first, const fs::path& path) {
+    for (std::size_t i = 0; i < xyz.size(); ++i)
+        if (!std::isfinite(xyz[i]))
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": vertex ", first + i / 3,
+                                           " has a non-finite coordinate");
+}
+
+// glTF requires unit normals (the Khronos validator reports ACCESSOR_VECTOR3_NON_UNIT); float
+// rounding of a unit double vector is far inside this tolerance: |‖n‖ − 1| ≤ 1e-4. The fast
+// pass tests ‖n‖² in float against a slightly narrower interval (its rounding error is below
+// 2·10⁻⁷; a NaN fails it), so whatever it accepts the exact test would too, and the exact
+// test, with its square root, decides every normal near the edge.
+bool all_unit(std::span<const float> normals) {
+    constexpr double lo = (1.0 - 1e-4) * (1.0 - 1e-4) * (1.0 + 1e-6);
+    constexpr double hi = (1.0 + 1e-4) * (1.0 + 1e-4) * (1.0 - 1e-6);
+    return detail::all_squared_lengths_within(normals, static_cast<float>(lo),
+                                              static_cast<float>(hi));
+}
+
+void fail_on_non_unit(std::span<const float> normals, std::uint64_t first, const fs::path& path) {
+    for (std::size_t v = 0; v < normals.size() / 3; ++v) {
+        const float* m = &normals[3 * v];
+        const double len = std::sqrt(double{m[0]} * m[0] + double{m[1]} * m[1] +
+                                     double{m[2]} * m[2]);
+        if (!std::isfinite(len) || std::abs(len - 1.0) > 1e-4)
+            core::fail<core::InvalidInput>("write_gltf: ", path, ": normal ", first + v,
+                                           " has length ", len, ", glTF needs unit normals");
+    }
+}
+
 }  // namespace
 
 std::uint32_t detail::check_writable(const core::MeshBuffers& mesh, const fs::path& path) {
@@ -85,33 +133,8 @@ std::uint32_t detail::check_writable(const core::MeshBuffers& mesh, const fs::pa
     // these passes cost 98 M instructions, 216 M as loops that could fail at every element,
     // more than generating the mesh); only a mesh that fails one walks it again to name the
     // first offender.
-    std::uint32_t non_finite = 0;  // an exponent of all ones: infinity or NaN
-    for (const float x : mesh.positions)
-        non_finite |= static_cast<std::uint32_t>((std::bit_cast<std::uint32_t>(x) & 0x7F800000u) ==
-                                                 0x7F800000u);
-    if (non_finite)
-        for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-            if (!std::isfinite(mesh.positions[i]))
-                core::fail<core::InvalidInput>("write_gltf: ", path, ": vertex ", i / 3,
-                                               " has a non-finite coordinate");
-    // glTF requires unit normals (the Khronos validator reports ACCESSOR_VECTOR3_NON_UNIT);
-    // float rounding of a unit double vector is far inside this tolerance: |‖n‖ − 1| ≤ 1e-4.
-    // The fast pass tests ‖n‖² in float against a slightly narrower interval (its rounding
-    // error is below 2·10⁻⁷; a NaN fails it), so whatever it accepts the exact test would too,
-    // and the exact test, with its square root, decides every normal near the edge.
-    constexpr double lo = (1.0 - 1e-4) * (1.0 - 1e-4) * (1.0 + 1e-6);
-    constexpr double hi = (1.0 + 1e-4) * (1.0 + 1e-4) * (1.0 - 1e-6);
-    const bool non_unit = !detail::all_squared_lengths_within(mesh.normals, static_cast<float>(lo),
-                                                              static_cast<float>(hi));
-    if (non_unit)
-        for (std::size_t v = 0; v < mesh.normals.size() / 3; ++v) {
-            const float* m = &mesh.normals[3 * v];
-            const double len = std::sqrt(double{m[0]} * m[0] + double{m[1]} * m[1] +
-                                         double{m[2]} * m[2]);
-            if (!std::isfinite(len) || std::abs(len - 1.0) > 1e-4)
-                core::fail<core::InvalidInput>("write_gltf: ", path, ": normal ", v, " has length ",
-                                               len, ", glTF needs unit normals");
-        }
+    if (any_non_finite(mesh.positions)) fail_on_non_finite(mesh.positions, 0, path);
+    if (!all_unit(mesh.normals)) fail_on_non_unit(mesh.normals, 0, path);
     for (std::size_t a = 0; a < mesh.attributes.size(); ++a) {
         const auto& attr = mesh.attributes[a];
         const bool texcoord = attr.name.rfind("TEXCOORD_", 0) == 0,
@@ -164,6 +187,18 @@ void check_material(const scene::Material& m, const fs::path& path) {
                                        " is not a non-negative number");
 }
 
+// Component-wise minimum and maximum of vec3 values.
+struct Bounds {
+    std::array<float, 3> lo{}, hi{};
+    // Folds `later` in as vec3_bounds folds later triples (ties keep the earlier value).
+    void merge(const Bounds& later) {
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], later.lo[k]);
+            hi[k] = std::max(hi[k], later.hi[k]);
+        }
+    }
+};
+
 int add_view(tinygltf::Model& model, detail::BinaryLayout& layout, const void* bytes,
              std::size_t size, int target) {
     tinygltf::BufferView view;
@@ -175,21 +210,27 @@ int add_view(tinygltf::Model& model, detail::BinaryLayout& layout, const void* b
     return static_cast<int>(model.bufferViews.size() - 1);
 }
 
-// A float vec3 accessor with min/max taken from the float values themselves.
-int add_vec3_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
-                      std::span<const float> xyz) {
+// A float vec3 accessor of `count` triples at `data` (null: streamed later) with min/max.
+int add_vec3_accessor(tinygltf::Model& model, detail::BinaryLayout& layout, const float* data,
+                      std::size_t count, const Bounds& bounds) {
     tinygltf::Accessor acc;
-    acc.bufferView = add_view(model, layout, xyz.data(), xyz.size() * sizeof(float),
+    acc.bufferView = add_view(model, layout, data, count * 3 * sizeof(float),
                               TINYGLTF_TARGET_ARRAY_BUFFER);
     acc.componentType = kComponentFloat;
     acc.type = TINYGLTF_TYPE_VEC3;
-    acc.count = xyz.size() / 3;
-    std::array<float, 3> lo, hi;
-    detail::vec3_bounds(xyz, lo, hi);
-    acc.minValues.assign(lo.begin(), lo.end());
-    acc.maxValues.assign(hi.begin(), hi.end());
+    acc.count = count;
+    acc.minValues.assign(bounds.lo.begin(), bounds.lo.end());
+    acc.maxValues.assign(bounds.hi.begin(), bounds.hi.end());
     model.accessors.push_back(acc);
     return static_cast<int>(model.accessors.size() - 1);
+}
+
+// ... with min/max taken from the float values themselves.
+int add_vec3_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
+                      std::span<const float> xyz) {
+    Bounds b;
+    detail::vec3_bounds(xyz, b.lo, b.hi);
+    return add_vec3_accessor(model, layout, xyz.data(), xyz.size() / 3, b);
 }
 
 // A float accessor of `width` components (TEXCOORD_n, COLOR_n), no bounds.
@@ -218,30 +259,32 @@ int add_float_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
 
 // uint16 when every index is below 65535 (uint16's primitive-restart value), else uint32;
 // `top` is the largest index.
-int add_index_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
-                       const std::vector<std::uint32_t>& indices, std::uint32_t top) {
+bool narrow_indices(std::uint32_t top) { return top < 0xFFFFu; }
+
+// `count` indices at `data` (null: streamed later), uint16 (`data` holding them so) or uint32.
+int add_index_accessor(tinygltf::Model& model, detail::BinaryLayout& layout, const void* data,
+                       std::size_t count, bool narrow) {
     tinygltf::Accessor acc;
     acc.type = TINYGLTF_TYPE_SCALAR;
-    acc.count = indices.size();
-    if (top < 0xFFFFu) {
-        const auto& narrow = layout.narrow_indices.emplace_back(indices.begin(), indices.end());
-        acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
-        acc.bufferView = add_view(model, layout, narrow.data(), narrow.size() * 2,
-                                  TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-    } else {
-        acc.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
-        acc.bufferView = add_view(model, layout, indices.data(), indices.size() * 4,
-                                  TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-    }
+    acc.count = count;
+    acc.componentType = narrow ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT
+                               : TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+    acc.bufferView = add_view(model, layout, data, count * (narrow ? 2 : 4),
+                              TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
     model.accessors.push_back(acc);
     return static_cast<int>(model.accessors.size() - 1);
 }
 
-// The model with an empty buffer; `layout` receives the buffer's pieces.
-tinygltf::Model make_model(const core::MeshBuffers& mesh, std::uint32_t largest_index,
-                           const GltfWriteOptions& opts, detail::BinaryLayout& layout) {
-    tinygltf::Model model = detail::empty_model();
-    tinygltf::Primitive prim = detail::add_primitive(model, layout, mesh, largest_index);
+int add_index_accessor(tinygltf::Model& model, detail::BinaryLayout& layout,
+                       const std::vector<std::uint32_t>& indices, std::uint32_t top) {
+    if (!narrow_indices(top))
+        return add_index_accessor(model, layout, indices.data(), indices.size(), false);
+    const auto& narrow = layout.narrow_indices.emplace_back(indices.begin(), indices.end());
+    return add_index_accessor(model, layout, narrow.data(), narrow.size(), true);
+}
+
+// The rest of the model around its one primitive: material, mesh, node and scene.
+void finish_model(tinygltf::Model& model, tinygltf::Primitive prim, const GltfWriteOptions& opts) {
     if (opts.unlit) {
         tinygltf::Material unlit;
         unlit.name = "subdivkit baked (unlit)";
@@ -270,6 +313,13 @@ tinygltf::Model make_model(const core::MeshBuffers& mesh, std::uint32_t largest_
     scene.nodes.push_back(0);
     model.scenes.push_back(scene);
     model.defaultScene = 0;
+}
+
+// The model with an empty buffer; `layout` receives the buffer's pieces.
+tinygltf::Model make_model(const core::MeshBuffers& mesh, std::uint32_t largest_index,
+                           const GltfWriteOptions& opts, detail::BinaryLayout& layout) {
+    tinygltf::Model model = detail::empty_model();
+    finish_model(model, detail::add_primitive(model, layout, mesh, largest_index), opts);
     return model;
 }
 
@@ -398,6 +448,44 @@ void write_file(const fs::path& tmp, const fs::path& path, const Fill& fill) {
                                   " failed: ", std::strerror(errno));
 }
 
+// Unless the buffer is embedded, tinygltf serializes the model with the buffer left empty, and
+// the data goes from our arrays straight into the file: this saves the three copies of it
+// that tinygltf's writers make (and its file writer would write a sidecar under its final
+// name, defeating the atomic rename). The buffer's byteLength and uri are set here.
+nlohmann::json document(const tinygltf::Model& model, std::size_t bin_bytes, const fs::path& path) {
+    auto doc = nlohmann::json::parse(serialize(model, false, path));
+    auto& buffer = doc.at("buffers").at(0);
+    buffer["byteLength"] = bin_bytes;
+    buffer.erase("uri");
+    return doc;
+}
+
+// Everything of a GLB file before its binary chunk's data: the header, the JSON chunk (padded
+// with spaces) and the binary chunk's header.
+std::string glb_head(const tinygltf::Model& model, std::size_t bin_bytes, const fs::path& path) {
+    std::string text = document(model, bin_bytes, path).dump();
+    text.append((4 - text.size() % 4) % 4, ' ');  // the JSON chunk is padded with spaces
+    const std::size_t total = 12 + 8 + text.size() + 8 + bin_bytes;
+    std::ostringstream out;
+    out.write("glTF", 4);
+    put_le32(out, 2);
+    put_le32(out, static_cast<std::uint32_t>(total));
+    put_le32(out, static_cast<std::uint32_t>(text.size()));
+    put_le32(out, 0x4E4F534Au);  // "JSON"
+    out << text;
+    put_le32(out, static_cast<std::uint32_t>(bin_bytes));
+    put_le32(out, 0x004E4942u);  // "BIN\0"
+    return std::move(out).str();
+}
+
+// The .gltf text whose buffer is the sidecar `bin`.
+std::string sidecar_json(const tinygltf::Model& model, std::size_t bin_bytes, const fs::path& path,
+                         const fs::path& bin) {
+    auto doc = document(model, bin_bytes, path);
+    doc.at("buffers").at(0)["uri"] = uri_encode(bin.filename().string());
+    return doc.dump(2) + "\n";
+}
+
 }  // namespace
 
 namespace detail {
@@ -447,33 +535,15 @@ void write_model(const fs::path& path, tinygltf::Model& model, const BinaryLayou
         temps.commit();
         return;
     }
-    // Otherwise tinygltf serializes the model with the buffer left empty, and the data goes
-    // from our arrays straight into the file: this saves the three copies of it that
-    // tinygltf's writers make (and its file writer would write a sidecar under its final name,
-    // defeating the atomic rename). The buffer's byteLength and uri are set here.
-    auto doc = nlohmann::json::parse(serialize(model, false, path));
-    auto& buffer = doc.at("buffers").at(0);
-    buffer["byteLength"] = layout.size;
-    buffer.erase("uri");
     if (container == Container::glb) {
-        std::string text = doc.dump();
-        text.append((4 - text.size() % 4) % 4, ' ');  // the JSON chunk is padded with spaces
-        const std::size_t total = 12 + 8 + text.size() + 8 + layout.size;
+        const std::string head = glb_head(model, layout.size, path);
         write_file(temps.make(path), path, [&](std::ostream& out) {
-            out.write("glTF", 4);
-            put_le32(out, 2);
-            put_le32(out, static_cast<std::uint32_t>(total));
-            put_le32(out, static_cast<std::uint32_t>(text.size()));
-            put_le32(out, 0x4E4F534Au);  // "JSON"
-            out << text;
-            put_le32(out, static_cast<std::uint32_t>(layout.size));
-            put_le32(out, 0x004E4942u);  // "BIN\0"
+            out << head;
             layout.write(out);
         });
     } else {
         const fs::path bin = fs::path(path).replace_extension(".bin");
-        buffer["uri"] = uri_encode(bin.filename().string());
-        const std::string text = doc.dump(2) + "\n";
+        const std::string text = sidecar_json(model, layout.size, path, bin);
         write_file(temps.make(bin), path, [&](std::ostream& out) { layout.write(out); });
         write_file(temps.make(path), path, [&](std::ostream& out) { out << text; });
     }
@@ -491,6 +561,282 @@ void write_gltf(const fs::path& path, const core::MeshBuffers& mesh, const GltfW
     detail::BinaryLayout layout;
     tinygltf::Model model = make_model(mesh, largest_index, opts, layout);
     detail::write_model(path, model, layout, opts.embed_buffers);
+}
+
+namespace {
+
+// The temporary file of a streamed write, written at offsets (pwrite) so that chunks made on
+// two threads land where they belong whichever finishes first. Errors as write_file's.
+class OffsetFile {
+public:
+    OffsetFile(const fs::path& tmp, const fs::path& path) : tmp_(tmp), path_(path) {
+        fd_ = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+        if (fd_ < 0)
+            core::fail<core::IOError>("write_gltf: ", path, ": cannot create a file in ",
+                                      tmp.parent_path().empty() ? fs::path(".") : tmp.parent_path(),
+                                      ": ", std::strerror(errno));
+    }
+    OffsetFile(const OffsetFile&) = delete;
+    OffsetFile& operator=(const OffsetFile&) = delete;
+    ~OffsetFile() {
+        if (fd_ >= 0) ::close(fd_);
+    }
+
+    void write(const void* data, std::size_t bytes, std::uint64_t offset) const {
+        const char* p = static_cast<const char*>(data);
+        while (bytes > 0) {
+            const ssize_t n = ::pwrite(fd_, p, bytes, static_cast<off_t>(offset));
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) fail(n < 0 ? errno : ENOSPC);
+            p += n;
+            offset += static_cast<std::uint64_t>(n);
+            bytes -= static_cast<std::size_t>(n);
+        }
+    }
+
+    void close() {
+        const int r = ::close(fd_);
+        fd_ = -1;
+        if (r != 0) fail(errno);
+    }
+
+private:
+    [[noreturn]] void fail(int err) const {
+        core::fail<core::IOError>("write_gltf: ", path_, ": writing ", tmp_.filename(),
+                                  " failed: ", std::strerror(err));
+    }
+
+    fs::path tmp_, path_;
+    int fd_ = -1;
+};
+
+// One chunk's buffer for each worker of a parallel_for, taken by a chunk and given back after:
+// slots of one block, allocated once (uncleared) and on huge pages where the kernel has them
+// (a first touch of fresh 4 KiB pages runs at about 0.4 GB/s on these machines, which for a
+// few MiB of chunk buffers would cost as much as generating what goes in them).
+class ChunkSlots {
+public:
+    ChunkSlots(int workers, std::size_t slot_bytes)
+        : slot_bytes_((slot_bytes + 63) / 64 * 64),
+          bytes_(std::max(slot_bytes_ * static_cast<std::size_t>(std::max(workers, 1)),
+                          memory::kHugePageThreshold)),
+          block_(new unsigned char[bytes_ + 64]) {
+        memory::advise_huge_pages(block_.get(), bytes_ + 64);
+        const auto start = (reinterpret_cast<std::uintptr_t>(block_.get()) + 63) / 64 * 64;
+        auto* first = block_.get() + (start - reinterpret_cast<std::uintptr_t>(block_.get()));
+        for (int w = 0; w < std::max(workers, 1); ++w)
+            free_.push_back(first + slot_bytes_ * static_cast<std::size_t>(w));
+    }
+
+    // A slot (64-byte aligned), held for one chunk.
+    class Lease {
+    public:
+        explicit Lease(ChunkSlots& slots) : slots_(slots) {
+            const std::lock_guard lock(slots_.mutex_);
+            slot_ = slots_.free_.back();
+            slots_.free_.pop_back();
+        }
+        Lease(const Lease&) = delete;
+        Lease& operator=(const Lease&) = delete;
+        ~Lease() {
+            const std::lock_guard lock(slots_.mutex_);
+            slots_.free_.push_back(slot_);
+        }
+        template <class T>
+        T* at(std::size_t byte_offset) const {
+            return reinterpret_cast<T*>(slot_ + byte_offset);
+        }
+
+    private:
+        ChunkSlots& slots_;
+        unsigned char* slot_ = nullptr;
+    };
+
+private:
+    std::size_t slot_bytes_, bytes_;
+    std::unique_ptr<unsigned char[]> block_;
+    std::vector<unsigned char*> free_;
+    std::mutex mutex_;
+};
+
+// What the first pass over the vertices learns from one chunk.
+struct VertexChunk {
+    Bounds positions, normals;
+    bool non_finite = false, non_unit = false;
+};
+
+std::size_t round64(std::size_t bytes) { return (bytes + 63) / 64 * 64; }
+
+}  // namespace
+
+void write_gltf(const fs::path& path, const MeshSource& src, const GltfWriteOptions& opts,
+                int threads) {
+    detail::check_path(path);
+    const Container container = container_for(path);
+    if (!src.fill_vertices || !src.fill_triangles)
+        core::fail<core::InvalidInput>("write_gltf: ", path,
+                                       ": the mesh source has no fill functions");
+    if (src.vertices == 0 || src.triangles == 0)
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": the mesh is empty (", src.vertices,
+                                       " vertices, ", src.triangles, " triangles)");
+    if (src.vertices > std::numeric_limits<std::uint32_t>::max())
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", src.vertices,
+                                       " vertices is more than uint32 indices can address");
+    const std::size_t step = std::max<std::uint64_t>(src.triangle_step, 1);
+    if (src.triangles % step != 0)
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", src.triangles,
+                                       " triangles is not a multiple of the source's step ", step);
+    const auto nv = static_cast<std::size_t>(src.vertices);
+    const auto nt = static_cast<std::size_t>(src.triangles);
+    if (container == Container::gltf && opts.embed_buffers) {
+        // The JSON holds the data itself: gathered, and written as buffers are.
+        core::MeshBuffers mesh;
+        mesh.positions.resize(3 * nv);
+        if (src.normals) mesh.normals.resize(3 * nv);
+        mesh.indices.resize(3 * nt);
+        src.fill_vertices(0, nv, mesh.positions.data(),
+                          src.normals ? mesh.normals.data() : nullptr);
+        src.fill_triangles(0, nt, mesh.indices.data());
+        write_gltf(path, mesh, opts);
+        return;
+    }
+
+    // Chunks: `per_chunk` vertices (a slot holds their positions and normals) or `tri_chunk`
+    // triangles (a slot holds their uint32 triples and, for uint16 indices, a narrowed copy).
+    const std::size_t per_chunk = std::max<std::size_t>(src.chunk_bytes / 12, 1);
+    const std::size_t vertex_chunks = (nv + per_chunk - 1) / per_chunk;
+    const std::size_t tri_chunk = std::max<std::size_t>(src.chunk_bytes / 12 / step, 1) * step;
+    const std::size_t triangle_chunks = (nt + tri_chunk - 1) / tri_chunk;
+    const std::size_t section = round64(12 * per_chunk), wide_bytes = round64(12 * tri_chunk);
+    ChunkSlots slots(threads, std::max(2 * section, wide_bytes + 6 * tri_chunk));
+    const auto fill_chunk = [&](std::size_t k, const ChunkSlots::Lease& slot) {
+        const std::size_t begin = k * per_chunk, end = std::min(nv, begin + per_chunk);
+        float* p = slot.at<float>(0);
+        float* n = slot.at<float>(section);
+        src.fill_vertices(begin, end, p, src.normals ? n : nullptr);
+        return std::pair{std::span<const float>(p, 3 * (end - begin)),
+                         std::span<const float>(n, src.normals ? 3 * (end - begin) : 0)};
+    };
+
+    // The first pass: the bounds the JSON states and the checks write_gltf makes of buffers,
+    // before anything is written.
+    std::vector<VertexChunk> chunks(vertex_chunks);
+    core::parallel_for(vertex_chunks, 1, threads, [&](std::size_t k, std::size_t) {
+        const ChunkSlots::Lease slot(slots);
+        const auto [positions, normals] = fill_chunk(k, slot);
+        VertexChunk& c = chunks[k];
+        c.non_finite = any_non_finite(positions);
+        detail::vec3_bounds(positions, c.positions.lo, c.positions.hi);
+        if (!normals.empty()) {
+            c.non_unit = !all_unit(normals);
+            detail::vec3_bounds(normals, c.normals.lo, c.normals.hi);
+        }
+    });
+    // Positions first, as write_gltf checks them; the first offender named.
+    for (const bool positions : {true, false})
+        for (std::size_t k = 0; k < vertex_chunks; ++k)
+            if (positions ? chunks[k].non_finite : chunks[k].non_unit) {
+                const ChunkSlots::Lease slot(slots);
+                const auto [p, n] = fill_chunk(k, slot);
+                if (positions) fail_on_non_finite(p, k * per_chunk, path);
+                else fail_on_non_unit(n, k * per_chunk, path);
+            }
+    Bounds positions = chunks[0].positions, normals = chunks[0].normals;
+    for (std::size_t k = 1; k < vertex_chunks; ++k) {
+        positions.merge(chunks[k].positions);
+        normals.merge(chunks[k].normals);
+    }
+    if (opts.material && !opts.unlit) check_material(*opts.material, path);
+
+    // The model, with the data's pieces to come.
+    detail::BinaryLayout layout;
+    tinygltf::Model model = detail::empty_model();
+    tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
+    prim.attributes["POSITION"] = add_vec3_accessor(model, layout, nullptr, nv, positions);
+    if (src.normals)
+        prim.attributes["NORMAL"] = add_vec3_accessor(model, layout, nullptr, nv, normals);
+    // Every vertex is used (checked below), so the largest index is the last vertex.
+    const auto top = static_cast<std::uint32_t>(nv - 1);
+    const bool narrow = narrow_indices(top);
+    prim.indices = add_index_accessor(model, layout, nullptr, 3 * nt, narrow);
+    finish_model(model, std::move(prim), opts);
+    if (container == Container::glb &&
+        layout.size > std::numeric_limits<std::uint32_t>::max() - (1u << 20))
+        core::fail<core::InvalidInput>("write_gltf: ", path, ": ", layout.size,
+                                       " bytes of data do not fit in a GLB file (4 GiB)");
+    const std::uint64_t normals_at = 12 * std::uint64_t(nv);
+    const std::uint64_t indices_at = normals_at * (src.normals ? 2 : 1);
+    const std::uint64_t width = narrow ? 2 : 4;
+
+    TempFiles temps;
+    const fs::path bin = fs::path(path).replace_extension(".bin");
+    const std::string head = container == Container::glb ? glb_head(model, layout.size, path)
+                                                         : std::string();
+    OffsetFile file(temps.make(container == Container::glb ? path : bin), path);
+    file.write(head.data(), head.size(), 0);
+    const std::uint64_t data_at = head.size();
+    std::atomic<bool> failed{false};  // a chunk that failed stops the ones after it
+    const auto guarded = [&](const auto& body) {
+        return [&](std::size_t k, std::size_t) {
+            if (failed.load(std::memory_order_relaxed)) return;
+            try {
+                body(k);
+            } catch (...) {
+                failed = true;
+                throw;
+            }
+        };
+    };
+
+    // The second pass: the vertices again, written.
+    core::parallel_for(vertex_chunks, 1, threads, guarded([&](std::size_t k) {
+                           const ChunkSlots::Lease slot(slots);
+                           const auto [p, n] = fill_chunk(k, slot);
+                           const std::uint64_t at = data_at + 12 * std::uint64_t(k * per_chunk);
+                           file.write(p.data(), p.size_bytes(), at);
+                           if (!n.empty()) file.write(n.data(), n.size_bytes(), at + normals_at);
+                       }));
+
+    // The triangles, once, each chunk's largest index checked.
+    std::vector<std::uint32_t> largest(triangle_chunks, 0);
+    core::parallel_for(
+        triangle_chunks, 1, threads, guarded([&](std::size_t k) {
+            const ChunkSlots::Lease slot(slots);
+            const std::size_t begin = k * tri_chunk, end = std::min(nt, begin + tri_chunk);
+            const std::size_t n = 3 * (end - begin);
+            std::uint32_t* wide = slot.at<std::uint32_t>(0);
+            src.fill_triangles(begin, end, wide);
+            largest[k] = detail::largest({wide, n});
+            if (largest[k] > top)
+                core::fail<core::InvalidInput>("write_gltf: ", path, ": an index of triangles ",
+                                               begin, "-", end - 1, " is ", largest[k],
+                                               " but there are only ", nv, " vertices");
+            const std::uint64_t at = data_at + indices_at + width * 3 * begin;
+            if (narrow) {
+                auto* narrowed = slot.at<std::uint16_t>(wide_bytes);
+                std::copy(wide, wide + n, narrowed);
+                file.write(narrowed, 2 * n, at);
+            } else {
+                file.write(wide, 4 * n, at);
+            }
+        }));
+    if (*std::max_element(largest.begin(), largest.end()) != top)
+        core::fail<core::InvalidInput>("write_gltf: ", path,
+                                       ": the mesh source's triangles do not use its last "
+                                       "vertex, ",
+                                       top);
+    const std::uint64_t index_bytes = width * 3 * nt;
+    if (index_bytes % 4 != 0) {
+        static constexpr char zeros[4] = {};
+        file.write(zeros, 4 - index_bytes % 4, data_at + indices_at + index_bytes);
+    }
+    file.close();
+    if (container == Container::gltf) {
+        const std::string text = sidecar_json(model, layout.size, path, bin);
+        write_file(temps.make(path), path, [&](std::ostream& out) { out << text; });
+    }
+    temps.commit();
 }
 
 }  // namespace subdivkit::io

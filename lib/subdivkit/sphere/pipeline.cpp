@@ -30,6 +30,8 @@ normals::Weighting weighting_of(Normals n) {
     }
 }
 
+}  // namespace
+
 DirectOptions direct_options(const Plan& p) {
     return {.base = p.base,
             .level = p.level,
@@ -37,8 +39,6 @@ DirectOptions direct_options(const Plan& p) {
             .normals = p.normals == Normals::analytic,
             .threads = p.threads};
 }
-
-}  // namespace
 
 std::string_view to_string(Normals normals) {
     switch (normals) {

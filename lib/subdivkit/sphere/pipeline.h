@@ -17,6 +17,7 @@
 #include "subdivkit/core/mesh.h"
 #include "subdivkit/core/progress.h"
 #include "subdivkit/shapes/solids.h"
+#include "subdivkit/sphere/direct.h"
 #include "subdivkit/sphere/error_table.h"
 #include "subdivkit/subdiv/split.h"
 
@@ -86,6 +87,10 @@ struct Plan {
 
 /// True when the direct path builds this: midpoint, analytic or no normals, not forced off.
 bool direct_path_applies(subdiv::Scheme scheme, Normals normals, bool force_generic);
+
+/// The direct path's options for a plan on it (no progress): what `build` runs, and what a
+/// writer that streams the file drives through DirectLastLevel.
+DirectOptions direct_options(const Plan& plan);
 
 /// Resolves and checks `request` (nothing is allocated).
 /// \throw core::InvalidInput for a negative level, a radius that is not a positive finite
