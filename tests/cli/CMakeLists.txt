@@ -3,7 +3,7 @@
 # the gltf_validate test (tests/io) checks after them.
 # progress.cpp: the CLI's progress line, unit-tested here (it prints only on a terminal).
 subdivkit_cli_test(cli_test SOURCES cli_test.cpp ${PROJECT_SOURCE_DIR}/apps/subdivkit/progress.cpp
-                   DEPS subdivkit::io subdivkit::raster vendor::fmt util GLTF_OUT
+                   DEPS subdivkit::io subdivkit::raster subdivkit::sphere vendor::fmt util GLTF_OUT
                    DEFINITIONS SUBDIVKIT_VERSION="${PROJECT_VERSION}"
                                SUBDIVKIT_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR}/apps/subdivkit)

@@ -3,6 +3,8 @@
 
 #include "subdivkit/io/gltf.h"
 #include "subdivkit/raster/image.h"
+#include "subdivkit/shapes/solids.h"
+#include "subdivkit/sphere/direct.h"
 
 #include <gtest/gtest.h>
 
@@ -56,8 +58,16 @@ using test::slurp;
 
 /// Runs `subdivkit args...` in `cwd`, capturing stdout and stderr through files in `io_dir`
 /// (support/process.h), which are removed afterwards.
+Run run_command(const std::string& exe, const std::vector<std::string>& args,
+                const fs::path& io_dir, const fs::path& cwd);
 Run run(const std::vector<std::string>& args, const fs::path& io_dir, const fs::path& cwd) {
-    Run r = test::run(SUBDIVKIT_EXE, args, io_dir, cwd);
+    return run_command(SUBDIVKIT_EXE, args, io_dir, cwd);
+}
+
+/// Runs `exe args...` (the executable `run` runs, or another).
+Run run_command(const std::string& exe, const std::vector<std::string>& args,
+                const fs::path& io_dir, const fs::path& cwd) {
+    Run r = test::run(exe, args, io_dir, cwd);
     fs::remove(io_dir / ".stdout");
     fs::remove(io_dir / ".stderr");
     return r;
@@ -154,6 +164,80 @@ INSTANTIATE_TEST_SUITE_P(SchemesAndBases, CliSphere, ::testing::ValuesIn(sphere_
                                     std::to_string(param_info.param.level) + "_" +
                                     param_info.param.normals;
                          });
+
+// The direct path streams its file (io::MeshSource): byte for byte the file of its buffers
+// written whole, on either thread count, .glb and .gltf + .bin.
+TEST(CliSphere, StreamedFileEqualsTheBuffersFile) {
+    const auto dir = scratch_dir();
+    struct Case {
+        const char* base;
+        shapes::Base b;
+        int level;
+        const char* normals;
+    };
+    for (const Case c : {Case{"tetrahedron", shapes::Base::tetrahedron, 0, "analytic"},
+                         Case{"octahedron", shapes::Base::octahedron, 3, "none"},
+                         Case{"icosahedron", shapes::Base::icosahedron, 6, "analytic"},
+                         Case{"tetrahedron", shapes::Base::tetrahedron, 8, "analytic"},
+                         Case{"octahedron", shapes::Base::octahedron, 8, "analytic"}})
+        for (const char* threads : {"1", "2"})
+            for (const char* ext : {".glb", ".gltf"}) {
+                SCOPED_TRACE(std::string(c.base) + " level " + std::to_string(c.level) + " " +
+                             c.normals + ", threads " + threads + ext);
+                const std::string name = std::string("s") + ext;
+                const auto r = run({"sphere", "--base", c.base, "--level", std::to_string(c.level),
+                                    "--normals", c.normals, "--radius", "2.5", "--threads", threads,
+                                    "-o", name},
+                                   dir, dir);
+                ASSERT_EQ(r.status, 0) << r.err;
+                EXPECT_NE(r.out.find("streamed"), std::string::npos) << r.out;
+                const auto buffers =
+                    sphere::direct_sphere({.base = c.b,
+                                           .level = c.level,
+                                           .sphere = {{0.0, 0.0, 0.0}, 2.5},
+                                           .normals = std::string(c.normals) == "analytic"});
+                io::write_gltf(dir / (std::string("b") + ext), buffers);
+                if (std::string(ext) == ".glb") {
+                    EXPECT_EQ(slurp(dir / "s.glb"), slurp(dir / "b.glb"));
+                } else {
+                    EXPECT_EQ(slurp(dir / "s.bin"), slurp(dir / "b.bin"));
+                    std::string text = slurp(dir / "s.gltf");
+                    const auto at = text.find("\"s.bin\"");
+                    ASSERT_NE(at, std::string::npos);
+                    text.replace(at, 7, "\"b.bin\"");
+                    EXPECT_EQ(text, slurp(dir / "b.gltf"));
+                }
+            }
+}
+
+// A write that fails mid-stream (here at the file-size limit, as at a full disk: EFBIG after the
+// first 4 MiB of the 25 MB level-9 file) exits with one line and leaves the previous file as it
+// was and no temporary file; the same command under a limit it fits in writes.
+TEST(CliSphere, FailureMidStreamLeavesThePreviousFile) {
+    const auto dir = scratch_dir();
+    std::ofstream(dir / "s.glb") << "previous";
+    const auto limited = [&](const char* blocks, const char* threads) {
+        // ulimit -f counts 512-byte blocks in dash (1 KiB in bash); SIGXFSZ ignored, so that
+        // write() fails instead of the signal ending the process.
+        return run_command("/bin/sh",
+                           {"-c",
+                            std::string("ulimit -f ") + blocks + "; trap '' XFSZ; exec \"$0\" " +
+                                "sphere --level 9 --threads " + threads + " -o s.glb",
+                            SUBDIVKIT_EXE},
+                           dir, dir);
+    };
+    for (const char* threads : {"1", "2"}) {
+        const auto r = limited("8192", threads);  // 4 MiB of the 25 MB file
+        expect_one_line_error(r, "s.glb");
+        EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+        EXPECT_EQ(slurp(dir / "s.glb"), "previous");
+        EXPECT_EQ(entries(dir), std::vector<std::string>{"s.glb"});
+    }
+    const auto ok = limited("1000000", "2");  // control: room for it
+    EXPECT_EQ(ok.status, 0) << ok.err;
+    EXPECT_EQ(entries(dir), std::vector<std::string>{"s.glb"});
+    EXPECT_GT(fs::file_size(dir / "s.glb"), 25'000'000u);
+}
 
 TEST(CliSphere, GltfOutputGetsItsSidecar) {
     const auto dir = out_dir();

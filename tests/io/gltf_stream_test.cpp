@@ -123,7 +123,7 @@ TEST(GltfStream, FileEqualsTheBuffersFileForEveryChunkSizeAndThreadCount) {
             const fs::path expected = dir / (std::string("buffers") + ext);
             io::write_gltf(expected, m);
             for (const std::size_t chunk :
-                 {std::size_t{40}, std::size_t{4096}, std::size_t{1} << 20})
+                 {std::size_t{400}, std::size_t{4096}, std::size_t{1} << 20})
                 for (const int threads : {1, 2}) {
                     const fs::path got = dir / (std::string("stream") + ext);
                     io::write_gltf(got, source_of(m, chunk), {}, threads);

@@ -2,6 +2,7 @@
 
 #include "subdivkit/core/buffers.h"
 #include "subdivkit/core/error.h"
+#include "subdivkit/core/parallel.h"
 #include "subdivkit/core/topology.h"
 #include "subdivkit/normals/analytic.h"
 #include "subdivkit/shapes/solids.h"
@@ -10,10 +11,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <span>
+#include <string>
+#include <utility>
+#include <vector>
 
 using namespace subdivkit;
 using shapes::Base;
@@ -239,4 +244,67 @@ TEST(DirectSphere, ForcingAvx2ThrowsExactlyWithoutIt) {
     EXPECT_FALSE(sphere::detail::uses_avx2());
     sphere::detail::force_avx2(std::nullopt);
     EXPECT_EQ(sphere::detail::uses_avx2(), sphere::detail::cpu_has_avx2());
+}
+
+// The last level as a producer of ranges (what the streaming glTF writer drives): any ranges,
+// in any order and from two threads, give direct_sphere's bits.
+TEST(DirectLastLevel, RangesInAnyOrderGiveDirectSpheresBits) {
+    for (const Base base : {Base::tetrahedron, Base::octahedron, Base::icosahedron})
+        for (const int level : {0, 1, 2, 5, 7})
+            for (const bool normals : {true, false}) {
+                const sphere::DirectOptions opts{.base = base,
+                                                 .level = level,
+                                                 .sphere = {{0.5, -1.0, 2.0}, 2.5},
+                                                 .normals = normals};
+                SCOPED_TRACE(std::string(shapes::to_string(base)) + " level " +
+                             std::to_string(level) + (normals ? "" : ", no normals"));
+                const auto whole = sphere::direct_sphere(opts);
+                const sphere::DirectLastLevel last(opts);
+                ASSERT_EQ(last.vertex_count(), whole.vertex_count());
+                ASSERT_EQ(last.triangle_count(), whole.triangle_count());
+                EXPECT_EQ(last.has_normals(), normals);
+                core::MeshBuffers parts;
+                parts.positions.assign(whole.positions.size(), -7.0f);
+                if (normals) parts.normals.assign(whole.normals.size(), -7.0f);
+                parts.indices.assign(whole.indices.size(), 0xDEADBEEFu);
+                // Vertices in ranges of odd, growing sizes, back to front (across the boundary
+                // between old and new vertices wherever it falls).
+                std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges;
+                for (std::uint64_t b = 0, n = 1; b < last.vertex_count(); b += n, n = 2 * n + 1)
+                    ranges.emplace_back(b, std::min(last.vertex_count(), b + n));
+                for (auto r = ranges.rbegin(); r != ranges.rend(); ++r)
+                    last.vertices(r->first, r->second, parts.positions.data() + 3 * r->first,
+                                  normals ? parts.normals.data() + 3 * r->first : nullptr);
+                // Triangles four at a time on odd faces, then the rest.
+                const std::uint64_t t = last.triangle_count();
+                for (std::uint64_t b = 4; b < t; b += 8)
+                    last.triangles(b, b + 4, parts.indices.data() + 3 * b);
+                for (std::uint64_t b = 0; b < t; b += 8)
+                    last.triangles(b, b + 4, parts.indices.data() + 3 * b);
+                expect_identical(parts, whole);
+            }
+}
+
+TEST(DirectLastLevel, RangesFromTwoThreadsAndBadRanges) {
+    const sphere::DirectOptions opts{.base = Base::octahedron, .level = 8, .threads = 2};
+    const auto whole = sphere::direct_sphere(opts);
+    const sphere::DirectLastLevel last(opts);
+    core::MeshBuffers parts;
+    parts.positions.resize(whole.positions.size());
+    parts.normals.resize(whole.normals.size());
+    parts.indices.resize(whole.indices.size());
+    const std::uint64_t nv = last.vertex_count(), nt = last.triangle_count();
+    core::parallel_for(8, 1, 2, [&](std::size_t k, std::size_t) {
+        const std::uint64_t b = nv * k / 8, e = nv * (k + 1) / 8;
+        last.vertices(b, e, parts.positions.data() + 3 * b, parts.normals.data() + 3 * b);
+        const std::uint64_t tb = nt / 4 * k / 8 * 4, te = nt / 4 * (k + 1) / 8 * 4;
+        last.triangles(tb, te, parts.indices.data() + 3 * tb);
+    });
+    expect_identical(parts, whole);
+    float f[6];
+    std::uint32_t i[24];
+    EXPECT_THROW(last.vertices(nv - 1, nv + 1, f, f + 3), core::InvalidInput);
+    EXPECT_THROW(last.triangles(2, 6, i), core::InvalidInput);
+    EXPECT_THROW(last.triangles(nt - 4, nt + 4, i), core::InvalidInput);
+    EXPECT_NO_THROW(last.triangles(nt - 8, nt - 4, i));  // control: a valid range
 }
