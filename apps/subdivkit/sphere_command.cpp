@@ -93,9 +93,12 @@ void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
 
     stage_reached("subdividing");
     Progress progress("sphere");
-    if (plan.path == sphere::Path::direct && args.preview.empty()) {
+    if (plan.path == sphere::Path::direct && args.preview.empty() && plan.threads > 1) {
         // Nothing needs the buffers but the file: the last level is made chunk by chunk into
-        // a reused buffer and written, never held whole (io::MeshSource).
+        // reused buffers and written, never held whole (io::MeshSource), one thread making a
+        // chunk while the other writes one. On one thread the buffers are held instead: the
+        // writer's first pass over the vertices (the JSON's bounds come before the data) costs
+        // more there than not holding them saves (README, "the whole process").
         core::Stopwatch clock;
         auto opts = sphere::direct_options(plan);
         opts.progress = progress.sink();

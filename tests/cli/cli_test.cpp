@@ -165,8 +165,8 @@ INSTANTIATE_TEST_SUITE_P(SchemesAndBases, CliSphere, ::testing::ValuesIn(sphere_
                                     param_info.param.normals;
                          });
 
-// The direct path streams its file (io::MeshSource): byte for byte the file of its buffers
-// written whole, on either thread count, .glb and .gltf + .bin.
+// The direct path streams its file on two threads (io::MeshSource): byte for byte the file of
+// its buffers written whole, as one thread writes it, .glb and .gltf + .bin.
 TEST(CliSphere, StreamedFileEqualsTheBuffersFile) {
     const auto dir = scratch_dir();
     struct Case {
@@ -190,7 +190,9 @@ TEST(CliSphere, StreamedFileEqualsTheBuffersFile) {
                                     "-o", name},
                                    dir, dir);
                 ASSERT_EQ(r.status, 0) << r.err;
-                EXPECT_NE(r.out.find("streamed"), std::string::npos) << r.out;
+                // Two threads stream; one holds the buffers (the same file either way).
+                EXPECT_EQ(r.out.find("streamed") != std::string::npos, std::string(threads) == "2")
+                    << r.out;
                 const auto buffers =
                     sphere::direct_sphere({.base = c.b,
                                            .level = c.level,
@@ -226,7 +228,7 @@ TEST(CliSphere, FailureMidStreamLeavesThePreviousFile) {
                             SUBDIVKIT_EXE},
                            dir, dir);
     };
-    for (const char* threads : {"1", "2"}) {
+    for (const char* threads : {"1", "2"}) {      // the buffers' writer, then the streaming one
         const auto r = limited("8192", threads);  // 4 MiB of the 25 MB file
         expect_one_line_error(r, "s.glb");
         EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
