@@ -35,6 +35,8 @@ bool is_face_average(Normals n) {
     return n == Normals::uniform || n == Normals::area || n == Normals::angle || n == Normals::max;
 }
 
+}  // namespace
+
 DirectOptions direct_options(const Plan& p) {
     return {.base = p.base,
             .level = p.level,
@@ -42,8 +44,6 @@ DirectOptions direct_options(const Plan& p) {
             .normals = p.normals == Normals::analytic,
             .threads = p.threads};
 }
-
-}  // namespace
 
 std::string_view to_string(Normals normals) {
     switch (normals) {
