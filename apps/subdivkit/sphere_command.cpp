@@ -96,13 +96,13 @@ void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
     // Only per-vertex normals stream: a face average needs every face around a vertex.
     const bool local_normals = plan.normals == sphere::Normals::analytic ||
                                plan.normals == sphere::Normals::none;
-    if (plan.path == sphere::Path::direct && local_normals && args.preview.empty() &&
-        plan.threads > 1) {
+    if (plan.path == sphere::Path::direct && local_normals && args.preview.empty()) {
         // Nothing needs the buffers but the file: the last level is made chunk by chunk into
-        // reused buffers and written, never held whole (io::MeshSource), one thread making a
-        // chunk while the other writes one. On one thread the buffers are held instead: the
-        // writer's first pass over the vertices (the JSON's bounds come before the data) costs
-        // more there than not holding them saves (README, "the whole process").
+        // reused buffers and written, never held whole (io::MeshSource), in one pass (the
+        // JSON's bounds are gathered on the way and the JSON written last, at a length that
+        // does not depend on them); on two threads one makes a chunk while the other writes
+        // one. Faster than holding the buffers on one thread too (README, "Streaming the
+        // file": no fresh pages to fault in and zero).
         core::Stopwatch clock;
         auto opts = sphere::direct_options(plan);
         opts.progress = progress.sink();

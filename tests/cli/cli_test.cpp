@@ -165,8 +165,8 @@ INSTANTIATE_TEST_SUITE_P(SchemesAndBases, CliSphere, ::testing::ValuesIn(sphere_
                                     param_info.param.normals;
                          });
 
-// The direct path streams its file on two threads (io::MeshSource): byte for byte the file of
-// its buffers written whole, as one thread writes it, .glb and .gltf + .bin.
+// The direct path streams its file (io::MeshSource), on one thread or two: byte for byte the
+// file of its buffers written whole, .glb and .gltf + .bin.
 TEST(CliSphere, StreamedFileEqualsTheBuffersFile) {
     const auto dir = scratch_dir();
     struct Case {
@@ -190,9 +190,7 @@ TEST(CliSphere, StreamedFileEqualsTheBuffersFile) {
                                     "-o", name},
                                    dir, dir);
                 ASSERT_EQ(r.status, 0) << r.err;
-                // Two threads stream; one holds the buffers (the same file either way).
-                EXPECT_EQ(r.out.find("streamed") != std::string::npos, std::string(threads) == "2")
-                    << r.out;
+                EXPECT_NE(r.out.find("streamed"), std::string::npos) << r.out;
                 const auto buffers =
                     sphere::direct_sphere({.base = c.b,
                                            .level = c.level,
@@ -224,8 +222,7 @@ TEST(CliSphere, FaceAveragesDoNotStreamAndKeepTheirNormals) {
                            dir, dir);
         EXPECT_EQ(r.status, 0) << r.err;
         const bool local = std::string(normals) == "analytic";
-        EXPECT_EQ(r.out.find("streamed") != std::string::npos, local && std::string(threads) == "2")
-            << r.out;
+        EXPECT_EQ(r.out.find("streamed") != std::string::npos, local) << r.out;
         return slurp(dir / "s.glb");
     };
     const std::string analytic = sphere_file("analytic", "2");
@@ -244,24 +241,25 @@ TEST(CliSphere, FaceAveragesDoNotStreamAndKeepTheirNormals) {
 TEST(CliSphere, FailureMidStreamLeavesThePreviousFile) {
     const auto dir = scratch_dir();
     std::ofstream(dir / "s.glb") << "previous";
-    const auto limited = [&](const char* blocks, const char* threads) {
+    const auto limited = [&](const char* blocks, const char* options) {
         // ulimit -f counts 512-byte blocks in dash (1 KiB in bash); SIGXFSZ ignored, so that
         // write() fails instead of the signal ending the process.
         return run_command("/bin/sh",
                            {"-c",
                             std::string("ulimit -f ") + blocks + "; trap '' XFSZ; exec \"$0\" " +
-                                "sphere --level 9 --threads " + threads + " -o s.glb",
+                                "sphere --level 9 " + options + " -o s.glb",
                             SUBDIVKIT_EXE},
                            dir, dir);
     };
-    for (const char* threads : {"1", "2"}) {      // the buffers' writer, then the streaming one
-        const auto r = limited("8192", threads);  // 4 MiB of the 25 MB file
+    // The streaming writer on one and two threads, then the buffers' (face averages).
+    for (const char* options : {"--threads 1", "--threads 2", "--normals uniform"}) {
+        const auto r = limited("8192", options);  // 4 MiB of the 25 MB file
         expect_one_line_error(r, "s.glb");
         EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
         EXPECT_EQ(slurp(dir / "s.glb"), "previous");
         EXPECT_EQ(entries(dir), std::vector<std::string>{"s.glb"});
     }
-    const auto ok = limited("1000000", "2");  // control: room for it
+    const auto ok = limited("1000000", "--threads 2");  // control: room for it
     EXPECT_EQ(ok.status, 0) << ok.err;
     EXPECT_EQ(entries(dir), std::vector<std::string>{"s.glb"});
     EXPECT_GT(fs::file_size(dir / "s.glb"), 25'000'000u);

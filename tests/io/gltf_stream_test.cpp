@@ -7,16 +7,19 @@
 #include "subdivkit/core/error.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "support/test_dirs.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -216,4 +219,102 @@ TEST(GltfStream, EmbeddedBuffersAreGatheredAndWrittenAsBuffersAre) {
     io::write_gltf(dir / "b.gltf", source_of(m, 64), opts, 2);
     EXPECT_EQ(bytes_of(dir / "a.gltf"), bytes_of(dir / "b.gltf"));
     EXPECT_EQ(names_in(dir), (std::vector<std::string>{"a.gltf", "b.gltf"}));
+}
+
+/// The JSON chunk's length (bytes 12..15 of a GLB).
+std::uint32_t json_chunk_length(const std::string& glb) {
+    std::uint32_t n = 0;
+    for (int i = 3; i >= 0; --i) n = n << 8 | static_cast<unsigned char>(glb.at(12 + i));
+    return n;
+}
+
+TEST(GltfStream, TheGlbJsonLengthDoesNotDependOnTheBounds) {
+    // The writer reserves 24 characters a bound, the widest a double prints in: none is wider.
+    const std::string widest = nlohmann::json(-std::numeric_limits<double>::min()).dump();
+    EXPECT_EQ(widest, "-2.2250738585072014e-308");
+    std::mt19937_64 rng(15);
+    std::size_t widest_seen = 0;
+    for (int i = 0; i < 200000; ++i) {
+        const double d = std::bit_cast<double>(rng());
+        const float f = std::bit_cast<float>(static_cast<std::uint32_t>(rng()));
+        for (const double x : {d, double{f}})
+            if (std::isfinite(x))
+                widest_seen = std::max(widest_seen, nlohmann::json(x).dump().size());
+    }
+    for (const double x : {std::numeric_limits<double>::denorm_min(),
+                           -std::numeric_limits<double>::max(), -0.1, -1e-5, -0.0001234567890123457,
+                           -123456789012345.67, double{-std::numeric_limits<float>::min()},
+                           double{-std::numeric_limits<float>::denorm_min()}})
+        widest_seen = std::max(widest_seen, nlohmann::json(x).dump().size());
+    EXPECT_LE(widest_seen, widest.size());
+    EXPECT_GE(widest_seen, widest.size() - 1);  // the sample reaches the widest forms
+
+    // Meshes alike but for their values give GLBs of one length, JSON chunk and all; streamed
+    // and from buffers the same bytes. Control: the bounds do differ between them.
+    const auto dir = stream_scratch_dir();
+    const auto plain = grid(6, true);
+    std::size_t length = 0, json_length = 0;
+    std::vector<std::string> documents;
+    for (int trial = 0; trial < 40; ++trial) {
+        auto m = plain;
+        if (trial > 0)
+            for (float& x : m.positions) {
+                float v;
+                do v = std::bit_cast<float>(static_cast<std::uint32_t>(rng()));
+                while (!std::isfinite(v));
+                x = trial % 2 ? v : -std::numeric_limits<float>::min() * float(rng() % 1000);
+            }
+        io::write_gltf(dir / "b.glb", m);
+        io::write_gltf(dir / "s.glb", source_of(m, 100), {}, 1 + trial % 2);
+        const std::string glb = bytes_of(dir / "b.glb");
+        ASSERT_EQ(bytes_of(dir / "s.glb"), glb);
+        if (trial == 0) length = glb.size(), json_length = json_chunk_length(glb);
+        EXPECT_EQ(glb.size(), length);
+        EXPECT_EQ(json_chunk_length(glb), json_length);
+        EXPECT_EQ(json_length % 4, 0u);
+        const std::string text = glb.substr(20, json_length);
+        // Trailing spaces only, and the document whole before them.
+        const auto end = text.find_last_not_of(' ');
+        EXPECT_EQ(text[end], '}');
+        EXPECT_TRUE(nlohmann::json::accept(text));
+        documents.push_back(text.substr(0, end + 1));
+    }
+    std::sort(documents.begin(), documents.end());
+    EXPECT_GT(std::unique(documents.begin(), documents.end()) - documents.begin(), 30);
+}
+
+TEST(GltfStream, ANanMadeInALateChunkFailsAndLeavesThePreviousFile) {
+    const auto dir = stream_scratch_dir();
+    const auto m = grid(200, true);  // 40,000 vertices, 4096-byte chunks of 341
+    for (const bool normal : {false, true})
+        for (const char* name : {"s.glb", "s.gltf"}) {
+            const fs::path path = dir / name;
+            std::ofstream(path) << "previous";
+            // The same mesh as buffers, for the message the writer gives.
+            auto bad = m;
+            (normal ? bad.normals
+                    : bad.positions)[3 * 39000 + 1] = std::numeric_limits<float>::quiet_NaN();
+            const std::string expected = buffers_error(bad, dir / name);
+            ASSERT_NE(expected.find(normal ? "normal 39000" : "vertex 39000"), std::string::npos)
+                << expected;
+            EXPECT_EQ(bytes_of(path), "previous");
+            for (const int threads : {1, 2}) {
+                auto source = source_of(m, 4096);
+                const auto fill = source.fill_vertices;
+                source.fill_vertices = [&](std::uint64_t b, std::uint64_t e, float* p, float* n) {
+                    fill(b, e, p, n);
+                    if (b <= 39000 && 39000 < e)
+                        (normal ? n
+                                : p)[3 * (39000 - b) + 1] = std::numeric_limits<float>::quiet_NaN();
+                };
+                EXPECT_EQ(source_error(source, path, threads), expected);
+                EXPECT_EQ(bytes_of(path), "previous");
+                EXPECT_EQ(names_in(dir), std::vector<std::string>{name});
+            }
+            // Negative control: the source without the NaN replaces the file.
+            io::write_gltf(path, source_of(m, 4096), {}, 2);
+            EXPECT_NE(bytes_of(path), "previous");
+            fs::remove_all(dir);
+            fs::create_directories(dir);
+        }
 }

@@ -70,15 +70,17 @@ struct MeshSource {
 
 /// The file write_gltf(path, buffers, opts) writes for the mesh `source` makes, byte for byte
 /// (POSITION, NORMAL, indices; no other attributes), made and written chunk by chunk into
-/// reused buffers, so the mesh is never held whole: the vertices are made twice (first for
-/// the bounds and checks the JSON needs before the data, then to write them), the triangles
-/// once. `.glb`, or `.gltf` with its sidecar `.bin`; with `opts.embed_buffers` the mesh is
-/// gathered into buffers and written by write_gltf. With `threads` > 1, two threads each
-/// make and write their own chunks (at their offsets, so the bytes are the same).
-/// \throw what write_gltf throws for the same mesh (and what the fill functions throw),
-///        before a temporary file exists when the vertices fail; core::IOError naming the path
-///        when writing fails mid-way (nothing is then left behind: the temporary file is
-///        removed and an existing file at `path` is untouched).
+/// reused buffers, so the mesh is never held whole: the vertices and the triangles are made
+/// once each. The data goes to its final offsets first, its bounds and checks gathered on the
+/// way; then the JSON, whose length does not depend on the bounds (a GLB's JSON chunk is
+/// padded with spaces to the length it would have with the widest numbers). `.glb`, or
+/// `.gltf` with its sidecar `.bin`; with `opts.embed_buffers` the mesh is gathered into
+/// buffers and written by write_gltf. With `threads` > 1, two threads each make and write
+/// their own chunks (at their offsets, so the bytes are the same).
+/// \throw what write_gltf throws for the same mesh (and what the fill functions throw), the
+///        same message for the same first offender; core::IOError naming the path when
+///        writing fails mid-way. Whatever fails, nothing is left behind: the temporary file is
+///        removed and an existing file at `path` is untouched.
 void write_gltf(const std::filesystem::path& path, const MeshSource& source,
                 const GltfWriteOptions& opts = {}, int threads = 1);
 

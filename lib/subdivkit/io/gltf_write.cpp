@@ -460,11 +460,32 @@ nlohmann::json document(const tinygltf::Model& model, std::size_t bin_bytes, con
     return doc;
 }
 
-// Everything of a GLB file before its binary chunk's data: the header, the JSON chunk (padded
-// with spaces) and the binary chunk's header.
+// The length of `model`'s GLB JSON when every accessor's min and max are numbers of the widest
+// form the JSON prints a double in (17 significant digits, a sign and a three-digit exponent,
+// as -DBL_MIN's "-2.2250738585072014e-308": 24 characters), so at least its length with any
+// values there. Nothing else in the document depends on the data's values.
+std::size_t reserved_json_size(tinygltf::Model model, std::size_t bin_bytes, const fs::path& path) {
+    constexpr double widest = -std::numeric_limits<double>::min();
+    for (auto& acc : model.accessors) {
+        std::fill(acc.minValues.begin(), acc.minValues.end(), widest);
+        std::fill(acc.maxValues.begin(), acc.maxValues.end(), widest);
+    }
+    return document(model, bin_bytes, path).dump().size();
+}
+
+// Everything of a GLB file before its binary chunk's data: the header, the JSON chunk and the
+// binary chunk's header. The JSON chunk is padded with spaces (glTF's padding, which JSON
+// allows as trailing whitespace) to its reserved size rounded up to 4 bytes, so the head's
+// length, and every offset in the file after it, does not depend on the accessors' bounds: a
+// streamed write (write_gltf of a MeshSource) writes the data first, at its final offset,
+// and the head, of the same length, once the data has given its bounds.
 std::string glb_head(const tinygltf::Model& model, std::size_t bin_bytes, const fs::path& path) {
     std::string text = document(model, bin_bytes, path).dump();
-    text.append((4 - text.size() % 4) % 4, ' ');  // the JSON chunk is padded with spaces
+    const std::size_t reserved = reserved_json_size(model, bin_bytes, path);
+    if (text.size() > reserved)
+        core::fail<core::IOError>("write_gltf: ", path, ": the JSON (", text.size(),
+                                  " bytes) is longer than its reservation (", reserved, ")");
+    text.append(reserved - text.size() + (4 - reserved % 4) % 4, ' ');
     const std::size_t total = 12 + 8 + text.size() + 8 + bin_bytes;
     std::ostringstream out;
     out.write("glTF", 4);
@@ -659,7 +680,7 @@ private:
     std::mutex mutex_;
 };
 
-// What the first pass over the vertices learns from one chunk.
+// What the pass over the vertices learns from one chunk.
 struct VertexChunk {
     Bounds positions, normals;
     bool non_finite = false, non_unit = false;
@@ -718,64 +739,40 @@ void write_gltf(const fs::path& path, const MeshSource& src, const GltfWriteOpti
                          std::span<const float>(n, src.normals ? 3 * (end - begin) : 0)};
     };
 
-    // The first pass: the bounds the JSON states and the checks write_gltf makes of buffers,
-    // before anything is written.
-    std::vector<VertexChunk> chunks(vertex_chunks);
-    core::parallel_for(vertex_chunks, 1, threads, [&](std::size_t k, std::size_t) {
-        const ChunkSlots::Lease slot(slots);
-        const auto [positions, normals] = fill_chunk(k, slot);
-        VertexChunk& c = chunks[k];
-        c.non_finite = any_non_finite(positions);
-        detail::vec3_bounds(positions, c.positions.lo, c.positions.hi);
-        if (!normals.empty()) {
-            c.non_unit = !all_unit(normals);
-            detail::vec3_bounds(normals, c.normals.lo, c.normals.hi);
-        }
-    });
-    // Positions first, as write_gltf checks them; the first offender named.
-    for (const bool positions : {true, false})
-        for (std::size_t k = 0; k < vertex_chunks; ++k)
-            if (positions ? chunks[k].non_finite : chunks[k].non_unit) {
-                const ChunkSlots::Lease slot(slots);
-                const auto [p, n] = fill_chunk(k, slot);
-                if (positions) fail_on_non_finite(p, k * per_chunk, path);
-                else fail_on_non_unit(n, k * per_chunk, path);
-            }
-    Bounds positions = chunks[0].positions, normals = chunks[0].normals;
-    for (std::size_t k = 1; k < vertex_chunks; ++k) {
-        positions.merge(chunks[k].positions);
-        normals.merge(chunks[k].normals);
-    }
-    if (opts.material && !opts.unlit) check_material(*opts.material, path);
-
-    // The model, with the data's pieces to come.
+    // The model for bounds yet to come: the GLB head's length does not depend on them
+    // (glb_head), so the data streams to its final offsets first and the head follows.
+    const auto model_with = [&](const Bounds& positions, const Bounds& normals,
+                                detail::BinaryLayout& layout) {
+        tinygltf::Model model = detail::empty_model();
+        tinygltf::Primitive prim;
+        prim.mode = TINYGLTF_MODE_TRIANGLES;
+        prim.attributes["POSITION"] = add_vec3_accessor(model, layout, nullptr, nv, positions);
+        if (src.normals)
+            prim.attributes["NORMAL"] = add_vec3_accessor(model, layout, nullptr, nv, normals);
+        // Every vertex is used (checked below), so the largest index is the last vertex.
+        prim.indices = add_index_accessor(model, layout, nullptr, 3 * nt,
+                                          narrow_indices(static_cast<std::uint32_t>(nv - 1)));
+        finish_model(model, std::move(prim), opts);
+        return model;
+    };
     detail::BinaryLayout layout;
-    tinygltf::Model model = detail::empty_model();
-    tinygltf::Primitive prim;
-    prim.mode = TINYGLTF_MODE_TRIANGLES;
-    prim.attributes["POSITION"] = add_vec3_accessor(model, layout, nullptr, nv, positions);
-    if (src.normals)
-        prim.attributes["NORMAL"] = add_vec3_accessor(model, layout, nullptr, nv, normals);
-    // Every vertex is used (checked below), so the largest index is the last vertex.
-    const auto top = static_cast<std::uint32_t>(nv - 1);
-    const bool narrow = narrow_indices(top);
-    prim.indices = add_index_accessor(model, layout, nullptr, 3 * nt, narrow);
-    finish_model(model, std::move(prim), opts);
+    tinygltf::Model model = model_with({}, {}, layout);
     if (container == Container::glb &&
         layout.size > std::numeric_limits<std::uint32_t>::max() - (1u << 20))
         core::fail<core::InvalidInput>("write_gltf: ", path, ": ", layout.size,
                                        " bytes of data do not fit in a GLB file (4 GiB)");
+    const auto top = static_cast<std::uint32_t>(nv - 1);
+    const bool narrow = narrow_indices(top);
     const std::uint64_t normals_at = 12 * std::uint64_t(nv);
     const std::uint64_t indices_at = normals_at * (src.normals ? 2 : 1);
     const std::uint64_t width = narrow ? 2 : 4;
 
     TempFiles temps;
     const fs::path bin = fs::path(path).replace_extension(".bin");
-    const std::string head = container == Container::glb ? glb_head(model, layout.size, path)
-                                                         : std::string();
     OffsetFile file(temps.make(container == Container::glb ? path : bin), path);
-    file.write(head.data(), head.size(), 0);
-    const std::uint64_t data_at = head.size();
+    const std::uint64_t data_at = container == Container::glb
+                                      ? glb_head(model, layout.size, path).size()
+                                      : 0;
     std::atomic<bool> failed{false};  // a chunk that failed stops the ones after it
     const auto guarded = [&](const auto& body) {
         return [&](std::size_t k, std::size_t) {
@@ -789,14 +786,39 @@ void write_gltf(const fs::path& path, const MeshSource& src, const GltfWriteOpti
         };
     };
 
-    // The second pass: the vertices again, written.
+    // The vertices, once: each chunk made, its bounds and the checks write_gltf makes of
+    // buffers noted, and written. A bad mesh fails after this pass (the temporary file then
+    // removed), naming the first offender as write_gltf of buffers does: positions first.
+    std::vector<VertexChunk> chunks(vertex_chunks);
     core::parallel_for(vertex_chunks, 1, threads, guarded([&](std::size_t k) {
                            const ChunkSlots::Lease slot(slots);
                            const auto [p, n] = fill_chunk(k, slot);
+                           VertexChunk& c = chunks[k];
+                           c.non_finite = any_non_finite(p);
+                           detail::vec3_bounds(p, c.positions.lo, c.positions.hi);
+                           if (!n.empty()) {
+                               c.non_unit = !all_unit(n);
+                               detail::vec3_bounds(n, c.normals.lo, c.normals.hi);
+                           }
                            const std::uint64_t at = data_at + 12 * std::uint64_t(k * per_chunk);
                            file.write(p.data(), p.size_bytes(), at);
                            if (!n.empty()) file.write(n.data(), n.size_bytes(), at + normals_at);
                        }));
+    for (const bool positions : {true, false})
+        for (std::size_t k = 0; k < vertex_chunks; ++k)
+            if (positions ? chunks[k].non_finite : chunks[k].non_unit) {
+                const ChunkSlots::Lease slot(slots);
+                const auto [p, n] = fill_chunk(k, slot);
+                if (positions) fail_on_non_finite(p, k * per_chunk, path);
+                else fail_on_non_unit(n, k * per_chunk, path);
+            }
+    // Merged in chunk order: vec3_bounds' fold over the whole array (ties keep the earlier).
+    Bounds positions = chunks[0].positions, normals = chunks[0].normals;
+    for (std::size_t k = 1; k < vertex_chunks; ++k) {
+        positions.merge(chunks[k].positions);
+        normals.merge(chunks[k].normals);
+    }
+    if (opts.material && !opts.unlit) check_material(*opts.material, path);
 
     // The triangles, once, each chunk's largest index checked.
     std::vector<std::uint32_t> largest(triangle_chunks, 0);
@@ -831,9 +853,21 @@ void write_gltf(const fs::path& path, const MeshSource& src, const GltfWriteOpti
         static constexpr char zeros[4] = {};
         file.write(zeros, 4 - index_bytes % 4, data_at + indices_at + index_bytes);
     }
+
+    // The JSON, now that the bounds are known: before the data in a GLB (the same length as
+    // reserved), else in the .gltf beside the .bin.
+    detail::BinaryLayout final_layout;
+    model = model_with(positions, normals, final_layout);
+    if (container == Container::glb) {
+        const std::string head = glb_head(model, final_layout.size, path);
+        if (head.size() != data_at)
+            core::fail<core::IOError>("write_gltf: ", path, ": the GLB head is ", head.size(),
+                                      " bytes, not the ", data_at, " reserved");
+        file.write(head.data(), head.size(), 0);
+    }
     file.close();
     if (container == Container::gltf) {
-        const std::string text = sidecar_json(model, layout.size, path, bin);
+        const std::string text = sidecar_json(model, final_layout.size, path, bin);
         write_file(temps.make(path), path, [&](std::ostream& out) { out << text; });
     }
     temps.commit();
