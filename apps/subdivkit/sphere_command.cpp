@@ -93,10 +93,7 @@ void run_sphere(const SphereArgs& args, const CLI::App* cmd) {
 
     stage_reached("subdividing");
     Progress progress("sphere");
-    // Only per-vertex normals stream: a face average needs every face around a vertex.
-    const bool local_normals = plan.normals == sphere::Normals::analytic ||
-                               plan.normals == sphere::Normals::none;
-    if (plan.path == sphere::Path::direct && local_normals && args.preview.empty()) {
+    if (sphere::streams(plan) && args.preview.empty()) {
         // Nothing needs the buffers but the file: the last level is made chunk by chunk into
         // reused buffers and written, never held whole (io::MeshSource), in one pass (the
         // JSON's bounds are gathered on the way and the JSON written last, at a length that

@@ -60,7 +60,8 @@ struct MeshSource {
     std::function<void(std::uint64_t begin, std::uint64_t end, float* positions, float* normals)>
         fill_vertices;
     /// The index triples of triangles [begin, end): 3·(end − begin) uint32, each below
-    /// `vertices` (the writer trusts this, where write_gltf of buffers checks it).
+    /// `vertices`, and the last vertex used by some triangle (the index type is chosen from
+    /// it before the triangles are made); the writer checks both.
     std::function<void(std::uint64_t begin, std::uint64_t end, std::uint32_t* indices)>
         fill_triangles;
     /// Bytes of each section made and written at a time: small enough to stay in the cache

@@ -45,6 +45,8 @@ DirectOptions direct_options(const Plan& p) {
             .threads = p.threads};
 }
 
+bool streams(const Plan& p) { return p.path == Path::direct && !is_face_average(p.normals); }
+
 std::string_view to_string(Normals normals) {
     switch (normals) {
         case Normals::analytic: return "analytic";

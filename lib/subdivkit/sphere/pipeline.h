@@ -93,6 +93,11 @@ bool direct_path_applies(subdiv::Scheme scheme, Normals normals, bool force_gene
 /// writer that streams the file drives through DirectLastLevel.
 DirectOptions direct_options(const Plan& plan);
 
+/// True when DirectLastLevel alone makes the plan's whole mesh, normals included, so a writer
+/// can stream it: the direct path with per-vertex normals (analytic or none). A face average
+/// needs every face around a vertex and is added to the buffers afterwards (`build`).
+bool streams(const Plan& plan);
+
 /// Resolves and checks `request` (nothing is allocated).
 /// \throw core::InvalidInput for a negative level, a radius that is not a positive finite
 ///        number, threads < 1, a level given with an error target, a bad or unreachable target,
